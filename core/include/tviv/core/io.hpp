@@ -1,0 +1,68 @@
+#pragma once
+// Reading and writing grids with their arrays, and opening time series.
+//
+// Formats, chosen by extension unless ReadOptions::format says otherwise:
+//   .vti .vts .vtu (VTK XML: ascii, inline base64, appended raw/base64, zlib, UInt32/UInt64
+//   headers), .vtk (legacy: STRUCTURED_POINTS, STRUCTURED_GRID, UNSTRUCTURED_GRID; ASCII and
+//   binary), PLOT3D (grid + Q or function file; a pair is written "GRID.xyz+SOLUTION.q"), .nrrd /
+//   .nhdr (raw and gzip), .raw (dims and type given in ReadOptions).
+// Every failure throws tviv::InputError naming the file, the byte offset or line, and what was
+// expected. Writers write atomically (temporary file, then rename).
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tviv/core/dataset.hpp"
+#include "tviv/core/time_series.hpp"
+
+namespace tviv {
+
+struct ReadOptions {
+  std::string format;         // "" = from the extension; else vti, vts, vtu, vtk, plot3d, nrrd, raw
+  // raw files:
+  Index3 raw_dims{0, 0, 0};
+  std::string raw_type = "float32";  // int8..uint64, float32, float64
+  bool raw_big_endian = false;
+  std::int64_t raw_header_bytes = 0;
+  // PLOT3D:
+  std::optional<bool> plot3d_big_endian;      // unset: detect
+  std::optional<bool> plot3d_record_markers;  // unset: detect
+};
+
+// Reads one file (or a PLOT3D "GRID+SOLUTION" pair) into a Dataset.
+Dataset read_dataset(const std::string& spec, const ReadOptions& options = {});
+
+// Writes by extension: .vti (regular), .vts (curvilinear), .vtu (any grid; tetrahedra).
+void write_dataset(const std::filesystem::path& file, const Dataset& data);
+
+struct SeriesOptions {
+  std::string array;      // scalar array to take from each step ("" = first scalar)
+  ReadOptions read;
+  bool allow_nonfinite = false;
+};
+
+// Opens a time series from:
+//   - a .pvd collection;
+//   - a .csv with columns Time and FILE (header row names them; paths relative to the CSV);
+//   - several files given in order (times 0, 1, 2, ... unless `times` is given);
+//   - one file (a single-step series).
+// Every step's grid must equal step 0's; times must increase strictly.
+TimeSeries open_series(const std::vector<std::string>& specs, const SeriesOptions& options = {},
+                       const std::vector<double>& times = {});
+
+// Writes a series as a .pvd plus one file per step beside it (STEM_0000.vti ...); returns the
+// files written.
+std::vector<std::filesystem::path> write_series(const std::filesystem::path& pvd,
+                                                const TimeSeries& series,
+                                                const std::string& step_extension = "");
+
+// Writes `file` through a temporary file in the same folder, renamed into place only after
+// `write` returned and the stream flushed without error. On any failure the temporary is
+// removed, `file` is untouched, and InputError names `file`.
+void write_file_atomically(const std::filesystem::path& file,
+                           const std::function<void(std::ostream&)>& write);
+
+}  // namespace tviv

@@ -1,0 +1,53 @@
+#pragma once
+// A time-varying scalar field: one grid and a sequence of scalar fields at strictly increasing
+// times t_k (not necessarily uniform). Steps are loaded on demand so that a long series costs
+// the memory of the steps in use, not of all of them.
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tviv/core/grid.hpp"
+
+namespace tviv {
+
+struct TimeStep {
+  double time = 0.0;
+  std::string source;  // the file it comes from, or "synthetic:NAME[k]"
+  // Returns the step's values (node_count(grid) of them); throws InputError on bad input.
+  std::function<std::vector<double>()> load;
+};
+
+class TimeSeries {
+ public:
+  TimeSeries() = default;
+  TimeSeries(std::shared_ptr<const Grid> grid, std::vector<TimeStep> steps,
+             std::string array_name = {});
+
+  const Grid& grid() const { return *grid_; }
+  std::shared_ptr<const Grid> grid_ptr() const { return grid_; }
+  const std::string& array_name() const { return array_name_; }
+  std::size_t step_count() const { return steps_.size(); }
+  const TimeStep& step(std::size_t k) const { return steps_.at(k); }
+  double time(std::size_t k) const { return steps_.at(k).time; }
+
+  // Loads step k and checks its length against the grid and its values for NaN/Inf.
+  std::vector<double> values(std::size_t k) const;
+
+  // Steps first..last inclusive (0-based), as a new series sharing the grid.
+  TimeSeries slice(std::size_t first, std::size_t last) const;
+
+ private:
+  std::shared_ptr<const Grid> grid_;
+  std::vector<TimeStep> steps_;
+  std::string array_name_;
+};
+
+// A series held entirely in memory (synthetic fields, tests).
+TimeSeries make_in_memory_series(Grid grid, std::vector<double> times,
+                                 std::vector<std::vector<double>> fields, std::string name);
+
+// Checks strictly increasing times; throws InputError naming `source` and the first bad step.
+void check_increasing_times(const std::vector<double>& times, const std::string& source);
+
+}  // namespace tviv

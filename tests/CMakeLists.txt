@@ -1,0 +1,27 @@
+# One test executable per source file (tests/<stage>/<name>_test.cpp -> test_<stage>_<name>), so
+# that a stage's tests build and fail independently. Each links its stage's library.
+include(GoogleTest)
+
+function(tviv_add_tests stage)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*_test.cpp)
+  foreach(src ${srcs})
+    get_filename_component(base ${src} NAME_WE)
+    string(REGEX REPLACE "_test$" "" base ${base})
+    set(target test_${stage}_${base})
+    add_executable(${target} ${src})
+    target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+    target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
+    # DISCOVERY_MODE PRE_TEST: listing tests at build time would run every binary during the build.
+    gtest_discover_tests(${target}
+      DISCOVERY_MODE PRE_TEST
+      DISCOVERY_TIMEOUT 60
+      PROPERTIES ENVIRONMENT
+        "TVIV_DATA_DIR=${TVIV_DATA_DIR};TVIV_BIN=$<TARGET_FILE:tviv>;TVIV_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  endforeach()
+endfunction()
+
+tviv_add_tests(core tviv_core tviv_tetgen)
+tviv_add_tests(geometry tviv_geometry tviv_core CGAL::CGAL CGAL::Eigen3_support)
+tviv_add_tests(validate tviv_validate tviv_geometry tviv_core)
+tviv_add_tests(render tviv_render tviv_core)
+tviv_add_tests(apps tviv_core)
