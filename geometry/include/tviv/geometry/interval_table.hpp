@@ -5,6 +5,7 @@
 // follows the polytope of polytope.hpp.
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "tviv/geometry/polytope.hpp"
 #include "tviv/geometry/table_entry.hpp"
@@ -30,5 +31,31 @@ class IntervalTable {
   virtual std::shared_ptr<const TableEntry> entry(std::uint64_t case_code) const = 0;
   virtual TableStats stats() const = 0;
 };
+
+// The number kernel the convex hulls are computed with (see table_generation.hpp).
+enum class TableKernel : std::uint8_t {
+  filtered_exact = 0,  // CGAL Epick_d: double with exact fallback; the default
+  exact = 1,           // CGAL Epeck_d: lazy exact numbers, for comparison
+  naive_double = 2,    // plain double, no filter: a baseline that can be wrong on degeneracies
+};
+
+struct TableOptions {
+  TableKernel kernel = TableKernel::filtered_exact;
+  // Tables with at most this many cases are generated whole (in parallel) when made; larger
+  // ones (the 4-cube interval table, 3^16 cases) are generated entry by entry on first use into
+  // a concurrent cache.
+  std::uint64_t max_whole_cases = 1u << 20;
+  // Lazy cache only: the most entries held at once (0 = unbounded); beyond it entries are
+  // evicted (CLOCK second-chance policy per shard).
+  std::uint64_t capacity = 0;
+  // Lazy cache only: if not empty and the file exists, the cache starts warm from it (the file
+  // must match polytope, kernel and convention; see lazy_interval_table.hpp).
+  std::string cache_file;
+};
+
+// The interval-volume table of `cell` (any polytope of polytope.hpp: make_cube(3),
+// make_cube(4), make_prism(make_simplex(3)), ...): a whole table or a lazy cache, per `options`.
+std::unique_ptr<IntervalTable> make_interval_table(const Polytope& cell,
+                                                   const TableOptions& options = {});
 
 }  // namespace tviv
