@@ -1,0 +1,67 @@
+#include "series_arg.hpp"
+
+#include <cmath>
+
+#include "tviv/core/error.hpp"
+
+namespace tviv::cli {
+
+void add_series_options(CLI::App* sub, SeriesArgs& args, bool data_required) {
+  auto* data = sub->add_option("--data", args.data,
+                               "time series: .pvd, .csv (Time,FILE), files in order, GRID+Q "
+                               "(PLOT3D), or a synthetic field name (see `tviv synth --list`)");
+  if (data_required) data->required();
+  sub->add_option("--array", args.array, "scalar point array (NAME or NAME:component)");
+  sub->add_option("--steps", args.steps, "time steps i:j, 1-based, inclusive (default: all)");
+  sub->add_option("--times", args.times, "times of the files given to --data, in order");
+  sub->add_flag("--allow-nonfinite", args.allow_nonfinite, "let NaN and Inf values through");
+  sub->add_option("--synth-steps", args.synthetic.steps, "synthetic fields: number of steps");
+  sub->add_option("--synth-dims", args.synthetic.dims, "synthetic fields: nodes per axis")
+      ->expected(3);
+}
+
+TimeSeries open_series_arg(const SeriesArgs& args) {
+  if (args.data.empty()) throw InputError("", "--data", "no data given");
+  TimeSeries series;
+  std::string name = args.data.front();
+  if (name.rfind("synthetic:", 0) == 0) name = name.substr(10);
+  if (args.data.size() == 1 && is_synthetic_name(name)) {
+    series = make_synthetic_series(name, args.synthetic);
+  } else {
+    SeriesOptions options;
+    options.array = args.array;
+    options.allow_nonfinite = args.allow_nonfinite;
+    series = open_series(args.data, options, args.times);
+  }
+  if (args.steps.empty()) return series;
+  const auto colon = args.steps.find(':');
+  try {
+    std::size_t used = 0;
+    const long first = std::stol(args.steps.substr(0, colon), &used);
+    if (used != (colon == std::string::npos ? args.steps.size() : colon)) throw std::invalid_argument("");
+    long last = first;
+    if (colon != std::string::npos) {
+      const std::string tail = args.steps.substr(colon + 1);
+      last = std::stol(tail, &used);
+      if (used != tail.size()) throw std::invalid_argument("");
+    }
+    if (first < 1 || last < first || static_cast<std::size_t>(last) > series.step_count())
+      throw InputError("", "--steps " + args.steps,
+                       "must satisfy 1 <= i <= j <= " + std::to_string(series.step_count()) +
+                           " (the series has " + std::to_string(series.step_count()) + " steps)");
+    return series.slice(static_cast<std::size_t>(first - 1), static_cast<std::size_t>(last - 1));
+  } catch (const std::logic_error&) {
+    throw InputError("", "--steps " + args.steps, "expected i:j with whole numbers");
+  }
+}
+
+void check_interval(double alpha, double beta) {
+  if (!std::isfinite(alpha) || !std::isfinite(beta))
+    throw InputError("", "--alpha/--beta", "interval bounds must be finite numbers");
+  if (alpha > beta)
+    throw InputError("", "--alpha/--beta",
+                     "alpha (" + std::to_string(alpha) + ") must not exceed beta (" +
+                         std::to_string(beta) + ")");
+}
+
+}  // namespace tviv::cli

@@ -1,0 +1,34 @@
+#pragma once
+// The --data SERIES argument shared by every command that reads a time series, and --steps i:j.
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "tviv/core/io.hpp"
+#include "tviv/core/synthetic.hpp"
+#include "tviv/core/time_series.hpp"
+
+namespace tviv::cli {
+
+struct SeriesArgs {
+  std::vector<std::string> data;  // files, a .pvd/.csv, "GRID+Q", or a synthetic name
+  std::string array;              // scalar array name (or NAME:component)
+  std::string steps;              // "i:j" (1-based, inclusive) or ""
+  std::vector<double> times;      // times for a list of files
+  bool allow_nonfinite = false;
+  SyntheticOptions synthetic;
+  int synthetic_steps = 0;
+};
+
+// Adds --data, --array, --steps, --times, --allow-nonfinite, --synth-steps, --synth-dims.
+void add_series_options(CLI::App* sub, SeriesArgs& args, bool data_required = true);
+
+// Opens the series (synthetic when --data names a synthetic field, or "synthetic:NAME") and
+// applies --steps. Throws InputError on bad input.
+TimeSeries open_series_arg(const SeriesArgs& args);
+
+// Checks alpha <= beta and both finite; InputError otherwise.
+void check_interval(double alpha, double beta);
+
+}  // namespace tviv::cli

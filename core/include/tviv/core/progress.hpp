@@ -1,0 +1,34 @@
+#pragma once
+// A progress bar on standard error, drawn only when it is a terminal and not --quiet.
+// Thread-safe: workers call advance() concurrently.
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <mutex>
+#include <string>
+
+namespace tviv {
+
+class Progress {
+ public:
+  Progress(std::string label, std::uint64_t total, bool enabled);
+  ~Progress();
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+  void advance(std::uint64_t n = 1);
+  bool enabled() const { return enabled_; }
+
+ private:
+  void draw(std::uint64_t done);
+  std::string label_;
+  std::uint64_t total_;
+  bool enabled_;
+  std::atomic<std::uint64_t> done_{0};
+  std::mutex draw_mutex_;
+  std::chrono::steady_clock::time_point last_draw_{};
+};
+
+// True when standard error is a terminal (progress bars are drawn only then).
+bool stderr_is_terminal();
+
+}  // namespace tviv
