@@ -9,6 +9,10 @@
 //   i < j, in lexicographic order.
 // Prism base x [0, 1]: vertex v + layer * n (n = base vertex count) at (base coords, 2 * layer);
 //   edges: the base edges in layer 0, then in layer 1, then the vertical edges v = 0..n-1.
+// Facet orders: cube by axis j, then side (coordinate 0 before 2); simplex facet k is the one
+//   opposite vertex k; prism: each base facet x [0, 1] in the base's order, then the bottom
+//   (layer 0), then the top (layer 1).
+// Dimensions: cubes and simplices 1..6, prisms up to 7 (InputError otherwise).
 #include <array>
 #include <cstdint>
 #include <string>

@@ -1,0 +1,410 @@
+// PrecomputedIntervalTable, LazyIntervalTable, the cache file, and make_interval_table.
+#include "tviv/geometry/table_cache.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "tviv/core/error.hpp"
+#include "tviv/core/io.hpp"
+
+namespace tviv {
+
+// ---------------------------------------------------------------- precomputed
+
+PrecomputedIntervalTable::PrecomputedIntervalTable(LookupTable table) : table_(std::move(table)) {
+  if (table_.type != TableType::interval || !table_.complete() ||
+      table_.entries.size() != case_count(table_.polytope, TableType::interval))
+    throw InputError("", "", "a precomputed interval table needs every interval entry");
+  shared_.reserve(table_.entries.size());
+  for (const auto& e : table_.entries) {
+    shared_.push_back(std::make_shared<const TableEntry>(e));
+    bytes_ += entry_bytes(e);
+  }
+}
+
+PrecomputedIntervalTable::PrecomputedIntervalTable(const Polytope& cell, TableKernel kernel)
+    : PrecomputedIntervalTable(generate_table(cell, TableType::interval, kernel)) {}
+
+std::shared_ptr<const TableEntry> PrecomputedIntervalTable::entry(std::uint64_t code) const {
+  if (code >= shared_.size())
+    throw InputError("", "", "interval case code " + std::to_string(code) + " out of range");
+  lookups_.fetch_add(1, std::memory_order_relaxed);
+  return shared_[code];
+}
+
+TableStats PrecomputedIntervalTable::stats() const {
+  TableStats s;
+  s.lookups = s.hits = lookups_.load(std::memory_order_relaxed);
+  s.entries = shared_.size();
+  s.bytes = bytes_;
+  return s;
+}
+
+// ---------------------------------------------------------------- lazy
+
+namespace {
+constexpr int kShards = 64;  // power of two; enough that two to a few dozen threads rarely meet
+
+std::uint64_t mix(std::uint64_t x) {  // splitmix64 finalizer: spreads case codes over shards
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ull;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+}  // namespace
+
+struct LazyIntervalTable::Impl {
+  EntryGenerator generator;
+  std::uint64_t capacity;
+  std::uint64_t shard_capacity;
+  struct Slot {
+    std::shared_ptr<const TableEntry> entry;
+    mutable std::atomic<bool> referenced{false};
+    std::size_t ring_pos = 0;
+    explicit Slot(std::shared_ptr<const TableEntry> e) : entry(std::move(e)) {}
+  };
+  struct alignas(64) Shard {
+    mutable std::shared_mutex mutex;
+    std::unordered_map<std::uint64_t, Slot> map;
+    std::vector<std::uint64_t> ring;  // CLOCK ring of codes (only with a capacity)
+    std::size_t hand = 0;
+    std::uint64_t bytes = 0;
+    std::atomic<std::uint64_t> lookups{0}, hits{0}, misses{0}, evictions{0}, miss_ns{0};
+  };
+  std::unique_ptr<Shard[]> shards{new Shard[kShards]};
+
+  Impl(const Polytope& cell, TableKernel kernel, std::uint64_t cap)
+      : generator(cell, TableType::interval, kernel),
+        capacity(cap),
+        shard_capacity(cap == 0 ? 0 : std::max<std::uint64_t>(1, (cap + kShards - 1) / kShards)) {}
+
+  Shard& shard_of(std::uint64_t code) const { return shards[mix(code) & (kShards - 1)]; }
+
+  // Inserts under the shard's exclusive lock; returns the entry now held for `code` (an earlier
+  // one if another thread got there first: entries are deterministic, so either is the same).
+  std::shared_ptr<const TableEntry> put(Shard& s, std::uint64_t code,
+                                        std::shared_ptr<const TableEntry> e) {
+    std::unique_lock lock(s.mutex);
+    if (auto it = s.map.find(code); it != s.map.end()) return it->second.entry;
+    if (shard_capacity != 0 && s.map.size() >= shard_capacity) {
+      // CLOCK: skip (and clear) referenced slots, evict the first unreferenced one.
+      for (;;) {
+        const std::uint64_t victim = s.ring[s.hand];
+        auto it = s.map.find(victim);
+        if (it->second.referenced.exchange(false, std::memory_order_relaxed)) {
+          s.hand = (s.hand + 1) % s.ring.size();
+          continue;
+        }
+        s.bytes -= entry_bytes(*it->second.entry);
+        const std::size_t pos = it->second.ring_pos;
+        s.map.erase(it);
+        s.evictions.fetch_add(1, std::memory_order_relaxed);
+        auto [nit, ok] = s.map.try_emplace(code, e);
+        nit->second.ring_pos = pos;
+        s.ring[pos] = code;
+        s.hand = (pos + 1) % s.ring.size();
+        s.bytes += entry_bytes(*e);
+        return e;
+      }
+    }
+    auto [nit, ok] = s.map.try_emplace(code, e);
+    if (shard_capacity != 0) {
+      nit->second.ring_pos = s.ring.size();
+      s.ring.push_back(code);
+    }
+    s.bytes += entry_bytes(*e);
+    return e;
+  }
+
+  std::shared_ptr<const TableEntry> entry(std::uint64_t code) {
+    if (code >= generator.case_count())
+      throw InputError("", "", "interval case code " + std::to_string(code) + " out of range");
+    Shard& s = shard_of(code);
+    s.lookups.fetch_add(1, std::memory_order_relaxed);
+    {
+      std::shared_lock lock(s.mutex);
+      if (auto it = s.map.find(code); it != s.map.end()) {
+        it->second.referenced.store(true, std::memory_order_relaxed);
+        s.hits.fetch_add(1, std::memory_order_relaxed);
+        return it->second.entry;
+      }
+    }
+    // Generate outside any lock: two threads missing the same code both generate it (the same
+    // entry); that costs a duplicate, never a wrong or blocked answer.
+    const auto t0 = std::chrono::steady_clock::now();
+    auto e = std::make_shared<const TableEntry>(generator.generate(code));
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                        std::chrono::steady_clock::now() - t0)
+                        .count();
+    s.misses.fetch_add(1, std::memory_order_relaxed);
+    s.miss_ns.fetch_add(static_cast<std::uint64_t>(ns), std::memory_order_relaxed);
+    return put(s, code, std::move(e));
+  }
+};
+
+LazyIntervalTable::LazyIntervalTable(const Polytope& cell, TableKernel kernel,
+                                     std::uint64_t capacity)
+    : impl_(std::make_unique<Impl>(cell, kernel, capacity)) {}
+LazyIntervalTable::~LazyIntervalTable() = default;
+const Polytope& LazyIntervalTable::polytope() const { return impl_->generator.polytope(); }
+TableKernel LazyIntervalTable::kernel() const { return impl_->generator.kernel(); }
+std::uint64_t LazyIntervalTable::capacity() const { return impl_->capacity; }
+
+std::shared_ptr<const TableEntry> LazyIntervalTable::entry(std::uint64_t code) const {
+  return impl_->entry(code);
+}
+
+TableStats LazyIntervalTable::stats() const {
+  TableStats t;
+  std::uint64_t ns = 0;
+  for (int i = 0; i < kShards; ++i) {
+    auto& s = impl_->shards[i];
+    t.lookups += s.lookups.load(std::memory_order_relaxed);
+    t.hits += s.hits.load(std::memory_order_relaxed);
+    t.misses += s.misses.load(std::memory_order_relaxed);
+    t.evictions += s.evictions.load(std::memory_order_relaxed);
+    ns += s.miss_ns.load(std::memory_order_relaxed);
+    std::shared_lock lock(s.mutex);
+    t.entries += s.map.size();
+    t.bytes += s.bytes;
+  }
+  t.miss_seconds = static_cast<double>(ns) * 1e-9;
+  return t;
+}
+
+LookupTable LazyIntervalTable::snapshot() const {
+  std::vector<std::pair<std::uint64_t, std::shared_ptr<const TableEntry>>> all;
+  for (int i = 0; i < kShards; ++i) {
+    auto& s = impl_->shards[i];
+    std::shared_lock lock(s.mutex);
+    for (const auto& [code, slot] : s.map) all.emplace_back(code, slot.entry);
+  }
+  std::sort(all.begin(), all.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  LookupTable t;
+  t.type = TableType::interval;
+  t.polytope = polytope();
+  t.generator = std::string("tviv convex hull, CGAL ") + to_string(kernel()) + " (lazy cache)";
+  for (auto& [code, e] : all) {
+    t.case_codes.push_back(code);
+    t.entries.push_back(*e);
+  }
+  if (t.case_codes.size() == case_count(t.polytope, TableType::interval)) t.case_codes.clear();
+  return t;
+}
+
+std::uint64_t LazyIntervalTable::save(const std::filesystem::path& file) const {
+  LookupTable t = snapshot();
+  write_table_cache(file, t, kernel());
+  return t.entries.size();
+}
+
+void LazyIntervalTable::insert(std::uint64_t code, TableEntry entry) {
+  if (code >= impl_->generator.case_count())
+    throw InputError("", "", "interval case code " + std::to_string(code) + " out of range");
+  impl_->put(impl_->shard_of(code), code, std::make_shared<const TableEntry>(std::move(entry)));
+}
+
+std::uint64_t LazyIntervalTable::load(const std::filesystem::path& file) {
+  TableKernel k;
+  LookupTable t = read_table_cache(file, &k);
+  const std::string f = file.string();
+  if (t.type != TableType::interval) throw InputError(f, "", "cache holds an isosurface table");
+  if (k != kernel())
+    throw InputError(f, "", std::string("cache was made with kernel ") + to_string(k) +
+                                ", this table uses " + to_string(kernel()));
+  const Polytope& p = polytope();
+  if (t.polytope.name != p.name || t.polytope.dim != p.dim || t.polytope.vertices != p.vertices ||
+      t.polytope.edges != p.edges)
+    throw InputError(f, "", "cache was made for another polytope (" + t.polytope.name + " " +
+                                std::to_string(t.polytope.dim) + "D)");
+  for (std::size_t i = 0; i < t.entries.size(); ++i) insert(t.code_of(i), std::move(t.entries[i]));
+  return t.entries.size();
+}
+
+// ---------------------------------------------------------------- cache file
+
+namespace {
+constexpr char kMagic[8] = {'T', 'V', 'I', 'V', 'L', 'U', 'T', 'C'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kConvention = 1;
+
+struct Writer {
+  std::string buf;
+  template <class T>
+  void put(T x) {
+    for (std::size_t i = 0; i < sizeof(T); ++i)
+      buf.push_back(static_cast<char>((static_cast<std::uint64_t>(x) >> (8 * i)) & 0xff));
+  }
+};
+
+std::uint64_t fnv(const char* p, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= static_cast<std::uint8_t>(p[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+struct Reader {
+  const std::string& buf;
+  std::string file;
+  std::size_t pos = 0;
+  std::size_t end;
+  template <class T>
+  T get(const char* what) {
+    if (pos + sizeof(T) > end)
+      throw InputError(file, at_byte(pos), std::string("file truncated (reading ") + what + ")");
+    std::uint64_t x = 0;
+    for (std::size_t i = 0; i < sizeof(T); ++i)
+      x |= static_cast<std::uint64_t>(static_cast<std::uint8_t>(buf[pos + i])) << (8 * i);
+    pos += sizeof(T);
+    return static_cast<T>(x);
+  }
+};
+}  // namespace
+
+void write_table_cache(const std::filesystem::path& file, const LookupTable& t,
+                       TableKernel kernel) {
+  Writer w;
+  w.buf.append(kMagic, 8);
+  w.put<std::uint32_t>(kVersion);
+  w.put<std::uint32_t>(kConvention);
+  w.put<std::uint8_t>(static_cast<std::uint8_t>(t.type));
+  w.put<std::uint8_t>(static_cast<std::uint8_t>(kernel));
+  w.put<std::uint16_t>(0);
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(t.polytope.name.size()));
+  w.buf += t.polytope.name;
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(t.polytope.dim));
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(t.polytope.vertex_count()));
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(t.polytope.edge_count()));
+  for (const auto& v : t.polytope.vertices)
+    for (int x : v) w.put<std::uint32_t>(static_cast<std::uint32_t>(x));
+  for (const auto& e : t.polytope.edges) {
+    w.put<std::uint32_t>(static_cast<std::uint32_t>(e[0]));
+    w.put<std::uint32_t>(static_cast<std::uint32_t>(e[1]));
+  }
+  w.put<std::uint64_t>(t.entries.size());
+  for (std::size_t i = 0; i < t.entries.size(); ++i) {
+    const TableEntry& e = t.entries[i];
+    w.put<std::uint64_t>(t.code_of(i));
+    w.put<std::uint8_t>(static_cast<std::uint8_t>(e.simplex_dim));
+    w.put<std::uint32_t>(static_cast<std::uint32_t>(e.simplex_count()));
+    w.buf.append(reinterpret_cast<const char*>(e.vertices.data()), e.vertices.size());
+  }
+  w.put<std::uint64_t>(fnv(w.buf.data(), w.buf.size()));
+  write_file_atomically(file, [&](std::ostream& os) { os.write(w.buf.data(), w.buf.size()); });
+}
+
+LookupTable read_table_cache(const std::filesystem::path& path, TableKernel* kernel) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(file, "", "cannot open table cache file");
+  std::string buf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (buf.size() < 8 + 8 || std::memcmp(buf.data(), kMagic, 8) != 0)
+    throw InputError(file, at_byte(0), "not a tviv table cache (magic TVIVLUTC expected)");
+  Reader r{buf, file, 8, buf.size() - 8};
+  {
+    Reader tail{buf, file, buf.size() - 8, buf.size()};
+    const std::uint64_t sum = tail.get<std::uint64_t>("checksum");
+    if (sum != fnv(buf.data(), buf.size() - 8))
+      throw InputError(file, at_byte(buf.size() - 8), "checksum mismatch (file corrupt or truncated)");
+  }
+  const auto version = r.get<std::uint32_t>("version");
+  if (version != kVersion)
+    throw InputError(file, at_byte(8), "unsupported cache version " + std::to_string(version));
+  const auto convention = r.get<std::uint32_t>("convention");
+  if (convention != kConvention)
+    throw InputError(file, at_byte(12), "cache made with convention " + std::to_string(convention) +
+                                            ", expected " + std::to_string(kConvention));
+  LookupTable t;
+  const auto type = r.get<std::uint8_t>("table type");
+  if (type > 1) throw InputError(file, at_byte(r.pos - 1), "bad table type");
+  t.type = static_cast<TableType>(type);
+  const auto k = r.get<std::uint8_t>("kernel");
+  if (k > 2) throw InputError(file, at_byte(r.pos - 1), "bad kernel id");
+  if (kernel) *kernel = static_cast<TableKernel>(k);
+  r.get<std::uint16_t>("padding");
+  const auto name_len = r.get<std::uint32_t>("name length");
+  if (name_len > 64 || r.pos + name_len > r.end)
+    throw InputError(file, at_byte(r.pos), "bad polytope name length");
+  t.polytope.name = buf.substr(r.pos, name_len);
+  r.pos += name_len;
+  const auto dim = r.get<std::uint32_t>("dimension");
+  const auto nv = r.get<std::uint32_t>("vertex count");
+  const auto ne = r.get<std::uint32_t>("edge count");
+  if (dim < 1 || dim > 8 || nv > 128 || ne > 1024)
+    throw InputError(file, at_byte(r.pos), "implausible polytope size");
+  t.polytope.dim = static_cast<int>(dim);
+  for (std::uint32_t v = 0; v < nv; ++v) {
+    std::vector<int> c(dim);
+    for (auto& x : c) x = static_cast<int>(r.get<std::uint32_t>("vertex coordinate"));
+    t.polytope.vertices.push_back(std::move(c));
+  }
+  for (std::uint32_t e = 0; e < ne; ++e) {
+    const int a = static_cast<int>(r.get<std::uint32_t>("edge"));
+    const int b = static_cast<int>(r.get<std::uint32_t>("edge"));
+    if (a < 0 || b < 0 || a >= static_cast<int>(nv) || b >= static_cast<int>(nv))
+      throw InputError(file, at_byte(r.pos - 8), "edge endpoint out of range");
+    t.polytope.edges.push_back({a, b});
+  }
+  // The facets are not stored: take them from the polytope the name and dimension give.
+  const std::uint64_t count = r.get<std::uint64_t>("entry count");
+  const std::uint64_t cases = case_count(t.polytope, t.type);
+  if (count > cases) throw InputError(file, at_byte(r.pos - 8), "more entries than cases");
+  const int codes = iso_vertex_count(t.polytope, t.type);
+  std::vector<std::uint64_t> case_codes;
+  t.entries.reserve(count);
+  for (std::uint64_t i = 0; i < count; ++i) {
+    const std::uint64_t code = r.get<std::uint64_t>("case code");
+    if (code >= cases || (!case_codes.empty() && code <= case_codes.back()))
+      throw InputError(file, at_byte(r.pos - 8), "case code out of range or not increasing");
+    TableEntry e;
+    e.simplex_dim = r.get<std::uint8_t>("simplex dimension");
+    const auto ns = r.get<std::uint32_t>("simplex count");
+    const std::uint64_t n = static_cast<std::uint64_t>(ns) * (e.simplex_dim + 1);
+    if (r.pos + n > r.end) throw InputError(file, at_byte(r.pos), "file truncated (simplices)");
+    e.vertices.assign(buf.begin() + r.pos, buf.begin() + r.pos + n);
+    for (auto c : e.vertices)
+      if (c >= codes) throw InputError(file, at_byte(r.pos), "iso-vertex code out of range");
+    r.pos += n;
+    case_codes.push_back(code);
+    t.entries.push_back(std::move(e));
+  }
+  if (r.pos != r.end) throw InputError(file, at_byte(r.pos), "trailing bytes after the entries");
+  if (count != cases) t.case_codes = std::move(case_codes);
+  // Restore facets from the known polytope families.
+  Polytope ref;
+  try {
+    if (t.polytope.name == "cube") ref = make_cube(t.polytope.dim);
+    else if (t.polytope.name == "simplex") ref = make_simplex(t.polytope.dim);
+    else if (t.polytope.name == "prism" && t.polytope.vertex_count() == 2 * t.polytope.dim)
+      ref = make_prism(make_simplex(t.polytope.dim - 1));
+    else if (t.polytope.name == "prism")
+      ref = make_prism(make_cube(t.polytope.dim - 1));
+  } catch (const InputError&) {
+  }
+  if (ref.vertices == t.polytope.vertices && ref.edges == t.polytope.edges)
+    t.polytope.facets = ref.facets;
+  return t;
+}
+
+// ---------------------------------------------------------------- factory
+
+std::unique_ptr<IntervalTable> make_interval_table(const Polytope& cell,
+                                                   const TableOptions& options) {
+  if (case_count(cell, TableType::interval) <= options.max_whole_cases)
+    return std::make_unique<PrecomputedIntervalTable>(cell, options.kernel);
+  auto lazy = std::make_unique<LazyIntervalTable>(cell, options.kernel, options.capacity);
+  if (!options.cache_file.empty() && std::filesystem::exists(options.cache_file))
+    lazy->load(options.cache_file);
+  return lazy;
+}
+
+}  // namespace tviv
