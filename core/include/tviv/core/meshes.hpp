@@ -46,11 +46,13 @@ struct TriMesh3 {
   std::vector<std::array<double, 3>> points;
   std::vector<double> t;
   std::vector<std::array<std::uint32_t, 3>> triangles;
+  std::vector<double> f;  // field value at each point (added by extraction; may be empty)
 };
 
 struct TetMesh4 {  // 3-simplices embedded in (x, y, z, t): the time-varying isosurfaces
   std::vector<std::array<double, 4>> points;
   std::vector<std::array<std::uint32_t, 4>> tets;
+  std::vector<double> f;  // field value at each point (added by extraction; may be empty)
 };
 
 // Projected 4-simplices: tetrahedra in 3D carrying, per vertex, the time t and the thickness dt

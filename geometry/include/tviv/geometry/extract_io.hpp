@@ -1,0 +1,35 @@
+#pragma once
+// Files for the extraction outputs.
+//
+// 4-simplices: the ".tv4" binary form (little-endian), read back identically:
+//   bytes 0..7    magic "TVIV4SX\n"
+//   u32 version (1), u32 reserved (0)
+//   u64 P (points), u64 S (simplices)
+//   P x 4 f64     points (x, y, z, t)
+//   P x f64       values (f at each point)
+//   P x 3 u64     keys (a, b, level) as in meshes.hpp VertexKey
+//   S x 5 u32     simplices (point indices, positively oriented)
+//   S x u64       space-time cell of each simplex (cell + step * cell_count)
+//   u64           FNV-1a 64 checksum of every byte before it
+// Slices and boundary pieces: VTK XML UnstructuredGrid (.vtu), inline base64 binary, UInt64
+// headers, Float64 points, point arrays "t" and "f" (ParaView opens them). A TetMesh4 (3-simplices
+// in 4D) is written with (x, y, z) as points and t as a point array.
+#include <filesystem>
+
+#include "tviv/core/meshes.hpp"
+
+namespace tviv {
+
+void write_simplex_mesh(const std::filesystem::path& file, const SimplexMesh4& mesh);
+// Throws InputError naming the file and the byte offset on a wrong magic, version, size or
+// checksum, or on simplex indices out of range.
+SimplexMesh4 read_simplex_mesh(const std::filesystem::path& file);
+
+void write_vtu(const std::filesystem::path& file, const TetMesh3& mesh);
+void write_vtu(const std::filesystem::path& file, const TriMesh3& mesh);
+void write_vtu(const std::filesystem::path& file, const TetMesh4& mesh);
+
+// Bit-identical content (points compared as bytes).
+bool identical(const SimplexMesh4& a, const SimplexMesh4& b);
+
+}  // namespace tviv

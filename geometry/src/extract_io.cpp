@@ -1,0 +1,241 @@
+// .tv4 and .vtu writers for extraction outputs (see extract_io.hpp).
+#include <bit>
+#include <cstring>
+#include <fstream>
+#include <ostream>
+#include <sstream>
+#include <string>
+
+#include "tviv/core/error.hpp"
+#include "tviv/core/io.hpp"
+#include "tviv/geometry/extract_io.hpp"
+
+namespace tviv {
+
+static_assert(std::endian::native == std::endian::little, "the .tv4 writer assumes little-endian");
+
+namespace {
+
+constexpr char kMagic[8] = {'T', 'V', 'I', 'V', '4', 'S', 'X', '\n'};
+constexpr std::uint32_t kVersion = 1;
+
+struct Fnv {
+  std::uint64_t h = 1469598103934665603ull;
+  void add(const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  }
+};
+
+struct Writer {
+  std::ostream& out;
+  Fnv fnv;
+  void bytes(const void* data, std::size_t n) {
+    fnv.add(data, n);
+    out.write(static_cast<const char*>(data), static_cast<std::streamsize>(n));
+  }
+  template <class T>
+  void value(const T& v) { bytes(&v, sizeof v); }
+  template <class T>
+  void array(const std::vector<T>& v) { bytes(v.data(), v.size() * sizeof(T)); }
+};
+
+struct Reader {
+  const std::string& file;
+  const std::string& data;
+  std::size_t pos = 0;
+  Fnv fnv;
+  void bytes(void* dst, std::size_t n, const char* what) {
+    if (data.size() - pos < n)
+      throw InputError(file, at_byte(pos),
+                       std::string("file ends inside ") + what + " (truncated .tv4)");
+    std::memcpy(dst, data.data() + pos, n);
+    fnv.add(data.data() + pos, n);
+    pos += n;
+  }
+  template <class T>
+  T value(const char* what) {
+    T v;
+    bytes(&v, sizeof v, what);
+    return v;
+  }
+  template <class T>
+  void array(std::vector<T>& v, std::uint64_t n, const char* what) {
+    if (n > (data.size() - pos) / sizeof(T))
+      throw InputError(file, at_byte(pos),
+                       std::string("file ends inside ") + what + " (truncated .tv4)");
+    v.resize(static_cast<std::size_t>(n));
+    bytes(v.data(), v.size() * sizeof(T), what);
+  }
+};
+
+std::string base64(const void* data, std::size_t n) {
+  static const char* tbl = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const auto* p = static_cast<const unsigned char*>(data);
+  std::string out;
+  out.reserve((n + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < n; i += 3) {
+    const std::uint32_t v = (p[i] << 16) | (p[i + 1] << 8) | p[i + 2];
+    out += tbl[v >> 18];
+    out += tbl[(v >> 12) & 63];
+    out += tbl[(v >> 6) & 63];
+    out += tbl[v & 63];
+  }
+  if (i < n) {
+    std::uint32_t v = p[i] << 16;
+    if (i + 1 < n) v |= p[i + 1] << 8;
+    out += tbl[v >> 18];
+    out += tbl[(v >> 12) & 63];
+    out += i + 1 < n ? tbl[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+// One binary DataArray: UInt64 byte count then the data, base64 together.
+template <class T>
+void data_array(std::ostream& os, const char* type, const char* name, int components,
+                const std::vector<T>& values) {
+  std::string buf(8 + values.size() * sizeof(T), '\0');
+  const std::uint64_t bytes = values.size() * sizeof(T);
+  std::memcpy(buf.data(), &bytes, 8);
+  if (bytes) std::memcpy(buf.data() + 8, values.data(), bytes);
+  os << "        <DataArray type=\"" << type << "\"";
+  if (name) os << " Name=\"" << name << "\"";
+  os << " NumberOfComponents=\"" << components << "\" format=\"binary\">\n          "
+     << base64(buf.data(), buf.size()) << "\n        </DataArray>\n";
+}
+
+template <std::size_t N>
+void write_cells(const std::filesystem::path& file, const std::vector<std::array<double, 3>>& pts,
+                 const std::vector<double>& t, const std::vector<double>& f,
+                 const std::vector<std::array<std::uint32_t, N>>& cells, std::uint8_t vtk_type) {
+  write_file_atomically(file, [&](std::ostream& os) {
+    os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
+          "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <UnstructuredGrid>\n"
+       << "    <Piece NumberOfPoints=\"" << pts.size() << "\" NumberOfCells=\"" << cells.size()
+       << "\">\n      <PointData Scalars=\"f\">\n";
+    if (!t.empty()) data_array(os, "Float64", "t", 1, t);
+    if (!f.empty()) data_array(os, "Float64", "f", 1, f);
+    os << "      </PointData>\n      <Points>\n";
+    std::vector<double> flat;
+    flat.reserve(pts.size() * 3);
+    for (const auto& p : pts) flat.insert(flat.end(), p.begin(), p.end());
+    data_array(os, "Float64", nullptr, 3, flat);
+    os << "      </Points>\n      <Cells>\n";
+    std::vector<std::int64_t> conn, offsets;
+    conn.reserve(cells.size() * N);
+    for (const auto& c : cells) {
+      for (std::uint32_t v : c) conn.push_back(v);
+      offsets.push_back(static_cast<std::int64_t>(conn.size()));
+    }
+    data_array(os, "Int64", "connectivity", 1, conn);
+    data_array(os, "Int64", "offsets", 1, offsets);
+    data_array(os, "UInt8", "types", 1, std::vector<std::uint8_t>(cells.size(), vtk_type));
+    os << "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+  });
+}
+
+}  // namespace
+
+void write_simplex_mesh(const std::filesystem::path& file, const SimplexMesh4& mesh) {
+  write_file_atomically(file, [&](std::ostream& os) {
+    Writer w{os, {}};
+    w.bytes(kMagic, 8);
+    w.value(kVersion);
+    w.value(std::uint32_t{0});
+    w.value(static_cast<std::uint64_t>(mesh.points.size()));
+    w.value(static_cast<std::uint64_t>(mesh.simplices.size()));
+    w.array(mesh.points);
+    std::vector<double> values = mesh.values;
+    values.resize(mesh.points.size(), 0.0);
+    w.array(values);
+    std::vector<std::uint64_t> keys;
+    keys.reserve(mesh.points.size() * 3);
+    for (std::size_t i = 0; i < mesh.points.size(); ++i) {
+      const VertexKey k = i < mesh.keys.size() ? mesh.keys[i] : VertexKey{};
+      keys.insert(keys.end(), {k.a, k.b, k.level});
+    }
+    w.array(keys);
+    w.array(mesh.simplices);
+    std::vector<std::uint64_t> cells = mesh.simplex_cell;
+    cells.resize(mesh.simplices.size(), 0);
+    w.array(cells);
+    const std::uint64_t sum = w.fnv.h;
+    os.write(reinterpret_cast<const char*>(&sum), 8);
+  });
+}
+
+SimplexMesh4 read_simplex_mesh(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(file, "", "cannot open for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string data = ss.str();
+  Reader r{file, data, 0, {}};
+  char magic[8];
+  r.bytes(magic, 8, "the magic");
+  if (std::memcmp(magic, kMagic, 8) != 0)
+    throw InputError(file, at_byte(0), "not a .tv4 file (expected magic \"TVIV4SX\")");
+  const auto version = r.value<std::uint32_t>("the version");
+  if (version != kVersion)
+    throw InputError(file, at_byte(8), "unsupported .tv4 version " + std::to_string(version));
+  r.value<std::uint32_t>("the header");
+  const auto np = r.value<std::uint64_t>("the point count");
+  const auto ns = r.value<std::uint64_t>("the simplex count");
+  SimplexMesh4 m;
+  r.array(m.points, np, "the points");
+  r.array(m.values, np, "the values");
+  std::vector<std::uint64_t> keys;
+  r.array(keys, np * 3, "the keys");
+  m.keys.resize(static_cast<std::size_t>(np));
+  for (std::size_t i = 0; i < m.keys.size(); ++i)
+    m.keys[i] = VertexKey{keys[3 * i], keys[3 * i + 1], static_cast<std::uint8_t>(keys[3 * i + 2])};
+  r.array(m.simplices, ns, "the simplices");
+  r.array(m.simplex_cell, ns, "the simplex cells");
+  const std::uint64_t expected = r.fnv.h;
+  std::uint64_t sum = 0;
+  const std::size_t at = r.pos;
+  r.bytes(&sum, 8, "the checksum");
+  if (sum != expected) throw InputError(file, at_byte(at), "checksum mismatch (corrupt .tv4)");
+  if (r.pos != data.size())
+    throw InputError(file, at_byte(r.pos), "unexpected bytes after the checksum");
+  for (std::size_t s = 0; s < m.simplices.size(); ++s)
+    for (std::uint32_t v : m.simplices[s])
+      if (v >= np)
+        throw InputError(file, "simplex " + std::to_string(s),
+                         "vertex index " + std::to_string(v) + " out of range");
+  return m;
+}
+
+void write_vtu(const std::filesystem::path& file, const TetMesh3& mesh) {
+  write_cells<4>(file, mesh.points, mesh.t, mesh.f, mesh.tets, 10);
+}
+
+void write_vtu(const std::filesystem::path& file, const TriMesh3& mesh) {
+  write_cells<3>(file, mesh.points, mesh.t, mesh.f, mesh.triangles, 5);
+}
+
+void write_vtu(const std::filesystem::path& file, const TetMesh4& mesh) {
+  std::vector<std::array<double, 3>> pts;
+  std::vector<double> t;
+  for (const auto& p : mesh.points) {
+    pts.push_back({p[0], p[1], p[2]});
+    t.push_back(p[3]);
+  }
+  write_cells<4>(file, pts, t, mesh.f, mesh.tets, 10);
+}
+
+bool identical(const SimplexMesh4& a, const SimplexMesh4& b) {
+  auto same = [](const auto& x, const auto& y) {
+    using T = typename std::decay_t<decltype(x)>::value_type;
+    return x.size() == y.size() &&
+           (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(T)) == 0);
+  };
+  return same(a.points, b.points) && same(a.values, b.values) && a.keys == b.keys &&
+         same(a.simplices, b.simplices) && same(a.simplex_cell, b.simplex_cell);
+}
+
+}  // namespace tviv
