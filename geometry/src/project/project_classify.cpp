@@ -1,0 +1,376 @@
+// Exact classification of projected 4-simplices (see project.hpp), for three kernels.
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "tviv/core/error.hpp"
+#include "tviv/geometry/project.hpp"
+
+namespace tviv {
+namespace {
+
+using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Epeck = CGAL::Exact_predicates_exact_constructions_kernel;
+using P3 = std::array<double, 3>;
+
+// The five projected points with their coordinate along the direction (s) and their time (t).
+struct Projected5 {
+  std::array<P3, 5> u;
+  std::array<double, 5> s;
+  std::array<double, 5> t;
+};
+
+// The four indices other than i, increasing.
+constexpr std::array<std::array<int, 4>, 5> kOthers{{{1, 2, 3, 4}, {0, 2, 3, 4}, {0, 1, 3, 4},
+                                                     {0, 1, 2, 4}, {0, 1, 2, 3}}};
+
+// det[q-p, r-p, s-p] in double (the value CGAL's orientation takes the sign of).
+inline double orient_value(const P3& p, const P3& q, const P3& r, const P3& s) {
+  const double qx = q[0] - p[0], qy = q[1] - p[1], qz = q[2] - p[2];
+  const double rx = r[0] - p[0], ry = r[1] - p[1], rz = r[2] - p[2];
+  const double sx = s[0] - p[0], sy = s[1] - p[1], sz = s[2] - p[2];
+  return qx * (ry * sz - rz * sy) - qy * (rx * sz - rz * sx) + qz * (rx * sy - ry * sx);
+}
+
+inline std::int8_t sign_of(double v) { return static_cast<std::int8_t>((v > 0) - (v < 0)); }
+
+// Orientation sign of the four points with indices idx, for each kernel.
+template <class Kernel>
+struct Orient;
+
+template <>
+struct Orient<NaiveDoubleKernel> {
+  explicit Orient(const Projected5& in) : in_(in) {}
+  std::int8_t operator()(const std::array<int, 4>& i) const {
+    return sign_of(orient_value(in_.u[i[0]], in_.u[i[1]], in_.u[i[2]], in_.u[i[3]]));
+  }
+  const Projected5& in_;
+};
+
+template <>
+struct Orient<FilteredExactKernel> {
+  explicit Orient(const Projected5& in) {
+    for (int k = 0; k < 5; ++k) p_[k] = Epick::Point_3(in.u[k][0], in.u[k][1], in.u[k][2]);
+  }
+  std::int8_t operator()(const std::array<int, 4>& i) const {
+    return static_cast<std::int8_t>(CGAL::orientation(p_[i[0]], p_[i[1]], p_[i[2]], p_[i[3]]));
+  }
+  std::array<Epick::Point_3, 5> p_;
+};
+
+template <>
+struct Orient<ExactConstructionsKernel> {
+  explicit Orient(const Projected5& in) {
+    for (int k = 0; k < 5; ++k) p_[k] = Epeck::Point_3(in.u[k][0], in.u[k][1], in.u[k][2]);
+  }
+  std::int8_t operator()(const std::array<int, 4>& i) const {
+    return static_cast<std::int8_t>(CGAL::orientation(p_[i[0]], p_[i[1]], p_[i[2]], p_[i[3]]));
+  }
+  std::array<Epeck::Point_3, 5> p_;
+};
+
+// Weighted mean over one side of the partition, in double. Two points use a + mu (b - a), which
+// keeps a coordinate the two share bit for bit.
+inline double side_mean(const int* idx, int n, const double* w, const double* v) {
+  if (n == 1) return v[idx[0]];
+  if (n == 2) {
+    const int a = idx[0], b = idx[1];
+    if (v[a] == v[b]) return v[a];
+    return v[a] + (w[b] / (w[a] + w[b])) * (v[b] - v[a]);
+  }
+  double sw = 0, swv = 0;
+  for (int k = 0; k < n; ++k) {
+    sw += w[idx[k]];
+    swv += w[idx[k]] * v[idx[k]];
+  }
+  return swv / sw;
+}
+
+struct Sides {
+  int pos[5], neg[5];
+  int npos = 0, nneg = 0;
+};
+
+inline Sides sides_of(const std::array<std::int8_t, 5>& sign) {
+  Sides s;
+  for (int k = 0; k < 5; ++k) {
+    if (sign[k] > 0) s.pos[s.npos++] = k;
+    if (sign[k] < 0) s.neg[s.nneg++] = k;
+  }
+  return s;
+}
+
+// R, t_mid and dt from the exact signs and the double magnitudes |D_i| (w).
+void construct_double(const Projected5& in, const double* w, SimplexProjection& out) {
+  const Sides sd = sides_of(out.sign);
+  const int* small = sd.npos <= sd.nneg ? sd.pos : sd.neg;
+  const int nsmall = sd.npos <= sd.nneg ? sd.npos : sd.nneg;
+  double coord[5];
+  for (int c = 0; c < 3; ++c) {
+    for (int k = 0; k < 5; ++k) coord[k] = in.u[k][c];
+    out.radon_point[c] = side_mean(small, nsmall, w, coord);
+  }
+  const double s_pos = side_mean(sd.pos, sd.npos, w, in.s.data());
+  const double s_neg = side_mean(sd.neg, sd.nneg, w, in.s.data());
+  const double t_pos = side_mean(sd.pos, sd.npos, w, in.t.data());
+  const double t_neg = side_mean(sd.neg, sd.nneg, w, in.t.data());
+  out.dt = s_pos - s_neg;
+  out.t_mid = 0.5 * (t_pos + t_neg);
+}
+
+template <class Kernel>
+void construct(const Projected5& in, SimplexProjection& out) {
+  double w[5];
+  for (int i = 0; i < 5; ++i) {
+    const auto& o = kOthers[static_cast<std::size_t>(i)];
+    w[i] = out.sign[i] == 0 ? 0.0
+                            : std::abs(orient_value(in.u[o[0]], in.u[o[1]], in.u[o[2]], in.u[o[3]]));
+  }
+  construct_double(in, w, out);
+}
+
+// Exact constructions: lambda, R, s+, s-, t+, t- in exact arithmetic, rounded once.
+template <>
+void construct<ExactConstructionsKernel>(const Projected5& in, SimplexProjection& out) {
+  using FT = Epeck::FT;
+  std::array<std::array<FT, 3>, 5> u;
+  for (int k = 0; k < 5; ++k)
+    for (int c = 0; c < 3; ++c) u[k][c] = FT(in.u[k][c]);
+  std::array<FT, 5> w;
+  for (int i = 0; i < 5; ++i) {
+    if (out.sign[i] == 0) {
+      w[i] = FT(0);
+      continue;
+    }
+    const auto& o = kOthers[static_cast<std::size_t>(i)];
+    const auto& p = u[o[0]];
+    FT m[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) m[r][c] = u[o[r + 1]][c] - p[c];
+    FT d = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+           m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    w[i] = CGAL::abs(d);
+  }
+  const Sides sd = sides_of(out.sign);
+  auto mean = [&](const int* idx, int n, auto value) {
+    FT sw(0), swv(0);
+    for (int k = 0; k < n; ++k) {
+      sw += w[idx[k]];
+      swv += w[idx[k]] * value(idx[k]);
+    }
+    return FT(swv / sw);
+  };
+  for (int c = 0; c < 3; ++c)
+    out.radon_point[c] =
+        CGAL::to_double(mean(sd.pos, sd.npos, [&](int k) { return u[k][c]; }).exact());
+  const FT s_pos = mean(sd.pos, sd.npos, [&](int k) { return FT(in.s[k]); });
+  const FT s_neg = mean(sd.neg, sd.nneg, [&](int k) { return FT(in.s[k]); });
+  const FT t_pos = mean(sd.pos, sd.npos, [&](int k) { return FT(in.t[k]); });
+  const FT t_neg = mean(sd.neg, sd.nneg, [&](int k) { return FT(in.t[k]); });
+  out.dt = CGAL::to_double(FT(s_pos - s_neg).exact());
+  out.t_mid = CGAL::to_double(FT((t_pos + t_neg) / 2).exact());
+}
+
+// Full classification: five orientations.
+template <class Kernel>
+void classify_full(const Projected5& in, SimplexProjection& out) {
+  const Orient<Kernel> orient(in);
+  for (int i = 0; i < 5; ++i) {
+    const std::int8_t d = orient(kOthers[static_cast<std::size_t>(i)]);
+    out.sign[i] = (i % 2) ? static_cast<std::int8_t>(-d) : d;
+  }
+  out.cls = projection_class_from_signs(out.sign);
+  out.from_shortcut = false;
+  if (out.cls != ProjectionClass::flat) construct<Kernel>(in, out);
+}
+
+// Class 5 from one coincident pair i < j: lambda_j = (-1)^j D_j and lambda_i = -lambda_j.
+template <class Kernel>
+void classify_coincident_pair(const Projected5& in, int i, int j, SimplexProjection& out) {
+  const Orient<Kernel> orient(in);
+  const std::int8_t d = orient(kOthers[static_cast<std::size_t>(j)]);
+  out.sign = {0, 0, 0, 0, 0};
+  out.from_shortcut = true;
+  if (d == 0) {
+    out.cls = ProjectionClass::flat;
+    return;
+  }
+  out.sign[j] = (j % 2) ? static_cast<std::int8_t>(-d) : d;
+  out.sign[i] = static_cast<std::int8_t>(-out.sign[j]);
+  out.cls = ProjectionClass::c5;
+  const int p = out.sign[i] > 0 ? i : j, n = out.sign[i] > 0 ? j : i;
+  out.radon_point = in.u[i];
+  out.dt = in.s[p] - in.s[n];
+  out.t_mid = 0.5 * (in.t[p] + in.t[n]);
+}
+
+constexpr std::uint64_t kNoSpatialNode = std::numeric_limits<std::uint64_t>::max();
+
+// The spatial node a vertex projects onto along t, from its key: a grid node, or a point on a
+// time edge (n at step k, n at step k+1). Points on spatial edges give kNoSpatialNode.
+std::uint64_t spatial_node_of(const VertexKey& key, std::uint64_t node_count) {
+  if (key.is_node()) return key.a % node_count;
+  if (key.b > key.a && key.b - key.a == node_count) return key.a % node_count;
+  return kNoSpatialNode;
+}
+
+enum class ShortcutResult { not_applicable, rejected, decided };
+
+// Tries the structural shortcut; returns decided with `out` filled, or says why not.
+template <class Kernel>
+ShortcutResult try_shortcut(const Projected5& in, const std::array<std::uint64_t, 5>& node,
+                            SimplexProjection& out, int& orientation_calls) {
+  int parent[5] = {0, 1, 2, 3, 4};
+  int merges = 0, pair_i = -1, pair_j = -1;
+  for (int i = 0; i < 5; ++i) {
+    if (node[i] == kNoSpatialNode) continue;
+    for (int j = i + 1; j < 5; ++j) {
+      if (node[j] != node[i]) continue;
+      // Same spatial node by the keys; the coordinates must agree bit for bit.
+      if (in.u[i] != in.u[j]) return ShortcutResult::rejected;
+      int a = i, b = j;
+      while (parent[a] != a) a = parent[a];
+      while (parent[b] != b) b = parent[b];
+      if (a != b) {
+        parent[b] = a;
+        ++merges;
+        pair_i = i;
+        pair_j = j;
+      }
+    }
+  }
+  if (merges == 0) return ShortcutResult::not_applicable;
+  if (merges >= 2) {  // at most three distinct points: coplanar
+    out.sign = {0, 0, 0, 0, 0};
+    out.cls = ProjectionClass::flat;
+    out.from_shortcut = true;
+    return ShortcutResult::decided;
+  }
+  ++orientation_calls;
+  classify_coincident_pair<Kernel>(in, pair_i, pair_j, out);
+  return ShortcutResult::decided;
+}
+
+Projected5 gather(const std::array<std::array<double, 4>, 5>& p, const ProjectionFrame& frame) {
+  Projected5 in;
+  for (int k = 0; k < 5; ++k) {
+    in.u[k] = frame.project(p[k]);
+    in.s[k] = frame.along(p[k]);
+    in.t[k] = p[k][3];
+  }
+  return in;
+}
+
+using Clock = std::chrono::steady_clock;
+
+}  // namespace
+
+template <class Kernel>
+SimplexProjection project_simplex(const std::array<std::array<double, 4>, 5>& p,
+                                  const ProjectionFrame& frame) {
+  SimplexProjection out;
+  classify_full<Kernel>(gather(p, frame), out);
+  return out;
+}
+
+template <class Kernel>
+std::vector<SimplexProjection> classify_simplices(const SimplexMesh4& mesh,
+                                                  const ProjectOptions& options,
+                                                  ProjectStats* stats) {
+  const auto start = Clock::now();
+  const ProjectionFrame frame = make_projection_frame(options.direction);
+  const std::size_t np = mesh.points.size(), ns = mesh.simplices.size();
+  for (std::size_t i = 0; i < np; ++i)
+    for (double c : mesh.points[i])
+      if (!std::isfinite(c))
+        throw InputError("", "point " + std::to_string(i),
+                         "4-simplex mesh has a NaN or infinite coordinate");
+  for (std::size_t s = 0; s < ns; ++s)
+    for (auto v : mesh.simplices[s])
+      if (v >= np)
+        throw InputError("", "simplex " + std::to_string(s),
+                         "vertex index " + std::to_string(v) + " out of range");
+
+  const bool shortcut = options.structural_shortcut && frame.along_t() &&
+                        options.spatial_node_count > 0 && mesh.keys.size() == np &&
+                        !std::is_same_v<Kernel, NaiveDoubleKernel>;
+  std::vector<std::uint64_t> spatial;
+  if (shortcut) {
+    spatial.resize(np);
+    for (std::size_t i = 0; i < np; ++i)
+      spatial[i] = spatial_node_of(mesh.keys[i], options.spatial_node_count);
+  }
+
+  std::vector<SimplexProjection> result(ns);
+  std::atomic<std::uint64_t> decided{0}, rejected{0}, calls{0};
+  auto work = [&](const tbb::blocked_range<std::size_t>& range) {
+    std::uint64_t n_decided = 0, n_rejected = 0, n_calls = 0;
+    std::array<std::array<double, 4>, 5> p;
+    std::array<std::uint64_t, 5> node{};
+    for (std::size_t s = range.begin(); s != range.end(); ++s) {
+      const auto& simplex = mesh.simplices[s];
+      for (int k = 0; k < 5; ++k) p[k] = mesh.points[simplex[k]];
+      const Projected5 in = gather(p, frame);
+      if (shortcut) {
+        for (int k = 0; k < 5; ++k) node[k] = spatial[simplex[k]];
+        int c = 0;
+        const ShortcutResult r = try_shortcut<Kernel>(in, node, result[s], c);
+        n_calls += static_cast<std::uint64_t>(c);
+        if (r == ShortcutResult::decided) {
+          ++n_decided;
+          continue;
+        }
+        if (r == ShortcutResult::rejected) ++n_rejected;
+      }
+      classify_full<Kernel>(in, result[s]);
+      n_calls += 5;
+    }
+    decided += n_decided;
+    rejected += n_rejected;
+    calls += n_calls;
+  };
+  // Each simplex is classified on its own, so the result is the same at any thread count.
+  if (options.parallel)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ns, 4096), work);
+  else
+    work(tbb::blocked_range<std::size_t>(0, ns));
+
+  if (stats) {
+    stats->simplices = ns;
+    stats->class_count = {};
+    for (const auto& r : result) ++stats->class_count[static_cast<int>(r.cls)];
+    stats->shortcut_decided = decided;
+    stats->shortcut_rejected = rejected;
+    stats->orientation_calls = calls;
+    stats->classify_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  }
+  return result;
+}
+
+std::uint64_t count_classification_differences(const std::vector<SimplexProjection>& a,
+                                               const std::vector<SimplexProjection>& b) {
+  std::uint64_t n = a.size() > b.size() ? a.size() - b.size() : b.size() - a.size();
+  const std::size_t m = a.size() < b.size() ? a.size() : b.size();
+  for (std::size_t i = 0; i < m; ++i) n += (a[i].cls != b[i].cls || a[i].sign != b[i].sign);
+  return n;
+}
+
+#define TVIV_INSTANTIATE_PROJECT(K)                                                          \
+  template SimplexProjection project_simplex<K>(const std::array<std::array<double, 4>, 5>&, \
+                                                const ProjectionFrame&);                     \
+  template std::vector<SimplexProjection> classify_simplices<K>(                             \
+      const SimplexMesh4&, const ProjectOptions&, ProjectStats*);
+TVIV_INSTANTIATE_PROJECT(NaiveDoubleKernel)
+TVIV_INSTANTIATE_PROJECT(FilteredExactKernel)
+TVIV_INSTANTIATE_PROJECT(ExactConstructionsKernel)
+#undef TVIV_INSTANTIATE_PROJECT
+
+}  // namespace tviv
