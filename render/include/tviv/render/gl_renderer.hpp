@@ -1,0 +1,55 @@
+#pragma once
+// The projected-tetrahedra renderer on OSMesa (Mesa llvmpipe, OpenGL 4.5 core).
+//
+// Per tetrahedron, the CPU (oneTBB, in parallel) projects the four vertices to the screen and
+// classifies them (Shirley-Tuchman): one vertex inside the triangle of the other three gives 3
+// triangles around it; otherwise two edges cross and give 4 triangles around the crossing point.
+// The thick vertex carries dz (the world length of its ray inside the tetrahedron) and t, dt at
+// the front and back points; silhouette vertices have dz = 0. The fragment shader then computes
+// the optical depth tau dz (dt_front + dt_back) / 2 (variant exact), or uses the product made at
+// the vertices (cheap), or tau dz (plain). Under a perspective camera the exact variant
+// intersects the fragment's ray with the tetrahedron's four face planes (read from a shader
+// storage buffer by tetrahedron index). Accumulation is in an RGBA32F framebuffer with additive
+// (or max) blending. See bench/RESULTS.md for why classification runs on the CPU.
+#include <memory>
+#include <string>
+
+#include "tviv/render/camera.hpp"
+#include "tviv/render/draw_list.hpp"
+#include "tviv/render/image.hpp"
+
+namespace tviv::render {
+
+struct GlInfo {
+  std::string version, renderer, glsl;
+};
+
+struct PtStats {
+  std::size_t tets = 0, triangles = 0, surface_triangles = 0;
+  double classify_s = 0, upload_draw_s = 0, readback_s = 0;
+};
+
+class GlRenderer {
+ public:
+  // Creates an OSMesa core-profile context and an RGBA32F framebuffer of the given size.
+  // Throws std::runtime_error if OpenGL 3.3 core is not available.
+  GlRenderer(int width, int height);
+  ~GlRenderer();
+  GlRenderer(const GlRenderer&) = delete;
+  GlRenderer& operator=(const GlRenderer&) = delete;
+
+  const GlInfo& info() const;
+  int width() const;
+  int height() const;
+  void resize(int width, int height);
+
+  // Renders the list into a depth image (D_r, D_g, D_b, D), row 0 at the top. camera.width and
+  // camera.height must equal the renderer's size.
+  ImageF render(const DrawList& list, const Camera& camera, PtStats* stats = nullptr);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tviv::render

@@ -1,0 +1,613 @@
+#include "tviv/render/gl_renderer.hpp"
+
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+#include <glm/gtc/type_ptr.hpp>
+
+namespace tviv::render {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// One vertex of a PT triangle: position, dz, t and dt at the front and back points, and the
+// tetrahedron's index in its batch (for the ray-intersection variant).
+struct PtVertex {
+  float x, y, z;
+  float dz;
+  float t_front, t_back;
+  float dt_front, dt_back;
+  float dt_max;  // largest dt of the tetrahedron (clamps extrapolation on sliver triangles)
+  std::uint32_t tet;
+};
+static_assert(sizeof(PtVertex) == 40);
+
+// Per tetrahedron for the ray variant: the affine maps p -> barycentric coordinate i (rows), and
+// t and dt at the four vertices.
+struct RayTet {
+  float row[4][4];
+  float t[4];
+  float dt[4];
+};
+static_assert(sizeof(RayTet) == 96);
+
+constexpr int kVerticesPerTet = 5;
+constexpr int kIndicesPerTet = 12;
+constexpr std::size_t kBatchTets = std::size_t(1) << 17;
+constexpr int kMaxKnots = 16;
+
+const char* kVertexShader = R"(
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in float a_dz;
+layout(location = 2) in vec2 a_t;
+layout(location = 3) in vec2 a_dt;
+layout(location = 4) in uint a_tet;
+layout(location = 5) in float a_dt_max;
+uniform mat4 u_vp;
+uniform float u_tau;
+out float v_dz;
+out vec2 v_t;
+out vec2 v_dt;
+out float v_product;
+flat out uint v_tet;
+flat out vec2 v_limits;  // (dz, dt) maxima of the tetrahedron, from the thick (first) vertex
+void main() {
+  gl_Position = u_vp * vec4(a_pos, 1.0);
+  v_dz = a_dz;
+  v_limits = vec2(a_dz, a_dt_max);
+  v_t = a_t;
+  v_dt = a_dt;
+  v_tet = a_tet;
+#if VARIANT == 1
+  v_product = u_tau * a_dz * 0.5 * (a_dt.x + a_dt.y);
+#else
+  v_product = u_tau * a_dz;
+#endif
+}
+)";
+
+const char* kFragmentShader = R"(
+in float v_dz;
+in vec2 v_t;
+in vec2 v_dt;
+in float v_product;
+flat in uint v_tet;
+flat in vec2 v_limits;
+uniform float u_tau;
+uniform int u_knots;
+uniform float u_knot_t[16];
+uniform vec3 u_knot_c[16];
+layout(location = 0) out vec4 o_depth;
+
+vec3 colour_at(float t) {
+  if (u_knots <= 1 || t <= u_knot_t[0]) return u_knot_c[0];
+  for (int i = 0; i < u_knots - 1; ++i)
+    if (t <= u_knot_t[i + 1])
+      return mix(u_knot_c[i], u_knot_c[i + 1], (t - u_knot_t[i]) / (u_knot_t[i + 1] - u_knot_t[i]));
+  return u_knot_c[u_knots - 1];
+}
+
+// Optical depth of a segment of length len with t and dt linear from (t0, dt0) to (t1, dt1):
+// alpha = tau len (dt0 + dt1) / 2; colour by Simpson's rule (exact while the colour map is
+// linear over [t0, t1]).
+vec4 segment(float len, float t0, float t1, float dt0, float dt1) {
+  float tm = 0.5 * (t0 + t1), dtm = 0.5 * (dt0 + dt1);
+  vec3 c = (colour_at(t0) * dt0 + 4.0 * colour_at(tm) * dtm + colour_at(t1) * dt1) / 6.0;
+  return u_tau * len * vec4(c, dtm);
+}
+
+#if VARIANT == 3
+struct RayTet { vec4 row[4]; vec4 t; vec4 dt; };
+layout(std430, binding = 0) readonly buffer Tets { RayTet tets[]; };
+uniform vec3 u_eye;
+uniform vec3 u_forward;
+uniform vec3 u_right;   // screen x axis scaled to the half view width (ortho) or tan (persp)
+uniform vec3 u_up;
+uniform vec2 u_viewport;
+uniform int u_ortho;
+#endif
+
+void main() {
+  // Interpolated attributes can overshoot on sliver triangles (the rasteriser snaps coverage
+  // but extrapolates the attribute planes): clamp to the tetrahedron's own range.
+#if VARIANT == 0
+  o_depth = segment(clamp(v_dz, 0.0, v_limits.x), v_t.x, v_t.y, clamp(v_dt.x, 0.0, v_limits.y),
+                    clamp(v_dt.y, 0.0, v_limits.y));
+#elif VARIANT == 3
+  vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
+  vec3 o, d;
+  if (u_ortho == 1) {
+    o = u_eye + ndc.x * u_right + ndc.y * u_up;
+    d = u_forward;
+  } else {
+    o = u_eye;
+    d = normalize(u_forward + ndc.x * u_right + ndc.y * u_up);
+  }
+  RayTet T = tets[v_tet];
+  vec4 a, b;
+  for (int i = 0; i < 4; ++i) {
+    a[i] = dot(T.row[i].xyz, o) + T.row[i].w;
+    b[i] = dot(T.row[i].xyz, d);
+  }
+  float s0 = -3.0e38, s1 = 3.0e38;
+  for (int i = 0; i < 4; ++i) {
+    if (b[i] > 0.0) s0 = max(s0, -a[i] / b[i]);
+    else if (b[i] < 0.0) s1 = min(s1, -a[i] / b[i]);
+    else if (a[i] < 0.0) discard;
+  }
+  if (!(s1 > s0) || s0 < -1.0e38 || s1 > 1.0e38) discard;
+  vec4 l0 = a + s0 * b, l1 = a + s1 * b;
+  o_depth = segment(s1 - s0, dot(l0, T.t), dot(l1, T.t), dot(l0, T.dt), dot(l1, T.dt));
+#else
+  float p = clamp(v_product, 0.0, u_tau * v_limits.x * (VARIANT == 1 ? v_limits.y : 1.0));
+  o_depth = vec4(colour_at(0.5 * (v_t.x + v_t.y)) * p, p);
+#endif
+}
+)";
+
+const char* kSurfaceVertexShader = R"(
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in float a_weight;
+uniform mat4 u_vp;
+out float v_weight;
+void main() { gl_Position = u_vp * vec4(a_pos, 1.0); v_weight = a_weight; }
+)";
+const char* kSurfaceFragmentShader = R"(
+in float v_weight;
+uniform vec3 u_colour;
+layout(location = 0) out vec4 o_depth;
+void main() { o_depth = vec4(u_colour * v_weight, v_weight); }
+)";
+
+GLuint compile(GLenum type, const std::string& source) {
+  GLuint s = glCreateShader(type);
+  const char* src = source.c_str();
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("shader compile failed: ") + log);
+  }
+  return s;
+}
+
+GLuint link(const std::string& vs, const std::string& fs) {
+  GLuint p = glCreateProgram();
+  GLuint v = compile(GL_VERTEX_SHADER, vs), f = compile(GL_FRAGMENT_SHADER, fs);
+  glAttachShader(p, v);
+  glAttachShader(p, f);
+  glLinkProgram(p);
+  glDeleteShader(v);
+  glDeleteShader(f);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    glGetProgramInfoLog(p, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("shader link failed: ") + log);
+  }
+  return p;
+}
+
+std::string with_header(int variant, const char* body) {
+  return "#version 430 core\n#define VARIANT " + std::to_string(variant) + "\n" + body;
+}
+
+double orient2(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
+  return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+void put(PtVertex& v, const glm::dvec3& p, double dz, double tf, double tb, double dtf, double dtb,
+         double dt_max, std::uint32_t tet) {
+  v = PtVertex{float(p.x), float(p.y), float(p.z), float(dz), float(tf), float(tb),
+               float(dtf), float(dtb), float(dt_max), tet};
+}
+
+// Shirley-Tuchman classification of one tetrahedron. Writes 5 vertices (slot 0 = the thick
+// vertex) and 12 indices (unused triangles degenerate). Returns the number of real triangles.
+int classify_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dmat4& vp,
+                 std::uint32_t local, PtVertex* verts, std::uint32_t* idx) {
+  const auto& tet = mesh.tets[tet_index];
+  glm::dvec3 p[4];
+  glm::dvec2 s[4];
+  double w[4], t[4], dt[4];
+  for (int i = 0; i < 4; ++i) {
+    const auto& q = mesh.points[tet[i]];
+    p[i] = glm::dvec3(q[0], q[1], q[2]);
+    const glm::dvec4 c = vp * glm::dvec4(p[i], 1.0);
+    w[i] = c.w;
+    s[i] = glm::dvec2(c.x, c.y) / c.w;
+    t[i] = mesh.t[tet[i]];
+    dt[i] = mesh.dt[tet[i]];
+  }
+  const std::uint32_t base = local * kVerticesPerTet;
+  auto degenerate_from = [&](int first_triangle) {
+    for (int k = first_triangle * 3; k < kIndicesPerTet; ++k) idx[k] = base;
+  };
+  bool behind = false;
+  for (double wi : w) behind |= !(wi > 0.0);
+  if (behind) {  // a vertex behind the eye: not drawn (cameras from fit_camera never do this)
+    std::memset(verts, 0, sizeof(PtVertex) * kVerticesPerTet);
+    degenerate_from(0);
+    return 0;
+  }
+  const double dt_max = std::max({dt[0], dt[1], dt[2], dt[3]});
+  for (int i = 0; i < 4; ++i)
+    put(verts[i + 1], p[i], 0.0, t[i], t[i], dt[i], dt[i], dt_max, local);
+
+  // The affine dependence of the four screen points, sum mu_i (s_i, 1) = 0, from one set of four
+  // orientation determinants: its sign pattern is the Shirley-Tuchman class, and because every
+  // decision reads the same four numbers the decisions are consistent with each other.
+  const double mu[4] = {orient2(s[1], s[2], s[3]), -orient2(s[0], s[2], s[3]),
+                        orient2(s[0], s[1], s[3]), -orient2(s[0], s[1], s[2])};
+  int n_pos = 0, n_neg = 0;
+  for (double m : mu) n_pos += m > 0, n_neg += m < 0;
+  if (n_pos == 1 || n_neg == 1) {
+    // One vertex i inside (or on) the triangle of the other three: 3 triangles around it.
+    const double sign = n_pos == 1 ? 1.0 : -1.0;
+    int i = 0;
+    while (!(sign * mu[i] > 0)) ++i;
+    const int j = (i + 1) % 4, k = (i + 2) % 4, l = (i + 3) % 4;
+    // Screen barycentrics of s_i in (s_j, s_k, s_l) are -mu_j / mu_i; world barycentrics on the
+    // face divide by w (perspective-correct).
+    double lj = std::max(0.0, -sign * mu[j]) / w[j], lk = std::max(0.0, -sign * mu[k]) / w[k],
+           ll = std::max(0.0, -sign * mu[l]) / w[l];
+    const double sum = lj + lk + ll;
+    lj /= sum, lk /= sum, ll /= sum;
+    const glm::dvec3 back = lj * p[j] + lk * p[k] + ll * p[l];
+    put(verts[0], p[i], glm::length(back - p[i]), t[i], lj * t[j] + lk * t[k] + ll * t[l], dt[i],
+        lj * dt[j] + lk * dt[k] + ll * dt[l], dt_max, local);
+    const std::uint32_t T = base, J = base + 1 + j, K = base + 1 + k, L = base + 1 + l;
+    const std::uint32_t tri[9] = {T, J, K, T, K, L, T, L, J};
+    std::copy(tri, tri + 9, idx);
+    degenerate_from(3);
+    return 3;
+  }
+  if (n_pos == 2 && n_neg == 2) {
+    // The diagonals (a, b) (positive) and (c, d) (negative) of the quadrilateral silhouette
+    // cross at (mu_a s_a + mu_b s_b) / (mu_a + mu_b): 4 triangles around the crossing.
+    int a = -1, b = -1, c = -1, d = -1;
+    for (int q = 0; q < 4; ++q) {
+      if (mu[q] > 0) (a < 0 ? a : b) = q;
+      else (c < 0 ? c : d) = q;
+    }
+    const double sig = mu[b] / (mu[a] + mu[b]), nu = mu[d] / (mu[c] + mu[d]);  // screen params
+    const double u = sig * w[a] / ((1 - sig) * w[b] + sig * w[a]);
+    const double v = nu * w[c] / ((1 - nu) * w[d] + nu * w[c]);
+    const glm::dvec3 P = (1 - u) * p[a] + u * p[b], Q = (1 - v) * p[c] + v * p[d];
+    put(verts[0], P, glm::length(P - Q), (1 - u) * t[a] + u * t[b], (1 - v) * t[c] + v * t[d],
+        (1 - u) * dt[a] + u * dt[b], (1 - v) * dt[c] + v * dt[d], dt_max, local);
+    const std::uint32_t T = base, A = base + 1 + a, B = base + 1 + b, C = base + 1 + c,
+                        D = base + 1 + d;
+    const std::uint32_t tri[12] = {T, A, C, T, C, B, T, B, D, T, D, A};
+    std::copy(tri, tri + 12, idx);
+    return 4;
+  }
+  // Screen projection of zero area: nothing to draw.
+  verts[0] = verts[1];
+  degenerate_from(0);
+  return 0;
+}
+
+// Barycentric rows of one tetrahedron (double, then float) for the ray variant.
+void ray_tet(const ThickTetMesh& mesh, std::size_t tet_index, RayTet& out) {
+  const auto& tet = mesh.tets[tet_index];
+  glm::dvec3 v[4];
+  for (int i = 0; i < 4; ++i) {
+    const auto& q = mesh.points[tet[i]];
+    v[i] = glm::dvec3(q[0], q[1], q[2]);
+    out.t[i] = float(mesh.t[tet[i]]);
+    out.dt[i] = float(mesh.dt[tet[i]]);
+  }
+  const glm::dmat3 m(v[1] - v[0], v[2] - v[0], v[3] - v[0]);
+  const double det = glm::determinant(m);
+  if (det == 0.0) {  // flat tetrahedron: no ray has length inside it; make every ray miss
+    for (auto& r : out.row) r[0] = r[1] = r[2] = 0, r[3] = -1;
+    return;
+  }
+  const glm::dmat3 inv = glm::inverse(m);  // inv * (p - v0) = (l1, l2, l3)
+  double sum_row[3] = {0, 0, 0}, sum_w = 0;
+  for (int i = 1; i < 4; ++i) {
+    const glm::dvec3 row(inv[0][i - 1], inv[1][i - 1], inv[2][i - 1]);
+    const double wv = -glm::dot(row, v[0]);
+    out.row[i][0] = float(row.x), out.row[i][1] = float(row.y), out.row[i][2] = float(row.z);
+    out.row[i][3] = float(wv);
+    sum_row[0] += row.x, sum_row[1] += row.y, sum_row[2] += row.z, sum_w += wv;
+  }
+  out.row[0][0] = float(-sum_row[0]), out.row[0][1] = float(-sum_row[1]);
+  out.row[0][2] = float(-sum_row[2]), out.row[0][3] = float(1.0 - sum_w);
+}
+
+}  // namespace
+
+struct GlRenderer::Impl {
+  OSMesaContext context = nullptr;
+  unsigned char dummy[4 * 4 * 4] = {};
+  GlInfo info;
+  int width = 0, height = 0;
+  GLuint fbo = 0, colour_rb = 0;
+  GLuint programs[4] = {0, 0, 0, 0};  // exact (interpolated), cheap, plain, exact (ray)
+  GLuint surface_program = 0;
+  GLuint vao = 0, vbo = 0, ebo = 0, ssbo = 0;
+  GLuint surface_vao = 0, surface_vbo = 0;
+  std::vector<float> readback;
+
+  void make_current() {
+    if (!OSMesaMakeCurrent(context, dummy, GL_UNSIGNED_BYTE, 4, 4))
+      throw std::runtime_error("OSMesaMakeCurrent failed");
+  }
+
+  void make_framebuffer() {
+    if (fbo) {
+      glDeleteFramebuffers(1, &fbo);
+      glDeleteRenderbuffers(1, &colour_rb);
+    }
+    glGenFramebuffers(1, &fbo);
+    glGenRenderbuffers(1, &colour_rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, colour_rb);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, width, height);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_rb);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw std::runtime_error("RGBA32F framebuffer incomplete");
+  }
+};
+
+GlRenderer::GlRenderer(int width, int height) : impl_(std::make_unique<Impl>()) {
+  if (width <= 0 || height <= 0 || width > 16384 || height > 16384)
+    throw std::invalid_argument("GlRenderer: image size out of range");
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
+                         OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  impl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (!impl_->context) throw std::runtime_error("OSMesa: cannot create an OpenGL 3.3 core context");
+  impl_->make_current();
+  auto str = [](GLenum e) {
+    const auto* s = glGetString(e);
+    return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
+  };
+  impl_->info = {str(GL_VERSION), str(GL_RENDERER), str(GL_SHADING_LANGUAGE_VERSION)};
+  impl_->width = width;
+  impl_->height = height;
+  impl_->make_framebuffer();
+  for (int v = 0; v < 4; ++v)
+    impl_->programs[v] = link(with_header(v, kVertexShader), with_header(v, kFragmentShader));
+  impl_->surface_program =
+      link(with_header(0, kSurfaceVertexShader), with_header(0, kSurfaceFragmentShader));
+
+  glGenVertexArrays(1, &impl_->vao);
+  glBindVertexArray(impl_->vao);
+  glGenBuffers(1, &impl_->vbo);
+  glGenBuffers(1, &impl_->ebo);
+  glGenBuffers(1, &impl_->ssbo);
+  glBindBuffer(GL_ARRAY_BUFFER, impl_->vbo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, impl_->ebo);
+  const GLsizei stride = sizeof(PtVertex);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, (void*)offsetof(PtVertex, x));
+  glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, stride, (void*)offsetof(PtVertex, dz));
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, (void*)offsetof(PtVertex, t_front));
+  glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride, (void*)offsetof(PtVertex, dt_front));
+  glVertexAttribIPointer(4, 1, GL_UNSIGNED_INT, stride, (void*)offsetof(PtVertex, tet));
+  glVertexAttribPointer(5, 1, GL_FLOAT, GL_FALSE, stride, (void*)offsetof(PtVertex, dt_max));
+  for (int a = 0; a < 6; ++a) glEnableVertexAttribArray(a);
+  glProvokingVertex(GL_FIRST_VERTEX_CONVENTION);  // flat attributes come from the thick vertex
+
+  glGenVertexArrays(1, &impl_->surface_vao);
+  glBindVertexArray(impl_->surface_vao);
+  glGenBuffers(1, &impl_->surface_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, impl_->surface_vbo);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 16, (void*)0);
+  glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 16, (void*)12);
+  glEnableVertexAttribArray(0);
+  glEnableVertexAttribArray(1);
+  glBindVertexArray(0);
+  if (glGetError() != GL_NO_ERROR) throw std::runtime_error("OpenGL setup failed");
+}
+
+GlRenderer::~GlRenderer() {
+  if (impl_->context) {
+    impl_->make_current();
+    glDeleteFramebuffers(1, &impl_->fbo);
+    glDeleteRenderbuffers(1, &impl_->colour_rb);
+    for (GLuint p : impl_->programs) glDeleteProgram(p);
+    glDeleteProgram(impl_->surface_program);
+    GLuint buffers[] = {impl_->vbo, impl_->ebo, impl_->ssbo, impl_->surface_vbo};
+    glDeleteBuffers(4, buffers);
+    GLuint vaos[] = {impl_->vao, impl_->surface_vao};
+    glDeleteVertexArrays(2, vaos);
+    OSMesaDestroyContext(impl_->context);
+  }
+}
+
+const GlInfo& GlRenderer::info() const { return impl_->info; }
+int GlRenderer::width() const { return impl_->width; }
+int GlRenderer::height() const { return impl_->height; }
+
+void GlRenderer::resize(int width, int height) {
+  if (width == impl_->width && height == impl_->height) return;
+  impl_->make_current();
+  impl_->width = width;
+  impl_->height = height;
+  impl_->make_framebuffer();
+}
+
+ImageF GlRenderer::render(const DrawList& list, const Camera& camera, PtStats* stats) {
+  Impl& g = *impl_;
+  if (camera.width != g.width || camera.height != g.height)
+    throw std::invalid_argument("GlRenderer::render: camera size differs from the renderer's");
+  PtStats local_stats;
+  PtStats& st = stats ? *stats : local_stats;
+  st = PtStats{};
+  g.make_current();
+  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
+  glViewport(0, 0, g.width, g.height);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_ONE, GL_ONE);
+  glBlendEquation(list.compositing == Compositing::maximum ? GL_MAX : GL_FUNC_ADD);
+  glClearColor(0, 0, 0, 0);
+  glClear(GL_COLOR_BUFFER_BIT);
+
+  const glm::dmat4 vp = camera.view_proj();
+  const glm::mat4 vpf(vp);
+  const bool perspective = camera.projection == Projection::perspective;
+  const bool use_ray =
+      list.variant == PtVariant::ray || (list.variant == PtVariant::exact && perspective);
+  const int program_index = use_ray ? 3 : int(list.variant);
+  const GLuint program = g.programs[program_index];
+
+  // Camera frame for the ray variant.
+  const glm::dvec3 fwd = camera.forward();
+  const glm::dvec3 right = glm::normalize(glm::cross(fwd, camera.up));
+  const glm::dvec3 up = glm::cross(right, fwd);
+  const double aspect = double(camera.width) / camera.height;
+  const double half_h = perspective ? std::tan(glm::radians(camera.fovy_degrees) / 2.0)
+                                    : camera.ortho_half_height;
+  // Orthographic rays start on the near plane (so s >= 0 inside the view volume).
+  const glm::dvec3 ray_eye = perspective ? camera.eye : camera.eye + fwd * camera.near_plane;
+
+  Clock::time_point t0;
+  for (const VolumeItem& item : list.volumes) {
+    const ThickTetMesh& mesh = *item.mesh;
+    if (mesh.t.size() != mesh.points.size() || mesh.dt.size() != mesh.points.size())
+      throw std::invalid_argument("ThickTetMesh: t and dt need one value per point");
+    glUseProgram(program);
+    glUniformMatrix4fv(glGetUniformLocation(program, "u_vp"), 1, GL_FALSE, glm::value_ptr(vpf));
+    glUniform1f(glGetUniformLocation(program, "u_tau"), float(item.tau));
+    const int knots = std::min<int>(kMaxKnots, int(item.colours.colours.size()));
+    std::vector<float> kt(kMaxKnots, 0.0f), kc(kMaxKnots * 3, 1.0f);
+    for (int i = 0; i < knots; ++i) {
+      kt[i] = i < int(item.colours.times.size()) ? float(item.colours.times[i]) : 0.0f;
+      for (int c = 0; c < 3; ++c) kc[i * 3 + c] = item.colours.colours[i][c];
+    }
+    glUniform1i(glGetUniformLocation(program, "u_knots"), std::max(1, knots));
+    glUniform1fv(glGetUniformLocation(program, "u_knot_t"), kMaxKnots, kt.data());
+    glUniform3fv(glGetUniformLocation(program, "u_knot_c"), kMaxKnots, kc.data());
+    if (use_ray) {
+      const glm::vec3 e(ray_eye), f(fwd), r(right * half_h * aspect), u(up * half_h);
+      glUniform3fv(glGetUniformLocation(program, "u_eye"), 1, glm::value_ptr(e));
+      glUniform3fv(glGetUniformLocation(program, "u_forward"), 1, glm::value_ptr(f));
+      glUniform3fv(glGetUniformLocation(program, "u_right"), 1, glm::value_ptr(r));
+      glUniform3fv(glGetUniformLocation(program, "u_up"), 1, glm::value_ptr(u));
+      glUniform2f(glGetUniformLocation(program, "u_viewport"), float(g.width), float(g.height));
+      glUniform1i(glGetUniformLocation(program, "u_ortho"), perspective ? 0 : 1);
+    }
+    glBindVertexArray(g.vao);
+    const std::size_t n = mesh.tets.size();
+    st.tets += n;
+    for (std::size_t first = 0; first < n; first += kBatchTets) {
+      const std::size_t count = std::min(kBatchTets, n - first);
+      t0 = Clock::now();
+      glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+      glBufferData(GL_ARRAY_BUFFER, count * kVerticesPerTet * sizeof(PtVertex), nullptr,
+                   GL_STREAM_DRAW);
+      auto* verts = static_cast<PtVertex*>(
+          glMapBufferRange(GL_ARRAY_BUFFER, 0, count * kVerticesPerTet * sizeof(PtVertex),
+                           GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT));
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER, count * kIndicesPerTet * sizeof(std::uint32_t),
+                   nullptr, GL_STREAM_DRAW);
+      auto* idx = static_cast<std::uint32_t*>(
+          glMapBufferRange(GL_ELEMENT_ARRAY_BUFFER, 0, count * kIndicesPerTet * sizeof(std::uint32_t),
+                           GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT));
+      RayTet* rays = nullptr;
+      if (use_ray) {
+        glBindBuffer(GL_SHADER_STORAGE_BUFFER, g.ssbo);
+        glBufferData(GL_SHADER_STORAGE_BUFFER, count * sizeof(RayTet), nullptr, GL_STREAM_DRAW);
+        rays = static_cast<RayTet*>(glMapBufferRange(GL_SHADER_STORAGE_BUFFER, 0,
+                                                     count * sizeof(RayTet),
+                                                     GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT));
+      }
+      if (!verts || !idx || (use_ray && !rays)) throw std::runtime_error("glMapBufferRange failed");
+      std::vector<int> triangles(count);
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 4096),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                            triangles[i] = classify_tet(mesh, first + i, vp, std::uint32_t(i),
+                                                        verts + i * kVerticesPerTet,
+                                                        idx + i * kIndicesPerTet);
+                            if (rays) ray_tet(mesh, first + i, rays[i]);
+                          }
+                        });
+      for (int k : triangles) st.triangles += std::size_t(k);
+      if (use_ray) {
+        glUnmapBuffer(GL_SHADER_STORAGE_BUFFER);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, g.ssbo);
+      }
+      glUnmapBuffer(GL_ELEMENT_ARRAY_BUFFER);
+      glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+      glUnmapBuffer(GL_ARRAY_BUFFER);
+      st.classify_s += seconds_since(t0);
+      t0 = Clock::now();
+      glDrawElements(GL_TRIANGLES, GLsizei(count * kIndicesPerTet), GL_UNSIGNED_INT, nullptr);
+      st.upload_draw_s += seconds_since(t0);
+    }
+  }
+
+  // Boundary surfaces: each crossing adds opacity_depth x shade to the optical depth.
+  for (const SurfaceItem& item : list.surfaces) {
+    const TriMesh3& mesh = *item.mesh;
+    std::vector<float> buf(mesh.triangles.size() * 12);
+    tbb::parallel_for(std::size_t(0), mesh.triangles.size(), [&](std::size_t i) {
+      const auto& tri = mesh.triangles[i];
+      glm::dvec3 p[3];
+      for (int k = 0; k < 3; ++k)
+        p[k] = glm::dvec3(mesh.points[tri[k]][0], mesh.points[tri[k]][1], mesh.points[tri[k]][2]);
+      const glm::dvec3 nrm = glm::cross(p[1] - p[0], p[2] - p[0]);
+      const double len = glm::length(nrm);
+      const double shade = len > 0 ? 0.3 + 0.7 * std::abs(glm::dot(nrm / len, fwd)) : 0.0;
+      for (int k = 0; k < 3; ++k) {
+        float* v = &buf[i * 12 + k * 4];
+        v[0] = float(p[k].x), v[1] = float(p[k].y), v[2] = float(p[k].z);
+        v[3] = float(shade * item.opacity_depth);
+      }
+    });
+    t0 = Clock::now();
+    glUseProgram(g.surface_program);
+    glUniformMatrix4fv(glGetUniformLocation(g.surface_program, "u_vp"), 1, GL_FALSE,
+                       glm::value_ptr(vpf));
+    glUniform3f(glGetUniformLocation(g.surface_program, "u_colour"), item.colour[0],
+                item.colour[1], item.colour[2]);
+    glBindVertexArray(g.surface_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, g.surface_vbo);
+    glBufferData(GL_ARRAY_BUFFER, buf.size() * sizeof(float), buf.data(), GL_STREAM_DRAW);
+    glDrawArrays(GL_TRIANGLES, 0, GLsizei(mesh.triangles.size() * 3));
+    st.surface_triangles += mesh.triangles.size();
+    st.upload_draw_s += seconds_since(t0);
+  }
+
+  t0 = Clock::now();
+  glFinish();
+  st.upload_draw_s += seconds_since(t0);
+  t0 = Clock::now();
+  g.readback.resize(std::size_t(g.width) * g.height * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, g.width, g.height, GL_RGBA, GL_FLOAT, g.readback.data());
+  ImageF image(g.width, g.height);
+  const std::size_t row = std::size_t(g.width) * 4;
+  for (int y = 0; y < g.height; ++y)  // OpenGL's row 0 is the bottom
+    std::memcpy(&image.data[std::size_t(g.height - 1 - y) * row], &g.readback[std::size_t(y) * row],
+                row * sizeof(float));
+  st.readback_s = seconds_since(t0);
+  glBindVertexArray(0);
+  if (const GLenum err = glGetError(); err != GL_NO_ERROR)
+    throw std::runtime_error("OpenGL error " + std::to_string(err) + " while rendering");
+  return image;
+}
+
+}  // namespace tviv::render
