@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "tviv/core/derived_series.hpp"
 #include "tviv/core/error.hpp"
 
 namespace tviv::cli {
@@ -18,6 +19,11 @@ void add_series_options(CLI::App* sub, SeriesArgs& args, bool data_required) {
   sub->add_option("--synth-steps", args.synthetic.steps, "synthetic fields: number of steps");
   sub->add_option("--synth-dims", args.synthetic.dims, "synthetic fields: nodes per axis")
       ->expected(3);
+  sub->add_option("--variables-as-steps", args.variables_as_steps,
+                  "take these arrays of the one --data file as time steps 0, 1, ...");
+  sub->add_option("--scale-steps", args.scale_steps,
+                  "make a steady --data field time-varying: N steps with f_k = f (1 + scale k)");
+  sub->add_option("--scale", args.scale, "the scale of --scale-steps");
 }
 
 TimeSeries open_series_arg(const SeriesArgs& args) {
@@ -27,11 +33,16 @@ TimeSeries open_series_arg(const SeriesArgs& args) {
   if (name.rfind("synthetic:", 0) == 0) name = name.substr(10);
   if (args.data.size() == 1 && is_synthetic_name(name)) {
     series = make_synthetic_series(name, args.synthetic);
+  } else if (!args.variables_as_steps.empty()) {
+    if (args.data.size() != 1)
+      throw InputError("", "--variables-as-steps", "needs exactly one --data file");
+    series = variables_as_steps(args.data.front(), args.variables_as_steps);
   } else {
     SeriesOptions options;
     options.array = args.array;
     options.allow_nonfinite = args.allow_nonfinite;
     series = open_series(args.data, options, args.times);
+    if (args.scale_steps > 0) series = scaled_in_time(series, args.scale_steps, args.scale);
   }
   if (args.steps.empty()) return series;
   const auto colon = args.steps.find(':');

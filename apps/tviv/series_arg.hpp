@@ -18,10 +18,14 @@ struct SeriesArgs {
   std::vector<double> times;      // times for a list of files
   bool allow_nonfinite = false;
   SyntheticOptions synthetic;
-  int synthetic_steps = 0;
+  // A single steady field made time-varying by a known transformation (core/derived_series.hpp):
+  std::vector<std::string> variables_as_steps;  // arrays of one file taken as steps 0, 1, ...
+  int scale_steps = 0;                           // f_k = f * (1 + scale * k), k < scale_steps
+  double scale = 0.0;
 };
 
-// Adds --data, --array, --steps, --times, --allow-nonfinite, --synth-steps, --synth-dims.
+// Adds --data, --array, --steps, --times, --allow-nonfinite, --synth-steps, --synth-dims,
+// --variables-as-steps, --scale-steps, --scale.
 void add_series_options(CLI::App* sub, SeriesArgs& args, bool data_required = true);
 
 // Opens the series (synthetic when --data names a synthetic field, or "synthetic:NAME") and
