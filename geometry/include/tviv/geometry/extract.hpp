@@ -72,6 +72,12 @@ SimplexMesh4 extract_interval_volume(const TimeSeries& series, const ExtractTabl
 // Checks alpha, beta (finite, alpha <= beta) and the step range; `source` names the series.
 void check_extract_options(const TimeSeries& series, const ExtractOptions& options);
 
+// The 3D interval volume of one step, straight from a 3D interval table (make_cube(3) for
+// hexahedral grids, make_simplex(3) for tetrahedral ones): the independent reference for time
+// slices at t = t_k. Serial; tets positively oriented for positively oriented cells.
+TetMesh3 extract_interval_volume_3d(const Grid& grid, std::span<const double> values, double alpha,
+                                    double beta, const IntervalTable& table, double time = 0.0);
+
 // --- Building blocks (exposed for tests and benchmarks) ---
 
 struct VertexKeyHash {

@@ -1,0 +1,99 @@
+// The 3D interval volume of one time step from a 3D interval table (see extract.hpp).
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <unordered_map>
+
+#include "tviv/core/error.hpp"
+#include "tviv/geometry/extract.hpp"
+
+namespace tviv {
+
+namespace {
+int cell_sign(const Grid& grid, CellKind kind, const std::array<std::int64_t, 8>& n) {
+  if (std::holds_alternative<RegularGrid>(grid)) return 1;
+  if (kind == CellKind::Tetrahedron) {
+    using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+    auto P = [&](int v) {
+      const Vec3 p = node_position(grid, n[v]);
+      return K::Point_3(p[0], p[1], p[2]);
+    };
+    static const CGAL::Orientation ref = CGAL::orientation(
+        K::Point_3(0, 0, 0), K::Point_3(2, 0, 0), K::Point_3(0, 2, 0), K::Point_3(0, 0, 2));
+    const CGAL::Orientation o = CGAL::orientation(P(0), P(1), P(2), P(3));
+    return o == CGAL::ZERO ? 0 : (o == ref ? 1 : -1);
+  }
+  // Curvilinear: sign of the averaged-edge Jacobian, as in the 4D extraction (a listing
+  // choice per cell, not a geometric decision).
+  Vec3 e[3] = {};
+  for (int axis = 0; axis < 3; ++axis)
+    for (int v = 0; v < 8; ++v)
+      if (!(v >> axis & 1)) {
+        const Vec3 a = node_position(grid, n[v]), b = node_position(grid, n[v | 1 << axis]);
+        for (int c = 0; c < 3; ++c) e[axis][c] += b[c] - a[c];
+      }
+  const double det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+                     e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+                     e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+  return det > 0 ? 1 : (det < 0 ? -1 : 0);
+}
+}  // namespace
+
+TetMesh3 extract_interval_volume_3d(const Grid& grid, std::span<const double> values, double alpha,
+                                    double beta, const IntervalTable& table, double time) {
+  const CellKind kind = cell_kind(grid);
+  const int nv = cell_vertex_count(kind);
+  const Polytope& poly = table.polytope();
+  if (poly.dim != 3 || poly.vertex_count() != nv)
+    throw InputError("", "tables", "the 3D interval table's polytope does not match the cells");
+  TetMesh3 out;
+  std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> index;
+  std::array<std::int64_t, 8> n{};
+  std::array<SpaceTimeNode, 8> st{};
+  double f[8];
+  for (std::int64_t c = 0; c < cell_count(grid); ++c) {
+    cell_nodes(grid, c, std::span<std::int64_t>(n.data(), static_cast<std::size_t>(nv)));
+    if (kind == CellKind::Tetrahedron) {
+      const auto o = prism_local_order(std::span<const std::int64_t>(n.data(), 4));
+      std::copy(o.begin(), o.end(), n.begin());
+    }
+    for (int v = 0; v < nv; ++v) {
+      f[v] = values[static_cast<std::size_t>(n[v])];
+      st[v] = static_cast<SpaceTimeNode>(n[v]);
+    }
+    const std::uint64_t code = interval_case_code(std::span<const double>(f, nv), alpha, beta);
+    if (is_trivial_case(code, nv)) continue;
+    const auto entry = table.entry(code);
+    if (entry->vertices.empty()) continue;
+    const int sign = cell_sign(grid, kind, n);
+    for (std::size_t s = 0; s + 4 <= entry->vertices.size(); s += 4) {
+      std::array<std::uint32_t, 4> tet;
+      for (int j = 0; j < 4; ++j) {
+        const VertexKey key = iso_vertex_key(poly, entry->vertices[s + j], st);
+        auto [it, inserted] = index.try_emplace(key, static_cast<std::uint32_t>(out.points.size()));
+        if (inserted) {
+          const Vec3 a = node_position(grid, static_cast<std::int64_t>(key.a));
+          const double fa = values[key.a];
+          if (key.is_node()) {
+            out.points.push_back(a);
+            out.f.push_back(fa);
+          } else {
+            const Vec3 b = node_position(grid, static_cast<std::int64_t>(key.b));
+            const double iso = key.level ? beta : alpha;
+            const double t = edge_parameter(fa, values[key.b], iso);
+            Vec3 p;
+            for (int k = 0; k < 3; ++k) p[k] = a[k] == b[k] ? a[k] : a[k] + t * (b[k] - a[k]);
+            out.points.push_back(p);
+            out.f.push_back(iso);
+          }
+          out.t.push_back(time);
+        }
+        tet[j] = it->second;
+      }
+      if (sign < 0) std::swap(tet[2], tet[3]);
+      out.tets.push_back(tet);
+    }
+  }
+  return out;
+}
+
+}  // namespace tviv

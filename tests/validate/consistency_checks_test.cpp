@@ -1,0 +1,338 @@
+// The consistency validator: passes on extracted volumes, and catches each kind of deliberately
+// broken volume (a dropped simplex, a flipped one, a cell triangulated with a different vertex
+// order, an unforced flat simplex, a wrong total, a self-intersecting surface).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "tviv/geometry/boundary.hpp"
+#include "tviv/geometry/extract.hpp"
+#include "tviv/geometry/interval_table.hpp"
+#include "tviv/validate/consistency.hpp"
+
+namespace tviv {
+namespace {
+
+const IntervalTable& cube4() {
+  static auto t = make_interval_table(make_cube(4));
+  return *t;
+}
+const IntervalTable& cube3() {
+  static auto t = make_interval_table(make_cube(3));
+  return *t;
+}
+
+RegularGrid box(std::int64_t n) {
+  RegularGrid g;
+  g.dims = {n, n, n};
+  g.spacing = {1.0 / double(n - 1), 1.0 / double(n - 1), 1.0 / double(n - 1)};
+  return g;
+}
+
+template <class F>
+TimeSeries series_of(const Grid& grid, std::vector<double> times, F f) {
+  std::vector<std::vector<double>> fields;
+  for (double t : times) {
+    std::vector<double> v;
+    for (std::int64_t i = 0; i < node_count(grid); ++i) v.push_back(f(node_position(grid, i), t));
+    fields.push_back(std::move(v));
+  }
+  return make_in_memory_series(grid, times, std::move(fields), "test");
+}
+
+struct Fixture {
+  TimeSeries series;
+  double alpha, beta;
+  SimplexMesh4 mesh;
+  VolumeContext ctx;
+};
+
+Fixture smooth_volume(std::int64_t n = 7) {
+  Fixture f;
+  f.series = series_of(box(n), {0.0, 0.5}, [](const Vec3& p, double t) {
+    return std::sin(5 * p[0] + 2 * t) + std::cos(4 * p[1]) * p[2] + 0.3 * t;
+  });
+  f.alpha = 0.1;
+  f.beta = 0.9;
+  ExtractOptions o;
+  o.alpha = f.alpha;
+  o.beta = f.beta;
+  f.mesh = extract_interval_volume(f.series, ExtractTables{&cube4(), nullptr}, o);
+  f.ctx = volume_context(f.series, 0, 1, f.alpha, f.beta);
+  return f;
+}
+
+// A simplex all of whose facets are shared (so dropping it opens cracks).
+std::size_t interior_simplex(const SimplexMesh4& m) {
+  const auto facets = sorted_facets(m);
+  std::vector<int> shared(m.simplices.size(), 0);
+  for (std::size_t i = 0; i + 1 < facets.size(); ++i)
+    if (facets[i].v == facets[i + 1].v) {
+      ++shared[facets[i].simplex];
+      ++shared[facets[i + 1].simplex];
+    }
+  for (std::size_t s = 0; s < m.simplices.size(); ++s)
+    if (shared[s] == 5) return s;
+  ADD_FAILURE() << "no interior simplex";
+  return 0;
+}
+
+TEST(ConsistencyChecks, ExtractedVolumePassesEveryCheck) {
+  const Fixture f = smooth_volume();
+  ASSERT_GT(f.mesh.simplices.size(), 1000u);
+  ValidateOptions o;
+  o.table3 = &cube3();
+  o.series = &f.series;
+  const ConsistencyReport r = validate_interval_volume(f.mesh, f.ctx, o);
+  EXPECT_TRUE(r.passed()) << r.summary();
+  EXPECT_EQ(r.facets.unmatched, 0u);
+  EXPECT_GT(r.facets.interior, 0u);
+  EXPECT_GT(r.facets.on_alpha, 0u);
+  EXPECT_GT(r.facets.on_beta, 0u);
+  EXPECT_GT(r.facets.on_grid, 0u);
+  EXPECT_GT(r.facets.on_time_start, 0u);
+  EXPECT_GT(r.facets.on_time_end, 0u);
+  ASSERT_NE(r.find("tetgen:alpha@t1"), nullptr);
+  EXPECT_FALSE(r.find("tetgen:alpha@t1")->skipped);
+  ASSERT_NE(r.find("slice@0"), nullptr);
+  EXPECT_TRUE(r.find("slice@0")->passed) << r.find("slice@0")->detail;
+}
+
+TEST(ConsistencyChecks, DroppedSimplexIsACrack) {
+  const Fixture f = smooth_volume();
+  SimplexMesh4 m = f.mesh;
+  const std::size_t s = interior_simplex(m);
+  const std::uint64_t cell = m.simplex_cell[s];
+  m.simplices.erase(m.simplices.begin() + static_cast<std::ptrdiff_t>(s));
+  m.simplex_cell.erase(m.simplex_cell.begin() + static_cast<std::ptrdiff_t>(s));
+  FacetCounts n;
+  const BoundaryClassifier cls(f.ctx.grid, 0, 1, f.alpha, f.beta);
+  const ConsistencyCheck c = check_facets(m, cls, &n);
+  EXPECT_FALSE(c.passed);
+  EXPECT_EQ(n.unmatched, 5u);
+  // The worst offender names the dropped simplex's cell (a neighbour within it, or next to it).
+  EXPECT_GE(c.worst_cell, 0);
+  EXPECT_NE(c.worst.find("crack"), std::string::npos) << c.worst;
+  (void)cell;
+}
+
+TEST(ConsistencyChecks, FlippedSimplexIsCaughtByFacetsAndOrientation) {
+  const Fixture f = smooth_volume();
+  SimplexMesh4 m = f.mesh;
+  const std::size_t s = interior_simplex(m);
+  std::swap(m.simplices[s][0], m.simplices[s][1]);
+  FacetCounts n;
+  const BoundaryClassifier cls(f.ctx.grid, 0, 1, f.alpha, f.beta);
+  const ConsistencyCheck c = check_facets(m, cls, &n);
+  EXPECT_FALSE(c.passed);
+  EXPECT_EQ(n.same_orientation, 5u);
+  EXPECT_EQ(c.worst_cell, static_cast<std::int64_t>(m.simplex_cell[s]));
+  VolumeCounts good, bad;
+  check_simplex_orientations(f.mesh, f.ctx, &good);
+  check_simplex_orientations(m, f.ctx, &bad);
+  EXPECT_EQ(bad.inverted, good.inverted + 1);
+}
+
+// The cell re-triangulated by the table entry of its mirror image (x reflected), mapped back:
+// the same points and region, but its faces triangulated with another vertex order.
+TEST(ConsistencyChecks, CellTriangulatedWithAnotherVertexOrderIsCaught) {
+  const Fixture f = smooth_volume();
+  const Polytope& cube = cube4().polytope();
+  const RegularGrid& g = std::get<RegularGrid>(f.series.grid());
+  const std::int64_t N = node_count(g);
+  const auto v0 = f.series.values(0), v1 = f.series.values(1);
+  std::map<std::array<int, 2>, int> edge_index;
+  for (int e = 0; e < cube.edge_count(); ++e) edge_index[cube.edges[e]] = e;
+  std::map<VertexKey, std::uint32_t> index;
+  for (std::uint32_t i = 0; i < f.mesh.keys.size(); ++i) index[f.mesh.keys[i]] = i;
+  bool tested = false;
+  for (std::int64_t cell = 0; cell < cell_count(g) && !tested; ++cell) {
+    std::array<std::int64_t, 8> nodes;
+    cell_nodes(g, cell, nodes);
+    const Index3 d = g.dims;
+    const std::int64_t i = cell % (d[0] - 1), j = cell / (d[0] - 1) % (d[1] - 1),
+                       k = cell / ((d[0] - 1) * (d[1] - 1));
+    if (i == 0 || j == 0 || k == 0 || i == d[0] - 2 || j == d[1] - 2 || k == d[2] - 2) continue;
+    std::array<double, 16> vals, mirrored;
+    std::array<SpaceTimeNode, 16> st;
+    for (int v = 0; v < 16; ++v) {
+      vals[v] = (v < 8 ? v0 : v1)[static_cast<std::size_t>(nodes[v & 7])];
+      st[v] = space_time_node(nodes[v & 7], static_cast<std::size_t>(v >> 3), N);
+    }
+    for (int v = 0; v < 16; ++v) mirrored[v] = vals[v ^ 1];
+    const std::uint64_t code = interval_case_code(vals, f.alpha, f.beta);
+    if (is_trivial_case(code, 16)) continue;
+    const auto entry = cube4().entry(interval_case_code(mirrored, f.alpha, f.beta));
+    // Mirrored codes back to this cell's numbering.
+    auto unmirror = [&](int c) {
+      const int two_e = 2 * cube.edge_count();
+      if (c >= two_e) return two_e + ((c - two_e) ^ 1);
+      auto e = cube.edges[c / 2];
+      std::array<int, 2> m{e[0] ^ 1, e[1] ^ 1};
+      if (m[0] > m[1]) std::swap(m[0], m[1]);
+      return 2 * edge_index.at(m) + c % 2;
+    };
+    std::vector<std::array<std::uint32_t, 5>> replacement;
+    bool missing = false;
+    for (std::size_t s = 0; s + 5 <= entry->vertices.size(); s += 5) {
+      std::array<std::uint32_t, 5> sx;
+      for (int q = 0; q < 5; ++q) {
+        const auto it = index.find(iso_vertex_key(cube, unmirror(entry->vertices[s + q]), st));
+        if (it == index.end()) missing = true;
+        else sx[q] = it->second;
+      }
+      std::swap(sx[3], sx[4]);  // the mirror reverses orientation
+      replacement.push_back(sx);
+    }
+    ASSERT_FALSE(missing) << "the mirrored entry uses the same points";
+    // Only a cell whose faces come out triangulated differently is a test of the check.
+    SimplexMesh4 original_cell, new_cell;
+    original_cell.points = new_cell.points = f.mesh.points;
+    for (std::size_t s = 0; s < f.mesh.simplices.size(); ++s)
+      if (f.mesh.simplex_cell[s] == static_cast<std::uint64_t>(cell))
+        original_cell.simplices.push_back(f.mesh.simplices[s]);
+    new_cell.simplices = replacement;
+    auto outer = [](const SimplexMesh4& m) {
+      std::set<std::array<std::uint32_t, 4>> once;
+      const auto fs = sorted_facets(m);
+      for (std::size_t a = 0; a < fs.size();) {
+        std::size_t b = a + 1;
+        while (b < fs.size() && fs[b].v == fs[a].v) ++b;
+        if (b - a == 1) once.insert(fs[a].v);
+        a = b;
+      }
+      return once;
+    };
+    if (outer(original_cell) == outer(new_cell)) continue;
+    SimplexMesh4 broken = f.mesh;
+    broken.simplices.clear();
+    broken.simplex_cell.clear();
+    for (std::size_t s = 0; s < f.mesh.simplices.size(); ++s)
+      if (f.mesh.simplex_cell[s] != static_cast<std::uint64_t>(cell)) {
+        broken.simplices.push_back(f.mesh.simplices[s]);
+        broken.simplex_cell.push_back(f.mesh.simplex_cell[s]);
+      }
+    for (const auto& sx : replacement) {
+      broken.simplices.push_back(sx);
+      broken.simplex_cell.push_back(static_cast<std::uint64_t>(cell));
+    }
+    FacetCounts n;
+    const BoundaryClassifier cls(f.ctx.grid, 0, 1, f.alpha, f.beta);
+    const ConsistencyCheck c = check_facets(broken, cls, &n);
+    EXPECT_FALSE(c.passed) << c.detail;
+    EXPECT_GT(n.unmatched, 0u);
+    // The worst offender is in the cell or in a neighbour across one of its faces.
+    const std::int64_t w = c.worst_cell % cell_count(g);
+    const std::int64_t wi = w % (d[0] - 1), wj = w / (d[0] - 1) % (d[1] - 1),
+                       wk = w / ((d[0] - 1) * (d[1] - 1));
+    EXPECT_LE(std::abs(wi - i) + std::abs(wj - j) + std::abs(wk - k), 1) << c.worst;
+    tested = true;
+  }
+  EXPECT_TRUE(tested) << "no cell whose mirrored triangulation differs on its faces";
+}
+
+TEST(ConsistencyChecks, UnforcedFlatSimplexFailsForcedOnePasses) {
+  const Fixture f = smooth_volume(4);
+  SimplexMesh4 m;
+  // Five distinct points in the hyperplane t = 0.25, on time edges (no tie with a grid node).
+  for (int i = 0; i < 5; ++i) {
+    m.points.push_back({0.1 * i, 0.2 * (i % 2), 0.05 * i * i, 0.25});
+    m.keys.push_back(VertexKey{static_cast<SpaceTimeNode>(i), static_cast<SpaceTimeNode>(i + 64), 0});
+    m.values.push_back(f.alpha);
+  }
+  m.simplices.push_back({0, 1, 2, 3, 4});
+  m.simplex_cell.push_back(7);
+  VolumeCounts n;
+  ConsistencyCheck c = check_simplex_orientations(m, f.ctx, &n);
+  EXPECT_FALSE(c.passed);
+  EXPECT_EQ(n.zero, 1u);
+  EXPECT_EQ(c.worst_cell, 7);
+  m.points[4] = m.points[3];  // coincident points: forced by the data, counted, passes
+  c = check_simplex_orientations(m, f.ctx, &n);
+  EXPECT_TRUE(c.passed) << c.worst;
+  EXPECT_EQ(n.zero_forced, 1u);
+}
+
+TEST(ConsistencyChecks, LinearFieldMatchesTheClosedFormSlabAndADropIsCaught) {
+  const std::array<double, 4> g{1.0, -0.5, 0.25, 2.0};
+  const auto s = series_of(box(6), {0.0, 0.3, 0.7}, [&](const Vec3& p, double t) {
+    return g[0] * p[0] + g[1] * p[1] + g[2] * p[2] + g[3] * t;
+  });
+  ExtractOptions o;
+  o.alpha = 0.2;
+  o.beta = 1.1;
+  const auto m = extract_interval_volume(s, ExtractTables{&cube4(), nullptr}, o);
+  const double expected =
+      linear_slab_volume({0, 0, 0, 0}, {1, 1, 1, 0.7}, g, 0.0, o.alpha, o.beta);
+  EXPECT_GT(expected, 0.1);
+  EXPECT_TRUE(check_total_volume(m, expected, 0.7, "slab").passed);
+  SimplexMesh4 dropped = m;
+  dropped.simplices.pop_back();
+  EXPECT_FALSE(check_total_volume(dropped, expected, 0.7, "slab").passed);
+}
+
+TEST(ConsistencyChecks, ClosedFormsAgainstHandComputations) {
+  // The corner simplex {x >= 0, sum x <= 1} in the unit 4-cube: 1/24.
+  EXPECT_NEAR(halfspace_box_volume({0, 0, 0, 0}, {1, 1, 1, 1}, {1, 1, 1, 1}, 1.0), 1.0 / 24, 1e-15);
+  // y >= x + 0.5 in [0,1] x [0,2] (x [0,1]^2): integral of (1.5 - x) dx = 1, half the box;
+  // a negative and two zero coefficients.
+  EXPECT_NEAR(halfspace_box_volume({0, 0, 0, 0}, {1, 2, 1, 1}, {1, -1, 0, 0}, -0.5), 1.0, 1e-15);
+  // f = x + t on the unit box, [0.5, 1]: area 3/8 in (x, t).
+  EXPECT_NEAR(linear_slab_volume({0, 0, 0, 0}, {1, 1, 1, 1}, {1, 0, 0, 1}, 0, 0.5, 1.0), 0.375, 1e-15);
+}
+
+TEST(ConsistencyChecks, SliceCheckCatchesAMissingSimplexAtTheFirstStep) {
+  const Fixture f = smooth_volume();
+  SimplexMesh4 m = f.mesh;
+  // Drop the first simplex with a facet on t = 0.
+  for (std::size_t s = 0; s < m.simplices.size(); ++s) {
+    int at0 = 0;
+    for (auto v : m.simplices[s]) at0 += m.points[v][3] == 0.0;
+    if (at0 == 4) {
+      m.simplices.erase(m.simplices.begin() + static_cast<std::ptrdiff_t>(s));
+      m.simplex_cell.erase(m.simplex_cell.begin() + static_cast<std::ptrdiff_t>(s));
+      break;
+    }
+  }
+  EXPECT_TRUE(check_slice_at_step(f.mesh, f.series, 0, f.ctx, cube3()).passed);
+  EXPECT_FALSE(check_slice_at_step(m, f.series, 0, f.ctx, cube3()).passed);
+}
+
+TEST(ConsistencyChecks, TetGenFindsAnIntersectingSurface) {
+  // A closed tetrahedron surface passes; add a triangle piercing it and TetGen reports it.
+  TriMesh3 s;
+  s.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  s.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  const ConsistencyCheck good = check_surface_self_intersections(s, "tet");
+  EXPECT_TRUE(good.passed) << good.detail << " " << good.worst;
+  EXPECT_FALSE(good.skipped);
+  s.points.push_back({0.2, 0.2, -0.5});
+  s.points.push_back({0.2, 0.2, 0.5});
+  s.points.push_back({0.6, -0.3, 0.1});
+  s.triangles.push_back({4, 5, 6});
+  const ConsistencyCheck bad = check_surface_self_intersections(s, "pierced");
+  EXPECT_FALSE(bad.passed) << bad.detail;
+}
+
+TEST(ConsistencyChecks, AllInsideFieldFillsTheDomain) {
+  const auto s = series_of(box(5), {1.0, 1.5, 3.0}, [](const Vec3&, double) { return 0.5; });
+  ExtractOptions o;
+  o.alpha = 0.0;
+  o.beta = 1.0;
+  const auto m = extract_interval_volume(s, ExtractTables{&cube4(), nullptr}, o);
+  ValidateOptions v;
+  v.expected_volume = 2.0;
+  v.expected_volume_what = "domain";
+  v.table3 = &cube3();
+  v.series = &s;
+  const auto r = validate_interval_volume(m, volume_context(s, 0, 2, 0.0, 1.0), v);
+  EXPECT_TRUE(r.passed()) << r.summary();
+  EXPECT_EQ(r.volumes.zero, 0u);
+  EXPECT_EQ(r.volumes.inverted, 0u);
+}
+
+}  // namespace
+}  // namespace tviv

@@ -1,0 +1,125 @@
+#pragma once
+// Consistency of an extracted 4D interval volume (DESIGN.md section 2). Each check returns its
+// counts and the worst offender (simplex and space-time cell); a report gathers them.
+//
+//  facets     every 3-face is used by one or two 4-simplices; two with opposite induced
+//             orientation; one only on f = alpha, f = beta, the grid boundary or a time boundary
+//             (decided from the vertices' keys, combinatorially).
+//  volumes    exact 4D orientation of every simplex (CGAL Epick_d predicate): inverted ones are
+//             counted (interpolation can invert a few; reported, not failed), zero-volume ones
+//             are counted and fail unless the data forces them (two coincident points, or a
+//             crossing that coincides with a grid node because a value equals an isovalue).
+//  volume     the total signed 4-volume against a closed form (linear field: the slab in the
+//             domain; a field inside the interval everywhere: the domain).
+//  slice      the slice at a time step against the 3D interval volume computed directly from the
+//             3D interval table at that step (equal volumes).
+//  tetgen     the surface boundaries at t1 and t2 checked for self-intersections with TetGen's
+//             -d detection, run in a child process (TetGen can kill its process on bad input).
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tviv/core/grid.hpp"
+#include "tviv/core/meshes.hpp"
+#include "tviv/core/time_series.hpp"
+#include "tviv/geometry/boundary.hpp"
+#include "tviv/geometry/interval_table.hpp"
+
+namespace tviv {
+
+struct ConsistencyCheck {
+  std::string name;
+  bool passed = true;
+  bool skipped = false;
+  std::uint64_t checked = 0;
+  std::uint64_t failures = 0;
+  std::string detail;             // one line: what was measured
+  std::string worst;              // the worst offender, in words
+  std::int64_t worst_simplex = -1;
+  std::int64_t worst_cell = -1;   // space-time cell (cell + step * cell_count)
+  double worst_value = 0.0;
+};
+
+struct FacetCounts {
+  std::uint64_t facets = 0;       // distinct 3-faces
+  std::uint64_t interior = 0;     // used by two simplices
+  std::uint64_t on_alpha = 0, on_beta = 0, on_grid = 0, on_time_start = 0, on_time_end = 0;
+  std::uint64_t unmatched = 0;    // used once and on no boundary: a crack
+  std::uint64_t overshared = 0;   // used three or more times
+  std::uint64_t same_orientation = 0;  // used twice with the same induced orientation
+};
+
+struct VolumeCounts {
+  std::uint64_t positive = 0, inverted = 0, zero = 0, zero_forced = 0;
+  double total = 0.0;  // signed 4-volume
+};
+
+// What the checks need to know about where the volume came from.
+struct VolumeContext {
+  std::shared_ptr<const Grid> grid;
+  std::vector<double> times;  // time of every step of the series (global step index)
+  std::size_t first_step = 0, last_step = 1;
+  double alpha = 0.0, beta = 0.0;
+};
+
+ConsistencyCheck check_facets(const SimplexMesh4& mesh, const BoundaryClassifier& classifier,
+                              FacetCounts* counts = nullptr);
+
+ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const VolumeContext& context,
+                                            VolumeCounts* counts = nullptr);
+
+// |total - expected| <= relative_tolerance * max(|expected|, domain_volume) passes.
+ConsistencyCheck check_total_volume(const SimplexMesh4& mesh, double expected,
+                                    double domain_volume, const std::string& what,
+                                    double relative_tolerance = 1e-9);
+
+// Volume of {x in [lo, hi] : alpha <= g . x + offset <= beta} in 4D, in closed form (inclusion-
+// exclusion over the box's vertices).
+double linear_slab_volume(const std::array<double, 4>& lo, const std::array<double, 4>& hi,
+                          const std::array<double, 4>& gradient, double offset, double alpha,
+                          double beta);
+// Volume of {x in [lo, hi] : g . x <= b} in 4D.
+double halfspace_box_volume(const std::array<double, 4>& lo, const std::array<double, 4>& hi,
+                            const std::array<double, 4>& gradient, double b);
+
+// The slice at step k's time against the 3D interval volume of step k from `table3` (3-cube or
+// tetrahedron interval table).
+ConsistencyCheck check_slice_at_step(const SimplexMesh4& mesh, const TimeSeries& series,
+                                     std::size_t k, const VolumeContext& context,
+                                     const IntervalTable& table3);
+
+// TetGen's self-intersection detection on a triangle surface. Points are merged by exact
+// coordinates and triangles that become degenerate (repeated or collinear points) are left out
+// and counted in `detail` (TetGen aborts on them).
+ConsistencyCheck check_surface_self_intersections(const TriMesh3& surface, const std::string& name);
+
+struct ValidateOptions {
+  bool facets = true;
+  bool orientations = true;
+  bool tetgen = true;
+  const IntervalTable* table3 = nullptr;  // slices at t1 and t2 against it, when set
+  const TimeSeries* series = nullptr;     // needed for the slice checks
+  std::optional<double> expected_volume;  // the closed form, when the field has one
+  std::string expected_volume_what;
+};
+
+struct ConsistencyReport {
+  std::vector<ConsistencyCheck> checks;
+  FacetCounts facets;
+  VolumeCounts volumes;
+  std::uint64_t simplices = 0, vertices = 0;
+  bool passed() const;
+  const ConsistencyCheck* find(const std::string& name) const;
+  std::string summary() const;  // one line per check
+};
+
+ConsistencyReport validate_interval_volume(const SimplexMesh4& mesh, const VolumeContext& context,
+                                           const ValidateOptions& options);
+
+VolumeContext volume_context(const TimeSeries& series, std::size_t first_step,
+                             std::size_t last_step, double alpha, double beta);
+
+}  // namespace tviv
