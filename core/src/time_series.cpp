@@ -24,7 +24,7 @@ std::vector<double> TimeSeries::values(std::size_t k) const {
     throw InputError(s.source, "array '" + array_name_ + "'",
                      "has " + std::to_string(v.size()) + " values but the grid has " +
                          std::to_string(expected) + " nodes");
-  check_finite(v, s.source, array_name_);
+  if (!allow_nonfinite_) check_finite(v, s.source, array_name_);
   return v;
 }
 
@@ -33,8 +33,10 @@ TimeSeries TimeSeries::slice(std::size_t first, std::size_t last) const {
     throw InputError("", "steps",
                      "step range " + std::to_string(first) + ":" + std::to_string(last) +
                          " is outside the series of " + std::to_string(steps_.size()) + " steps");
-  return TimeSeries(grid_, std::vector<TimeStep>(steps_.begin() + first, steps_.begin() + last + 1),
-                    array_name_);
+  TimeSeries part(grid_, std::vector<TimeStep>(steps_.begin() + first, steps_.begin() + last + 1),
+                  array_name_);
+  part.allow_nonfinite_ = allow_nonfinite_;
+  return part;
 }
 
 TimeSeries make_in_memory_series(Grid grid, std::vector<double> times,

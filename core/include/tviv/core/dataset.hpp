@@ -21,6 +21,7 @@ struct Dataset {
   std::vector<DataArray> cell_arrays;
   double time = 0.0;       // a time stored in the file (PLOT3D Q header, FieldData TimeValue)
   bool has_time = false;
+  std::vector<std::string> warnings;  // what a reader changed or skipped (cells dropped, split)
 
   const DataArray* find_point_array(const std::string& name) const;
 };

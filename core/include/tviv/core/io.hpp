@@ -6,6 +6,12 @@
 //   headers), .vtk (legacy: STRUCTURED_POINTS, STRUCTURED_GRID, UNSTRUCTURED_GRID; ASCII and
 //   binary), PLOT3D (grid + Q or function file; a pair is written "GRID.xyz+SOLUTION.q"), .nrrd /
 //   .nhdr (raw and gzip), .raw (dims and type given in ReadOptions).
+// PLOT3D files are recognised by .xyz .x .g .grid .bin (grid) and .q .f .fun (solution), or by
+// a "GRID+SOLUTION" spec. VTK cells: tetrahedra are read, quadratic tetrahedra are split into 8
+// linear ones at their mid-edge nodes, cells of dimension < 3 are skipped (Dataset::warnings),
+// other 3D cells are an InputError naming the type.
+// Series: .pvd, .csv (Time,FILE; a FILE path missing relative to the CSV is also looked up by
+// its file name beside the CSV), ParaView's JSON .series, or files in order.
 // Every failure throws tviv::InputError naming the file, the byte offset or line, and what was
 // expected. Writers write atomically (temporary file, then rename).
 #include <filesystem>
@@ -30,12 +36,21 @@ struct ReadOptions {
   // PLOT3D:
   std::optional<bool> plot3d_big_endian;      // unset: detect
   std::optional<bool> plot3d_record_markers;  // unset: detect
+  // Which arrays to decode: "" = all; else only the point array of this name (NAME or NAME:c),
+  // and its absence is an InputError listing the arrays the file has.
+  std::string array;
+  bool grid_only = false;         // decode the grid only (still checks that `array` exists)
+  bool allow_nonfinite = false;   // else NaN/Inf in any decoded array is an InputError
 };
 
 // Reads one file (or a PLOT3D "GRID+SOLUTION" pair) into a Dataset.
 Dataset read_dataset(const std::string& spec, const ReadOptions& options = {});
 
-// Writes by extension: .vti (regular), .vts (curvilinear), .vtu (any grid; tetrahedra).
+// Writes by extension: .vti (regular), .vts (curvilinear, or regular as points), .vtu (any grid;
+// structured grids are split into 6 tetrahedra per hexahedron along its 0-7 diagonal, which is
+// conforming since every cell uses the same pattern; cell arrays are repeated per piece).
+// Encoding: VTK XML appended raw, zlib-compressed blocks, UInt64 headers, little-endian, Float64
+// values (what VTK and ParaView write and read by default); io_vtk.hpp offers the others.
 void write_dataset(const std::filesystem::path& file, const Dataset& data);
 
 struct SeriesOptions {

@@ -31,8 +31,13 @@ class TimeSeries {
   const TimeStep& step(std::size_t k) const { return steps_.at(k); }
   double time(std::size_t k) const { return steps_.at(k).time; }
 
-  // Loads step k and checks its length against the grid and its values for NaN/Inf.
+  // Loads step k and checks its length against the grid and its values for NaN/Inf (unless
+  // allow_nonfinite()).
   std::vector<double> values(std::size_t k) const;
+
+  // Lets NaN/Inf values through values() (SeriesOptions::allow_nonfinite); off by default.
+  void set_allow_nonfinite(bool allow) { allow_nonfinite_ = allow; }
+  bool allow_nonfinite() const { return allow_nonfinite_; }
 
   // Steps first..last inclusive (0-based), as a new series sharing the grid.
   TimeSeries slice(std::size_t first, std::size_t last) const;
@@ -41,6 +46,7 @@ class TimeSeries {
   std::shared_ptr<const Grid> grid_;
   std::vector<TimeStep> steps_;
   std::string array_name_;
+  bool allow_nonfinite_ = false;
 };
 
 // A series held entirely in memory (synthetic fields, tests).
