@@ -18,10 +18,15 @@ option(TVIV_PREDICATE_STATS "Count predicate calls and filter failures (costs ti
 option(TVIV_BUILD_TESTS "Build the test suite" ON)
 option(TVIV_BUILD_BENCH "Build the benchmarks" ON)
 option(TVIV_BUILD_NOTEBOOKS "Build the C++ notebooks" ON)
+option(TVIV_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see fuzz/CMakeLists.txt)" OFF)
 set(TVIV_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the real data sets (see its README); tests skip where absent")
 
 add_compile_options(-Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports impossible std::string overlaps at -O2 (GCC bug 105329): noise, not a finding.
+  add_compile_options(-Wno-restrict)
+endif()
 if(TVIV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -53,4 +58,7 @@ if(TVIV_BUILD_BENCH)
 endif()
 if(TVIV_BUILD_NOTEBOOKS)
   add_subdirectory(notebooks_cpp)
+endif()
+if(TVIV_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -8,6 +8,7 @@
 
 #include "cli.hpp"
 #include "tviv/core/error.hpp"
+#include "tviv/core/interrupt_cleanup.hpp"
 
 namespace tviv::cli {
 // One line per command; each is defined in cmd_<name>.cpp.
@@ -15,9 +16,13 @@ void register_info(CLI::App& app, Context& ctx);
 void register_convert(CLI::App& app, Context& ctx);
 void register_synth(CLI::App& app, Context& ctx);
 void register_demo(CLI::App& app, Context& ctx);
+void register_render(CLI::App& app, Context& ctx);
+void register_extract(CLI::App& app, Context& ctx);
+void register_validate(CLI::App& app, Context& ctx);
 }  // namespace tviv::cli
 
 int main(int argc, char** argv) {
+  tviv::install_interrupt_cleanup();  // Ctrl-C mid-write leaves no temporary behind
   using namespace tviv::cli;
   CLI::App app{"tviv: time-varying interval volumes (compute, project, render, validate)"};
   app.require_subcommand(1);
@@ -27,6 +32,9 @@ int main(int argc, char** argv) {
   register_convert(app, ctx);
   register_synth(app, ctx);
   register_demo(app, ctx);
+  register_render(app, ctx);
+  register_extract(app, ctx);
+  register_validate(app, ctx);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
