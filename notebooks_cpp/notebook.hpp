@@ -3,6 +3,7 @@
 // Markdown report (tables, PNG figures from the renderer, plots through gnuplot) into
 // OUT/NN_name/report.md. Numbers in a report come from the run that wrote it; the report states
 // the machine and the commit.
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -147,13 +148,18 @@ class Report {
         d << "\n";
       }
     }
+    // gnuplot strings in double quotes; labels may contain apostrophes but not double quotes.
+    auto q = [](std::string text) {
+      std::replace(text.begin(), text.end(), '"', '\'');
+      return "\"" + text + "\"";
+    };
     std::ostringstream gp;
-    gp << "set terminal pngcairo size 800,500 noenhanced; set output '" << (dir_ / (name + ".png")).string()
-       << "'; set title '" << title << "'; set xlabel '" << xlabel << "'; set ylabel '" << ylabel
-       << "'; set grid; set key outside right;" << (logx ? " set logscale x;" : "") << " plot ";
+    gp << "set terminal pngcairo size 800,500 noenhanced; set output " << q((dir_ / (name + ".png")).string())
+       << "; set title " << q(title) << "; set xlabel " << q(xlabel) << "; set ylabel " << q(ylabel)
+       << "; set grid; set key below;" << (logx ? " set logscale x;" : "") << " plot ";
     for (std::size_t s = 0; s < series_names.size(); ++s)
-      gp << (s ? ", " : "") << "'" << data_file.string() << "' using 1:" << s + 2
-         << " with linespoints title '" << series_names[s] << "'";
+      gp << (s ? ", " : "") << q(data_file.string()) << " using 1:" << s + 2
+         << " with linespoints title " << q(series_names[s]);
     const fs::path script = dir_ / (name + ".gp");
     std::ofstream(script) << gp.str() << "\n";
     const int rc = std::system(("gnuplot '" + script.string() + "' 2>/dev/null").c_str());
