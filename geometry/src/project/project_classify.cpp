@@ -125,20 +125,26 @@ void construct_double(const Projected5& in, const double* w, SimplexProjection& 
   out.t_mid = 0.5 * (t_pos + t_neg);
 }
 
+void construct_exact(const Projected5& in, SimplexProjection& out);
+
 template <class Kernel>
 void construct(const Projected5& in, SimplexProjection& out) {
   double w[5];
+  bool usable = true;
   for (int i = 0; i < 5; ++i) {
     const auto& o = kOthers[static_cast<std::size_t>(i)];
     w[i] = out.sign[i] == 0 ? 0.0
                             : std::abs(orient_value(in.u[o[0]], in.u[o[1]], in.u[o[2]], in.u[o[3]]));
+    // A weight whose exact sign is nonzero but whose double value underflowed to zero (or
+    // overflowed) cannot be used; the exact construction takes over for this simplex.
+    usable = usable && std::isfinite(w[i]) && (out.sign[i] == 0 || w[i] > 0);
   }
+  if (!usable && !std::is_same_v<Kernel, NaiveDoubleKernel>) return construct_exact(in, out);
   construct_double(in, w, out);
 }
 
 // Exact constructions: lambda, R, s+, s-, t+, t- in exact arithmetic, rounded once.
-template <>
-void construct<ExactConstructionsKernel>(const Projected5& in, SimplexProjection& out) {
+void construct_exact(const Projected5& in, SimplexProjection& out) {
   using FT = Epeck::FT;
   std::array<std::array<FT, 3>, 5> u;
   for (int k = 0; k < 5; ++k)
@@ -177,6 +183,11 @@ void construct<ExactConstructionsKernel>(const Projected5& in, SimplexProjection
   const FT t_neg = mean(sd.neg, sd.nneg, [&](int k) { return FT(in.t[k]); });
   out.dt = CGAL::to_double(FT(s_pos - s_neg).exact());
   out.t_mid = CGAL::to_double(FT((t_pos + t_neg) / 2).exact());
+}
+
+template <>
+void construct<ExactConstructionsKernel>(const Projected5& in, SimplexProjection& out) {
+  construct_exact(in, out);
 }
 
 // Full classification: five orientations.

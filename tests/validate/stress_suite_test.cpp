@@ -1,0 +1,79 @@
+// The degeneracy stress suite: every family passes every validator, with no NaN or infinity,
+// the structural shortcut agreeing with the predicates on every simplex, and the filtered
+// classifier agreeing with exact constructions.
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "tviv/validate/stress.hpp"
+
+namespace tviv {
+namespace {
+
+class StressFamily : public ::testing::TestWithParam<std::size_t> {
+ public:
+  static const std::vector<StressCase>& cases() {
+    static const std::vector<StressCase> c = make_stress_cases(1, 1);
+    return c;
+  }
+};
+
+TEST_P(StressFamily, PassesEveryValidator) {
+  const StressCase& c = cases()[GetParam()];
+  SCOPED_TRACE(c.family);
+  const StressResult r = run_stress_case(c);
+  std::cout << c.family << ": " << r.simplices << " simplices -> " << r.tets << " tets; classes";
+  for (int k = 0; k < kProjectionClassCount; ++k)
+    std::cout << " " << projection_class_name(static_cast<ProjectionClass>(k)) << ":"
+              << r.class_count[k];
+  std::cout << "; shortcut decided " << r.shortcut_decided << "; naive differs on "
+            << r.naive_differences << "; max dt error " << r.max_dt_error << "\n";
+  EXPECT_EQ(r.shortcut_differences, 0u);
+  EXPECT_EQ(r.exact_differences, 0u);
+  for (const auto& rep : r.reports) {
+    EXPECT_TRUE(rep.passed) << rep.check << ": " << rep.failures << " failures; worst "
+                            << rep.worst_detail;
+    EXPECT_GT(rep.checked, 0u) << rep.check;
+  }
+  if (!c.constant_cells.empty()) EXPECT_TRUE(r.table1_fails_constant);
+  EXPECT_TRUE(r.passed);
+}
+
+INSTANTIATE_TEST_SUITE_P(All, StressFamily,
+                         ::testing::Range<std::size_t>(0, StressFamily::cases().size()),
+                         [](const ::testing::TestParamInfo<std::size_t>& info) {
+                           std::string n = StressFamily::cases()[info.param].family;
+                           for (char& ch : n)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return n;
+                         });
+
+// What the families are for: the degenerate classes occur where they should.
+TEST(StressFamilies, ExerciseTheClassesTheyTarget) {
+  auto find = [](const std::string& name) {
+    for (const auto& c : StressFamily::cases())
+      if (c.family == name) return run_stress_case(c);
+    ADD_FAILURE() << name;
+    return StressResult{};
+  };
+  const StressResult classes = find("classes");
+  for (int k = 0; k < kProjectionClassCount; ++k) EXPECT_EQ(classes.class_count[k], 1u) << k;
+  // Kuhn simplices along t: each has exactly one time step, so one coincident pair: class 5,
+  // every one decided by the shortcut.
+  const StressResult plate = find("plate");
+  EXPECT_EQ(plate.class_count[static_cast<int>(ProjectionClass::c5)], plate.simplices);
+  EXPECT_EQ(plate.shortcut_decided, plate.simplices);
+  // The lattice has every degenerate class and flat simplices; the naive classifier is exact
+  // on small integers but not on decimal lattices.
+  const StressResult lattice = find("lattice");
+  for (int k = 0; k < kProjectionClassCount; ++k) EXPECT_GT(lattice.class_count[k], 0u) << k;
+  EXPECT_GT(find("lattice-decimal").naive_differences, 0u);
+  // 1-ulp perturbation: the keys still name coincident nodes but the coordinates differ; the
+  // shortcut must decline, and the predicates see slivers instead of class 5.
+  const StressResult ulp = find("plate-1ulp");
+  EXPECT_LT(ulp.shortcut_decided, ulp.simplices);
+  EXPECT_LT(ulp.class_count[static_cast<int>(ProjectionClass::c5)], ulp.simplices);
+}
+
+}  // namespace
+}  // namespace tviv

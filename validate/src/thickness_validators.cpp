@@ -1,0 +1,525 @@
+// Thickness validators (see thickness.hpp).
+//
+// Rounding model behind every bound: each coordinate the pipeline handles (the input, the
+// projected points, the constructed R) may be off by a few units of rounding relative to its
+// magnitude plus the simplex's extent, eps * (|x| + extent). To first order, a perturbation
+// delta of vertex i changes a determinant by grad_i . delta, and a barycentric coordinate by
+// |delta| * (face area) / (3 volume). The bounds are C * eps * (sum of these sensitivities) with
+// C = 64: the computations chain fewer than ~30 rounded operations, so 64 covers them with
+// margin, while any real error (a missing tetrahedron, a wrong dt, Table 1) is of the order of
+// the quantity itself, far above the bound for any simplex not degenerate to rounding.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <unordered_map>
+
+#include "tviv/validate/thickness.hpp"
+
+namespace tviv {
+namespace {
+
+using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
+using P3 = std::array<double, 3>;
+using P4 = std::array<double, 4>;
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr double kSafety = 64.0;
+
+double det3(const double m[3][3]) {
+  return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+         m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+         m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+}
+
+// 4x4 determinant and its cofactor matrix (cof[r][c] = d det / d m[r][c]).
+double det4_with_cofactors(const double m[4][4], double cof[4][4]) {
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) {
+      double a[3][3];
+      for (int rr = 0, i = 0; rr < 4; ++rr) {
+        if (rr == r) continue;
+        for (int cc = 0, j = 0; cc < 4; ++cc)
+          if (cc != c) a[i][j++] = m[rr][cc];
+        ++i;
+      }
+      cof[r][c] = ((r + c) % 2 ? -1.0 : 1.0) * det3(a);
+    }
+  double d = 0;
+  for (int c = 0; c < 4; ++c) d += m[0][c] * cof[0][c];
+  return d;
+}
+
+double simplex_magnitude(const SimplexMesh4& mesh, std::uint32_t s) {
+  double mag = 0;
+  if (s >= mesh.simplices.size()) return INFINITY;
+  for (auto v : mesh.simplices[s])
+    for (double c : mesh.points[v]) mag = std::max(mag, std::abs(c));
+  return mag;
+}
+
+double signed_volume3(const P3& a, const P3& b, const P3& c, const P3& d) {
+  const double m[3][3] = {{b[0] - a[0], b[1] - a[1], b[2] - a[2]},
+                          {c[0] - a[0], c[1] - a[1], c[2] - a[2]},
+                          {d[0] - a[0], d[1] - a[1], d[2] - a[2]}};
+  return det3(m) / 6.0;
+}
+
+void note(ThicknessReport& r, std::uint64_t index, double error, double bound, double expected,
+          const std::string& detail_if_worst) {
+  ++r.checked;
+  const double ratio = std::isnan(error) || std::isnan(bound) ? INFINITY
+                       : bound > 0                          ? error / bound
+                                                            : (error > 0 ? INFINITY : 0.0);
+  if (!(ratio <= 1.0)) ++r.failures;  // NaN counts as a failure
+  if (expected != 0 && std::isfinite(error))
+    r.max_relative_error = std::max(r.max_relative_error, error / std::abs(expected));
+  if (ratio > r.worst_ratio || (std::isnan(ratio) && !std::isnan(r.worst_ratio))) {
+    r.worst_ratio = ratio;
+    r.worst_error = error;
+    r.worst_index = index;
+    r.worst_detail = detail_if_worst;
+  }
+}
+
+void finish(ThicknessReport& r) { r.passed = r.failures == 0; }
+
+// A tetrahedron of the output, ready for point location and interpolation.
+struct TetGeom {
+  std::array<P3, 4> p;
+  std::array<double, 4> dt;
+  double volume = 0;       // signed
+  double sensitivity = 0;  // bound on |d interpolated dt| per unit of relative rounding
+};
+
+// `source_magnitude`: the largest coordinate of the tet's source 4-simplex; dt at R is a
+// difference of means of such coordinates, so it carries an absolute rounding error of that size.
+TetGeom tet_geom(const ThickTetMesh& m, std::size_t k, double source_magnitude) {
+  TetGeom g;
+  double mag = 0, longest = 0, dtmax = 0;
+  for (int j = 0; j < 4; ++j) {
+    g.p[j] = m.points[m.tets[k][j]];
+    g.dt[j] = m.dt[m.tets[k][j]];
+    dtmax = std::max(dtmax, std::abs(g.dt[j]));
+    for (double c : g.p[j]) mag = std::max(mag, std::abs(c));
+  }
+  for (int a = 0; a < 4; ++a)
+    for (int b = a + 1; b < 4; ++b) {
+      double l2 = 0;
+      for (int c = 0; c < 3; ++c) l2 += (g.p[a][c] - g.p[b][c]) * (g.p[a][c] - g.p[b][c]);
+      longest = std::max(longest, std::sqrt(l2));
+    }
+  g.volume = signed_volume3(g.p[0], g.p[1], g.p[2], g.p[3]);
+  // A point moved by eps (mag + longest) changes a barycentric coordinate by at most that times
+  // (largest face area <= longest^2 / 2) / (3 |volume|).
+  g.sensitivity = g.volume != 0 ? dtmax * (mag + longest) * longest * longest / (6 * std::abs(g.volume))
+                                : INFINITY;
+  g.sensitivity += source_magnitude;
+  return g;
+}
+
+// Interpolated dt of `g` at q when q lies in the closed tetrahedron (exact orientation tests
+// against the tet's own orientation); false outside.
+bool interpolate(const TetGeom& g, const P3& q, double& value) {
+  const Epick::Point_3 a(g.p[0][0], g.p[0][1], g.p[0][2]), b(g.p[1][0], g.p[1][1], g.p[1][2]),
+      c(g.p[2][0], g.p[2][1], g.p[2][2]), d(g.p[3][0], g.p[3][1], g.p[3][2]),
+      x(q[0], q[1], q[2]);
+  const auto o = CGAL::orientation(a, b, c, d);
+  if (o == CGAL::ZERO) return false;
+  const std::array<CGAL::Orientation, 4> s{CGAL::orientation(x, b, c, d), CGAL::orientation(a, x, c, d),
+                                           CGAL::orientation(a, b, x, d), CGAL::orientation(a, b, c, x)};
+  for (auto si : s)
+    if (si == -o) return false;
+  const double w[4] = {signed_volume3(q, g.p[1], g.p[2], g.p[3]),
+                       signed_volume3(g.p[0], q, g.p[2], g.p[3]),
+                       signed_volume3(g.p[0], g.p[1], q, g.p[3]),
+                       signed_volume3(g.p[0], g.p[1], g.p[2], q)};
+  value = (w[0] * g.dt[0] + w[1] * g.dt[1] + w[2] * g.dt[2] + w[3] * g.dt[3]) / g.volume;
+  return true;
+}
+
+// A random point of the tetrahedron (uniform), from sorted uniforms.
+P3 random_point(const TetGeom& g, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double e[3] = {u(rng), u(rng), u(rng)};
+  std::sort(e, e + 3);
+  const double w[4] = {e[0], e[1] - e[0], e[2] - e[1], 1.0 - e[2]};
+  P3 q{0, 0, 0};
+  for (int j = 0; j < 4; ++j)
+    for (int c = 0; c < 3; ++c) q[c] += w[j] * g.p[j][c];
+  return q;
+}
+
+// Index of a tet chosen with probability proportional to |volume|.
+class VolumeSampler {
+ public:
+  explicit VolumeSampler(const std::vector<double>& volumes) {
+    cumulative_.reserve(volumes.size());
+    double sum = 0;
+    for (double v : volumes) cumulative_.push_back(sum += std::abs(v));
+  }
+  bool empty() const { return cumulative_.empty() || !(cumulative_.back() > 0); }
+  std::size_t operator()(std::mt19937_64& rng) const {
+    std::uniform_real_distribution<double> u(0.0, cumulative_.back());
+    const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), u(rng));
+    return std::min<std::size_t>(static_cast<std::size_t>(it - cumulative_.begin()),
+                                 cumulative_.size() - 1);
+  }
+
+ private:
+  std::vector<double> cumulative_;
+};
+
+// Uniform bins over sample points, to find the samples inside a box.
+class SampleBins {
+ public:
+  explicit SampleBins(const std::vector<P3>& pts) : pts_(pts) {
+    lo_ = hi_ = pts.empty() ? P3{0, 0, 0} : pts[0];
+    for (const auto& p : pts)
+      for (int c = 0; c < 3; ++c) lo_[c] = std::min(lo_[c], p[c]), hi_[c] = std::max(hi_[c], p[c]);
+    n_ = std::max(1, static_cast<int>(std::cbrt(static_cast<double>(pts.size()) / 2.0)));
+    bins_.resize(static_cast<std::size_t>(n_) * n_ * n_);
+    for (std::size_t i = 0; i < pts.size(); ++i) bins_[bin_of(pts[i])].push_back(i);
+  }
+  template <class F>
+  void for_each_in_box(const P3& lo, const P3& hi, F&& f) const {
+    std::array<int, 3> a, b;
+    for (int c = 0; c < 3; ++c) {
+      if (hi[c] < lo_[c] || lo[c] > hi_[c]) return;
+      a[c] = cell(lo[c], c);
+      b[c] = cell(hi[c], c);
+    }
+    for (int z = a[2]; z <= b[2]; ++z)
+      for (int y = a[1]; y <= b[1]; ++y)
+        for (int x = a[0]; x <= b[0]; ++x)
+          for (std::size_t i : bins_[static_cast<std::size_t>(x + n_ * (y + n_ * z))]) {
+            const P3& p = pts_[i];
+            if (p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1] &&
+                p[2] >= lo[2] && p[2] <= hi[2])
+              f(i);
+          }
+  }
+
+ private:
+  int cell(double v, int c) const {
+    const double w = hi_[c] - lo_[c];
+    if (!(w > 0)) return 0;
+    const int k = static_cast<int>((v - lo_[c]) / w * n_);
+    return std::clamp(k, 0, n_ - 1);
+  }
+  std::size_t bin_of(const P3& p) const {
+    return static_cast<std::size_t>(cell(p[0], 0) + n_ * (cell(p[1], 1) + n_ * cell(p[2], 2)));
+  }
+  const std::vector<P3>& pts_;
+  P3 lo_, hi_;
+  int n_ = 1;
+  std::vector<std::vector<std::size_t>> bins_;
+};
+
+std::string point_text(const P3& p) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "(" << p[0] << ", " << p[1] << ", " << p[2] << ")";
+  return os.str();
+}
+
+}  // namespace
+
+ThicknessReport check_simplex_volumes(const SimplexMesh4& mesh, const ThickTetMesh& tets,
+                                      const ProjectionFrame& frame) {
+  ThicknessReport r;
+  r.check = "simplex-volume";
+  const std::size_t ns = mesh.simplices.size();
+  std::vector<double> integral(ns, 0.0), slack(ns, 0.0);
+  std::vector<std::uint32_t> count(ns, 0);
+  for (std::size_t k = 0; k < tets.tets.size(); ++k) {
+    const std::uint32_t s = tets.tet_source[k];
+    if (s >= ns) {
+      ++r.failures;
+      r.worst_detail = "tet " + std::to_string(k) + " names simplex " + std::to_string(s);
+      continue;
+    }
+    const auto& t = tets.tets[k];
+    const double v = signed_volume3(tets.points[t[0]], tets.points[t[1]], tets.points[t[2]],
+                                    tets.points[t[3]]);
+    const double mean = (tets.dt[t[0]] + tets.dt[t[1]] + tets.dt[t[2]] + tets.dt[t[3]]) / 4.0;
+    integral[s] += v * mean;
+    slack[s] += std::abs(v * mean);
+    ++count[s];
+  }
+  for (std::size_t s = 0; s < ns; ++s) {
+    P4 p[5];
+    for (int k = 0; k < 5; ++k) p[k] = mesh.points[mesh.simplices[s][k]];
+    double m[4][4], cof[4][4];
+    P4 extent{0, 0, 0, 0};
+    for (int row = 0; row < 4; ++row)
+      for (int c = 0; c < 4; ++c) {
+        m[row][c] = p[row + 1][c] - p[0][c];
+        extent[c] = std::max(extent[c], std::abs(m[row][c]));
+      }
+    const double volume = det4_with_cofactors(m, cof) / 24.0;
+    // First-order sensitivity of the determinant to each vertex (vertex 0: minus the sum).
+    double bound = 0;
+    const double ext_norm = std::sqrt(extent[0] * extent[0] + extent[1] * extent[1] +
+                                      extent[2] * extent[2] + extent[3] * extent[3]);
+    for (int i = 0; i < 5; ++i) {
+      double g[4];
+      for (int c = 0; c < 4; ++c) {
+        g[c] = 0;
+        if (i == 0)
+          for (int row = 0; row < 4; ++row) g[c] -= cof[row][c];
+        else
+          g[c] = cof[i - 1][c];
+      }
+      if (frame.axis >= 0) {  // coordinates are not mixed: per-axis rounding
+        for (int c = 0; c < 4; ++c) bound += std::abs(g[c]) * (std::abs(p[i][c]) + extent[c]);
+      } else {  // a rotated frame mixes all coordinates into each projected one
+        double norm = 0, gn = 0;
+        for (int c = 0; c < 4; ++c) norm += p[i][c] * p[i][c], gn += g[c] * g[c];
+        bound += std::sqrt(gn) * (std::sqrt(norm) + ext_norm);
+      }
+    }
+    bound = kSafety * kEps * (bound / 24.0 + slack[s]);
+    const double error = std::abs(integral[s] - volume);
+    std::string detail;
+    if (error > r.worst_ratio * bound) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "simplex " << s << " (class " << (count[s] ? std::to_string(count[s]) + " tets" : "no tets")
+         << "): sum of volume x mean dt = " << integral[s] << ", 4-volume = " << volume
+         << ", bound " << bound;
+      detail = os.str();
+    }
+    note(r, s, error, bound, volume, detail);
+  }
+  finish(r);
+  return r;
+}
+
+ThicknessReport check_fibre_identity(const SimplexMesh4& mesh, const ThickTetMesh& tets,
+                                     const ProjectionFrame& frame, int samples,
+                                     std::uint64_t seed) {
+  ThicknessReport r;
+  r.check = "fibre";
+  std::vector<TetGeom> geom(tets.tets.size());
+  std::vector<double> volumes(tets.tets.size());
+  for (std::size_t k = 0; k < tets.tets.size(); ++k) {
+    geom[k] = tet_geom(tets, k, simplex_magnitude(mesh, tets.tet_source[k]));
+    volumes[k] = geom[k].volume;
+  }
+  const VolumeSampler sampler(volumes);
+  if (sampler.empty() || samples <= 0) {
+    finish(r);
+    return r;
+  }
+  std::mt19937_64 rng(seed);
+  std::vector<P3> pts(static_cast<std::size_t>(samples));
+  for (auto& q : pts) q = random_point(geom[sampler(rng)], rng);
+  std::vector<double> summed(pts.size(), 0.0), clipped(pts.size(), 0.0), bound(pts.size(), 0.0);
+  const SampleBins bins(pts);
+
+  // The summed interpolated dt of every tetrahedron containing each sample.
+  for (const TetGeom& g : geom) {
+    P3 lo = g.p[0], hi = g.p[0];
+    for (const auto& p : g.p)
+      for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
+    bins.for_each_in_box(lo, hi, [&](std::size_t i) {
+      double v;
+      if (interpolate(g, pts[i], v)) {
+        summed[i] += v;
+        bound[i] += g.sensitivity + std::abs(v);
+      }
+    });
+  }
+  // Independently: the line x(l) = sum_j q_j b_j + l d clipped against each 4-simplex, by its
+  // 4D barycentric coordinates beta_i(l) = a_i + l c_i >= 0.
+  for (std::size_t s = 0; s < mesh.simplices.size(); ++s) {
+    P4 v[5];
+    P3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+    double mag = 0, longest = 0;
+    for (int k = 0; k < 5; ++k) {
+      v[k] = mesh.points[mesh.simplices[s][k]];
+      const P3 u = frame.project(v[k]);
+      for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], u[c]), hi[c] = std::max(hi[c], u[c]);
+      for (double c : v[k]) mag = std::max(mag, std::abs(c));
+    }
+    for (int a = 0; a < 5; ++a)
+      for (int b = a + 1; b < 5; ++b) {
+        double l2 = 0;
+        for (int c = 0; c < 4; ++c) l2 += (v[a][c] - v[b][c]) * (v[a][c] - v[b][c]);
+        longest = std::max(longest, std::sqrt(l2));
+      }
+    // Only culling: widen the box so that rounding in the projection cannot drop a sample.
+    for (int c = 0; c < 3; ++c) {
+      const double pad = 1e-9 * (hi[c] - lo[c]) + 8 * kEps * (std::abs(lo[c]) + std::abs(hi[c]));
+      lo[c] -= pad;
+      hi[c] += pad;
+    }
+    double m[4][4], cof[4][4];
+    for (int row = 0; row < 4; ++row)
+      for (int c = 0; c < 4; ++c) m[row][c] = v[row + 1][c] - v[0][c];
+    const double det = det4_with_cofactors(m, cof);
+    bool any = false;
+    bins.for_each_in_box(lo, hi, [&](std::size_t i) {
+      any = true;
+      if (det == 0) return;
+      P4 x0;
+      for (int c = 0; c < 4; ++c)
+        x0[c] = pts[i][0] * frame.basis[0][c] + pts[i][1] * frame.basis[1][c] +
+                pts[i][2] * frame.basis[2][c] - v[0][c];
+      // Solve m^T beta' = x0 and m^T gamma' = d with the adjugate: beta'_r = sum_c cof[r][c] x_c / det.
+      double a[5], cc[5];
+      double sa = 0, sc = 0;
+      for (int row = 0; row < 4; ++row) {
+        double ax = 0, dx = 0;
+        for (int c = 0; c < 4; ++c) ax += cof[row][c] * x0[c], dx += cof[row][c] * frame.direction[c];
+        a[row + 1] = ax / det;
+        cc[row + 1] = dx / det;
+        sa += a[row + 1];
+        sc += cc[row + 1];
+      }
+      a[0] = 1.0 - sa;
+      cc[0] = -sc;
+      double lmin = -INFINITY, lmax = INFINITY;
+      for (int k = 0; k < 5; ++k) {
+        if (cc[k] > 0)
+          lmin = std::max(lmin, -a[k] / cc[k]);
+        else if (cc[k] < 0)
+          lmax = std::min(lmax, -a[k] / cc[k]);
+        else if (a[k] < 0)
+          lmax = -INFINITY;
+      }
+      // Relative error of the solve ~ eps * condition (longest^4 / |det|) over a length <= longest.
+      const double cond = longest * longest * longest * (mag + longest) / std::abs(det);
+      const double slack = longest * cond;
+      // A 4-simplex of volume below rounding cannot be clipped; its fibres are of rounding
+      // length except over a shadow of rounding thickness, which random samples miss.
+      if (!std::isfinite(slack)) return;
+      if (!(lmax > lmin - kSafety * kEps * slack)) return;  // misses, even allowing for rounding
+      const double length = lmax > lmin ? lmax - lmin : 0.0;
+      clipped[i] += det > 0 ? length : -length;
+      bound[i] += slack;
+    });
+    (void)any;
+  }
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double error = std::abs(summed[i] - clipped[i]);
+    const double b = kSafety * kEps * bound[i];
+    if (!std::isfinite(b) && std::isfinite(error)) {  // a sliver below rounding: not checkable
+      ++r.skipped;
+      continue;
+    }
+    std::string detail;
+    if (error > r.worst_ratio * b) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "sample " << i << " at " << point_text(pts[i]) << ": summed dt " << summed[i]
+         << ", clipped fibre " << clipped[i] << ", bound " << b;
+      detail = os.str();
+    }
+    note(r, i, error, b, clipped[i], detail);
+  }
+  finish(r);
+  return r;
+}
+
+ThicknessReport check_constant_thickness(const SimplexMesh4& mesh, const ThickTetMesh& tets,
+                                         std::span<const ConstantCell> cells,
+                                         int samples_per_cell, std::uint64_t seed) {
+  ThicknessReport r;
+  r.check = "constant-thickness";
+  std::unordered_map<std::uint64_t, std::size_t> index;
+  for (std::size_t c = 0; c < cells.size(); ++c) index.emplace(cells[c].cell, c);
+  std::vector<std::vector<std::size_t>> members(cells.size());
+  for (std::size_t k = 0; k < tets.tets.size(); ++k) {
+    const std::uint32_t s = tets.tet_source[k];
+    if (s >= mesh.simplex_cell.size()) continue;
+    const auto it = index.find(mesh.simplex_cell[s]);
+    if (it != index.end()) members[it->second].push_back(k);
+  }
+  std::mt19937_64 rng(seed);
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    std::vector<TetGeom> geom;
+    std::vector<double> volumes;
+    for (std::size_t k : members[c]) {
+      geom.push_back(tet_geom(tets, k, simplex_magnitude(mesh, tets.tet_source[k])));
+      volumes.push_back(geom.back().volume);
+    }
+    const VolumeSampler sampler(volumes);
+    if (sampler.empty()) {  // a collapsed cell: its shadow has no volume to sample
+      ++r.skipped;
+      continue;
+    }
+    const double expected = cells[c].thickness;
+    double worst_error = 0, worst_bound = 1, worst_sum = expected, worst = -1;
+    P3 worst_point{};
+    for (int n = 0; n < samples_per_cell; ++n) {
+      const P3 q = random_point(geom[sampler(rng)], rng);
+      double sum = 0, sens = 0;
+      for (const TetGeom& g : geom) {
+        double v;
+        if (interpolate(g, q, v)) sum += v, sens += g.sensitivity + std::abs(v);
+      }
+      // 1e-12 relative is the stated target for the constant plate; the rounding term only
+      // grows for thin tetrahedra, whose barycentric coordinates are ill-conditioned.
+      const double b = 1e-12 * std::abs(expected) + kSafety * kEps * sens;
+      const double error = std::abs(sum - expected);
+      if (!std::isfinite(b) && std::isfinite(error)) continue;  // on a sliver below rounding
+      const double ratio = std::isnan(error) ? INFINITY : error / b;
+      if (ratio > worst) {
+        worst = ratio;
+        worst_error = error;
+        worst_bound = b;
+        worst_sum = sum;
+        worst_point = q;
+      }
+    }
+    if (worst < 0) {  // every sample fell on an uncheckable sliver
+      ++r.skipped;
+      continue;
+    }
+    std::string detail;
+    if (!(worst_error <= r.worst_ratio * worst_bound)) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "cell " << cells[c].cell << " at " << point_text(worst_point) << ": summed dt "
+         << worst_sum << ", expected " << expected << " (" << members[c].size() << " tets)";
+      detail = os.str();
+    }
+    note(r, cells[c].cell, worst_error, worst_bound, expected, detail);
+  }
+  finish(r);
+  return r;
+}
+
+ThicknessReport check_finite(const ThickTetMesh& tets) {
+  ThicknessReport r;
+  r.check = "finite";
+  const std::size_t n = tets.points.size();
+  auto fail = [&](std::uint64_t i, const std::string& what) {
+    if (r.failures++ == 0) {
+      r.worst_index = i;
+      r.worst_detail = what;
+      r.worst_ratio = INFINITY;
+    }
+  };
+  if (tets.t.size() != n || tets.dt.size() != n) fail(0, "t or dt has the wrong length");
+  for (std::size_t i = 0; i < n; ++i) {
+    ++r.checked;
+    for (double c : tets.points[i])
+      if (!std::isfinite(c)) fail(i, "point " + std::to_string(i) + " has a non-finite coordinate");
+    if (i < tets.t.size() && !std::isfinite(tets.t[i])) fail(i, "t of point " + std::to_string(i));
+    if (i < tets.dt.size() && !std::isfinite(tets.dt[i])) fail(i, "dt of point " + std::to_string(i));
+  }
+  for (std::size_t k = 0; k < tets.tets.size(); ++k)
+    for (auto v : tets.tets[k])
+      if (v >= n) fail(k, "tet " + std::to_string(k) + " index out of range");
+  if (tets.tet_class.size() != tets.tets.size() || tets.tet_source.size() != tets.tets.size())
+    fail(0, "tet_class or tet_source has the wrong length");
+  finish(r);
+  return r;
+}
+
+}  // namespace tviv
