@@ -24,6 +24,13 @@ void add_series_options(CLI::App* sub, SeriesArgs& args, bool data_required) {
   sub->add_option("--scale-steps", args.scale_steps,
                   "make a steady --data field time-varying: N steps with f_k = f (1 + scale k)");
   sub->add_option("--scale", args.scale, "the scale of --scale-steps");
+  sub->add_option("--resample-tetgen", args.resample_tetgen,
+                  "sample a regular-grid series at the nodes of a TetGen mesh of this shape "
+                  "(box or sphere) filling its box")
+      ->check(CLI::IsMember({"box", "sphere"}));
+  sub->add_option("--resample-max-volume", args.resample_max_volume,
+                  "TetGen volume bound for --resample-tetgen (unit shape scale)")
+      ->check(CLI::PositiveNumber);
 }
 
 TimeSeries open_series_arg(const SeriesArgs& args) {
@@ -44,6 +51,8 @@ TimeSeries open_series_arg(const SeriesArgs& args) {
     series = open_series(args.data, options, args.times);
     if (args.scale_steps > 0) series = scaled_in_time(series, args.scale_steps, args.scale);
   }
+  if (!args.resample_tetgen.empty())
+    series = sample_on_tetgen_mesh(series, args.resample_tetgen, args.resample_max_volume);
   if (args.steps.empty()) return series;
   const auto colon = args.steps.find(':');
   try {

@@ -22,6 +22,8 @@ struct SeriesArgs {
   std::vector<std::string> variables_as_steps;  // arrays of one file taken as steps 0, 1, ...
   int scale_steps = 0;                           // f_k = f * (1 + scale * k), k < scale_steps
   double scale = 0.0;
+  std::string resample_tetgen;       // "box" or "sphere": sample a regular series on a TetGen mesh
+  double resample_max_volume = 0.0005;
 };
 
 // Adds --data, --array, --steps, --times, --allow-nonfinite, --synth-steps, --synth-dims,

@@ -20,4 +20,14 @@ TimeSeries scaled_in_time(const TimeSeries& steady, int steps, double scale,
 // "two of its solution variables"), each taken from the same steady series' file by name.
 TimeSeries variables_as_steps(const std::string& spec, const std::vector<std::string>& arrays);
 
+// A regular-grid series sampled at the nodes of a TetGen mesh of `shape` ("box" or "sphere", see
+// synthetic.hpp) scaled to fill the grid's bounding box (the sphere inscribed in it), with at most
+// `max_volume` per tetrahedron in the unit shape's scale. Values are trilinear interpolation of
+// each step, computed on load. This is the "TetGen-meshed shape carrying real values".
+TimeSeries sample_on_tetgen_mesh(const TimeSeries& regular, const std::string& shape,
+                                 double max_volume);
+
+// Trilinear interpolation of `values` on `grid` at `p` (clamped to the grid's box).
+double sample_trilinear(const RegularGrid& grid, const std::vector<double>& values, const Vec3& p);
+
 }  // namespace tviv
