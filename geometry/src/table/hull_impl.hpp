@@ -64,7 +64,8 @@ void hull_facets_with(int dim, const std::vector<int>& coords, int count,
     simplex[dim] = points[inner];
     const auto o = orient(simplex.begin(), simplex.end());
     if (o == CGAL::ZERO) throw std::logic_error("tviv tables: hull facet through its own inner point");
-    if (o == CGAL::NEGATIVE) std::swap(idx[0], idx[1]);
+    // (A 1D hull's facets are single points: nothing to orient.)
+    if (o == CGAL::NEGATIVE && dim >= 2) std::swap(idx[0], idx[1]);
     out.insert(out.end(), idx.begin(), idx.end());
   }
 }

@@ -21,7 +21,8 @@
 //
 // Orientation:
 //   isosurface simplex (p0..p_{D-1}) in R^D: det(p1 - p0, ..., p_{D-1} - p0, x - p0) > 0 for x
-//     on the + side (f >= isovalue), positions at edge midpoints;
+//     on the + side (f >= isovalue), positions at edge midpoints (D = 1: single points, which
+//     carry no orientation);
 //   interval simplex (p0..pD) in R^D: det(p1 - p0, ..., pD - p0) > 0 at midpoint positions. Where
 //     that determinant is 0 (a simplex that is vertical in Q x [0,1]: it holds the alpha and beta
 //     iso-vertices of one edge, which share the midpoint), the orientation is the one induced by
