@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "tviv/core/error.hpp"
 #include "tviv/core/io.hpp"
 #include "tviv/core/synthetic.hpp"
 
