@@ -1,0 +1,438 @@
+// .xit read/write (see table_xit.hpp). A small XML reader suffices: the format is flat elements
+// holding whitespace-separated numbers.
+#include "tviv/geometry/table_xit.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <memory>
+#include <ostream>
+#include <sstream>
+
+#include "tviv/core/error.hpp"
+#include "tviv/core/io.hpp"
+#include "tviv/geometry/table_cache.hpp"
+
+namespace tviv {
+
+// ---------------------------------------------------------------- writing
+
+void write_xit(std::ostream& out, const LookupTable& t) {
+  const Polytope& p = t.polytope;
+  const bool ivol = t.type == TableType::interval;
+  const int S = ivol ? p.dim : p.dim - 1;
+  out << "<?xml version=\"1.0\"?>\n<isotable>\n";
+  out << "<!-- " << (ivol ? "Interval volume" : "Isosurface") << " lookup table of the " << p.dim
+      << "D " << p.name << ", written by tviv -->\n";
+  out << "<version> 2.0 </version>\n";
+  out << "<tableType> " << (ivol ? "IVOL" : "ISOSURFACE") << " </tableType>\n";
+  out << "<dimension> " << p.dim << " </dimension>\n";
+  out << "<simplexDimension> " << S << " </simplexDimension>\n";
+  out << "<poly>\n<vertices>\n<numVertices> " << p.vertex_count() << " </numVertices>\n";
+  for (const auto& v : p.vertices) {
+    out << "<c>";
+    for (int x : v) out << ' ' << x;
+    out << " </c>\n";
+  }
+  out << "</vertices>\n<edges>\n<numEdges> " << p.edge_count() << " </numEdges>\n";
+  for (const auto& e : p.edges) out << "<v> " << e[0] << ' ' << e[1] << " </v>\n";
+  out << "</edges>\n<facets>\n<numFacets> " << p.facets.size() << " </numFacets>\n";
+  for (const auto& f : p.facets) {
+    out << "<f> " << f.size();
+    for (int v : f) out << ' ' << v;
+    out << " </f>\n";
+  }
+  out << "</facets>\n</poly>\n";
+  const int n = iso_vertex_count(p, t.type);
+  out << "<isoVertices>\n<numVertices> " << n << " </numVertices>\n";
+  const int E = p.edge_count();
+  for (int c = 0; c < n; ++c) {
+    if (!ivol) out << "<w> <inE> " << c << " </inE> </w>\n";
+    else if (c < 2 * E) out << "<w> <inE> " << c / 2 << " </inE> <L> " << c % 2 << " </L> </w>\n";
+    else out << "<w> <inV> " << c - 2 * E << " </inV> </w>\n";
+  }
+  out << "</isoVertices>\n";
+  out << "<tableProperties>\n<generator> " << (t.generator.empty() ? "tviv" : t.generator)
+      << " </generator>\n<orientation> "
+      << (ivol ? "positive (det(p1-p0,...,pD-p0) >= 0 at edge midpoints)"
+               : "positive side toward the + vertices")
+      << " </orientation>\n<isovalueTies> at-or-above </isovalueTies>\n</tableProperties>\n";
+  out << "<table>\n<encoding> " << (ivol ? "BASE3" : "BINARY") << " </encoding>\n";
+  if (!t.complete()) out << "<sparse> 1 </sparse>\n";
+  out << "<numEntries> " << t.entries.size() << " </numEntries>\n";
+  for (std::size_t i = 0; i < t.entries.size(); ++i) {
+    const TableEntry& e = t.entries[i];
+    if (t.complete()) out << "<s> ";
+    else out << "<s case=\"" << t.case_codes[i] << "\"> ";
+    out << e.simplex_count();
+    for (auto c : e.vertices) out << ' ' << int(c);
+    out << " </s>\n";
+  }
+  out << "</table>\n</isotable>\n";
+}
+
+void write_xit(const std::filesystem::path& file, const LookupTable& table) {
+  write_file_atomically(file, [&](std::ostream& os) { write_xit(os, table); });
+}
+
+// ---------------------------------------------------------------- a minimal XML reader
+
+namespace {
+
+struct Element {
+  std::string name;
+  std::map<std::string, std::string> attributes;
+  std::string text;  // character data directly inside
+  int line = 0;
+  std::vector<std::unique_ptr<Element>> children;
+  const Element* child(const std::string& n) const {
+    for (const auto& c : children)
+      if (c->name == n) return c.get();
+    return nullptr;
+  }
+  std::vector<const Element*> all(const std::string& n) const {
+    std::vector<const Element*> out;
+    for (const auto& c : children)
+      if (c->name == n) out.push_back(c.get());
+    return out;
+  }
+};
+
+class XmlReader {
+ public:
+  XmlReader(const std::string& text, std::string source) : s_(text), src_(std::move(source)) {}
+
+  std::unique_ptr<Element> parse() {
+    auto root = std::make_unique<Element>();
+    root->name = "#document";
+    std::vector<Element*> stack{root.get()};
+    while (pos_ < s_.size()) {
+      if (s_[pos_] != '<') {
+        const std::size_t next = s_.find('<', pos_);
+        const std::size_t end = next == std::string::npos ? s_.size() : next;
+        stack.back()->text.append(s_, pos_, end - pos_);
+        advance(end);
+        continue;
+      }
+      if (s_.compare(pos_, 4, "<!--") == 0) {
+        const std::size_t end = s_.find("-->", pos_);
+        if (end == std::string::npos) fail("unterminated comment (file truncated?)");
+        advance(end + 3);
+        continue;
+      }
+      if (s_.compare(pos_, 2, "<?") == 0 || s_.compare(pos_, 2, "<!") == 0) {
+        const std::size_t end = s_.find('>', pos_);
+        if (end == std::string::npos) fail("unterminated declaration");
+        advance(end + 1);
+        continue;
+      }
+      const std::size_t end = s_.find('>', pos_);
+      if (end == std::string::npos) fail("unterminated tag (file truncated?)");
+      std::string tag = s_.substr(pos_ + 1, end - pos_ - 1);
+      const int tag_line = line_;
+      advance(end + 1);
+      if (!tag.empty() && tag[0] == '/') {
+        const std::string name = trim(tag.substr(1));
+        if (stack.size() < 2 || stack.back()->name != name)
+          fail("closing tag </" + name + "> does not match <" + stack.back()->name + ">", tag_line);
+        stack.pop_back();
+        continue;
+      }
+      bool self_closing = !tag.empty() && tag.back() == '/';
+      if (self_closing) tag.pop_back();
+      auto el = std::make_unique<Element>();
+      el->line = tag_line;
+      std::size_t i = 0;
+      while (i < tag.size() && !std::isspace(static_cast<unsigned char>(tag[i]))) ++i;
+      el->name = tag.substr(0, i);
+      if (el->name.empty()) fail("empty tag name", tag_line);
+      // attributes name="value"
+      while (i < tag.size()) {
+        while (i < tag.size() && std::isspace(static_cast<unsigned char>(tag[i]))) ++i;
+        if (i >= tag.size()) break;
+        const std::size_t eq = tag.find('=', i);
+        if (eq == std::string::npos) fail("malformed attribute in <" + el->name + ">", tag_line);
+        const std::string key = trim(tag.substr(i, eq - i));
+        std::size_t q = eq + 1;
+        while (q < tag.size() && std::isspace(static_cast<unsigned char>(tag[q]))) ++q;
+        if (q >= tag.size() || (tag[q] != '"' && tag[q] != '\''))
+          fail("attribute value must be quoted in <" + el->name + ">", tag_line);
+        const std::size_t qe = tag.find(tag[q], q + 1);
+        if (qe == std::string::npos) fail("unterminated attribute value", tag_line);
+        el->attributes[key] = tag.substr(q + 1, qe - q - 1);
+        i = qe + 1;
+      }
+      Element* raw = el.get();
+      stack.back()->children.push_back(std::move(el));
+      if (!self_closing) stack.push_back(raw);
+    }
+    if (stack.size() != 1) fail("file ends inside <" + stack.back()->name + "> (truncated?)");
+    return root;
+  }
+
+  [[noreturn]] void fail(const std::string& what, int line = -1) const {
+    throw InputError(src_, at_line(line < 0 ? line_ : line), what);
+  }
+
+ private:
+  static std::string trim(const std::string& x) {
+    std::size_t a = 0, b = x.size();
+    while (a < b && std::isspace(static_cast<unsigned char>(x[a]))) ++a;
+    while (b > a && std::isspace(static_cast<unsigned char>(x[b - 1]))) --b;
+    return x.substr(a, b - a);
+  }
+  void advance(std::size_t to) {
+    line_ += static_cast<int>(std::count(s_.begin() + pos_, s_.begin() + to, '\n'));
+    pos_ = to;
+  }
+  const std::string& s_;
+  std::string src_;
+  std::size_t pos_ = 0;
+  int line_ = 1;
+};
+
+struct Ctx {
+  std::string src;
+  [[noreturn]] void fail(const Element* e, const std::string& what) const {
+    throw InputError(src, e ? at_line(e->line) : "", what);
+  }
+  const Element& need(const Element& parent, const std::string& name) const {
+    const Element* c = parent.child(name);
+    if (!c) fail(&parent, "missing <" + name + "> in <" + parent.name + ">");
+    return *c;
+  }
+  std::vector<long long> numbers(const Element& e) const {
+    std::istringstream is(e.text);
+    std::vector<long long> out;
+    std::string tok;
+    while (is >> tok) {
+      char* end = nullptr;
+      const long long x = std::strtoll(tok.c_str(), &end, 10);
+      if (end == tok.c_str() || *end != '\0') fail(&e, "expected integers in <" + e.name + ">, got '" + tok + "'");
+      out.push_back(x);
+    }
+    return out;
+  }
+  long long number(const Element& e) const {
+    auto v = numbers(e);
+    if (v.size() != 1) fail(&e, "expected one integer in <" + e.name + ">");
+    return v[0];
+  }
+  std::string word(const Element& e) const {
+    std::istringstream is(e.text);
+    std::string w;
+    is >> w;
+    return w;
+  }
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------- reading
+
+LookupTable read_xit_text(const std::string& text, const std::string& src) {
+  XmlReader reader(text, src);
+  const auto doc = reader.parse();
+  Ctx ctx{src};
+  const Element* root = doc->child("isotable");
+  if (!root) throw InputError(src, "", "no <isotable> element (not a .xit file)");
+  // Type and dimension.
+  TableType type = TableType::isosurface;
+  if (const Element* tt = root->child("tableType")) {
+    const std::string w = ctx.word(*tt);
+    if (w == "IVOL") type = TableType::interval;
+    else if (w != "ISOSURFACE") ctx.fail(tt, "unsupported tableType '" + w + "' (ISOSURFACE or IVOL)");
+  }
+  const auto dims = ctx.numbers(ctx.need(*root, "dimension"));
+  if (dims.empty() || dims.size() > 2) ctx.fail(root->child("dimension"), "<dimension> needs 1 or 2 integers");
+  const int D = static_cast<int>(dims[0]);
+  if (D < 1 || D > 6) ctx.fail(root->child("dimension"), "dimension " + std::to_string(D) + " not supported (1..6)");
+  int S = dims.size() == 2 ? static_cast<int>(dims[1]) : -1;
+  if (const Element* sd = root->child("simplexDimension")) S = static_cast<int>(ctx.number(*sd));
+  if (S < 0) S = type == TableType::interval ? D : D - 1;
+  if (S == D && !root->child("tableType")) type = TableType::interval;
+  if (S != (type == TableType::interval ? D : D - 1))
+    ctx.fail(root, "simplex dimension " + std::to_string(S) + " does not fit a " + to_string(type) + " table of dimension " + std::to_string(D));
+  // Their polytope.
+  const Element& poly = ctx.need(*root, "poly");
+  const Element& vs = ctx.need(poly, "vertices");
+  std::vector<std::vector<long long>> coords;
+  for (const Element* c : vs.all("c")) {
+    auto x = ctx.numbers(*c);
+    if (static_cast<int>(x.size()) != D) ctx.fail(c, "vertex needs " + std::to_string(D) + " coordinates");
+    coords.push_back(x);
+  }
+  if (const Element* nv = vs.child("numVertices"))
+    if (ctx.number(*nv) != static_cast<long long>(coords.size())) ctx.fail(nv, "numVertices does not match the <c> elements");
+  const int V = static_cast<int>(coords.size());
+  std::vector<std::array<int, 2>> their_edges;
+  for (const Element* v : ctx.need(poly, "edges").all("v")) {
+    auto x = ctx.numbers(*v);
+    if (x.size() != 2 || x[0] < 0 || x[1] < 0 || x[0] >= V || x[1] >= V || x[0] == x[1])
+      ctx.fail(v, "edge needs two distinct vertex indices in range");
+    their_edges.push_back({static_cast<int>(x[0]), static_cast<int>(x[1])});
+  }
+  // Our polytope of the same family.
+  bool all01 = true;
+  for (const auto& c : coords)
+    for (auto x : c) all01 = all01 && (x == 0 || x == 1);
+  std::vector<std::vector<int>> scaled;
+  for (const auto& c : coords) {
+    std::vector<int> s;
+    for (auto x : c) s.push_back(static_cast<int>(all01 ? 2 * x : x));
+    scaled.push_back(s);
+  }
+  std::vector<Polytope> candidates;
+  if (V == (1 << D)) candidates.push_back(make_cube(D));
+  if (V == D + 1) candidates.push_back(make_simplex(D));
+  if (D >= 2 && V == 2 * D) candidates.push_back(make_prism(make_simplex(D - 1)));
+  if (D >= 2 && V == (1 << D)) candidates.push_back(make_prism(make_cube(D - 1)));
+  Polytope ours;
+  std::vector<int> vmap;  // their vertex -> ours
+  for (const Polytope& cand : candidates) {
+    std::vector<int> m(V, -1);
+    bool ok = true;
+    for (int i = 0; i < V && ok; ++i) {
+      auto it = std::find(cand.vertices.begin(), cand.vertices.end(), scaled[i]);
+      if (it == cand.vertices.end()) ok = false;
+      else m[i] = static_cast<int>(it - cand.vertices.begin());
+    }
+    std::vector<int> sorted = m;
+    std::sort(sorted.begin(), sorted.end());
+    if (ok && std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end()) {
+      ours = cand;
+      vmap = m;
+      break;
+    }
+  }
+  if (vmap.empty() && V == D + 1) {  // a simplex with other coordinates: match by index order
+    ours = make_simplex(D);
+    for (int i = 0; i < V; ++i) vmap.push_back(i);
+  }
+  if (vmap.empty())
+    throw InputError(src, at_line(vs.line), "polytope with " + std::to_string(V) +
+                                              " vertices in " + std::to_string(D) +
+                                              "D matches no tviv cube, simplex or prism");
+  if (static_cast<int>(their_edges.size()) != ours.edge_count())
+    ctx.fail(&poly, "polytope has " + std::to_string(their_edges.size()) + " edges, expected " + std::to_string(ours.edge_count()));
+  std::map<std::pair<int, int>, int> our_edge;
+  for (int e = 0; e < ours.edge_count(); ++e) our_edge[{ours.edges[e][0], ours.edges[e][1]}] = e;
+  std::vector<int> emap;
+  for (const auto& e : their_edges) {
+    const int a = vmap[e[0]], b = vmap[e[1]];
+    auto it = our_edge.find({std::min(a, b), std::max(a, b)});
+    if (it == our_edge.end()) ctx.fail(&poly, "edge (" + std::to_string(e[0]) + ", " + std::to_string(e[1]) + ") is not an edge of the " + ours.name);
+    emap.push_back(it->second);
+  }
+  // Iso-vertices.
+  const int E = ours.edge_count();
+  std::vector<int> isomap;
+  for (const Element* w : ctx.need(*root, "isoVertices").all("w")) {
+    const Element* inE = w->child("inE");
+    const Element* inV = w->child("inV");
+    const Element* L = w->child("L");
+    if (inE) {
+      const long long e = ctx.number(*inE);
+      if (e < 0 || e >= E) ctx.fail(w, "iso-vertex edge out of range");
+      if (type == TableType::isosurface) {
+        isomap.push_back(emap[e]);
+      } else {
+        if (!L) ctx.fail(w, "IVOL iso-vertex on an edge needs <L>");
+        const long long l = ctx.number(*L);
+        if (l != 0 && l != 1) ctx.fail(L, "<L> must be 0 or 1");
+        isomap.push_back(2 * emap[e] + static_cast<int>(l));
+      }
+    } else if (inV && type == TableType::interval) {
+      const long long v = ctx.number(*inV);
+      if (v < 0 || v >= V) ctx.fail(w, "iso-vertex vertex out of range");
+      isomap.push_back(2 * E + vmap[v]);
+    } else {
+      ctx.fail(w, "unsupported iso-vertex (tviv reads <inE> and, for IVOL, <inV>)");
+    }
+  }
+  // Entries.
+  const Element& table = ctx.need(*root, "table");
+  const int base = type == TableType::interval ? 3 : 2;
+  if (const Element* enc = table.child("encoding")) {
+    const std::string w = ctx.word(*enc);
+    if ((w == "BINARY" && base != 2) || (w == "BASE3" && base != 3) || (w != "BINARY" && w != "BASE3"))
+      ctx.fail(enc, "encoding '" + w + "' does not fit a " + to_string(type) + " table");
+  }
+  bool sparse = false;
+  if (const Element* sp = table.child("sparse")) sparse = ctx.number(*sp) != 0;
+  const auto ss = table.all("s");
+  if (const Element* ne = table.child("numEntries"))
+    if (ctx.number(*ne) != static_cast<long long>(ss.size())) ctx.fail(ne, "numEntries does not match the <s> elements");
+  LookupTable out;
+  out.type = type;
+  out.polytope = ours;
+  out.generator = "read from " + src;
+  if (const Element* props = root->child("tableProperties"))
+    if (const Element* g = props->child("generator")) out.generator = ctx.word(*g).empty() ? out.generator : g->text;
+  const std::uint64_t cases = case_count(ours, type);
+  if (!sparse && ss.size() != cases)
+    ctx.fail(&table, "table has " + std::to_string(ss.size()) + " entries, expected " + std::to_string(cases));
+  std::vector<std::pair<std::uint64_t, TableEntry>> entries;
+  for (std::size_t i = 0; i < ss.size(); ++i) {
+    const Element* s = ss[i];
+    std::uint64_t their_code = i;
+    if (sparse) {
+      auto it = s->attributes.find("case");
+      if (it == s->attributes.end()) ctx.fail(s, "sparse table entry without case=\"N\"");
+      char* end = nullptr;
+      their_code = std::strtoull(it->second.c_str(), &end, 10);
+      if (*end != '\0' || their_code >= cases) ctx.fail(s, "bad case index '" + it->second + "'");
+    }
+    const auto x = ctx.numbers(*s);
+    if (x.empty()) ctx.fail(s, "empty <s>");
+    const long long ns = x[0];
+    if (ns < 0 || static_cast<long long>(x.size()) != 1 + ns * (S + 1))
+      ctx.fail(s, "entry " + std::to_string(their_code) + " announces " + std::to_string(ns) + " simplices but lists " + std::to_string(x.size() - 1) + " indices");
+    TableEntry e;
+    e.simplex_dim = S;
+    for (std::size_t j = 1; j < x.size(); ++j) {
+      if (x[j] < 0 || x[j] >= static_cast<long long>(isomap.size())) ctx.fail(s, "iso-vertex index " + std::to_string(x[j]) + " out of range");
+      e.vertices.push_back(static_cast<IsoVertexCode>(isomap[x[j]]));
+    }
+    // Their entry index -> ours.
+    std::vector<int> digits(V);
+    std::uint64_t c = their_code;
+    std::vector<int> our_digits(V);
+    for (int v = 0; v < V; ++v) {
+      digits[v] = static_cast<int>(c % base);
+      c /= base;
+      our_digits[vmap[v]] = digits[v];
+    }
+    entries.emplace_back(case_code_of(our_digits, type), std::move(e));
+  }
+  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t i = 1; i < entries.size(); ++i)
+    if (entries[i].first == entries[i - 1].first)
+      throw InputError(src, at_line(table.line), "case " + std::to_string(entries[i].first) + " listed twice");
+  for (auto& [code, e] : entries) {
+    out.case_codes.push_back(code);
+    out.entries.push_back(std::move(e));
+  }
+  if (out.entries.size() == cases) out.case_codes.clear();
+  return out;
+}
+
+LookupTable read_xit(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), "", "cannot open .xit file");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return read_xit_text(text, file.string());
+}
+
+LookupTable read_table_file(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), "", "cannot open table file");
+  char magic[8] = {};
+  in.read(magic, 8);
+  if (in.gcount() == 8 && std::memcmp(magic, "TVIVLUTC", 8) == 0) return read_table_cache(file);
+  return read_xit(file);
+}
+
+}  // namespace tviv
