@@ -1,27 +1,53 @@
-// tviv demo: the main job on the embedded default data. (Temporary: until the renderer lands it
-// synthesizes a small series, writes it, reads it back and prints its summary.)
+// tviv demo: the main job on embedded default data. A synthetic two-step field (moving Gaussian
+// blobs) is extracted as a 4D interval volume, projected along t and rendered with the
+// projected-tetrahedra renderer: green where the interval volume is at t1, red at t2, yellow
+// where it stays. Writes the PNG and the scene it used, and prints where.
 #include <filesystem>
 #include <iostream>
 
+#include <nlohmann/json.hpp>
+
 #include "cli.hpp"
+#include "scene_runner.hpp"
+#include "tviv/core/error.hpp"
 #include "tviv/core/io.hpp"
-#include "tviv/core/synthetic.hpp"
 
 namespace tviv::cli {
 
+namespace {
+const char* kDemoScene = R"({
+  "comment": "tviv demo: blobs moving between two time steps, interval [20, 40]",
+  "data": "synthetic:blobs",
+  "interval": [20, 40],
+  "steps": [1, 2],
+  "camera": {"projection": "orthographic", "view_direction": [0.35, -0.55, -1.0]},
+  "image": {"width": 512, "height": 512},
+  "transfer": {"tau": "auto", "colours": "paper"},
+  "variant": "exact",
+  "effects": ["volume"]
+})";
+}  // namespace
+
 void register_demo(CLI::App& app, Context& ctx) {
-  auto* sub = app.add_subcommand("demo", "run the pipeline on the embedded default data");
+  auto* sub = app.add_subcommand(
+      "demo", "render the embedded default scene (a moving two-step interval volume) to PNG");
   auto out_dir = std::make_shared<std::string>("tviv-demo");
   sub->add_option("-o,--output", *out_dir, "output folder (created)");
   ctx.add(sub, [out_dir, &ctx] {
     std::filesystem::create_directories(*out_dir);
-    const std::filesystem::path pvd = std::filesystem::path(*out_dir) / "blobs.pvd";
-    write_series(pvd, make_synthetic_series("blobs"));
-    const TimeSeries back = open_series({pvd.string()});
-    std::cout << "wrote " << pvd.string() << ": " << back.step_count() << " steps on a "
-              << grid_kind_name(grid_kind(back.grid())) << " grid of " << node_count(back.grid())
-              << " nodes\n";
-    (void)ctx;
+    const std::filesystem::path dir(*out_dir);
+    const nlohmann::json j = nlohmann::json::parse(kDemoScene);
+    const render::Scene scene = render::parse_scene(j, "embedded demo scene");
+    const SceneRunResult res = run_scene(scene, {});
+    const auto png = dir / "demo.png", scene_file = dir / "demo-scene.json";
+    render::write_png(png, res.display, scene.bits);
+    write_file_atomically(scene_file, [&](std::ostream& os) { os << j.dump(2) << "\n"; });
+    if (!ctx.common.quiet) {
+      for (const auto& s : res.stages)
+        std::cerr << "  " << s.name << ": " << s.seconds << " s"
+                  << (s.detail.empty() ? "" : " (" + s.detail + ")") << "\n";
+    }
+    std::cout << "wrote " << png.string() << " (scene: " << scene_file.string() << ")\n";
     return kExitOk;
   });
 }

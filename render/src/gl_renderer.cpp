@@ -29,10 +29,10 @@ struct PtVertex {
   float dz;
   float t_front, t_back;
   float dt_front, dt_back;
-  float dt_max;  // largest dt of the tetrahedron (clamps extrapolation on sliver triangles)
+  float dt_min, dt_max;  // range of dt over the tetrahedron (clamps extrapolation on slivers)
   std::uint32_t tet;
 };
-static_assert(sizeof(PtVertex) == 40);
+static_assert(sizeof(PtVertex) == 44);
 
 // Per tetrahedron for the ray variant: the affine maps p -> barycentric coordinate i (rows), and
 // t and dt at the four vertices.
@@ -54,7 +54,7 @@ layout(location = 1) in float a_dz;
 layout(location = 2) in vec2 a_t;
 layout(location = 3) in vec2 a_dt;
 layout(location = 4) in uint a_tet;
-layout(location = 5) in float a_dt_max;
+layout(location = 5) in vec2 a_dt_range;
 uniform mat4 u_vp;
 uniform float u_tau;
 out float v_dz;
@@ -62,11 +62,11 @@ out vec2 v_t;
 out vec2 v_dt;
 out float v_product;
 flat out uint v_tet;
-flat out vec2 v_limits;  // (dz, dt) maxima of the tetrahedron, from the thick (first) vertex
+flat out vec3 v_limits;  // dz max, dt min, dt max of the tetrahedron, from the thick vertex
 void main() {
   gl_Position = u_vp * vec4(a_pos, 1.0);
   v_dz = a_dz;
-  v_limits = vec2(a_dz, a_dt_max);
+  v_limits = vec3(a_dz, a_dt_range);
   v_t = a_t;
   v_dt = a_dt;
   v_tet = a_tet;
@@ -84,7 +84,7 @@ in vec2 v_t;
 in vec2 v_dt;
 in float v_product;
 flat in uint v_tet;
-flat in vec2 v_limits;
+flat in vec3 v_limits;
 uniform float u_tau;
 uniform int u_knots;
 uniform float u_knot_t[16];
@@ -123,8 +123,9 @@ void main() {
   // Interpolated attributes can overshoot on sliver triangles (the rasteriser snaps coverage
   // but extrapolates the attribute planes): clamp to the tetrahedron's own range.
 #if VARIANT == 0
-  o_depth = segment(clamp(v_dz, 0.0, v_limits.x), v_t.x, v_t.y, clamp(v_dt.x, 0.0, v_limits.y),
-                    clamp(v_dt.y, 0.0, v_limits.y));
+  // (dt is signed: inverted 4-simplices carry negative dt that cancels overlaps.)
+  o_depth = segment(clamp(v_dz, 0.0, v_limits.x), v_t.x, v_t.y,
+                    clamp(v_dt.x, v_limits.y, v_limits.z), clamp(v_dt.y, v_limits.y, v_limits.z));
 #elif VARIANT == 3
   vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
   vec3 o, d;
@@ -151,7 +152,12 @@ void main() {
   vec4 l0 = a + s0 * b, l1 = a + s1 * b;
   o_depth = segment(s1 - s0, dot(l0, T.t), dot(l1, T.t), dot(l0, T.dt), dot(l1, T.dt));
 #else
-  float p = clamp(v_product, 0.0, u_tau * v_limits.x * (VARIANT == 1 ? v_limits.y : 1.0));
+#if VARIANT == 1
+  float p = clamp(v_product, u_tau * v_limits.x * min(v_limits.y, 0.0),
+                  u_tau * v_limits.x * max(v_limits.z, 0.0));
+#else
+  float p = clamp(v_product, 0.0, u_tau * v_limits.x);
+#endif
   o_depth = vec4(colour_at(0.5 * (v_t.x + v_t.y)) * p, p);
 #endif
 }
@@ -213,9 +219,9 @@ double orient2(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
 }
 
 void put(PtVertex& v, const glm::dvec3& p, double dz, double tf, double tb, double dtf, double dtb,
-         double dt_max, std::uint32_t tet) {
+         double dt_min, double dt_max, std::uint32_t tet) {
   v = PtVertex{float(p.x), float(p.y), float(p.z), float(dz), float(tf), float(tb),
-               float(dtf), float(dtb), float(dt_max), tet};
+               float(dtf), float(dtb), float(dt_min), float(dt_max), tet};
 }
 
 // Shirley-Tuchman classification of one tetrahedron. Writes 5 vertices (slot 0 = the thick
@@ -246,9 +252,10 @@ int classify_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dma
     degenerate_from(0);
     return 0;
   }
+  const double dt_min = std::min({dt[0], dt[1], dt[2], dt[3]});
   const double dt_max = std::max({dt[0], dt[1], dt[2], dt[3]});
   for (int i = 0; i < 4; ++i)
-    put(verts[i + 1], p[i], 0.0, t[i], t[i], dt[i], dt[i], dt_max, local);
+    put(verts[i + 1], p[i], 0.0, t[i], t[i], dt[i], dt[i], dt_min, dt_max, local);
 
   // The affine dependence of the four screen points, sum mu_i (s_i, 1) = 0, from one set of four
   // orientation determinants: its sign pattern is the Shirley-Tuchman class, and because every
@@ -271,7 +278,7 @@ int classify_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dma
     lj /= sum, lk /= sum, ll /= sum;
     const glm::dvec3 back = lj * p[j] + lk * p[k] + ll * p[l];
     put(verts[0], p[i], glm::length(back - p[i]), t[i], lj * t[j] + lk * t[k] + ll * t[l], dt[i],
-        lj * dt[j] + lk * dt[k] + ll * dt[l], dt_max, local);
+        lj * dt[j] + lk * dt[k] + ll * dt[l], dt_min, dt_max, local);
     const std::uint32_t T = base, J = base + 1 + j, K = base + 1 + k, L = base + 1 + l;
     const std::uint32_t tri[9] = {T, J, K, T, K, L, T, L, J};
     std::copy(tri, tri + 9, idx);
@@ -291,7 +298,7 @@ int classify_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dma
     const double v = nu * w[c] / ((1 - nu) * w[d] + nu * w[c]);
     const glm::dvec3 P = (1 - u) * p[a] + u * p[b], Q = (1 - v) * p[c] + v * p[d];
     put(verts[0], P, glm::length(P - Q), (1 - u) * t[a] + u * t[b], (1 - v) * t[c] + v * t[d],
-        (1 - u) * dt[a] + u * dt[b], (1 - v) * dt[c] + v * dt[d], dt_max, local);
+        (1 - u) * dt[a] + u * dt[b], (1 - v) * dt[c] + v * dt[d], dt_min, dt_max, local);
     const std::uint32_t T = base, A = base + 1 + a, B = base + 1 + b, C = base + 1 + c,
                         D = base + 1 + d;
     const std::uint32_t tri[12] = {T, A, C, T, C, B, T, B, D, T, D, A};
@@ -403,7 +410,7 @@ GlRenderer::GlRenderer(int width, int height) : impl_(std::make_unique<Impl>()) 
   glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, (void*)offsetof(PtVertex, t_front));
   glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride, (void*)offsetof(PtVertex, dt_front));
   glVertexAttribIPointer(4, 1, GL_UNSIGNED_INT, stride, (void*)offsetof(PtVertex, tet));
-  glVertexAttribPointer(5, 1, GL_FLOAT, GL_FALSE, stride, (void*)offsetof(PtVertex, dt_max));
+  glVertexAttribPointer(5, 2, GL_FLOAT, GL_FALSE, stride, (void*)offsetof(PtVertex, dt_min));
   for (int a = 0; a < 6; ++a) glEnableVertexAttribArray(a);
   glProvokingVertex(GL_FIRST_VERTEX_CONVENTION);  // flat attributes come from the thick vertex
 

@@ -1,0 +1,156 @@
+// tviv render: draw a scene (JSON file, or built from flags) with the projected-tetrahedra
+// renderer, the CPU reference, or both compared.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cli.hpp"
+#include "scene_runner.hpp"
+#include "tviv/core/error.hpp"
+#include "tviv/core/io.hpp"
+
+namespace tviv::cli {
+
+namespace {
+
+struct RenderArgs {
+  std::string scene_file, output, save_scene;
+  bool reference = false, compare = false, json = false;
+  // Scene-building flags (override the file's keys).
+  std::vector<std::string> data;
+  std::string array, steps, variant, projection, colours;
+  std::vector<double> interval, view, direction, size;
+  std::vector<std::string> effects;
+  double tau = 0;
+  int bits = 0;
+};
+
+std::filesystem::path sibling(const std::filesystem::path& out, const std::string& suffix) {
+  return out.parent_path() / (out.stem().string() + suffix + out.extension().string());
+}
+
+nlohmann::json build_scene_json(const RenderArgs& a) {
+  nlohmann::json j = nlohmann::json::object();
+  if (!a.scene_file.empty()) {
+    std::ifstream in(a.scene_file, std::ios::binary);
+    if (!in) throw InputError(a.scene_file, "", "cannot open scene file");
+    try {
+      j = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw InputError(a.scene_file, at_byte(e.byte), "not valid JSON");
+    }
+    if (!j.is_object()) throw InputError(a.scene_file, "scene", "expected a JSON object");
+  }
+  if (!a.data.empty()) j["data"] = a.data;
+  if (!a.array.empty()) j["array"] = a.array;
+  if (!a.interval.empty()) j["interval"] = a.interval;
+  if (!a.steps.empty()) {
+    const auto colon = a.steps.find(':');
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument("");
+      std::size_t u1 = 0, u2 = 0;
+      const std::string head = a.steps.substr(0, colon), tail = a.steps.substr(colon + 1);
+      const long first = std::stol(head, &u1), last = std::stol(tail, &u2);
+      if (u1 != head.size() || u2 != tail.size()) throw std::invalid_argument("");
+      j["steps"] = {first, last};
+    } catch (const std::logic_error&) {
+      throw InputError("", "--steps " + a.steps, "expected i:j with whole numbers");
+    }
+  }
+  if (!a.effects.empty()) j["effects"] = a.effects;
+  if (!a.variant.empty()) j["variant"] = a.variant;
+  if (!a.projection.empty()) j["camera"]["projection"] = a.projection;
+  if (!a.view.empty()) j["camera"]["view_direction"] = a.view;
+  if (!a.direction.empty()) j["projection_direction"] = a.direction;
+  if (!a.size.empty()) {
+    j["image"]["width"] = int(a.size[0]);
+    j["image"]["height"] = int(a.size[1]);
+  }
+  if (a.bits) j["image"]["bits"] = a.bits;
+  if (a.tau > 0) j["transfer"]["tau"] = a.tau;
+  return j;
+}
+
+}  // namespace
+
+void register_render(CLI::App& app, Context& ctx) {
+  auto* sub = app.add_subcommand(
+      "render", "render a scene (JSON) of a time-varying interval volume to PNG");
+  auto a = std::make_shared<RenderArgs>();
+  sub->add_option("scene", a->scene_file, "scene file (JSON); flags below override its keys");
+  sub->add_option("-o,--output", a->output, "output PNG")->required();
+  sub->add_flag("--reference", a->reference, "draw with the CPU reference integrator instead");
+  sub->add_flag("--compare", a->compare,
+                "draw with both, report the error, write OUT_reference.png and OUT_diff.png "
+                "(|PT - reference| x 10)");
+  sub->add_flag("--json", a->json, "print the stage report as JSON on standard output");
+  sub->add_option("--save-scene", a->save_scene, "also write the effective scene as JSON");
+  sub->add_option("--data", a->data, "time series (file(s), .pvd, .csv, or synthetic:NAME)");
+  sub->add_option("--array", a->array, "scalar array");
+  sub->add_option("--interval", a->interval, "alpha beta")->expected(2);
+  sub->add_option("--steps", a->steps, "first:last (1-based, inclusive)");
+  sub->add_option("--effects", a->effects,
+                  "volume, boundary_surfaces, volumetric_boundaries, maximum_intensity, "
+                  "priority_sort, reference")
+      ->delimiter(',');
+  sub->add_option("--variant", a->variant, "exact (default), cheap, plain, ray");
+  sub->add_option("--projection", a->projection, "orthographic (default) or perspective");
+  sub->add_option("--view", a->view, "view direction x y z")->expected(3);
+  sub->add_option("--direction", a->direction, "4D projection direction x y z t")->expected(4);
+  sub->add_option("--size", a->size, "image width height")->expected(2);
+  sub->add_option("--bits", a->bits, "PNG bits per channel: 8 or 16");
+  sub->add_option("--tau", a->tau, "extinction (default auto)");
+  ctx.add(sub, [a, &ctx] {
+    const nlohmann::json j = build_scene_json(*a);
+    const std::string source = a->scene_file.empty() ? "scene (from flags)" : a->scene_file;
+    render::Scene scene = render::parse_scene(j, source);
+    if (!a->scene_file.empty()) {
+      const std::filesystem::path f(a->scene_file);
+      // Paths from the file are relative to it; paths from --data to the working directory.
+      if (a->data.empty())
+        render::resolve_scene_paths(scene, f.has_parent_path() ? f.parent_path() : ".");
+    }
+    const std::filesystem::path out(a->output);
+    if (out.extension() != ".png")
+      throw InputError(a->output, "", "output must be a .png file");
+    SceneRunOptions opt;
+    opt.reference_only = a->reference;
+    opt.compare = a->compare;
+    if (opt.reference_only && (opt.compare || scene.reference))
+      throw InputError("", "--reference", "cannot be combined with --compare / the reference effect");
+    const SceneRunResult res = run_scene(scene, opt);
+    render::write_png(out, res.display, scene.bits);
+    std::vector<std::string> written{out.string()};
+    if (res.reference_display.width > 0) {
+      render::write_png(sibling(out, "_reference"), res.reference_display, scene.bits);
+      render::write_png(sibling(out, "_diff"), res.difference, 8);
+      written.push_back(sibling(out, "_reference").string());
+      written.push_back(sibling(out, "_diff").string());
+    }
+    if (!a->save_scene.empty()) {
+      const auto sj = render::scene_to_json(scene).dump(2) + "\n";
+      write_file_atomically(a->save_scene, [&](std::ostream& os) { os << sj; });
+    }
+    nlohmann::json report = scene_report(scene, res);
+    report["written"] = written;
+    if (a->json) {
+      std::cout << report.dump(2) << "\n";
+    } else {
+      for (const auto& w : written) std::cout << "wrote " << w << "\n";
+    }
+    if (!ctx.common.quiet) {
+      for (const auto& s : res.stages)
+        std::cerr << "  " << s.name << ": " << s.seconds << " s" << (s.detail.empty() ? "" : " (" + s.detail + ")") << "\n";
+      if (!res.metrics.empty())
+        std::cerr << "  PT vs reference: max abs " << res.metrics["max_abs"].get<double>()
+                  << ", RMSE " << res.metrics["rmse"].get<double>() << ", PSNR "
+                  << res.metrics["psnr_db"].get<double>() << " dB\n";
+    }
+    return kExitOk;
+  });
+}
+
+}  // namespace tviv::cli

@@ -1,0 +1,100 @@
+#pragma once
+// A render scene: what to draw and which effects to pay for, read from JSON.
+//
+//   {
+//     "data": "viscous-fingers/data.csv",   // a file, a list of files, or "synthetic:NAME"
+//     "array": "",                          // scalar array ("" = the first)
+//     "interval": [20, 40],                 // [alpha, beta]
+//     "steps": [1, 2],                      // first and last step, 1-based, inclusive
+//     "projection_direction": [0, 0, 0, 1], // 4D direction the 4-simplices are projected along
+//     "camera": {"projection": "orthographic", "view_direction": [0.3, -0.5, -1],
+//                "fovy": 30, "eye": [..], "target": [..], "up": [..], "half_height": 1},
+//     "image": {"width": 512, "height": 512, "bits": 8},
+//     "transfer": {"tau": "auto", "colours": "paper", "surface_opacity": 0.5,
+//                  "boundary_colours": {"volume_start": [1, 1, 0], ...}},
+//     "variant": "exact",                   // exact | cheap | plain | ray
+//     "effects": ["volume",
+//                 {"boundary_surfaces": ["alpha_start", "beta_end"]},
+//                 {"volumetric_boundaries": ["volume_start", "volume_end"]},
+//                 "maximum_intensity", "priority_sort", "reference"]
+//   }
+//
+// Only "data", "interval" and "effects" are required. An effect given as a bare string
+// ("boundary_surfaces") means all four of its kind. Unknown keys, wrong types and bad values are
+// InputErrors whose `where` is the key's JSON path (for example "camera.projection").
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "tviv/render/camera.hpp"
+#include "tviv/render/draw_list.hpp"
+
+namespace tviv::render {
+
+// The four boundary surfaces (paper 4.3.2) and the four volumetric boundaries (4.3.3).
+enum class SurfaceBoundary { alpha_start, beta_start, alpha_end, beta_end };
+enum class VolumeBoundary { iso_alpha, iso_beta, volume_start, volume_end };
+const char* to_string(SurfaceBoundary b);
+const char* to_string(VolumeBoundary b);
+
+struct SceneCamera {
+  Projection projection = Projection::orthographic;
+  glm::dvec3 view_direction{0.35, -0.55, -1.0};  // used unless eye and target are both given
+  double fovy_degrees = 30.0;
+  std::optional<glm::dvec3> eye, target, up;
+  std::optional<double> half_height;  // orthographic, explicit camera only
+};
+
+struct Scene {
+  std::vector<std::string> data;
+  std::string array;
+  double alpha = 0, beta = 0;
+  std::size_t first_step = 1, last_step = 2;  // 1-based inclusive
+  std::array<double, 4> projection_direction{0, 0, 0, 1};
+  SceneCamera camera;
+  int width = 512, height = 512, bits = 8;
+  // Extinction per unit length per unit time; 0 = auto: 4 / (diagonal of the data's box x the
+  // time span), so that a ray across the whole box through the whole span has depth about 4.
+  double tau = 0.0;
+  std::vector<std::array<float, 3>> colours;  // empty: the paper's scheme for the step count
+  double surface_opacity = 0.5;
+  std::array<std::array<float, 3>, 4> surface_colours{{{1, 1, 1}, {1, 0.8f, 0.2f},
+                                                       {0.6f, 0.8f, 1}, {1, 0.4f, 0.8f}}};
+  std::array<std::array<float, 3>, 4> boundary_colours{{{0.2f, 0.6f, 1}, {1, 0.3f, 1},
+                                                        {1, 1, 0}, {1, 0, 0}}};
+  PtVariant variant = PtVariant::exact;
+  // Effects.
+  bool volume = false;
+  std::vector<SurfaceBoundary> boundary_surfaces;
+  std::vector<VolumeBoundary> volumetric_boundaries;
+  bool maximum_intensity = false;
+  bool priority_sort = false;
+  bool reference = false;
+
+  bool needs_boundaries() const {
+    return !boundary_surfaces.empty() || !volumetric_boundaries.empty();
+  }
+};
+
+// Parses and checks a scene; `source` names it in errors. Relative data paths are kept as given
+// (resolve them with resolve_scene_paths).
+Scene parse_scene(const nlohmann::json& json, const std::string& source);
+Scene read_scene_file(const std::filesystem::path& file);
+// Makes relative data paths relative to `folder` (the scene file's folder).
+void resolve_scene_paths(Scene& scene, const std::filesystem::path& folder);
+
+// The scene as JSON (every field), so that a scene built from command-line flags can be saved.
+nlohmann::json scene_to_json(const Scene& scene);
+
+// The camera for a scene over the box [lo, hi].
+Camera scene_camera(const Scene& scene, const std::array<double, 3>& lo,
+                    const std::array<double, 3>& hi);
+
+// Colour map of the scene over the given step times.
+ColorMap scene_colour_map(const Scene& scene, const std::vector<double>& step_times);
+
+}  // namespace tviv::render

@@ -1,0 +1,137 @@
+// Scene JSON: what parses, and that every bad key or value is an InputError naming its path.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+#include "tviv/core/error.hpp"
+#include "tviv/render/scene.hpp"
+
+namespace tviv::render {
+namespace {
+
+using nlohmann::json;
+
+json minimal() {
+  return json::parse(R"({"data": "synthetic:ramp", "interval": [1, 3], "effects": ["volume"]})");
+}
+
+TEST(Scene, MinimalSceneTakesDefaults) {
+  const Scene s = parse_scene(minimal(), "s.json");
+  EXPECT_EQ(s.data, std::vector<std::string>{"synthetic:ramp"});
+  EXPECT_EQ(s.alpha, 1);
+  EXPECT_EQ(s.beta, 3);
+  EXPECT_TRUE(s.volume);
+  EXPECT_FALSE(s.needs_boundaries());
+  EXPECT_FALSE(s.reference);
+  EXPECT_EQ(s.variant, PtVariant::exact);
+  EXPECT_EQ(s.width, 512);
+}
+
+TEST(Scene, EffectsNameWhichBoundaries) {
+  json j = minimal();
+  j["effects"] = json::parse(R"(["volume", {"boundary_surfaces": ["alpha_start", "beta_end"]},
+      "volumetric_boundaries", "priority_sort", "reference", "maximum_intensity"])");
+  const Scene s = parse_scene(j, "s.json");
+  ASSERT_EQ(s.boundary_surfaces.size(), 2u);
+  EXPECT_EQ(s.boundary_surfaces[1], SurfaceBoundary::beta_end);
+  EXPECT_EQ(s.volumetric_boundaries.size(), 4u);
+  EXPECT_TRUE(s.priority_sort && s.reference && s.maximum_intensity);
+}
+
+TEST(Scene, RoundTripsThroughJson) {
+  json j = minimal();
+  j["camera"] = json::parse(R"({"projection": "perspective", "view_direction": [1, 2, 3]})");
+  j["steps"] = {1, 3};
+  j["transfer"] = json::parse(R"({"tau": 0.5, "colours": [[0,0,1],[0,1,0],[1,0,0]]})");
+  const Scene a = parse_scene(j, "s.json");
+  const Scene b = parse_scene(scene_to_json(a), "again");
+  EXPECT_EQ(scene_to_json(a), scene_to_json(b));
+  EXPECT_EQ(b.camera.projection, Projection::perspective);
+  EXPECT_EQ(b.colours.size(), 3u);
+  EXPECT_EQ(b.tau, 0.5);
+}
+
+// Each case: a JSON patch (merged into the minimal scene) and the path the error must name.
+struct BadCase {
+  const char* patch;
+  const char* where;
+};
+
+class BadScene : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadScene, IsAnInputErrorNamingThePath) {
+  json j = minimal();
+  const json patch = json::parse(GetParam().patch);
+  for (const auto& [k, v] : patch.items()) {
+    if (v.is_null()) j.erase(k);
+    else j[k] = v;
+  }
+  try {
+    parse_scene(j, "bad.json");
+    FAIL() << "accepted " << j.dump();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "bad.json");
+    EXPECT_EQ(e.where(), GetParam().where) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, BadScene,
+    ::testing::Values(
+        BadCase{R"({"colour": 1})", "colour"},
+        BadCase{R"({"data": null})", "data"},
+        BadCase{R"({"data": 5})", "data"},
+        BadCase{R"({"interval": [3, 1]})", "interval"},
+        BadCase{R"({"interval": [1, "x"]})", "interval[1]"},
+        BadCase{R"({"interval": [1]})", "interval"},
+        BadCase{R"({"steps": [2, 2]})", "steps"},
+        BadCase{R"({"steps": [0, 2]})", "steps[0]"},
+        BadCase{R"({"camera": {"projection": "fisheye"}})", "camera.projection"},
+        BadCase{R"({"camera": {"zoom": 2}})", "camera.zoom"},
+        BadCase{R"({"camera": {"view_direction": [0, 0, 0]}})", "camera.view_direction"},
+        BadCase{R"({"camera": {"eye": [0, 0, 5]}})", "camera.target"},
+        BadCase{R"({"image": {"width": 0}})", "image.width"},
+        BadCase{R"({"image": {"bits": 12}})", "image.bits"},
+        BadCase{R"({"transfer": {"tau": -1}})", "transfer.tau"},
+        BadCase{R"({"transfer": {"colours": [[2, 0, 0], [0, 1, 0]]}})", "transfer.colours[0][0]"},
+        BadCase{R"({"transfer": {"colours": [[1, 0, 0]]}})", "transfer.colours"},
+        BadCase{R"({"transfer": {"boundary_colours": {"volume_middle": [1, 1, 1]}}})",
+                "transfer.boundary_colours.volume_middle"},
+        BadCase{R"({"variant": "fast"})", "variant"},
+        BadCase{R"({"projection_direction": [0, 0, 0, 0]})", "projection_direction"},
+        BadCase{R"({"effects": []})", "effects"},
+        BadCase{R"({"effects": ["volume", "glow"]})", "effects[1]"},
+        BadCase{R"({"effects": ["volume", "volume"]})", "effects[1]"},
+        BadCase{R"({"effects": [{"boundary_surfaces": ["alpha_middle"]}]})",
+                "effects[0].boundary_surfaces[0]"},
+        BadCase{R"({"effects": [{"volumetric_boundaries": []}]})", "effects[0].volumetric_boundaries"},
+        BadCase{R"({"effects": ["priority_sort", "volume"]})", "effects"},
+        BadCase{R"({"effects": [{"reference": [1]}, "volume"]})", "effects[0].reference"}));
+
+TEST(Scene, FileErrorsNameTheFile) {
+  tviv::test::TempDir dir;
+  EXPECT_THROW(read_scene_file(dir / "missing.json"), InputError);
+  tviv::test::write_text(dir / "broken.json", "{\"data\": ");
+  try {
+    read_scene_file(dir / "broken.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("broken.json"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("not valid JSON"), std::string::npos);
+  }
+}
+
+TEST(Scene, RelativeDataPathsAreRelativeToTheSceneFile) {
+  tviv::test::TempDir dir;
+  tviv::test::write_text(dir / "s.json",
+                         R"({"data": ["a.vti", "synthetic:ramp", "/abs/b.vti"], "interval": [0, 1],
+                             "effects": ["volume"]})");
+  const Scene s = read_scene_file(dir / "s.json");
+  EXPECT_EQ(s.data[0], (dir.path() / "a.vti").string());
+  EXPECT_EQ(s.data[1], "synthetic:ramp");
+  EXPECT_EQ(s.data[2], "/abs/b.vti");
+}
+
+}  // namespace
+}  // namespace tviv::render
