@@ -39,9 +39,10 @@ void expect_plot3d_fixture(const Dataset& d, bool iblank) {
   EXPECT_EQ(d.time, 3.25);
   const DataArray* ib = d.find_point_array("iblank");
   EXPECT_EQ(ib != nullptr, iblank);
-  if (ib)
+  if (ib) {
     for (std::int64_t n = 0; n < 24; ++n)
       EXPECT_EQ(ib->values[n], double((n % 3 + (n / 3) % 4 + n / 12 + 1) % 2));
+  }
 }
 
 TEST(Plot3dRead, DetectsEveryLayoutOfTheFixtures) {

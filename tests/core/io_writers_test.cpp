@@ -13,6 +13,8 @@
 namespace tviv::test {
 namespace {
 
+namespace fs = std::filesystem;
+
 // Values with no short decimal form, so that ascii output must be shortest-round-trip exact.
 double awkward(std::int64_t n) { return std::sin(0.37 * double(n)) * 1e3 + 1.0 / 3.0; }
 
@@ -88,6 +90,18 @@ std::vector<VtkXmlWriteOptions> all_encodings() {
   return out;
 }
 
+// With TVIV_IO_KEEP_DIR set, the files written are also kept there, so that VTK can be asked
+// to read them (tests/data/io/check_with_vtk.py); the suite itself needs no VTK.
+void keep_for_vtk(const fs::path& file, const VtkXmlWriteOptions& o) {
+  const char* keep = std::getenv("TVIV_IO_KEEP_DIR");
+  if (!keep) return;
+  fs::create_directories(keep);
+  const std::string tag = "_e" + std::to_string(int(o.encoding)) + (o.zlib ? "_zlib" : "") +
+                          (o.header_uint64 ? "_u64" : "_u32");
+  fs::copy_file(file, fs::path(keep) / (file.stem().string() + tag + file.extension().string()),
+                fs::copy_options::overwrite_existing);
+}
+
 TEST(Writers, RoundTripIsIdenticalInEveryEncoding) {
   TempDir tmp;
   const std::pair<const char*, Dataset> cases[] = {
@@ -98,6 +112,7 @@ TEST(Writers, RoundTripIsIdenticalInEveryEncoding) {
                    " zlib " + std::to_string(o.zlib) + " u64 " + std::to_string(o.header_uint64));
       write_vtk_xml(tmp / name, data, o);
       expect_same(data, read_dataset((tmp / name).string()));
+      keep_for_vtk(tmp / name, o);
     }
     write_dataset(tmp / name, data);  // the default encoding
     expect_same(data, read_dataset((tmp / name).string()));

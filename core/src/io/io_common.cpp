@@ -203,34 +203,35 @@ std::string encode_base64(std::string_view bytes) {
   return out;
 }
 
-std::string inflate_exact(const unsigned char* src, std::size_t size, std::size_t expected,
-                          bool gzip, const std::string& source, const std::string& where) {
-  // One byte more than expected, so that a stream holding more data is noticed.
-  std::string out(expected + 1, '\0');
+void inflate_into(const unsigned char* src, std::size_t size, char* dst, std::size_t expected,
+                  bool gzip, const std::string& source, const std::string& where) {
   z_stream zs{};
   if (inflateInit2(&zs, gzip ? 15 + 32 : 15) != Z_OK)
     throw InputError(source, where, "cannot initialise zlib");
   std::size_t consumed = 0, produced = 0;
   const std::size_t chunk = std::size_t{1} << 30;  // zlib counts in 32-bit uInt
+  unsigned char spare = 0;  // once dst is full: room for one byte, to notice surplus data
   auto fail = [&](const std::string& what) {
     inflateEnd(&zs);
     throw InputError(source, where, what);
   };
   while (true) {
+    const bool full = produced == expected;
     zs.next_in = const_cast<Bytef*>(src + consumed);
     zs.avail_in = static_cast<uInt>(std::min(size - consumed, chunk));
-    zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
-    zs.avail_out = static_cast<uInt>(std::min(expected + 1 - produced, chunk));
+    zs.next_out = full ? &spare : reinterpret_cast<Bytef*>(dst + produced);
+    zs.avail_out = full ? 1u : static_cast<uInt>(std::min(expected - produced, chunk));
     const uInt in_before = zs.avail_in, out_before = zs.avail_out;
     const int rc = inflate(&zs, Z_NO_FLUSH);
     consumed += in_before - zs.avail_in;
-    produced += out_before - zs.avail_out;
-    if (produced > expected)
+    const std::size_t made = out_before - zs.avail_out;
+    if (full && made > 0)
       fail("compressed data holds more than the " + std::to_string(expected) + " bytes expected");
+    if (!full) produced += made;
     if (rc == Z_STREAM_END) break;
     if (rc != Z_OK && rc != Z_BUF_ERROR)
       fail(std::string("corrupt compressed data (zlib: ") + (zs.msg ? zs.msg : "error") + ")");
-    if (in_before == zs.avail_in && out_before == zs.avail_out)
+    if (in_before == zs.avail_in && made == 0)
       fail("compressed data ends early: " + std::to_string(produced) + " of " +
            std::to_string(expected) + " bytes");
   }
@@ -239,7 +240,12 @@ std::string inflate_exact(const unsigned char* src, std::size_t size, std::size_
     throw InputError(source, where,
                      "compressed data gives " + std::to_string(produced) + " bytes, expected " +
                          std::to_string(expected));
-  out.resize(expected);
+}
+
+std::string inflate_exact(const unsigned char* src, std::size_t size, std::size_t expected,
+                          bool gzip, const std::string& source, const std::string& where) {
+  std::string out(expected, '\0');
+  inflate_into(src, size, out.data(), expected, gzip, source, where);
   return out;
 }
 

@@ -43,6 +43,9 @@ std::string decode_base64(std::string_view text, std::size_t pos, std::size_t ma
                           const std::string& source, std::size_t* end = nullptr);
 std::string encode_base64(std::string_view bytes);
 
+// Inflates a zlib (or gzip) stream into dst, which must come out exactly `expected` bytes long.
+void inflate_into(const unsigned char* src, std::size_t size, char* dst, std::size_t expected,
+                  bool gzip, const std::string& source, const std::string& where);
 // Inflates a zlib stream (or gzip if `gzip`) that must produce exactly `expected` bytes.
 std::string inflate_exact(const unsigned char* src, std::size_t size, std::size_t expected,
                           bool gzip, const std::string& source, const std::string& where);

@@ -167,7 +167,8 @@ GridRead read_grid_file(const std::filesystem::path& file, const ReadOptions& op
                    "not a PLOT3D 3D whole grid: no layout (byte order, record markers, block "
                    "count, float32/64, IBLANK) accounts for the file's " +
                        std::to_string(bytes.size()) +
-                       " bytes (truncated, or a wrong header?); first ints big/little-endian: " +
+                       " bytes (truncated, a wrong header, or a solution file without its grid: "
+                       "give GRID+SOLUTION); first ints big/little-endian: " +
                        first_ints(bytes));
 }
 

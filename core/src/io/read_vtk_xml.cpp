@@ -79,7 +79,6 @@ std::string parse_block(const Context& ctx, const unsigned char* p, std::size_t 
     throw InputError(ctx.source, where, "compression header: last block larger than block size");
   std::size_t offset = header_total;
   std::string out;
-  out.reserve(0);
   std::vector<std::uint64_t> csizes(nblocks);
   for (std::uint64_t b = 0; b < nblocks; ++b) {
     csizes[b] = read_uint(p + (3 + b) * H, ctx.header_bytes, ctx.big_endian);
@@ -96,9 +95,8 @@ std::string parse_block(const Context& ctx, const unsigned char* p, std::size_t 
       throw InputError(ctx.source, where,
                        "compression header: block " + std::to_string(b) + " claims " +
                            std::to_string(raw) + " bytes from " + std::to_string(csizes[b]));
-    const std::string block = inflate_exact(p + offset, csizes[b], raw, false, ctx.source,
-                                            where + ", block " + std::to_string(b));
-    std::memcpy(out.data() + produced, block.data(), raw);
+    inflate_into(p + offset, csizes[b], out.data() + produced, raw, false, ctx.source,
+                 where + ", block " + std::to_string(b));
     produced += raw;
     offset += csizes[b];
   }
