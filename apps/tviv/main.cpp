@@ -17,6 +17,8 @@ void register_convert(CLI::App& app, Context& ctx);
 void register_synth(CLI::App& app, Context& ctx);
 void register_demo(CLI::App& app, Context& ctx);
 void register_render(CLI::App& app, Context& ctx);
+void register_extract(CLI::App& app, Context& ctx);
+void register_validate(CLI::App& app, Context& ctx);
 }  // namespace tviv::cli
 
 int main(int argc, char** argv) {
@@ -31,6 +33,8 @@ int main(int argc, char** argv) {
   register_synth(app, ctx);
   register_demo(app, ctx);
   register_render(app, ctx);
+  register_extract(app, ctx);
+  register_validate(app, ctx);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -58,13 +58,18 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
       continue;
     }
     ++n.zero;
-    // Forced by the data: two coincident points, or a crossing at a grid node.
+    // Forced by the data: two coincident points, a crossing at a grid node, or a node whose
+    // value equals alpha (it lies on the level set with the alpha crossings around it).
     bool forced = false;
     for (int i = 0; i < 5 && !forced; ++i)
       for (int j = i + 1; j < 5 && !forced; ++j) forced = p[i] == p[j];
     for (int i = 0; i < 5 && !forced && ctx.grid; ++i) {
       const VertexKey& key = mesh.keys[mesh.simplices[s][i]];
       if (!key.is_node()) forced = p[i] == node_point(key.a) || p[i] == node_point(key.b);
+    }
+    for (int i = 0; i < 5 && !forced; ++i) {
+      const std::uint32_t v = mesh.simplices[s][i];
+      forced = mesh.keys[v].is_node() && (mesh.values[v] == ctx.alpha || mesh.values[v] == ctx.beta);
     }
     if (forced) {
       ++n.zero_forced;

@@ -1,0 +1,369 @@
+// tviv extract: the 4D interval volume alpha <= f <= beta of a time series as 4-simplices (.tv4),
+// with its boundary pieces and time slices (.vtu), a stats/JSON report and the consistency
+// verdicts. The extraction pieces shared with `tviv validate` are defined here too.
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "cli.hpp"
+#include "series_arg.hpp"
+#include "tviv/core/error.hpp"
+#include "tviv/core/synthetic.hpp"
+#include "tviv/geometry/boundary.hpp"
+#include "tviv/geometry/extract.hpp"
+#include "tviv/geometry/extract_io.hpp"
+#include "tviv/geometry/slice.hpp"
+#include "tviv/geometry/table_cache.hpp"
+#include "tviv/validate/consistency.hpp"
+
+namespace tviv::cli {
+
+// Options shared by extract and validate.
+struct ExtractArgs {
+  SeriesArgs series;
+  double alpha = std::nan("");
+  double beta = std::nan("");
+  std::string table_cache;       // lazy 4-cube table cache file (load if present, save after)
+  std::int64_t chunk_cells = 2048;
+};
+
+struct Extraction {
+  TimeSeries series;
+  SimplexMesh4 mesh;
+  ExtractStats stats;
+  VolumeContext context;
+  std::unique_ptr<IntervalTable> table;
+  double table_seconds = 0;  // making the table (whole tables are generated up front)
+  std::uint64_t cache_loaded = 0, cache_saved = 0;
+};
+
+// The interface cmd_validate.cpp uses (declared there; the structs stay opaque to it).
+std::shared_ptr<ExtractArgs> add_extract_options(CLI::App* sub);
+std::shared_ptr<Extraction> run_extraction_shared(const ExtractArgs& a);
+const TimeSeries& extraction_series(const Extraction& x) { return x.series; }
+const SimplexMesh4& extraction_mesh(const Extraction& x) { return x.mesh; }
+const VolumeContext& extraction_context(const Extraction& x) { return x.context; }
+double extraction_alpha(const ExtractArgs& a) { return a.alpha; }
+double extraction_beta(const ExtractArgs& a) { return a.beta; }
+
+void add_extract_options(CLI::App* sub, ExtractArgs& a) {
+  add_series_options(sub, a.series);
+  sub->add_option("--alpha", a.alpha, "lower isovalue")->required();
+  sub->add_option("--beta", a.beta, "upper isovalue (alpha <= beta)")->required();
+  sub->add_option("--table-cache", a.table_cache,
+                  "4-cube table cache file: loaded if it exists, saved after extraction");
+  sub->add_option("--chunk-cells", a.chunk_cells, "cells per parallel task (output ignores it)")
+      ->check(CLI::PositiveNumber);
+}
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::string synthetic_name(const ExtractArgs& a) {
+  if (a.series.data.size() != 1 || !a.series.variables_as_steps.empty()) return "";
+  std::string name = a.series.data.front();
+  if (name.rfind("synthetic:", 0) == 0) name = name.substr(10);
+  return is_synthetic_name(name) ? name : "";
+}
+}  // namespace
+
+TimeSeries open_extract_series(const ExtractArgs& a) {
+  check_interval(a.alpha, a.beta);
+  TimeSeries series = open_series_arg(a.series);
+  if (series.step_count() < 2)
+    throw InputError(series.step_count() ? series.step(0).source : "", "--steps",
+                     "extraction needs at least two time steps, the series has " +
+                         std::to_string(series.step_count()));
+  return series;
+}
+
+Extraction run_extraction(const ExtractArgs& a) {
+  Extraction x;
+  x.series = open_extract_series(a);
+  const CellKind kind = cell_kind(x.series.grid());
+  const auto t_table = Clock::now();
+  TableOptions topt;
+  if (kind == CellKind::Hexahedron && !a.table_cache.empty()) topt.cache_file = a.table_cache;
+  x.table = make_interval_table(kind == CellKind::Hexahedron ? make_cube(4)
+                                                             : make_prism(make_simplex(3)),
+                                topt);
+  if (!a.table_cache.empty())
+    if (auto* lazy = dynamic_cast<LazyIntervalTable*>(x.table.get())) x.cache_loaded = lazy->stats().entries;
+  x.table_seconds = since(t_table);
+  ExtractOptions o;
+  o.alpha = a.alpha;
+  o.beta = a.beta;
+  o.chunk_cells = a.chunk_cells;
+  o.count_distinct_cases = true;
+  ExtractTables tables;
+  (kind == CellKind::Hexahedron ? tables.cube4 : tables.prism) = x.table.get();
+  x.mesh = extract_interval_volume(x.series, tables, o, &x.stats);
+  if (!a.table_cache.empty())
+    if (auto* lazy = dynamic_cast<LazyIntervalTable*>(x.table.get()))
+      x.cache_saved = lazy->save(a.table_cache);
+  x.context = volume_context(x.series, 0, x.series.step_count() - 1, a.alpha, a.beta);
+  return x;
+}
+
+// The closed-form total 4-volume where the field has one (synthetic linear fields and the
+// constant plate on box domains), with what it is.
+std::optional<std::pair<double, std::string>> expected_volume(const ExtractArgs& a,
+                                                              const TimeSeries& series) {
+  const std::string name = synthetic_name(a);
+  if (name.empty() || a.series.scale_steps > 0 || a.series.resample_tetgen == "sphere") return std::nullopt;
+  const auto box = grid_bounds(series.grid());
+  const std::array<double, 4> lo{box[0][0], box[0][1], box[0][2], series.time(0)};
+  const std::array<double, 4> hi{box[1][0], box[1][1], box[1][2],
+                                 series.time(series.step_count() - 1)};
+  if (name == "linear")
+    return std::pair{linear_slab_volume(lo, hi, a.series.synthetic.linear, 0.0, a.alpha, a.beta),
+                     std::string("closed-form slab volume")};
+  if (name == "ramp")
+    return std::pair{linear_slab_volume(lo, hi, {1, 0, 0, 4}, 0.0, a.alpha, a.beta),
+                     std::string("closed-form slab volume")};
+  if (name == "constant-plate") {
+    const double v = a.series.synthetic.plate_value;
+    double domain = 1;
+    for (int c = 0; c < 4; ++c) domain *= hi[c] - lo[c];
+    const bool inside = interval_digit(v, a.alpha, a.beta) == 1;
+    return std::pair{inside ? domain : 0.0,
+                     std::string(inside ? "domain volume (field inside everywhere)" : "zero (field outside)")};
+  }
+  return std::nullopt;
+}
+
+std::shared_ptr<Extraction> run_extraction_shared(const ExtractArgs& a) {
+  return std::make_shared<Extraction>(run_extraction(a));
+}
+
+std::shared_ptr<ExtractArgs> add_extract_options(CLI::App* sub) {
+  auto a = std::make_shared<ExtractArgs>();
+  add_extract_options(sub, *a);
+  return a;
+}
+
+std::optional<std::pair<double, std::string>> extraction_expected_volume(const ExtractArgs& a,
+                                                                         const Extraction& x) {
+  return expected_volume(a, x.series);
+}
+
+nlohmann::json stats_json(const Extraction& x) {
+  const ExtractStats& s = x.stats;
+  const TableStats t = x.table->stats();
+  return {{"grid", grid_kind_name(grid_kind(x.series.grid()))},
+          {"steps", x.series.step_count()},
+          {"cells_visited", s.cells_visited},
+          {"cells_trivial", s.cells_trivial},
+          {"cells_crossed", s.cells_crossed},
+          {"cells_flipped", s.cells_flipped},
+          {"cells_degenerate", s.cells_degenerate},
+          {"distinct_cases", s.distinct_cases},
+          {"simplices", s.simplices},
+          {"vertices", s.vertices},
+          {"cache",
+           {{"lookups", s.lookups},
+            {"hits", s.hits},
+            {"misses", s.misses},
+            {"hit_rate", s.lookups ? double(s.hits) / double(s.lookups) : 0.0},
+            {"miss_seconds", s.miss_seconds},
+            {"entries", t.entries},
+            {"bytes", t.bytes},
+            {"loaded_from_file", x.cache_loaded},
+            {"saved_to_file", x.cache_saved}}},
+          {"seconds",
+           {{"table", x.table_seconds},
+            {"load", s.load_seconds},
+            {"scan", s.scan_seconds},
+            {"lookup", s.lookup_seconds},
+            {"emit", s.emit_seconds},
+            {"merge", s.merge_seconds},
+            {"extract_total", s.total_seconds}}}};
+}
+
+nlohmann::json report_json(const ConsistencyReport& r) {
+  nlohmann::json checks = nlohmann::json::array();
+  for (const auto& c : r.checks)
+    checks.push_back({{"name", c.name},
+                      {"verdict", c.skipped ? "skipped" : c.passed ? "pass" : "fail"},
+                      {"checked", c.checked},
+                      {"failures", c.failures},
+                      {"detail", c.detail},
+                      {"worst", c.worst},
+                      {"worst_simplex", c.worst_simplex},
+                      {"worst_cell", c.worst_cell}});
+  return {{"passed", r.passed()},
+          {"checks", checks},
+          {"facets",
+           {{"distinct", r.facets.facets},
+            {"interior", r.facets.interior},
+            {"alpha", r.facets.on_alpha},
+            {"beta", r.facets.on_beta},
+            {"grid", r.facets.on_grid},
+            {"time_start", r.facets.on_time_start},
+            {"time_end", r.facets.on_time_end},
+            {"cracks", r.facets.unmatched},
+            {"overshared", r.facets.overshared},
+            {"same_orientation", r.facets.same_orientation}}},
+          {"simplex_volumes",
+           {{"positive", r.volumes.positive},
+            {"inverted", r.volumes.inverted},
+            {"zero", r.volumes.zero},
+            {"zero_forced", r.volumes.zero_forced},
+            {"total_4_volume", r.volumes.total}}}};
+}
+
+void print_stats(std::ostream& os, const Extraction& x) {
+  const ExtractStats& s = x.stats;
+  os << "cells " << s.cells_visited << " visited, " << s.cells_crossed << " crossed ("
+     << s.distinct_cases << " distinct cases); " << s.simplices << " 4-simplices, " << s.vertices
+     << " vertices\ncache: " << s.lookups << " lookups, " << s.hits << " hits, " << s.misses
+     << " misses (" << s.miss_seconds << " s in misses)\ntime: table " << x.table_seconds
+     << " s, load " << s.load_seconds << " s, scan " << s.scan_seconds << " s, lookup "
+     << s.lookup_seconds << " s, emit " << s.emit_seconds << " s, merge " << s.merge_seconds
+     << " s; extraction " << s.total_seconds << " s wall\n";
+}
+
+namespace {
+
+std::string slice_label(double c) {
+  std::ostringstream os;
+  os.precision(10);
+  os << c;
+  return os.str();
+}
+
+int run_extract(const ExtractArgs& a, Context& ctx, const std::string& out,
+                bool boundaries, const std::vector<double>& slices, bool stats, bool json,
+                bool validate) {
+  namespace fs = std::filesystem;
+  const fs::path out_path(out);
+  if (out_path.extension() != ".tv4")
+    throw InputError(out, "-o", "the 4-simplices are written as .tv4 (see extract_io.hpp)");
+  Extraction x = run_extraction(a);
+  const double t1 = x.series.time(0), t2 = x.series.time(x.series.step_count() - 1);
+  for (double c : slices)
+    if (!std::isfinite(c) || c < t1 || c > t2)
+      throw InputError("", "--slice " + slice_label(c),
+                       "outside the volume's time range [" + slice_label(t1) + ", " +
+                           slice_label(t2) + "]");
+  nlohmann::json files = nlohmann::json::array();
+  const auto t_write = Clock::now();
+  write_simplex_mesh(out_path, x.mesh);
+  files.push_back(out_path.string());
+  const fs::path stem = out_path.parent_path() / out_path.stem();
+  auto beside = [&](const std::string& suffix) { return fs::path(stem.string() + suffix); };
+  nlohmann::json pieces;
+  if (boundaries) {
+    const BoundaryClassifier cls(x.context.grid, 0, x.series.step_count() - 1, a.alpha, a.beta);
+    const BoundaryPieces b = extract_boundary_pieces(x.mesh, cls);
+    const std::pair<const char*, const TetMesh4*> iso[] = {{"_iso_alpha.vtu", &b.iso_alpha},
+                                                           {"_iso_beta.vtu", &b.iso_beta}};
+    for (const auto& [suffix, m] : iso) {
+      write_vtu(beside(suffix), *m);
+      files.push_back(beside(suffix).string());
+    }
+    const std::pair<const char*, const TetMesh3*> vol[] = {{"_volume_t1.vtu", &b.volume_start},
+                                                           {"_volume_t2.vtu", &b.volume_end}};
+    for (const auto& [suffix, m] : vol) {
+      write_vtu(beside(suffix), *m);
+      files.push_back(beside(suffix).string());
+    }
+    const std::pair<const char*, const TriMesh3*> surf[] = {
+        {"_surface_alpha_t1.vtu", &b.surface_alpha_start},
+        {"_surface_beta_t1.vtu", &b.surface_beta_start},
+        {"_surface_alpha_t2.vtu", &b.surface_alpha_end},
+        {"_surface_beta_t2.vtu", &b.surface_beta_end}};
+    for (const auto& [suffix, m] : surf) {
+      write_vtu(beside(suffix), *m);
+      files.push_back(beside(suffix).string());
+    }
+    pieces = {{"iso_alpha_tets", b.iso_alpha.tets.size()},
+              {"iso_beta_tets", b.iso_beta.tets.size()},
+              {"volume_t1_tets", b.volume_start.tets.size()},
+              {"volume_t2_tets", b.volume_end.tets.size()},
+              {"surface_alpha_t1_triangles", b.surface_alpha_start.triangles.size()},
+              {"surface_beta_t1_triangles", b.surface_beta_start.triangles.size()},
+              {"surface_alpha_t2_triangles", b.surface_alpha_end.triangles.size()},
+              {"surface_beta_t2_triangles", b.surface_beta_end.triangles.size()},
+              {"boundary_facets", b.boundary_facets},
+              {"grid_facets", b.grid_facets},
+              {"unclassified_facets", b.unclassified_facets}};
+  }
+  nlohmann::json slice_info = nlohmann::json::array();
+  for (double c : slices) {
+    SliceStats st;
+    const TetMesh3 s = slice_at_time(x.mesh, c, t1, t2, &st);
+    const fs::path file = beside("_slice_" + slice_label(c) + ".vtu");
+    write_vtu(file, s);
+    files.push_back(file.string());
+    slice_info.push_back({{"time", c},
+                          {"file", file.string()},
+                          {"tets", s.tets.size()},
+                          {"volume", total_volume3(s)},
+                          {"degenerate_dropped", st.degenerate_dropped}});
+  }
+  const double write_seconds = since(t_write);
+  nlohmann::json report = {{"command", "extract"},
+                           {"alpha", a.alpha},
+                           {"beta", a.beta},
+                           {"times", {t1, t2}},
+                           {"stats", stats_json(x)},
+                           {"files", files},
+                           {"write_seconds", write_seconds}};
+  if (boundaries) report["boundaries"] = pieces;
+  if (!slices.empty()) report["slices"] = slice_info;
+  bool passed = true;
+  if (validate) {
+    const auto t_val = Clock::now();
+    ValidateOptions vo;
+    vo.tetgen = false;  // `tviv validate` runs TetGen too
+    if (const auto e = expected_volume(a, x.series)) {
+      vo.expected_volume = e->first;
+      vo.expected_volume_what = e->second;
+    }
+    const ConsistencyReport r = validate_interval_volume(x.mesh, x.context, vo);
+    report["validation"] = report_json(r);
+    report["stats"]["seconds"]["validate"] = since(t_val);
+    passed = r.passed();
+    if (!ctx.common.quiet && !json) std::cerr << r.summary();
+  }
+  if (json) std::cout << report.dump(2) << "\n";
+  if (stats && !json) print_stats(std::cout, x);
+  if (!ctx.common.quiet)
+    std::cerr << "tviv extract: " << x.stats.simplices << " 4-simplices over "
+              << x.series.step_count() << " steps -> " << out_path.string() << "\n";
+  return passed ? kExitOk : kExitCheckFailed;
+}
+
+}  // namespace
+
+void register_extract(CLI::App& app, Context& ctx) {
+  auto* sub = app.add_subcommand("extract", "compute the 4D interval volume alpha <= f <= beta");
+  auto a = std::make_shared<ExtractArgs>();
+  auto out = std::make_shared<std::string>();
+  auto boundaries = std::make_shared<bool>(false);
+  auto slices = std::make_shared<std::vector<double>>();
+  auto stats = std::make_shared<bool>(false);
+  auto json = std::make_shared<bool>(false);
+  auto no_validate = std::make_shared<bool>(false);
+  add_extract_options(sub, *a);
+  sub->add_option("-o,--output", *out, "output .tv4 file (pieces and slices are written beside it)")
+      ->required();
+  sub->add_flag("--boundaries", *boundaries,
+                "also write the isosurfaces in time, the volumes at t1/t2 and the surface boundaries");
+  sub->add_option("--slice", *slices, "also write the slice at time c (any c in [t1, t2]; repeatable)");
+  sub->add_flag("--stats", *stats, "print counts, cache figures and time per phase");
+  sub->add_flag("--json", *json, "print the report as JSON on standard output");
+  sub->add_flag("--no-validate", *no_validate, "skip the facet and orientation checks");
+  ctx.add(sub, [=, &ctx] {
+    return run_extract(*a, ctx, *out, *boundaries, *slices, *stats, *json, !*no_validate);
+  });
+}
+
+}  // namespace tviv::cli

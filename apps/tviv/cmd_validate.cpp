@@ -1,0 +1,84 @@
+// tviv validate: extraction plus every consistency check (facets, exact orientations, the
+// closed-form volume where the field has one, slices at t1 and t2 against the 3D interval table,
+// TetGen on the surface boundaries); exit 1 if any fails.
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <iostream>
+#include <optional>
+
+#include "cli.hpp"
+#include "series_arg.hpp"
+#include "tviv/core/error.hpp"
+#include "tviv/geometry/extract.hpp"
+#include "tviv/validate/consistency.hpp"
+
+namespace tviv::cli {
+
+// Defined in cmd_extract.cpp (the two commands share the extraction set-up; opaque here).
+struct ExtractArgs;
+struct Extraction;
+std::shared_ptr<ExtractArgs> add_extract_options(CLI::App* sub);
+std::shared_ptr<Extraction> run_extraction_shared(const ExtractArgs& a);
+const TimeSeries& extraction_series(const Extraction& x);
+const SimplexMesh4& extraction_mesh(const Extraction& x);
+const VolumeContext& extraction_context(const Extraction& x);
+double extraction_alpha(const ExtractArgs& a);
+double extraction_beta(const ExtractArgs& a);
+std::optional<std::pair<double, std::string>> extraction_expected_volume(const ExtractArgs& a,
+                                                                         const Extraction& x);
+nlohmann::json stats_json(const Extraction& x);
+nlohmann::json report_json(const ConsistencyReport& r);
+void print_stats(std::ostream& os, const Extraction& x);
+
+namespace {
+
+int run_validate(const ExtractArgs& a, Context& ctx, bool json, bool stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto xp = run_extraction_shared(a);
+  const Extraction& x = *xp;
+  const TimeSeries& series = extraction_series(x);
+  const SimplexMesh4& mesh = extraction_mesh(x);
+  ValidateOptions vo;
+  const bool hex = cell_kind(series.grid()) == CellKind::Hexahedron;
+  const auto table3 = make_interval_table(hex ? make_cube(3) : make_simplex(3));
+  vo.table3 = table3.get();
+  vo.series = &series;
+  if (const auto e = extraction_expected_volume(a, x)) {
+    vo.expected_volume = e->first;
+    vo.expected_volume_what = e->second;
+  }
+  const ConsistencyReport r = validate_interval_volume(mesh, extraction_context(x), vo);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (json) {
+    nlohmann::json report = {{"command", "validate"},
+                             {"alpha", extraction_alpha(a)},
+                             {"beta", extraction_beta(a)},
+                             {"stats", stats_json(x)},
+                             {"validation", report_json(r)},
+                             {"seconds", seconds}};
+    std::cout << report.dump(2) << "\n";
+  } else {
+    std::cout << r.summary();
+    if (stats) print_stats(std::cout, x);
+    std::cout << (r.passed() ? "PASS" : "FAIL") << ": " << mesh.simplices.size()
+              << " 4-simplices over " << series.step_count() << " steps\n";
+  }
+  (void)ctx;
+  return r.passed() ? kExitOk : kExitCheckFailed;
+}
+
+}  // namespace
+
+void register_validate(CLI::App& app, Context& ctx) {
+  auto* sub = app.add_subcommand(
+      "validate", "extract the 4D interval volume and run every consistency check (exit 1 on failure)");
+  const std::shared_ptr<ExtractArgs> a = add_extract_options(sub);
+  auto json = std::make_shared<bool>(false);
+  auto stats = std::make_shared<bool>(false);
+  sub->add_flag("--json", *json, "print the report as JSON on standard output");
+  sub->add_flag("--stats", *stats, "also print the extraction's counts and times");
+  ctx.add(sub, [=, &ctx] { return run_validate(*a, ctx, *json, *stats); });
+}
+
+}  // namespace tviv::cli
