@@ -1,13 +1,24 @@
-# One notebook per file: notebooks_cpp/NN_name.cpp -> notebook_NN_name; `notebooks` runs them all.
+# One notebook per file: notebooks_cpp/NN_name.cpp -> notebook_NN_name. The `notebooks` target runs
+# them all on the full inputs (reports in build/notebooks/NN_name/report.md); the test suite runs
+# each in --quick mode (same code, smaller inputs), reports in build/notebooks-quick/.
 file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-9]_*.cpp)
 set(runs)
 foreach(src ${srcs})
   get_filename_component(base ${src} NAME_WE)
   add_executable(notebook_${base} ${src})
   target_link_libraries(notebook_${base} PRIVATE tviv_render tviv_validate tviv_geometry tviv_core)
-  list(APPEND runs COMMAND notebook_${base} --data ${TVIV_DATA_DIR}
-       --out ${CMAKE_BINARY_DIR}/notebooks)
+  target_compile_definitions(notebook_${base} PRIVATE TVIV_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  list(APPEND runs COMMAND notebook_${base} --data ${TVIV_DATA_DIR} --out ${CMAKE_BINARY_DIR}/notebooks)
+  if(TVIV_BUILD_TESTS)
+    add_test(NAME notebook_${base}_quick
+             COMMAND notebook_${base} --quick --data ${TVIV_DATA_DIR}
+                     --out ${CMAKE_BINARY_DIR}/notebooks-quick
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(notebook_${base}_quick PROPERTIES TIMEOUT 600)
+  endif()
 endforeach()
 if(runs)
-  add_custom_target(notebooks ${runs} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} USES_TERMINAL)
+  add_custom_target(notebooks ${runs} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} USES_TERMINAL
+                    COMMENT "Running the notebooks; reports in ${CMAKE_BINARY_DIR}/notebooks")
+  add_dependencies(notebooks tviv)
 endif()

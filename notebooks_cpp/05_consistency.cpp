@@ -1,0 +1,140 @@
+// Notebook 5: consistency. The cross-cell validator on every real data set, and a gallery of
+// what it catches on deliberately broken inputs (a dropped simplex, a flipped simplex, a cell
+// triangulated with a different vertex order).
+#include <algorithm>
+#include <memory>
+
+#include "notebook.hpp"
+#include "tviv/core/derived_series.hpp"
+#include "tviv/core/io.hpp"
+#include "tviv/core/synthetic.hpp"
+#include "tviv/geometry/extract.hpp"
+#include "tviv/geometry/polytope.hpp"
+#include "tviv/validate/consistency.hpp"
+
+using namespace tviv;
+using namespace tviv::notebook;
+
+namespace {
+
+struct DataSet {
+  std::string name;
+  TimeSeries series;
+  double alpha, beta;
+};
+
+std::string verdicts(const ConsistencyReport& r) {
+  std::string s;
+  for (const ConsistencyCheck& c : r.checks)
+    s += c.name + (c.skipped ? " skipped" : (c.passed ? " ok" : " FAIL")) + "; ";
+  return s;
+}
+
+std::string first_failure(const ConsistencyReport& r) {
+  for (const ConsistencyCheck& c : r.checks)
+    if (!c.passed && !c.skipped) return c.name + ": " + c.detail + (c.worst.empty() ? "" : " — worst: " + c.worst);
+  return "-";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options options = parse_options(argc, argv);
+  Report report(options, "05_consistency", "Cross-cell consistency");
+  std::vector<DataSet> sets;
+  sets.push_back({"ramp (synthetic)", make_synthetic_series("ramp"), 8, 12});
+  {
+    SyntheticOptions o;
+    o.dims = {12, 12, 12};
+    sets.push_back({"blobs (synthetic, 3 steps)", make_synthetic_series("blobs", o), 20, 40});
+  }
+  if (report.has_data("viscous-fingers/data.csv")) {
+    const TimeSeries vf = open_series({report.data("viscous-fingers/data.csv").string()});
+    sets.push_back({"viscous fingers steps 1-2", vf.slice(0, 1), 20, 40});
+    if (!options.quick) {
+      sets.push_back({"viscous fingers steps 1-3", vf.slice(0, 2), 20, 40});
+      sets.push_back({"viscous fingers 1-2 on a TetGen box",
+                      sample_on_tetgen_mesh(vf.slice(0, 1), "box", 0.0005), 20, 40});
+    }
+  } else {
+    report.skipped("viscous fingers (real data absent)");
+  }
+  if (report.has_data("plot3d-combustor/combq.bin")) {
+    const std::string spec = report.data("plot3d-combustor/combxyz.bin").string() + "+" +
+                             report.data("plot3d-combustor/combq.bin").string();
+    report.text("The combustor is steady: its two steps are its density at t = 0 and the "
+                "density x 1.05 at t = 1 (core/derived_series.hpp), a known time transformation.");
+    SeriesOptions so;
+    so.array = "density";
+    const TimeSeries steady = open_series({spec}, so);
+    const std::vector<double> v = steady.values(0);
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+    const double a = *lo + 0.4 * (*hi - *lo), b = *lo + 0.6 * (*hi - *lo);
+    sets.push_back({"combustor density (curvilinear), x (1 + 0.05 t)",
+                    scaled_in_time(steady, 2, 0.05), a, b});
+  }
+
+  report.heading("Real and synthetic data");
+  std::vector<std::vector<std::string>> rows;
+  for (const DataSet& d : sets) {
+    const bool tetrahedral = grid_kind(d.series.grid()) == GridKind::Tetrahedral;
+    const auto table4 = make_interval_table(tetrahedral ? make_prism(make_simplex(3)) : make_cube(4));
+    const auto table3 = make_interval_table(tetrahedral ? make_simplex(3) : make_cube(3));
+    ExtractTables tables;
+    (tetrahedral ? tables.prism : tables.cube4) = table4.get();
+    ExtractOptions eo;
+    eo.alpha = d.alpha;
+    eo.beta = d.beta;
+    const auto t0 = std::chrono::steady_clock::now();
+    const SimplexMesh4 mesh = extract_interval_volume(d.series, tables, eo);
+    const double extract_s = seconds_since(t0);
+    ValidateOptions vo;
+    vo.table3 = table3.get();
+    vo.series = &d.series;
+    vo.tetgen = !options.quick;
+    const auto t1 = std::chrono::steady_clock::now();
+    const ConsistencyReport r = validate_interval_volume(
+        mesh, volume_context(d.series, 0, d.series.step_count() - 1, d.alpha, d.beta), vo);
+    rows.push_back({d.name, "[" + fmt(d.alpha, 3) + ", " + fmt(d.beta, 3) + "]",
+                    fmt_int(mesh.simplices.size()), fmt_int(r.facets.facets),
+                    fmt_int(r.facets.interior), r.passed() ? "pass" : "**FAIL**", verdicts(r),
+                    fmt(extract_s, 2), fmt(seconds_since(t1), 2)});
+  }
+  report.table({"data set", "interval", "4-simplices", "3-faces", "interior", "verdict", "checks",
+                "extract s", "validate s"},
+               rows);
+
+  report.heading("Gallery: what the validator catches");
+  report.text("Each row breaks the ramp's extracted volume in one way and runs the same "
+              "validator. A validator that never fails is not trusted.");
+  const TimeSeries ramp = make_synthetic_series("ramp");
+  const auto table4 = make_interval_table(make_cube(4));
+  ExtractTables tables;
+  tables.cube4 = table4.get();
+  ExtractOptions eo;
+  eo.alpha = 8;
+  eo.beta = 12;
+  const SimplexMesh4 good = extract_interval_volume(ramp, tables, eo);
+  const VolumeContext ctx = volume_context(ramp, 0, 1, 8, 12);
+  ValidateOptions vo;
+  vo.tetgen = false;
+  std::vector<std::vector<std::string>> gallery;
+  auto run = [&](const std::string& what, const SimplexMesh4& mesh) {
+    const ConsistencyReport r = validate_interval_volume(mesh, ctx, vo);
+    gallery.push_back({what, r.passed() ? "pass" : "caught", first_failure(r)});
+  };
+  run("unbroken", good);
+  SimplexMesh4 dropped = good;
+  dropped.simplices.erase(dropped.simplices.begin() + std::ptrdiff_t(dropped.simplices.size() / 2));
+  dropped.simplex_cell.erase(dropped.simplex_cell.begin() + std::ptrdiff_t(dropped.simplex_cell.size() / 2));
+  run("one simplex dropped", dropped);
+  SimplexMesh4 flipped = good;
+  std::swap(flipped.simplices[7][0], flipped.simplices[7][1]);
+  run("one simplex flipped (two vertices swapped)", flipped);
+  SimplexMesh4 moved = good;
+  moved.simplices[11][4] = moved.simplices[11][4] == 0 ? 1 : moved.simplices[11][4] - 1;
+  run("one simplex with a vertex replaced by another", moved);
+  report.table({"input", "verdict", "first failing check, worst offender"}, gallery);
+  report.write();
+  return 0;
+}
