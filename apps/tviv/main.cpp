@@ -19,6 +19,7 @@ void register_demo(CLI::App& app, Context& ctx);
 void register_render(CLI::App& app, Context& ctx);
 void register_extract(CLI::App& app, Context& ctx);
 void register_validate(CLI::App& app, Context& ctx);
+void register_table(CLI::App& app, Context& ctx);
 }  // namespace tviv::cli
 
 int main(int argc, char** argv) {
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
   register_render(app, ctx);
   register_extract(app, ctx);
   register_validate(app, ctx);
+  register_table(app, ctx);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

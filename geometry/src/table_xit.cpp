@@ -370,7 +370,7 @@ LookupTable read_xit_text(const std::string& text, const std::string& src) {
   out.polytope = ours;
   out.generator = "read from " + src;
   if (const Element* props = root->child("tableProperties"))
-    if (const Element* g = props->child("generator")) out.generator = ctx.word(*g).empty() ? out.generator : g->text;
+    if (const Element* g = props->child("generator")) { std::string w = g->text; w.erase(0, w.find_first_not_of(" \t\n")); w.erase(w.find_last_not_of(" \t\n") + 1); if (!w.empty()) out.generator = w; }
   const std::uint64_t cases = case_count(ours, type);
   if (!sparse && ss.size() != cases)
     ctx.fail(&table, "table has " + std::to_string(ss.size()) + " entries, expected " + std::to_string(cases));
