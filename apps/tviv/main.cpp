@@ -16,6 +16,8 @@ void register_info(CLI::App& app, Context& ctx);
 void register_convert(CLI::App& app, Context& ctx);
 void register_synth(CLI::App& app, Context& ctx);
 void register_demo(CLI::App& app, Context& ctx);
+void register_project(CLI::App& app, Context& ctx);
+void register_stress(CLI::App& app, Context& ctx);
 void register_render(CLI::App& app, Context& ctx);
 void register_extract(CLI::App& app, Context& ctx);
 void register_validate(CLI::App& app, Context& ctx);
@@ -33,6 +35,8 @@ int main(int argc, char** argv) {
   register_convert(app, ctx);
   register_synth(app, ctx);
   register_demo(app, ctx);
+  register_project(app, ctx);
+  register_stress(app, ctx);
   register_render(app, ctx);
   register_extract(app, ctx);
   register_validate(app, ctx);

@@ -77,3 +77,63 @@ TEST(StressFamilies, ExerciseTheClassesTheyTarget) {
 
 }  // namespace
 }  // namespace tviv
+
+namespace tviv {
+namespace {
+
+class ExtractionStressFamily : public ::testing::TestWithParam<std::size_t> {
+ public:
+  static const std::vector<StressCase>& cases() {
+    static const std::vector<StressCase> c = make_extraction_stress_cases(1, 1);
+    return c;
+  }
+};
+
+TEST_P(ExtractionStressFamily, PassesEveryValidator) {
+  const StressCase& c = cases()[GetParam()];
+  SCOPED_TRACE(c.family);
+  ASSERT_GT(c.mesh.simplices.size(), 0u);
+  const StressResult r = run_stress_case(c);
+  std::cout << c.family << ": " << r.simplices << " simplices -> " << r.tets << " tets ("
+            << static_cast<double>(r.tets) / static_cast<double>(r.simplices)
+            << " per simplex); classes";
+  for (int k = 0; k < kProjectionClassCount; ++k)
+    std::cout << " " << projection_class_name(static_cast<ProjectionClass>(k)) << ":"
+              << r.class_count[k];
+  std::cout << "; shortcut decided " << r.shortcut_decided << "; naive differs on "
+            << r.naive_differences << "; constant cells " << c.constant_cells.size() << "\n";
+  EXPECT_EQ(r.shortcut_differences, 0u);
+  EXPECT_EQ(r.exact_differences, 0u);
+  for (const auto& rep : r.reports)
+    EXPECT_TRUE(rep.passed) << rep.check << ": " << rep.failures << " failures; worst "
+                            << rep.worst_detail;
+  if (!c.constant_cells.empty()) EXPECT_TRUE(r.table1_fails_constant);
+  EXPECT_TRUE(r.passed);
+}
+
+INSTANTIATE_TEST_SUITE_P(All, ExtractionStressFamily,
+                         ::testing::Range<std::size_t>(0, ExtractionStressFamily::cases().size()),
+                         [](const ::testing::TestParamInfo<std::size_t>& info) {
+                           std::string n = ExtractionStressFamily::cases()[info.param].family;
+                           for (char& ch : n)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return n;
+                         });
+
+// The constant plate through extraction: every cell is inside, summed dt = t1 - t0 to 1e-12.
+TEST(ExtractionStress, ConstantPlateIsExactToOneInTenToTheTwelve) {
+  for (const auto& c : ExtractionStressFamily::cases()) {
+    if (c.family != "extract-constant-plate") continue;
+    ASSERT_FALSE(c.constant_cells.empty());
+    const ThickTetMesh t = project_simplices(c.mesh, c.options);
+    const auto r = check_constant_thickness(c.mesh, t, c.constant_cells, 32);
+    EXPECT_TRUE(r.passed) << r.worst_detail;
+    EXPECT_LE(r.max_relative_error, 1e-12);
+    EXPECT_EQ(r.checked, c.constant_cells.size());
+    return;
+  }
+  FAIL() << "no extract-constant-plate family";
+}
+
+}  // namespace
+}  // namespace tviv

@@ -60,6 +60,22 @@ double simplex_magnitude(const SimplexMesh4& mesh, std::uint32_t s) {
   return mag;
 }
 
+// The permanent of a nonnegative 4x4 matrix (as det4_with_cofactors, without signs).
+double permanent4(const double m[4][4], double cof[4][4]) {
+  double total = 0;
+  for (int c = 0; c < 4; ++c) {
+    double a[3][3];
+    for (int rr = 1, i = 0; rr < 4; ++rr, ++i)
+      for (int cc = 0, j = 0; cc < 4; ++cc)
+        if (cc != c) a[i][j++] = m[rr][cc];
+    cof[0][c] = a[0][0] * (a[1][1] * a[2][2] + a[1][2] * a[2][1]) +
+                a[0][1] * (a[1][0] * a[2][2] + a[1][2] * a[2][0]) +
+                a[0][2] * (a[1][0] * a[2][1] + a[1][1] * a[2][0]);
+    total += m[0][c] * cof[0][c];
+  }
+  return total;
+}
+
 double signed_volume3(const P3& a, const P3& b, const P3& c, const P3& d) {
   const double m[3][3] = {{b[0] - a[0], b[1] - a[1], b[2] - a[2]},
                           {c[0] - a[0], c[1] - a[1], c[2] - a[2]},
@@ -281,13 +297,20 @@ ThicknessReport check_simplex_volumes(const SimplexMesh4& mesh, const ThickTetMe
         bound += std::sqrt(gn) * (std::sqrt(norm) + ext_norm);
       }
     }
-    bound = kSafety * kEps * (bound / 24.0 + slack[s]);
+    // Plus the rounding of evaluating the determinant itself, which first-order sensitivity
+    // misses where the cofactors vanish (a simplex flat in two directions): eps times the
+    // permanent of |m|, the sum of the absolute values of the 24 products.
+    double abs_m[4][4], abs_cof[4][4];
+    for (int row = 0; row < 4; ++row)
+      for (int c = 0; c < 4; ++c) abs_m[row][c] = std::abs(m[row][c]);
+    const double permanent = permanent4(abs_m, abs_cof);
+    bound = kSafety * kEps * ((bound + permanent) / 24.0 + slack[s]);
     const double error = std::abs(integral[s] - volume);
     std::string detail;
     if (error > r.worst_ratio * bound) {
       std::ostringstream os;
       os.precision(17);
-      os << "simplex " << s << " (class " << (count[s] ? std::to_string(count[s]) + " tets" : "no tets")
+      os << "simplex " << s << " (" << count[s] << " tets)"
          << "): sum of volume x mean dt = " << integral[s] << ", 4-volume = " << volume
          << ", bound " << bound;
       detail = os.str();

@@ -7,9 +7,8 @@
 // VertexKeys as extraction would give them) on regular, offset (2^30), tiny (1e-9),
 // curvilinear, collapsed and 1-ulp-perturbed grids, along t and along directions that make
 // points coincident, collinear and coplanar; integer-lattice and 1-ulp-perturbed lattice
-// simplices; random simplices; one hand-made simplex per class. Families from extraction
-// (values exactly at alpha and beta, plateaus) are added by the caller through
-// StressCase (see cmd_stress.cpp).
+// simplices; random simplices; one hand-made simplex per class. Families through extraction:
+// make_extraction_stress_cases.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -48,6 +47,12 @@ struct StressCase {
 
 // Every built-in family. `scale` multiplies the sizes (1 = quick, for tests).
 std::vector<StressCase> make_stress_cases(std::uint64_t seed = 1, int scale = 1);
+
+// Families that go through extraction (the lazily cached 4-cube table and the prism table):
+// integer values with many exactly at alpha and beta, plateaus, the constant plate, a linear
+// field, a curvilinear grid, a tetrahedral grid, coordinates offset by 2^30, cells of size
+// 1e-9, and values 1 ulp off the isovalues. Each comes with its fully-inside cells.
+std::vector<StressCase> make_extraction_stress_cases(std::uint64_t seed = 1, int scale = 1);
 
 struct StressResult {
   std::string family;

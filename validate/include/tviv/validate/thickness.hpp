@@ -7,8 +7,10 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "tviv/core/meshes.hpp"
+#include "tviv/core/time_series.hpp"
 #include "tviv/geometry/project.hpp"
 
 namespace tviv {
@@ -44,6 +46,11 @@ struct ConstantCell {
   std::uint64_t cell = 0;  // as in SimplexMesh4::simplex_cell
   double thickness = 0.0;
 };
+
+// Cells whose space-time vertices (16 for a hexahedron x time, 8 for a prism) all have interval
+// digit 1 (alpha <= f < beta, the tables' convention) at both steps, numbered as extraction
+// numbers them (spatial cell + step * cell count), with thickness t_k+1 - t_k.
+std::vector<ConstantCell> fully_inside_cells(const TimeSeries& series, double alpha, double beta);
 
 // In every listed cell, at `samples_per_cell` random points of the cell's tetrahedra, the summed
 // dt of the cell's tetrahedra equals the cell's thickness (the paper's constant plate).
