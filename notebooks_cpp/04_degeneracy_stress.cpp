@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
                 fmt_int(hardest->naive_differences) + " of " + fmt_int(hardest->simplices) +
                 " simplices classified differently by double determinants, 0 by the filtered "
                 "exact predicates (max dt error of filtered against exact constructions: " +
-                fmt(hardest->max_dt_error, 17) + ").");
+                fmt_sci(hardest->max_dt_error) + ").");
   report.write();
   return failed == 0 ? 0 : 1;
 }

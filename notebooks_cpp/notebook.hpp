@@ -198,6 +198,11 @@ inline std::string fmt(double v, int precision = 3) {
   os << std::fixed << std::setprecision(precision) << v;
   return os.str();
 }
+inline std::string fmt_sci(double v, int precision = 2) {
+  std::ostringstream os;
+  os << std::scientific << std::setprecision(precision) << v;
+  return os.str();
+}
 inline std::string fmt_int(long long v) {
   std::string s = std::to_string(v);
   for (int i = static_cast<int>(s.size()) - 3; i > (s[0] == '-' ? 1 : 0); i -= 3) s.insert(i, ",");

@@ -119,9 +119,9 @@ using HullFn = void (*)(int, const std::vector<int>&, int, const std::vector<std
 
 HullFn hull_function(TableKernel kernel) {
   switch (kernel) {
-    case TableKernel::filtered_exact: return &detail::hull_boundary_facets<FilteredExactKernel>;
-    case TableKernel::exact: return &detail::hull_boundary_facets<ExactKernel>;
-    case TableKernel::naive_double: return &detail::hull_boundary_facets<NaiveDoubleKernel>;
+    case TableKernel::filtered_exact: return &detail::hull_boundary_facets<HullFilteredExactKernel>;
+    case TableKernel::exact: return &detail::hull_boundary_facets<HullExactKernel>;
+    case TableKernel::naive_double: return &detail::hull_boundary_facets<HullNaiveDoubleKernel>;
   }
   throw std::logic_error("unknown table kernel");
 }
@@ -263,9 +263,9 @@ template <class KernelTag>
 TableEntry generate_entry(const Polytope& polytope, TableType type, std::uint64_t code) {
   return EntryGenerator(polytope, type, KernelTag::id).generate(code);
 }
-template TableEntry generate_entry<FilteredExactKernel>(const Polytope&, TableType, std::uint64_t);
-template TableEntry generate_entry<ExactKernel>(const Polytope&, TableType, std::uint64_t);
-template TableEntry generate_entry<NaiveDoubleKernel>(const Polytope&, TableType, std::uint64_t);
+template TableEntry generate_entry<HullFilteredExactKernel>(const Polytope&, TableType, std::uint64_t);
+template TableEntry generate_entry<HullExactKernel>(const Polytope&, TableType, std::uint64_t);
+template TableEntry generate_entry<HullNaiveDoubleKernel>(const Polytope&, TableType, std::uint64_t);
 
 LookupTable generate_table(const Polytope& polytope, TableType type, TableKernel kernel) {
   EntryGenerator gen(polytope, type, kernel);

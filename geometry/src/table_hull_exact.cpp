@@ -6,7 +6,7 @@
 
 namespace tviv::detail {
 template <>
-void hull_boundary_facets<ExactKernel>(int dim, const std::vector<int>& coords, int count,
+void hull_boundary_facets<HullExactKernel>(int dim, const std::vector<int>& coords, int count,
                                        const std::vector<std::uint64_t>& facet_masks,
                                        std::vector<int>& out) {
   hull_facets_dispatch<CGAL::Epeck_d>(dim, coords, count, facet_masks, out);

@@ -22,7 +22,7 @@ struct NaiveDouble_d
 };
 
 template <>
-void hull_boundary_facets<NaiveDoubleKernel>(int dim, const std::vector<int>& coords, int count,
+void hull_boundary_facets<HullNaiveDoubleKernel>(int dim, const std::vector<int>& coords, int count,
                                              const std::vector<std::uint64_t>& facet_masks,
                                              std::vector<int>& out) {
   hull_facets_dispatch<NaiveDouble_d>(dim, coords, count, facet_masks, out);

@@ -57,7 +57,7 @@ TEST(TablePolytope, CubeSimplexPrismCounts) {
 
 TEST(TableGeneration, CubeCornerTriangle) {
   const Polytope c = make_cube(3);
-  const TableEntry e = generate_entry<FilteredExactKernel>(c, TableType::isosurface, 1);
+  const TableEntry e = generate_entry<HullFilteredExactKernel>(c, TableType::isosurface, 1);
   ASSERT_EQ(e.simplex_dim, 2);
   ASSERT_EQ(e.simplex_count(), 1u);
   std::multiset<int> codes(e.vertices.begin(), e.vertices.end());
@@ -78,10 +78,10 @@ TEST(TableGeneration, CubeCornerTriangle) {
 
 TEST(TableGeneration, EmptyAndFullCasesHaveNoSimplices) {
   const Polytope c = make_cube(4);
-  EXPECT_EQ(generate_entry<FilteredExactKernel>(c, TableType::isosurface, 0).simplex_count(), 0u);
-  EXPECT_EQ(generate_entry<FilteredExactKernel>(c, TableType::isosurface, 65535).simplex_count(), 0u);
-  EXPECT_EQ(generate_entry<FilteredExactKernel>(c, TableType::interval, 0).simplex_count(), 0u);
-  EXPECT_THROW(generate_entry<FilteredExactKernel>(c, TableType::isosurface, 65536), InputError);
+  EXPECT_EQ(generate_entry<HullFilteredExactKernel>(c, TableType::isosurface, 0).simplex_count(), 0u);
+  EXPECT_EQ(generate_entry<HullFilteredExactKernel>(c, TableType::isosurface, 65535).simplex_count(), 0u);
+  EXPECT_EQ(generate_entry<HullFilteredExactKernel>(c, TableType::interval, 0).simplex_count(), 0u);
+  EXPECT_THROW(generate_entry<HullFilteredExactKernel>(c, TableType::isosurface, 65536), InputError);
 }
 
 TEST(TableGeneration, AllInsideIntervalCubeIsTheCube) {
@@ -90,7 +90,7 @@ TEST(TableGeneration, AllInsideIntervalCubeIsTheCube) {
   const Polytope c = make_cube(3);
   std::uint64_t code = 0;
   for (int v = 0; v < 8; ++v) code = code * 3 + 1;
-  const TableEntry e = generate_entry<FilteredExactKernel>(c, TableType::interval, code);
+  const TableEntry e = generate_entry<HullFilteredExactKernel>(c, TableType::interval, code);
   auto pos = iso_vertex_midpoints(c, TableType::interval);
   long long total = 0;
   for (std::size_t s = 0; s < e.simplex_count(); ++s) {
@@ -134,7 +134,7 @@ TEST(TableGeneration, FactoryGivesWholeAndLazyTables) {
   auto a = lazy->entry(code);
   auto b = lazy->entry(code);
   EXPECT_EQ(a, b);
-  EXPECT_EQ(*a, generate_entry<FilteredExactKernel>(make_cube(4), TableType::interval, code));
+  EXPECT_EQ(*a, generate_entry<HullFilteredExactKernel>(make_cube(4), TableType::interval, code));
   const TableStats s = lazy->stats();
   EXPECT_EQ(s.lookups, 2u);
   EXPECT_EQ(s.hits, 1u);

@@ -45,13 +45,13 @@ enum class TableType : std::uint8_t { isosurface = 0, interval = 1 };
 
 // Kernel tags for the template interface (each maps to a CGAL dD kernel inside the library, so
 // that CGAL's dD headers stay out of this header).
-struct FilteredExactKernel {  // CGAL::Epick_d
+struct HullFilteredExactKernel {  // CGAL::Epick_d
   static constexpr TableKernel id = TableKernel::filtered_exact;
 };
-struct ExactKernel {  // CGAL::Epeck_d
+struct HullExactKernel {  // CGAL::Epeck_d
   static constexpr TableKernel id = TableKernel::exact;
 };
-struct NaiveDoubleKernel {  // double arithmetic without filter
+struct HullNaiveDoubleKernel {  // double arithmetic without filter
   static constexpr TableKernel id = TableKernel::naive_double;
 };
 

@@ -1,0 +1,202 @@
+// Notebook 3: what accuracy costs in time. Side by side in one run: the projection classifiers,
+// the table kernels, the renderer's variants against the reference integrator, and Table 1
+// against Table 2; one plot of error against time per family.
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "notebook.hpp"
+#include "tviv/core/io.hpp"
+#include "tviv/core/synthetic.hpp"
+#include "tviv/geometry/extract.hpp"
+#include "tviv/geometry/polytope.hpp"
+#include "tviv/geometry/project.hpp"
+#include "tviv/geometry/table_generation.hpp"
+#include "tviv/render/camera.hpp"
+#include "tviv/render/gl_renderer.hpp"
+#include "tviv/render/image.hpp"
+#include "tviv/render/reference.hpp"
+#include "tviv/validate/table_checks.hpp"
+#include "tviv/validate/thickness.hpp"
+
+using namespace tviv;
+using namespace tviv::notebook;
+
+namespace {
+
+SimplexMesh4 extract(const TimeSeries& series, double alpha, double beta) {
+  const auto table = make_interval_table(make_cube(4));
+  ExtractTables tables;
+  tables.cube4 = table.get();
+  ExtractOptions o;
+  o.alpha = alpha;
+  o.beta = beta;
+  return extract_interval_volume(series, tables, o);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options options = parse_options(argc, argv);
+  Report report(options, "03_accuracy_cost", "What accuracy costs in time");
+  std::vector<std::vector<double>> plot_rows;  // (time, error) per variant, one plot per family
+
+  // ---- 1. Projection classifiers --------------------------------------------------------------
+  report.heading("Projection classifiers");
+  TimeSeries series;
+  std::string data_name;
+  if (report.has_data("viscous-fingers/data.csv") && !options.quick) {
+    series = open_series({report.data("viscous-fingers/data.csv").string()}).slice(0, 1);
+    data_name = "viscous fingers steps 1-2, [20, 40]";
+  } else {
+    SyntheticOptions so;
+    so.dims = {24, 24, 24};
+    series = make_synthetic_series("blobs", so).slice(0, 1);
+    data_name = "blobs 24^3 steps 1-2, [20, 40] (synthetic)";
+  }
+  const SimplexMesh4 mesh = extract(series, 20, 40);
+  report.text("Data: " + data_name + ", " + fmt_int(mesh.simplices.size()) +
+              " 4-simplices, projected along t. Disagreements are counted against exact "
+              "constructions (CGAL Epeck); time is the best of 3 single-threaded runs.");
+  ProjectOptions base;
+  base.spatial_node_count = std::uint64_t(node_count(series.grid()));
+  base.parallel = false;
+  ProjectOptions no_shortcut = base;
+  no_shortcut.structural_shortcut = false;
+  std::vector<SimplexProjection> exact, filtered, shortcut, naive;
+  const double t_exact = time_best([&] { exact = classify_simplices<ExactConstructionsKernel>(mesh, no_shortcut); }, 1);
+  const double t_filtered = time_best([&] { filtered = classify_simplices<FilteredExactKernel>(mesh, no_shortcut); });
+  const double t_shortcut = time_best([&] { shortcut = classify_simplices<FilteredExactKernel>(mesh, base); });
+  const double t_naive = time_best([&] { naive = classify_simplices<NaiveDoubleKernel>(mesh, no_shortcut); });
+  const double n = double(std::max<std::size_t>(1, mesh.simplices.size()));
+  auto max_dt_error = [&](const std::vector<SimplexProjection>& p) {
+    double e = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) e = std::max(e, std::abs(p[i].dt - exact[i].dt));
+    return e;
+  };
+  report.table({"classifier", "ns per 4-simplex", "ratio to naive", "class differences vs exact",
+                "max |dt - dt exact|"},
+               {{"naive double", fmt(1e9 * t_naive / n, 1), "1.00",
+                 fmt_int(count_classification_differences(naive, exact)), fmt_sci(max_dt_error(naive))},
+                {"filtered exact (Epick)", fmt(1e9 * t_filtered / n, 1), fmt(t_filtered / t_naive, 2),
+                 fmt_int(count_classification_differences(filtered, exact)), fmt_sci(max_dt_error(filtered))},
+                {"filtered exact + structural shortcut", fmt(1e9 * t_shortcut / n, 1),
+                 fmt(t_shortcut / t_naive, 2), fmt_int(count_classification_differences(shortcut, exact)),
+                 fmt_sci(max_dt_error(shortcut))},
+                {"exact constructions (Epeck)", fmt(1e9 * t_exact / n, 1), fmt(t_exact / t_naive, 2), "0 (reference)", "0"}});
+  // Plot rows: x = ns per simplex, y = class differences.
+  report.plot("classifiers", "Classifiers: disagreements with exact against time", "ns per 4-simplex",
+              "class differences", {"classifiers"},
+              {{1e9 * t_naive / n, double(count_classification_differences(naive, exact))},
+               {1e9 * t_shortcut / n, double(count_classification_differences(shortcut, exact))},
+               {1e9 * t_filtered / n, double(count_classification_differences(filtered, exact))},
+               {1e9 * t_exact / n, 0.0}});
+
+  // ---- 2. Table kernels ---------------------------------------------------------------------
+  report.heading("Table kernels (4-cube interval entries)");
+  const int entries = options.quick ? 60 : 400;
+  report.text(std::to_string(entries) + " random 4-cube interval cases, generated one by one with "
+              "each kernel (one thread), then checked by the per-entry validators (pseudo-manifold, "
+              "orientation, boundary, volume) and compared with the filtered exact table.");
+  const Polytope cube4 = make_cube(4);
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<std::uint64_t> pick(0, case_count(cube4, TableType::interval) - 1);
+  std::vector<std::uint64_t> codes(entries);
+  for (auto& c : codes) c = pick(rng);
+  std::vector<std::vector<std::string>> kernel_rows;
+  LookupTable reference_table;
+  for (TableKernel k : {TableKernel::filtered_exact, TableKernel::exact, TableKernel::naive_double}) {
+    EntryGenerator gen(cube4, TableType::interval, k);
+    LookupTable t;
+    t.type = TableType::interval;
+    t.polytope = cube4;
+    t.generator = to_string(k);
+    t.case_codes = codes;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::uint64_t c : codes) t.entries.push_back(gen.generate(c));
+    const double s = seconds_since(t0);
+    std::sort(t.case_codes.begin(), t.case_codes.end());
+    t.entries.clear();
+    for (std::uint64_t c : t.case_codes) t.entries.push_back(gen.generate(c));
+    const validate::TableCheckReport e = validate::check_entries(t);
+    const validate::TableCheckReport v = validate::check_volumes(t);
+    std::string cmp = "(reference)";
+    if (k == TableKernel::filtered_exact) reference_table = t;
+    else cmp = validate::compare_tables(reference_table, t).summary();
+    kernel_rows.push_back({to_string(k), fmt(entries / s, 0), e.pass ? "pass" : "FAIL: " + e.summary(),
+                           v.pass ? "pass" : "FAIL: " + v.summary(), cmp});
+  }
+  report.table({"kernel", "entries/s", "entry checks", "volume check", "compared with filtered exact"},
+               kernel_rows);
+
+  // ---- 3. Renderer variants -----------------------------------------------------------------
+  report.heading("Renderer variants against the reference integrator");
+  std::unique_ptr<render::GlRenderer> gl;
+  try {
+    gl = std::make_unique<render::GlRenderer>(256, 256);
+  } catch (const std::exception& e) {
+    report.skipped(std::string("renderer (no OpenGL: ") + e.what() + ")");
+  }
+  if (gl) {
+    const TimeSeries ramp = make_synthetic_series("ramp");
+    const SimplexMesh4 rm = extract(ramp, 8, 12);
+    ProjectOptions po;
+    po.spatial_node_count = std::uint64_t(node_count(ramp.grid()));
+    const ThickTetMesh tets = project_simplices(rm, po);
+    const auto b = grid_bounds(ramp.grid());
+    std::vector<std::vector<std::string>> rows;
+    for (render::Projection proj : {render::Projection::orthographic, render::Projection::perspective}) {
+      const render::Camera cam = render::fit_camera(b[0], b[1], {0.35, -0.55, -1.0}, proj, 256, 256);
+      render::DrawList list;
+      list.volumes.push_back({&tets, 0.05, render::ColorMap::paper({0.0, 1.0})});
+      list.variant = render::PtVariant::exact;
+      render::ImageF ref;
+      const double ref_s = time_best([&] { ref = render::render_reference(list, cam); }, 1);
+      const render::ImageF ref_display = render::tone_map(ref);
+      for (render::PtVariant v : {render::PtVariant::exact, render::PtVariant::ray,
+                                  render::PtVariant::cheap, render::PtVariant::plain}) {
+        list.variant = v;
+        gl->render(list, cam);  // warm-up
+        render::ImageF img;
+        const double s = time_best([&] { img = gl->render(list, cam); }, 2);
+        const render::ImageMetrics m = render::compare_images(render::tone_map(img), ref_display);
+        rows.push_back({proj == render::Projection::orthographic ? "orthographic" : "perspective",
+                        render::to_string(v), fmt(1000 * s, 1), fmt_sci(m.max_abs), fmt_sci(m.rmse),
+                        std::isfinite(m.psnr_db) ? fmt(m.psnr_db, 1) : "inf"});
+        plot_rows.push_back({1000 * s, m.rmse});
+      }
+      rows.push_back({proj == render::Projection::orthographic ? "orthographic" : "perspective",
+                      "CPU reference", fmt(1000 * ref_s, 1), "0", "0", "inf"});
+    }
+    report.text("The ramp's " + fmt_int(tets.tets.size()) + " tetrahedra at 256 x 256, additive; "
+                "errors are in display values (1 - exp(-depth)) against the reference. `plain` is "
+                "PT without dt: it renders a different (wrong) model, so its error is the size of "
+                "the mistake.");
+    report.table({"camera", "variant", "ms per frame", "max abs error", "RMSE", "PSNR dB"}, rows);
+    report.plot("render_error_vs_time", "Renderer variants: RMSE against frame time",
+                "ms per frame", "RMSE vs reference", {"variants (ortho then perspective)"}, plot_rows);
+  }
+
+  // ---- 4. Table 1 against Table 2 -----------------------------------------------------------
+  report.heading("Table 1 against Table 2 (the constant plate)");
+  const TimeSeries plate = make_synthetic_series("constant-plate");
+  const SimplexMesh4 pm = extract(plate, 0.5, 1.5);
+  const auto cells = fully_inside_cells(plate, 0.5, 1.5);
+  std::vector<std::vector<std::string>> t_rows;
+  for (Decomposition d : {Decomposition::table2, Decomposition::table1}) {
+    ProjectOptions po;
+    po.decomposition = d;
+    po.spatial_node_count = std::uint64_t(node_count(plate.grid()));
+    ThickTetMesh tets;
+    const double s = time_best([&] { tets = project_simplices(pm, po); });
+    const ThicknessReport r = check_constant_thickness(pm, tets, cells);
+    t_rows.push_back({d == Decomposition::table2 ? "Table 2 (dt)" : "Table 1 (no dt)",
+                      fmt_int(tets.tets.size()), fmt(1000 * s, 2), r.passed ? "pass" : "FAIL",
+                      fmt_sci(r.max_relative_error), r.worst_detail.empty() ? "-" : r.worst_detail});
+  }
+  report.table({"decomposition", "tetrahedra", "ms", "constant thickness", "max relative error",
+                "worst cell"},
+               t_rows);
+  report.write();
+  return 0;
+}
