@@ -26,6 +26,20 @@ struct CleanSurface {
   std::uint64_t dropped = 0;
 };
 
+// All points in one plane (exact predicate)? TetGen needs a 3D extent (it asserts otherwise).
+bool coplanar(const CleanSurface& s) {
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  auto P = [&](int v) {
+    const auto& p = s.points[static_cast<std::size_t>(v)];
+    return K::Point_3(p[0], p[1], p[2]);
+  };
+  if (s.triangles.empty()) return true;
+  const auto& t = s.triangles.front();  // not collinear (clean() removed those)
+  for (std::size_t i = 0; i < s.points.size(); ++i)
+    if (!CGAL::coplanar(P(t[0]), P(t[1]), P(t[2]), P(static_cast<int>(i)))) return false;
+  return true;
+}
+
 CleanSurface clean(const TriMesh3& s) {
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
   CleanSurface out;
@@ -87,6 +101,15 @@ ConsistencyCheck check_surface_self_intersections(const TriMesh3& surface,
   if (s.triangles.empty()) {
     c.skipped = true;
     c.detail = "empty surface (" + std::to_string(s.dropped) + " degenerate triangles left out)";
+    return c;
+  }
+  if (coplanar(s)) {
+    // A flat surface (e.g. a level set of a linear field through grid nodes) cannot intersect
+    // itself transversally, and TetGen cannot take it; said so rather than failed.
+    c.skipped = true;
+    c.detail = std::to_string(s.triangles.size()) +
+               " triangles all in one plane: no 3D extent for TetGen (" +
+               std::to_string(s.dropped) + " degenerate triangles left out)";
     return c;
   }
   int fds[2];
