@@ -1,0 +1,139 @@
+// tviv project and tviv stress from the command line: the done-when figures on real data and the
+// constant plate, the Table 1 baseline failing, and bad input rejected with exit 2 and no file.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+#include "test_support.hpp"
+
+namespace tviv::test {
+namespace {
+
+// tests/CMakeLists.txt passes ENVIRONMENT as one ;-list, of which ctest keeps only the first
+// entry (TVIV_DATA_DIR); until that is fixed, find the tviv binary from the build layout
+// (ctest runs tests in BUILD/tests, the binary is BUILD/apps/tviv).
+class TvivBinEnvironment : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    if (std::getenv("TVIV_BIN")) return;
+    const auto guess = std::filesystem::current_path().parent_path() / "apps" / "tviv";
+    if (std::filesystem::exists(guess)) setenv("TVIV_BIN", guess.c_str(), 0);
+  }
+};
+const auto* const kTvivBin = ::testing::AddGlobalTestEnvironment(new TvivBinEnvironment);
+
+const char* kVf1 = "viscous-fingers/001_density_001_064_2.0.vti";
+const char* kVf2 = "viscous-fingers/002_density_002_064_2.0.vti";
+
+std::string vf_args() {
+  return "--data '" + data_file(kVf1).string() + "' '" + data_file(kVf2).string() +
+         "' --alpha 20 --beta 40";
+}
+
+nlohmann::json validator(const nlohmann::json& j, const std::string& name) {
+  for (const auto& v : j["validators"])
+    if (v["check"] == name) return v;
+  ADD_FAILURE() << "no validator " << name;
+  return {};
+}
+
+TEST(ProjectCli, ViscousFingersSteps12MeetTheDoneWhenFigures) {
+  TVIV_REQUIRE_DATA(kVf1);
+  TVIV_REQUIRE_DATA(kVf2);
+  TempDir tmp;
+  const auto out = tmp / "tets.vtu";
+  const auto r = run_tviv("project " + vf_args() + " -o '" + out.string() + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const double per = j["tets_per_simplex"];
+  EXPECT_GE(per, 2.5);  // the paper's Table 3 has 2.69-2.78 tets per 4-simplex
+  EXPECT_LE(per, 3.0);
+  EXPECT_GT(j["simplices_in"].get<std::uint64_t>(), 0u);
+  EXPECT_EQ(j["tets_out"].get<std::uint64_t>(),
+            static_cast<std::uint64_t>(std::llround(per * j["simplices_in"].get<double>())));
+  // Projection along t of a regular grid: coincident time edges (5), collinear spatial edges
+  // (4), coplanar faces (3a) and general position (1) all occur.
+  for (const char* c : {"1", "3a", "4", "5"}) EXPECT_GT(j["class_histogram"][c].get<int>(), 0) << c;
+  EXPECT_EQ(j["shortcut"]["differences_from_predicates"].get<int>(), 0);
+  EXPECT_GT(j["shortcut"]["decided"].get<int>(), 0);
+  for (const char* v : {"finite", "simplex-volume", "fibre", "constant-thickness"})
+    EXPECT_TRUE(validator(j, v)["passed"].get<bool>()) << v;
+  EXPECT_TRUE(j["passed"].get<bool>());
+  EXPECT_GT(std::filesystem::file_size(out), 1000u);
+  EXPECT_NE(read_text(out).find("Name=\"dt\""), std::string::npos);
+}
+
+TEST(ProjectCli, Table1FailsConstantThickness) {
+  TVIV_REQUIRE_DATA(kVf1);
+  TVIV_REQUIRE_DATA(kVf2);
+  TempDir tmp;
+  const auto r = run_tviv("project " + vf_args() + " -o '" + (tmp / "t1.vtu").string() +
+                          "' --table1 --json --fibre-samples 200");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(validator(j, "constant-thickness")["passed"].get<bool>());
+  EXPECT_FALSE(j["passed"].get<bool>());
+}
+
+TEST(ProjectCli, ConstantPlateSummedDtExactToOneInTenToTheTwelve) {
+  TempDir tmp;
+  const auto r = run_tviv("project --data constant-plate --alpha 0.5 --beta 1.5 -o '" +
+                          (tmp / "plate.vtu").string() + "' --json --samples-per-cell 16");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto c = validator(j, "constant-thickness");
+  EXPECT_TRUE(c["passed"].get<bool>());
+  EXPECT_GT(c["checked"].get<int>(), 0);
+  EXPECT_LE(c["max_relative_error"].get<double>(), 1e-12);
+  const auto t1 = run_tviv("project --data constant-plate --alpha 0.5 --beta 1.5 -o '" +
+                           (tmp / "plate1.vtu").string() + "' --json --table1");
+  EXPECT_EQ(t1.exit_code, 1);
+  EXPECT_FALSE(validator(nlohmann::json::parse(t1.out), "constant-thickness")["passed"].get<bool>());
+}
+
+TEST(ProjectCli, BadInputExitsTwoWithOneLineAndNoFile) {
+  TempDir tmp;
+  const auto out = tmp / "x.vtu";
+  const std::string base = "project --data constant-plate -o '" + out.string() + "' ";
+  struct Case {
+    std::string args, needle;
+  };
+  const std::vector<Case> cases{
+      {"--alpha 0.5 --beta 1.5 --direction 0,0,0,0", "--direction"},
+      {"--alpha 0.5 --beta 1.5 --direction 0,nan,0,1", "--direction"},
+      {"--alpha 0.5 --beta 1.5 --direction 1,2,3", "direction"},
+      {"--alpha 2 --beta 1", "alpha"},
+      {"--alpha nan --beta 1", "alpha"},
+  };
+  for (const auto& c : cases) {
+    const auto r = run_tviv(base + c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.err;
+    EXPECT_EQ(count_lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(c.needle), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
+  }
+  const auto missing = run_tviv("project --data '" + (tmp / "none.vti").string() +
+                                "' --alpha 0 --beta 1 -o '" + out.string() + "'");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("none.vti"), std::string::npos) << missing.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(StressCli, FamiliesPassAndUnknownFamilyIsBadInput) {
+  const auto r = run_tviv("stress --family plate-offset --json --no-exact");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["passed"].get<bool>());
+  EXPECT_GE(j["families"].size(), 2u);  // the built-in one and the extraction one
+  for (const auto& f : j["families"]) {
+    EXPECT_EQ(f["shortcut_differences"].get<int>(), 0);
+    EXPECT_TRUE(f["passed"].get<bool>()) << f["family"];
+  }
+  const auto bad = run_tviv("stress --family no-such-family");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(count_lines(bad.err), 1) << bad.err;
+}
+
+}  // namespace
+}  // namespace tviv::test
