@@ -386,6 +386,14 @@ SimplexMesh4 extract_interval_volume(const TimeSeries& series, const ExtractTabl
     const auto t_merge = Clock::now();
     std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> index = std::move(shared);
     shared = {};
+    std::size_t local_keys = 0, simplices = 0;
+    for (const ChunkBuffer& b : buffers) {
+      local_keys += b.keys.size();
+      simplices += b.simplices.size();
+    }
+    index.reserve(index.size() + local_keys);  // no rehashing while merging
+    mesh.simplices.reserve(mesh.simplices.size() + simplices);
+    mesh.simplex_cell.reserve(mesh.simplex_cell.size() + simplices);
     const SpaceTimeNode later_first = space_time_node(0, k + 1, sp.node_count);
     std::vector<std::uint32_t> map;
     for (ChunkBuffer& b : buffers) {
