@@ -1,11 +1,21 @@
 // Projected-tetrahedra rendering speed: tetrahedra per second at 512^2 and 1024^2 for each variant
 // and compositing mode, and the cost of each effect, all in one run so that ratios compare like
-// with like. Input: a synthetic swept block (16^3 unit cubes moving by (2, 1, 0) over [0, 1],
-// 48 general-position 4-simplices per cell, projected along t: about 0.9 M thick tetrahedra).
+// with like. Input: the viscous-fingers steps 1-2, interval [20, 40], extracted and projected
+// along t by the geometry stage (about 0.5 M thick tetrahedra of a 64^3 grid); without the data,
+// a synthetic swept block (12^3 cubes, 48 general-position 4-simplices per cell).
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <memory>
+
+#include "tviv/core/io.hpp"
+#include "tviv/geometry/extract.hpp"
+#include "tviv/geometry/interval_table.hpp"
+#include "tviv/geometry/polytope.hpp"
+#include "tviv/geometry/project.hpp"
 
 #include "tviv/render/gl_renderer.hpp"
 #include "tviv/render/image.hpp"
@@ -18,14 +28,33 @@ using namespace tviv;
 using namespace tviv::render;
 
 const ThickTetMesh& block() {
-  static const ThickTetMesh mesh =
-      synthetic::project_along_t(synthetic::swept_cubes(16, 16, 16, {2, 1, 0}, 0.0, 1.0));
+  static const ThickTetMesh mesh = [] {
+    const char* env = std::getenv("TVIV_DATA_DIR");
+    const std::filesystem::path csv =
+        std::filesystem::path(env ? env : TVIV_DEFAULT_DATA_DIR) / "viscous-fingers/data.csv";
+    if (!std::filesystem::exists(csv)) {
+      std::fprintf(stderr, "render_bench: %s not found, using the synthetic block\n",
+                   csv.string().c_str());
+      return synthetic::project_along_t(synthetic::swept_cubes(12, 12, 12, {2, 1, 0}, 0.0, 1.0));
+    }
+    const TimeSeries series = open_series({csv.string()}).slice(0, 1);
+    const auto table = make_interval_table(make_cube(4));
+    ExtractTables tables;
+    tables.cube4 = table.get();
+    ExtractOptions eo;
+    eo.alpha = 20;
+    eo.beta = 40;
+    const SimplexMesh4 simplices = extract_interval_volume(series, tables, eo);
+    ProjectOptions po;
+    po.spatial_node_count = std::uint64_t(node_count(series.grid()));
+    return project_simplices(simplices, po);
+  }();
   return mesh;
 }
 
 const TriMesh3& block_surface() {
   static const TriMesh3 surface = [] {
-    TriMesh3 s = synthetic::boundary_triangles(synthetic::grid_tets(16, 16, 16));
+    TriMesh3 s = synthetic::boundary_triangles(synthetic::grid_tets(32, 32, 32));
     return s;
   }();
   return surface;
@@ -40,7 +69,7 @@ GlRenderer& renderer(int size) {
 
 DrawList volume(PtVariant v, Compositing c) {
   DrawList list;
-  list.volumes.push_back({&block(), 0.05, ColorMap::paper({0.0, 1.0})});
+  list.volumes.push_back({&block(), 0.05, ColorMap::paper({1.0, 2.0})});
   list.variant = v;
   list.compositing = c;
   return list;

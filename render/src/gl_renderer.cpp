@@ -100,12 +100,14 @@ vec3 colour_at(float t) {
 }
 
 // Optical depth of a segment of length len with t and dt linear from (t0, dt0) to (t1, dt1):
-// alpha = tau len (dt0 + dt1) / 2; colour by Simpson's rule (exact while the colour map is
-// linear over [t0, t1]).
+// alpha = tau len (dt0 + dt1) / 2. Colour: while the colour map c is linear over [t0, t1] (always
+// for tetrahedra of one step pair), integral c(t) dt ds = c(t_w) integral dt ds, with t_w the
+// dt-weighted mean of t along the segment, so one lookup is exact.
 vec4 segment(float len, float t0, float t1, float dt0, float dt1) {
-  float tm = 0.5 * (t0 + t1), dtm = 0.5 * (dt0 + dt1);
-  vec3 c = (colour_at(t0) * dt0 + 4.0 * colour_at(tm) * dtm + colour_at(t1) * dt1) / 6.0;
-  return u_tau * len * vec4(c, dtm);
+  float sum = dt0 + dt1;
+  float tw = sum != 0.0 ? ((2.0 * dt0 + dt1) * t0 + (dt0 + 2.0 * dt1) * t1) / (3.0 * sum)
+                        : 0.5 * (t0 + t1);
+  return u_tau * len * 0.5 * sum * vec4(colour_at(tw), 1.0);
 }
 
 #if VARIANT == 3

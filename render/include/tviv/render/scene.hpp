@@ -57,8 +57,8 @@ struct Scene {
   std::array<double, 4> projection_direction{0, 0, 0, 1};
   SceneCamera camera;
   int width = 512, height = 512, bits = 8;
-  // Extinction per unit length per unit time; 0 = auto: 4 / (diagonal of the data's box x the
-  // time span), so that a ray across the whole box through the whole span has depth about 4.
+  // Extinction per unit length per unit time; 0 = auto: 12 / (diagonal of the data's box x the
+  // time span), so that a ray across the whole box through the whole span has depth about 12.
   double tau = 0.0;
   std::vector<std::array<float, 3>> colours;  // empty: the paper's scheme for the step count
   double surface_opacity = 0.5;

@@ -1,0 +1,121 @@
+// tviv render / tviv demo end to end: only the stages a scene names run (seen in the --json stage
+// report), bad scenes fail with one line naming the key's path and leave no output, and the
+// compared PT and reference images agree.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+#include "tviv/render/image.hpp"
+
+namespace {
+
+// ctest passes only the first variable of the ENVIRONMENT list (tests/CMakeLists.txt); when
+// TVIV_BIN is missing, use the tviv built beside this test (build/tests/.. -> build/apps/tviv).
+const bool kBinSet = [] {
+  if (!std::getenv("TVIV_BIN")) {
+    const auto self = std::filesystem::read_symlink("/proc/self/exe");
+    const auto bin = self.parent_path().parent_path() / "apps" / "tviv";
+    setenv("TVIV_BIN", bin.c_str(), 0);
+  }
+  return true;
+}();
+
+using tviv::test::run_tviv;
+using tviv::test::TempDir;
+
+std::set<std::string> stages(const nlohmann::json& report) {
+  std::set<std::string> s;
+  for (const auto& st : report["stages"]) s.insert(st["name"].get<std::string>());
+  return s;
+}
+
+nlohmann::json render_json(const TempDir& dir, const std::string& flags) {
+  const auto r = run_tviv("render --data synthetic:ramp --interval 8 12 --size 96 96 -o '" +
+                          (dir / "out.png").string() + "' --json --quiet " + flags);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  if (r.exit_code != 0) return {};
+  return nlohmann::json::parse(r.out);
+}
+
+TEST(RenderCli, VolumeOnlyRunsNoBoundaryOrReferenceStage) {
+  TempDir dir;
+  const auto report = render_json(dir, "--effects volume");
+  const auto s = stages(report);
+  EXPECT_TRUE(s.count("extract") && s.count("project") && s.count("render_volume"));
+  for (const char* absent : {"boundaries", "render_boundaries", "priority_sort",
+                             "reference_render_volume", "compare"})
+    EXPECT_FALSE(s.count(absent)) << absent << " ran but the scene did not ask for it";
+  const auto img = tviv::render::read_png(dir / "out.png");
+  EXPECT_EQ(img.width, 96);
+  double sum = 0;
+  for (float v : img.data) sum += v;
+  EXPECT_GT(sum, 96 * 96 * 0.5) << "image is nearly black";
+}
+
+TEST(RenderCli, BoundaryEffectsRunTheirStagesOnly) {
+  TempDir dir;
+  auto s = stages(render_json(dir, "--effects volume,boundary_surfaces"));
+  EXPECT_TRUE(s.count("boundaries") && s.count("render_volume"));
+  EXPECT_FALSE(s.count("priority_sort") || s.count("render_boundaries"));
+  s = stages(render_json(dir, "--effects volumetric_boundaries,priority_sort"));
+  EXPECT_TRUE(s.count("boundaries") && s.count("render_boundaries") && s.count("priority_sort"));
+  EXPECT_FALSE(s.count("project")) << "no volume effect: the 4-simplices need no projection";
+  EXPECT_FALSE(s.count("render_volume"));
+}
+
+TEST(RenderCli, CompareReportsSmallErrorForExactVariant) {
+  TempDir dir;
+  const auto report = render_json(dir, "--effects volume --compare");
+  const auto s = stages(report);
+  EXPECT_TRUE(s.count("reference_render_volume") && s.count("compare"));
+  ASSERT_TRUE(report.contains("metrics"));
+  // Display values (1 - e^-D per channel): the exact variant's bound from pt_accuracy_test.
+  EXPECT_LE(report["metrics"]["max_abs"].get<double>(), 1e-3);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out_reference.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out_diff.png"));
+}
+
+TEST(RenderCli, BadSceneIsOneLineNamingThePathAndWritesNothing) {
+  TempDir dir;
+  tviv::test::write_text(dir / "bad.json",
+                         R"({"data": "synthetic:ramp", "interval": [8, 12],
+                             "camera": {"projection": "fisheye"}, "effects": ["volume"]})");
+  const auto r = run_tviv("render '" + (dir / "bad.json").string() + "' -o '" +
+                          (dir / "out.png").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(tviv::test::count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("bad.json"), std::string::npos);
+  EXPECT_NE(r.err.find("camera.projection"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.png"));
+
+  const auto r2 = run_tviv("render --data synthetic:ramp --interval 12 8 --effects volume -o '" +
+                           (dir / "out.png").string() + "'");
+  EXPECT_EQ(r2.exit_code, 2);
+  EXPECT_NE(r2.err.find("interval"), std::string::npos) << r2.err;
+  const auto r3 = run_tviv("render --data synthetic:ramp --interval 8 12 --effects glow -o '" +
+                           (dir / "out.png").string() + "'");
+  EXPECT_EQ(r3.exit_code, 2);
+  EXPECT_NE(r3.err.find("effects[0]"), std::string::npos) << r3.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.png"));
+}
+
+TEST(DemoCli, WritesAReadablePngAndSaysWhere) {
+  TempDir dir;
+  const auto r = run_tviv("demo --quiet -o '" + (dir / "demo").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find((dir / "demo" / "demo.png").string()), std::string::npos) << r.out;
+  const auto img = tviv::render::read_png(dir / "demo" / "demo.png");
+  // Readable: both time colours present (green at t1, red at t2).
+  double red = 0, green = 0;
+  for (std::size_t p = 0; p < img.pixel_count(); ++p) {
+    red += img.data[p * 4 + 0];
+    green += img.data[p * 4 + 1];
+  }
+  EXPECT_GT(red, 200.0);
+  EXPECT_GT(green, 200.0);
+}
+
+}  // namespace
