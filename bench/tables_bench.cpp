@@ -6,11 +6,13 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
 #include <random>
 
 #include "tviv/geometry/table_cache.hpp"
 #include "tviv/geometry/table_generation.hpp"
+#include "tviv/validate/table_checks.hpp"
 
 namespace {
 
@@ -78,6 +80,33 @@ void BM_GenerateEntries(benchmark::State& state) {
   state.counters["bytes/entry"] = static_cast<double>(bytes.load()) / static_cast<double>(n);
   state.counters["simplices/entry"] = static_cast<double>(simplices.load()) / static_cast<double>(n);
   state.counters["failed"] = static_cast<double>(failures.load());
+  // What the kernel breaks: entries that differ from the filtered exact kernel's, and entries
+  // the structural validator rejects (outside the timed loop).
+  if (kernel != TableKernel::filtered_exact) {
+    EntryGenerator reference(cell, tc.type, TableKernel::filtered_exact);
+    LookupTable sample;
+    sample.type = tc.type;
+    sample.polytope = cell;
+    std::uint64_t differ = 0;
+    std::vector<std::uint64_t> sorted = codes;
+    std::sort(sorted.begin(), sorted.end());
+    sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+    for (auto c : sorted) {
+      TableEntry e;
+      try {
+        e = gen.generate(c);
+      } catch (const std::exception&) {
+        ++differ;
+        continue;
+      }
+      if (!(e == reference.generate(c))) ++differ;
+      sample.case_codes.push_back(c);
+      sample.entries.push_back(std::move(e));
+    }
+    state.counters["differ_from_epick"] = static_cast<double>(differ);
+    state.counters["invalid_entries"] =
+        static_cast<double>(validate::check_entries(sample).failed);
+  }
 }
 
 void GenerateArgs(benchmark::internal::Benchmark* b) {
@@ -89,6 +118,44 @@ void GenerateArgs(benchmark::internal::Benchmark* b) {
       }
 }
 BENCHMARK(BM_GenerateEntries)->Apply(GenerateArgs)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Lazy 4-cube interval cache: lookups per second once warm (all hits), one and two threads, and
+// with a capacity of half the working set (CLOCK eviction, misses regenerate).
+void BM_LazyCacheLookups(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  const std::uint64_t working_set = 512;
+  const std::uint64_t capacity = static_cast<std::uint64_t>(state.range(1));
+  LazyIntervalTable table(make_cube(4), TableKernel::filtered_exact, capacity);
+  std::mt19937_64 rng(7);
+  std::vector<std::uint64_t> keys(working_set);
+  for (auto& k : keys) k = rng() % 43046721;
+  for (auto k : keys) table.entry(k);  // warm
+  std::vector<std::uint64_t> stream(1 << 16);
+  for (auto& s : stream) s = keys[rng() % working_set];
+  tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
+  const TableStats before = table.stats();
+  for (auto _ : state) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, stream.size(), 256),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        std::size_t simplices = 0;
+                        for (auto i = r.begin(); i != r.end(); ++i) simplices += table.entry(stream[i])->simplex_count();
+                        benchmark::DoNotOptimize(simplices);
+                      });
+  }
+  const TableStats after = table.stats();
+  state.counters["lookups/s"] = benchmark::Counter(static_cast<double>(stream.size()),
+                                                   benchmark::Counter::kIsIterationInvariantRate);
+  const double lookups = static_cast<double>(after.lookups - before.lookups);
+  state.counters["hit_rate"] = lookups > 0 ? (after.hits - before.hits) / lookups : 0.0;
+  state.counters["evictions"] = static_cast<double>(after.evictions - before.evictions);
+  state.counters["bytes/entry"] = after.entries ? static_cast<double>(after.bytes) / after.entries : 0.0;
+}
+BENCHMARK(BM_LazyCacheLookups)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({2, 256})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 
