@@ -1,8 +1,9 @@
 // What exactness costs in projection: nanoseconds per classified 4-simplex and misclassified
-// simplices for each classifier (naive double, filtered exact, filtered exact + structural
-// shortcut, exact constructions) on the stress families and on real data (viscous fingers steps
+// simplices for each classifier (naive double, CGAL's filtered orientation alone, filtered exact
+// = stage-A bound then CGAL, filtered exact + structural shortcut, exact constructions) on the stress families and on real data (viscous fingers steps
 // 1-2, [20, 40], when the data is present); and the dt error of filtered versus exact
-// constructions. Classification runs on one thread so that ns/simplex is a per-simplex cost.
+// constructions. Classification runs on one thread so that ns/simplex is a per-simplex cost
+// (CPU time; the counter prints with an "s" suffix but its value is nanoseconds).
 //
 //   build-*/bench/bench_projection --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
@@ -147,6 +148,8 @@ int main(int argc, char** argv) {
   for (const auto& w : workloads) {
     const std::string p = "classify/" + w->name + "/";
     benchmark::RegisterBenchmark((p + "naive-double").c_str(), bm_classify<NaiveDoubleKernel>, w, false, 0)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark((p + "cgal-filtered").c_str(), bm_classify<CgalFilteredKernel>, w, false, 0)
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark((p + "filtered-exact").c_str(), bm_classify<FilteredExactKernel>, w, false, 0)
         ->Unit(benchmark::kMillisecond);

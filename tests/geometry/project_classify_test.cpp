@@ -92,7 +92,8 @@ std::vector<HandCase> hand_cases() {
 
 template <class K>
 class ProjectKernelTest : public ::testing::Test {};
-using Kernels = ::testing::Types<FilteredExactKernel, ExactConstructionsKernel, NaiveDoubleKernel>;
+using Kernels = ::testing::Types<FilteredExactKernel, CgalFilteredKernel, ExactConstructionsKernel,
+                                 NaiveDoubleKernel>;
 TYPED_TEST_SUITE(ProjectKernelTest, Kernels);
 
 // The hand cases have small dyadic coordinates, where even the naive determinant is exact.
@@ -229,7 +230,9 @@ TEST(ProjectExactness, NaiveMisclassifiesOnePerturbedDegenerateInputs) {
     const auto f = project_simplex<FilteredExactKernel>(p, frame);
     const auto e = project_simplex<ExactConstructionsKernel>(p, frame);
     const auto v = project_simplex<NaiveDoubleKernel>(p, frame);
+    const auto c = project_simplex<CgalFilteredKernel>(p, frame);
     ASSERT_EQ(f.sign, e.sign);
+    ASSERT_EQ(c.sign, e.sign);
     naive_wrong += v.sign != f.sign;
   }
   EXPECT_GT(naive_wrong, 0) << "the naive baseline should fail on some of " << n;

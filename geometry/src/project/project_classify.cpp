@@ -41,6 +41,30 @@ inline double orient_value(const P3& p, const P3& q, const P3& r, const P3& s) {
 
 inline std::int8_t sign_of(double v) { return static_cast<std::int8_t>((v > 0) - (v < 0)); }
 
+// The same determinant with Shewchuk's stage-A error bound (orient3d, "Adaptive precision
+// floating-point arithmetic and fast robust geometric predicates", 1997): with rounded
+// differences and this evaluation order, |det - computed| <= (7 + 56 eps) eps * permanent,
+// eps = 2^-53. Outside that band the sign is certain; inside it CGAL decides. The bound assumes
+// no underflow or overflow, so a permanent outside [2^-900, 2^900] also goes to CGAL.
+struct FilteredValue {
+  double value;
+  bool certain;
+};
+inline FilteredValue orient_filtered(const P3& p, const P3& q, const P3& r, const P3& s) {
+  const double ax = q[0] - p[0], ay = q[1] - p[1], az = q[2] - p[2];
+  const double bx = r[0] - p[0], by = r[1] - p[1], bz = r[2] - p[2];
+  const double cx = s[0] - p[0], cy = s[1] - p[1], cz = s[2] - p[2];
+  const double m1 = by * cz, m2 = bz * cy, m3 = bz * cx, m4 = bx * cz, m5 = bx * cy, m6 = by * cx;
+  const double det = ax * (m1 - m2) + ay * (m3 - m4) + az * (m5 - m6);
+  const double permanent = std::abs(ax) * (std::abs(m1) + std::abs(m2)) +
+                           std::abs(ay) * (std::abs(m3) + std::abs(m4)) +
+                           std::abs(az) * (std::abs(m5) + std::abs(m6));
+  constexpr double eps = 0x1p-53;
+  constexpr double bound_factor = (7.0 + 56.0 * eps) * eps;
+  const bool in_range = permanent > 0x1p-900 && permanent < 0x1p900;
+  return {det, in_range && std::abs(det) > bound_factor * permanent};
+}
+
 // Orientation sign of the four points with indices idx, for each kernel.
 template <class Kernel>
 struct Orient;
@@ -56,13 +80,24 @@ struct Orient<NaiveDoubleKernel> {
 
 template <>
 struct Orient<FilteredExactKernel> {
-  explicit Orient(const Projected5& in) {
-    for (int k = 0; k < 5; ++k) p_[k] = Epick::Point_3(in.u[k][0], in.u[k][1], in.u[k][2]);
-  }
+  explicit Orient(const Projected5& in) : in_(in) {}
   std::int8_t operator()(const std::array<int, 4>& i) const {
-    return static_cast<std::int8_t>(CGAL::orientation(p_[i[0]], p_[i[1]], p_[i[2]], p_[i[3]]));
+    const FilteredValue f = orient_filtered(in_.u[i[0]], in_.u[i[1]], in_.u[i[2]], in_.u[i[3]]);
+    if (f.certain) return sign_of(f.value);
+    const auto pt = [&](int k) { return Epick::Point_3(in_.u[k][0], in_.u[k][1], in_.u[k][2]); };
+    return static_cast<std::int8_t>(CGAL::orientation(pt(i[0]), pt(i[1]), pt(i[2]), pt(i[3])));
   }
-  std::array<Epick::Point_3, 5> p_;
+  const Projected5& in_;
+};
+
+template <>
+struct Orient<CgalFilteredKernel> {
+  explicit Orient(const Projected5& in) : in_(in) {}
+  std::int8_t operator()(const std::array<int, 4>& i) const {
+    const auto pt = [&](int k) { return Epick::Point_3(in_.u[k][0], in_.u[k][1], in_.u[k][2]); };
+    return static_cast<std::int8_t>(CGAL::orientation(pt(i[0]), pt(i[1]), pt(i[2]), pt(i[3])));
+  }
+  const Projected5& in_;
 };
 
 template <>
@@ -75,6 +110,12 @@ struct Orient<ExactConstructionsKernel> {
   }
   std::array<Epeck::Point_3, 5> p_;
 };
+
+// CGAL's filtered exact orientation (Epick) of four of the points.
+inline std::int8_t cgal_orientation(const Projected5& in, const std::array<int, 4>& o) {
+  auto pt = [&](int k) { return Epick::Point_3(in.u[k][0], in.u[k][1], in.u[k][2]); };
+  return static_cast<std::int8_t>(CGAL::orientation(pt(o[0]), pt(o[1]), pt(o[2]), pt(o[3])));
+}
 
 // Weighted mean over one side of the partition, in double. Two points use a + mu (b - a), which
 // keeps a coordinate the two share bit for bit.
@@ -125,24 +166,6 @@ void construct_double(const Projected5& in, const double* w, SimplexProjection& 
   out.t_mid = 0.5 * (t_pos + t_neg);
 }
 
-void construct_exact(const Projected5& in, SimplexProjection& out);
-
-template <class Kernel>
-void construct(const Projected5& in, SimplexProjection& out) {
-  double w[5];
-  bool usable = true;
-  for (int i = 0; i < 5; ++i) {
-    const auto& o = kOthers[static_cast<std::size_t>(i)];
-    w[i] = out.sign[i] == 0 ? 0.0
-                            : std::abs(orient_value(in.u[o[0]], in.u[o[1]], in.u[o[2]], in.u[o[3]]));
-    // A weight whose exact sign is nonzero but whose double value underflowed to zero (or
-    // overflowed) cannot be used; the exact construction takes over for this simplex.
-    usable = usable && std::isfinite(w[i]) && (out.sign[i] == 0 || w[i] > 0);
-  }
-  if (!usable && !std::is_same_v<Kernel, NaiveDoubleKernel>) return construct_exact(in, out);
-  construct_double(in, w, out);
-}
-
 // Exact constructions: lambda, R, s+, s-, t+, t- in exact arithmetic, rounded once.
 void construct_exact(const Projected5& in, SimplexProjection& out) {
   using FT = Epeck::FT;
@@ -185,22 +208,51 @@ void construct_exact(const Projected5& in, SimplexProjection& out) {
   out.t_mid = CGAL::to_double(FT((t_pos + t_neg) / 2).exact());
 }
 
-template <>
-void construct<ExactConstructionsKernel>(const Projected5& in, SimplexProjection& out) {
-  construct_exact(in, out);
-}
-
-// Full classification: five orientations.
+// Full classification: five orientations. The double kernels keep the determinant values as the
+// weights of the constructions.
 template <class Kernel>
 void classify_full(const Projected5& in, SimplexProjection& out) {
-  const Orient<Kernel> orient(in);
-  for (int i = 0; i < 5; ++i) {
-    const std::int8_t d = orient(kOthers[static_cast<std::size_t>(i)]);
-    out.sign[i] = (i % 2) ? static_cast<std::int8_t>(-d) : d;
+  out.from_shortcut = false;
+  double value[5];
+  if constexpr (std::is_same_v<Kernel, ExactConstructionsKernel>) {
+    const Orient<Kernel> orient(in);
+    for (int i = 0; i < 5; ++i) {
+      const std::int8_t d = orient(kOthers[static_cast<std::size_t>(i)]);
+      out.sign[i] = (i % 2) ? static_cast<std::int8_t>(-d) : d;
+    }
+    out.cls = projection_class_from_signs(out.sign);
+    if (out.cls != ProjectionClass::flat) construct_exact(in, out);
+    return;
+  } else {
+    for (int i = 0; i < 5; ++i) {
+      const auto& o = kOthers[static_cast<std::size_t>(i)];
+      std::int8_t d;
+      if constexpr (std::is_same_v<Kernel, NaiveDoubleKernel>) {
+        value[i] = orient_value(in.u[o[0]], in.u[o[1]], in.u[o[2]], in.u[o[3]]);
+        d = sign_of(value[i]);
+      } else if constexpr (std::is_same_v<Kernel, CgalFilteredKernel>) {
+        value[i] = orient_value(in.u[o[0]], in.u[o[1]], in.u[o[2]], in.u[o[3]]);
+        d = cgal_orientation(in, o);
+      } else {
+        const FilteredValue f = orient_filtered(in.u[o[0]], in.u[o[1]], in.u[o[2]], in.u[o[3]]);
+        value[i] = f.value;
+        d = f.certain ? sign_of(f.value) : cgal_orientation(in, o);
+      }
+      out.sign[i] = (i % 2) ? static_cast<std::int8_t>(-d) : d;
+    }
   }
   out.cls = projection_class_from_signs(out.sign);
-  out.from_shortcut = false;
-  if (out.cls != ProjectionClass::flat) construct<Kernel>(in, out);
+  if (out.cls == ProjectionClass::flat) return;
+  double w[5];
+  bool usable = true;
+  for (int i = 0; i < 5; ++i) {
+    w[i] = out.sign[i] == 0 ? 0.0 : std::abs(value[i]);
+    // A weight whose exact sign is nonzero but whose double value underflowed to zero (or
+    // overflowed) cannot be used; the exact construction takes over for this simplex.
+    usable = usable && std::isfinite(w[i]) && (out.sign[i] == 0 || w[i] > 0);
+  }
+  if (!usable && !std::is_same_v<Kernel, NaiveDoubleKernel>) return construct_exact(in, out);
+  construct_double(in, w, out);
 }
 
 // Class 5 from one coincident pair i < j: lambda_j = (-1)^j D_j and lambda_i = -lambda_j.
@@ -381,6 +433,7 @@ std::uint64_t count_classification_differences(const std::vector<SimplexProjecti
       const SimplexMesh4&, const ProjectOptions&, ProjectStats*);
 TVIV_INSTANTIATE_PROJECT(NaiveDoubleKernel)
 TVIV_INSTANTIATE_PROJECT(FilteredExactKernel)
+TVIV_INSTANTIATE_PROJECT(CgalFilteredKernel)
 TVIV_INSTANTIATE_PROJECT(ExactConstructionsKernel)
 #undef TVIV_INSTANTIATE_PROJECT
 

@@ -152,6 +152,8 @@ template ThickTetMesh project_simplices<NaiveDoubleKernel>(const SimplexMesh4&,
                                                            const ProjectOptions&, ProjectStats*);
 template ThickTetMesh project_simplices<FilteredExactKernel>(const SimplexMesh4&,
                                                              const ProjectOptions&, ProjectStats*);
+template ThickTetMesh project_simplices<CgalFilteredKernel>(const SimplexMesh4&,
+                                                            const ProjectOptions&, ProjectStats*);
 template ThickTetMesh project_simplices<ExactConstructionsKernel>(const SimplexMesh4&,
                                                                   const ProjectOptions&,
                                                                   ProjectStats*);

@@ -35,8 +35,13 @@
 // Table 1 with a constant density does), so summed dt counts overlapping shadows.
 //
 // Kernels (template parameter):
-//   FilteredExactKernel       CGAL Epick orientation (filtered, exact signs); R and dt in double
-//                             from the determinants, with the exact signs. The default.
+//   FilteredExactKernel       exact signs: the double determinant when it clears Shewchuk's
+//                             stage-A error bound, else CGAL's Epick orientation (filtered
+//                             exact); R and dt in double from the same determinants, with the
+//                             exact signs (exact constructions where the doubles underflow).
+//                             The default.
+//   CgalFilteredKernel        the same with CGAL's Epick orientation on every call (to measure
+//                             what the bound in front of it saves).
 //   ExactConstructionsKernel  CGAL Epeck: exact signs and exact R, s+, s-, then rounded once. The
 //                             reference for the constructed points and dt.
 //   NaiveDoubleKernel         double determinants and their floating-point signs. Only the
@@ -79,6 +84,9 @@ struct NaiveDoubleKernel {
 };
 struct FilteredExactKernel {
   static constexpr std::string_view name = "filtered-exact";
+};
+struct CgalFilteredKernel {  // CGAL's Epick orientation on every call (no filter of ours)
+  static constexpr std::string_view name = "cgal-filtered";
 };
 struct ExactConstructionsKernel {
   static constexpr std::string_view name = "exact-constructions";
