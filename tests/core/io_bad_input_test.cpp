@@ -108,6 +108,21 @@ TEST(BadInput, EveryCutAndRandomByteFlipsGiveInputErrorOrAFile) {
   }
 }
 
+TEST(BadInput, LegacyCutInsideMetadata) {
+  TempDir tmp;
+  const std::string legacy = read_text(fixture("legacy_sgrid_ascii.vtk"));
+  const std::size_t at = legacy.find("NAME L2_NORM_RANGE");
+  ASSERT_NE(at, std::string::npos);
+  write_text(tmp / "m.vtk", legacy.substr(0, at + 10));
+  expect_input_error((tmp / "m.vtk").string(), "m.vtk", {"METADATA", "line"});
+}
+
+TEST(BadInput, Plot3dSolutionGivenAsAGrid) {
+  TVIV_REQUIRE_DATA("plot3d-combustor/combq.bin");
+  expect_input_error(data_file("plot3d-combustor/combq.bin").string(), "combq.bin",
+                     {"57 x 33 x 25", "GRID+SOLUTION"});
+}
+
 TEST(BadInput, WrongMagicOrHeader) {
   TempDir tmp;
   write_text(tmp / "x.vti", "<NotVTK/>");

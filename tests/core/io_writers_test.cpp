@@ -119,6 +119,17 @@ TEST(Writers, RoundTripIsIdenticalInEveryEncoding) {
   }
 }
 
+TEST(Writers, ArraysOfExactFloatsAreWrittenAsFloat32) {
+  Dataset d;
+  d.grid = RegularGrid{{2, 1, 1}, {0, 0, 0}, {1, 1, 1}};
+  d.point_arrays = {{"exact", 1, {0.5, -1.25}}, {"inexact", 1, {0.5, 0.1}}};
+  VtkXmlWriteOptions o;
+  o.encoding = VtkXmlEncoding::Ascii;
+  const std::string xml = vtk_xml_text(d, ".vti", o);
+  EXPECT_NE(xml.find("type=\"Float32\" Name=\"exact\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("type=\"Float64\" Name=\"inexact\""), std::string::npos) << xml;
+}
+
 TEST(Writers, VtkWrittenFixtureSurvivesReadWriteRead) {
   TempDir tmp;
   const Dataset d = read_dataset(fixture("vti_appended_raw_zlib_u32.vti").string());

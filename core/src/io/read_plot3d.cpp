@@ -132,12 +132,25 @@ GridRead read_grid_file(const std::filesystem::path& file, const ReadOptions& op
   if (bytes.size() < 12)
     throw InputError(source, at_byte(bytes.size()),
                      "truncated: a PLOT3D grid needs at least its three dimensions (12 bytes)");
-  std::string block_error, overflow;
+  std::string block_error, overflow, size_error;
   for (const Layout& layout : candidate_layouts(options)) {
     const std::optional<Header> h = read_header(bytes, layout, 3, &block_error);
     if (!h || !plausible_dims(h->ints, source, &overflow)) continue;
     const Index3 dims{h->ints[0], h->ints[1], h->ints[2]};
     const auto n = static_cast<std::uint64_t>(dims[0] * dims[1] * dims[2]);
+    if (size_error.empty()) {
+      const std::uint64_t base = h->data_start + (layout.markers ? 8 : 0);
+      size_error = "header dimensions " + std::to_string(dims[0]) + " x " +
+                   std::to_string(dims[1]) + " x " + std::to_string(dims[2]) + " (" +
+                   (layout.big_endian ? "big" : "little") + "-endian, " +
+                   (layout.markers ? "with" : "no") + " record markers) need " +
+                   std::to_string(base + 12 * n) + " bytes (float32), " +
+                   std::to_string(base + 16 * n) + " (float32 + IBLANK), " +
+                   std::to_string(base + 24 * n) + " (float64) or " +
+                   std::to_string(base + 28 * n) + " (float64 + IBLANK); the file has " +
+                   std::to_string(bytes.size()) +
+                   " (truncated, or a solution file without its grid: give GRID+SOLUTION?)";
+    }
     for (int precision : {4, 8}) {
       for (bool iblank : {false, true}) {
         std::size_t pos = h->data_start;
@@ -160,6 +173,7 @@ GridRead read_grid_file(const std::filesystem::path& file, const ReadOptions& op
       }
     }
   }
+  if (!size_error.empty()) throw InputError(source, at_byte(0), size_error);
   if (!overflow.empty())
     throw InputError(source, "dimensions", "not a usable PLOT3D grid header: " + overflow);
   if (!block_error.empty()) throw InputError(source, at_byte(0), block_error);

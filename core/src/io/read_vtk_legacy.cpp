@@ -4,6 +4,7 @@
 // dataset FIELD data (TimeValue). CELLS in both the classic layout (n, ids per cell) and the
 // version 5.1 layout (OFFSETS and CONNECTIVITY arrays).
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 
 #include "io_common.hpp"
@@ -98,14 +99,23 @@ class LegacyParser {
     return out;
   }
 
-  // Skips a METADATA block: lines up to the first empty line.
+  // Skips a METADATA block: lines up to the first empty line. At the end of the file the block
+  // must be complete (its INFORMATION count of NAME entries, each with a DATA line), so that a
+  // file cut inside it is reported, not taken as whole.
   void skip_metadata() {
     while (pos_ < bytes_.size() && bytes_[pos_] != '\n') ++pos_;  // rest of the METADATA line
     if (pos_ < bytes_.size()) ++pos_;
+    const std::size_t start = pos_;
+    long long declared = -1, names = 0, data = 0;
     while (pos_ < bytes_.size()) {
       const std::string l = trim(line());
-      if (l.empty()) break;
+      if (l.empty()) return;
+      if (l.rfind("INFORMATION", 0) == 0) declared = std::atoll(l.c_str() + 11);
+      if (l.rfind("NAME", 0) == 0) ++names;
+      if (l.rfind("DATA", 0) == 0) ++data;
     }
+    if (declared < 0 || names != declared || data != declared)
+      throw InputError(source_, at_line(line_of(start)), "truncated inside a METADATA block");
   }
 
   InputError error_here(const std::string& what) const {

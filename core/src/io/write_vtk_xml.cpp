@@ -1,11 +1,14 @@
 // VTK XML writers (.vti, .vts, .vtu) and the .pvd collection writer.
-// Values are written as Float64 (coordinates too) so that write -> read is bit-identical;
+// Values are written as Float32 where every value of the array is exactly a float, else Float64
+// (coordinates too), so that write -> read is bit-identical;
 // connectivity and offsets as Int64, cell types as UInt8. Binary data is in the machine's byte
 // order, which the byte_order attribute states.
 #include <zlib.h>
 
+#include <algorithm>
 #include <bit>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <sstream>
 #include <variant>
@@ -53,6 +56,11 @@ std::string native_bytes(const OutArray& a) {
     const double v = a.values[i];
     switch (a.type) {
       case io::ScalarType::Float64: std::memcpy(p + 8 * i, &v, 8); break;
+      case io::ScalarType::Float32: {
+        const auto x = static_cast<float>(v);
+        std::memcpy(p + 4 * i, &x, 4);
+        break;
+      }
       case io::ScalarType::Int64: {
         const auto x = static_cast<std::int64_t>(v);
         std::memcpy(p + 8 * i, &x, 8);
@@ -96,7 +104,7 @@ std::pair<std::string, std::string> binary_parts(const std::string& payload,
     std::string block(csize, '\0');
     if (compress2(reinterpret_cast<Bytef*>(block.data()), &csize,
                   reinterpret_cast<const Bytef*>(payload.data() + b * bs), size,
-                  Z_DEFAULT_COMPRESSION) != Z_OK)
+                  std::clamp(o.zlib_level, 1, 9)) != Z_OK)
       throw std::runtime_error("zlib compression failed");
     block.resize(csize);
     put_uint(header, csize, o.header_uint64);
@@ -175,8 +183,17 @@ class XmlDocumentWriter {
   std::string appended_;
 };
 
+// Float32 when every value survives the round trip through float exactly (data read from
+// Float32 files, small integers), else Float64: reading back is bit-identical either way.
+io::ScalarType narrowest_float(const std::vector<double>& values) {
+  for (double v : values)
+    if (static_cast<double>(static_cast<float>(v)) != v && !std::isnan(v))
+      return io::ScalarType::Float64;
+  return io::ScalarType::Float32;
+}
+
 OutArray from_data_array(const DataArray& a) {
-  return OutArray{a.name, io::ScalarType::Float64, a.components, a.values, {}};
+  return OutArray{a.name, narrowest_float(a.values), a.components, a.values, {}};
 }
 
 double tet_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
@@ -285,6 +302,7 @@ std::string vtk_xml_text(const Dataset& data, const std::string& extension,
     write_point_and_cell_data(w, xml, data, nullptr);
     OutArray pts{"Points", io::ScalarType::Float64, 3, {}, {}};
     for (const Vec3& p : all_points(data.grid)) pts.values.insert(pts.values.end(), p.begin(), p.end());
+    pts.type = narrowest_float(pts.values);
     xml << "      <Points>\n";
     w.array(xml, pts, "        ");
     xml << "      </Points>\n    </Piece>\n  </StructuredGrid>\n";
@@ -306,6 +324,7 @@ std::string vtk_xml_text(const Dataset& data, const std::string& extension,
     OutArray pts{"Points", io::ScalarType::Float64, 3, {}, {}};
     pts.values.reserve(3 * tets->points.size());
     for (const Vec3& p : tets->points) pts.values.insert(pts.values.end(), p.begin(), p.end());
+    pts.type = narrowest_float(pts.values);
     xml << "      <Points>\n";
     w.array(xml, pts, "        ");
     xml << "      </Points>\n      <Cells>\n";

@@ -49,8 +49,10 @@ Dataset read_dataset(const std::string& spec, const ReadOptions& options = {});
 // Writes by extension: .vti (regular), .vts (curvilinear, or regular as points), .vtu (any grid;
 // structured grids are split into 6 tetrahedra per hexahedron along its 0-7 diagonal, which is
 // conforming since every cell uses the same pattern; cell arrays are repeated per piece).
-// Encoding: VTK XML appended raw, zlib-compressed blocks, UInt64 headers, little-endian, Float64
-// values (what VTK and ParaView write and read by default); io_vtk.hpp offers the others.
+// Encoding: VTK XML appended raw, zlib-compressed blocks (level 1), UInt64 headers, the machine's
+// byte order, Float32 for arrays whose values are all exactly floats else Float64 (so reading
+// back is bit-identical) -- what VTK and ParaView write and read by default; io_vtk.hpp offers
+// the other encodings.
 void write_dataset(const std::filesystem::path& file, const Dataset& data);
 
 struct SeriesOptions {

@@ -23,6 +23,7 @@ struct VtkXmlWriteOptions {
   bool zlib = true;            // vtkZLibDataCompressor blocks (binary encodings only)
   bool header_uint64 = true;   // header_type UInt64 (else UInt32)
   std::size_t block_size = 32768;  // uncompressed bytes per zlib block (VTK's default)
+  int zlib_level = 1;  // 1 = fastest; see bench/RESULTS.md (io) for the size/speed trade-off
 };
 
 // Writes .vti / .vts / .vtu by extension (see write_dataset), atomically.
