@@ -223,6 +223,26 @@ TEST(BadInput, LyingCompressionHeaderIsRejectedBeforeAllocating) {
   expect_input_error((tmp / "c.vti").string(), "c.vti", {"'f64'", "compressed"});
 }
 
+// Counts far beyond the file's size: rejected by a size check, not by running out of memory
+// (a std::bad_alloc would fail expect_input_error).
+TEST(BadInput, LyingCountsInHeaders) {
+  TempDir tmp;
+  for (const char* name : {"vtu_ascii.vtu", "vtu_appended_raw_u32.vtu"}) {
+    const std::string vtu = read_text(fixture(name));
+    write_text(tmp / name, replaced(vtu, "NumberOfPoints=\"8\"", "NumberOfPoints=\"8000000000\""));
+    expect_input_error((tmp / name).string(), name, {});
+  }
+  for (const char* name : {"legacy_ugrid_ascii.vtk", "legacy_ugrid_binary.vtk"}) {
+    SCOPED_TRACE(name);
+    const std::string legacy = read_text(fixture(name));
+    write_text(tmp / name, replaced(legacy, "POINTS 8 double", "POINTS 17000000000 double"));
+    expect_input_error((tmp / name).string(), name, {"truncated"});
+  }
+  const std::string nrrd = read_text(fixture("nrrd_gzip_big.nrrd"));
+  write_text(tmp / "g.nrrd", replaced(nrrd, "sizes: 4 3 2", "sizes: 4000 3000 1000"));
+  expect_input_error((tmp / "g.nrrd").string(), "g.nrrd", {"gzip"});
+}
+
 TEST(BadInput, NanAndInfRejectedByDefault) {
   TempDir tmp;
   const std::string ascii = read_text(fixture("vti_ascii.vti"));

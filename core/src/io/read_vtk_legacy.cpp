@@ -80,7 +80,13 @@ class LegacyParser {
         if (pos_ >= bytes_.size())
           throw error_here("truncated: expected " + std::to_string(count) + " values, found " +
                            std::to_string(i));
-        out.push_back(real("a number"));
+        const std::string t = token();
+        double v;
+        if (!parse_double(t, v))
+          throw error_here("expected " + std::to_string(count) + " " + type_name + " values; value " +
+                           std::to_string(i) + " is '" + t.substr(0, 40) +
+                           "' (truncated, or a wrong count?)");
+        out.push_back(v);
       }
       return out;
     }
