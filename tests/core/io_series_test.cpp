@@ -95,6 +95,10 @@ TEST(Series, CsvAndSeriesJsonAndFileList) {
   EXPECT_EQ(timed.values(1)[0], 1.0);
   const TimeSeries single = open_series({files[0]});
   EXPECT_EQ(single.step_count(), 1u);
+  // One file keeps the time stored in it unless a time is given.
+  const TimeSeries vtk_single = open_series({fixture("vti_ascii.vti").string()}, SeriesOptions{"f64", {}, false});
+  EXPECT_EQ(vtk_single.time(0), 2.5);  // its FieldData TimeValue
+  EXPECT_EQ(open_series({fixture("vti_ascii.vti").string()}, SeriesOptions{"f64", {}, false}, {7.0}).time(0), 7.0);
 }
 
 TEST(Series, StepsLoadOnDemand) {

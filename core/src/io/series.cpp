@@ -230,7 +230,9 @@ TimeSeries open_series(const std::vector<std::string>& specs, const SeriesOption
   Dataset first = read_dataset(entries[0].spec, read);
   std::string array = options.array.empty() ? first_scalar_name(first, entries[0].spec) : options.array;
   read.array = array;
-  if (specs.size() == 1 && collection.empty() && first.has_time) entries[0].time = first.has_time ? first.time : 0.0;
+  // One file without a given time: its own time (FieldData TimeValue, PLOT3D Q header) if any.
+  if (specs.size() == 1 && collection.empty() && times.empty() && first.has_time)
+    entries[0].time = first.time;
   auto grid = std::make_shared<const Grid>(std::move(first.grid));
   first = Dataset{};
 
