@@ -329,3 +329,44 @@ TEST(ProjectShortcut, DecidesCoincidentPairsLikeThePredicates) {
 
 }  // namespace
 }  // namespace tviv
+
+#include <tbb/global_control.h>
+
+namespace tviv {
+namespace {
+
+// Same input, bit-identical output at any thread count (each simplex is handled on its own and
+// the output is laid out by prefix sums).
+TEST(ProjectDeterminism, OutputIsBitIdenticalAtOneAndTwoThreads) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  SimplexMesh4 m;
+  for (int i = 0; i < 3000; ++i) {
+    m.points.push_back({u(rng), u(rng), u(rng), u(rng)});
+    m.keys.push_back({static_cast<SpaceTimeNode>(i), static_cast<SpaceTimeNode>(i), 0});
+    m.values.push_back(0);
+  }
+  std::uniform_int_distribution<std::uint32_t> pick(0, 2999);
+  for (int s = 0; s < 60000; ++s) {
+    m.simplices.push_back({pick(rng), pick(rng), pick(rng), pick(rng), pick(rng)});
+    m.simplex_cell.push_back(static_cast<std::uint64_t>(s));
+  }
+  ProjectOptions serial;
+  serial.parallel = false;
+  const ThickTetMesh a = project_simplices(m, serial);
+  ThickTetMesh b;
+  {
+    tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+    b = project_simplices(m, {});
+  }
+  EXPECT_EQ(a.points, b.points);
+  EXPECT_EQ(a.t, b.t);
+  EXPECT_EQ(a.dt, b.dt);
+  EXPECT_EQ(a.tets, b.tets);
+  EXPECT_EQ(a.tet_class, b.tet_class);
+  EXPECT_EQ(a.tet_source, b.tet_source);
+  EXPECT_GT(a.tets.size(), 0u);
+}
+
+}  // namespace
+}  // namespace tviv

@@ -57,6 +57,10 @@ struct TetMesh4 {  // 3-simplices embedded in (x, y, z, t): the time-varying iso
 
 // Projected 4-simplices: tetrahedra in 3D carrying, per vertex, the time t and the thickness dt
 // (length of the fibre along the projection direction). This is what the renderer draws.
+// dt is SIGNED (geometry/project.hpp): positive under positively oriented 4-simplices, negative
+// under inverted ones, so that summed dt over overlapping tetrahedra is the right thickness;
+// tetrahedra are positively oriented in 3D. tet_class is the ProjectionClass code
+// (0 flat, 1 = class 1, 2 = class 2, 3 = 3(a), 4 = 3(b), 5 = class 4, 6 = class 5).
 struct ThickTetMesh {
   std::vector<std::array<double, 3>> points;
   std::vector<double> t;
