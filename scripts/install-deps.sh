@@ -7,6 +7,7 @@ packages=(
   libtet1.5-dev libglm-dev libosmesa6-dev libtbb-dev libcli11-dev nlohmann-json3-dev
   zlib1g-dev libpng-dev libpugixml-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

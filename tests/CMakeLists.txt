@@ -2,7 +2,13 @@
 # that a stage's tests build and fail independently. Each links its stage's library.
 include(GoogleTest)
 
+# TVIV_TEST_STAGES limits which stages get tests (the sanitizer passes build a subset).
+set(TVIV_TEST_STAGES "core;geometry;validate;render;apps;deps" CACHE STRING "test stages to build")
+
 function(tviv_add_tests stage)
+  if(NOT stage IN_LIST TVIV_TEST_STAGES)
+    return()
+  endif()
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*_test.cpp)
   foreach(src ${srcs})
     get_filename_component(base ${src} NAME_WE)
