@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "io_fixtures.hpp"
 #include "test_support.hpp"
@@ -149,6 +150,84 @@ TEST(VtuRead, HexahedronIsAnErrorNamingTheType) {
     EXPECT_NE(msg.find("VTK_HEXAHEDRON"), std::string::npos) << msg;
     EXPECT_NE(msg.find("12"), std::string::npos) << msg;
   }
+}
+
+// Checks the wedge + pyramid mesh of vtu_wedge_pyramid.vtu (under any labelling): 5 positive
+// tetrahedra with the cells' closed-form volumes, and the shared quadrilateral x + y = 1 split
+// identically from both sides.
+void expect_wedge_pyramid(const Dataset& d) {
+  const auto* t = std::get_if<TetrahedralGrid>(&d.grid);
+  ASSERT_NE(t, nullptr);
+  ASSERT_EQ(t->tets.size(), 5u);  // 3 from the wedge (cell 0), 2 from the pyramid (cell 1)
+  double wedge = 0, pyramid = 0;
+  std::vector<std::array<std::int64_t, 3>> shared[2];
+  for (std::size_t c = 0; c < 5; ++c) {
+    const auto& tet = t->tets[c];
+    const Vec3 &a = t->points[tet[0]], &b = t->points[tet[1]], &e = t->points[tet[2]], &f = t->points[tet[3]];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double v[3] = {e[0] - a[0], e[1] - a[1], e[2] - a[2]};
+    const double w[3] = {f[0] - a[0], f[1] - a[1], f[2] - a[2]};
+    const double vol = (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+                        u[2] * (v[0] * w[1] - v[1] * w[0])) / 6;
+    EXPECT_GT(vol, 0) << "tet " << c;
+    (c < 3 ? wedge : pyramid) += vol;
+    for (int skip = 0; skip < 4; ++skip) {
+      std::array<std::int64_t, 3> face{};
+      int k = 0;
+      bool on_plane = true;
+      for (int i = 0; i < 4; ++i) {
+        if (i == skip) continue;
+        face[k++] = tet[i];
+        const Vec3& p = t->points[tet[i]];
+        on_plane = on_plane && p[0] + p[1] == 1.0;  // exact: coordinates are 0, 1
+      }
+      std::sort(face.begin(), face.end());
+      if (on_plane) shared[c < 3 ? 0 : 1].push_back(face);
+    }
+  }
+  // Closed forms: right prism 1/2 x 1, pyramid sqrt(2) base x (1/sqrt(2) height) / 3. 1e-15
+  // covers the rounding of a handful of products of small integers and halves.
+  EXPECT_NEAR(wedge, 0.5, 1e-15);
+  EXPECT_NEAR(pyramid, 1.0 / 3.0, 1e-15);
+  std::sort(shared[0].begin(), shared[0].end());
+  std::sort(shared[1].begin(), shared[1].end());
+  ASSERT_EQ(shared[0].size(), 2u);
+  EXPECT_EQ(shared[0], shared[1]);
+}
+
+TEST(VtuRead, WedgeAndPyramidSplitConformingly) {
+  expect_wedge_pyramid(read_dataset(fixture("vtu_wedge_pyramid.vtu").string()));
+}
+
+// The same two cells under relabellings of the 7 points (the split depends on the ids): every
+// 20th of the 5040 permutations (all 5040 passed when tried, in ~25 s).
+TEST(VtuRead, WedgeAndPyramidSplitConformingUnderRelabelling) {
+  TempDir tmp;
+  const Vec3 pts[7] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 0.5}};
+  const int wedge[6] = {0, 1, 2, 3, 4, 5}, pyramid[5] = {1, 2, 5, 4, 6};
+  std::array<int, 7> label{0, 1, 2, 3, 4, 5, 6};  // label[old] = new id
+  int cases = 0, permutation = 0;
+  do {
+    if (permutation++ % 20 != 0) continue;
+    std::array<Vec3, 7> by_new{};
+    for (int o = 0; o < 7; ++o) by_new[label[o]] = pts[o];
+    std::ostringstream x;
+    x << "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\"><UnstructuredGrid>"
+      << "<Piece NumberOfPoints=\"7\" NumberOfCells=\"2\"><Points>"
+      << "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">";
+    for (const Vec3& p : by_new) x << p[0] << " " << p[1] << " " << p[2] << " ";
+    x << "</DataArray></Points><Cells><DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">";
+    for (int o : wedge) x << label[o] << " ";
+    for (int o : pyramid) x << label[o] << " ";
+    x << "</DataArray><DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">6 11</DataArray>"
+      << "<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">13 14</DataArray>"
+      << "</Cells></Piece></UnstructuredGrid></VTKFile>";
+    write_text(tmp / "wp.vtu", x.str());
+    SCOPED_TRACE(::testing::PrintToString(label));
+    expect_wedge_pyramid(read_dataset((tmp / "wp.vtu").string()));
+    ++cases;
+  } while (std::next_permutation(label.begin(), label.end()) && !HasFailure());
+  EXPECT_EQ(cases, 252);
 }
 
 // Real data written by VTK (appended raw, zlib, UInt64 headers).

@@ -374,7 +374,7 @@ CellsToTets cells_to_tets(const std::vector<std::int64_t>& types,
                           const std::vector<Vec3>& points, const std::string& source) {
   CellsToTets out;
   const auto n_points = static_cast<std::int64_t>(points.size());
-  std::int64_t skipped = 0, quadratic = 0;
+  std::int64_t skipped = 0, quadratic = 0, split_other = 0;
   std::vector<std::int64_t> skipped_types;
   out.tets.reserve(types.size());
   for (std::size_t c = 0; c < types.size(); ++c) {
@@ -391,12 +391,12 @@ CellsToTets cells_to_tets(const std::vector<std::int64_t>& types,
         skipped_types.push_back(t);
       continue;
     }
-    const std::int64_t expected = t == 10 ? 4 : t == 24 ? 10 : -1;
+    const std::int64_t expected = t == 10 ? 4 : t == 24 ? 10 : t == 13 ? 6 : t == 14 ? 5 : -1;
     if (expected < 0)
       throw InputError(source, "cell " + std::to_string(c),
                        "cell type " + std::to_string(t) + " (" + vtk_cell_name(t) +
-                           ") is not supported; only tetrahedra (10) and quadratic tetrahedra "
-                           "(24) are read");
+                           ") is not supported; only tetrahedra (10), quadratic tetrahedra "
+                           "(24), wedges (13) and pyramids (14) are read");
     if (end - begin != expected)
       throw InputError(source, "cell " + std::to_string(c),
                        std::string(vtk_cell_name(t)) + " needs " + std::to_string(expected) +
@@ -410,6 +410,45 @@ CellsToTets cells_to_tets(const std::vector<std::int64_t>& types,
     if (t == 10) {
       out.tets.push_back({v[0], v[1], v[2], v[3]});
       out.source_cell.push_back(static_cast<std::int64_t>(c));
+      continue;
+    }
+    if (t == 13 || t == 14) {
+      // Wedges and pyramids: every quadrilateral face is split along the diagonal through its
+      // smallest global point id, so neighbouring cells split a shared face the same way
+      // (Dompierre et al. 1999); pieces are oriented positively.
+      ++split_other;
+      auto push = [&](std::int64_t a, std::int64_t b, std::int64_t d, std::int64_t e) {
+        std::array<std::int64_t, 4> tet{a, b, d, e};
+        if (signed_volume(points[a], points[b], points[d], points[e]) < 0) std::swap(tet[2], tet[3]);
+        out.tets.push_back(tet);
+        out.source_cell.push_back(static_cast<std::int64_t>(c));
+      };
+      if (t == 14) {  // base 0-1-2-3, apex 4
+        if (std::min(v[0], v[2]) < std::min(v[1], v[3])) {
+          push(v[0], v[1], v[2], v[4]);
+          push(v[0], v[2], v[3], v[4]);
+        } else {
+          push(v[1], v[2], v[3], v[4]);
+          push(v[1], v[3], v[0], v[4]);
+        }
+        continue;
+      }
+      // Wedge: triangles 0-1-2 and 3-4-5, edges 0-3, 1-4, 2-5. Relabel so that the smallest id
+      // is w[0]; its two quads then split through w[0], the third by its own smallest id.
+      const int m = static_cast<int>(std::min_element(v, v + 6) - v);
+      const int r = m % 3;
+      const int lo = m < 3 ? 0 : 3, hi = m < 3 ? 3 : 0;
+      const std::int64_t w[6] = {v[lo + r],      v[lo + (r + 1) % 3], v[lo + (r + 2) % 3],
+                                 v[hi + r],      v[hi + (r + 1) % 3], v[hi + (r + 2) % 3]};
+      if (std::min(w[1], w[5]) < std::min(w[2], w[4])) {
+        push(w[0], w[1], w[2], w[5]);
+        push(w[0], w[1], w[5], w[4]);
+        push(w[0], w[4], w[5], w[3]);
+      } else {
+        push(w[0], w[1], w[2], w[4]);
+        push(w[0], w[4], w[2], w[5]);
+        push(w[0], w[4], w[5], w[3]);
+      }
       continue;
     }
     // Quadratic tetrahedron: corners 0-3, mid-edge nodes 4:(0,1) 5:(1,2) 6:(2,0) 7:(0,3)
@@ -438,6 +477,9 @@ CellsToTets cells_to_tets(const std::vector<std::int64_t>& types,
   if (quadratic > 0)
     out.warnings.push_back("split " + std::to_string(quadratic) +
                            " quadratic tetrahedra into 8 linear tetrahedra each");
+  if (split_other > 0)
+    out.warnings.push_back("split " + std::to_string(split_other) +
+                           " wedges/pyramids into tetrahedra (3 and 2 each)");
   return out;
 }
 

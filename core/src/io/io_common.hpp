@@ -59,7 +59,8 @@ std::vector<double> parse_numbers(std::string_view text, std::size_t count,
 bool parse_double(std::string_view token, double& out);
 
 // VTK cell types to tetrahedra. Tetrahedra (10) are kept; quadratic tetrahedra (24) are split
-// at their mid-edge nodes into 8 linear tetrahedra (so every node's value is used); cells of
+// at their mid-edge nodes into 8 linear tetrahedra (so every node's value is used); wedges (13)
+// and pyramids (14) into 3 and 2 tetrahedra, conforming across shared faces; cells of
 // dimension below 3 are skipped with a warning; any other 3D cell is an InputError naming it.
 struct CellsToTets {
   std::vector<std::array<std::int64_t, 4>> tets;

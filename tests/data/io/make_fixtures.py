@@ -20,6 +20,8 @@ Formulas (node (i, j, k), x fastest):
   curvilinear dims (3, 3, 2): point (i + 0.1 j, j + 0.05 k k, 1.5 k + 0.01 i), array 'f'
   tetrahedra: unit cube corners (x fastest), 5 tets; point array f = x + 2 y + 3 z,
   cell array 'cid' = tet index
+  wedge + pyramid: vtu_wedge_pyramid.vtu, the wedge over the unit right triangle (height 1) and a
+  pyramid on its face x + y = 1 with apex (1, 1, 0.5); volumes 1/2 and 1/3
 """
 import os
 import subprocess
@@ -201,6 +203,20 @@ def vtk_files():
     # A hexahedron: not a tetrahedron, an error naming the type.
     write_xml(vtk.vtkXMLUnstructuredGridWriter, tets([(vtk.VTK_HEXAHEDRON, (0, 1, 3, 2, 4, 5, 7, 6))]),
               "vtu_hexahedron.vtu", "ascii")
+
+    # A wedge and a pyramid sharing the quadrilateral x + y = 1: split into 3 + 2 tetrahedra.
+    wp = vtk.vtkUnstructuredGrid()
+    p = vtk.vtkPoints()
+    for xyz in [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (0, 1, 1), (1, 1, 0.5)]:
+        p.InsertNextPoint(*xyz)
+    wp.SetPoints(p)
+    for cell_type, verts in [(vtk.VTK_WEDGE, (0, 1, 2, 3, 4, 5)), (vtk.VTK_PYRAMID, (1, 2, 5, 4, 6))]:
+        ids = vtk.vtkIdList()
+        for v in verts:
+            ids.InsertNextId(v)
+        wp.InsertNextCell(cell_type, ids)
+    add(wp.GetPointData(), "f", np.arange(7, dtype=np.float64))
+    write_xml(vtk.vtkXMLUnstructuredGridWriter, wp, "vtu_wedge_pyramid.vtu", "ascii")
 
     # Legacy: the image as STRUCTURED_POINTS with a subset of arrays (legacy writers keep one
     # active SCALARS and the rest as FIELD arrays).

@@ -8,8 +8,10 @@
 //   .nhdr (raw and gzip), .raw (dims and type given in ReadOptions).
 // PLOT3D files are recognised by .xyz .x .g .grid .bin (grid) and .q .f .fun (solution), or by
 // a "GRID+SOLUTION" spec. VTK cells: tetrahedra are read, quadratic tetrahedra are split into 8
-// linear ones at their mid-edge nodes, cells of dimension < 3 are skipped (Dataset::warnings),
-// other 3D cells are an InputError naming the type.
+// linear ones at their mid-edge nodes, wedges and pyramids into 3 and 2 (quadrilateral faces
+// split through their smallest point id, so shared faces match), cells of dimension < 3 are
+// skipped (Dataset::warnings), other 3D cells (hexahedra, voxels, ...) are an InputError naming
+// the type.
 // Series: .pvd, .csv (Time,FILE; a FILE path missing relative to the CSV is also looked up by
 // its file name beside the CSV), ParaView's JSON .series, or files in order.
 // Every failure throws tviv::InputError naming the file, the byte offset or line, and what was
