@@ -62,7 +62,23 @@ inline FilteredValue orient_filtered(const P3& p, const P3& q, const P3& r, cons
   constexpr double eps = 0x1p-53;
   constexpr double bound_factor = (7.0 + 56.0 * eps) * eps;
   const bool in_range = permanent > 0x1p-900 && permanent < 0x1p900;
-  return {det, in_range && std::abs(det) > bound_factor * permanent};
+  if (in_range) return {det, std::abs(det) > bound_factor * permanent};
+  // An exactly zero permanent certifies an exact zero when no product can have underflowed:
+  // a rounded difference is zero only if the coordinates are equal, and with every nonzero
+  // difference at least 2^-300 a product of three is zero only if a factor is. Grid
+  // degeneracies (points on one axis-aligned edge or face, a repeated base point) look like this.
+  if (permanent == 0) {
+    const double d[9] = {ax, ay, az, bx, by, bz, cx, cy, cz};
+    bool tiny = false;
+    for (double x : d) tiny = tiny || (x != 0 && std::abs(x) < 0x1p-300);
+    return {0.0, !tiny};
+  }
+  return {det, false};
+}
+
+// Two equal points among the four: the orientation is exactly zero.
+inline bool has_repeated_point(const P3& p, const P3& q, const P3& r, const P3& s) {
+  return p == q || p == r || p == s || q == r || q == s || r == s;
 }
 
 // Orientation sign of the four points with indices idx, for each kernel.
@@ -84,6 +100,7 @@ struct Orient<FilteredExactKernel> {
   std::int8_t operator()(const std::array<int, 4>& i) const {
     const FilteredValue f = orient_filtered(in_.u[i[0]], in_.u[i[1]], in_.u[i[2]], in_.u[i[3]]);
     if (f.certain) return sign_of(f.value);
+    if (has_repeated_point(in_.u[i[0]], in_.u[i[1]], in_.u[i[2]], in_.u[i[3]])) return 0;
     const auto pt = [&](int k) { return Epick::Point_3(in_.u[k][0], in_.u[k][1], in_.u[k][2]); };
     return static_cast<std::int8_t>(CGAL::orientation(pt(i[0]), pt(i[1]), pt(i[2]), pt(i[3])));
   }
@@ -236,7 +253,12 @@ void classify_full(const Projected5& in, SimplexProjection& out) {
       } else {
         const FilteredValue f = orient_filtered(in.u[o[0]], in.u[o[1]], in.u[o[2]], in.u[o[3]]);
         value[i] = f.value;
-        d = f.certain ? sign_of(f.value) : cgal_orientation(in, o);
+        if (f.certain)
+          d = sign_of(f.value);
+        else if (has_repeated_point(in.u[o[0]], in.u[o[1]], in.u[o[2]], in.u[o[3]]))
+          d = 0;
+        else
+          d = cgal_orientation(in, o);
       }
       out.sign[i] = (i % 2) ? static_cast<std::int8_t>(-d) : d;
     }
