@@ -119,6 +119,50 @@ void GenerateArgs(benchmark::internal::Benchmark* b) {
 }
 BENCHMARK(BM_GenerateEntries)->Apply(GenerateArgs)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Exactness under stress: the 3-cube interval table on a cell translated by 2^k (coordinates
+// offset + {0, 1, 2}). An exact kernel's table is translation-invariant, so every entry must equal
+// the untranslated one; the naive double kernel's rounded determinants break that once the
+// offset is large. Counts entries that differ (or fail) and entries/s (what exactness costs).
+void BM_TranslatedCube3Interval(benchmark::State& state) {
+  const TableKernel kernel = kKernels[state.range(0)];
+  const int shift = static_cast<int>(state.range(1));
+  Polytope cell = make_cube(3);
+  for (auto& v : cell.vertices)
+    for (auto& x : v) x += 1 << shift;
+  const Polytope ref_cell = make_cube(3);
+  EntryGenerator gen(cell, TableType::interval, kernel);
+  EntryGenerator ref(ref_cell, TableType::interval, TableKernel::filtered_exact);
+  const std::uint64_t n = gen.case_count();
+  std::vector<TableEntry> out(n);
+  std::uint64_t failures = 0;
+  for (auto _ : state) {
+    failures = 0;
+    for (std::uint64_t c = 0; c < n; ++c) {
+      try {
+        out[c] = gen.generate(c);
+      } catch (const std::exception&) {
+        ++failures;
+        out[c] = TableEntry{};
+      }
+    }
+  }
+  std::uint64_t differ = 0;
+  for (std::uint64_t c = 0; c < n; ++c) differ += !(out[c] == ref.generate(c));
+  state.SetLabel(std::string(to_string(kernel)) + "/offset 2^" + std::to_string(shift));
+  state.counters["entries/s"] =
+      benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["differ_from_untranslated"] = static_cast<double>(differ);
+  state.counters["failed"] = static_cast<double>(failures);
+}
+BENCHMARK(BM_TranslatedCube3Interval)
+    ->ArgsProduct({{0, 1, 2}, {0, 20, 25}})
+    // The naive kernel at 2^26 is left out on purpose: CGAL's triangulation, fed inconsistent
+    // rounded predicates, crashes (SIGSEGV) there. The exact kernels still agree:
+    ->Args({0, 26})
+    ->Args({1, 26})
+    ->Args({0, 30})
+    ->Unit(benchmark::kMillisecond);
+
 // Lazy 4-cube interval cache: lookups per second once warm (all hits), one and two threads, and
 // with a capacity of half the working set (CLOCK eviction, misses regenerate).
 void BM_LazyCacheLookups(benchmark::State& state) {

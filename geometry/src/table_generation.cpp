@@ -58,7 +58,7 @@ std::vector<std::vector<int>> iso_vertex_midpoints(const Polytope& p, TableType 
   auto midpoint = [&](int e) {
     std::vector<int> c(p.dim);
     for (int j = 0; j < p.dim; ++j)
-      c[j] = (p.vertices[p.edges[e][0]][j] + p.vertices[p.edges[e][1]][j]) / 2;
+      c[j] = p.vertices[p.edges[e][0]][j] + (p.vertices[p.edges[e][1]][j] - p.vertices[p.edges[e][0]][j]) / 2;
     return c;
   };
   if (type == TableType::isosurface) {
@@ -165,7 +165,7 @@ struct EntryGenerator::Impl {
       std::vector<int> c(q.dim);
       const auto& a = q.vertices[q.edges[e][0]];
       const auto& b = q.vertices[q.edges[e][1]];
-      for (int j = 0; j < q.dim; ++j) c[j] = (a[j] + b[j]) / 2;
+      for (int j = 0; j < q.dim; ++j) c[j] = a[j] + (b[j] - a[j]) / 2;  // no overflow near INT_MAX
       candidates.push_back({true, e, c, vmask[q.edges[e][0]] & vmask[q.edges[e][1]]});
     }
     std::stable_sort(candidates.begin(), candidates.end(),

@@ -43,5 +43,18 @@ TYPED_TEST(ExactKernels, SimplexAndPrismTablesAgreeWithTheFilteredKernel) {
   }
 }
 
+TYPED_TEST(ExactKernels, TablesAreTranslationInvariantNearIntMax) {
+  // Offsets of 2^30 leave coordinate differences tiny and sums near INT_MAX: an exact kernel must
+  // give the same combinatorial entries (the naive kernel crashes CGAL's triangulation at 2^26;
+  // see bench/RESULTS.md).
+  Polytope far = make_cube(3);
+  for (auto& v : far.vertices)
+    for (auto& x : v) x += 1 << 30;
+  const EntryGenerator gen(far, TableType::interval, TypeParam::id);
+  const EntryGenerator reference(make_cube(3), TableType::interval, TableKernel::filtered_exact);
+  for (std::uint64_t code = 1; code < 6561; code += 97)
+    ASSERT_EQ(gen.generate(code), reference.generate(code)) << "case " << code;
+}
+
 }  // namespace
 }  // namespace tviv

@@ -44,7 +44,7 @@ std::vector<std::vector<int>> region_points(const Polytope& p, const std::vector
   for (const auto& e : p.edges)
     if (above(e[0]) != above(e[1])) {
       std::vector<int> m(p.dim);
-      for (int j = 0; j < p.dim; ++j) m[j] = (p.vertices[e[0]][j] + p.vertices[e[1]][j]) / 2;
+      for (int j = 0; j < p.dim; ++j) m[j] = p.vertices[e[0]][j] + (p.vertices[e[1]][j] - p.vertices[e[0]][j]) / 2;
       pts.push_back(std::move(m));
     }
   return pts;
