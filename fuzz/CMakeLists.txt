@@ -39,6 +39,9 @@ endforeach()
 # The binary table cache file (geometry/table_cache).
 tviv_fuzz_target(table_cache fuzz_table_cache.cpp tviv_geometry tviv_core)
 
+# Render scene files (render/scene).
+tviv_fuzz_target(scene fuzz_scene.cpp tviv_render tviv_core)
+
 add_executable(tviv_fuzz_seeds make_seeds.cpp)
 target_compile_options(tviv_fuzz_seeds PRIVATE ${TVIV_FUZZ_SANITIZERS})
 target_link_libraries(tviv_fuzz_seeds PRIVATE tviv_geometry tviv_core ZLIB::ZLIB)

@@ -1,4 +1,13 @@
-// libFuzzer target: open_series on a .csv collection (steps a.vti, b.vti beside it).
-#include "fuzz_series.hpp"
+// libFuzzer target: open_series on a .csv collection, steps a.vti and b.vti beside it (see
+// fuzz_inputs.hpp).
+#include "fuzz_inputs.hpp"
 
-TVIV_FUZZ_SERIES(".csv")
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  tviv::fuzz::write_step_files();
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace tviv::fuzz;
+  return expect_clean([&] { feed_series(".csv", as_view(data, size)); });
+}

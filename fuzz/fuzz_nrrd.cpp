@@ -1,4 +1,7 @@
-// libFuzzer target: read_dataset on a .nrrd file.
-#include "fuzz_dataset.hpp"
+// libFuzzer target: read_dataset on a .nrrd file (see fuzz_inputs.hpp).
+#include "fuzz_inputs.hpp"
 
-TVIV_FUZZ_DATASET(".nrrd")
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace tviv::fuzz;
+  return expect_clean([&] { feed_dataset(".nrrd", as_view(data, size)); });
+}

@@ -1,4 +1,7 @@
-// libFuzzer target: read_dataset on a .vti file.
-#include "fuzz_dataset.hpp"
+// libFuzzer target: read_dataset on a .vti file (see fuzz_inputs.hpp).
+#include "fuzz_inputs.hpp"
 
-TVIV_FUZZ_DATASET(".vti")
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace tviv::fuzz;
+  return expect_clean([&] { feed_dataset(".vti", as_view(data, size)); });
+}

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "fuzz_inputs.hpp"
 #include "tviv/core/io.hpp"
 #include "tviv/core/io_vtk.hpp"
 #include "tviv/geometry/polytope.hpp"
@@ -192,9 +193,9 @@ void nrrd_seeds() {
           gzip(u16));
 }
 
-// PLOT3D whole 3D single-block files; the fuzz input is GRID + separator + Q (fuzz_plot3d.cpp).
+// PLOT3D whole 3D single-block files; the fuzz input is GRID + separator + Q (fuzz_inputs.hpp).
 void plot3d_seeds() {
-  const std::string separator = "\n--tviv-fuzz-plot3d-solution--\n";
+  const std::string separator(fuzz::kPlot3dSeparator);
   const auto pts = block_points();
   for (bool big : {true, false})
     for (bool markers : {false, true}) {
@@ -224,7 +225,7 @@ void plot3d_seeds() {
 }
 
 void series_seeds() {
-  // a.vti and b.vti are the step files fuzz_series.hpp writes beside each input.
+  // a.vti and b.vti are the step files fuzz_inputs.hpp writes beside each input.
   put("csv", "time-file.csv", "Time,FILE\n0,a.vti\n1.5,b.vti\n");
   put("csv", "sim-time-file.csv", "Sim,Time,FILE\nrun01,1,a.vti\nrun01,2,b.vti\n");
   put("csv", "quoted.csv", "\"Time\",\"FILE\"\r\n0.25,\"a.vti\"\r\n0.5,\"b.vti\"\r\n");
@@ -253,6 +254,28 @@ void table_cache_seeds() {
   save("simplex3-sparse.tvlc", few);
 }
 
+// Scene files: the example of render/scene.hpp and smaller variants (written as text, so the
+// seed writer does not need the renderer).
+void scene_seeds() {
+  put("scene", "full.json", R"({
+  "data": "synthetic:blobs", "array": "", "interval": [20, 40], "steps": [1, 2],
+  "projection_direction": [0, 0, 0, 1],
+  "camera": {"projection": "orthographic", "view_direction": [0.3, -0.5, -1], "fovy": 30},
+  "image": {"width": 64, "height": 48, "bits": 16},
+  "transfer": {"tau": "auto", "colours": "paper", "surface_opacity": 0.5,
+               "boundary_colours": {"volume_start": [1, 1, 0], "volume_end": [1, 0, 0]}},
+  "variant": "exact",
+  "effects": ["volume", {"boundary_surfaces": ["alpha_start", "beta_end"]},
+              {"volumetric_boundaries": ["volume_start", "volume_end"]},
+              "maximum_intensity", "priority_sort", "reference"]
+})");
+  put("scene", "minimal.json", R"({"data": "synthetic:ramp", "interval": [1, 5], "effects": ["volume"]})");
+  put("scene", "perspective.json", R"({"data": ["a.vti", "b.vti"], "interval": [0.5, 0.75],
+  "camera": {"projection": "perspective", "eye": [3, 2, 1], "target": [0, 0, 0], "up": [0, 0, 1]},
+  "transfer": {"tau": 0.25, "colours": [[1, 0, 0], [0, 1, 0]]}, "variant": "ray",
+  "effects": ["boundary_surfaces", "volumetric_boundaries"]})");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -267,5 +290,6 @@ int main(int argc, char** argv) {
   plot3d_seeds();
   series_seeds();
   table_cache_seeds();
+  scene_seeds();
   return 0;
 }

@@ -1,0 +1,53 @@
+// Replays the inputs the fuzzers found crashes with (tests/data/regressions/<target>/, each a
+// minimized fuzz input made from project-written seeds), through the same harness code as the
+// fuzz targets (fuzz/fuzz_inputs.hpp). Each must now be rejected with one InputError: no crash,
+// no other exception type, no huge allocation. The table-cache inputs are replayed by
+// tests/geometry/fuzz_regression_test.cpp (they need tviv_geometry).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <typeinfo>
+#include <string>
+#include <vector>
+
+#include "../../fuzz/fuzz_inputs.hpp"
+#include "test_support.hpp"
+
+namespace tviv {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path regressions_dir() {
+  const char* src = std::getenv("TVIV_SOURCE_DIR");
+  return fs::path(src ? src : ".") / "tests" / "data" / "regressions";
+}
+
+// Every committed input of a core target, replayed. An exception other than InputError fails
+// the test with its message; a memory error aborts the test binary (the sanitizer build shows it).
+TEST(FuzzRegressions, EveryCommittedCoreInputIsACleanInputError) {
+  const fs::path root = regressions_dir();
+  ASSERT_TRUE(fs::is_directory(root)) << root << " missing (TVIV_SOURCE_DIR unset?)";
+  int replayed = 0;
+  for (const auto& dir : fs::directory_iterator(root)) {
+    if (!dir.is_directory()) continue;
+    const std::string target = dir.path().filename().string();
+    for (const auto& input : fs::directory_iterator(dir.path())) {
+      const std::string bytes = test::read_text(input.path());
+      SCOPED_TRACE(input.path().string());
+      try {
+        if (!fuzz::feed(target, bytes)) break;  // not a core target
+        ADD_FAILURE() << "accepted; a committed crash input is malformed and must be rejected";
+      } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << "not an InputError: " << typeid(e).name() << ": " << e.what();
+      }
+      ++replayed;
+    }
+  }
+  RecordProperty("replayed", replayed);
+}
+
+}  // namespace
+}  // namespace tviv
