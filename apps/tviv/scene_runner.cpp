@@ -133,7 +133,7 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
   const Camera camera = scene_camera(scene, lo, hi);
   const double diagonal = std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
   const double span = times.back() - times.front();
-  const double tau = scene.tau > 0 ? scene.tau : 12.0 / (diagonal * (span > 0 ? span : 1.0));
+  const double tau = scene.tau > 0 ? scene.tau : 50.0 / (diagonal * (span > 0 ? span : 1.0));
   res.counts["tau"] = tau;
 
   // Draw lists: the volume with its surfaces; the volumetric boundaries as layers.

@@ -37,6 +37,13 @@ ColorMap ColorMap::paper(const std::vector<double>& step_times) {
       else map.colours.push_back({2 * u - 1, 2 - 2 * u, 0});
     }
   }
+  // Each interior step's colour is a hat over two step intervals, an end step's over one: doubling
+  // the end colours gives every step the same weight over a region that persists through all
+  // steps, so that it composites to white (blue + green + red), as in the paper's Figure 13.
+  if (map.colours.size() >= 3) {
+    for (float& c : map.colours.front()) c *= 2;
+    for (float& c : map.colours.back()) c *= 2;
+  }
   return map;
 }
 

@@ -17,7 +17,8 @@ struct ColorMap {
   std::array<double, 3> at(double t) const;
 
   static ColorMap constant(std::array<float, 3> colour);
-  // The paper's schemes: 2 steps green -> red, 3 steps blue -> green -> red (times given).
+  // The paper's schemes: 2 steps green -> red, 3 steps blue -> green -> red (times given); with 3
+  // or more steps the end colours are doubled (see draw_list.cpp) so that persisting regions are white.
   static ColorMap paper(const std::vector<double>& step_times);
 };
 

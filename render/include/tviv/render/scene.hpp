@@ -57,11 +57,11 @@ struct Scene {
   std::array<double, 4> projection_direction{0, 0, 0, 1};
   SceneCamera camera;
   int width = 512, height = 512, bits = 8;
-  // Extinction per unit length per unit time; 0 = auto: 12 / (diagonal of the data's box x the
-  // time span), so that a ray across the whole box through the whole span has depth about 12.
+  // Extinction per unit length per unit time; 0 = auto: 50 / (diagonal of the data's box x the
+  // time span), so that a ray across the whole box through the whole span has depth about 50 (interval volumes fill a small part of it).
   double tau = 0.0;
   std::vector<std::array<float, 3>> colours;  // empty: the paper's scheme for the step count
-  double surface_opacity = 0.5;
+  double surface_opacity = 0.3;
   std::array<std::array<float, 3>, 4> surface_colours{{{1, 1, 1}, {1, 0.8f, 0.2f},
                                                        {0.6f, 0.8f, 1}, {1, 0.4f, 0.8f}}};
   std::array<std::array<float, 3>, 4> boundary_colours{{{0.2f, 0.6f, 1}, {1, 0.3f, 1},
