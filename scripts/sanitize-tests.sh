@@ -26,7 +26,8 @@ for pass in $passes; do
       ;;
     tsan)
       cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Release -DTVIV_TSAN=ON \
-        -DTVIV_BUILD_BENCH=OFF -DTVIV_BUILD_NOTEBOOKS=OFF "-DTVIV_TEST_STAGES=geometry" $data >/dev/null
+        -DTVIV_BUILD_BENCH=OFF -DTVIV_BUILD_NOTEBOOKS=OFF "-DTVIV_TEST_STAGES=geometry" \
+        -DTVIV_TESTS_BUILD_CLI=OFF $data >/dev/null
       cmake --build build-tsan -j "$jobs" --target test_geometry_table_cache \
         test_geometry_extract_volume test_geometry_project_classify
       TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \

@@ -5,6 +5,8 @@ include(GoogleTest)
 # TVIV_TEST_STAGES limits which stages get tests (the sanitizer passes build a subset).
 set(TVIV_TEST_STAGES "core;geometry;validate;render;apps;deps" CACHE STRING "test stages to build")
 
+option(TVIV_TESTS_BUILD_CLI "building a test also builds the tviv program it may run" ON)
+
 function(tviv_add_tests stage)
   if(NOT stage IN_LIST TVIV_TEST_STAGES)
     return()
@@ -14,15 +16,20 @@ function(tviv_add_tests stage)
     get_filename_component(base ${src} NAME_WE)
     string(REGEX REPLACE "_test$" "" base ${base})
     set(target test_${stage}_${base})
-    add_executable(${target} ${src})
+    add_executable(${target} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_environment.cpp)
     target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+    target_compile_definitions(${target} PRIVATE
+      TVIV_TEST_BIN="$<TARGET_FILE:tviv>" TVIV_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      TVIV_TEST_DATA_DIR="${TVIV_DATA_DIR}")
+    if(TVIV_TESTS_BUILD_CLI)  # the command-line tests run the tviv program
+      add_dependencies(${target} tviv)
+    endif()
     target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
     # DISCOVERY_MODE PRE_TEST: listing tests at build time would run every binary during the build.
     gtest_discover_tests(${target}
       DISCOVERY_MODE PRE_TEST
       DISCOVERY_TIMEOUT 60
-      PROPERTIES ENVIRONMENT
-        "TVIV_DATA_DIR=${TVIV_DATA_DIR};TVIV_BIN=$<TARGET_FILE:tviv>;TVIV_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+      PROPERTIES ENVIRONMENT "TVIV_DATA_DIR=${TVIV_DATA_DIR}")
   endforeach()
 endfunction()
 

@@ -23,7 +23,7 @@ struct Context {
   // Adds --threads and --quiet to `sub` and records `run` for it.
   void add(CLI::App* sub, std::function<int()> run) {
     sub->add_option("--threads", common.threads, "worker threads (default: all cores)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(CLI::Range(0, 4096));
     sub->add_flag("--quiet", common.quiet, "no progress or summary on standard error");
     commands.emplace_back(sub, std::move(run));
   }

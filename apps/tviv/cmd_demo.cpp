@@ -34,7 +34,9 @@ void register_demo(CLI::App& app, Context& ctx) {
   auto out_dir = std::make_shared<std::string>("tviv-demo");
   sub->add_option("-o,--output", *out_dir, "output folder (created)");
   ctx.add(sub, [out_dir, &ctx] {
-    std::filesystem::create_directories(*out_dir);
+    std::error_code ec;
+    std::filesystem::create_directories(*out_dir, ec);
+    if (ec) throw InputError(*out_dir, "output folder", "cannot create it: " + ec.message());
     const std::filesystem::path dir(*out_dir);
     const nlohmann::json j = nlohmann::json::parse(kDemoScene);
     const render::Scene scene = render::parse_scene(j, "embedded demo scene");

@@ -41,6 +41,14 @@ int main(int argc, char** argv) {
   register_extract(app, ctx);
   register_validate(app, ctx);
   register_table(app, ctx);
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) known |= sub->check_name(argv[1]);
+    if (!known) {
+      std::cerr << "tviv: unknown command '" << argv[1] << "' (see --help)\n";
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

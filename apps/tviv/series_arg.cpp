@@ -17,8 +17,7 @@ void add_series_options(CLI::App* sub, SeriesArgs& args, bool data_required) {
   sub->add_option("--times", args.times, "times of the files given to --data, in order");
   sub->add_flag("--allow-nonfinite", args.allow_nonfinite, "let NaN and Inf values through");
   sub->add_option("--synth-steps", args.synthetic.steps, "synthetic fields: number of steps");
-  sub->add_option("--synth-dims", args.synthetic.dims, "synthetic fields: nodes per axis")
-      ->expected(3);
+  sub->add_option("--synth-dims", args.synthetic.dims, "synthetic fields: nodes per axis");
   sub->add_option("--variables-as-steps", args.variables_as_steps,
                   "take these arrays of the one --data file as time steps 0, 1, ...");
   sub->add_option("--scale-steps", args.scale_steps,

@@ -360,6 +360,10 @@ LookupTable read_table_cache(const std::filesystem::path& path, TableKernel* ker
   if (count > cases) throw InputError(file, at_byte(r.pos - 8), "more entries than cases");
   const int codes = iso_vertex_count(t.polytope, t.type);
   std::vector<std::uint64_t> case_codes;
+  // Each entry takes at least 13 bytes (code, dim, count): a count the file cannot hold is a
+  // lie, rejected before anything is allocated for it.
+  if (count > (r.end - r.pos) / 13)
+    throw InputError(file, at_byte(r.pos - 8), "entry count larger than the file can hold");
   t.entries.reserve(count);
   for (std::uint64_t i = 0; i < count; ++i) {
     const std::uint64_t code = r.get<std::uint64_t>("case code");

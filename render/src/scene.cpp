@@ -306,6 +306,8 @@ Scene read_scene_file(const std::filesystem::path& file) {
     j = json::parse(in);
   } catch (const json::parse_error& e) {
     throw InputError(file.string(), at_byte(e.byte), "not valid JSON");
+  } catch (const json::exception& e) {  // e.g. a number out of range (1e999)
+    throw InputError(file.string(), "", std::string("not usable JSON: ") + e.what());
   }
   Scene s = parse_scene(j, file.string());
   resolve_scene_paths(s, file.has_parent_path() ? file.parent_path() : std::filesystem::path("."));

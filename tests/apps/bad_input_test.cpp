@@ -162,7 +162,7 @@ const std::vector<Row>& rows() {
       {"synth", "wrong type (unknown field)", "synth no-such-field -o {out}/x.pvd",
        "no-such-field"},
       {"synth", "dims overflow", "synth ramp --dims 3000000 3000000 3000000 -o {out}/x.pvd",
-       "dims"},
+       "dimensions"},
       {"synth", "NaN (time step)", "synth ramp --time-step nan -o {out}/x.pvd", "time"},
       {"synth", "output folder missing", "synth ramp -o {out}/no/such/x.pvd", "no/such"},
       {"synth", "output folder is a file", "synth ramp -o {in}/regular-file/x.pvd", "regular-file"},

@@ -108,7 +108,7 @@ TEST(Cli, SynthWritesASeriesThatInfoReadsBack) {
 TEST(Cli, SynthIntoAMissingFolderWritesNothing) {
   test::TempDir dir;
   const auto r = run_tviv("synth ramp -o " + quoted(dir / "nope" / "ramp.pvd"));
-  expect_one_line_error(r, "ramp.pvd");
+  expect_one_line_error(r, "nope");  // the missing folder
 }
 
 TEST(Cli, ConvertRewritesAVtsIdentically) {

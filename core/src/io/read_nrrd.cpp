@@ -138,7 +138,8 @@ Dataset read_nrrd(const std::filesystem::path& file, const ReadOptions& options)
   std::vector<std::int64_t> sizes;
   for (const std::string& w : size_words) {
     double v;
-    if (!parse_double(w, v) || v < 1 || v > 9e15 || v != static_cast<double>(static_cast<std::int64_t>(v)))
+    // Range first (NaN fails it): converting an out-of-range double to int64 is undefined.
+    if (!parse_double(w, v) || !(v >= 1 && v <= 9e15) || v != std::floor(v))
       throw InputError(source, at_line(sizes_line), "sizes must be positive integers, got '" + w + "'");
     sizes.push_back(static_cast<std::int64_t>(v));
   }
@@ -233,7 +234,7 @@ Dataset read_nrrd(const std::filesystem::path& file, const ReadOptions& options)
     auto f = field(names);
     if (!f) return;
     double v;
-    if (!parse_double(f->first, v) || v < -1 || v > 9e15 || v != static_cast<double>(static_cast<std::int64_t>(v)))
+    if (!parse_double(f->first, v) || !(v >= -1 && v <= 9e15) || v != std::floor(v))
       throw InputError(source, at_line(f->second), "expected an integer, found '" + f->first + "'");
     out = static_cast<std::int64_t>(v);
   };

@@ -3,6 +3,7 @@
 // with LOOKUP_TABLE, VECTORS, NORMALS, TENSORS, TEXTURE_COORDINATES, COLOR_SCALARS, FIELD) and
 // dataset FIELD data (TimeValue). CELLS in both the classic layout (n, ids per cell) and the
 // version 5.1 layout (OFFSETS and CONNECTIVITY arrays).
+#include <cmath>
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
@@ -53,8 +54,8 @@ class LegacyParser {
     const std::string t = token();
     double v;
     if (t.empty()) throw error_here("truncated: expected " + what);
-    if (!parse_double(t, v) || v != static_cast<double>(static_cast<std::int64_t>(v)) || v < 0 ||
-        v > static_cast<double>(max))
+    // Range first: converting an out-of-range double (or NaN) to int64 is undefined behaviour.
+    if (!parse_double(t, v) || !(v >= 0 && v <= static_cast<double>(max)) || v != std::floor(v))
       throw error_here("expected " + what + " (a non-negative integer), found '" + t + "'");
     return static_cast<std::int64_t>(v);
   }
