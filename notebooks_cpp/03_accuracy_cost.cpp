@@ -6,6 +6,7 @@
 #include <random>
 
 #include "notebook.hpp"
+#include "pipeline.hpp"
 #include "tviv/core/io.hpp"
 #include "tviv/core/synthetic.hpp"
 #include "tviv/geometry/extract.hpp"
@@ -21,20 +22,6 @@
 
 using namespace tviv;
 using namespace tviv::notebook;
-
-namespace {
-
-SimplexMesh4 extract(const TimeSeries& series, double alpha, double beta) {
-  const auto table = make_interval_table(make_cube(4));
-  ExtractTables tables;
-  tables.cube4 = table.get();
-  ExtractOptions o;
-  o.alpha = alpha;
-  o.beta = beta;
-  return extract_interval_volume(series, tables, o);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   const Options options = parse_options(argc, argv);

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "notebook.hpp"
+#include "pipeline.hpp"
 #include "tviv/core/synthetic.hpp"
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/polytope.hpp"
@@ -42,15 +43,6 @@ void figure_by_command(Report& report, const std::string& png, const std::string
   report.code(shown);
 }
 
-SimplexMesh4 extract(const TimeSeries& series, double alpha, double beta) {
-  const auto table = make_interval_table(make_cube(4));
-  ExtractTables tables;
-  tables.cube4 = table.get();
-  ExtractOptions o;
-  o.alpha = alpha;
-  o.beta = beta;
-  return extract_interval_volume(series, tables, o);
-}
 
 }  // namespace
 

@@ -100,6 +100,20 @@ double cylinder_wake(const Vec3& p, double t) {
   return f;
 }
 
+// The sum of the blobs at p, t (the formula above make_blobs).
+double blob_field(const std::vector<Blob>& blobs, const Vec3& p, double t) {
+  double f = 0;
+  for (const Blob& b : blobs) {
+    double d2 = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double c = b.start[a] + b.velocity[a] * t;
+      d2 += (p[a] - c) * (p[a] - c);
+    }
+    f += b.amplitude * blob_weight(b, t) * std::exp(-d2 / (b.radius * b.radius));
+  }
+  return f;
+}
+
 struct Recipe {
   SyntheticInfo info;
   Index3 default_dims;
@@ -160,18 +174,7 @@ const std::vector<Recipe>& recipes() {
                  },
                  [](const SyntheticOptions& o, double t_end) -> FieldFn {
                    auto blobs = std::make_shared<std::vector<Blob>>(make_blobs(o.seed, t_end));
-                   return [blobs](const Vec3& p, double t) {
-                     double f = 0;
-                     for (const Blob& b : *blobs) {
-                       double d2 = 0;
-                       for (int a = 0; a < 3; ++a) {
-                         const double c = b.start[a] + b.velocity[a] * t;
-                         d2 += (p[a] - c) * (p[a] - c);
-                       }
-                       f += b.amplitude * blob_weight(b, t) * std::exp(-d2 / (b.radius * b.radius));
-                     }
-                     return f;
-                   };
+                   return [blobs](const Vec3& p, double t) { return blob_field(*blobs, p, t); };
                  }});
     r.push_back({{"marschner-lobb", "Marschner-Lobb on [-1,1]^3 with phase omega t, omega = pi/2",
                   {0.4, 0.6}},
@@ -206,16 +209,7 @@ const std::vector<Recipe>& recipes() {
                        Vec3 p = q;
                        if (sphere)
                          for (double& c : p) c = 0.5 * (c + 1.0);
-                       double f = 0;
-                       for (const Blob& b : *blobs) {
-                         double d2 = 0;
-                         for (int a = 0; a < 3; ++a) {
-                           const double c = b.start[a] + b.velocity[a] * t;
-                           d2 += (p[a] - c) * (p[a] - c);
-                         }
-                         f += b.amplitude * blob_weight(b, t) * std::exp(-d2 / (b.radius * b.radius));
-                       }
-                       return f;
+                       return blob_field(*blobs, p, t);
                      };
                    }});
     }
