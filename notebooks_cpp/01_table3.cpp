@@ -75,8 +75,8 @@ int main(int argc, char** argv) {
     so.array = "density";
     sets.push_back({"Combustor (curvilinear 2 x 57 x 33 x 25), density x (1 + 0.05 t)",
                     "--data 'combxyz.bin+combq.bin' --array density --scale-steps 2 --scale 0.05 "
-                    "--alpha 0.9 --beta 1.1 (hypothetical second step: the data is steady)",
-                    scaled_in_time(open_series({spec}, so), 2, 0.05), 0.9, 1.1});
+                    "--alpha 0.4 --beta 0.5 (a known time transformation: the data is steady)",
+                    scaled_in_time(open_series({spec}, so), 2, 0.05), 0.4, 0.5});
   }
   if (options.quick) report.text("*--quick: the large data sets are left out.*");
 
@@ -116,7 +116,8 @@ int main(int argc, char** argv) {
       for (std::size_t k = 0; k < d.series.step_count(); ++k) times.push_back(d.series.time(k));
       const auto b = grid_bounds(d.series.grid());
       const double diag = std::hypot(b[1][0] - b[0][0], b[1][1] - b[0][1], b[1][2] - b[0][2]);
-      list.volumes.push_back({&tets, 4.0 / (diag * (times.back() - times.front())),
+      // tau as the scene's auto rule: depth about 12 across the box and the whole span.
+      list.volumes.push_back({&tets, 12.0 / (diag * (times.back() - times.front())),
                               render::ColorMap::paper(times)});
       const render::Camera cam = render::fit_camera(b[0], b[1], {0.35, -0.55, -1.0},
                                                     render::Projection::orthographic, 512, 512);
