@@ -12,13 +12,9 @@
 
 namespace tviv::test {
 
-// TVIV_SOURCE_DIR (set by ctest), else the folder beside this header's source path.
+// TVIV_SOURCE_DIR is always set (tests/support/test_environment.cpp).
 inline std::filesystem::path fixture(const std::string& name) {
-  const char* src = std::getenv("TVIV_SOURCE_DIR");
-  const std::filesystem::path root =
-      src ? std::filesystem::path(src) / "tests"
-          : std::filesystem::path(__FILE__).parent_path().parent_path();
-  return root / "data" / "io" / name;
+  return std::filesystem::path(std::getenv("TVIV_SOURCE_DIR")) / "tests" / "data" / "io" / name;
 }
 
 // Regular fixture grid: dims (4, 3, 2), origin (0.5, -1, 2), spacing (0.5, 0.25, 2).

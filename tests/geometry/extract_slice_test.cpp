@@ -7,6 +7,7 @@
 #include <set>
 
 #include "test_support.hpp"
+#include "volume_fixtures.hpp"
 #include "tviv/core/error.hpp"
 #include "tviv/geometry/boundary.hpp"
 #include "tviv/geometry/extract.hpp"
@@ -16,49 +17,17 @@
 namespace tviv {
 namespace {
 
+using test::box;
+using test::series_of;
+
 // See extract_volume_test.cpp: closed-form volumes against sums of ~1e4 simplex volumes.
 constexpr double kTol = 1e-9;
-
-const IntervalTable& cube4() {
-  static auto t = make_interval_table(make_cube(4));
-  return *t;
-}
-const IntervalTable& cube3() {
-  static auto t = make_interval_table(make_cube(3));
-  return *t;
-}
-const IntervalTable& prism() {
-  static auto t = make_interval_table(make_prism(make_simplex(3)));
-  return *t;
-}
-const IntervalTable& tet3() {
-  static auto t = make_interval_table(make_simplex(3));
-  return *t;
-}
-
-RegularGrid box(std::int64_t n) {
-  RegularGrid g;
-  g.dims = {n, n, n};
-  g.spacing = {1.0 / double(n - 1), 1.0 / double(n - 1), 1.0 / double(n - 1)};
-  return g;
-}
-
-template <class F>
-TimeSeries series_of(const Grid& grid, std::vector<double> times, F f) {
-  std::vector<std::vector<double>> fields;
-  for (double t : times) {
-    std::vector<double> v;
-    for (std::int64_t i = 0; i < node_count(grid); ++i) v.push_back(f(node_position(grid, i), t));
-    fields.push_back(std::move(v));
-  }
-  return make_in_memory_series(grid, times, std::move(fields), "test");
-}
 
 SimplexMesh4 extract(const TimeSeries& s, double alpha, double beta) {
   ExtractOptions o;
   o.alpha = alpha;
   o.beta = beta;
-  return extract_interval_volume(s, ExtractTables{&cube4(), &prism()}, o);
+  return extract_interval_volume(s, ExtractTables{&test::cube4_table(), &test::prism_table()}, o);
 }
 
 double smooth(const Vec3& p, double t) {
@@ -113,7 +82,7 @@ TEST(ExtractSlice, SliceAtAStepEqualsThe3DTableVolume) {
   for (std::size_t k = 0; k < 3; ++k) {
     const double t = s.time(k);
     const TetMesh3 slice = slice_at_time(m, t, 0.0, 1.0);
-    const TetMesh3 direct = extract_interval_volume_3d(s.grid(), s.values(k), 0.1, 0.9, cube3(), t);
+    const TetMesh3 direct = extract_interval_volume_3d(s.grid(), s.values(k), 0.1, 0.9, test::cube3_table(), t);
     ASSERT_GT(direct.tets.size(), 100u);
     EXPECT_NEAR(total_volume3(slice), total_volume3(direct), kTol) << "step " << k;
     EXPECT_EQ(slice.tets.size(), direct.tets.size()) << "step " << k;
@@ -143,7 +112,7 @@ TEST(ExtractSlice, TetrahedralGridSliceAtAStep) {
   const auto s = series_of(tg, {0.0, 1.0}, smooth);
   const auto m = extract(s, 0.1, 0.9);
   const TetMesh3 slice = slice_at_time(m, 1.0, 0.0, 1.0);
-  const TetMesh3 direct = extract_interval_volume_3d(s.grid(), s.values(1), 0.1, 0.9, tet3(), 1.0);
+  const TetMesh3 direct = extract_interval_volume_3d(s.grid(), s.values(1), 0.1, 0.9, test::tet3_table(), 1.0);
   EXPECT_NEAR(total_volume3(slice), total_volume3(direct), kTol);
   expect_conforming(slice);
 }
@@ -208,8 +177,8 @@ TEST(ExtractBoundary, VolumeAtT1EqualsTheSliceAndThe3DTable) {
   const BoundaryClassifier cls(s.grid_ptr(), 0, 1, 0.1, 0.9);
   const BoundaryPieces b = extract_boundary_pieces(m, cls);
   EXPECT_EQ(b.unclassified_facets, 0u);
-  const TetMesh3 direct0 = extract_interval_volume_3d(s.grid(), s.values(0), 0.1, 0.9, cube3());
-  const TetMesh3 direct1 = extract_interval_volume_3d(s.grid(), s.values(1), 0.1, 0.9, cube3());
+  const TetMesh3 direct0 = extract_interval_volume_3d(s.grid(), s.values(0), 0.1, 0.9, test::cube3_table());
+  const TetMesh3 direct1 = extract_interval_volume_3d(s.grid(), s.values(1), 0.1, 0.9, test::cube3_table());
   EXPECT_NEAR(total_volume3(b.volume_start), total_volume3(direct0), kTol);
   EXPECT_NEAR(total_volume3(b.volume_end), total_volume3(direct1), kTol);
   EXPECT_EQ(b.volume_start.tets.size(), direct0.tets.size());

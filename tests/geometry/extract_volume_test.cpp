@@ -11,41 +11,18 @@
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/extract_io.hpp"
 #include "tviv/geometry/interval_table.hpp"
+#include "volume_fixtures.hpp"
 
 namespace tviv {
 namespace {
+
+using test::box;
+using test::series_of;
 
 // Relative tolerance for comparing a sum of up to ~1e5 simplex volumes (each exact up to a few
 // ulps of its determinant) with a closed form: far above the accumulated rounding (~1e-13),
 // far below any missing or doubled simplex (>= 1e-6 of the total here).
 constexpr double kVolumeTolerance = 1e-9;
-
-const IntervalTable& cube4() {
-  static auto table = make_interval_table(make_cube(4));
-  return *table;
-}
-const IntervalTable& prism() {
-  static auto table = make_interval_table(make_prism(make_simplex(3)));
-  return *table;
-}
-
-RegularGrid box(std::int64_t n, double size = 1.0) {
-  RegularGrid g;
-  g.dims = {n, n, n};
-  g.spacing = {size / double(n - 1), size / double(n - 1), size / double(n - 1)};
-  return g;
-}
-
-template <class F>
-TimeSeries series_of(const Grid& grid, std::vector<double> times, F f) {
-  std::vector<std::vector<double>> fields;
-  for (double t : times) {
-    std::vector<double> v(static_cast<std::size_t>(node_count(grid)));
-    for (std::int64_t i = 0; i < node_count(grid); ++i) v[i] = f(node_position(grid, i), t);
-    fields.push_back(std::move(v));
-  }
-  return make_in_memory_series(grid, times, std::move(fields), "test");
-}
 
 SimplexMesh4 extract(const TimeSeries& s, double alpha, double beta, ExtractStats* st = nullptr,
                      std::size_t first = 0, std::size_t last = ~std::size_t{0}) {
@@ -54,7 +31,7 @@ SimplexMesh4 extract(const TimeSeries& s, double alpha, double beta, ExtractStat
   o.beta = beta;
   o.first_step = first;
   o.last_step = last;
-  return extract_interval_volume(s, ExtractTables{&cube4(), &prism()}, o, st);
+  return extract_interval_volume(s, ExtractTables{&test::cube4_table(), &test::prism_table()}, o, st);
 }
 
 // Every facet used by at most two simplices; count the ones used once.
@@ -212,15 +189,15 @@ TEST(ExtractVolume, OutputIsIdenticalAtOneAndTwoThreads) {
   SimplexMesh4 one, two;
   {
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
-    one = extract_interval_volume(s, ExtractTables{&cube4(), nullptr}, o);
+    one = extract_interval_volume(s, ExtractTables{&test::cube4_table(), nullptr}, o);
   }
   {
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
-    two = extract_interval_volume(s, ExtractTables{&cube4(), nullptr}, o);
+    two = extract_interval_volume(s, ExtractTables{&test::cube4_table(), nullptr}, o);
   }
   EXPECT_TRUE(identical(one, two));
   o.parallel = false;
-  EXPECT_TRUE(identical(one, extract_interval_volume(s, ExtractTables{&cube4(), nullptr}, o)));
+  EXPECT_TRUE(identical(one, extract_interval_volume(s, ExtractTables{&test::cube4_table(), nullptr}, o)));
 }
 
 TEST(ExtractVolume, BadParametersAreInputErrors) {

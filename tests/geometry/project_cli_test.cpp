@@ -10,19 +10,6 @@
 namespace tviv::test {
 namespace {
 
-// tests/CMakeLists.txt passes ENVIRONMENT as one ;-list, of which ctest keeps only the first
-// entry (TVIV_DATA_DIR); until that is fixed, find the tviv binary from the build layout
-// (ctest runs tests in BUILD/tests, the binary is BUILD/apps/tviv).
-class TvivBinEnvironment : public ::testing::Environment {
- public:
-  void SetUp() override {
-    if (std::getenv("TVIV_BIN")) return;
-    const auto guess = std::filesystem::current_path().parent_path() / "apps" / "tviv";
-    if (std::filesystem::exists(guess)) setenv("TVIV_BIN", guess.c_str(), 0);
-  }
-};
-const auto* const kTvivBin = ::testing::AddGlobalTestEnvironment(new TvivBinEnvironment);
-
 const char* kVf1 = "viscous-fingers/001_density_001_064_2.0.vti";
 const char* kVf2 = "viscous-fingers/002_density_002_064_2.0.vti";
 

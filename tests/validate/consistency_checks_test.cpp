@@ -12,36 +12,13 @@
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/interval_table.hpp"
 #include "tviv/validate/consistency.hpp"
+#include "volume_fixtures.hpp"
 
 namespace tviv {
 namespace {
 
-const IntervalTable& cube4() {
-  static auto t = make_interval_table(make_cube(4));
-  return *t;
-}
-const IntervalTable& cube3() {
-  static auto t = make_interval_table(make_cube(3));
-  return *t;
-}
-
-RegularGrid box(std::int64_t n) {
-  RegularGrid g;
-  g.dims = {n, n, n};
-  g.spacing = {1.0 / double(n - 1), 1.0 / double(n - 1), 1.0 / double(n - 1)};
-  return g;
-}
-
-template <class F>
-TimeSeries series_of(const Grid& grid, std::vector<double> times, F f) {
-  std::vector<std::vector<double>> fields;
-  for (double t : times) {
-    std::vector<double> v;
-    for (std::int64_t i = 0; i < node_count(grid); ++i) v.push_back(f(node_position(grid, i), t));
-    fields.push_back(std::move(v));
-  }
-  return make_in_memory_series(grid, times, std::move(fields), "test");
-}
+using test::box;
+using test::series_of;
 
 struct Fixture {
   TimeSeries series;
@@ -60,7 +37,7 @@ Fixture smooth_volume(std::int64_t n = 7) {
   ExtractOptions o;
   o.alpha = f.alpha;
   o.beta = f.beta;
-  f.mesh = extract_interval_volume(f.series, ExtractTables{&cube4(), nullptr}, o);
+  f.mesh = extract_interval_volume(f.series, ExtractTables{&test::cube4_table(), nullptr}, o);
   f.ctx = volume_context(f.series, 0, 1, f.alpha, f.beta);
   return f;
 }
@@ -84,7 +61,7 @@ TEST(ConsistencyChecks, ExtractedVolumePassesEveryCheck) {
   const Fixture f = smooth_volume();
   ASSERT_GT(f.mesh.simplices.size(), 1000u);
   ValidateOptions o;
-  o.table3 = &cube3();
+  o.table3 = &test::cube3_table();
   o.series = &f.series;
   const ConsistencyReport r = validate_interval_volume(f.mesh, f.ctx, o);
   EXPECT_TRUE(r.passed()) << r.summary();
@@ -140,7 +117,7 @@ TEST(ConsistencyChecks, FlippedSimplexIsCaughtByFacetsAndOrientation) {
 // the same points and region, but its faces triangulated with another vertex order.
 TEST(ConsistencyChecks, CellTriangulatedWithAnotherVertexOrderIsCaught) {
   const Fixture f = smooth_volume();
-  const Polytope& cube = cube4().polytope();
+  const Polytope& cube = test::cube4_table().polytope();
   const RegularGrid& g = std::get<RegularGrid>(f.series.grid());
   const std::int64_t N = node_count(g);
   const auto v0 = f.series.values(0), v1 = f.series.values(1);
@@ -165,7 +142,7 @@ TEST(ConsistencyChecks, CellTriangulatedWithAnotherVertexOrderIsCaught) {
     for (int v = 0; v < 16; ++v) mirrored[v] = vals[v ^ 1];
     const std::uint64_t code = interval_case_code(vals, f.alpha, f.beta);
     if (is_trivial_case(code, 16)) continue;
-    const auto entry = cube4().entry(interval_case_code(mirrored, f.alpha, f.beta));
+    const auto entry = test::cube4_table().entry(interval_case_code(mirrored, f.alpha, f.beta));
     // Mirrored codes back to this cell's numbering.
     auto unmirror = [&](int c) {
       const int two_e = 2 * cube.edge_count();
@@ -264,7 +241,7 @@ TEST(ConsistencyChecks, LinearFieldMatchesTheClosedFormSlabAndADropIsCaught) {
   ExtractOptions o;
   o.alpha = 0.2;
   o.beta = 1.1;
-  const auto m = extract_interval_volume(s, ExtractTables{&cube4(), nullptr}, o);
+  const auto m = extract_interval_volume(s, ExtractTables{&test::cube4_table(), nullptr}, o);
   const double expected =
       linear_slab_volume({0, 0, 0, 0}, {1, 1, 1, 0.7}, g, 0.0, o.alpha, o.beta);
   EXPECT_GT(expected, 0.1);
@@ -297,8 +274,8 @@ TEST(ConsistencyChecks, SliceCheckCatchesAMissingSimplexAtTheFirstStep) {
       break;
     }
   }
-  EXPECT_TRUE(check_slice_at_step(f.mesh, f.series, 0, f.ctx, cube3()).passed);
-  EXPECT_FALSE(check_slice_at_step(m, f.series, 0, f.ctx, cube3()).passed);
+  EXPECT_TRUE(check_slice_at_step(f.mesh, f.series, 0, f.ctx, test::cube3_table()).passed);
+  EXPECT_FALSE(check_slice_at_step(m, f.series, 0, f.ctx, test::cube3_table()).passed);
 }
 
 TEST(ConsistencyChecks, TetGenFindsAnIntersectingSurface) {
@@ -322,11 +299,11 @@ TEST(ConsistencyChecks, AllInsideFieldFillsTheDomain) {
   ExtractOptions o;
   o.alpha = 0.0;
   o.beta = 1.0;
-  const auto m = extract_interval_volume(s, ExtractTables{&cube4(), nullptr}, o);
+  const auto m = extract_interval_volume(s, ExtractTables{&test::cube4_table(), nullptr}, o);
   ValidateOptions v;
   v.expected_volume = 2.0;
   v.expected_volume_what = "domain";
-  v.table3 = &cube3();
+  v.table3 = &test::cube3_table();
   v.series = &s;
   const auto r = validate_interval_volume(m, volume_context(s, 0, 2, 0.0, 1.0), v);
   EXPECT_TRUE(r.passed()) << r.summary();

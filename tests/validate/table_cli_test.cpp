@@ -11,19 +11,6 @@ using tviv::test::TempDir;
 
 std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
-// ctest passes the ENVIRONMENT list of tests/CMakeLists.txt so that only its first variable
-// arrives (TVIV_BIN is lost); fall back to the tviv binary of this build tree.
-struct FindTvivBinary {
-  FindTvivBinary() {
-    if (std::getenv("TVIV_BIN")) return;
-    std::error_code ec;
-    const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-    if (ec) return;
-    const auto bin = exe.parent_path().parent_path() / "apps" / "tviv";
-    if (std::filesystem::exists(bin)) setenv("TVIV_BIN", bin.c_str(), 0);
-  }
-} find_tviv_binary;
-
 TEST(TableCli, GenerateInfoCheckCompare) {
   TempDir dir;
   const auto a = dir / "c3i.xit";
