@@ -38,6 +38,8 @@ foreach(format vti vts vtu vtk nrrd plot3d pvd csv)
 endforeach()
 # The binary table cache file (geometry/table_cache).
 tviv_fuzz_target(table_cache fuzz_table_cache.cpp tviv_geometry tviv_core)
+# IJK .xit tables (geometry/table_xit).
+tviv_fuzz_target(xit fuzz_xit.cpp tviv_geometry tviv_core)
 
 # Render scene files (render/scene).
 tviv_fuzz_target(scene fuzz_scene.cpp tviv_render tviv_core)

@@ -21,6 +21,7 @@
 #include "tviv/geometry/polytope.hpp"
 #include "tviv/geometry/table_cache.hpp"
 #include "tviv/geometry/table_generation.hpp"
+#include "tviv/geometry/table_xit.hpp"
 
 namespace fs = std::filesystem;
 using namespace tviv;
@@ -254,6 +255,25 @@ void table_cache_seeds() {
   save("simplex3-sparse.tvlc", few);
 }
 
+// .xit tables from the project's writer: dense interval and isosurface tables and a sparse one.
+void xit_seeds() {
+  const auto save = [](const std::string& name, const LookupTable& t) {
+    const fs::path p = g_out / "xit" / name;
+    fs::create_directories(p.parent_path());
+    write_xit(p, t);
+  };
+  save("simplex3-interval.xit", generate_table(make_simplex(3), TableType::interval));
+  save("cube3-isosurface.xit", generate_table(make_cube(3), TableType::isosurface));
+  save("prism-isosurface.xit", generate_table(make_prism(make_simplex(2)), TableType::isosurface));
+  LookupTable sparse = generate_table(make_simplex(3), TableType::interval);
+  LookupTable few{sparse.type, sparse.polytope, sparse.generator, {}, {}};
+  for (std::uint64_t code : {2u, 7u, 60u}) {
+    few.case_codes.push_back(code);
+    few.entries.push_back(sparse.entries[code]);
+  }
+  save("simplex3-sparse.xit", few);
+}
+
 // Scene files: the example of render/scene.hpp and smaller variants (written as text, so the
 // seed writer does not need the renderer).
 void scene_seeds() {
@@ -290,6 +310,7 @@ int main(int argc, char** argv) {
   plot3d_seeds();
   series_seeds();
   table_cache_seeds();
+  xit_seeds();
   scene_seeds();
   return 0;
 }

@@ -1,38 +1,123 @@
 #!/usr/bin/env bash
-# The sanitizer passes of the test suite (issue 8): the suite built again with AddressSanitizer +
-# UndefinedBehaviorSanitizer, and the concurrency tests (the shared table cache under many
-# threads, parallel extraction and projection, determinism across thread counts) built with
-# ThreadSanitizer. To stay inside CI's time budget the ASan pass runs the tests of core, apps,
-# geometry and validate (every reader, writer and command, the tables, extraction, projection
-# and validators) and leaves out the rendering and notebook tests, whose cost is in llvmpipe
-# (Mesa's own code, not ours), and the long stress families.
-#   SANITIZE_PASSES="asan tsan" (default both)
+# The sanitizer passes of the test suite (issue 8), part of the default test command
+# (scripts/run-tests.sh). Each is narrowed to the tests whose code the sanitizer can judge, so
+# that the whole CI stays under 30 minutes on a 2-core machine (times in bench/RESULTS.md, CI):
+#
+#  asan  AddressSanitizer + UndefinedBehaviorSanitizer (clang, -O1 -g1), in the build folder it
+#        shares with the fuzz targets (scripts/configure-asan.sh): the libraries are compiled
+#        once for both. Runs what handles untrusted bytes and memory:
+#          - every core test (all readers and writers, series, atomic writes, the committed fuzz
+#            regression inputs),
+#          - the table cache and .xit tests (binary cache file, bounded cache with eviction) and
+#            the table-cache fuzz regressions,
+#          - the scene JSON tests,
+#          - the CLI tests and the bad-input matrix (tests/apps: the ASan-built tviv program is
+#            run on every bad input class; a sanitizer report there changes its exit code or
+#            adds stderr lines, which fails the row).
+#        Left out: extraction/projection/table-generation/validator unit tests (exact CGAL
+#        arithmetic on in-memory meshes, no untrusted bytes; their cost is CGAL under ASan),
+#        the stress families and the renderer (llvmpipe: Mesa's code, not ours).
+#  tsan  ThreadSanitizer (clang, -O1 -g1), build-tsan, tviv_core + tviv_geometry only: the
+#        concurrency tests of tests/geometry/threads_test.cpp (8 std::threads sharing one lazy
+#        table cache, unbounded and evicting under each policy; concurrent extractions sharing
+#        one cache; concurrent projections; each output compared with a serial run). The
+#        TBB-parallel 1-vs-2-thread tests are not run under TSan: libtbb.so is not instrumented,
+#        so TSan reports every TBB handoff (why, and why no suppression: scripts/tsan.supp);
+#        they run in the Release pass.
+#
+# A finding fails the run: ASan and UBSan abort the process (abort_on_error, halt_on_error),
+# TSan exits at its first report (halt_on_error); ctest then reports the test as failed and
+# this script exits non-zero.
+#   SANITIZE_PASSES="asan tsan"   (default both)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
 data=${TVIV_DATA_DIR:+-DTVIV_DATA_DIR=$TVIV_DATA_DIR}
 passes=${SANITIZE_PASSES:-asan tsan}
 
+asan_tests=(
+  test_core_atomic_file test_core_derived_series test_core_grid test_core_io_bad_input
+  test_core_io_nrrd_raw test_core_io_plot3d test_core_io_series test_core_io_vtk_legacy
+  test_core_io_vtk_xml test_core_io_writers test_core_regression test_core_synthetic
+  test_core_time_series
+  test_geometry_table_cache test_geometry_table_xit test_geometry_fuzz_regression test_geometry_threads
+  test_render_scene
+  test_apps_bad_input test_apps_cli
+)
+tsan_tests=(test_geometry_threads)
+
+# ctest runs only the executables that were built: the test folders of the narrowed stages
+# list the others as <name>_NOT_BUILT, which -E drops.
+
+asan_env=(ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
+          LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp
+          UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:abort_on_error=1)
+tsan_env=(TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp)
+
+# The run must fail on a finding: before each pass, a program with one known bug of each kind is
+# built with the pass's flags and run with its options; it must exit non-zero (a few seconds).
+expect_caught() {  # KIND FLAGS ENV... -- SOURCE
+  local kind=$1 flags=$2; shift 2
+  local envs=(); while [ "$1" != -- ]; do envs+=("$1"); shift; done; shift
+  local dir; dir=$(mktemp -d "${TMPDIR:-/tmp}/tviv-canary.XXXXXX")
+  printf '%s\n' "$1" >"$dir/c.cpp"
+  # shellcheck disable=SC2086  # flags is a list
+  clang++ -std=c++20 -g $flags "$dir/c.cpp" -o "$dir/c" -lpthread
+  if (env "${envs[@]}" "$dir/c" >"$dir/log" 2>&1) 2>/dev/null; then
+    echo "sanitize-tests: a $kind bug was NOT reported; the pass would prove nothing" >&2
+    cat "$dir/log" >&2; rm -rf "$dir"; exit 1
+  fi
+  grep -q -E 'ERROR: AddressSanitizer|ERROR: LeakSanitizer|runtime error|WARNING: ThreadSanitizer' "$dir/log" || {
+    echo "sanitize-tests: the $kind canary failed without a sanitizer report" >&2
+    cat "$dir/log" >&2; rm -rf "$dir"; exit 1; }
+  rm -rf "$dir"
+}
+asan_flags="-O1 -fsanitize=address,undefined"
+canaries_asan() {
+  expect_caught heap-overflow "$asan_flags" "${asan_env[@]}" -- \
+    '#include <vector>
+     int main(int c, char**) { std::vector<int> v(4); return v.data()[c + 3]; }'
+  expect_caught leak "$asan_flags" "${asan_env[@]}" -- \
+    '#include <cstdlib>
+     void* volatile p; int main() { p = std::malloc(40); p = nullptr; return 0; }'
+  expect_caught signed-overflow "$asan_flags" "${asan_env[@]}" -- \
+    '#include <climits>
+     int main(int c, char**) { int x = INT_MAX - 1 + c; return (x + 1) == 0; }'
+}
+canaries_tsan() {
+  expect_caught data-race "-O1 -fsanitize=thread" "${tsan_env[@]}" -- \
+    '#include <thread>
+     int shared = 0;
+     int main() { std::thread a([] { ++shared; }); std::thread b([] { ++shared; });
+                  a.join(); b.join(); return shared == 7; }'
+}
+
 for pass in $passes; do
+  start=$SECONDS
   case "$pass" in
     asan)
-      cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DTVIV_SANITIZE=ON \
-        -DTVIV_BUILD_BENCH=OFF -DTVIV_BUILD_NOTEBOOKS=OFF \
-        "-DTVIV_TEST_STAGES=core;geometry;validate;apps" $data >/dev/null
-      cmake --build build-asan -j "$jobs"
-      # The stress families are long under ASan; they run in the Release pass.
-      LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-        ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 900 -E 'Stress'
+      build=${TVIV_ASAN_BUILD:-build-asan}
+      scripts/configure-asan.sh
+      cmake --build "$build" -j "$jobs" --target "${asan_tests[@]}"
+      echo "sanitize-tests: asan build took $((SECONDS - start)) s" >&2
+      run=$SECONDS
+      canaries_asan
+      env "${asan_env[@]}" ctest --test-dir "$build" -j "$jobs" --output-on-failure --timeout 900 -E '_NOT_BUILT$'
+      echo "sanitize-tests: asan tests took $((SECONDS - run)) s" >&2
       ;;
     tsan)
-      cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Release -DTVIV_TSAN=ON \
-        -DTVIV_BUILD_BENCH=OFF -DTVIV_BUILD_NOTEBOOKS=OFF "-DTVIV_TEST_STAGES=geometry" \
-        -DTVIV_TESTS_BUILD_CLI=OFF $data >/dev/null
-      cmake --build build-tsan -j "$jobs" --target test_geometry_table_cache \
-        test_geometry_extract_volume test_geometry_project_classify
-      TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
-        ctest --test-dir build-tsan -j 1 --output-on-failure --timeout 900 \
-          -R '(Concurren|Thread|Determinis|Parallel)'
+      build=${TVIV_TSAN_BUILD:-build-tsan}
+      flags="-O1 -g1 -DNDEBUG"
+      CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+        "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$flags" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=$flags" \
+        -DTVIV_TSAN=ON -DTVIV_BUILD_BENCH=OFF -DTVIV_BUILD_NOTEBOOKS=OFF \
+        "-DTVIV_TEST_STAGES=geometry" -DTVIV_TESTS_BUILD_CLI=OFF $data >/dev/null
+      cmake --build "$build" -j "$jobs" --target "${tsan_tests[@]}"
+      echo "sanitize-tests: tsan build took $((SECONDS - start)) s" >&2
+      run=$SECONDS
+      canaries_tsan
+      env "${tsan_env[@]}" ctest --test-dir "$build" -j 1 --output-on-failure --timeout 900 -R '^Threads\.'
+      echo "sanitize-tests: tsan tests took $((SECONDS - run)) s" >&2
       ;;
     *) echo "sanitize-tests: unknown pass '$pass'" >&2; exit 2 ;;
   esac
