@@ -6,6 +6,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <ctime>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -60,6 +62,14 @@ const TriMesh3& block_surface() {
   return surface;
 }
 
+// CPU time of the whole process (all threads: TBB workers and llvmpipe's rasteriser threads).
+// On a loaded machine wall time mostly measures the other processes; CPU time per frame does not.
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
 GlRenderer& renderer(int size) {
   static std::map<int, std::unique_ptr<GlRenderer>> renderers;
   auto& r = renderers[size];
@@ -67,8 +77,10 @@ GlRenderer& renderer(int size) {
   return *r;
 }
 
-DrawList volume(PtVariant v, Compositing c) {
+DrawList volume(PtVariant v, Compositing c,
+               PtClassification where = DrawList{}.classification) {
   DrawList list;
+  list.classification = where;
   list.volumes.push_back({&block(), 0.05, ColorMap::paper({1.0, 2.0})});
   list.variant = v;
   list.compositing = c;
@@ -81,12 +93,36 @@ Camera camera(const DrawList& list, int size, Projection p) {
   return fit_camera(lo, hi, {0.35, -0.55, -1.0}, p, size, size);
 }
 
+// Total projected area of the tetrahedra in pixels (the number of fragments the rasteriser
+// shades, up to edge rules): each tetrahedron's silhouette area is sum |mu_i| / 4, with mu_i the
+// doubled signed areas of the four screen triangles.
+double projected_pixels(const DrawList& list, const Camera& cam) {
+  const glm::dmat4 vp = cam.view_proj();
+  double total = 0;
+  for (const VolumeItem& item : list.volumes)
+    for (const auto& tet : item.mesh->tets) {
+      glm::dvec2 s[4];
+      for (int i = 0; i < 4; ++i) {
+        const auto& q = item.mesh->points[tet[i]];
+        const glm::dvec4 c = vp * glm::dvec4(q[0], q[1], q[2], 1.0);
+        s[i] = glm::dvec2((c.x / c.w * 0.5 + 0.5) * cam.width, (c.y / c.w * 0.5 + 0.5) * cam.height);
+      }
+      auto o2 = [](glm::dvec2 a, glm::dvec2 b, glm::dvec2 c) {
+        return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+      };
+      total += (std::abs(o2(s[1], s[2], s[3])) + std::abs(o2(s[0], s[2], s[3])) +
+                std::abs(o2(s[0], s[1], s[3])) + std::abs(o2(s[0], s[1], s[2]))) / 4.0;
+    }
+  return total;
+}
+
 void run(benchmark::State& state, const DrawList& list, Projection p) {
   const int size = int(state.range(0));
   GlRenderer& r = renderer(size);
   const Camera cam = camera(list, size, p);
   r.render(list, cam);  // warm-up (shader compilation, first-draw cost)
   PtStats stats, sum;
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     ImageF img = r.render(list, cam, &stats);
     benchmark::DoNotOptimize(img.data.data());
@@ -95,6 +131,10 @@ void run(benchmark::State& state, const DrawList& list, Projection p) {
     sum.readback_s += stats.readback_s;
   }
   const double n = double(state.iterations());
+  const double cpu_s = (process_cpu_seconds() - cpu0) / n;
+  state.counters["cpu_ms"] = 1e3 * cpu_s;
+  // Tetrahedra per second of process CPU time: what one fully available core would draw.
+  state.counters["tets/cpu_s"] = double(stats.tets) / cpu_s;
   state.counters["tets/s"] =
       benchmark::Counter(double(stats.tets) * n, benchmark::Counter::kIsRate);
   state.counters["tris/tet"] = stats.tets ? double(stats.triangles) / double(stats.tets) : 0;
@@ -102,10 +142,16 @@ void run(benchmark::State& state, const DrawList& list, Projection p) {
   state.counters["raster_ms"] = 1e3 * sum.upload_draw_s / n;
   state.counters["readback_ms"] = 1e3 * sum.readback_s / n;
   state.counters["tets"] = double(stats.tets);
+  const double pixels = projected_pixels(list, cam);
+  state.counters["px/tet"] = stats.tets ? pixels / double(stats.tets) : 0;
+  state.counters["Mfrag/cpu_s"] = 1e-6 * pixels / cpu_s;
 }
 
-void BM_Volume(benchmark::State& state, PtVariant v, Compositing c, Projection p) {
-  run(state, volume(v, c), p);
+// Argument: image size; size 1 (a 1 x 1 viewport) leaves almost no fragments, so it measures
+// classification, vertex / geometry processing and triangle setup alone.
+void BM_Volume(benchmark::State& state, PtClassification where, PtVariant v, Compositing c,
+               Projection p) {
+  run(state, volume(v, c, where), p);
 }
 
 void BM_VolumeWithSurfaces(benchmark::State& state) {
@@ -155,20 +201,28 @@ void BM_Reference(benchmark::State& state) {
       double(block().tets.size()) * double(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-#define TVIV_VOLUME_BENCH(name, v, c, p)                                             \
-  BENCHMARK_CAPTURE(BM_Volume, name, PtVariant::v, Compositing::c, Projection::p) \
-      ->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()
+#define TVIV_VOLUME_BENCH(name, w, v, c, p)                                                  \
+  BENCHMARK_CAPTURE(BM_Volume, name, PtClassification::w, PtVariant::v, Compositing::c,      \
+                    Projection::p)                                                           \
+      ->Arg(1)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime()
 
-TVIV_VOLUME_BENCH(exact_additive_ortho, exact, additive, orthographic);
-TVIV_VOLUME_BENCH(cheap_additive_ortho, cheap, additive, orthographic);
-TVIV_VOLUME_BENCH(plain_additive_ortho, plain, additive, orthographic);
-TVIV_VOLUME_BENCH(ray_additive_ortho, ray, additive, orthographic);
-TVIV_VOLUME_BENCH(exact_maximum_ortho, exact, maximum, orthographic);
-TVIV_VOLUME_BENCH(exact_additive_persp, exact, additive, perspective);
-TVIV_VOLUME_BENCH(cheap_additive_persp, cheap, additive, perspective);
-BENCHMARK(BM_VolumeWithSurfaces)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Layers, priority_sort, true)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Layers, additive_one_pass, false)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
+TVIV_VOLUME_BENCH(cpu_exact_additive_ortho, cpu, exact, additive, orthographic);
+TVIV_VOLUME_BENCH(gs_exact_additive_ortho, geometry_shader, exact, additive, orthographic);
+TVIV_VOLUME_BENCH(cpu_cheap_additive_ortho, cpu, cheap, additive, orthographic);
+TVIV_VOLUME_BENCH(gs_cheap_additive_ortho, geometry_shader, cheap, additive, orthographic);
+TVIV_VOLUME_BENCH(cpu_plain_additive_ortho, cpu, plain, additive, orthographic);
+TVIV_VOLUME_BENCH(gs_plain_additive_ortho, geometry_shader, plain, additive, orthographic);
+TVIV_VOLUME_BENCH(cpu_ray_additive_ortho, cpu, ray, additive, orthographic);
+TVIV_VOLUME_BENCH(gs_ray_additive_ortho, geometry_shader, ray, additive, orthographic);
+TVIV_VOLUME_BENCH(cpu_exact_maximum_ortho, cpu, exact, maximum, orthographic);
+TVIV_VOLUME_BENCH(gs_exact_maximum_ortho, geometry_shader, exact, maximum, orthographic);
+TVIV_VOLUME_BENCH(cpu_exact_additive_persp, cpu, exact, additive, perspective);
+TVIV_VOLUME_BENCH(gs_exact_additive_persp, geometry_shader, exact, additive, perspective);
+TVIV_VOLUME_BENCH(cpu_cheap_additive_persp, cpu, cheap, additive, perspective);
+TVIV_VOLUME_BENCH(gs_cheap_additive_persp, geometry_shader, cheap, additive, perspective);
+BENCHMARK(BM_VolumeWithSurfaces)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Layers, priority_sort, true)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Layers, additive_one_pass, false)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Reference)->Arg(512)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

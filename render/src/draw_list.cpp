@@ -61,6 +61,10 @@ const char* to_string(Compositing c) {
   return c == Compositing::additive ? "additive" : "maximum";
 }
 
+const char* to_string(PtClassification c) {
+  return c == PtClassification::cpu ? "cpu" : "geometry_shader";
+}
+
 ThickTetMesh unit_thickness(const TetMesh3& mesh) {
   ThickTetMesh out;
   out.points = mesh.points;

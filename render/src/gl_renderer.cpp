@@ -6,6 +6,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -21,6 +23,12 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+
+// A point for the geometry-shader path (classification on the GPU side).
+struct GsPoint {
+  float x, y, z, t, dt;
+};
+static_assert(sizeof(GsPoint) == 20);
 
 // One vertex of a PT triangle: position, dz, t and dt at the front and back points, and the
 // tetrahedron's index in its batch (for the ray-intersection variant).
@@ -45,7 +53,9 @@ static_assert(sizeof(RayTet) == 96);
 
 constexpr int kVerticesPerTet = 5;
 constexpr int kIndicesPerTet = 12;
-constexpr std::size_t kBatchTets = std::size_t(1) << 17;
+// Tetrahedra per draw call: llvmpipe rasterises one batch (after glFlush) while the next is
+// classified and set up, and a batch's buffer ranges are never rewritten within a frame.
+constexpr std::size_t kBatchTets = std::size_t(1) << 16;
 constexpr int kMaxKnots = 16;
 
 const char* kVertexShader = R"(
@@ -83,20 +93,25 @@ in float v_dz;
 in vec2 v_t;
 in vec2 v_dt;
 in float v_product;
+#if !GS
 flat in uint v_tet;
+#endif
 flat in vec3 v_limits;
 uniform float u_tau;
 uniform int u_knots;
 uniform float u_knot_t[16];
 uniform vec3 u_knot_c[16];
+uniform float u_knot_inv[16];  // 1 / (t[i+1] - t[i])
 layout(location = 0) out vec4 o_depth;
 
+// The piecewise-linear colour map as a sum of clamped ramps: the loop bound and the array
+// indices are uniform, so llvmpipe runs it without per-lane branches or gathers (a search loop
+// with an early return cost about a third of the fragment time).
 vec3 colour_at(float t) {
-  if (u_knots <= 1 || t <= u_knot_t[0]) return u_knot_c[0];
-  for (int i = 0; i < u_knots - 1; ++i)
-    if (t <= u_knot_t[i + 1])
-      return mix(u_knot_c[i], u_knot_c[i + 1], (t - u_knot_t[i]) / (u_knot_t[i + 1] - u_knot_t[i]));
-  return u_knot_c[u_knots - 1];
+  vec3 c = u_knot_c[0];
+  for (int i = 0; i + 1 < u_knots; ++i)
+    c += (u_knot_c[i + 1] - u_knot_c[i]) * clamp((t - u_knot_t[i]) * u_knot_inv[i], 0.0, 1.0);
+  return c;
 }
 
 // Optical depth of a segment of length len with t and dt linear from (t0, dt0) to (t1, dt1):
@@ -111,8 +126,15 @@ vec4 segment(float len, float t0, float t1, float dt0, float dt1) {
 }
 
 #if VARIANT == 3
+#if GS
+flat in vec3 v_origin;
+flat in vec4 v_row[4];
+flat in vec4 v_tt;
+flat in vec4 v_dtt;
+#else
 struct RayTet { vec4 row[4]; vec4 t; vec4 dt; };
 layout(std430, binding = 0) readonly buffer Tets { RayTet tets[]; };
+#endif
 uniform vec3 u_eye;
 uniform vec3 u_forward;
 uniform vec3 u_right;   // screen x axis scaled to the half view width (ortho) or tan (persp)
@@ -138,11 +160,20 @@ void main() {
     o = u_eye;
     d = normalize(u_forward + ndc.x * u_right + ndc.y * u_up);
   }
+#if GS
+  // Rows from the geometry shader are relative to the tetrahedron's first vertex.
+  o -= v_origin;
+  vec4 T_row[4] = v_row;
+  vec4 T_t = v_tt, T_dt = v_dtt;
+#else
   RayTet T = tets[v_tet];
+  vec4 T_row[4] = T.row;
+  vec4 T_t = T.t, T_dt = T.dt;
+#endif
   vec4 a, b;
   for (int i = 0; i < 4; ++i) {
-    a[i] = dot(T.row[i].xyz, o) + T.row[i].w;
-    b[i] = dot(T.row[i].xyz, d);
+    a[i] = dot(T_row[i].xyz, o) + T_row[i].w;
+    b[i] = dot(T_row[i].xyz, d);
   }
   float s0 = -3.0e38, s1 = 3.0e38;
   for (int i = 0; i < 4; ++i) {
@@ -152,7 +183,7 @@ void main() {
   }
   if (!(s1 > s0) || s0 < -1.0e38 || s1 > 1.0e38) discard;
   vec4 l0 = a + s0 * b, l1 = a + s1 * b;
-  o_depth = segment(s1 - s0, dot(l0, T.t), dot(l1, T.t), dot(l0, T.dt), dot(l1, T.dt));
+  o_depth = segment(s1 - s0, dot(l0, T_t), dot(l1, T_t), dot(l0, T_dt), dot(l1, T_dt));
 #else
 #if VARIANT == 1
   float p = clamp(v_product, u_tau * v_limits.x * min(v_limits.y, 0.0),
@@ -162,6 +193,155 @@ void main() {
 #endif
   o_depth = vec4(colour_at(0.5 * (v_t.x + v_t.y)) * p, p);
 #endif
+}
+)";
+
+
+// Geometry-shader classification: the vertex shader only transforms; one lines_adjacency
+// primitive (the tetrahedron's four vertices) is classified here, in float, and emitted as
+// two triangle strips (4 triangles: A C T B | B D T A; 3 triangles: J K T L | L J T).
+const char* kGsVertexShader = R"(
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in float a_t;
+layout(location = 2) in float a_dt;
+uniform mat4 u_vp;
+out vec3 g_pos;
+out float g_t;
+out float g_dt;
+void main() {
+  gl_Position = u_vp * vec4(a_pos, 1.0);
+  g_pos = a_pos;
+  g_t = a_t;
+  g_dt = a_dt;
+}
+)";
+
+const char* kGeometryShader = R"(
+layout(lines_adjacency) in;
+layout(triangle_strip, max_vertices = 8) out;
+in vec3 g_pos[];
+in float g_t[];
+in float g_dt[];
+uniform float u_tau;
+out float v_dz;
+out vec2 v_t;
+out vec2 v_dt;
+out float v_product;
+flat out vec3 v_limits;
+#if VARIANT == 3
+flat out vec3 v_origin;
+flat out vec4 v_row[4];
+flat out vec4 v_tt;
+flat out vec4 v_dtt;
+#endif
+
+vec3 limits;
+#if VARIANT == 3
+vec4 rows[4];
+#endif
+
+float product_of(float dz, vec2 dt) {
+#if VARIANT == 1
+  return u_tau * dz * 0.5 * (dt.x + dt.y);
+#else
+  return u_tau * dz;
+#endif
+}
+
+void emit(vec4 pos, float dz, vec2 t, vec2 dt) {
+  gl_Position = pos;
+  v_dz = dz;
+  v_t = t;
+  v_dt = dt;
+  v_product = product_of(dz, dt);
+  v_limits = limits;
+#if VARIANT == 3
+  v_origin = g_pos[0];
+  v_row = rows;
+  v_tt = vec4(g_t[0], g_t[1], g_t[2], g_t[3]);
+  v_dtt = vec4(g_dt[0], g_dt[1], g_dt[2], g_dt[3]);
+#endif
+  EmitVertex();
+}
+void rim(int k) { emit(gl_in[k].gl_Position, 0.0, vec2(g_t[k]), vec2(g_dt[k])); }
+
+float orient2(vec2 a, vec2 b, vec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+
+void main() {
+  vec2 s[4];
+  float w[4];
+  for (int i = 0; i < 4; ++i) {
+    w[i] = gl_in[i].gl_Position.w;
+    if (!(w[i] > 0.0)) return;  // a vertex behind the eye: not drawn
+    s[i] = gl_in[i].gl_Position.xy / w[i];
+  }
+#if VARIANT == 3
+  vec3 o = g_pos[0];
+  mat3 m = mat3(g_pos[1] - o, g_pos[2] - o, g_pos[3] - o);
+  if (determinant(m) == 0.0) return;  // flat: no ray has length inside it
+  mat3 inv = inverse(m);
+  vec3 sum = vec3(0.0);
+  for (int i = 1; i < 4; ++i) {
+    vec3 r = vec3(inv[0][i - 1], inv[1][i - 1], inv[2][i - 1]);
+    rows[i] = vec4(r, 0.0);
+    sum += r;
+  }
+  rows[0] = vec4(-sum, 1.0);
+#endif
+  float dt_min = min(min(g_dt[0], g_dt[1]), min(g_dt[2], g_dt[3]));
+  float dt_max = max(max(g_dt[0], g_dt[1]), max(g_dt[2], g_dt[3]));
+  // The affine dependence of the screen points (see classify_tet on the CPU): one set of four
+  // determinants decides everything, so the decisions agree with each other.
+  float mu[4];
+  mu[0] = orient2(s[1], s[2], s[3]);
+  mu[1] = -orient2(s[0], s[2], s[3]);
+  mu[2] = orient2(s[0], s[1], s[3]);
+  mu[3] = -orient2(s[0], s[1], s[2]);
+  int n_pos = 0, n_neg = 0;
+  for (int q = 0; q < 4; ++q) {
+    n_pos += mu[q] > 0.0 ? 1 : 0;
+    n_neg += mu[q] < 0.0 ? 1 : 0;
+  }
+  if (n_pos == 1 || n_neg == 1) {
+    float sgn = n_pos == 1 ? 1.0 : -1.0;
+    int i = 0;
+    while (!(sgn * mu[i] > 0.0)) ++i;
+    int j = (i + 1) & 3, k = (i + 2) & 3, l = (i + 3) & 3;
+    float lj = max(0.0, -sgn * mu[j]) / w[j], lk = max(0.0, -sgn * mu[k]) / w[k],
+          ll = max(0.0, -sgn * mu[l]) / w[l];
+    float total = lj + lk + ll;
+    lj /= total; lk /= total; ll /= total;
+    vec3 back = lj * g_pos[j] + lk * g_pos[k] + ll * g_pos[l];
+    float dz = length(back - g_pos[i]);
+    limits = vec3(dz, dt_min, dt_max);
+    vec2 t = vec2(g_t[i], lj * g_t[j] + lk * g_t[k] + ll * g_t[l]);
+    vec2 dt = vec2(g_dt[i], lj * g_dt[j] + lk * g_dt[k] + ll * g_dt[l]);
+    vec4 T = gl_in[i].gl_Position;
+    rim(j); rim(k); emit(T, dz, t, dt); rim(l);
+    EndPrimitive();
+    rim(l); rim(j); emit(T, dz, t, dt);
+    EndPrimitive();
+  } else if (n_pos == 2 && n_neg == 2) {
+    int a = -1, b = -1, c = -1, d = -1;
+    for (int q = 0; q < 4; ++q) {
+      if (mu[q] > 0.0) { if (a < 0) a = q; else b = q; }
+      else { if (c < 0) c = q; else d = q; }
+    }
+    float sig = mu[b] / (mu[a] + mu[b]), nu = mu[d] / (mu[c] + mu[d]);
+    float u = sig * w[a] / ((1.0 - sig) * w[b] + sig * w[a]);
+    float v = nu * w[c] / ((1.0 - nu) * w[d] + nu * w[c]);
+    vec3 P = mix(g_pos[a], g_pos[b], u), Q = mix(g_pos[c], g_pos[d], v);
+    float dz = length(P - Q);
+    limits = vec3(dz, dt_min, dt_max);
+    vec2 t = vec2(mix(g_t[a], g_t[b], u), mix(g_t[c], g_t[d], v));
+    vec2 dt = vec2(mix(g_dt[a], g_dt[b], u), mix(g_dt[c], g_dt[d], v));
+    vec4 T = mix(gl_in[a].gl_Position, gl_in[b].gl_Position, u);
+    rim(a); rim(c); emit(T, dz, t, dt); rim(b);
+    EndPrimitive();
+    rim(b); rim(d); emit(T, dz, t, dt); rim(a);
+    EndPrimitive();
+  }
+  // Otherwise the projection has zero area: nothing to draw.
 }
 )";
 
@@ -194,13 +374,16 @@ GLuint compile(GLenum type, const std::string& source) {
   return s;
 }
 
-GLuint link(const std::string& vs, const std::string& fs) {
+GLuint link(const std::string& vs, const std::string& gs, const std::string& fs) {
   GLuint p = glCreateProgram();
   GLuint v = compile(GL_VERTEX_SHADER, vs), f = compile(GL_FRAGMENT_SHADER, fs);
+  GLuint g = gs.empty() ? 0 : compile(GL_GEOMETRY_SHADER, gs);
   glAttachShader(p, v);
+  if (g) glAttachShader(p, g);
   glAttachShader(p, f);
   glLinkProgram(p);
   glDeleteShader(v);
+  if (g) glDeleteShader(g);
   glDeleteShader(f);
   GLint ok = 0;
   glGetProgramiv(p, GL_LINK_STATUS, &ok);
@@ -212,8 +395,9 @@ GLuint link(const std::string& vs, const std::string& fs) {
   return p;
 }
 
-std::string with_header(int variant, const char* body) {
-  return "#version 430 core\n#define VARIANT " + std::to_string(variant) + "\n" + body;
+std::string with_header(int variant, bool gs, const char* body) {
+  return "#version 430 core\n#define VARIANT " + std::to_string(variant) + "\n#define GS " +
+         (gs ? "1" : "0") + "\n" + body;
 }
 
 double orient2(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
@@ -228,8 +412,10 @@ void put(PtVertex& v, const glm::dvec3& p, double dz, double tf, double tb, doub
 
 // Shirley-Tuchman classification of one tetrahedron. Writes 5 vertices (slot 0 = the thick
 // vertex) and 12 indices (unused triangles degenerate). Returns the number of real triangles.
+// `local` is the tetrahedron's index within its mesh (the ray variant's storage buffer range is
+// bound per mesh), `global` its index in the frame's buffers (for the vertex indices).
 int classify_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dmat4& vp,
-                 std::uint32_t local, PtVertex* verts, std::uint32_t* idx) {
+                 std::uint32_t local, std::uint32_t global, PtVertex* verts, std::uint32_t* idx) {
   const auto& tet = mesh.tets[tet_index];
   glm::dvec3 p[4];
   glm::dvec2 s[4];
@@ -243,7 +429,7 @@ int classify_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dma
     t[i] = mesh.t[tet[i]];
     dt[i] = mesh.dt[tet[i]];
   }
-  const std::uint32_t base = local * kVerticesPerTet;
+  const std::uint32_t base = global * kVerticesPerTet;
   auto degenerate_from = [&](int first_triangle) {
     for (int k = first_triangle * 3; k < kIndicesPerTet; ++k) idx[k] = base;
   };
@@ -342,6 +528,41 @@ void ray_tet(const ThickTetMesh& mesh, std::size_t tet_index, RayTet& out) {
   out.row[0][2] = float(-sum_row[2]), out.row[0][3] = float(1.0 - sum_w);
 }
 
+
+// A buffer allocated once with immutable storage and mapped persistently (write-only, coherent):
+// no glBufferData / glMapBufferRange per frame, which on llvmpipe waited for the rasteriser.
+// Grows (reallocates) only when a frame needs more than its capacity.
+struct PersistentBuffer {
+  GLuint id = 0;
+  std::size_t capacity = 0;
+  void* data = nullptr;
+
+  // Returns true when the buffer object changed (bindings must be renewed).
+  bool reserve(std::size_t bytes) {
+    if (bytes <= capacity && id) return false;
+    release();
+    capacity = std::max<std::size_t>(bytes + bytes / 2, 1 << 16);
+    const GLbitfield flags = GL_MAP_WRITE_BIT | GL_MAP_PERSISTENT_BIT | GL_MAP_COHERENT_BIT;
+    // (libOSMesa exports no direct-state-access entry points: bind to a scratch target.)
+    glGenBuffers(1, &id);
+    glBindBuffer(GL_COPY_WRITE_BUFFER, id);
+    glBufferStorage(GL_COPY_WRITE_BUFFER, GLsizeiptr(capacity), nullptr, flags);
+    data = glMapBufferRange(GL_COPY_WRITE_BUFFER, 0, GLsizeiptr(capacity), flags);
+    if (!data) throw std::runtime_error("glMapNamedBufferRange (persistent) failed");
+    return true;
+  }
+  void release() {
+    if (!id) return;
+    glBindBuffer(GL_COPY_WRITE_BUFFER, id);
+    glUnmapBuffer(GL_COPY_WRITE_BUFFER);
+    glDeleteBuffers(1, &id);
+    id = 0;
+    capacity = 0;
+    data = nullptr;
+  }
+  template <class T> T* as() const { return static_cast<T*>(data); }
+};
+
 }  // namespace
 
 struct GlRenderer::Impl {
@@ -350,10 +571,11 @@ struct GlRenderer::Impl {
   GlInfo info;
   int width = 0, height = 0;
   GLuint fbo = 0, colour_rb = 0;
-  GLuint programs[4] = {0, 0, 0, 0};  // exact (interpolated), cheap, plain, exact (ray)
+  // [classification][variant]: variant exact (interpolated), cheap, plain, exact (ray).
+  GLuint programs[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};
   GLuint surface_program = 0;
-  GLuint vao = 0, vbo = 0, ebo = 0, ssbo = 0;
-  GLuint surface_vao = 0, surface_vbo = 0;
+  GLuint vao = 0, gs_vao = 0, surface_vao = 0, surface_vbo = 0;
+  PersistentBuffer vbo, ebo, ssbo, gs_vbo, gs_ebo;
   std::vector<float> readback;
 
   void make_current() {
@@ -375,6 +597,22 @@ struct GlRenderer::Impl {
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       throw std::runtime_error("RGBA32F framebuffer incomplete");
   }
+
+  void reserve_cpu(std::size_t tets, bool ray) {
+    glBindVertexArray(vao);
+    if (vbo.reserve(tets * kVerticesPerTet * sizeof(PtVertex)))
+      glBindVertexBuffer(0, vbo.id, 0, sizeof(PtVertex));
+    if (ebo.reserve(tets * kIndicesPerTet * sizeof(std::uint32_t)))
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ebo.id);
+    if (ray) ssbo.reserve(tets * sizeof(RayTet));
+  }
+  void reserve_gs(std::size_t points, std::size_t tets) {
+    glBindVertexArray(gs_vao);
+    if (gs_vbo.reserve(points * sizeof(GsPoint)))
+      glBindVertexBuffer(0, gs_vbo.id, 0, sizeof(GsPoint));
+    if (gs_ebo.reserve(tets * 4 * sizeof(std::uint32_t)))
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gs_ebo.id);
+  }
 };
 
 GlRenderer::GlRenderer(int width, int height) : impl_(std::make_unique<Impl>()) {
@@ -394,26 +632,40 @@ GlRenderer::GlRenderer(int width, int height) : impl_(std::make_unique<Impl>()) 
   impl_->width = width;
   impl_->height = height;
   impl_->make_framebuffer();
-  for (int v = 0; v < 4; ++v)
-    impl_->programs[v] = link(with_header(v, kVertexShader), with_header(v, kFragmentShader));
-  impl_->surface_program =
-      link(with_header(0, kSurfaceVertexShader), with_header(0, kSurfaceFragmentShader));
+  for (int v = 0; v < 4; ++v) {
+    impl_->programs[0][v] = link(with_header(v, false, kVertexShader), "",
+                                 with_header(v, false, kFragmentShader));
+    impl_->programs[1][v] =
+        link(with_header(v, true, kGsVertexShader), with_header(v, true, kGeometryShader),
+             with_header(v, true, kFragmentShader));
+  }
+  impl_->surface_program = link(with_header(0, false, kSurfaceVertexShader), "",
+                                with_header(0, false, kSurfaceFragmentShader));
 
-  glGenVertexArrays(1, &impl_->vao);
-  glBindVertexArray(impl_->vao);
-  glGenBuffers(1, &impl_->vbo);
-  glGenBuffers(1, &impl_->ebo);
-  glGenBuffers(1, &impl_->ssbo);
-  glBindBuffer(GL_ARRAY_BUFFER, impl_->vbo);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, impl_->ebo);
-  const GLsizei stride = sizeof(PtVertex);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, (void*)offsetof(PtVertex, x));
-  glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, stride, (void*)offsetof(PtVertex, dz));
-  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, (void*)offsetof(PtVertex, t_front));
-  glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride, (void*)offsetof(PtVertex, dt_front));
-  glVertexAttribIPointer(4, 1, GL_UNSIGNED_INT, stride, (void*)offsetof(PtVertex, tet));
-  glVertexAttribPointer(5, 2, GL_FLOAT, GL_FALSE, stride, (void*)offsetof(PtVertex, dt_min));
-  for (int a = 0; a < 6; ++a) glEnableVertexAttribArray(a);
+  // CPU path: PT triangles with their attributes (binding 0).
+  GLuint vao = 0;
+  glGenVertexArrays(1, &vao);
+  glBindVertexArray(vao);
+  impl_->vao = vao;
+  auto attrib = [&](GLuint a, int n, GLenum type, std::size_t offset) {  // on the bound VAO
+    if (type == GL_FLOAT) glVertexAttribFormat(a, n, GL_FLOAT, GL_FALSE, GLuint(offset));
+    else glVertexAttribIFormat(a, n, type, GLuint(offset));
+    glVertexAttribBinding(a, 0);
+    glEnableVertexAttribArray(a);
+  };
+  attrib(0, 3, GL_FLOAT, offsetof(PtVertex, x));
+  attrib(1, 1, GL_FLOAT, offsetof(PtVertex, dz));
+  attrib(2, 2, GL_FLOAT, offsetof(PtVertex, t_front));
+  attrib(3, 2, GL_FLOAT, offsetof(PtVertex, dt_front));
+  attrib(4, 1, GL_UNSIGNED_INT, offsetof(PtVertex, tet));
+  attrib(5, 2, GL_FLOAT, offsetof(PtVertex, dt_min));
+  // Geometry-shader path: points with t and dt, four indices per tetrahedron.
+  glGenVertexArrays(1, &vao);
+  glBindVertexArray(vao);
+  impl_->gs_vao = vao;
+  attrib(0, 3, GL_FLOAT, offsetof(GsPoint, x));
+  attrib(1, 1, GL_FLOAT, offsetof(GsPoint, t));
+  attrib(2, 1, GL_FLOAT, offsetof(GsPoint, dt));
   glProvokingVertex(GL_FIRST_VERTEX_CONVENTION);  // flat attributes come from the thick vertex
 
   glGenVertexArrays(1, &impl_->surface_vao);
@@ -433,12 +685,14 @@ GlRenderer::~GlRenderer() {
     impl_->make_current();
     glDeleteFramebuffers(1, &impl_->fbo);
     glDeleteRenderbuffers(1, &impl_->colour_rb);
-    for (GLuint p : impl_->programs) glDeleteProgram(p);
+    for (auto& row : impl_->programs)
+      for (GLuint p : row) glDeleteProgram(p);
     glDeleteProgram(impl_->surface_program);
-    GLuint buffers[] = {impl_->vbo, impl_->ebo, impl_->ssbo, impl_->surface_vbo};
-    glDeleteBuffers(4, buffers);
-    GLuint vaos[] = {impl_->vao, impl_->surface_vao};
-    glDeleteVertexArrays(2, vaos);
+    for (PersistentBuffer* b : {&impl_->vbo, &impl_->ebo, &impl_->ssbo, &impl_->gs_vbo, &impl_->gs_ebo})
+      b->release();
+    glDeleteBuffers(1, &impl_->surface_vbo);
+    GLuint vaos[] = {impl_->vao, impl_->gs_vao, impl_->surface_vao};
+    glDeleteVertexArrays(3, vaos);
     OSMesaDestroyContext(impl_->context);
   }
 }
@@ -478,8 +732,9 @@ ImageF GlRenderer::render(const DrawList& list, const Camera& camera, PtStats* s
   const bool perspective = camera.projection == Projection::perspective;
   const bool use_ray =
       list.variant == PtVariant::ray || (list.variant == PtVariant::exact && perspective);
+  const bool gs = list.classification == PtClassification::geometry_shader;
   const int program_index = use_ray ? 3 : int(list.variant);
-  const GLuint program = g.programs[program_index];
+  const GLuint program = g.programs[gs ? 1 : 0][program_index];
 
   // Camera frame for the ray variant.
   const glm::dvec3 fwd = camera.forward();
@@ -491,11 +746,30 @@ ImageF GlRenderer::render(const DrawList& list, const Camera& camera, PtStats* s
   // Orthographic rays start on the near plane (so s >= 0 inside the view volume).
   const glm::dvec3 ray_eye = perspective ? camera.eye : camera.eye + fwd * camera.near_plane;
 
-  Clock::time_point t0;
+  // Every volume of the frame gets its own range of the persistent buffers, so no range is
+  // rewritten while a draw that reads it may still be queued.
+  std::size_t total_tets = 0, total_points = 0;
   for (const VolumeItem& item : list.volumes) {
     const ThickTetMesh& mesh = *item.mesh;
     if (mesh.t.size() != mesh.points.size() || mesh.dt.size() != mesh.points.size())
       throw std::invalid_argument("ThickTetMesh: t and dt need one value per point");
+    total_tets += mesh.tets.size();
+    total_points += mesh.points.size();
+  }
+  if (gs) {
+    if (total_points > std::numeric_limits<std::uint32_t>::max())
+      throw std::invalid_argument("GlRenderer: too many points for 32-bit indices");
+    g.reserve_gs(total_points, total_tets);
+  } else {
+    if (total_tets * kVerticesPerTet > std::numeric_limits<std::uint32_t>::max())
+      throw std::invalid_argument("GlRenderer: too many tetrahedra for 32-bit indices");
+    g.reserve_cpu(total_tets, use_ray);
+  }
+
+  Clock::time_point t0;
+  std::size_t tet_offset = 0, point_offset = 0;
+  for (const VolumeItem& item : list.volumes) {
+    const ThickTetMesh& mesh = *item.mesh;
     glUseProgram(program);
     glUniformMatrix4fv(glGetUniformLocation(program, "u_vp"), 1, GL_FALSE, glm::value_ptr(vpf));
     glUniform1f(glGetUniformLocation(program, "u_tau"), float(item.tau));
@@ -505,6 +779,12 @@ ImageF GlRenderer::render(const DrawList& list, const Camera& camera, PtStats* s
       kt[i] = i < int(item.colours.times.size()) ? float(item.colours.times[i]) : 0.0f;
       for (int c = 0; c < 3; ++c) kc[i * 3 + c] = item.colours.colours[i][c];
     }
+    std::vector<float> kinv(kMaxKnots, 0.0f);
+    for (int i = 0; i + 1 < knots; ++i) {
+      const double width = double(kt[i + 1]) - double(kt[i]);
+      kinv[i] = width > 0 ? float(1.0 / width) : 1e30f;  // equal knots: a step
+    }
+    glUniform1fv(glGetUniformLocation(program, "u_knot_inv"), kMaxKnots, kinv.data());
     glUniform1i(glGetUniformLocation(program, "u_knots"), std::max(1, knots));
     glUniform1fv(glGetUniformLocation(program, "u_knot_t"), kMaxKnots, kt.data());
     glUniform3fv(glGetUniformLocation(program, "u_knot_c"), kMaxKnots, kc.data());
@@ -516,56 +796,75 @@ ImageF GlRenderer::render(const DrawList& list, const Camera& camera, PtStats* s
       glUniform3fv(glGetUniformLocation(program, "u_up"), 1, glm::value_ptr(u));
       glUniform2f(glGetUniformLocation(program, "u_viewport"), float(g.width), float(g.height));
       glUniform1i(glGetUniformLocation(program, "u_ortho"), perspective ? 0 : 1);
+      if (!gs) glBindBufferRange(GL_SHADER_STORAGE_BUFFER, 0, g.ssbo.id,
+                                 GLintptr(tet_offset * sizeof(RayTet)),
+                                 GLsizeiptr(std::max<std::size_t>(1, mesh.tets.size()) * sizeof(RayTet)));
     }
-    glBindVertexArray(g.vao);
     const std::size_t n = mesh.tets.size();
     st.tets += n;
-    for (std::size_t first = 0; first < n; first += kBatchTets) {
-      const std::size_t count = std::min(kBatchTets, n - first);
+    if (gs) {
+      glBindVertexArray(g.gs_vao);
       t0 = Clock::now();
-      glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
-      glBufferData(GL_ARRAY_BUFFER, count * kVerticesPerTet * sizeof(PtVertex), nullptr,
-                   GL_STREAM_DRAW);
-      auto* verts = static_cast<PtVertex*>(
-          glMapBufferRange(GL_ARRAY_BUFFER, 0, count * kVerticesPerTet * sizeof(PtVertex),
-                           GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT));
-      glBufferData(GL_ELEMENT_ARRAY_BUFFER, count * kIndicesPerTet * sizeof(std::uint32_t),
-                   nullptr, GL_STREAM_DRAW);
-      auto* idx = static_cast<std::uint32_t*>(
-          glMapBufferRange(GL_ELEMENT_ARRAY_BUFFER, 0, count * kIndicesPerTet * sizeof(std::uint32_t),
-                           GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT));
-      RayTet* rays = nullptr;
-      if (use_ray) {
-        glBindBuffer(GL_SHADER_STORAGE_BUFFER, g.ssbo);
-        glBufferData(GL_SHADER_STORAGE_BUFFER, count * sizeof(RayTet), nullptr, GL_STREAM_DRAW);
-        rays = static_cast<RayTet*>(glMapBufferRange(GL_SHADER_STORAGE_BUFFER, 0,
-                                                     count * sizeof(RayTet),
-                                                     GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT));
-      }
-      if (!verts || !idx || (use_ray && !rays)) throw std::runtime_error("glMapBufferRange failed");
-      std::vector<int> triangles(count);
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 4096),
+      GsPoint* pts = g.gs_vbo.as<GsPoint>() + point_offset;
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.points.size(), 16384),
                         [&](const tbb::blocked_range<std::size_t>& r) {
                           for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                            triangles[i] = classify_tet(mesh, first + i, vp, std::uint32_t(i),
-                                                        verts + i * kVerticesPerTet,
-                                                        idx + i * kIndicesPerTet);
-                            if (rays) ray_tet(mesh, first + i, rays[i]);
+                            const auto& q = mesh.points[i];
+                            pts[i] = GsPoint{float(q[0]), float(q[1]), float(q[2]),
+                                             float(mesh.t[i]), float(mesh.dt[i])};
                           }
                         });
-      for (int k : triangles) st.triangles += std::size_t(k);
-      if (use_ray) {
-        glUnmapBuffer(GL_SHADER_STORAGE_BUFFER);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, g.ssbo);
-      }
-      glUnmapBuffer(GL_ELEMENT_ARRAY_BUFFER);
-      glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
-      glUnmapBuffer(GL_ARRAY_BUFFER);
       st.classify_s += seconds_since(t0);
-      t0 = Clock::now();
-      glDrawElements(GL_TRIANGLES, GLsizei(count * kIndicesPerTet), GL_UNSIGNED_INT, nullptr);
-      st.upload_draw_s += seconds_since(t0);
+      std::uint32_t* idx = g.gs_ebo.as<std::uint32_t>() + tet_offset * 4;
+      for (std::size_t first = 0; first < n; first += kBatchTets) {
+        const std::size_t count = std::min(kBatchTets, n - first);
+        t0 = Clock::now();
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(first, first + count, 16384),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                            for (std::size_t i = r.begin(); i != r.end(); ++i)
+                              for (int k = 0; k < 4; ++k)
+                                idx[i * 4 + k] = std::uint32_t(mesh.tets[i][k] + point_offset);
+                          });
+        st.classify_s += seconds_since(t0);
+        t0 = Clock::now();
+        glDrawElements(GL_LINES_ADJACENCY, GLsizei(count * 4), GL_UNSIGNED_INT,
+                       reinterpret_cast<const void*>((tet_offset + first) * 4 * sizeof(std::uint32_t)));
+        glFlush();
+        st.upload_draw_s += seconds_since(t0);
+      }
+      // The triangle count is decided in the shader; it is not read back (a query would stall).
+    } else {
+      glBindVertexArray(g.vao);
+      PtVertex* verts = g.vbo.as<PtVertex>() + tet_offset * kVerticesPerTet;
+      std::uint32_t* idx = g.ebo.as<std::uint32_t>() + tet_offset * kIndicesPerTet;
+      RayTet* rays = use_ray ? g.ssbo.as<RayTet>() + tet_offset : nullptr;
+      for (std::size_t first = 0; first < n; first += kBatchTets) {
+        const std::size_t count = std::min(kBatchTets, n - first);
+        t0 = Clock::now();
+        std::atomic<std::size_t> triangles{0};
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(first, first + count, 4096),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                            std::size_t local = 0;
+                            for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                              local += std::size_t(classify_tet(
+                                  mesh, i, vp, std::uint32_t(i), std::uint32_t(tet_offset + i),
+                                  verts + i * kVerticesPerTet, idx + i * kIndicesPerTet));
+                              if (rays) ray_tet(mesh, i, rays[i]);
+                            }
+                            triangles += local;
+                          });
+        st.triangles += triangles.load();
+        st.classify_s += seconds_since(t0);
+        t0 = Clock::now();
+        glDrawElements(GL_TRIANGLES, GLsizei(count * kIndicesPerTet), GL_UNSIGNED_INT,
+                       reinterpret_cast<const void*>((tet_offset + first) * kIndicesPerTet *
+                                                     sizeof(std::uint32_t)));
+        glFlush();
+        st.upload_draw_s += seconds_since(t0);
+      }
     }
+    tet_offset += n;
+    point_offset += mesh.points.size();
   }
 
   // Boundary surfaces: each crossing adds opacity_depth x shade to the optical depth.

@@ -55,7 +55,14 @@ TEST(PtRenderer, ReportsCoreProfileContext) {
 
 TEST(ConstantPlate, UniformWithDtAndPatternedWithout) {
   const ThickTetMesh plate = test::constant_plate();
+  for (PtClassification where : {PtClassification::cpu, PtClassification::geometry_shader})
   for (Projection proj : {Projection::orthographic, Projection::perspective}) {
+    SCOPED_TRACE(to_string(where));
+    auto volume_list = [&](const ThickTetMesh& m, double tau, PtVariant v) {
+      DrawList l = test::volume_list(m, tau, v);
+      l.classification = where;
+      return l;
+    };
     const DrawList exact = volume_list(plate, 0.25, PtVariant::exact);
     const Camera cam = camera_for(exact, proj, 256);
     const Rect in = interior_pixels(cam);
@@ -67,8 +74,8 @@ TEST(ConstantPlate, UniformWithDtAndPatternedWithout) {
     const double rsd_exact = relative_std_dev(with_dt, 3, in.x0, in.y0, in.x1, in.y1);
     const double rsd_plain = relative_std_dev(plain, 3, in.x0, in.y0, in.x1, in.y1);
     const double rsd_cheap = relative_std_dev(cheap, 3, in.x0, in.y0, in.x1, in.y1);
-    std::printf("%s plate relative std dev: exact %.3g, cheap %.3g, plain (Table 1) %.3g\n",
-                proj == Projection::orthographic ? "ortho" : "persp", rsd_exact, rsd_cheap,
+    std::printf("%s %s plate relative std dev: exact %.3g, cheap %.3g, plain (Table 1) %.3g\n",
+                to_string(where), proj == Projection::orthographic ? "ortho" : "persp", rsd_exact, rsd_cheap,
                 rsd_plain);
     if (proj == Projection::orthographic) {
       EXPECT_LT(rsd_exact, 1e-3);
@@ -113,23 +120,31 @@ TEST_P(ExactVsReference, MaxAbsErrorAtMost1e3) {
                             : c.scene == 1 ? test::moving_block()
                                            : synthetic::random_thick_tets(400, 7, 0.3);
   const double tau = c.scene == 2 ? 0.8 : 0.3;
-  for (PtVariant v : {PtVariant::exact, PtVariant::cheap, PtVariant::plain}) {
-    const DrawList list = volume_list(mesh, tau, v);
-    const Camera cam = camera_for(list, c.projection, 192);
-    const ImageF pt = renderer(192).render(list, cam);
-    const ImageF ref = render_reference(volume_list(mesh, tau, PtVariant::exact), cam);
-    const ImageMetrics depth = compare_images(pt, ref, 3);
-    const ImageMetrics opacity = compare_images(tone_map(pt), tone_map(ref), 3);
-    const ImageMetrics colour = compare_images(tone_map(pt), tone_map(ref), -1);
-    std::printf("%-22s %-5s depth max %.3g rmse %.3g | opacity max %.3g psnr %.1f dB | "
-                "colour max %.3g\n",
-                c.name, to_string(v), depth.max_abs, depth.rmse, opacity.max_abs, opacity.psnr_db,
-                colour.max_abs);
-    if (v == PtVariant::exact) {
-      EXPECT_LE(opacity.max_abs, 1e-3) << "worst pixel " << opacity.worst_x << "," << opacity.worst_y;
-      EXPECT_LE(colour.max_abs, 1e-3);
+  const Camera cam = camera_for(volume_list(mesh, tau, PtVariant::exact), c.projection, 192);
+  const ImageF ref = render_reference(volume_list(mesh, tau, PtVariant::exact), cam);
+  for (PtClassification where : {PtClassification::cpu, PtClassification::geometry_shader})
+    for (PtVariant v : {PtVariant::exact, PtVariant::cheap, PtVariant::plain, PtVariant::ray}) {
+      DrawList list = volume_list(mesh, tau, v);
+      list.classification = where;
+      const ImageF pt = renderer(192).render(list, cam);
+      const ImageMetrics depth = compare_images(pt, ref, 3);
+      const ImageMetrics opacity = compare_images(tone_map(pt), tone_map(ref), 3);
+      const ImageMetrics colour = compare_images(tone_map(pt), tone_map(ref), -1);
+      std::printf("%-22s %-3s %-5s depth max %.3g rmse %.3g | opacity max %.3g psnr %.1f dB | "
+                  "colour max %.3g\n",
+                  c.name, where == PtClassification::cpu ? "cpu" : "gs", to_string(v),
+                  depth.max_abs, depth.rmse, opacity.max_abs, opacity.psnr_db, colour.max_abs);
+      if (v == PtVariant::exact || v == PtVariant::ray) {
+        EXPECT_LE(opacity.max_abs, 1e-3)
+            << to_string(where) << " " << to_string(v) << " worst pixel " << opacity.worst_x
+            << "," << opacity.worst_y;
+        EXPECT_LE(colour.max_abs, 1e-3) << to_string(where) << " " << to_string(v);
+      } else {
+        // The baselines are approximations: they must differ visibly (else the comparison could
+        // not tell the variants apart).
+        EXPECT_GT(opacity.max_abs, 1e-2) << to_string(where) << " " << to_string(v);
+      }
     }
-  }
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -31,6 +31,13 @@ enum class PtVariant {
   ray,    // exact by ray / face intersection in the fragment shader, for any camera
 };
 
+// Where the Shirley-Tuchman classification of each tetrahedron runs (see bench/RESULTS.md for
+// which is faster on this machine; both pass the same accuracy tests).
+enum class PtClassification {
+  cpu,              // oneTBB on the CPU, into persistently mapped vertex / index buffers
+  geometry_shader,  // one lines_adjacency primitive per tetrahedron, 1 to 4 triangles emitted
+};
+
 enum class Compositing {
   additive,  // optical depths summed, order-independent
   maximum,   // per-pixel maximum of each tetrahedron's contribution
@@ -54,10 +61,14 @@ struct DrawList {
   std::vector<SurfaceItem> surfaces;
   PtVariant variant = PtVariant::exact;
   Compositing compositing = Compositing::additive;
+  // The geometry shader is the default: same fragment cost, and the non-fragment part of a frame
+  // (1 x 1 viewport) about 1.6x faster than CPU classification (bench/RESULTS.md, Rendering).
+  PtClassification classification = PtClassification::geometry_shader;
 };
 
 const char* to_string(PtVariant v);
 const char* to_string(Compositing c);
+const char* to_string(PtClassification c);
 
 // A TetMesh3 (a volumetric boundary) as thick tetrahedra with dt = 1 everywhere: with the plain
 // optical model that is exactly "PT without dt".

@@ -1,16 +1,18 @@
 #pragma once
 // The projected-tetrahedra renderer on OSMesa (Mesa llvmpipe, OpenGL 4.5 core).
 //
-// Per tetrahedron, the CPU (oneTBB, in parallel) projects the four vertices to the screen and
-// classifies them (Shirley-Tuchman): one vertex inside the triangle of the other three gives 3
+// Per tetrahedron, the Shirley-Tuchman classification runs either in a geometry shader (the
+// default: one lines_adjacency primitive per tetrahedron, float) or on the CPU (oneTBB, double,
+// into persistently mapped buffers): one vertex inside the triangle of the other three gives 3
 // triangles around it; otherwise two edges cross and give 4 triangles around the crossing point.
 // The thick vertex carries dz (the world length of its ray inside the tetrahedron) and t, dt at
 // the front and back points; silhouette vertices have dz = 0. The fragment shader then computes
 // the optical depth tau dz (dt_front + dt_back) / 2 (variant exact), or uses the product made at
 // the vertices (cheap), or tau dz (plain). Under a perspective camera the exact variant
-// intersects the fragment's ray with the tetrahedron's four face planes (read from a shader
-// storage buffer by tetrahedron index). Accumulation is in an RGBA32F framebuffer with additive
-// (or max) blending. See bench/RESULTS.md for why classification runs on the CPU.
+// intersects the fragment's ray with the tetrahedron's four face planes (barycentric rows from
+// the geometry shader, or from a shader storage buffer on the CPU path). Accumulation is in an
+// RGBA32F framebuffer with additive (or max) blending. bench/RESULTS.md (Rendering) has the
+// measurements behind the default and where a frame's time goes (llvmpipe's rasteriser threads).
 #include <memory>
 #include <string>
 
@@ -25,7 +27,11 @@ struct GlInfo {
 };
 
 struct PtStats {
+  // triangles: counted by the CPU classification only (0 with the geometry shader, whose count
+  // would need a stalling query).
   std::size_t tets = 0, triangles = 0, surface_triangles = 0;
+  // classify_s: CPU classification, or filling the point / index buffers for the geometry
+  // shader; upload_draw_s: draw calls and the final glFinish (vertex work, setup, rasterisation).
   double classify_s = 0, upload_draw_s = 0, readback_s = 0;
 };
 
