@@ -9,6 +9,9 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
+#ifdef __GLIBC__  // set by the standard headers above
+#include <malloc.h>
+#endif
 
 #include "cli.hpp"
 #include "series_arg.hpp"
@@ -83,7 +86,8 @@ TimeSeries open_extract_series(const ExtractArgs& a) {
   return series;
 }
 
-Extraction run_extraction(const ExtractArgs& a) {
+// The series and the table, ready to extract (nothing extracted yet).
+Extraction prepare_extraction(const ExtractArgs& a) {
   Extraction x;
   x.series = open_extract_series(a);
   const CellKind kind = cell_kind(x.series.grid());
@@ -96,18 +100,63 @@ Extraction run_extraction(const ExtractArgs& a) {
   if (!a.table_cache.empty())
     if (auto* lazy = dynamic_cast<LazyIntervalTable*>(x.table.get())) x.cache_loaded = lazy->stats().entries;
   x.table_seconds = since(t_table);
+  x.context = volume_context(x.series, 0, x.series.step_count() - 1, a.alpha, a.beta);
+  return x;
+}
+
+ExtractOptions extract_options(const ExtractArgs& a) {
   ExtractOptions o;
   o.alpha = a.alpha;
   o.beta = a.beta;
   o.chunk_cells = a.chunk_cells;
   o.count_distinct_cases = true;
+  return o;
+}
+
+ExtractTables extract_tables(const Extraction& x) {
   ExtractTables tables;
-  (kind == CellKind::Hexahedron ? tables.cube4 : tables.prism) = x.table.get();
-  x.mesh = extract_interval_volume(x.series, tables, o, &x.stats);
+  (cell_kind(x.series.grid()) == CellKind::Hexahedron ? tables.cube4 : tables.prism) = x.table.get();
+  return tables;
+}
+
+void save_table_cache(const ExtractArgs& a, Extraction& x) {
   if (!a.table_cache.empty())
     if (auto* lazy = dynamic_cast<LazyIntervalTable*>(x.table.get()))
       x.cache_saved = lazy->save(a.table_cache);
-  x.context = volume_context(x.series, 0, x.series.step_count() - 1, a.alpha, a.beta);
+}
+
+Extraction run_extraction(const ExtractArgs& a) {
+  Extraction x = prepare_extraction(a);
+  x.mesh = extract_interval_volume(x.series, extract_tables(x), extract_options(a), &x.stats);
+  save_table_cache(a, x);
+  return x;
+}
+
+// Keeps large blocks out of the main heap. glibc raises its mmap threshold (up to 32 MiB) each
+// time a large mmapped block is freed, so after the first step pair the per-pair buffers that
+// are not reused (step values, chunk buffers, hash buckets) come from the heap, between
+// long-lived small blocks, and the freed holes stay resident: the peak crept from 84 MB (3
+// steps of 48^3 blobs) to 92 MB (99 steps). With the threshold fixed at glibc's default of
+// 128 KiB every large block goes back to the system when freed (bench/RESULTS.md "Memory over
+// long series"; the time cost measured there is within noise because the big piece buffers are
+// reused, not re-mapped, from pair to pair).
+void keep_large_blocks_out_of_the_heap() {
+#ifdef __GLIBC__
+  ::mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+#endif
+}
+
+// The extraction written to `out` pair by pair: memory does not grow with the number of steps
+// (x.mesh stays empty).
+Extraction run_extraction_streaming(const ExtractArgs& a, const std::filesystem::path& out) {
+  keep_large_blocks_out_of_the_heap();
+  Extraction x = prepare_extraction(a);
+  SimplexMeshStreamWriter writer(out);  // checks the output folder before any work
+  extract_interval_volume_streaming(
+      x.series, extract_tables(x), extract_options(a),
+      [&](const ExtractedPiece& piece) { writer.append(piece.mesh); }, &x.stats);
+  writer.finish();
+  save_table_cache(a, x);
   return x;
 }
 
@@ -245,7 +294,11 @@ int run_extract(const ExtractArgs& a, Context& ctx, const std::string& out,
   const fs::path out_path(out);
   if (out_path.extension() != ".tv4")
     throw InputError(out, "-o", "the 4-simplices are written as .tv4 (see extract_io.hpp)");
-  Extraction x = run_extraction(a);
+  // Without the checks, pieces or slices (which need the whole volume at once) the volume is
+  // streamed to the file one step pair at a time: flat memory over long series.
+  const bool streaming = !validate && !boundaries && slices.empty();
+  Extraction x = streaming ? run_extraction_streaming(a, out_path) : run_extraction(a);
+  warn_if_empty_volume("extract", x.stats.simplices, a.alpha, a.beta);
   const double t1 = x.series.time(0), t2 = x.series.time(x.series.step_count() - 1);
   for (double c : slices)
     if (!std::isfinite(c) || c < t1 || c > t2)
@@ -254,7 +307,7 @@ int run_extract(const ExtractArgs& a, Context& ctx, const std::string& out,
                            slice_label(t2) + "]");
   nlohmann::json files = nlohmann::json::array();
   const auto t_write = Clock::now();
-  write_simplex_mesh(out_path, x.mesh);
+  if (!streaming) write_simplex_mesh(out_path, x.mesh);
   files.push_back(out_path.string());
   const fs::path stem = out_path.parent_path() / out_path.stem();
   auto beside = [&](const std::string& suffix) { return fs::path(stem.string() + suffix); };
@@ -308,14 +361,16 @@ int run_extract(const ExtractArgs& a, Context& ctx, const std::string& out,
                           {"volume", total_volume3(s)},
                           {"degenerate_dropped", st.degenerate_dropped}});
   }
-  const double write_seconds = since(t_write);
+  // Streaming writes while extracting: its write time is inside the extraction's wall time.
+  const double write_seconds = streaming ? 0.0 : since(t_write);
   nlohmann::json report = {{"command", "extract"},
                            {"alpha", a.alpha},
                            {"beta", a.beta},
                            {"times", {t1, t2}},
                            {"stats", stats_json(x)},
                            {"files", files},
-                           {"write_seconds", write_seconds}};
+                           {"write_seconds", write_seconds},
+                           {"streamed", streaming}};
   if (boundaries) report["boundaries"] = pieces;
   if (!slices.empty()) report["slices"] = slice_info;
   bool passed = true;

@@ -76,7 +76,7 @@ void register_info(CLI::App& app, Context& ctx) {
       ->required();
   sub->add_option("--array", args->array, "scalar point array (NAME or NAME:component)");
   sub->add_flag("--json", args->json, "one JSON object per input, one per line");
-  ctx.add(sub, [args] {
+  ctx.add(sub, [args, &ctx] {
     for (const std::string& spec : args->files) {
       nlohmann::json j;
       std::string name = spec.rfind("synthetic:", 0) == 0 ? spec.substr(10) : spec;
@@ -103,6 +103,12 @@ void register_info(CLI::App& app, Context& ctx) {
         for (const DataArray& a : data.point_arrays)
           arrays.push_back({{"name", a.name}, {"components", a.components}});
         j["arrays"] = arrays;
+        // What the reader changed or skipped (cells dropped or split, arrays of unknown type):
+        // in the JSON, and one stderr line each so that a plain `tviv info` shows it too.
+        j["warnings"] = data.warnings;
+        if (!ctx.common.quiet)
+          for (const std::string& w : data.warnings)
+            std::cerr << "tviv info: " << spec << ": warning: " << w << "\n";
       }
       if (args->json) std::cout << j.dump() << "\n";
       else print_text(j);

@@ -76,6 +76,7 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
   ExtractStats es;
   const SimplexMesh4 mesh = extract_interval_volume(series, tables, eo, &es);
   const double extract_seconds = since(t_extract);
+  warn_if_empty_volume("project", mesh.simplices.size(), a.alpha, a.beta);
 
   ProjectOptions po;
   po.direction = dir;

@@ -35,6 +35,9 @@ std::filesystem::path sibling(const std::filesystem::path& out, const std::strin
 nlohmann::json build_scene_json(const RenderArgs& a) {
   nlohmann::json j = nlohmann::json::object();
   if (!a.scene_file.empty()) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(a.scene_file, ec))  // opens, then fails on the first read
+      throw InputError(a.scene_file, "", "is a folder, expected a scene file");
     std::ifstream in(a.scene_file, std::ios::binary);
     if (!in) throw InputError(a.scene_file, "", "cannot open scene file");
     try {

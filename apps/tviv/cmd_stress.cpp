@@ -97,7 +97,8 @@ void register_stress(CLI::App& app, Context& ctx) {
   auto a = std::make_shared<StressArgs>();
   CLI::App* sub = app.add_subcommand(
       "stress", "projection degeneracy stress suite: every family through every validator");
-  sub->add_option("--scale", a->scale, "family sizes (1 = quick)")->check(CLI::PositiveNumber);
+  // A range rather than CLI::PositiveNumber, whose message prints DBL_MAX in full.
+  sub->add_option("--scale", a->scale, "family sizes (1 = quick)")->check(CLI::Range(1, 1000));
   sub->add_option("--seed", a->seed, "random seed of the generated families");
   sub->add_option("--family", a->family, "run only families whose name contains this");
   sub->add_flag("--json", a->json, "print the report as JSON");

@@ -39,6 +39,7 @@ int run_validate(const ExtractArgs& a, Context& ctx, bool json, bool stats) {
   const Extraction& x = *xp;
   const TimeSeries& series = extraction_series(x);
   const SimplexMesh4& mesh = extraction_mesh(x);
+  warn_if_empty_volume("validate", mesh.simplices.size(), extraction_alpha(a), extraction_beta(a));
   ValidateOptions vo;
   const bool hex = cell_kind(series.grid()) == CellKind::Hexahedron;
   const auto table3 = make_interval_table(hex ? make_cube(3) : make_simplex(3));

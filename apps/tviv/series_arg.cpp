@@ -1,6 +1,8 @@
 #include "series_arg.hpp"
 
 #include <cmath>
+#include <iostream>
+#include <sstream>
 
 #include "tviv/core/derived_series.hpp"
 #include "tviv/core/error.hpp"
@@ -81,6 +83,16 @@ void check_interval(double alpha, double beta) {
     throw InputError("", "--alpha/--beta",
                      "alpha (" + std::to_string(alpha) + ") must not exceed beta (" +
                          std::to_string(beta) + ")");
+}
+
+void warn_if_empty_volume(const std::string& command, std::uint64_t simplices, double alpha,
+                          double beta) {
+  if (simplices > 0) return;
+  std::ostringstream os;
+  os.precision(10);
+  os << "tviv " << command << ": warning: the interval [" << alpha << ", " << beta
+     << "] contains no part of the data (0 4-simplices); the result is empty\n";
+  std::cerr << os.str();
 }
 
 }  // namespace tviv::cli

@@ -2,6 +2,7 @@
 // The --data SERIES argument shared by every command that reads a time series, and --steps i:j.
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -36,5 +37,13 @@ TimeSeries open_series_arg(const SeriesArgs& args);
 
 // Checks alpha <= beta and both finite; InputError otherwise.
 void check_interval(double alpha, double beta);
+
+// An interval that meets no part of the data is not an error: a researcher sweeping intervals
+// over a series wants an (empty) result for each, and the exit code of a script that asks for a
+// vanished feature should not say "bad input". It gets one warning line on standard error (also
+// under --quiet, which silences progress and summaries, not warnings) and exit 0. Prints
+// "tviv COMMAND: warning: ..." when `simplices` is 0.
+void warn_if_empty_volume(const std::string& command, std::uint64_t simplices, double alpha,
+                          double beta);
 
 }  // namespace tviv::cli

@@ -316,8 +316,9 @@ void check_extract_options(const TimeSeries& series, const ExtractOptions& o) {
                          std::to_string(steps) + " steps");
 }
 
-SimplexMesh4 extract_interval_volume(const TimeSeries& series, const ExtractTables& tables,
-                                     const ExtractOptions& options, ExtractStats* stats_out) {
+void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTables& tables,
+                                       const ExtractOptions& options, const ExtractSink& sink,
+                                       ExtractStats* stats_out) {
   const auto wall = Clock::now();
   check_extract_options(series, options);
   const Grid& grid = series.grid();
@@ -336,7 +337,6 @@ SimplexMesh4 extract_interval_volume(const TimeSeries& series, const ExtractTabl
   ExtractStats st;
   const TableStats before = table->stats();
 
-  SimplexMesh4 mesh;
   StepPair sp;
   sp.grid = &grid;
   sp.kind = kind;
@@ -357,8 +357,12 @@ SimplexMesh4 extract_interval_volume(const TimeSeries& series, const ExtractTabl
   auto t_load = Clock::now();
   std::vector<double> f0 = series.values(options.first_step), f1;
   st.load_seconds += seconds_since(t_load);
-  // Keys of the previous pair that lie on its later step: shared with the next pair.
-  std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> shared;
+  // Keys of the previous pair that lie on its later step: shared with the next pair. This map,
+  // the two steps' values and one pair's piece are all that is held between pairs, so memory
+  // does not grow with the number of steps (the sink decides what it keeps).
+  std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> shared, index;
+  std::uint64_t point_total = 0, simplex_total = 0;
+  ExtractedPiece piece;
   for (std::size_t k = options.first_step; k < last; ++k) {
     t_load = Clock::now();
     f1 = series.values(k + 1);
@@ -384,34 +388,48 @@ SimplexMesh4 extract_interval_volume(const TimeSeries& series, const ExtractTabl
       for (std::int64_t c = 0; c < chunks; ++c) run(c);
 
     const auto t_merge = Clock::now();
-    std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> index = std::move(shared);
-    shared = {};
+    std::swap(index, shared);  // index starts with the shared keys; both keep their buckets
+    shared.clear();
     std::size_t local_keys = 0, simplices = 0;
     for (const ChunkBuffer& b : buffers) {
       local_keys += b.keys.size();
       simplices += b.simplices.size();
     }
     index.reserve(index.size() + local_keys);  // no rehashing while merging
-    mesh.simplices.reserve(mesh.simplices.size() + simplices);
-    mesh.simplex_cell.reserve(mesh.simplex_cell.size() + simplices);
+    SimplexMesh4& m = piece.mesh;
+    // Cleared, not replaced: the buffers keep the largest pair's capacity, so a long series does
+    // not free and re-allocate them every pair (which fragments the heap; see extract.hpp).
+    m.points.clear();
+    m.keys.clear();
+    m.values.clear();
+    m.simplices.clear();
+    m.simplex_cell.clear();
+    m.points.reserve(local_keys);
+    m.keys.reserve(local_keys);
+    m.values.reserve(local_keys);
+    m.simplices.reserve(simplices);
+    m.simplex_cell.reserve(simplices);
+    piece.step = k;
+    piece.first_point = point_total;
     const SpaceTimeNode later_first = space_time_node(0, k + 1, sp.node_count);
     std::vector<std::uint32_t> map;
     for (ChunkBuffer& b : buffers) {
       map.resize(b.keys.size());
       for (std::size_t i = 0; i < b.keys.size(); ++i) {
-        auto [it, inserted] =
-            index.try_emplace(b.keys[i], static_cast<std::uint32_t>(mesh.points.size()));
+        const std::uint64_t next = point_total + m.points.size();
+        if (next > std::numeric_limits<std::uint32_t>::max())
+          throw InputError("", "output", "more than 2^32 output vertices");
+        auto [it, inserted] = index.try_emplace(b.keys[i], static_cast<std::uint32_t>(next));
         if (inserted) {
-          mesh.points.push_back(b.points[i]);
-          mesh.keys.push_back(b.keys[i]);
-          mesh.values.push_back(b.values[i]);
+          m.points.push_back(b.points[i]);
+          m.keys.push_back(b.keys[i]);
+          m.values.push_back(b.values[i]);
         }
         map[i] = it->second;
       }
       for (const auto& s : b.simplices)
-        mesh.simplices.push_back({map[s[0]], map[s[1]], map[s[2]], map[s[3]], map[s[4]]});
-      mesh.simplex_cell.insert(mesh.simplex_cell.end(), b.simplex_cell.begin(),
-                               b.simplex_cell.end());
+        m.simplices.push_back({map[s[0]], map[s[1]], map[s[2]], map[s[3]], map[s[4]]});
+      m.simplex_cell.insert(m.simplex_cell.end(), b.simplex_cell.begin(), b.simplex_cell.end());
       st.cells_trivial += b.trivial;
       st.cells_crossed += b.crossed;
       st.cells_flipped += b.flipped;
@@ -422,25 +440,45 @@ SimplexMesh4 extract_interval_volume(const TimeSeries& series, const ExtractTabl
       if (options.count_distinct_cases) distinct.insert(b.codes.begin(), b.codes.end());
       b = ChunkBuffer{};
     }
+    buffers = {};
     for (const auto& [key, idx] : index)
       if (key.a >= later_first) shared.emplace(key, idx);
+    index.clear();
     st.merge_seconds += seconds_since(t_merge);
     st.cells_visited += static_cast<std::uint64_t>(cells);
     ++st.step_pairs;
+    point_total += m.points.size();
+    simplex_total += m.simplices.size();
     f0 = std::move(f1);
+    sink(piece);
   }
-  if (mesh.points.size() > std::numeric_limits<std::uint32_t>::max())
-    throw InputError("", "output", "more than 2^32 output vertices");
   const TableStats after = table->stats();
   st.lookups = after.lookups - before.lookups;
   st.hits = after.hits - before.hits;
   st.misses = after.misses - before.misses;
   st.miss_seconds = after.miss_seconds - before.miss_seconds;
-  st.simplices = mesh.simplices.size();
-  st.vertices = mesh.points.size();
+  st.simplices = simplex_total;
+  st.vertices = point_total;
   st.distinct_cases = distinct.size();
   st.total_seconds = seconds_since(wall);
   if (stats_out) *stats_out = st;
+}
+
+void append_piece(SimplexMesh4& mesh, const ExtractedPiece& piece) {
+  const SimplexMesh4& m = piece.mesh;
+  mesh.points.insert(mesh.points.end(), m.points.begin(), m.points.end());
+  mesh.keys.insert(mesh.keys.end(), m.keys.begin(), m.keys.end());
+  mesh.values.insert(mesh.values.end(), m.values.begin(), m.values.end());
+  mesh.simplices.insert(mesh.simplices.end(), m.simplices.begin(), m.simplices.end());
+  mesh.simplex_cell.insert(mesh.simplex_cell.end(), m.simplex_cell.begin(), m.simplex_cell.end());
+}
+
+SimplexMesh4 extract_interval_volume(const TimeSeries& series, const ExtractTables& tables,
+                                     const ExtractOptions& options, ExtractStats* stats_out) {
+  SimplexMesh4 mesh;
+  extract_interval_volume_streaming(
+      series, tables, options, [&](const ExtractedPiece& piece) { append_piece(mesh, piece); },
+      stats_out);
   return mesh;
 }
 

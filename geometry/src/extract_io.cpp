@@ -1,12 +1,17 @@
 // .tv4 and .vtu writers for extraction outputs (see extract_io.hpp).
+#include <unistd.h>
+
+#include <algorithm>
 #include <bit>
 #include <cstring>
 #include <fstream>
+#include <random>
 #include <ostream>
 #include <sstream>
 #include <string>
 
 #include "tviv/core/error.hpp"
+#include "tviv/core/interrupt_cleanup.hpp"
 #include "tviv/core/io.hpp"
 #include "tviv/geometry/extract_io.hpp"
 
@@ -165,6 +170,99 @@ void write_simplex_mesh(const std::filesystem::path& file, const SimplexMesh4& m
     const std::uint64_t sum = w.fnv.h;
     os.write(reinterpret_cast<const char*>(&sum), 8);
   });
+}
+
+SimplexMeshStreamWriter::SimplexMeshStreamWriter(std::filesystem::path file)
+    : file_(std::move(file)) {
+  namespace fs = std::filesystem;
+  const fs::path folder = file_.has_parent_path() ? file_.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec))
+    throw InputError(file_.string(), "", "output folder '" + folder.string() + "' does not exist");
+  std::random_device rd;
+  for (std::size_t i = 0; i < sections_.size(); ++i) {
+    const fs::path temp = folder / ("." + file_.filename().string() + ".section" +
+                                    std::to_string(i) + ".tmp" + std::to_string(rd()));
+    {
+      // Registered for the instant between creating and unlinking it.
+      const InterruptCleanupGuard cleanup(temp);
+      sections_[i] = std::fopen(temp.c_str(), "w+b");
+      if (sections_[i]) ::unlink(temp.c_str());
+    }
+    if (!sections_[i]) {
+      for (std::FILE*& f : sections_)
+        if (f) std::fclose(f), f = nullptr;
+      throw InputError(file_.string(), "", "cannot open a temporary in '" + folder.string() + "'");
+    }
+  }
+}
+
+SimplexMeshStreamWriter::~SimplexMeshStreamWriter() {
+  for (std::FILE* f : sections_)
+    if (f) std::fclose(f);
+}
+
+void SimplexMeshStreamWriter::append(const SimplexMesh4& m) {
+  auto put = [&](std::FILE* f, const void* data, std::size_t bytes) {
+    if (bytes && std::fwrite(data, 1, bytes, f) != bytes)
+      throw InputError(file_.string(), "", "write failed (disk full or file too large?)");
+  };
+  // Padded like write_simplex_mesh (a piece without values, keys or cells writes zeros), through
+  // a small fixed block instead of a copy of each array: no allocation that grows with the piece.
+  constexpr std::size_t kBlock = 4096;
+  std::array<std::uint64_t, 3 * kBlock> block;
+  const std::size_t np = m.points.size(), ns = m.simplices.size();
+  put(sections_[0], m.points.data(), np * sizeof(m.points[0]));
+  for (std::size_t i = 0; i < np; i += kBlock) {
+    const std::size_t n = std::min(kBlock, np - i);
+    auto* values = reinterpret_cast<double*>(block.data());
+    for (std::size_t j = 0; j < n; ++j) values[j] = i + j < m.values.size() ? m.values[i + j] : 0.0;
+    put(sections_[1], values, n * sizeof(double));
+  }
+  for (std::size_t i = 0; i < np; i += kBlock) {
+    const std::size_t n = std::min(kBlock, np - i);
+    for (std::size_t j = 0; j < n; ++j) {
+      const VertexKey k = i + j < m.keys.size() ? m.keys[i + j] : VertexKey{};
+      block[3 * j] = k.a;
+      block[3 * j + 1] = k.b;
+      block[3 * j + 2] = k.level;
+    }
+    put(sections_[2], block.data(), 3 * n * sizeof(std::uint64_t));
+  }
+  put(sections_[3], m.simplices.data(), ns * sizeof(m.simplices[0]));
+  for (std::size_t i = 0; i < ns; i += kBlock) {
+    const std::size_t n = std::min(kBlock, ns - i);
+    for (std::size_t j = 0; j < n; ++j)
+      block[j] = i + j < m.simplex_cell.size() ? m.simplex_cell[i + j] : 0;
+    put(sections_[4], block.data(), n * sizeof(std::uint64_t));
+  }
+  points_ += np;
+  simplices_ += ns;
+}
+
+void SimplexMeshStreamWriter::finish() {
+  for (std::FILE* f : sections_)
+    if (std::fflush(f) != 0 || std::ferror(f))
+      throw InputError(file_.string(), "", "write failed (disk full or file too large?)");
+  write_file_atomically(file_, [&](std::ostream& os) {
+    Writer w{os, {}};
+    w.bytes(kMagic, 8);
+    w.value(kVersion);
+    w.value(std::uint32_t{0});
+    w.value(points_);
+    w.value(simplices_);
+    std::vector<char> buffer(1 << 20);
+    for (std::FILE* f : sections_) {
+      std::rewind(f);
+      std::size_t n = 0;
+      while ((n = std::fread(buffer.data(), 1, buffer.size(), f)) > 0) w.bytes(buffer.data(), n);
+      if (std::ferror(f))
+        throw InputError(file_.string(), "", "cannot read back a temporary section");
+    }
+    const std::uint64_t sum = w.fnv.h;
+    os.write(reinterpret_cast<const char*>(&sum), 8);
+  });
+  for (std::FILE*& f : sections_) std::fclose(f), f = nullptr;
 }
 
 SimplexMesh4 read_simplex_mesh(const std::filesystem::path& path) {

@@ -427,6 +427,12 @@ LookupTable read_xit(const std::filesystem::path& file) {
 }
 
 LookupTable read_table_file(const std::filesystem::path& file) {
+  // A folder opens as a stream on Linux and fails only on the first read, with a library
+  // exception instead of an InputError: say what it is first (as the data readers do).
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) throw InputError(file.string(), "", "file not found");
+  if (std::filesystem::is_directory(file, ec))
+    throw InputError(file.string(), "", "is a folder, expected a file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string(), "", "cannot open table file");
   char magic[8] = {};

@@ -85,6 +85,8 @@ class Inputs {
     };
     test::write_text(d / "nan.vtk", points("2 2 2", "0 1 2 nan 4 5 6 7"));
     test::write_text(d / "inf.vtk", points("2 2 2", "0 1 2 3 inf 5 6 7"));
+    test::write_text(d / "finite.vtk", points("2 2 2", "0 1 2 3 4 5 6 7"));
+    test::write_text(d / "nan-later.csv", "Time,FILE\n0,finite.vtk\n1,nan.vtk\n");
     // 3e6^3 = 2.7e19 nodes: the product overflows a signed 64-bit count.
     test::write_text(d / "dims-overflow.vtk", points("3000000 3000000 3000000", "0 1 2 3 4 5 6 7"));
     // Both WholeExtent and the piece's Extent claim 3e6 nodes per axis.
@@ -107,6 +109,22 @@ class Inputs {
                      "{\"data\": \"synthetic:ramp\", \"interval\": [1, 5], \"effects\": [\"volume\"], "
                      "\"projection_direction\": [0, 0, 0, 0]}\n");
     test::write_text(d / "scene-truncated.json", "{\"data\": \"synthetic:ramp\", \"inter");
+    test::write_text(d / "scene-wrong-type.json", "[\"synthetic:ramp\", 1, 5]\n");
+    test::write_text(d / "scene-steps-outside.json",
+                     "{\"data\": \"synthetic:ramp\", \"interval\": [1, 5], \"effects\": [\"volume\"], "
+                     "\"steps\": [1, 9]}\n");
+    // Table files, written by the tviv program itself (the tables live in tviv_geometry, which
+    // this test does not link): a 3-cube isosurface table as .xit and as the binary cache.
+    for (const char* ext : {"xit", "tvc"}) {
+      const fs::path table = d / (std::string("valid.") + ext);
+      const auto r = test::run_tviv("table generate --cell cube --dim 3 --quiet -o '" +
+                                    table.string() + "'");
+      if (r.exit_code == 0) {
+        const std::string bytes = test::read_text(table);
+        test::write_text(d / (std::string("truncated.") + ext), bytes.substr(0, bytes.size() / 2));
+      }
+    }
+    test::write_text(d / "wrong-magic.xit", "this is not a table\n");
     fs::create_directory(d / "read-only");
     fs::permissions(d / "read-only", fs::perms::owner_read | fs::perms::owner_exec);
   }
@@ -124,7 +142,17 @@ struct Row {
   std::string needle;   // what the one line must name (file or parameter)
   int file_size_limit_kb = 0;  // > 0: run under `ulimit -f` (disk full)
   bool needs_non_root = false;  // permission bits do not stop root
+  // Not an error: exit 0, the output written, and exactly one warning line naming `needle`
+  // (the empty interval: docs/bad-input.md says why).
+  bool warning_only = false;
 };
+
+// A row that is a warning, not an error (see Row::warning_only).
+Row warning_row(std::string command, std::string klass, std::string args, std::string needle) {
+  Row r{std::move(command), std::move(klass), std::move(args), std::move(needle)};
+  r.warning_only = true;
+  return r;
+}
 
 const std::vector<Row>& rows() {
   static const std::vector<Row> r = {
@@ -164,7 +192,8 @@ const std::vector<Row>& rows() {
       {"synth", "dims overflow", "synth ramp --dims 3000000 3000000 3000000 -o {out}/x.pvd",
        "dimensions"},
       {"synth", "NaN (time step)", "synth ramp --time-step nan -o {out}/x.pvd", "time"},
-      {"synth", "output folder missing", "synth ramp -o {out}/no/such/x.pvd", "no/such"},
+      // The .pvd the user typed, not the first step file (x_0000.vti) tviv would have written.
+      {"synth", "output folder missing", "synth ramp -o {out}/no/such/x.pvd", "no/such/x.pvd"},
       {"synth", "output folder is a file", "synth ramp -o {in}/regular-file/x.pvd", "regular-file"},
       {"synth", "disk full (ulimit -f 16)", "synth blobs -o {out}/x.pvd", "{out}/x", 16},
       // demo
@@ -217,6 +246,143 @@ const std::vector<Row>& rows() {
        "render --effects volume --data synthetic:ramp --interval 1 5 -o {in}/regular-file/x.png", "x.png"},
       {"render", "disk full (ulimit -f 1)",
        "render --effects volume --data synthetic:ramp --interval 1 5 --size 256 256 -o {out}/x.png", "x.png", 1},
+      // --- rows added for the remaining classes and commands
+      // info / convert
+      {"convert", "Inf", "convert {in}/inf.vtk {out}/x.vti", "inf.vtk"},
+      // Step 0 is written before step 1's NaN is found; it must be removed again.
+      {"convert", "NaN in a later step, series", "convert {in}/nan-later.csv {out}/x.pvd", "nan.vtk"},
+      {"convert", "output folder missing, series", "convert {in}/series.csv {out}/no/such/x.pvd",
+       "no/such/x.pvd"},
+      {"convert", "unreadable (chmod 000)", "convert {in}/no-access.vti {out}/x.vti", "no-access.vti", 0, true},
+      // synth / demo
+      {"synth", "wrong type (output format)", "synth ramp -o {out}/x.vti", "x.vti"},
+      {"synth", "output folder read-only", "synth ramp -o {in}/read-only/x.pvd", "x.pvd", 0, true},
+      {"demo", "output folder read-only", "demo -o {in}/read-only/demo", "read-only", 0, true},
+      // extract
+      {"extract", "unreadable (a folder)",
+       "extract --data {in}/a-folder.vti {in}/valid.vti --alpha 1 --beta 2 -o {out}/x.tv4", "a-folder.vti"},
+      {"extract", "unreadable (chmod 000)",
+       "extract --data {in}/no-access.vti {in}/valid.vti --alpha 1 --beta 2 -o {out}/x.tv4", "no-access.vti",
+       0, true},
+      {"extract", "wrong magic",
+       "extract --data {in}/wrong-magic.vti {in}/valid.vti --alpha 1 --beta 2 -o {out}/x.tv4", "wrong-magic.vti"},
+      {"extract", "wrong type",
+       "extract --data {in}/wrong-type.vtk {in}/wrong-type.vtk --alpha 1 --beta 2 -o {out}/x.tv4", "wrong-type.vtk"},
+      {"extract", "wrong type (output format)",
+       "extract --data {in}/series.csv --alpha 1 --beta 2 -o {out}/x.vtu", "x.vtu"},
+      {"extract", "Inf", "extract --data {in}/inf.vtk {in}/inf.vtk --alpha 1 --beta 2 -o {out}/x.tv4", "inf.vtk"},
+      {"extract", "dims overflow",
+       "extract --data {in}/dims-overflow.vtk {in}/dims-overflow.vtk --alpha 1 --beta 2 -o {out}/x.tv4",
+       "dims-overflow.vtk"},
+      {"extract", "mismatched grids",
+       "extract --data {in}/valid.vti {in}/big.vti --alpha 1 --beta 2 -o {out}/x.tv4", "big.vti"},
+      {"extract", "time outside the series (one step)",
+       "extract --data {in}/series.csv --steps 2:2 --alpha 1 --beta 2 -o {out}/x.tv4", "--steps"},
+      {"extract", "output folder read-only",
+       "extract --data {in}/series.csv --alpha 1 --beta 2 -o {in}/read-only/x.tv4", "x.tv4", 0, true},
+      {"extract", "disk full, streamed (ulimit -f 16)",
+       "extract --data synthetic:blobs --alpha 0.2 --beta 0.6 --no-validate -o {out}/x.tv4", "x.tv4", 16},
+      warning_row("extract", "empty interval (warning, exit 0)",
+                  "extract --data {in}/series.csv --alpha 100 --beta 200 -o {out}/x.tv4", "[100, 200]"),
+      // validate
+      {"validate", "unreadable (a folder)", "validate --data {in}/a-folder.vti {in}/valid.vti --alpha 1 --beta 2",
+       "a-folder.vti"},
+      {"validate", "truncated", "validate --data {in}/truncated.vti {in}/valid.vti --alpha 1 --beta 2",
+       "truncated.vti"},
+      {"validate", "wrong magic", "validate --data {in}/wrong-magic.vti {in}/valid.vti --alpha 1 --beta 2",
+       "wrong-magic.vti"},
+      {"validate", "wrong type", "validate --data {in}/wrong-type.vtk {in}/wrong-type.vtk --alpha 1 --beta 2",
+       "wrong-type.vtk"},
+      {"validate", "NaN", "validate --data {in}/nan.vtk {in}/nan.vtk --alpha 1 --beta 2", "nan.vtk"},
+      {"validate", "Inf", "validate --data {in}/inf.vtk {in}/inf.vtk --alpha 1 --beta 2", "inf.vtk"},
+      {"validate", "dims overflow",
+       "validate --data {in}/dims-overflow.vtk {in}/dims-overflow.vtk --alpha 1 --beta 2", "dims-overflow.vtk"},
+      {"validate", "NaN (alpha)", "validate --data {in}/series.csv --alpha nan --beta 1", "alpha"},
+      warning_row("validate", "empty interval (warning, exit 0)",
+                  "validate --data {in}/series.csv --alpha 100 --beta 200", "[100, 200]"),
+      // project
+      {"project", "missing file", "project --data {in}/none.vti --alpha 1 --beta 2 -o {out}/x.vtu", "none.vti"},
+      {"project", "unreadable (a folder)",
+       "project --data {in}/a-folder.vti {in}/valid.vti --alpha 1 --beta 2 -o {out}/x.vtu", "a-folder.vti"},
+      {"project", "unreadable (chmod 000)",
+       "project --data {in}/no-access.vti {in}/valid.vti --alpha 1 --beta 2 -o {out}/x.vtu", "no-access.vti",
+       0, true},
+      {"project", "truncated",
+       "project --data {in}/truncated.vti {in}/valid.vti --alpha 1 --beta 2 -o {out}/x.vtu", "truncated.vti"},
+      {"project", "wrong magic",
+       "project --data {in}/wrong-magic.vti {in}/valid.vti --alpha 1 --beta 2 -o {out}/x.vtu", "wrong-magic.vti"},
+      {"project", "wrong type",
+       "project --data {in}/wrong-type.vtk {in}/wrong-type.vtk --alpha 1 --beta 2 -o {out}/x.vtu", "wrong-type.vtk"},
+      {"project", "wrong type (output format)",
+       "project --data {in}/series.csv --alpha 1 --beta 2 -o {out}/x.png", "x.png"},
+      {"project", "NaN", "project --data {in}/nan.vtk {in}/nan.vtk --alpha 1 --beta 2 -o {out}/x.vtu", "nan.vtk"},
+      {"project", "Inf", "project --data {in}/inf.vtk {in}/inf.vtk --alpha 1 --beta 2 -o {out}/x.vtu", "inf.vtk"},
+      {"project", "dims overflow",
+       "project --data {in}/dims-overflow.vtk {in}/dims-overflow.vtk --alpha 1 --beta 2 -o {out}/x.vtu",
+       "dims-overflow.vtk"},
+      {"project", "alpha > beta", "project --data {in}/series.csv --alpha 5 --beta 1 -o {out}/x.vtu", "alpha"},
+      {"project", "NaN (alpha)", "project --data {in}/series.csv --alpha nan --beta 1 -o {out}/x.vtu", "alpha"},
+      {"project", "time outside the series (--steps)",
+       "project --data {in}/series.csv --steps 2:5 --alpha 1 --beta 2 -o {out}/x.vtu", "--steps"},
+      {"project", "bad projection direction (zero)",
+       "project --data {in}/series.csv --alpha 1 --beta 2 --direction 0,0,0,0 -o {out}/x.vtu", "direction"},
+      {"project", "bad projection direction (NaN)",
+       "project --data {in}/series.csv --alpha 1 --beta 2 --direction 0,0,nan,1 -o {out}/x.vtu", "direction"},
+      {"project", "output folder missing",
+       "project --data {in}/series.csv --alpha 1 --beta 2 -o {out}/no/such/x.vtu", "x.vtu"},
+      {"project", "output folder is a file",
+       "project --data {in}/series.csv --alpha 1 --beta 2 -o {in}/regular-file/x.vtu", "x.vtu"},
+      {"project", "output folder read-only",
+       "project --data {in}/series.csv --alpha 1 --beta 2 -o {in}/read-only/x.vtu", "x.vtu", 0, true},
+      {"project", "disk full (ulimit -f 16)",
+       "project --data synthetic:blobs --alpha 20 --beta 40 --no-validate -o {out}/x.vtu", "x.vtu", 16},
+      warning_row("project", "empty interval (warning, exit 0)",
+                  "project --data {in}/series.csv --alpha 100 --beta 200 -o {out}/x.vtu", "[100, 200]"),
+      // render
+      {"render", "unreadable (a folder as the scene)", "render {in}/a-folder.vti -o {out}/x.png", "a-folder.vti"},
+      {"render", "wrong type (scene not an object)", "render {in}/scene-wrong-type.json -o {out}/x.png",
+       "scene-wrong-type.json"},
+      {"render", "wrong type (output format)",
+       "render --effects volume --data synthetic:ramp --interval 1 5 -o {out}/x.jpg", "x.jpg"},
+      {"render", "truncated (data)",
+       "render --effects volume --data {in}/truncated.vti {in}/valid.vti --interval 1 5 -o {out}/x.png",
+       "truncated.vti"},
+      {"render", "NaN (data)", "render --effects volume --data {in}/nan.vtk {in}/nan.vtk --interval 1 5 -o {out}/x.png",
+       "nan.vtk"},
+      {"render", "NaN (interval)",
+       "render --effects volume --data synthetic:ramp --interval nan 5 -o {out}/x.png", "interval"},
+      {"render", "time outside the series (scene steps)", "render {in}/scene-steps-outside.json -o {out}/x.png",
+       "steps"},
+      {"render", "time outside the series (--steps)",
+       "render --effects volume --data synthetic:ramp --interval 1 5 --steps 1:9 -o {out}/x.png", "steps"},
+      {"render", "output folder read-only",
+       "render --effects volume --data synthetic:ramp --interval 1 5 -o {in}/read-only/x.png", "x.png", 0, true},
+      // table
+      {"table", "missing file (info)", "table info {in}/none.xit", "none.xit"},
+      {"table", "missing file (check)", "table check {in}/none.xit", "none.xit"},
+      {"table", "missing file (compare, second)", "table compare {in}/valid.xit {in}/none.xit", "none.xit"},
+      {"table", "unreadable (a folder)", "table info {in}/a-folder.vti", "a-folder.vti"},
+      {"table", "truncated (.xit)", "table info {in}/truncated.xit", "truncated.xit"},
+      {"table", "truncated (.tvc cache)", "table check {in}/truncated.tvc", "truncated.tvc"},
+      {"table", "truncated (sample --cache)",
+       "table sample --interval --dim 4 --count 10 --cache {in}/truncated.tvc", "truncated.tvc"},
+      {"table", "wrong magic", "table info {in}/wrong-magic.xit", "wrong-magic.xit"},
+      {"table", "wrong type (a dataset as a table)", "table info {in}/valid.vti", "valid.vti"},
+      {"table", "wrong type (unknown cell)", "table generate --cell sphere -o {out}/x.xit", "sphere"},
+      {"table", "wrong type (unknown kernel)", "table generate --kernel fast -o {out}/x.xit", "fast"},
+      {"table", "dims overflow (too many cases)", "table generate --cell cube --dim 6 --interval -o {out}/x.xit",
+       "cases"},
+      {"table", "output folder missing", "table generate --cell cube --dim 3 -o {out}/no/such/x.xit", "x.xit"},
+      {"table", "output folder is a file", "table generate --cell cube --dim 3 -o {in}/regular-file/x.xit", "x.xit"},
+      {"table", "output folder read-only", "table generate --cell cube --dim 3 -o {in}/read-only/x.xit", "x.xit",
+       0, true},
+      {"table", "disk full (ulimit -f 1)", "table generate --cell cube --dim 3 -o {out}/x.xit", "x.xit", 1},
+      {"table", "output folder missing (sample)",
+       "table sample --dim 3 --count 10 -o {out}/no/such/x.xit", "x.xit"},
+      // stress (reads no files: its parameters are the inputs)
+      {"stress", "wrong type (unknown family)", "stress --family no-such-family", "no-such-family"},
+      {"stress", "dims overflow (scale 0)", "stress --scale 0", "--scale"},
+      {"stress", "NaN (fibre samples)", "stress --fibre-samples nan", "--fibre-samples"},
   };
   return r;
 }
@@ -297,15 +463,21 @@ TEST_P(BadInput, ExitsTwoWithOneLineAndWritesNothing) {
   const auto inputs_before = tree(in);
   const auto r = run_limited(args + " --quiet", row.file_size_limit_kb);
   SCOPED_TRACE("tviv " + args);
-  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.exit_code, row.warning_only ? 0 : 2) << r.err;
   EXPECT_EQ(test::count_lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find(needle), std::string::npos) << "the line should name '" << needle
                                                    << "': " << r.err;
-  EXPECT_TRUE(tree(out.path()).empty()) << "left in the output folder: " << [&] {
-    std::string s;
-    for (const auto& n : tree(out.path())) s += n + " ";
-    return s;
-  }();
+  const auto left = tree(out.path());
+  if (row.warning_only) {
+    // The (empty) result is written: a sweep over intervals gets a file for every interval.
+    if (args.find(" -o ") != std::string::npos) EXPECT_EQ(left.size(), 1u);
+  } else {
+    EXPECT_TRUE(left.empty()) << "left in the output folder: " << [&] {
+      std::string s;
+      for (const auto& n : left) s += n + " ";
+      return s;
+    }();
+  }
   EXPECT_EQ(tree(in), inputs_before) << "the inputs folder changed";
   std::string message = r.err.substr(0, r.err.find('\n'));
   message = replace_all(replace_all(message, in.string(), "IN"), out.path().string(), "OUT");

@@ -274,8 +274,24 @@ std::vector<fs::path> write_series(const fs::path& pvd, const TimeSeries& series
   if (io::lower(pvd.extension().string()) != ".pvd")
     throw InputError(pvd.string(), "", "a series is written as a .pvd collection");
   const fs::path folder = pvd.has_parent_path() ? pvd.parent_path() : fs::path(".");
+  // Checked before the first step file, so that the error names the series the user asked
+  // for (the .pvd), not a step file name they never typed.
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec))
+    throw InputError(pvd.string(), "", "output folder '" + folder.string() + "' does not exist");
   const std::string stem = pvd.stem().string();
   std::vector<fs::path> files;
+  // A failure part way (disk full, interrupted read of a step) removes the step files already
+  // written: a series is all there or not there.
+  struct RemoveOnFailure {
+    std::vector<fs::path>& files;
+    bool done = false;
+    ~RemoveOnFailure() {
+      if (done) return;
+      std::error_code ignored;
+      for (const fs::path& f : files) fs::remove(f, ignored);
+    }
+  } remove_on_failure{files};
   std::vector<std::pair<double, std::string>> entries;
   const std::string name = series.array_name().empty() ? "values" : series.array_name();
   for (std::size_t k = 0; k < series.step_count(); ++k) {
@@ -292,6 +308,7 @@ std::vector<fs::path> write_series(const fs::path& pvd, const TimeSeries& series
     entries.emplace_back(series.time(k), file_name);
   }
   write_pvd(pvd, entries);
+  remove_on_failure.done = true;
   return files;
 }
 

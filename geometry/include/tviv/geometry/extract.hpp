@@ -11,8 +11,10 @@
 // chunk fills its own buffer, and the buffers are merged in cell order; vertices are numbered by
 // first use in that order. So the output is bit-identical at any thread count.
 //
-// Memory: one step pair is loaded at a time; the output and the key map grow with the output.
+// Memory: one step pair is loaded at a time; extract_interval_volume's output grows with the
+// output, extract_interval_volume_streaming hands each pair's piece to a sink instead.
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <span>
 #include <vector>
@@ -68,6 +70,25 @@ struct ExtractStats {
 // isovalues, a step range outside the series or fewer than two steps, and a missing table.
 SimplexMesh4 extract_interval_volume(const TimeSeries& series, const ExtractTables& tables,
                                      const ExtractOptions& options, ExtractStats* stats = nullptr);
+
+// One step pair's share of the output, handed to a sink as soon as the pair is merged. Its
+// points are the ones first used by this pair, with global indices first_point, first_point + 1,
+// ... (so concatenating the pieces in order gives extract_interval_volume's mesh exactly); its
+// simplices use global indices and may name points of the previous pair (on step `step`).
+struct ExtractedPiece {
+  std::size_t step = 0;            // the pair is steps step, step + 1 (global indices)
+  std::uint64_t first_point = 0;   // global index of mesh.points[0]
+  SimplexMesh4 mesh;               // this pair's new points and its simplices
+};
+using ExtractSink = std::function<void(const ExtractedPiece&)>;
+
+// The streaming form: memory holds two steps' values, one pair's piece and the keys on the
+// shared step, whatever the number of steps. extract_interval_volume is this with a sink that
+// appends every piece (append_piece).
+void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTables& tables,
+                                       const ExtractOptions& options, const ExtractSink& sink,
+                                       ExtractStats* stats = nullptr);
+void append_piece(SimplexMesh4& mesh, const ExtractedPiece& piece);
 
 // Checks alpha, beta (finite, alpha <= beta) and the step range; `source` names the series.
 void check_extract_options(const TimeSeries& series, const ExtractOptions& options);

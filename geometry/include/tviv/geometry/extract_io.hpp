@@ -14,6 +14,8 @@
 // Slices and boundary pieces: VTK XML UnstructuredGrid (.vtu), inline base64 binary, UInt64
 // headers, Float64 points, point arrays "t" and "f" (ParaView opens them). A TetMesh4 (3-simplices
 // in 4D) is written with (x, y, z) as points and t as a point array.
+#include <array>
+#include <cstdio>
 #include <filesystem>
 
 #include "tviv/core/meshes.hpp"
@@ -21,6 +23,30 @@
 namespace tviv {
 
 void write_simplex_mesh(const std::filesystem::path& file, const SimplexMesh4& mesh);
+// Writes the same .tv4 as write_simplex_mesh from pieces given in order (the pieces of
+// extract_interval_volume_streaming: points appended, simplices with global indices), holding
+// none of them: each of the five sections goes to its own temporary beside the output, unlinked
+// as soon as it is opened (so nothing is left behind even on SIGKILL), and finish() joins them
+// into `file` through write_file_atomically. Without finish() no file appears. Errors (missing
+// output folder at construction, a failed write such as a full disk) are InputErrors naming
+// `file`.
+class SimplexMeshStreamWriter {
+ public:
+  explicit SimplexMeshStreamWriter(std::filesystem::path file);
+  ~SimplexMeshStreamWriter();
+  SimplexMeshStreamWriter(const SimplexMeshStreamWriter&) = delete;
+  SimplexMeshStreamWriter& operator=(const SimplexMeshStreamWriter&) = delete;
+  void append(const SimplexMesh4& piece);
+  void finish();
+  std::uint64_t points() const { return points_; }
+  std::uint64_t simplices() const { return simplices_; }
+
+ private:
+  std::filesystem::path file_;
+  std::array<std::FILE*, 5> sections_{};  // points, values, keys, simplices, cells
+  std::uint64_t points_ = 0, simplices_ = 0;
+};
+
 // Throws InputError naming the file and the byte offset on a wrong magic, version, size or
 // checksum, or on simplex indices out of range.
 SimplexMesh4 read_simplex_mesh(const std::filesystem::path& file);

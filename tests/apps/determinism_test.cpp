@@ -1,0 +1,121 @@
+// Same input -> bit-identical output at any thread count (the team's standard, issue 8).
+//
+// Each stage is run through the tviv program at 1, 2 and 8 worker threads (--threads, a
+// tbb::global_control in main.cpp) and the output files are compared byte for byte: the .tv4
+// of `tviv extract` (both the streamed path, --no-validate, and the in-memory path with its
+// boundary pieces and a slice), the .vtu tetrahedra of `tviv project`, and the PNG of
+// `tviv render` (projected tetrahedra and the CPU reference). The llvmpipe rasteriser's own
+// thread count (LP_NUM_THREADS) is varied along with --threads.
+//
+// Why this can fail: extraction cuts cells into chunks of --chunk-cells (here 64, so a pair of
+// 31^3-cell steps is ~470 chunks that the TBB scheduler hands to workers in a different order
+// on every run) and merges the chunk buffers in cell order, numbering vertices by first use. If
+// the merge instead appended buffers as workers finished (or numbered vertices in a shared
+// concurrent map, or summed floating-point totals in task order), the vertex numbering, and so
+// every byte after the .tv4 header, would differ between 1 and 8 threads. Verified once by hand
+// (2026-12-12): merging the chunk buffers of extract_interval_volume.cpp in the order the chunks
+// finished (an atomic counter) instead of chunk order made ExtractTv4IsIdenticalAtOneTwoEight-
+// Threads fail (first difference at byte 17888 with 2 threads, 13280 with 8); restoring chunk
+// order made it pass. (Merging in reverse chunk order would NOT fail it: that is a different
+// but still thread-independent output.)
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "test_support.hpp"
+
+namespace tviv {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kThreadCounts[] = {1, 2, 8};
+
+// Blobs on 32^3 nodes over 3 steps: moving, merging and vanishing components, so the interval
+// volume crosses most chunks and many distinct cases (a field inside everywhere would give the
+// same few simplices per chunk and hide a reordering).
+const std::string kData =
+    "--data synthetic:blobs --synth-dims 32 32 32 --synth-steps 3 --alpha 20 --beta 40";
+
+// Runs tviv with `threads` TBB workers and as many llvmpipe threads; exit code 0 expected.
+void run_at(int threads, const std::string& args) {
+  const char* bin = std::getenv("TVIV_BIN");
+  ASSERT_NE(bin, nullptr);
+  const std::string cmd = "LP_NUM_THREADS=" + std::to_string(threads) + " '" + bin + "' " + args +
+                          " --threads " + std::to_string(threads) + " --quiet >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+// The first byte offset where two files differ, or -1 when identical.
+long first_difference(const std::string& a, const std::string& b) {
+  const std::size_t n = std::min(a.size(), b.size());
+  for (std::size_t i = 0; i < n; ++i)
+    if (a[i] != b[i]) return static_cast<long>(i);
+  return a.size() == b.size() ? -1 : static_cast<long>(n);
+}
+
+// Runs `args` (with {out} replaced by a per-thread-count folder) at each thread count and
+// checks that each of `files` is byte-identical across them, and not trivially small.
+void expect_identical(const std::string& args, const std::vector<std::string>& files,
+                      std::size_t min_bytes) {
+  test::TempDir dir;
+  for (int threads : kThreadCounts) {
+    const fs::path out = dir / ("t" + std::to_string(threads));
+    fs::create_directories(out);
+    std::string a = args;
+    for (std::size_t at; (at = a.find("{out}")) != std::string::npos;)
+      a.replace(at, 5, "'" + out.string() + "'");
+    run_at(threads, a);
+  }
+  for (const std::string& name : files) {
+    const std::string one = test::read_text(dir / "t1" / name);
+    ASSERT_GE(one.size(), min_bytes) << name << " is too small to show anything";
+    for (int threads : kThreadCounts) {
+      const std::string other = test::read_text(dir / ("t" + std::to_string(threads)) / name);
+      EXPECT_EQ(first_difference(one, other), -1)
+          << name << " differs between 1 and " << threads << " threads";
+    }
+  }
+}
+
+TEST(Determinism, ExtractTv4IsIdenticalAtOneTwoEightThreads) {
+  // Streamed to the file pair by pair (no validation): ~470 chunks per step pair.
+  expect_identical("extract " + kData + " --chunk-cells 64 --no-validate -o {out}/x.tv4",
+                   {"x.tv4"}, 100000);
+}
+
+TEST(Determinism, ExtractInMemoryWithPiecesIsIdenticalAtOneTwoEightThreads) {
+  expect_identical("extract " + kData +
+                       " --chunk-cells 64 --boundaries --slice 0.5 --no-validate -o {out}/x.tv4",
+                   {"x.tv4", "x_iso_alpha.vtu", "x_volume_t2.vtu", "x_surface_beta_t1.vtu",
+                    "x_slice_0.5.vtu"},
+                   1000);
+}
+
+TEST(Determinism, ExtractOnTetrahedraAndCurvilinearIsIdentical) {
+  // The prism path (TetGen box) and the curvilinear 4-cube path (orientation per cell).
+  expect_identical("extract --data synthetic:tet-box --alpha 20 --beta 40 --chunk-cells 64 "
+                   "--no-validate -o {out}/x.tv4",
+                   {"x.tv4"}, 10000);
+  expect_identical("extract --data synthetic:tapered-cylinder --alpha 0.7 --beta 0.9 "
+                   "--chunk-cells 64 --no-validate -o {out}/x.tv4",
+                   {"x.tv4"}, 10000);
+}
+
+TEST(Determinism, ProjectedTetrahedraAreIdenticalAtOneTwoEightThreads) {
+  expect_identical("project " + kData + " --no-validate -o {out}/x.vtu", {"x.vtu"}, 100000);
+}
+
+TEST(Determinism, RenderedPngIsIdenticalAtOneTwoEightThreads) {
+  expect_identical("render --effects volume,boundary_surfaces --data synthetic:blobs "
+                   "--steps 1:2 --interval 20 40 --size 160 120 -o {out}/x.png",
+                   {"x.png"}, 1000);
+  expect_identical("render --reference --effects volume --data synthetic:blobs --steps 1:2 --interval 20 40 "
+                   "--size 64 48 -o {out}/x.png",
+                   {"x.png"}, 500);  // two blobs on black: ~800 bytes compressed
+}
+
+}  // namespace
+}  // namespace tviv

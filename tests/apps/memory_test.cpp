@@ -1,0 +1,119 @@
+// Memory stays flat over long series (issue 8): `tviv extract --no-validate` streams the 4D
+// interval volume to its .tv4 one step pair at a time, so 30 steps cost no more peak memory
+// than 3 although the file is ~5 times larger. A resource assertion (peak resident set of the
+// child, from wait4's ru_maxrss), not a timing one.
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "test_support.hpp"
+
+namespace tviv {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct MeasuredRun {
+  int exit_code = -1;
+  long peak_kib = 0;  // ru_maxrss of the child (KiB on Linux)
+};
+
+// Runs the tviv program directly (fork + execv, no shell, so ru_maxrss is tviv's own) with
+// `args` split on spaces; stdout and stderr go to /dev/null.
+MeasuredRun run_measured(const std::string& args) {
+  const char* bin = std::getenv("TVIV_BIN");
+  EXPECT_NE(bin, nullptr);
+  std::vector<std::string> words{bin ? bin : "tviv"};
+  std::istringstream is(args);
+  for (std::string w; is >> w;) words.push_back(w);
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  MeasuredRun r;
+  int status = 0;
+  struct rusage usage {};
+  if (pid > 0 && ::wait4(pid, &status, 0, &usage) == pid) {
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.peak_kib = usage.ru_maxrss;
+  }
+  return r;
+}
+
+// Moving blobs on n^3 nodes (a synthetic series computed per step on demand, so the input
+// itself costs two steps at a time).
+std::string extract_args(int n, int steps, const fs::path& out, const std::string& extra) {
+  const std::string d = std::to_string(n);
+  return "extract --data synthetic:blobs --synth-dims " + d + " " + d + " " + d +
+         " --synth-steps " + std::to_string(steps) + " --alpha 20 --beta 40 --quiet " + extra +
+         " -o " + out.string();
+}
+
+// The program alone (its libraries: CGAL, TBB, OSMesa/LLVM, ~56 MB resident): the figures
+// below compare what extraction adds on top of it.
+long program_peak_kib() {
+  const MeasuredRun r = run_measured("--version");
+  EXPECT_EQ(r.exit_code, 0);
+  return r.peak_kib;
+}
+
+// The factor. The streamed run holds the grid's node positions, two steps' values, one pair's
+// piece and hash map (kept at the largest pair's capacity) and the keys on the shared step,
+// none of which depends on the number of steps, plus the table entries of the cases met so far
+// (more distinct cases over a longer series: ~2400 for 3 steps, ~5900 for 30, ~1 MB) and
+// allocator slack. Measured on 48^3 blobs: +28 MB over the program for 3 steps, +32 MB for 30
+// and 99 steps (x1.16). 1.3 leaves room for another allocator or thread count; holding the
+// volume in memory instead adds ~15 MB per extra step pair here (x4 from 3 to 10 steps even
+// on 32^3), far outside it, as the second test shows.
+constexpr double kFlatFactor = 1.3;
+
+TEST(Memory, StreamedExtractionPeakIsFlatFromThreeToThirtySteps) {
+  test::TempDir dir;
+  const long base = program_peak_kib();
+  const MeasuredRun three = run_measured(extract_args(48, 3, dir / "three.tv4", "--no-validate"));
+  const MeasuredRun thirty = run_measured(extract_args(48, 30, dir / "thirty.tv4", "--no-validate"));
+  ASSERT_EQ(three.exit_code, 0);
+  ASSERT_EQ(thirty.exit_code, 0);
+  const auto size3 = fs::file_size(dir / "three.tv4"), size30 = fs::file_size(dir / "thirty.tv4");
+  // The output really grows (so flat memory is not an empty or shrinking volume): the blobs'
+  // motion is spread over the series, so 15 times the pairs give ~5 times the bytes.
+  EXPECT_GT(size30, 4 * size3);
+  std::cout << "peak RSS: program " << base << " KiB; 3 steps " << three.peak_kib << " KiB ("
+            << size3 / 1024 << " KiB written), 30 steps " << thirty.peak_kib << " KiB ("
+            << size30 / 1024 << " KiB written)\n";
+  ASSERT_GT(three.peak_kib, base);
+  EXPECT_LE(double(thirty.peak_kib - base), kFlatFactor * double(three.peak_kib - base))
+      << "peak memory grows with the number of steps";
+}
+
+// The measurement can tell: the in-memory path (--boundaries needs the whole volume) grows with
+// the series, well beyond the factor above.
+TEST(Memory, InMemoryExtractionPeakGrowsWithTheSeries) {
+  test::TempDir dir;
+  const long base = program_peak_kib();
+  const std::string extra = "--no-validate --boundaries";
+  const MeasuredRun three = run_measured(extract_args(32, 3, dir / "three.tv4", extra));
+  const MeasuredRun ten = run_measured(extract_args(32, 10, dir / "ten.tv4", extra));
+  ASSERT_EQ(three.exit_code, 0);
+  ASSERT_EQ(ten.exit_code, 0);
+  std::cout << "peak RSS in memory: program " << base << " KiB; 3 steps " << three.peak_kib
+            << " KiB, 10 steps " << ten.peak_kib << " KiB\n";
+  EXPECT_GT(double(ten.peak_kib - base), 2 * kFlatFactor * double(three.peak_kib - base));
+}
+
+}  // namespace
+}  // namespace tviv
