@@ -1,5 +1,7 @@
 #include "tviv/render/reference.hpp"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Exact_rational.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -99,6 +101,69 @@ bool pixel_bounds(const glm::dmat4& vp, const Camera& cam, const glm::dvec3* p, 
   return true;
 }
 
+// Which tetrahedra and triangles a pixel's ray meets is decided exactly, with a tie rule for rays
+// that lie in a face or pass through an edge or a vertex: the ray's line L through O and E
+// (= O + direction, both doubles; one line per pixel for every primitive) is translated by
+// eps (U - O) + eps^2 (V - O) for infinitesimal eps (simulation of simplicity; U - O and V - O
+// are the screen axes, so the three directions are independent). The translated line is in
+// general position with respect to every edge not parallel to L, so it crosses the interior of
+// exactly one of the tetrahedra that share a face, edge or vertex on L: a ray through a shared
+// face is counted once, never twice or not at all. The sign of the translated line against an
+// edge (p, q) is orientation(O, E, p, q), else its eps term -det[E - O, U - O, q - p], else the
+// eps^2 term -det[E - O, V - O, q - p]; all exact (CGAL's filtered orientation; exact rationals
+// for the rare perturbation terms). Lengths and values are then floating point.
+struct PixelLine {
+  CGAL::Epick::Point_3 o, e, u, v;
+};
+using CgalPoint = CGAL::Epick::Point_3;
+
+CgalPoint cgal_point(const std::array<double, 3>& p) { return {p[0], p[1], p[2]}; }
+
+int perturbation_sign(const PixelLine& l, const CgalPoint& w, const CgalPoint& p,
+                      const CgalPoint& q) {
+  using Q = CGAL::Exact_rational;
+  const Q a[3] = {Q(l.e.x()) - Q(l.o.x()), Q(l.e.y()) - Q(l.o.y()), Q(l.e.z()) - Q(l.o.z())};
+  const Q b[3] = {Q(w.x()) - Q(l.o.x()), Q(w.y()) - Q(l.o.y()), Q(w.z()) - Q(l.o.z())};
+  const Q c[3] = {Q(q.x()) - Q(p.x()), Q(q.y()) - Q(p.y()), Q(q.z()) - Q(p.z())};
+  const Q det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+                a[2] * (b[0] * c[1] - b[1] * c[0]);
+  return -CGAL::sign(det);
+}
+
+// Side of the perturbed line against the directed edge (p, q): +1, -1, or 0 when the edge is
+// parallel to the line (it projects to a point; the faces through it project to segments).
+int line_side(const PixelLine& l, const CgalPoint& p, const CgalPoint& q) {
+  const int s = CGAL::orientation(l.o, l.e, p, q);
+  if (s != 0) return s;
+  if (const int s1 = perturbation_sign(l, l.u, p, q); s1 != 0) return s1;
+  return perturbation_sign(l, l.v, p, q);
+}
+
+// Does the perturbed line cross the interior of triangle (a, b, c)? Exactly when its sides
+// against the three edges, taken around the triangle, agree.
+bool crosses_triangle(int ab, int bc, int ca) { return ab != 0 && ab == bc && bc == ca; }
+
+// Does the perturbed line cross the interior of the tetrahedron? It does exactly when it
+// crosses a face (then it crosses two).
+bool crosses_tet(const PixelLine& l, const CgalPoint p[4]) {
+  int side[4][4];
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) {
+      side[i][j] = line_side(l, p[i], p[j]);
+      side[j][i] = -side[i][j];
+    }
+  static constexpr int kFaces[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+  for (const auto& f : kFaces)
+    if (crosses_triangle(side[f[0]][f[1]], side[f[1]][f[2]], side[f[2]][f[0]])) return true;
+  return false;
+}
+
+PixelLine pixel_line(const Ray& ray, const glm::dvec3& right, const glm::dvec3& up) {
+  const glm::dvec3 e = ray.origin + ray.direction, u = ray.origin + right, v = ray.origin + up;
+  return {{ray.origin.x, ray.origin.y, ray.origin.z}, {e.x, e.y, e.z}, {u.x, u.y, u.z},
+          {v.x, v.y, v.z}};
+}
+
 struct Prim {  // a tetrahedron or a triangle binned to tiles
   int kind;  // 0 tet, 1 triangle
   std::uint32_t item, index;
@@ -114,6 +179,8 @@ ImageF render_reference(const DrawList& list, const Camera& cam) {
   const bool ignore_dt = list.variant == PtVariant::plain;
   const bool maximum = list.compositing == Compositing::maximum;
   const glm::dvec3 fwd = cam.forward();
+  const glm::dvec3 screen_right = glm::normalize(glm::cross(fwd, cam.up));
+  const glm::dvec3 screen_up = glm::cross(screen_right, fwd);
 
   // Precompute per-primitive data and pixel bounds; bin into tiles in a fixed order.
   std::vector<std::vector<TetRows>> rows(list.volumes.size());
@@ -168,8 +235,12 @@ ImageF render_reference(const DrawList& list, const Camera& cam) {
     const int px1 = std::min(W, px0 + kTile), py1 = std::min(H, py0 + kTile);
     double acc[kTile][kTile][4] = {};
     Ray rays[kTile][kTile];
+    PixelLine lines[kTile][kTile];
     for (int y = py0; y < py1; ++y)
-      for (int x = px0; x < px1; ++x) rays[y - py0][x - px0] = pixel_ray(cam, inv, x, y);
+      for (int x = px0; x < px1; ++x) {
+        rays[y - py0][x - px0] = pixel_ray(cam, inv, x, y);
+        lines[y - py0][x - px0] = pixel_line(rays[y - py0][x - px0], screen_right, screen_up);
+      }
     for (std::uint32_t pi : bins[b]) {
       const Prim& pr = prims[pi];
       const int xa = std::max(pr.x0, px0), xb = std::min(pr.x1, px1 - 1);
@@ -177,22 +248,28 @@ ImageF render_reference(const DrawList& list, const Camera& cam) {
       for (int y = ya; y <= yb; ++y)
         for (int x = xa; x <= xb; ++x) {
           const Ray& ray = rays[y - py0][x - px0];
+          const PixelLine& line = lines[y - py0][x - px0];
           double contrib[4];
           if (pr.kind == 0) {
+            const ThickTetMesh& mesh = *list.volumes[pr.item].mesh;
+            CgalPoint corners[4];
+            for (int i = 0; i < 4; ++i) corners[i] = cgal_point(mesh.points[mesh.tets[pr.index][i]]);
+            if (!crosses_tet(line, corners)) continue;  // the exact decision, with the tie rule
             const TetRows& r = rows[pr.item][pr.index];
             double a[4], bb[4], s0 = -std::numeric_limits<double>::infinity(),
                               s1 = std::numeric_limits<double>::infinity();
-            bool miss = false;
             for (int i = 0; i < 4; ++i) {
               a[i] = r.row[i][0] * ray.origin.x + r.row[i][1] * ray.origin.y +
                      r.row[i][2] * ray.origin.z + r.row[i][3];
               bb[i] = r.row[i][0] * ray.direction.x + r.row[i][1] * ray.direction.y +
                       r.row[i][2] * ray.direction.z;
+              // A face parallel to the ray (bb = 0) does not bound the segment: the exact test
+              // above already put the ray on its inner side.
               if (bb[i] > 0) s0 = std::max(s0, -a[i] / bb[i]);
               else if (bb[i] < 0) s1 = std::min(s1, -a[i] / bb[i]);
-              else if (a[i] < 0) miss = true;
             }
-            if (miss || !(s1 > s0) || std::isinf(s0) || std::isinf(s1)) continue;
+            if (std::isinf(s0) || std::isinf(s1)) continue;
+            if (!(s1 > s0)) s1 = s0;  // a crossing of rounding-error length
             double t0 = 0, t1 = 0, d0 = 0, d1 = 0;
             for (int i = 0; i < 4; ++i) {
               const double l0 = a[i] + s0 * bb[i], l1 = a[i] + s1 * bb[i];
@@ -210,17 +287,14 @@ ImageF render_reference(const DrawList& list, const Camera& cam) {
               const auto& q = item.mesh->points[tri[i]];
               p[i] = glm::dvec3(q[0], q[1], q[2]);
             }
-            // Moller-Trumbore: does the ray cross the triangle?
+            // Does the ray cross the triangle? Exactly, with the same tie rule as tetrahedra (a
+            // ray through an edge shared by two triangles of a surface crosses one of them).
+            CgalPoint c[3];
+            for (int i = 0; i < 3; ++i) c[i] = cgal_point(item.mesh->points[tri[i]]);
+            if (!crosses_triangle(line_side(line, c[0], c[1]), line_side(line, c[1], c[2]),
+                                  line_side(line, c[2], c[0])))
+              continue;
             const glm::dvec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
-            const glm::dvec3 h = glm::cross(ray.direction, e2);
-            const double det = glm::dot(e1, h);
-            if (det == 0.0) continue;
-            const glm::dvec3 sv = ray.origin - p[0];
-            const double u = glm::dot(sv, h) / det;
-            if (u < 0 || u > 1) continue;
-            const glm::dvec3 q = glm::cross(sv, e1);
-            const double v = glm::dot(ray.direction, q) / det;
-            if (v < 0 || u + v > 1) continue;
             const glm::dvec3 nrm = glm::cross(e1, e2);
             const double shade = 0.3 + 0.7 * std::abs(glm::dot(nrm / glm::length(nrm), fwd));
             const double w = shade * item.opacity_depth;

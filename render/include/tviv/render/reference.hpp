@@ -4,6 +4,9 @@
 //   per tetrahedron, D = tau L (dt_in + dt_out) / 2 (dt is linear along the ray), and the colour
 //   weighted depth tau integral c(t(s)) dt(s) ds by Simpson's rule on each piece of the segment
 //   where c is linear (t and dt are linear, so the integrand is quadratic and Simpson is exact).
+// Whether a ray meets a tetrahedron or triangle is decided by exact predicates with a tie rule
+// (simulation of simplicity on the pixel's line, see reference.cpp): a ray that lies in a face
+// shared by two tetrahedra, or passes through a shared edge or vertex, is counted exactly once.
 // Tetrahedra are binned into screen tiles; tiles run in parallel (oneTBB) and each pixel sums its
 // tetrahedra in index order, so the image is identical at any thread count.
 #include "tviv/render/camera.hpp"
