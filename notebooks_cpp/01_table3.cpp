@@ -1,9 +1,12 @@
 // Notebook 1: the paper's Table 3 reproduced. For each data set: 4D interval volume
 // construction and decomposition time, 4-simplices, tetrahedra with volume, render time,
 // tetrahedra per 4-simplex and the class histogram, beside the paper's own rows.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
 #include <cmath>
 #include <memory>
 
+#include "exposure.hpp"
 #include "notebook.hpp"
 #include "tviv/core/derived_series.hpp"
 #include "tviv/core/io.hpp"
@@ -26,13 +29,15 @@ struct DataSet {
   double alpha, beta;
 };
 
-double tet_volume(const ThickTetMesh& m, const std::array<std::uint32_t, 4>& t) {
-  const auto &a = m.points[t[0]], &b = m.points[t[1]], &c = m.points[t[2]], &d = m.points[t[3]];
-  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-  const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  const double w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
-  return (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
-          u[2] * (v[0] * w[1] - v[1] * w[0])) / 6.0;
+// Whether a tetrahedron has volume, decided by CGAL's exact orientation predicate (a double
+// determinant compared with zero would call some flat tetrahedra solid and vice versa).
+bool has_volume(const ThickTetMesh& m, const std::array<std::uint32_t, 4>& t) {
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  auto p = [&](int i) {
+    const auto& q = m.points[t[i]];
+    return K::Point_3(q[0], q[1], q[2]);
+  };
+  return CGAL::orientation(p(0), p(1), p(2), p(3)) != CGAL::COPLANAR;
 }
 
 }  // namespace
@@ -45,24 +50,25 @@ int main(int argc, char** argv) {
               "tetrahedra (wall clock, both cores, cold table cache), as in the paper. Render time "
               "= one 512 x 512 frame of the exact per-fragment PT variant with additive "
               "compositing on OSMesa llvmpipe (CPU), after one warm-up frame. *With volume* counts "
-              "tetrahedra whose volume is not zero.");
+              "tetrahedra that are not flat (CGAL's exact orientation predicate).");
 
   std::vector<DataSet> sets;
-  sets.push_back({"Test function (ramp, 2 x 20 x 10 x 10)", "--data ramp --alpha 8 --beta 12",
+  sets.push_back({"Test function (ramp, 2 x 20 x 10 x 10)", "--data synthetic:ramp --interval 8 12",
                   make_synthetic_series("ramp"), 8, 12});
   const bool vf = report.has_data("viscous-fingers/data.csv");
+  const std::string dd = options.data_dir.string();
   if (vf) {
     const TimeSeries fingers = open_series({report.data("viscous-fingers/data.csv").string()});
     sets.push_back({"Viscous fingers steps 1-2 (2 x 64^3)",
-                    "--data viscous-fingers/data.csv --steps 1:2 --alpha 20 --beta 40",
+                    "--data " + dd + "/viscous-fingers/data.csv --steps 1:2 --interval 20 40",
                     fingers.slice(0, 1), 20, 40});
     if (!options.quick) {
       sets.push_back({"Viscous fingers steps 1-3 (3 x 64^3)",
-                      "--data viscous-fingers/data.csv --steps 1:3 --alpha 20 --beta 40",
+                      "--data " + dd + "/viscous-fingers/data.csv --steps 1:3 --interval 20 40",
                       fingers.slice(0, 2), 20, 40});
       sets.push_back({"Viscous fingers 1-2 on a TetGen sphere (tetrahedral)",
-                      "--data viscous-fingers/data.csv --steps 1:2 --resample-tetgen sphere "
-                      "--alpha 20 --beta 40",
+                      "--data " + dd + "/viscous-fingers/data.csv --steps 1:2 --resample-tetgen "
+                      "sphere --resample-max-volume 0.0005 --interval 20 40",
                       sample_on_tetgen_mesh(fingers.slice(0, 1), "sphere", 0.0005), 20, 40});
     }
   } else {
@@ -73,9 +79,11 @@ int main(int argc, char** argv) {
                              report.data("plot3d-combustor/combq.bin").string();
     SeriesOptions so;
     so.array = "density";
-    sets.push_back({"Combustor (curvilinear 2 x 57 x 33 x 25), density x (1 + 0.05 t)",
-                    "--data 'combxyz.bin+combq.bin' --array density --scale-steps 2 --scale 0.05 "
-                    "--alpha 0.4 --beta 0.5 (a known time transformation: the data is steady)",
+    sets.push_back({"Combustor (curvilinear 2 x 57 x 33 x 25), density x (1 + 0.05 t) (a known "
+                    "time transformation: the data is steady)",
+                    "--data '" + dd + "/plot3d-combustor/combxyz.bin+" + dd +
+                        "/plot3d-combustor/combq.bin' --array density --scale-steps 2 --scale 0.05 "
+                        "--interval 0.4 0.5",
                     scaled_in_time(open_series({spec}, so), 2, 0.05), 0.4, 0.5});
   }
   if (options.quick) report.text("*--quick: the large data sets are left out.*");
@@ -90,6 +98,7 @@ int main(int argc, char** argv) {
     report.text("Renderer: " + renderer->info().renderer + ", OpenGL " + renderer->info().version);
 
   std::vector<std::vector<std::string>> rows, hist_rows;
+  std::vector<std::string> commands;  // the `tviv render` command that draws each image
   for (const DataSet& d : sets) {
     const bool tetrahedral = grid_kind(d.series.grid()) == GridKind::Tetrahedral;
     const auto start = std::chrono::steady_clock::now();
@@ -107,37 +116,43 @@ int main(int argc, char** argv) {
     const ThickTetMesh tets = project_simplices(simplices, po, &ps);
     const double construct_s = seconds_since(start);
     std::uint64_t with_volume = 0;
-    for (const auto& t : tets.tets) with_volume += tet_volume(tets, t) != 0.0;
+    for (const auto& t : tets.tets) with_volume += has_volume(tets, t);
 
-    std::string render_ms = "-";
+    std::string render_ms = "-", tau_text = "-";
     if (renderer) {
       render::DrawList list;
       std::vector<double> times;
       for (std::size_t k = 0; k < d.series.step_count(); ++k) times.push_back(d.series.time(k));
-      const auto b = grid_bounds(d.series.grid());
-      const double diag = std::hypot(b[1][0] - b[0][0], b[1][1] - b[0][1], b[1][2] - b[0][2]);
-      // tau as the scene's auto rule: depth about 12 across the box and the whole span.
-      list.volumes.push_back({&tets, 12.0 / (diag * (times.back() - times.front())),
-                              render::ColorMap::paper(times)});
-      const render::Camera cam = render::fit_camera(b[0], b[1], {0.35, -0.55, -1.0},
+      const double span = times.back() - times.front();
+      list.volumes.push_back({&tets, 1.0 / (span > 0 ? span : 1.0), render::ColorMap::paper(times)});
+      // Framed on the tetrahedra (not the grid: the viscous-fingers volume at steps 1-2 is a
+      // thin layer in one corner of its box), tau set by the exposure rule of exposure.hpp.
+      std::array<double, 3> lo, hi;
+      render::bounds(list, lo, hi);
+      const render::Camera cam = render::fit_camera(lo, hi, {0.35, -0.55, -1.0},
                                                     render::Projection::orthographic, 512, 512);
-      renderer->render(list, cam);  // warm-up (shader compilation, first-draw costs)
+      list.volumes[0].tau = exposure_tau(*renderer, list, cam);  // also the warm-up frame
+      tau_text = fmt_sci(list.volumes[0].tau, 3);
       const double s = time_best([&] { renderer->render(list, cam); }, 2);
       render_ms = fmt(1000 * s, 0);
       const std::string png = "table3_" + std::to_string(rows.size()) + ".png";
       render::write_png(report.dir() / png, render::tone_map(renderer->render(list, cam)));
+      commands.push_back(d.command + " --effects volume --size 512 512 --tau " + fmt_sci(list.volumes[0].tau, 3));
+    } else {
+      commands.push_back(d.command);
     }
     rows.push_back({d.name, fmt(construct_s, 3) + " s", fmt_int(simplices.simplices.size()),
                     fmt_int(with_volume) + " of " + fmt_int(tets.tets.size()), render_ms + " ms",
-                    fmt(ps.tets_per_simplex(), 2)});
+                    fmt(ps.tets_per_simplex(), 2), tau_text});
     std::vector<std::string> h{d.name};
     for (int c = 0; c < kProjectionClassCount; ++c) h.push_back(fmt_int(ps.class_count[c]));
     hist_rows.push_back(h);
   }
 
-  report.heading("This run");
+  report.heading("This run (" + cpu_model() + ", " + std::to_string(std::thread::hardware_concurrency()) +
+                 " hardware threads, " + (renderer ? renderer->info().renderer : std::string("no renderer")) + ")");
   report.table({"data set", "construction + decomposition", "4-simplices",
-                "tetrahedra with volume", "render 512^2", "tets per 4-simplex"},
+                "tetrahedra with volume", "render 512^2", "tets per 4-simplex", "tau (images)"},
                rows);
   report.heading("The paper's Table 3 (Pentium IV 3.4 GHz, Quadro FX 3000, 2005)");
   report.table({"data set", "construction + decomposition", "4-simplices", "tetrahedra (with volume)",
@@ -158,8 +173,16 @@ int main(int argc, char** argv) {
                      std::string(projection_class_name(static_cast<ProjectionClass>(c))));
   report.table(header, hist_rows);
   report.heading("Images");
+  report.text("Colours as in the paper: green at the first step to red at the last (three steps: "
+              "blue, green, red); regions present throughout mix to yellow (white for three). "
+              "Each image is framed on its tetrahedra, with tau chosen so that 95 % of the covered "
+              "pixels have optical depth at most 2.5 (notebooks_cpp/exposure.hpp; the value is in "
+              "the table above and in the command). The command draws the same picture with "
+              "`tviv render` (framed on the grid's box instead).");
   for (std::size_t i = 0; i < sets.size() && renderer; ++i)
-    report.image("table3_" + std::to_string(i) + ".png", sets[i].name + " (`tviv render " + sets[i].command + "`)");
+    report.image("table3_" + std::to_string(i) + ".png",
+                 sets[i].name + " (`tviv render " + commands[i] + " -o table3_" +
+                     std::to_string(i) + ".png`)");
   report.write();
   return 0;
 }

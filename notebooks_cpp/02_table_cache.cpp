@@ -1,6 +1,6 @@
 // Notebook 2: table cache hit rates. Distinct cases per data set and interval, hit rate against
-// cache capacity (CLOCK second-chance eviction), the cost of a miss, cold / warm / reloaded
-// caches, one versus two threads.
+// cache capacity for each eviction policy (CLOCK, LRU, FIFO, seeded random), the cost of a miss,
+// cold / warm / reloaded caches, one versus two threads.
 #include <tbb/global_control.h>
 
 #include <memory>
@@ -24,11 +24,13 @@ struct Case {
   double alpha, beta;
 };
 
-ExtractStats run_extraction(const Case& c, const IntervalTable& table, bool distinct = false) {
+ExtractStats run_extraction(const Case& c, const IntervalTable& table, bool distinct = false,
+                            bool parallel = true) {
   ExtractOptions o;
   o.alpha = c.alpha;
   o.beta = c.beta;
   o.count_distinct_cases = distinct;
+  o.parallel = parallel;
   ExtractStats stats;
   const ExtractTables tables{&table, nullptr};
   extract_interval_volume(c.series, tables, o, &stats);
@@ -60,78 +62,128 @@ int main(int argc, char** argv) {
                              report.data("plot3d-combustor/combq.bin").string();
     SeriesOptions so;
     so.array = "density";
+    // Inside the density range (0.198 to 0.710), as in notebook 1.
     cases.push_back({"combustor density x (1 + 0.05 t), 2 steps",
-                     scaled_in_time(open_series({spec}, so), 2, 0.05), 1.0, 2.0});
+                     scaled_in_time(open_series({spec}, so), 2, 0.05), 0.4, 0.5});
   }
 
   report.heading("Distinct cases, and the cost of a miss");
-  report.text("Each data set is extracted once with an unbounded cold cache. A *miss* generates "
-              "the entry by the convex-hull construction (filtered exact kernel).");
+  report.text("Each data set is extracted once with an unbounded cold cache (both threads), then "
+              "again with the same, now warm, cache. A *miss* generates the entry by the "
+              "convex-hull construction (filtered exact kernel); a *hit* is a lookup in the "
+              "sharded hash map. Lookups are fewer than crossed cells because a cell whose case "
+              "equals its neighbour's reuses the entry without a lookup. Times per miss and per "
+              "lookup are thread-seconds.");
   std::vector<std::vector<std::string>> rows;
+  std::vector<std::uint64_t> distinct_per_case;
   for (const Case& c : cases) {
     LazyIntervalTable table(cube4, TableKernel::filtered_exact);
     const ExtractStats s = run_extraction(c, table, true);
+    const ExtractStats warm = run_extraction(c, table);
+    distinct_per_case.push_back(s.distinct_cases);
+    const double per_miss = s.miss_seconds / double(std::max<std::uint64_t>(1, s.misses));
+    const double per_hit = warm.lookup_seconds / double(std::max<std::uint64_t>(1, warm.lookups));
     rows.push_back({c.name, "[" + fmt(c.alpha, 2) + ", " + fmt(c.beta, 2) + "]",
                     fmt_int(s.cells_visited), fmt_int(s.cells_crossed), fmt_int(s.distinct_cases),
                     fmt_int(s.lookups),
                     fmt(100.0 * double(s.hits) / double(std::max<std::uint64_t>(1, s.lookups)), 2),
-                    fmt(1e6 * s.miss_seconds / double(std::max<std::uint64_t>(1, s.misses)), 0)});
+                    fmt(1e6 * per_miss, 0), fmt(1e9 * per_hit, 0),
+                    per_hit > 0 ? fmt_int(static_cast<long long>(per_miss / per_hit)) : "-"});
   }
   report.table({"data set", "interval", "cells", "cells crossed", "distinct cases", "lookups",
-                "hit rate %", "us per miss"},
+                "cold hit rate %", "us per miss", "ns per warm lookup", "miss / warm lookup"},
                rows);
 
-  report.heading("Hit rate against capacity");
-  report.text("The same extraction with a bounded cache (CLOCK second-chance eviction per shard; "
-              "the only policy implemented). Capacity 0 means unbounded.");
-  const std::vector<std::uint64_t> capacities = {16, 64, 256, 1024, 4096, 16384};
-  std::vector<std::vector<double>> plot_rows;
-  std::vector<std::string> names;
-  std::vector<std::vector<std::string>> cap_rows;
-  for (const Case& c : cases) names.push_back(c.name);
-  for (std::uint64_t cap : capacities) {
-    std::vector<double> prow{double(cap)};
-    std::vector<std::string> trow{fmt_int(static_cast<long long>(cap))};
-    for (const Case& c : cases) {
-      LazyIntervalTable table(cube4, TableKernel::filtered_exact, cap);
-      const ExtractStats s = run_extraction(c, table);
-      const double rate = 100.0 * double(s.hits) / double(std::max<std::uint64_t>(1, s.lookups));
-      prow.push_back(rate);
-      trow.push_back(fmt(rate, 2) + " (" + fmt_int(table.stats().evictions) + " evictions)");
+  report.heading("Hit rate against capacity and eviction policy");
+  const std::vector<CachePolicy> policies = {CachePolicy::clock, CachePolicy::lru,
+                                             CachePolicy::fifo, CachePolicy::random};
+  const std::vector<std::uint64_t> capacities =
+      options.quick ? std::vector<std::uint64_t>{8, 32, 128}
+                    : std::vector<std::uint64_t>{8, 16, 32, 64, 128, 256, 512, 1024};
+  report.text("The same extraction, cold, with a bounded cache, for each eviction policy "
+              "(`TableOptions::policy`, `LazyIntervalTable(cell, kernel, capacity, policy)`): "
+              "**clock** (CLOCK second chance), **lru** (least recently used), **fifo** (first in, "
+              "first out) and **random** (a uniformly random held entry, fixed seed). Policies act "
+              "per shard; a cache of capacity C has min(64, 2^floor(log2(C/16))) shards (one shard "
+              "below 32 entries), and never holds more than C entries. Extraction runs on one "
+              "thread here, so the lookup order, and hence every hit rate below, is the same on "
+              "every run. The output is identical for every policy and capacity "
+              "(tests/geometry/table_cache_test.cpp); only the time spent on misses changes. "
+              "The unbounded cache's hit rate is the ceiling: only the first use of each distinct "
+              "case misses.");
+  const auto t_sweep = std::chrono::steady_clock::now();
+  for (std::size_t ci = 0; ci < cases.size(); ++ci) {
+    const Case& c = cases[ci];
+    LazyIntervalTable unbounded(cube4, TableKernel::filtered_exact);
+    const ExtractStats u = run_extraction(c, unbounded, false, false);
+    const double ceiling = 100.0 * double(u.hits) / double(std::max<std::uint64_t>(1, u.lookups));
+    std::vector<std::vector<double>> plot_rows;
+    std::vector<std::vector<std::string>> cap_rows;
+    for (std::uint64_t cap : capacities) {
+      std::vector<double> prow{double(cap)};
+      std::vector<std::string> trow{fmt_int(static_cast<long long>(cap))};
+      for (CachePolicy p : policies) {
+        LazyIntervalTable table(cube4, TableKernel::filtered_exact, cap, p);
+        const ExtractStats s = run_extraction(c, table, false, false);
+        const double rate = 100.0 * double(s.hits) / double(std::max<std::uint64_t>(1, s.lookups));
+        prow.push_back(rate);
+        trow.push_back(fmt(rate, 2) + " (" + fmt(s.miss_seconds, 2) + " s)");
+      }
+      prow.push_back(ceiling);
+      plot_rows.push_back(prow);
+      cap_rows.push_back(trow);
     }
-    plot_rows.push_back(prow);
-    cap_rows.push_back(trow);
+    report.text("**" + c.name + "**: " + fmt_int(u.lookups) + " lookups, " +
+                fmt_int(distinct_per_case[ci]) + " distinct cases; unbounded hit rate " +
+                fmt(ceiling, 2) + " %. Cells: hit rate % (seconds spent generating missed "
+                "entries).");
+    std::vector<std::string> header{"capacity"};
+    for (CachePolicy p : policies) header.push_back(to_string(p));
+    report.table(header, cap_rows);
+    std::vector<std::string> series;
+    for (CachePolicy p : policies) series.push_back(to_string(p));
+    series.push_back("unbounded");
+    report.plot("hit_rate_vs_capacity_" + std::to_string(ci), "Hit rate against capacity: " + c.name,
+                "capacity (entries)", "hit rate (%)", series, plot_rows, true);
   }
-  std::vector<std::string> header{"capacity"};
-  header.insert(header.end(), names.begin(), names.end());
-  report.table(header, cap_rows);
-  report.plot("hit_rate_vs_capacity", "Table cache hit rate against capacity", "capacity (entries)",
-              "hit rate (%)", names, plot_rows, true);
+  report.text("The sweep took " + fmt(seconds_since(t_sweep), 1) + " s.");
 
   report.heading("Cold, warm and reloaded caches; one and two threads");
-  report.text("Cold: a new empty cache. Warm: the same cache, second run. Reloaded: a new cache "
-              "loaded from the file the cold run saved. Times are wall-clock seconds of the whole "
-              "extraction.");
+  report.text("Cold: a new empty cache. Warm: the same cache again (best of 3 runs). Reloaded: a "
+              "new cache loaded from the file the cold run saved (`LazyIntervalTable::save`, "
+              "`load`; first run after the load). Times are wall-clock seconds of the whole "
+              "extraction; the machine is shared, so compare rows measured close together.");
   std::vector<std::vector<std::string>> warm_rows;
   for (const Case& c : cases) {
     for (int threads : {1, 2}) {
       tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
       LazyIntervalTable table(cube4, TableKernel::filtered_exact);
       const ExtractStats cold = run_extraction(c, table);
-      const ExtractStats warm = run_extraction(c, table);
+      double warm_s = 1e300;
+      std::uint64_t warm_misses = 0;
+      for (int r = 0; r < 3; ++r) {
+        const ExtractStats warm = run_extraction(c, table);
+        warm_s = std::min(warm_s, warm.total_seconds);
+        warm_misses += warm.misses;
+      }
       const fs::path file = report.dir() / "cache.tvlut";
       table.save(file);
+      const double file_kb = double(fs::file_size(file)) / 1024.0;
       LazyIntervalTable reloaded(cube4, TableKernel::filtered_exact);
+      const auto t0 = std::chrono::steady_clock::now();
       reloaded.load(file);
+      const double load_s = seconds_since(t0);
       const ExtractStats again = run_extraction(c, reloaded);
       fs::remove(file);
       warm_rows.push_back({c.name, std::to_string(threads), fmt(cold.total_seconds, 3),
-                           fmt_int(cold.misses), fmt(warm.total_seconds, 3), fmt_int(warm.misses),
-                           fmt(again.total_seconds, 3), fmt_int(again.misses)});
+                           fmt_int(cold.misses), fmt(warm_s, 3), fmt_int(warm_misses),
+                           fmt(file_kb, 0), fmt(load_s, 3), fmt(again.total_seconds, 3),
+                           fmt_int(again.misses),
+                           fmt(cold.total_seconds / std::max(1e-9, warm_s), 1)});
     }
   }
   report.table({"data set", "threads", "cold s", "cold misses", "warm s", "warm misses",
-                "reloaded s", "reloaded misses"},
+                "cache file KB", "load s", "reloaded s", "reloaded misses", "cold / warm"},
                warm_rows);
   report.write();
   return 0;

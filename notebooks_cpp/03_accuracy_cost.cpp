@@ -26,7 +26,7 @@ using namespace tviv::notebook;
 int main(int argc, char** argv) {
   const Options options = parse_options(argc, argv);
   Report report(options, "03_accuracy_cost", "What accuracy costs in time");
-  std::vector<std::vector<double>> plot_rows;  // (time, error) per variant, one plot per family
+  std::vector<Report::Point> render_points;  // (time, error) per renderer variant
 
   // ---- 1. Projection classifiers --------------------------------------------------------------
   report.heading("Projection classifiers");
@@ -41,10 +41,28 @@ int main(int argc, char** argv) {
     series = make_synthetic_series("blobs", so).slice(0, 1);
     data_name = "blobs 24^3 steps 1-2, [20, 40] (synthetic)";
   }
-  const SimplexMesh4 mesh = extract(series, 20, 40);
-  report.text("Data: " + data_name + ", " + fmt_int(mesh.simplices.size()) +
-              " 4-simplices, projected along t. Disagreements are counted against exact "
-              "constructions (CGAL Epeck); time is the best of 3 single-threaded runs.");
+  const SimplexMesh4 full_mesh = extract(series, 20, 40);
+  // Exact constructions cost about 0.7 ms per simplex: on the full viscous-fingers mesh that is
+  // minutes, so every classifier runs on the same deterministic subsample (every k-th simplex),
+  // and the fast ones are timed on the whole mesh as well.
+  const std::size_t target = options.quick ? 4000 : 40000;
+  const std::size_t k = std::max<std::size_t>(1, (full_mesh.simplices.size() + target - 1) / target);
+  SimplexMesh4 mesh;
+  mesh.points = full_mesh.points;
+  mesh.keys = full_mesh.keys;
+  mesh.values = full_mesh.values;
+  for (std::size_t i = 0; i < full_mesh.simplices.size(); i += k) {
+    mesh.simplices.push_back(full_mesh.simplices[i]);
+    mesh.simplex_cell.push_back(full_mesh.simplex_cell[i]);
+  }
+  report.text("Data: " + data_name + ", " + fmt_int(full_mesh.simplices.size()) +
+              " 4-simplices, projected along t. **Subsample: every k-th simplex with k = " +
+              std::to_string(k) + ", " + fmt_int(mesh.simplices.size()) +
+              " simplices** (simplices 0, k, 2k, ... in extraction order), because exact "
+              "constructions take about a millisecond per simplex. Disagreements are counted "
+              "against exact constructions (CGAL Epeck) on the subsample; time is the best of 3 "
+              "single-threaded runs, the fast classifiers timed round-robin so that the shared "
+              "machine's load hits them alike (1 run for exact constructions).");
   ProjectOptions base;
   base.spatial_node_count = std::uint64_t(node_count(series.grid()));
   base.parallel = false;
@@ -52,9 +70,24 @@ int main(int argc, char** argv) {
   no_shortcut.structural_shortcut = false;
   std::vector<SimplexProjection> exact, filtered, shortcut, naive;
   const double t_exact = time_best([&] { exact = classify_simplices<ExactConstructionsKernel>(mesh, no_shortcut); }, 1);
-  const double t_filtered = time_best([&] { filtered = classify_simplices<FilteredExactKernel>(mesh, no_shortcut); });
-  const double t_shortcut = time_best([&] { shortcut = classify_simplices<FilteredExactKernel>(mesh, base); });
-  const double t_naive = time_best([&] { naive = classify_simplices<NaiveDoubleKernel>(mesh, no_shortcut); });
+  const std::vector<double> t_fast = time_best_interleaved(
+      {[&] { filtered = classify_simplices<FilteredExactKernel>(mesh, no_shortcut); },
+       [&] { shortcut = classify_simplices<FilteredExactKernel>(mesh, base); },
+       [&] { naive = classify_simplices<NaiveDoubleKernel>(mesh, no_shortcut); }});
+  const double t_filtered = t_fast[0], t_shortcut = t_fast[1], t_naive = t_fast[2];
+  {
+    const double nf = double(std::max<std::size_t>(1, full_mesh.simplices.size()));
+    std::vector<SimplexProjection> scratch;
+    const std::vector<double> f = time_best_interleaved(
+        {[&] { scratch = classify_simplices<NaiveDoubleKernel>(full_mesh, no_shortcut); },
+         [&] { scratch = classify_simplices<FilteredExactKernel>(full_mesh, no_shortcut); },
+         [&] { scratch = classify_simplices<FilteredExactKernel>(full_mesh, base); }});
+    const double f_naive = f[0], f_filtered = f[1], f_shortcut = f[2];
+    report.text("On the whole mesh (" + fmt_int(full_mesh.simplices.size()) + " simplices, one "
+                "thread): naive " + fmt(1e9 * f_naive / nf, 1) + " ns, filtered exact " +
+                fmt(1e9 * f_filtered / nf, 1) + " ns, filtered exact + shortcut " +
+                fmt(1e9 * f_shortcut / nf, 1) + " ns per 4-simplex.");
+  }
   const double n = double(std::max<std::size_t>(1, mesh.simplices.size()));
   auto max_dt_error = [&](const std::vector<SimplexProjection>& p) {
     double e = 0;
@@ -72,12 +105,13 @@ int main(int argc, char** argv) {
                  fmt_sci(max_dt_error(shortcut))},
                 {"exact constructions (Epeck)", fmt(1e9 * t_exact / n, 1), fmt(t_exact / t_naive, 2), "0 (reference)", "0"}});
   // Plot rows: x = ns per simplex, y = class differences.
-  report.plot("classifiers", "Classifiers: disagreements with exact against time", "ns per 4-simplex",
-              "class differences", {"classifiers"},
-              {{1e9 * t_naive / n, double(count_classification_differences(naive, exact))},
-               {1e9 * t_shortcut / n, double(count_classification_differences(shortcut, exact))},
-               {1e9 * t_filtered / n, double(count_classification_differences(filtered, exact))},
-               {1e9 * t_exact / n, 0.0}});
+  report.scatter("classifiers", "Classifiers: class differences from exact against time",
+                 "ns per 4-simplex (log)", "class differences vs exact constructions",
+                 {{"naive double", 1e9 * t_naive / n, double(count_classification_differences(naive, exact))},
+                  {"filtered + shortcut", 1e9 * t_shortcut / n, double(count_classification_differences(shortcut, exact))},
+                  {"filtered exact", 1e9 * t_filtered / n, double(count_classification_differences(filtered, exact))},
+                  {"exact constructions", 1e9 * t_exact / n, 0.0}},
+                 true);
 
   // ---- 2. Table kernels ---------------------------------------------------------------------
   report.heading("Table kernels (4-cube interval entries)");
@@ -91,6 +125,7 @@ int main(int argc, char** argv) {
   std::vector<std::uint64_t> codes(entries);
   for (auto& c : codes) c = pick(rng);
   std::vector<std::vector<std::string>> kernel_rows;
+  std::vector<Report::Point> kernel_points;  // (ms per entry, entries failing any check)
   LookupTable reference_table;
   for (TableKernel k : {TableKernel::filtered_exact, TableKernel::exact, TableKernel::naive_double}) {
     EntryGenerator gen(cube4, TableType::interval, k);
@@ -108,13 +143,21 @@ int main(int argc, char** argv) {
     const validate::TableCheckReport e = validate::check_entries(t);
     const validate::TableCheckReport v = validate::check_volumes(t);
     std::string cmp = "(reference)";
+    std::uint64_t differ = 0;
     if (k == TableKernel::filtered_exact) reference_table = t;
-    else cmp = validate::compare_tables(reference_table, t).summary();
+    else {
+      const validate::TableCheckReport c = validate::compare_tables(reference_table, t);
+      cmp = c.summary();
+      differ = c.failed;
+    }
+    kernel_points.push_back({to_string(k), 1000 * s / entries, double(std::max({e.failed, v.failed, differ}))});
     kernel_rows.push_back({to_string(k), fmt(entries / s, 0), e.pass ? "pass" : "FAIL: " + e.summary(),
                            v.pass ? "pass" : "FAIL: " + v.summary(), cmp});
   }
   report.table({"kernel", "entries/s", "entry checks", "volume check", "compared with filtered exact"},
                kernel_rows);
+  report.scatter("table_kernels", "Table kernels: entries failing a check against time",
+                 "ms per entry", "entries failing (max over the checks)", kernel_points);
 
   // ---- 3. Renderer variants -----------------------------------------------------------------
   report.heading("Renderer variants against the reference integrator");
@@ -140,17 +183,27 @@ int main(int argc, char** argv) {
       render::ImageF ref;
       const double ref_s = time_best([&] { ref = render::render_reference(list, cam); }, 1);
       const render::ImageF ref_display = render::tone_map(ref);
-      for (render::PtVariant v : {render::PtVariant::exact, render::PtVariant::ray,
-                                  render::PtVariant::cheap, render::PtVariant::plain}) {
-        list.variant = v;
-        gl->render(list, cam);  // warm-up
-        render::ImageF img;
-        const double s = time_best([&] { img = gl->render(list, cam); }, 2);
-        const render::ImageMetrics m = render::compare_images(render::tone_map(img), ref_display);
+      const std::vector<render::PtVariant> variants = {render::PtVariant::exact, render::PtVariant::ray,
+                                                       render::PtVariant::cheap, render::PtVariant::plain};
+      std::vector<render::ImageF> images(variants.size());
+      std::vector<std::function<void()>> draws;
+      for (std::size_t i = 0; i < variants.size(); ++i) {
+        draws.push_back([&, i] {
+          render::DrawList l = list;
+          l.variant = variants[i];
+          images[i] = gl->render(l, cam);
+        });
+        draws.back()();  // warm-up
+      }
+      const std::vector<double> times = time_best_interleaved(draws, 2);
+      for (std::size_t i = 0; i < variants.size(); ++i) {
+        const double s = times[i];
+        const render::ImageMetrics m = render::compare_images(render::tone_map(images[i]), ref_display);
         rows.push_back({proj == render::Projection::orthographic ? "orthographic" : "perspective",
-                        render::to_string(v), fmt(1000 * s, 1), fmt_sci(m.max_abs), fmt_sci(m.rmse),
-                        std::isfinite(m.psnr_db) ? fmt(m.psnr_db, 1) : "inf"});
-        plot_rows.push_back({1000 * s, m.rmse});
+                        render::to_string(variants[i]), fmt(1000 * s, 1), fmt_sci(m.max_abs),
+                        fmt_sci(m.rmse), std::isfinite(m.psnr_db) ? fmt(m.psnr_db, 1) : "inf"});
+        render_points.push_back({std::string(proj == render::Projection::orthographic ? "ortho " : "persp ") +
+                                     render::to_string(variants[i]), 1000 * s, m.rmse});
       }
       rows.push_back({proj == render::Projection::orthographic ? "orthographic" : "perspective",
                       "CPU reference", fmt(1000 * ref_s, 1), "0", "0", "inf"});
@@ -160,8 +213,8 @@ int main(int argc, char** argv) {
                 "PT without dt: it renders a different (wrong) model, so its error is the size of "
                 "the mistake.");
     report.table({"camera", "variant", "ms per frame", "max abs error", "RMSE", "PSNR dB"}, rows);
-    report.plot("render_error_vs_time", "Renderer variants: RMSE against frame time",
-                "ms per frame", "RMSE vs reference", {"variants (ortho then perspective)"}, plot_rows);
+    report.scatter("render_error_vs_time", "Renderer variants: RMSE against frame time",
+                   "ms per frame", "RMSE vs the CPU reference (log)", render_points, false, true);
   }
 
   // ---- 4. Table 1 against Table 2 -----------------------------------------------------------
@@ -170,6 +223,7 @@ int main(int argc, char** argv) {
   const SimplexMesh4 pm = extract(plate, 0.5, 1.5);
   const auto cells = fully_inside_cells(plate, 0.5, 1.5);
   std::vector<std::vector<std::string>> t_rows;
+  std::vector<Report::Point> t_points;  // (ms, max relative thickness error)
   for (Decomposition d : {Decomposition::table2, Decomposition::table1}) {
     ProjectOptions po;
     po.decomposition = d;
@@ -180,10 +234,15 @@ int main(int argc, char** argv) {
     t_rows.push_back({d == Decomposition::table2 ? "Table 2 (dt)" : "Table 1 (no dt)",
                       fmt_int(tets.tets.size()), fmt(1000 * s, 2), r.passed ? "pass" : "FAIL",
                       fmt_sci(r.max_relative_error), r.worst_detail.empty() ? "-" : r.worst_detail});
+    t_points.push_back({d == Decomposition::table2 ? "Table 2 (dt)" : "Table 1 (no dt)", 1000 * s,
+                        std::max(r.max_relative_error, 1e-17)});
   }
   report.table({"decomposition", "tetrahedra", "ms", "constant thickness", "max relative error",
                 "worst cell"},
                t_rows);
+  report.scatter("table1_vs_table2", "Table 1 against Table 2: thickness error against time",
+                 "ms to project the plate", "max relative thickness error (log; 0 drawn at 1e-17)",
+                 t_points, false, true);
   report.write();
   return 0;
 }

@@ -2,12 +2,16 @@
 // real and synthetic data, each with the command that made it. Figures that the `tviv render`
 // command draws are made by running it (so the command shown is the one that ran); figures of
 // library-level variants (time slices, the Table 1 baseline) are drawn here with the library.
+#include <cmath>
 #include <cstdlib>
 #include <memory>
 
+#include "exposure.hpp"
 #include "notebook.hpp"
 #include "pipeline.hpp"
+#include "tviv/core/io.hpp"
 #include "tviv/core/synthetic.hpp"
+#include "tviv/geometry/boundary.hpp"
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/polytope.hpp"
 #include "tviv/geometry/project.hpp"
@@ -43,6 +47,60 @@ void figure_by_command(Report& report, const std::string& png, const std::string
   report.code(shown);
 }
 
+
+// The exposure-rule tau (exposure.hpp) for the volume of `series` over [alpha, beta] seen along
+// tviv render's default view direction; optical depth does not depend on the framing.
+double volume_tau(render::GlRenderer& gl, const TimeSeries& series, double alpha, double beta,
+                  int size) {
+  const SimplexMesh4 mesh = extract(series, alpha, beta);
+  ProjectOptions po;
+  po.spatial_node_count = std::uint64_t(node_count(series.grid()));
+  const ThickTetMesh tets = project_simplices(mesh, po);
+  std::vector<double> times;
+  for (std::size_t k = 0; k < series.step_count(); ++k) times.push_back(series.time(k));
+  render::DrawList list;
+  list.volumes.push_back({&tets, 1.0 / (times.back() - times.front()), render::ColorMap::paper(times)});
+  std::array<double, 3> lo, hi;
+  render::bounds(list, lo, hi);
+  const render::Camera cam = render::fit_camera(lo, hi, {0.35, -0.55, -1.0},
+                                                render::Projection::orthographic, size, size);
+  return exposure_tau(gl, list, cam);
+}
+
+// The interval volumes at the first and last step as priority-sorted layers (the last in front),
+// each with a constant colour and its own exposure-rule tau; returns the two taus.
+std::array<double, 2> draw_priority_layers(render::GlRenderer& gl, const TimeSeries& series,
+                                           double alpha, double beta, int size,
+                                           const fs::path& png) {
+  const SimplexMesh4 mesh = extract(series, alpha, beta);
+  const BoundaryClassifier classifier(series.grid_ptr(), 0, series.step_count() - 1, alpha, beta);
+  const BoundaryPieces pieces = extract_boundary_pieces(mesh, classifier);
+  const ThickTetMesh start = render::unit_thickness(pieces.volume_start);
+  const ThickTetMesh end = render::unit_thickness(pieces.volume_end);
+  const auto b = grid_bounds(series.grid());
+  const double diagonal = std::hypot(b[1][0] - b[0][0], b[1][1] - b[0][1], b[1][2] - b[0][2]);
+  const std::array<float, 3> colours[2] = {{1.0f, 0.85f, 0.1f}, {0.9f, 0.1f, 0.1f}};
+  render::DrawList both;
+  both.variant = render::PtVariant::plain;
+  both.volumes.push_back({&start, 4.0 / diagonal, render::ColorMap::constant(colours[0])});
+  both.volumes.push_back({&end, 4.0 / diagonal, render::ColorMap::constant(colours[1])});
+  std::array<double, 3> lo, hi;
+  render::bounds(both, lo, hi);
+  const render::Camera cam = render::fit_camera(lo, hi, {0.35, -0.55, -1.0},
+                                                render::Projection::orthographic, size, size);
+  std::array<double, 2> taus{};
+  std::vector<render::ImageF> layers;  // front (last step) first
+  for (int i : {1, 0}) {
+    render::DrawList one;
+    one.variant = render::PtVariant::plain;
+    one.volumes.push_back(both.volumes[std::size_t(i)]);
+    taus[std::size_t(i)] = one.volumes[0].tau = exposure_tau(gl, one, cam);
+    const float c[3] = {colours[i][0], colours[i][1], colours[i][2]};
+    layers.push_back(render::tone_map_constant(gl.render(one, cam), c));
+  }
+  render::write_png(png, render::composite_over(layers));
+  return taus;
+}
 
 }  // namespace
 
@@ -122,13 +180,22 @@ int main(int argc, char** argv) {
   const std::string vf_csv = "'" + report.data("viscous-fingers/data.csv").string() + "'";
   report.heading("Figures 12 and 13: real data over two and three time steps");
   if (vf) {
+    const TimeSeries fingers = open_series({report.data("viscous-fingers/data.csv").string()});
+    report.text("tau is given explicitly (`--tau`): the exposure rule of notebooks_cpp/exposure.hpp "
+                "(95 % of covered pixels at optical depth 2.5 or less), computed by this notebook "
+                "with the library. The renderer's automatic tau (a fixed depth across the grid's "
+                "box) leaves this thin layer nearly black.");
+    std::string tau12 = "", tau13 = "";
+    if (gl) tau12 = " --tau " + fmt_sci(volume_tau(*gl, fingers.slice(0, 1), 20, 40, size), 3);
     figure_by_command(report, "fig12_vf_2steps.png",
-                      "render --data " + vf_csv + " --steps 1:2 --interval 20 40 --effects volume" + sz,
+                      "render --data " + vf_csv + " --steps 1:2 --interval 20 40 --effects volume" + sz + tau12,
                       "viscous fingers, steps 1-2, [20, 40]: green t1, red t2, yellow both");
-    if (!options.quick)
+    if (!options.quick) {
+      if (gl) tau13 = " --tau " + fmt_sci(volume_tau(*gl, fingers.slice(0, 2), 20, 40, size), 3);
       figure_by_command(report, "fig13_vf_3steps.png",
-                        "render --data " + vf_csv + " --steps 1:3 --interval 20 40 --effects volume" + sz,
+                        "render --data " + vf_csv + " --steps 1:3 --interval 20 40 --effects volume" + sz + tau13,
                         "viscous fingers, steps 1-3: blue t1, green t2, red t3");
+    }
   } else {
     report.skipped("viscous fingers (real data absent)");
     figure_by_command(report, "fig13_blobs_3steps.png",
@@ -141,10 +208,29 @@ int main(int argc, char** argv) {
                         " --steps 1:2 --interval 20 40 --effects volumetric_boundaries "
                         "priority_sort" + sz,
                     "interval volumes at t1 (yellow) and t2 (red), t2 in front by priority");
+  if (vf && gl) {
+    const TimeSeries fingers = open_series({report.data("viscous-fingers/data.csv").string()});
+    const auto taus = draw_priority_layers(*gl, fingers.slice(0, 1), 20, 40, size,
+                                           report.dir() / "fig15_priority_exposed.png");
+    report.text("`tviv render` gives the layers a fixed tau (4 / box diagonal), dark on this thin "
+                "layer. The same two layers drawn by this notebook with the library, framed on the "
+                "volume, each with its exposure-rule tau (t1: " + fmt_sci(taus[0], 3) + ", t2: " +
+                fmt_sci(taus[1], 3) + "), t2 composited over t1:");
+    report.image("fig15_priority_exposed.png",
+                 "viscous fingers [20, 40]: interval volume at t1 (yellow) under t2 (red)");
+  }
   figure_by_command(report, "fig16_cylinder_priority.png",
                     "render --data synthetic:tapered-cylinder --interval 0.7 0.9 --effects "
                     "volumetric_boundaries priority_sort" + sz,
                     "the same on a curvilinear grid (synthetic tapered cylinder)");
+  if (gl) {
+    const auto taus = draw_priority_layers(*gl, make_synthetic_series("tapered-cylinder"), 0.7, 0.9,
+                                           size, report.dir() / "fig16_cylinder_priority_exposed.png");
+    report.text("The same layers drawn by this notebook, framed on the volume, exposure-rule tau "
+                "(t1: " + fmt_sci(taus[0], 3) + ", t2: " + fmt_sci(taus[1], 3) + "):");
+    report.image("fig16_cylinder_priority_exposed.png",
+                 "synthetic tapered cylinder [0.7, 0.9]: interval volume at t1 (yellow) under t2 (red)");
+  }
   report.write();
   return 0;
 }

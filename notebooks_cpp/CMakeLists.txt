@@ -17,6 +17,18 @@ foreach(src ${srcs})
     set_tests_properties(notebook_${base}_quick PROPERTIES TIMEOUT 600)
   endif()
 endforeach()
+# Without the real data a notebook says so (in its report and on standard output) and still runs
+# its synthetic parts: notebook 1 in --quick mode against an empty data folder.
+if(TVIV_BUILD_TESTS AND TARGET notebook_01_table3)
+  set(empty_data ${CMAKE_BINARY_DIR}/notebooks-empty-data)
+  file(MAKE_DIRECTORY ${empty_data})
+  add_test(NAME notebook_01_table3_without_data
+           COMMAND notebook_01_table3 --quick --data ${empty_data}
+                   --out ${CMAKE_BINARY_DIR}/notebooks-without-data
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(notebook_01_table3_without_data PROPERTIES TIMEOUT 600
+                       PASS_REGULAR_EXPRESSION "real data missing under.*wrote .*report.md")
+endif()
 if(runs)
   add_custom_target(notebooks ${runs} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} USES_TERMINAL
                     COMMENT "Running the notebooks; reports in ${CMAKE_BINARY_DIR}/notebooks")

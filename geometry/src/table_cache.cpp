@@ -46,8 +46,29 @@ TableStats PrecomputedIntervalTable::stats() const {
 
 // ---------------------------------------------------------------- lazy
 
+const char* to_string(CachePolicy policy) {
+  switch (policy) {
+    case CachePolicy::clock: return "clock";
+    case CachePolicy::lru: return "lru";
+    case CachePolicy::fifo: return "fifo";
+    case CachePolicy::random: return "random";
+  }
+  return "?";
+}
+
+CachePolicy parse_cache_policy(const std::string& name) {
+  for (CachePolicy p : {CachePolicy::clock, CachePolicy::lru, CachePolicy::fifo, CachePolicy::random})
+    if (name == to_string(p)) return p;
+  throw InputError("", "", "unknown cache policy '" + name + "' (clock, lru, fifo, random)");
+}
+
 namespace {
-constexpr int kShards = 64;  // power of two; enough that two to a few dozen threads rarely meet
+constexpr int kMaxShards = 64;  // power of two; enough that two to a few dozen threads rarely meet
+// A bounded cache gets about this many entries per shard at least (fewer shards for small
+// capacities), so that a policy acts on a useful number of candidates and tiny caches behave as
+// one exact LRU/FIFO/... list.
+constexpr std::uint64_t kMinEntriesPerShard = 16;
+constexpr std::uint64_t kRandomSeed = 0x7469766c75746331ull;  // fixed: runs are repeatable
 
 std::uint64_t mix(std::uint64_t x) {  // splitmix64 finalizer: spreads case codes over shards
   x ^= x >> 30;
@@ -56,34 +77,96 @@ std::uint64_t mix(std::uint64_t x) {  // splitmix64 finalizer: spreads case code
   x *= 0x94d049bb133111ebull;
   return x ^ (x >> 31);
 }
+
+int shard_count_for(std::uint64_t capacity) {
+  if (capacity == 0) return kMaxShards;
+  int n = 1;
+  while (n < kMaxShards && std::uint64_t(2 * n) * kMinEntriesPerShard <= capacity) n *= 2;
+  return n;
+}
 }  // namespace
 
 struct LazyIntervalTable::Impl {
   EntryGenerator generator;
   std::uint64_t capacity;
-  std::uint64_t shard_capacity;
+  CachePolicy policy;
+  int shard_count;  // power of two
   struct Slot {
     std::shared_ptr<const TableEntry> entry;
-    mutable std::atomic<bool> referenced{false};
-    std::size_t ring_pos = 0;
+    mutable std::atomic<bool> referenced{false};   // CLOCK
+    mutable std::atomic<std::uint64_t> last_use{0};  // LRU: the shard's tick at the last use
     explicit Slot(std::shared_ptr<const TableEntry> e) : entry(std::move(e)) {}
+  };
+  struct RingItem {
+    std::uint64_t code;
+    Slot* slot;  // unordered_map nodes do not move on rehash
   };
   struct alignas(64) Shard {
     mutable std::shared_mutex mutex;
     std::unordered_map<std::uint64_t, Slot> map;
-    std::vector<std::uint64_t> ring;  // CLOCK ring of codes (only with a capacity)
-    std::size_t hand = 0;
+    std::uint64_t capacity = 0;   // 0 = unbounded
+    std::vector<RingItem> ring;   // held entries in slot order (only with a capacity)
+    std::size_t hand = 0;         // CLOCK and FIFO
+    std::uint64_t random_state = 0;
     std::uint64_t bytes = 0;
+    std::atomic<std::uint64_t> tick{0};  // LRU use counter
     std::atomic<std::uint64_t> lookups{0}, hits{0}, misses{0}, evictions{0}, miss_ns{0};
   };
-  std::unique_ptr<Shard[]> shards{new Shard[kShards]};
+  std::unique_ptr<Shard[]> shards{new Shard[kMaxShards]};
 
-  Impl(const Polytope& cell, TableKernel kernel, std::uint64_t cap)
+  Impl(const Polytope& cell, TableKernel kernel, std::uint64_t cap, CachePolicy pol)
       : generator(cell, TableType::interval, kernel),
         capacity(cap),
-        shard_capacity(cap == 0 ? 0 : std::max<std::uint64_t>(1, (cap + kShards - 1) / kShards)) {}
+        policy(pol),
+        shard_count(shard_count_for(cap)) {
+    // The capacity is split exactly: the shards together never hold more than `capacity`.
+    for (int i = 0; i < shard_count; ++i) {
+      Shard& s = shards[i];
+      if (cap != 0) {
+        s.capacity = cap / std::uint64_t(shard_count) + (std::uint64_t(i) < cap % std::uint64_t(shard_count));
+        s.ring.reserve(s.capacity);
+      }
+      s.random_state = kRandomSeed ^ (0x9e3779b97f4a7c15ull * std::uint64_t(i + 1));
+    }
+  }
 
-  Shard& shard_of(std::uint64_t code) const { return shards[mix(code) & (kShards - 1)]; }
+  Shard& shard_of(std::uint64_t code) const {
+    return shards[mix(code) & std::uint64_t(shard_count - 1)];
+  }
+
+  void touch(Shard& s, const Slot& slot) const {
+    if (policy == CachePolicy::clock) slot.referenced.store(true, std::memory_order_relaxed);
+    else if (policy == CachePolicy::lru)
+      slot.last_use.store(s.tick.fetch_add(1, std::memory_order_relaxed), std::memory_order_relaxed);
+  }
+
+  // The ring position to evict from a full shard (exclusive lock held).
+  std::size_t victim(Shard& s) const {
+    const std::size_t n = s.ring.size();
+    switch (policy) {
+      case CachePolicy::clock:
+        // Skip (and clear) referenced slots; evict the first unreferenced one.
+        while (s.ring[s.hand].slot->referenced.exchange(false, std::memory_order_relaxed))
+          s.hand = (s.hand + 1) % n;
+        return s.hand;
+      case CachePolicy::fifo:
+        // Slots are refilled in place, so the hand always points at the oldest insertion.
+        return s.hand;
+      case CachePolicy::lru: {
+        std::size_t best = 0;
+        std::uint64_t oldest = s.ring[0].slot->last_use.load(std::memory_order_relaxed);
+        for (std::size_t i = 1; i < n; ++i) {
+          const std::uint64_t u = s.ring[i].slot->last_use.load(std::memory_order_relaxed);
+          if (u < oldest) oldest = u, best = i;
+        }
+        return best;
+      }
+      case CachePolicy::random:
+        s.random_state += 0x9e3779b97f4a7c15ull;  // splitmix64 step
+        return std::size_t(mix(s.random_state) % n);
+    }
+    return 0;
+  }
 
   // Inserts under the shard's exclusive lock; returns the entry now held for `code` (an earlier
   // one if another thread got there first: entries are deterministic, so either is the same).
@@ -91,31 +174,24 @@ struct LazyIntervalTable::Impl {
                                         std::shared_ptr<const TableEntry> e) {
     std::unique_lock lock(s.mutex);
     if (auto it = s.map.find(code); it != s.map.end()) return it->second.entry;
-    if (shard_capacity != 0 && s.map.size() >= shard_capacity) {
-      // CLOCK: skip (and clear) referenced slots, evict the first unreferenced one.
-      for (;;) {
-        const std::uint64_t victim = s.ring[s.hand];
-        auto it = s.map.find(victim);
-        if (it->second.referenced.exchange(false, std::memory_order_relaxed)) {
-          s.hand = (s.hand + 1) % s.ring.size();
-          continue;
-        }
-        s.bytes -= entry_bytes(*it->second.entry);
-        const std::size_t pos = it->second.ring_pos;
-        s.map.erase(it);
-        s.evictions.fetch_add(1, std::memory_order_relaxed);
-        auto [nit, ok] = s.map.try_emplace(code, e);
-        nit->second.ring_pos = pos;
-        s.ring[pos] = code;
-        s.hand = (pos + 1) % s.ring.size();
-        s.bytes += entry_bytes(*e);
-        return e;
-      }
+    std::size_t pos = s.ring.size();
+    if (s.capacity != 0 && s.map.size() >= s.capacity) {
+      pos = victim(s);
+      auto it = s.map.find(s.ring[pos].code);
+      s.bytes -= entry_bytes(*it->second.entry);
+      s.map.erase(it);
+      s.evictions.fetch_add(1, std::memory_order_relaxed);
+      s.hand = (pos + 1) % s.ring.size();
     }
-    auto [nit, ok] = s.map.try_emplace(code, e);
-    if (shard_capacity != 0) {
-      nit->second.ring_pos = s.ring.size();
-      s.ring.push_back(code);
+    auto [it, inserted] = s.map.try_emplace(code, e);
+    // A new entry starts unreferenced for CLOCK (it must be used again to earn a second
+    // chance) and as the most recent use for LRU.
+    if (policy == CachePolicy::lru)
+      it->second.last_use.store(s.tick.fetch_add(1, std::memory_order_relaxed),
+                                std::memory_order_relaxed);
+    if (s.capacity != 0) {
+      if (pos == s.ring.size()) s.ring.push_back({code, &it->second});
+      else s.ring[pos] = {code, &it->second};
     }
     s.bytes += entry_bytes(*e);
     return e;
@@ -129,7 +205,7 @@ struct LazyIntervalTable::Impl {
     {
       std::shared_lock lock(s.mutex);
       if (auto it = s.map.find(code); it != s.map.end()) {
-        it->second.referenced.store(true, std::memory_order_relaxed);
+        touch(s, it->second);
         s.hits.fetch_add(1, std::memory_order_relaxed);
         return it->second.entry;
       }
@@ -148,12 +224,13 @@ struct LazyIntervalTable::Impl {
 };
 
 LazyIntervalTable::LazyIntervalTable(const Polytope& cell, TableKernel kernel,
-                                     std::uint64_t capacity)
-    : impl_(std::make_unique<Impl>(cell, kernel, capacity)) {}
+                                     std::uint64_t capacity, CachePolicy policy)
+    : impl_(std::make_unique<Impl>(cell, kernel, capacity, policy)) {}
 LazyIntervalTable::~LazyIntervalTable() = default;
 const Polytope& LazyIntervalTable::polytope() const { return impl_->generator.polytope(); }
 TableKernel LazyIntervalTable::kernel() const { return impl_->generator.kernel(); }
 std::uint64_t LazyIntervalTable::capacity() const { return impl_->capacity; }
+CachePolicy LazyIntervalTable::policy() const { return impl_->policy; }
 
 std::shared_ptr<const TableEntry> LazyIntervalTable::entry(std::uint64_t code) const {
   return impl_->entry(code);
@@ -162,7 +239,7 @@ std::shared_ptr<const TableEntry> LazyIntervalTable::entry(std::uint64_t code) c
 TableStats LazyIntervalTable::stats() const {
   TableStats t;
   std::uint64_t ns = 0;
-  for (int i = 0; i < kShards; ++i) {
+  for (int i = 0; i < impl_->shard_count; ++i) {
     auto& s = impl_->shards[i];
     t.lookups += s.lookups.load(std::memory_order_relaxed);
     t.hits += s.hits.load(std::memory_order_relaxed);
@@ -179,7 +256,7 @@ TableStats LazyIntervalTable::stats() const {
 
 LookupTable LazyIntervalTable::snapshot() const {
   std::vector<std::pair<std::uint64_t, std::shared_ptr<const TableEntry>>> all;
-  for (int i = 0; i < kShards; ++i) {
+  for (int i = 0; i < impl_->shard_count; ++i) {
     auto& s = impl_->shards[i];
     std::shared_lock lock(s.mutex);
     for (const auto& [code, slot] : s.map) all.emplace_back(code, slot.entry);
@@ -405,7 +482,8 @@ std::unique_ptr<IntervalTable> make_interval_table(const Polytope& cell,
                                                    const TableOptions& options) {
   if (case_count(cell, TableType::interval) <= options.max_whole_cases)
     return std::make_unique<PrecomputedIntervalTable>(cell, options.kernel);
-  auto lazy = std::make_unique<LazyIntervalTable>(cell, options.kernel, options.capacity);
+  auto lazy = std::make_unique<LazyIntervalTable>(cell, options.kernel, options.capacity,
+                                                  options.policy);
   if (!options.cache_file.empty() && std::filesystem::exists(options.cache_file))
     lazy->load(options.cache_file);
   return lazy;

@@ -39,6 +39,18 @@ enum class TableKernel : std::uint8_t {
   naive_double = 2,    // plain double, no filter: a baseline that can be wrong on degeneracies
 };
 
+// Which entry a bounded lazy cache evicts when a shard is full (table_cache.hpp). Every policy
+// gives the same extraction output; they differ only in hit rate and bookkeeping cost.
+enum class CachePolicy : std::uint8_t {
+  clock = 0,   // CLOCK second chance: a reference bit per entry, a hand sweeping a ring
+  lru = 1,     // least recently used: a use tick per entry, the oldest tick is evicted
+  fifo = 2,    // first in, first out: the ring without reference bits
+  random = 3,  // a uniformly random held entry, from a fixed-seed generator per shard
+};
+const char* to_string(CachePolicy policy);
+// "clock", "lru", "fifo", "random"; InputError otherwise.
+CachePolicy parse_cache_policy(const std::string& name);
+
 struct TableOptions {
   TableKernel kernel = TableKernel::filtered_exact;
   // Tables with at most this many cases are generated whole (in parallel) when made; larger
@@ -46,8 +58,9 @@ struct TableOptions {
   // a concurrent cache.
   std::uint64_t max_whole_cases = 1u << 20;
   // Lazy cache only: the most entries held at once (0 = unbounded); beyond it entries are
-  // evicted (CLOCK second-chance policy per shard).
+  // evicted (per shard, by `policy`).
   std::uint64_t capacity = 0;
+  CachePolicy policy = CachePolicy::clock;
   // Lazy cache only: if not empty and the file exists, the cache starts warm from it (the file
   // must match polytope, kernel and convention; see lazy_interval_table.hpp).
   std::string cache_file;

@@ -2,8 +2,10 @@
 // The two IntervalTable implementations behind make_interval_table:
 //   PrecomputedIntervalTable: every entry generated up front (3-cube, prisms, simplices);
 //   LazyIntervalTable: entries generated on first use into a sharded concurrent cache (the
-//     4-cube interval table, 3^16 cases), with an optional capacity (CLOCK second-chance
-//     eviction per shard), counters, and a versioned binary cache file.
+//     4-cube interval table, 3^16 cases), with an optional capacity (eviction per shard by a
+//     CachePolicy: CLOCK, LRU, FIFO or seeded random), counters, and a versioned binary cache
+//     file. A bounded cache never holds more than its capacity entries (the capacity is split
+//     exactly over the shards; small capacities use fewer shards).
 //
 // Cache file (little-endian), version 1:
 //   "TVIVLUTC" (8 bytes), u32 version = 1, u32 convention = 1 (table_entry.hpp digits and
@@ -43,14 +45,16 @@ class PrecomputedIntervalTable final : public IntervalTable {
 
 class LazyIntervalTable final : public IntervalTable {
  public:
-  // capacity 0 = unbounded.
-  LazyIntervalTable(const Polytope& cell, TableKernel kernel, std::uint64_t capacity = 0);
+  // capacity 0 = unbounded (the policy is then unused).
+  LazyIntervalTable(const Polytope& cell, TableKernel kernel, std::uint64_t capacity = 0,
+                    CachePolicy policy = CachePolicy::clock);
   ~LazyIntervalTable() override;
   const Polytope& polytope() const override;
   std::shared_ptr<const TableEntry> entry(std::uint64_t case_code) const override;
   TableStats stats() const override;
   TableKernel kernel() const;
   std::uint64_t capacity() const;
+  CachePolicy policy() const;
 
   // The entries held now, as a sparse table (codes increasing).
   LookupTable snapshot() const;
