@@ -12,6 +12,7 @@
 #include "tviv/geometry/interval_table.hpp"
 #include "tviv/geometry/polytope.hpp"
 #include "tviv/geometry/project.hpp"
+#include "tviv/render/auto_tau.hpp"
 #include "tviv/render/reference.hpp"
 
 namespace tviv::cli {
@@ -133,7 +134,18 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
   const Camera camera = scene_camera(scene, lo, hi);
   const double diagonal = std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
   const double span = times.back() - times.front();
-  const double tau = scene.tau > 0 ? scene.tau : 50.0 / (diagonal * (span > 0 ? span : 1.0));
+  // "auto": the median covered pixel of a small reference estimate reaches opacity 0.85 (see
+  // auto_tau.hpp); the box rule 50 / (diagonal x span) only when nothing is covered.
+  double tau = scene.tau;
+  if (!(tau > 0)) {
+    tau = 0;
+    if (scene.volume) {
+      StageTimer auto_t(res.stages, "auto_tau");
+      tau = auto_tau(thick, camera);
+      auto_t.done("median covered pixel of a reference estimate at opacity 0.85");
+    }
+    if (!(tau > 0)) tau = 50.0 / (diagonal * (span > 0 ? span : 1.0));
+  }
   res.counts["tau"] = tau;
 
   // Draw lists: the volume with its surfaces; the volumetric boundaries as layers.
@@ -172,7 +184,21 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
     res.counts["boundary_tets"] = lc;
   }
   // Layers have a constant colour: tau per unit length chosen like the volume's, over dt = 1.
-  const double layer_tau = 4.0 / diagonal;
+  // With tau "auto" the same percentile rule as the volume's (over dt = 1), the smallest over the
+  // layers so that none saturates; an explicit tau keeps the box rule.
+  double layer_tau = 0;
+  if (!(scene.tau > 0) && !layers.empty()) {
+    StageTimer auto_t(res.stages, "auto_tau_boundaries");
+    AutoTauOptions o;
+    o.ignore_dt = true;
+    for (const ThickTetMesh& m : layer_meshes) {
+      const double t = auto_tau(m, camera, o);
+      if (t > 0) layer_tau = layer_tau > 0 ? std::min(layer_tau, t) : t;
+    }
+    auto_t.done("median covered pixel of each layer at opacity 0.85, smallest");
+  }
+  if (!(layer_tau > 0)) layer_tau = 4.0 / diagonal;
+  res.counts["boundary_tau"] = layer_tau;
   auto layer_list = [&](std::size_t i) {
     DrawList l;
     l.variant = PtVariant::plain;
