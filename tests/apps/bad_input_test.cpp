@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -500,7 +501,17 @@ class TableWriter : public ::testing::Environment {
     const char* path = std::getenv("TVIV_BAD_INPUT_TABLE");
     if (!path || observed().empty()) return;
     std::ofstream os(path, std::ios::app);
-    for (const Observed& o : observed()) {
+    // Grouped by command in the order the README lists them (rows were added per class).
+    const std::vector<std::string> order = {"info",     "convert", "synth",  "demo",  "extract",
+                                            "validate", "project", "render", "table", "stress"};
+    auto rank = [&](const std::string& c) {
+      return std::find(order.begin(), order.end(), c) - order.begin();
+    };
+    std::vector<Observed> sorted = observed();
+    std::stable_sort(sorted.begin(), sorted.end(), [&](const Observed& a, const Observed& b) {
+      return rank(a.row.command) < rank(b.row.command);
+    });
+    for (const Observed& o : sorted) {
       std::string input = replace_all(o.row.args, "{in}", "IN");
       input = replace_all(input, "{out}", "OUT");
       input = "tviv " + input;
