@@ -2,13 +2,72 @@
 // plateaus, constant plates, degenerate projection directions, collapsed cells, offsets of 2^30,
 // cells of 1e-9, 1-ulp perturbations) through every validator: verdicts, class histograms,
 // classifier disagreements, worst offenders.
+#include <memory>
+
+#include "exposure.hpp"
 #include "notebook.hpp"
 #include "tviv/geometry/project.hpp"
+#include "tviv/render/camera.hpp"
+#include "tviv/render/gl_renderer.hpp"
+#include "tviv/render/image.hpp"
 #include "tviv/validate/stress.hpp"
 #include "tviv/validate/thickness.hpp"
 
 using namespace tviv;
 using namespace tviv::notebook;
+
+namespace {
+
+// The figure of the hardest case: its projected tetrahedra in grey, and in red those of the
+// simplices that naive double determinants classify differently from the filtered exact
+// predicates (which agree with exact constructions on every family above).
+void draw_hard_case(Report& report, const StressCase& c) {
+  std::unique_ptr<render::GlRenderer> gl;
+  try {
+    gl = std::make_unique<render::GlRenderer>(512, 512);
+  } catch (const std::exception& e) {
+    report.skipped(std::string("the figure (no OpenGL: ") + e.what() + ")");
+    return;
+  }
+  ProjectOptions po = c.options;
+  po.structural_shortcut = false;
+  const auto exact = classify_simplices<FilteredExactKernel>(c.mesh, po);
+  const auto naive = classify_simplices<NaiveDoubleKernel>(c.mesh, po);
+  SimplexMesh4 wrong;
+  wrong.points = c.mesh.points;
+  wrong.keys = c.mesh.keys;
+  wrong.values = c.mesh.values;
+  for (std::size_t i = 0; i < c.mesh.simplices.size(); ++i)
+    if (exact[i].cls != naive[i].cls || exact[i].sign != naive[i].sign) {
+      wrong.simplices.push_back(c.mesh.simplices[i]);
+      wrong.simplex_cell.push_back(c.mesh.simplex_cell[i]);
+    }
+  const ThickTetMesh all = project_simplices(c.mesh, c.options);
+  const ThickTetMesh bad = project_simplices(wrong, c.options);
+  render::DrawList both;
+  both.volumes.push_back({&all, 1.0, render::ColorMap::constant({0.55f, 0.55f, 0.6f})});
+  both.volumes.push_back({&bad, 1.0, render::ColorMap::constant({1.0f, 0.15f, 0.1f})});
+  std::array<double, 3> lo, hi;
+  render::bounds(both, lo, hi);
+  const render::Camera cam = render::fit_camera(lo, hi, {0.35, -0.55, -1.0},
+                                                render::Projection::orthographic, 512, 512);
+  for (std::size_t i = 0; i < 2; ++i) {
+    render::DrawList one;
+    one.volumes.push_back(both.volumes[i]);
+    both.volumes[i].tau = exposure_tau(*gl, one, cam, 0, Exposure{0.95, i == 0 ? 2.0 : 2.5});
+  }
+  render::write_png(report.dir() / "hard_case.png", render::tone_map(gl->render(both, cam)));
+  report.heading("Figure: the hardest case");
+  report.text("**" + c.family + "**: " + fmt_int(all.tets.size()) + " projected tetrahedra in grey; "
+              "in red the tetrahedra of the " + fmt_int(wrong.simplices.size()) + " simplices whose "
+              "class or Radon signs naive double determinants get wrong (decomposed with the "
+              "correct, filtered exact classification). Exact per-fragment PT, framed on the "
+              "volume, tau by the exposure rule (grey " + fmt_sci(both.volumes[0].tau, 2) +
+              ", red " + fmt_sci(both.volumes[1].tau, 2) + ").");
+  report.image("hard_case.png", c.family + ": where naive classification goes wrong (red)");
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   const Options options = parse_options(argc, argv);
@@ -27,6 +86,7 @@ int main(int argc, char** argv) {
   std::vector<std::vector<std::string>> verdicts, classes, worst;
   int failed = 0;
   const StressResult* hardest = nullptr;
+  const StressCase* hardest_case = nullptr;
   std::vector<StressResult> results;
   results.reserve(cases.size());
   for (const StressCase& c : cases) {
@@ -52,7 +112,7 @@ int main(int argc, char** argv) {
       if (t.checked > 0)
         worst.push_back({r.family, t.check, fmt_int(t.checked), fmt_int(t.failures),
                          fmt(t.worst_ratio, 4), t.worst_detail.empty() ? "-" : t.worst_detail});
-    if (!hardest || r.naive_differences > hardest->naive_differences) hardest = &r;
+    if (!hardest || r.naive_differences > hardest->naive_differences) hardest = &r, hardest_case = &c;
   }
   report.heading("Verdicts");
   report.text(std::to_string(cases.size()) + " families, " + std::to_string(failed) + " failed.");
@@ -75,6 +135,7 @@ int main(int argc, char** argv) {
                 " simplices classified differently by double determinants, 0 by the filtered "
                 "exact predicates (max dt error of filtered against exact constructions: " +
                 fmt_sci(hardest->max_dt_error) + ").");
+  if (hardest_case) draw_hard_case(report, *hardest_case);
   report.write();
   return failed == 0 ? 0 : 1;
 }

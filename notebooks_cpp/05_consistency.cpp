@@ -74,6 +74,20 @@ int main(int argc, char** argv) {
                     scaled_in_time(steady, 2, 0.05), a, b});
   }
 
+  for (const char* f : {"tetra/tetraMesh.vtk", "tetra/tetra.vtu"}) {
+    if (!report.has_data(f)) {
+      report.skipped(std::string(f) + " (real data absent)");
+      continue;
+    }
+    // Steady tetrahedral meshes: made time-varying the same known way as the combustor.
+    const TimeSeries steady = open_series({report.data(f).string()});
+    const std::vector<double> v = steady.values(0);
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+    const double a = *lo + 0.4 * (*hi - *lo), b = *lo + 0.6 * (*hi - *lo);
+    sets.push_back({std::string(f) + " (tetrahedral, real), x (1 + 0.05 t)",
+                    scaled_in_time(steady, 2, 0.05), a, b});
+  }
+
   report.heading("Real and synthetic data");
   std::vector<std::vector<std::string>> rows;
   for (const DataSet& d : sets) {
