@@ -19,6 +19,7 @@
 #include "tviv/geometry/polytope.hpp"
 #include "tviv/geometry/project.hpp"
 
+#include "tviv/render/auto_tau.hpp"
 #include "tviv/render/gl_renderer.hpp"
 #include "tviv/render/image.hpp"
 #include "tviv/render/reference.hpp"
@@ -171,6 +172,7 @@ void BM_Layers(benchmark::State& state, bool priority_sort) {
   b.volumes.push_back({&block(), 0.05, ColorMap::constant({1, 0, 0})});
   const Camera cam = camera(a, size, Projection::orthographic);
   r.render(a, cam);
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     if (priority_sort) {
       const float ya[3] = {1, 1, 0}, rb[3] = {1, 0, 0};
@@ -187,18 +189,34 @@ void BM_Layers(benchmark::State& state, bool priority_sort) {
   state.counters["tets/s"] =
       benchmark::Counter(2.0 * double(block().tets.size()) * double(state.iterations()),
                          benchmark::Counter::kIsRate);
+  state.counters["cpu_ms"] = 1e3 * (process_cpu_seconds() - cpu0) / double(state.iterations());
 }
 
 void BM_Reference(benchmark::State& state) {
   const int size = int(state.range(0));
   const DrawList list = volume(PtVariant::exact, Compositing::additive);
   const Camera cam = camera(list, size, Projection::orthographic);
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     ImageF img = render_reference(list, cam);
     benchmark::DoNotOptimize(img.data.data());
   }
   state.counters["tets/s"] = benchmark::Counter(
       double(block().tets.size()) * double(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["cpu_ms"] = 1e3 * (process_cpu_seconds() - cpu0) / double(state.iterations());
+}
+
+// The "auto" tau rule's cost (a 96 x 96 reference estimate), paid only when a scene asks for it.
+void BM_AutoTau(benchmark::State& state) {
+  const int size = int(state.range(0));
+  const DrawList list = volume(PtVariant::exact, Compositing::additive);
+  const Camera cam = camera(list, size, Projection::orthographic);
+  double tau = 0;
+  for (auto _ : state) {
+    tau = auto_tau(block(), cam);
+    benchmark::DoNotOptimize(tau);
+  }
+  state.counters["tau"] = tau;
 }
 
 #define TVIV_VOLUME_BENCH(name, w, v, c, p)                                                  \
@@ -223,7 +241,8 @@ TVIV_VOLUME_BENCH(gs_cheap_additive_persp, geometry_shader, cheap, additive, per
 BENCHMARK(BM_VolumeWithSurfaces)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Layers, priority_sort, true)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Layers, additive_one_pass, false)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Reference)->Arg(512)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Reference)->Arg(512)->Arg(1024)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_AutoTau)->Arg(512)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

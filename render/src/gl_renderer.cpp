@@ -302,6 +302,27 @@ void main() {
     n_pos += mu[q] > 0.0 ? 1 : 0;
     n_neg += mu[q] < 0.0 ? 1 : 0;
   }
+#if VARIANT == 3
+  // The fragment shader intersects its own ray with the tetrahedron, so only the silhouette is
+  // drawn: 1 triangle (one vertex inside the others' triangle) or 2 (a quadrilateral), not 3-4.
+  limits = vec3(0.0, dt_min, dt_max);
+  if (n_pos == 1 || n_neg == 1) {
+    float sgn = n_pos == 1 ? 1.0 : -1.0;
+    int i = 0;
+    while (!(sgn * mu[i] > 0.0)) ++i;
+    rim((i + 1) & 3); rim((i + 2) & 3); rim((i + 3) & 3);
+    EndPrimitive();
+  } else if (n_pos == 2 && n_neg == 2) {
+    int a = -1, b = -1, c = -1, d = -1;
+    for (int q = 0; q < 4; ++q) {
+      if (mu[q] > 0.0) { if (a < 0) a = q; else b = q; }
+      else { if (c < 0) c = q; else d = q; }
+    }
+    rim(a); rim(c); rim(d); rim(b);  // the quadrilateral a c b d, split along c d
+    EndPrimitive();
+  }
+  return;
+#endif
   if (n_pos == 1 || n_neg == 1) {
     float sgn = n_pos == 1 ? 1.0 : -1.0;
     int i = 0;
