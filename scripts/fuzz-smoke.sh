@@ -107,7 +107,8 @@ for bin in "$build"/fuzz/fuzz_*; do
       >"$log" 2>&1; then
     stats=$(grep -E '^stat::number_of_executed_units' "$log" | awk '{print $2}' || true)
     [ -z "$stats" ] && stats=$(grep -oE '^#[0-9]+' "$log" | tail -1 | tr -d '#' || true)
-    crashes=$(grep -c 'Test unit written' "$log" || true)
+    # (slow-unit artifacts are not findings: an input over 10 s, which a loaded machine makes)
+    crashes=$(grep 'Test unit written' "$log" | grep -vc 'slow-unit-' || true)
     rate=$(grep -E '^stat::average_exec_per_sec' "$log" | awk '{print $2}' || true)
     rss=$(grep -E '^stat::peak_rss_mb' "$log" | awk '{print $2}' || true)
     echo "fuzz-smoke: $name ok (${stats:-?} executions, ${rate:-?}/s, $((SECONDS - t0)) s, peak RSS ${rss:-?} MB, corpus $(ls "$corpus" | wc -l) inputs, $crashes crash inputs recorded)"
