@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
     data_name = "blobs 24^3 steps 1-2, [20, 40] (synthetic)";
   }
   const SimplexMesh4 full_mesh = extract(series, 20, 40);
-  // Exact constructions cost about 0.7 ms per simplex: on the full viscous-fingers mesh that is
+  // Exact constructions cost 0.5-1 ms per simplex here: on the full viscous-fingers mesh that is
   // minutes, so every classifier runs on the same deterministic subsample (every k-th simplex),
   // and the fast ones are timed on the whole mesh as well.
   const std::size_t target = options.quick ? 4000 : 40000;
@@ -55,14 +55,6 @@ int main(int argc, char** argv) {
     mesh.simplices.push_back(full_mesh.simplices[i]);
     mesh.simplex_cell.push_back(full_mesh.simplex_cell[i]);
   }
-  report.text("Data: " + data_name + ", " + fmt_int(full_mesh.simplices.size()) +
-              " 4-simplices, projected along t. **Subsample: every k-th simplex with k = " +
-              std::to_string(k) + ", " + fmt_int(mesh.simplices.size()) +
-              " simplices** (simplices 0, k, 2k, ... in extraction order), because exact "
-              "constructions take about a millisecond per simplex. Disagreements are counted "
-              "against exact constructions (CGAL Epeck) on the subsample; time is the best of 3 "
-              "single-threaded runs, the fast classifiers timed round-robin so that the shared "
-              "machine's load hits them alike (1 run for exact constructions).");
   ProjectOptions base;
   base.spatial_node_count = std::uint64_t(node_count(series.grid()));
   base.parallel = false;
@@ -75,6 +67,7 @@ int main(int argc, char** argv) {
        [&] { shortcut = classify_simplices<FilteredExactKernel>(mesh, base); },
        [&] { naive = classify_simplices<NaiveDoubleKernel>(mesh, no_shortcut); }});
   const double t_filtered = t_fast[0], t_shortcut = t_fast[1], t_naive = t_fast[2];
+  std::string whole_mesh_text;
   {
     const double nf = double(std::max<std::size_t>(1, full_mesh.simplices.size()));
     std::vector<SimplexProjection> scratch;
@@ -83,11 +76,22 @@ int main(int argc, char** argv) {
          [&] { scratch = classify_simplices<FilteredExactKernel>(full_mesh, no_shortcut); },
          [&] { scratch = classify_simplices<FilteredExactKernel>(full_mesh, base); }});
     const double f_naive = f[0], f_filtered = f[1], f_shortcut = f[2];
-    report.text("On the whole mesh (" + fmt_int(full_mesh.simplices.size()) + " simplices, one "
+    whole_mesh_text = ("On the whole mesh (" + fmt_int(full_mesh.simplices.size()) + " simplices, one "
                 "thread): naive " + fmt(1e9 * f_naive / nf, 1) + " ns, filtered exact " +
                 fmt(1e9 * f_filtered / nf, 1) + " ns, filtered exact + shortcut " +
                 fmt(1e9 * f_shortcut / nf, 1) + " ns per 4-simplex.");
   }
+  report.text("Data: " + data_name + ", " + fmt_int(full_mesh.simplices.size()) +
+              " 4-simplices, projected along t. **Subsample: every k-th simplex with k = " +
+              std::to_string(k) + ", " + fmt_int(mesh.simplices.size()) +
+              " simplices** (simplices 0, k, 2k, ... in extraction order), because exact "
+              "constructions took " + fmt(1e6 * t_exact / double(std::max<std::size_t>(1, mesh.simplices.size())), 0) +
+              " us per simplex in this run (the whole mesh would take about " +
+              fmt(t_exact * double(k), 0) + " s). Disagreements are counted "
+              "against exact constructions (CGAL Epeck) on the subsample; time is the best of 3 "
+              "single-threaded runs, the fast classifiers timed round-robin so that the shared "
+              "machine's load hits them alike (1 run for exact constructions).");
+  report.text(whole_mesh_text);
   const double n = double(std::max<std::size_t>(1, mesh.simplices.size()));
   auto max_dt_error = [&](const std::vector<SimplexProjection>& p) {
     double e = 0;
