@@ -23,6 +23,7 @@
 #include "tviv/geometry/slice.hpp"
 #include "tviv/geometry/table_cache.hpp"
 #include "tviv/validate/consistency.hpp"
+#include "tviv/validate/consistency_stream.hpp"
 
 namespace tviv::cli {
 
@@ -43,6 +44,9 @@ struct Extraction {
   std::unique_ptr<IntervalTable> table;
   double table_seconds = 0;  // making the table (whole tables are generated up front)
   std::uint64_t cache_loaded = 0, cache_saved = 0;
+  // Streamed with validation: the report of the checks run pair by pair, and their time.
+  std::optional<ConsistencyReport> streamed_report;
+  double streamed_validate_seconds = 0;
 };
 
 // The interface cmd_validate.cpp uses (declared there; the structs stay opaque to it).
@@ -146,15 +150,48 @@ void keep_large_blocks_out_of_the_heap() {
 #endif
 }
 
-// The extraction written to `out` pair by pair: memory does not grow with the number of steps
-// (x.mesh stays empty).
-Extraction run_extraction_streaming(const ExtractArgs& a, const std::filesystem::path& out) {
+std::optional<std::pair<double, std::string>> expected_volume(const ExtractArgs& a,
+                                                              const TimeSeries& series);
+
+// The checks `tviv extract` runs (facets, orientations, the closed-form volume where the field
+// has one; `tviv validate` adds the slices and TetGen).
+ValidateOptions extract_validate_options(const ExtractArgs& a, const TimeSeries& series) {
+  ValidateOptions vo;
+  vo.tetgen = false;
+  if (const auto e = expected_volume(a, series)) {
+    vo.expected_volume = e->first;
+    vo.expected_volume_what = e->second;
+  }
+  return vo;
+}
+
+// The extraction written to `out` pair by pair, and validated pair by pair when `validate`
+// (StreamingConsistency: the same report as on the whole volume): memory does not grow with the
+// number of steps (x.mesh stays empty).
+Extraction run_extraction_streaming(const ExtractArgs& a, const std::filesystem::path& out,
+                                    bool validate) {
   keep_large_blocks_out_of_the_heap();
   Extraction x = prepare_extraction(a);
   SimplexMeshStreamWriter writer(out);  // checks the output folder before any work
+  std::unique_ptr<StreamingConsistency> checks;
+  if (validate)
+    checks = std::make_unique<StreamingConsistency>(x.context, extract_validate_options(a, x.series));
   extract_interval_volume_streaming(
       x.series, extract_tables(x), extract_options(a),
-      [&](const ExtractedPiece& piece) { writer.append(piece.mesh); }, &x.stats);
+      [&](const ExtractedPiece& piece) {
+        writer.append(piece.mesh);
+        if (checks) {
+          const auto t = Clock::now();
+          checks->add(piece);
+          x.streamed_validate_seconds += since(t);
+        }
+      },
+      &x.stats);
+  if (checks) {
+    const auto t = Clock::now();
+    x.streamed_report = checks->finish();
+    x.streamed_validate_seconds += since(t);
+  }
   writer.finish();
   save_table_cache(a, x);
   return x;
@@ -294,10 +331,10 @@ int run_extract(const ExtractArgs& a, Context& ctx, const std::string& out,
   const fs::path out_path(out);
   if (out_path.extension() != ".tv4")
     throw InputError(out, "-o", "the 4-simplices are written as .tv4 (see extract_io.hpp)");
-  // Without the checks, pieces or slices (which need the whole volume at once) the volume is
-  // streamed to the file one step pair at a time: flat memory over long series.
-  const bool streaming = !validate && !boundaries && slices.empty();
-  Extraction x = streaming ? run_extraction_streaming(a, out_path) : run_extraction(a);
+  // Without pieces or slices (which need the whole volume at once) the volume is streamed to
+  // the file, and checked, one step pair at a time: flat memory over long series.
+  const bool streaming = !boundaries && slices.empty();
+  Extraction x = streaming ? run_extraction_streaming(a, out_path, validate) : run_extraction(a);
   warn_if_empty_volume("extract", x.stats.simplices, a.alpha, a.beta);
   const double t1 = x.series.time(0), t2 = x.series.time(x.series.step_count() - 1);
   for (double c : slices)
@@ -376,15 +413,13 @@ int run_extract(const ExtractArgs& a, Context& ctx, const std::string& out,
   bool passed = true;
   if (validate) {
     const auto t_val = Clock::now();
-    ValidateOptions vo;
-    vo.tetgen = false;  // `tviv validate` runs TetGen too
-    if (const auto e = expected_volume(a, x.series)) {
-      vo.expected_volume = e->first;
-      vo.expected_volume_what = e->second;
-    }
-    const ConsistencyReport r = validate_interval_volume(x.mesh, x.context, vo);
+    const ConsistencyReport r =
+        x.streamed_report ? *x.streamed_report
+                          : validate_interval_volume(x.mesh, x.context,
+                                                     extract_validate_options(a, x.series));
     report["validation"] = report_json(r);
-    report["stats"]["seconds"]["validate"] = since(t_val);
+    report["stats"]["seconds"]["validate"] =
+        x.streamed_report ? x.streamed_validate_seconds : since(t_val);
     passed = r.passed();
     if (!ctx.common.quiet && !json) std::cerr << r.summary();
   }

@@ -2,8 +2,8 @@
 //
 // Each stage is run through the tviv program at 1, 2 and 8 worker threads (--threads, a
 // tbb::global_control in main.cpp) and the output files are compared byte for byte: the .tv4
-// of `tviv extract` (both the streamed path, --no-validate, and the in-memory path with its
-// boundary pieces and a slice), the .vtu tetrahedra of `tviv project`, and the PNG of
+// of `tviv extract` (both the streamed path and the in-memory path with its boundary pieces
+// and a slice), the .vtu tetrahedra of `tviv project`, and the PNG of
 // `tviv render` (projected tetrahedra and the CPU reference). The llvmpipe rasteriser's own
 // thread count (LP_NUM_THREADS) is varied along with --threads.
 //
@@ -19,6 +19,7 @@
 // order made it pass. (Merging in reverse chunk order would NOT fail it: that is a different
 // but still thread-independent output.)
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <string>
@@ -81,9 +82,9 @@ void expect_identical(const std::string& args, const std::vector<std::string>& f
 }
 
 TEST(Determinism, ExtractTv4IsIdenticalAtOneTwoEightThreads) {
-  // Streamed to the file pair by pair (no validation): ~470 chunks per step pair.
-  expect_identical("extract " + kData + " --chunk-cells 64 --no-validate -o {out}/x.tv4",
-                   {"x.tv4"}, 100000);
+  // Streamed to the file (and checked) pair by pair: ~470 chunks per step pair. (--no-validate
+  // writes the same bytes through the same writer.)
+  expect_identical("extract " + kData + " --chunk-cells 64 -o {out}/x.tv4", {"x.tv4"}, 100000);
 }
 
 TEST(Determinism, ExtractInMemoryWithPiecesIsIdenticalAtOneTwoEightThreads) {
@@ -102,6 +103,34 @@ TEST(Determinism, ExtractOnTetrahedraAndCurvilinearIsIdentical) {
   expect_identical("extract --data synthetic:tapered-cylinder --alpha 0.7 --beta 0.9 "
                    "--chunk-cells 64 --no-validate -o {out}/x.tv4",
                    {"x.tv4"}, 10000);
+}
+
+// The two paths of `tviv extract`: streamed pair by pair (checked pair by pair,
+// StreamingConsistency) unless --boundaries or --slice ask for the whole volume in memory. Same
+// .tv4 bytes and the same validation report, on each grid kind.
+TEST(Determinism, StreamedAndInMemoryExtractionAgree) {
+  for (const std::string data :
+       {"synthetic:blobs --synth-steps 4 --alpha 20 --beta 40",
+        "synthetic:linear --synth-steps 3 --alpha 0.2 --beta 0.6",  // with the closed-form volume
+        "synthetic:tet-box --alpha 20 --beta 40",
+        "synthetic:tapered-cylinder --alpha 0.7 --beta 0.9"}) {
+    SCOPED_TRACE(data);
+    test::TempDir dir;
+    const auto streamed = test::run_tviv("extract --data " + data + " --json --quiet -o '" +
+                                         (dir / "a.tv4").string() + "'");
+    const auto in_memory = test::run_tviv("extract --data " + data +
+                                          " --boundaries --json --quiet -o '" +
+                                          (dir / "b.tv4").string() + "'");
+    ASSERT_EQ(streamed.exit_code, 0) << streamed.err;
+    ASSERT_EQ(in_memory.exit_code, 0) << in_memory.err;
+    const auto a = nlohmann::json::parse(streamed.out), b = nlohmann::json::parse(in_memory.out);
+    EXPECT_TRUE(a["streamed"].get<bool>());
+    EXPECT_FALSE(b["streamed"].get<bool>());
+    EXPECT_EQ(a["validation"], b["validation"]);
+    EXPECT_TRUE(a["validation"]["passed"].get<bool>()) << a["validation"].dump(1);
+    EXPECT_GT(a["stats"]["simplices"].get<std::uint64_t>(), 1000u);
+    EXPECT_EQ(first_difference(test::read_text(dir / "a.tv4"), test::read_text(dir / "b.tv4")), -1);
+  }
 }
 
 TEST(Determinism, ProjectedTetrahedraAreIdenticalAtOneTwoEightThreads) {

@@ -1,5 +1,5 @@
-// Memory stays flat over long series (issue 8): `tviv extract --no-validate` streams the 4D
-// interval volume to its .tv4 one step pair at a time, so 30 steps cost no more peak memory
+// Memory stays flat over long series (issue 8): `tviv extract` streams the 4D interval volume
+// to its .tv4 (and checks it) one step pair at a time, so 30 steps cost no more peak memory
 // than 3 although the file is ~5 times larger. A resource assertion (peak resident set of the
 // child, from wait4's ru_maxrss), not a timing one.
 #include <gtest/gtest.h>
@@ -98,6 +98,29 @@ TEST(Memory, StreamedExtractionPeakIsFlatFromThreeToThirtySteps) {
   ASSERT_GT(three.peak_kib, base);
   EXPECT_LE(double(thirty.peak_kib - base), kFlatFactor * double(three.peak_kib - base))
       << "peak memory grows with the number of steps";
+}
+
+// The default `tviv extract` checks the volume too, pair by pair (StreamingConsistency): it
+// holds one pair's facets (five per simplex, sorted) and the facets of the time step two pairs
+// share, so its working set follows the largest pair, not the series. The factor is wider than
+// for the bare extraction because the largest pair itself differs between the two series (the
+// blobs merge in the middle of the motion, which the 30-step series samples and the 3-step one
+// does not). Measured on 48^3: +67 MB for 3 steps, +84 MB for 30 and +82 MB for 99 (x1.25); on
+// the 32^3 series used here (to keep the test short): +22 MB and +27 MB (x1.25). In memory, the
+// same checks on 48^3 cost +100 MB for 3 steps and +387 MB for 10 (bench/RESULTS.md).
+constexpr double kValidatedFlatFactor = 1.5;
+
+TEST(Memory, StreamedValidatedExtractionPeakIsFlatFromThreeToThirtySteps) {
+  test::TempDir dir;
+  const long base = program_peak_kib();
+  const MeasuredRun three = run_measured(extract_args(32, 3, dir / "three.tv4", ""));
+  const MeasuredRun thirty = run_measured(extract_args(32, 30, dir / "thirty.tv4", ""));
+  ASSERT_EQ(three.exit_code, 0) << "the checks failed";
+  ASSERT_EQ(thirty.exit_code, 0) << "the checks failed";
+  std::cout << "peak RSS validated: program " << base << " KiB; 3 steps " << three.peak_kib
+            << " KiB, 30 steps " << thirty.peak_kib << " KiB\n";
+  ASSERT_GT(three.peak_kib, base);
+  EXPECT_LE(double(thirty.peak_kib - base), kValidatedFlatFactor * double(three.peak_kib - base));
 }
 
 // The measurement can tell: the in-memory path (--boundaries needs the whole volume) grows with

@@ -1,0 +1,152 @@
+// StreamingConsistency: the checks run pair by pair give the report validate_interval_volume
+// gives on the whole volume, and a defect across two pairs (a crack in their common time step)
+// is found, not hidden by the cut between the pairs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tviv/geometry/extract.hpp"
+#include "tviv/validate/consistency.hpp"
+#include "tviv/validate/consistency_stream.hpp"
+
+namespace tviv {
+namespace {
+
+const IntervalTable& cube4() {
+  static const auto table = make_interval_table(make_cube(4));
+  return *table;
+}
+
+// Six steps of a wavy field on 10^3 nodes: every pair has crossings, inverted simplices are
+// possible, and the shared time steps carry thousands of facets.
+TimeSeries wavy_series() {
+  RegularGrid g;
+  g.dims = {10, 10, 10};
+  g.spacing = {0.1, 0.1, 0.1};
+  std::vector<double> times;
+  std::vector<std::vector<double>> fields;
+  for (int k = 0; k < 6; ++k) {
+    const double t = 0.2 * k;
+    times.push_back(t);
+    std::vector<double> v(static_cast<std::size_t>(node_count(g)));
+    for (std::int64_t i = 0; i < node_count(g); ++i) {
+      const Vec3 p = node_position(g, i);
+      v[static_cast<std::size_t>(i)] = std::sin(7 * p[0] + 4 * t) + std::cos(5 * p[1] - t) * p[2];
+    }
+    fields.push_back(std::move(v));
+  }
+  return make_in_memory_series(g, times, std::move(fields), "wavy");
+}
+
+ExtractOptions options() {
+  ExtractOptions o;
+  o.alpha = -0.3;
+  o.beta = 0.4;
+  return o;
+}
+
+ValidateOptions checks() {
+  ValidateOptions vo;
+  vo.tetgen = false;
+  vo.expected_volume = 1.0;  // wrong on purpose: the volume check's verdict and detail compared
+  vo.expected_volume_what = "a made-up figure";
+  return vo;
+}
+
+void expect_same(const ConsistencyReport& a, const ConsistencyReport& b) {
+  ASSERT_EQ(a.checks.size(), b.checks.size());
+  for (std::size_t i = 0; i < a.checks.size(); ++i) {
+    SCOPED_TRACE(a.checks[i].name);
+    EXPECT_EQ(a.checks[i].name, b.checks[i].name);
+    EXPECT_EQ(a.checks[i].passed, b.checks[i].passed);
+    EXPECT_EQ(a.checks[i].checked, b.checks[i].checked);
+    EXPECT_EQ(a.checks[i].failures, b.checks[i].failures);
+    EXPECT_EQ(a.checks[i].detail, b.checks[i].detail);
+    EXPECT_EQ(a.checks[i].worst, b.checks[i].worst);
+    EXPECT_EQ(a.checks[i].worst_simplex, b.checks[i].worst_simplex);
+    EXPECT_EQ(a.checks[i].worst_cell, b.checks[i].worst_cell);
+  }
+  EXPECT_EQ(a.facets.facets, b.facets.facets);
+  EXPECT_EQ(a.facets.interior, b.facets.interior);
+  EXPECT_EQ(a.facets.on_time_start, b.facets.on_time_start);
+  EXPECT_EQ(a.facets.on_time_end, b.facets.on_time_end);
+  EXPECT_EQ(a.facets.unmatched, b.facets.unmatched);
+  EXPECT_EQ(a.volumes.positive, b.volumes.positive);
+  EXPECT_EQ(a.volumes.inverted, b.volumes.inverted);
+  EXPECT_EQ(a.volumes.total, b.volumes.total);  // same summation order: same bits
+  EXPECT_EQ(a.simplices, b.simplices);
+  EXPECT_EQ(a.vertices, b.vertices);
+}
+
+// Runs the streamed checks, letting `edit` change each piece first (and the whole mesh the same
+// way), and compares with the whole-volume checks.
+template <class Edit>
+void compare(Edit edit, ConsistencyReport* streamed_out = nullptr) {
+  const TimeSeries s = wavy_series();
+  const VolumeContext ctx = volume_context(s, 0, s.step_count() - 1, options().alpha, options().beta);
+  StreamingConsistency streamed(ctx, checks());
+  SimplexMesh4 whole;
+  extract_interval_volume_streaming(s, ExtractTables{&cube4(), nullptr}, options(),
+                                    [&](const ExtractedPiece& p) {
+                                      ExtractedPiece q = p;
+                                      edit(q);
+                                      streamed.add(q);
+                                      append_piece(whole, q);
+                                    });
+  const ConsistencyReport a = validate_interval_volume(whole, ctx, checks());
+  const ConsistencyReport b = streamed.finish();
+  ASSERT_GT(whole.simplices.size(), 1000u);
+  expect_same(a, b);
+  if (streamed_out) *streamed_out = b;
+}
+
+TEST(ConsistencyStream, SameReportAsTheWholeVolume) {
+  ConsistencyReport r;
+  compare([](ExtractedPiece&) {}, &r);
+  EXPECT_TRUE(r.find("facets")->passed) << r.summary();
+  EXPECT_FALSE(r.find("volume")->passed);  // the made-up expected volume
+  EXPECT_GT(r.facets.interior, 0u);
+}
+
+TEST(ConsistencyStream, FindsACrackInTheTimeStepTwoPairsShare) {
+  // Drop the first simplex of pair 2 that has a facet in t_2 (the step it shares with pair 1):
+  // its facet there (and its other facets) are left unmatched, and pair 1's facet in t_2 is
+  // matched by nothing: the streamed counts must equal the whole-volume ones.
+  ConsistencyReport r;
+  compare(
+      [](ExtractedPiece& p) {
+        if (p.step != 2) return;
+        auto& m = p.mesh;
+        for (std::size_t s = 0; s < m.simplices.size(); ++s) {
+          int on_t2 = 0;
+          for (std::uint32_t v : m.simplices[s])
+            on_t2 += v >= p.first_point ? m.points[v - p.first_point][3] == 0.4 : 1;
+          if (on_t2 >= 4) {
+            m.simplices.erase(m.simplices.begin() + static_cast<std::ptrdiff_t>(s));
+            m.simplex_cell.erase(m.simplex_cell.begin() + static_cast<std::ptrdiff_t>(s));
+            return;
+          }
+        }
+        ADD_FAILURE() << "no simplex of pair 2 touches t_2 with a facet";
+      },
+      &r);
+  EXPECT_FALSE(r.find("facets")->passed) << r.summary();
+  EXPECT_GT(r.facets.unmatched, 0u);
+}
+
+TEST(ConsistencyStream, FindsASameOrientationPairAcrossTheCut) {
+  // Flip one whole pair's orientation: every facet it shares with its neighbours in t_1 and t_2
+  // is then used twice with the same orientation, and every simplex of it is inverted.
+  ConsistencyReport r;
+  compare(
+      [](ExtractedPiece& p) {
+        if (p.step == 1)
+          for (auto& s : p.mesh.simplices) std::swap(s[3], s[4]);
+      },
+      &r);
+  EXPECT_GT(r.facets.same_orientation, 0u);
+  EXPECT_GT(r.volumes.inverted, 0u);
+}
+
+}  // namespace
+}  // namespace tviv

@@ -1,0 +1,357 @@
+// The whole-volume checks, one step pair at a time (consistency_stream.hpp). The counting rules
+// are those of check_facets, check_simplex_orientations and check_total_volume; what is new is
+// only where each facet is counted.
+#include "tviv/validate/consistency_stream.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "tviv/core/error.hpp"
+#include "tviv/geometry/boundary.hpp"
+
+namespace tviv {
+
+namespace {
+
+// A facet occurrence held across pairs: global point indices (its vertices' keys and values are
+// looked up in the pair that counts it, where all its vertices are present).
+struct Occurrence {
+  std::array<std::uint64_t, 4> v;  // global point indices, ascending
+  std::uint64_t simplex;           // global simplex index
+  std::int64_t cell;
+  std::int8_t sign;
+  friend bool operator<(const Occurrence& a, const Occurrence& b) {
+    return a.v != b.v ? a.v < b.v : a.simplex < b.simplex;
+  }
+};
+
+std::string facet_text(const std::array<std::uint64_t, 4>& v, const std::array<VertexKey, 4>& keys,
+                       std::uint64_t simplex) {
+  std::ostringstream os;
+  os << "facet (";
+  for (int i = 0; i < 4; ++i) {
+    const VertexKey& k = keys[i];
+    os << (i ? ", " : "") << v[i] << ":";
+    if (k.is_node()) os << "node " << k.a;
+    else os << "edge " << k.a << "-" << k.b << (k.level ? " beta" : " alpha");
+  }
+  os << ") of simplex " << simplex;
+  return os.str();
+}
+
+}  // namespace
+
+struct StreamingConsistency::Impl {
+  VolumeContext ctx;
+  ValidateOptions options;
+  BoundaryClassifier classifier;
+  SpaceTimeNode nodes = 0;
+
+  // The previous pair's points on its later step (the only ones the next pair refers to).
+  std::vector<std::uint64_t> carry_ids;
+  SimplexMesh4 carry;
+  // The previous pair's facets in its later step, when that step is inside the volume.
+  std::vector<Occurrence> pending;
+  std::uint64_t simplices = 0, points = 0;
+
+  // facets
+  ConsistencyCheck facets;
+  FacetCounts facet_counts;
+  int worst_rank = 0;
+  // orientations
+  VolumeCounts volume_counts;
+  std::uint64_t orientation_failures = 0;
+  std::string orientation_worst;
+  std::int64_t orientation_worst_simplex = -1, orientation_worst_cell = -1;
+  double orientation_worst_value = 0.0;
+  double total = 0.0;  // summed in global simplex order, as total_volume4 does
+
+  Impl(const VolumeContext& c, const ValidateOptions& o)
+      : ctx(c),
+        options(o),
+        classifier(c.grid, c.first_step, c.last_step, c.alpha, c.beta),
+        nodes(static_cast<SpaceTimeNode>(node_count(*c.grid))) {
+    facets.name = "facets";
+  }
+
+  bool on_step(const VertexKey& k, std::size_t s) const {
+    const SpaceTimeNode lo = static_cast<SpaceTimeNode>(s) * nodes, hi = lo + nodes;
+    return k.a >= lo && k.a < hi && k.b >= lo && k.b < hi;
+  }
+
+  // The first occurrence of an offending facet: its global vertices, their keys, its simplex.
+  struct First {
+    std::array<std::uint64_t, 4> v;
+    std::uint64_t simplex;
+    std::int64_t cell;
+  };
+
+  void offend(int rank, const First& f, const std::array<VertexKey, 4>& keys,
+              const std::string& what) {
+    ++facets.failures;
+    if (rank > worst_rank ||
+        (rank == worst_rank && static_cast<std::int64_t>(f.simplex) < facets.worst_simplex)) {
+      worst_rank = rank;
+      facets.worst = what + ": " + facet_text(f.v, keys, f.simplex);
+      facets.worst_simplex = static_cast<std::int64_t>(f.simplex);
+      facets.worst_cell = f.cell;
+    }
+  }
+
+  // One facet used `uses` times (signs of its first two occurrences, keys and values of its
+  // vertices), as check_facets counts it; `first()` describes the first occurrence.
+  template <class FirstFn>
+  void count_group(std::size_t uses, std::int8_t sign0, std::int8_t sign1,
+                   const std::array<VertexKey, 4>& keys, const std::array<double, 4>& values,
+                   const FirstFn& first) {
+    FacetCounts& n = facet_counts;
+    ++n.facets;
+    if (uses > 2) {
+      ++n.overshared;
+      offend(3, first(), keys, "used by " + std::to_string(uses) + " simplices");
+    } else if (uses == 2) {
+      ++n.interior;
+      if (sign0 == sign1) {
+        ++n.same_orientation;
+        offend(1, first(), keys, "shared with the same orientation");
+      }
+    } else {
+      const std::uint32_t kinds = classifier.facet_kinds(keys, values);
+      n.on_alpha += (kinds & kOnAlpha) != 0;
+      n.on_beta += (kinds & kOnBeta) != 0;
+      n.on_grid += (kinds & kOnGrid) != 0;
+      n.on_time_start += (kinds & kOnTimeStart) != 0;
+      n.on_time_end += (kinds & kOnTimeEnd) != 0;
+      if (!kinds) {
+        ++n.unmatched;
+        offend(2, first(), keys, "used once but on no boundary (a crack)");
+      }
+    }
+  }
+
+  // Held occurrences, counted in the pair `local` (which has all their vertices).
+  template <class ToLocal>
+  void count_held(std::vector<Occurrence>& occ, const SimplexMesh4& local, const ToLocal& to_local) {
+    std::sort(occ.begin(), occ.end());
+    std::array<VertexKey, 4> keys;
+    std::array<double, 4> values;
+    for (std::size_t i = 0; i < occ.size();) {
+      std::size_t j = i + 1;
+      while (j < occ.size() && occ[j].v == occ[i].v) ++j;
+      for (int v = 0; v < 4; ++v) {
+        const std::uint32_t l = to_local(static_cast<std::uint32_t>(occ[i].v[v]));
+        keys[v] = local.keys[l];
+        values[v] = local.values[l];
+      }
+      count_group(j - i, occ[i].sign, j - i > 1 ? occ[i + 1].sign : 0, keys, values,
+                  [&] { return First{occ[i].v, occ[i].simplex, occ[i].cell}; });
+      i = j;
+    }
+  }
+
+  void add(const ExtractedPiece& piece) {
+    const SimplexMesh4& m = piece.mesh;
+    const std::size_t k = piece.step;
+    if (piece.first_point != points)
+      throw std::logic_error("StreamingConsistency: pieces out of order");
+    // The pair as one mesh: the carried points first, then the pair's own. Both runs are in
+    // ascending global order, so local order = global order: facets sort and orient as in the
+    // whole volume.
+    SimplexMesh4 local;
+    local.points = carry.points;
+    local.keys = carry.keys;
+    local.values = carry.values;
+    local.points.insert(local.points.end(), m.points.begin(), m.points.end());
+    local.keys.insert(local.keys.end(), m.keys.begin(), m.keys.end());
+    local.values.insert(local.values.end(), m.values.begin(), m.values.end());
+    local.simplex_cell = m.simplex_cell;
+    std::vector<std::uint64_t> global(local.points.size());
+    std::copy(carry_ids.begin(), carry_ids.end(), global.begin());
+    for (std::size_t i = 0; i < m.points.size(); ++i) global[carry_ids.size() + i] = piece.first_point + i;
+    auto to_local = [&](std::uint32_t g) -> std::uint32_t {
+      if (g >= piece.first_point)
+        return static_cast<std::uint32_t>(carry_ids.size() + (g - piece.first_point));
+      const auto it = std::lower_bound(carry_ids.begin(), carry_ids.end(), std::uint64_t{g});
+      if (it == carry_ids.end() || *it != g)
+        throw std::logic_error("StreamingConsistency: a simplex refers to a point of an older pair");
+      return static_cast<std::uint32_t>(it - carry_ids.begin());
+    };
+    local.simplices.reserve(m.simplices.size());
+    for (const auto& s : m.simplices)
+      local.simplices.push_back({to_local(s[0]), to_local(s[1]), to_local(s[2]), to_local(s[3]),
+                                 to_local(s[4])});
+
+    if (options.facets) {
+      // Facets in a time step this pair shares with a neighbour are held (as occurrences with
+      // global indices); all others are counted straight from the sorted local records.
+      const bool start_inside = k > ctx.first_step, end_inside = k + 1 < ctx.last_step;
+      std::vector<Occurrence> at_start, at_end;
+      const std::vector<FacetRecord> records = sorted_facets(local);
+      auto global_of = [&](const FacetRecord& f) {
+        return std::array<std::uint64_t, 4>{global[f.v[0]], global[f.v[1]], global[f.v[2]],
+                                            global[f.v[3]]};
+      };
+      auto cell_of = [&](const FacetRecord& f) {
+        return f.simplex < local.simplex_cell.size()
+                   ? static_cast<std::int64_t>(local.simplex_cell[f.simplex])
+                   : std::int64_t{-1};
+      };
+      auto occurrence = [&](const FacetRecord& f) {
+        return Occurrence{global_of(f), simplices + f.simplex, cell_of(f), f.sign};
+      };
+      std::array<VertexKey, 4> keys;
+      std::array<double, 4> values;
+      for (std::size_t i = 0; i < records.size();) {
+        std::size_t j = i + 1;
+        while (j < records.size() && records[j].v == records[i].v) ++j;
+        for (int v = 0; v < 4; ++v) {
+          keys[v] = local.keys[records[i].v[v]];
+          values[v] = local.values[records[i].v[v]];
+        }
+        auto on = [&](std::size_t step) {
+          return std::all_of(keys.begin(), keys.end(), [&](const VertexKey& key) { return on_step(key, step); });
+        };
+        if (start_inside && on(k)) {
+          for (std::size_t r = i; r < j; ++r) at_start.push_back(occurrence(records[r]));
+        } else if (end_inside && on(k + 1)) {
+          for (std::size_t r = i; r < j; ++r) at_end.push_back(occurrence(records[r]));
+        } else {
+          count_group(j - i, records[i].sign, j - i > 1 ? records[i + 1].sign : 0, keys, values, [&] {
+            return First{global_of(records[i]), simplices + records[i].simplex, cell_of(records[i])};
+          });
+        }
+        i = j;
+      }
+      at_start.insert(at_start.end(), pending.begin(), pending.end());
+      count_held(at_start, local, to_local);
+      pending = std::move(at_end);
+    }
+
+    if (options.orientations) {
+      VolumeCounts n;
+      const ConsistencyCheck c = check_simplex_orientations(local, ctx, &n);
+      volume_counts.positive += n.positive;
+      volume_counts.inverted += n.inverted;
+      volume_counts.zero += n.zero;
+      volume_counts.zero_forced += n.zero_forced;
+      // The whole-volume worst: the first unforced zero-volume simplex if any, else the most
+      // inverted one (the first of equals).
+      if (c.worst_simplex >= 0) {
+        const std::int64_t s = static_cast<std::int64_t>(simplices) + c.worst_simplex;
+        if (c.failures > 0 && orientation_failures == 0) {
+          orientation_worst = "zero-volume simplex " + std::to_string(s) + " not forced by the data";
+          orientation_worst_simplex = s;
+          orientation_worst_cell = c.worst_cell;
+          orientation_worst_value = 0;
+        } else if (c.failures == 0 && orientation_failures == 0 &&
+                   (orientation_worst_simplex < 0 || c.worst_value < orientation_worst_value)) {
+          orientation_worst = "most inverted simplex " + std::to_string(s) + " (signed 4-volume " +
+                              std::to_string(c.worst_value) + ")";
+          orientation_worst_simplex = s;
+          orientation_worst_cell = c.worst_cell;
+          orientation_worst_value = c.worst_value;
+        }
+      }
+      orientation_failures += c.failures;
+    }
+    for (const auto& s : local.simplices)
+      total += simplex_volume4(local.points[s[0]], local.points[s[1]], local.points[s[2]],
+                               local.points[s[3]], local.points[s[4]]);
+
+    // Carry this pair's points on its later step.
+    carry = SimplexMesh4{};
+    carry_ids.clear();
+    const SpaceTimeNode later = static_cast<SpaceTimeNode>(k + 1) * nodes;
+    for (std::size_t i = 0; i < m.points.size(); ++i)
+      if (m.keys[i].a >= later) {
+        carry_ids.push_back(piece.first_point + i);
+        carry.points.push_back(m.points[i]);
+        carry.keys.push_back(m.keys[i]);
+        carry.values.push_back(m.values[i]);
+      }
+    simplices += m.simplices.size();
+    points += m.points.size();
+  }
+
+  ConsistencyReport finish() {
+    ConsistencyReport r;
+    r.simplices = simplices;
+    r.vertices = points;
+    if (options.facets) {
+      // Facets are held only for a step inside the volume, which the next pair counts.
+      if (!pending.empty())
+        throw std::logic_error("StreamingConsistency: the pieces stop before the volume's last step");
+      const FacetCounts& n = facet_counts;
+      facets.checked = n.facets;
+      facets.passed = facets.failures == 0;
+      std::ostringstream d;
+      d << n.facets << " facets: " << n.interior << " interior, boundary alpha " << n.on_alpha
+        << ", beta " << n.on_beta << ", grid " << n.on_grid << ", t1 " << n.on_time_start
+        << ", t2 " << n.on_time_end << "; cracks " << n.unmatched << ", overshared "
+        << n.overshared << ", same-orientation pairs " << n.same_orientation;
+      facets.detail = d.str();
+      r.checks.push_back(facets);
+      r.facets = n;
+    }
+    volume_counts.total = total;
+    if (options.orientations) {
+      ConsistencyCheck c;
+      c.name = "orientations";
+      c.checked = simplices;
+      c.failures = orientation_failures;
+      c.passed = c.failures == 0;
+      c.worst = orientation_worst;
+      c.worst_simplex = orientation_worst_simplex;
+      c.worst_cell = orientation_worst_cell;
+      c.worst_value = orientation_worst_value;
+      const VolumeCounts& n = volume_counts;
+      std::ostringstream d;
+      d << simplices << " simplices: " << n.positive << " positive, " << n.inverted << " inverted, "
+        << n.zero << " zero-volume (" << n.zero_forced << " forced by the data)";
+      c.detail = d.str();
+      r.checks.push_back(c);
+      r.volumes = n;
+    }
+    if (options.expected_volume) {
+      // check_total_volume's rule on the total summed above.
+      const auto box = grid_bounds(*ctx.grid);
+      double domain = ctx.times.at(ctx.last_step) - ctx.times.at(ctx.first_step);
+      for (int a = 0; a < 3; ++a) domain *= box[1][a] - box[0][a];
+      const double expected = *options.expected_volume;
+      ConsistencyCheck c;
+      c.name = "volume";
+      c.checked = simplices;
+      const double error = std::abs(total - expected);
+      const double tolerance = 1e-9 * std::max(std::abs(expected), domain);  // as check_total_volume
+      c.passed = error <= tolerance;
+      c.failures = c.passed ? 0 : 1;
+      c.worst_value = error;
+      std::ostringstream d;
+      d.precision(17);
+      d << "total 4-volume " << total << " vs " << options.expected_volume_what << " " << expected
+        << " (error " << error << ", tolerance " << tolerance << ")";
+      c.detail = d.str();
+      if (!c.passed) c.worst = "total 4-volume differs from " + options.expected_volume_what;
+      r.checks.push_back(c);
+    }
+    return r;
+  }
+};
+
+StreamingConsistency::StreamingConsistency(const VolumeContext& context,
+                                           const ValidateOptions& options) {
+  if (options.tetgen || options.table3)
+    throw InputError("", "validate",
+                     "the slice and TetGen checks need the whole volume; not available streamed");
+  impl_ = std::make_unique<Impl>(context, options);
+}
+
+StreamingConsistency::~StreamingConsistency() = default;
+
+void StreamingConsistency::add(const ExtractedPiece& piece) { impl_->add(piece); }
+
+ConsistencyReport StreamingConsistency::finish() { return impl_->finish(); }
+
+}  // namespace tviv
