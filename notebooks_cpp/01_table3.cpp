@@ -85,6 +85,8 @@ int main(int argc, char** argv) {
                         "/plot3d-combustor/combq.bin' --array density --scale-steps 2 --scale 0.05 "
                         "--interval 0.4 0.5",
                     scaled_in_time(open_series({spec}, so), 2, 0.05), 0.4, 0.5});
+  } else if (!options.quick) {
+    report.skipped("the combustor (real data absent)");
   }
   if (options.quick) report.text("*--quick: the large data sets are left out.*");
 

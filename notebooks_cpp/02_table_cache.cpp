@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
                      open_series({report.data("viscous-fingers/data.csv").string()}).slice(0, 1), 20,
                      40});
   else
-    report.skipped("viscous fingers (real data absent, or --quick)");
+    report.skipped(options.quick ? "viscous fingers (--quick)" : "viscous fingers (real data absent)");
   if (report.has_data("plot3d-combustor/combq.bin") && !options.quick) {
     const std::string spec = report.data("plot3d-combustor/combxyz.bin").string() + "+" +
                              report.data("plot3d-combustor/combq.bin").string();
@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
     // Inside the density range (0.198 to 0.710), as in notebook 1.
     cases.push_back({"combustor density x (1 + 0.05 t), 2 steps",
                      scaled_in_time(open_series({spec}, so), 2, 0.05), 0.4, 0.5});
+  } else {
+    report.skipped(options.quick ? "the combustor (--quick)" : "the combustor (real data absent)");
   }
 
   report.heading("Distinct cases, and the cost of a miss");
@@ -177,13 +179,13 @@ int main(int argc, char** argv) {
       fs::remove(file);
       warm_rows.push_back({c.name, std::to_string(threads), fmt(cold.total_seconds, 3),
                            fmt_int(cold.misses), fmt(warm_s, 3), fmt_int(warm_misses),
-                           fmt(file_kb, 0), fmt(load_s, 3), fmt(again.total_seconds, 3),
+                           fmt(file_kb, 0), fmt(1000 * load_s, 1), fmt(again.total_seconds, 3),
                            fmt_int(again.misses),
                            fmt(cold.total_seconds / std::max(1e-9, warm_s), 1)});
     }
   }
   report.table({"data set", "threads", "cold s", "cold misses", "warm s", "warm misses",
-                "cache file KB", "load s", "reloaded s", "reloaded misses", "cold / warm"},
+                "cache file KB", "load ms", "reloaded s", "reloaded misses", "cold / warm"},
                warm_rows);
   report.write();
   return 0;

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
     series = open_series({report.data("viscous-fingers/data.csv").string()}).slice(0, 1);
     data_name = "viscous fingers steps 1-2, [20, 40]";
   } else {
+    if (!options.quick) report.skipped("viscous fingers (real data absent): the synthetic blobs instead");
     SyntheticOptions so;
     so.dims = {24, 24, 24};
     series = make_synthetic_series("blobs", so).slice(0, 1);

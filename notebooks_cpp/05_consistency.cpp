@@ -72,6 +72,8 @@ int main(int argc, char** argv) {
     const double a = *lo + 0.4 * (*hi - *lo), b = *lo + 0.6 * (*hi - *lo);
     sets.push_back({"combustor density (curvilinear), x (1 + 0.05 t)",
                     scaled_in_time(steady, 2, 0.05), a, b});
+  } else {
+    report.skipped("the combustor (real data absent)");
   }
 
   for (const char* f : {"tetra/tetraMesh.vtk", "tetra/tetra.vtu"}) {

@@ -121,7 +121,7 @@ class Report {
     } else {
       std::string missing;
       for (const char* f : {"viscous-fingers/data.csv", "plot3d-combustor/combxyz.bin",
-                            "plot3d-combustor/combq.bin"})
+                            "plot3d-combustor/combq.bin", "tetra/tetraMesh.vtk", "tetra/tetra.vtu"})
         if (!fs::exists(options.data_dir / f)) missing += std::string(missing.empty() ? "" : ", ") + "`" + f + "`";
       if (!missing.empty())
         md_ << "> **The real data folder `" << options.data_dir.string() << "` lacks " << missing
