@@ -124,7 +124,18 @@ void register_render(CLI::App& app, Context& ctx) {
     opt.compare = a->compare;
     if (opt.reference_only && (opt.compare || scene.reference))
       throw InputError("", "--reference", "cannot be combined with --compare / the reference effect");
-    const SceneRunResult res = run_scene(scene, opt);
+    const SceneRunResult res = [&] {
+      try {
+        return run_scene(scene, opt);
+      } catch (const InputError& e) {
+        // The scene's steps go through the --steps parser; when they came from the scene file,
+        // name the file and its key instead of an option the user did not type.
+        if (!a->scene_file.empty() && a->steps.empty() && e.file().empty() &&
+            e.where().rfind("--steps", 0) == 0)
+          throw InputError(a->scene_file, "steps", e.detail());
+        throw;
+      }
+    }();
     render::write_png(out, res.display, scene.bits);
     std::vector<std::string> written{out.string()};
     if (res.reference_display.width > 0) {

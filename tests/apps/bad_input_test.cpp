@@ -353,7 +353,7 @@ const std::vector<Row>& rows() {
       {"render", "NaN (interval)",
        "render --effects volume --data synthetic:ramp --interval nan 5 -o {out}/x.png", "interval"},
       {"render", "time outside the series (scene steps)", "render {in}/scene-steps-outside.json -o {out}/x.png",
-       "steps"},
+       "scene-steps-outside.json: steps"},
       {"render", "time outside the series (--steps)",
        "render --effects volume --data synthetic:ramp --interval 1 5 --steps 1:9 -o {out}/x.png", "steps"},
       {"render", "output folder read-only",
