@@ -136,17 +136,26 @@ void register_render(CLI::App& app, Context& ctx) {
         throw;
       }
     }();
-    render::write_png(out, res.display, scene.bits);
-    std::vector<std::string> written{out.string()};
-    if (res.reference_display.width > 0) {
-      render::write_png(sibling(out, "_reference"), res.reference_display, scene.bits);
-      render::write_png(sibling(out, "_diff"), res.difference, 8);
-      written.push_back(sibling(out, "_reference").string());
-      written.push_back(sibling(out, "_diff").string());
-    }
-    if (!a->save_scene.empty()) {
-      const auto sj = render::scene_to_json(scene).dump(2) + "\n";
-      write_file_atomically(a->save_scene, [&](std::ostream& os) { os << sj; });
+    // The outputs are one result: if a later one cannot be written (its path is a folder, the
+    // disk is full) the earlier ones are removed again, so a failed run leaves no part of it.
+    std::vector<std::string> written;
+    try {
+      render::write_png(out, res.display, scene.bits);
+      written.push_back(out.string());
+      if (res.reference_display.width > 0) {
+        render::write_png(sibling(out, "_reference"), res.reference_display, scene.bits);
+        written.push_back(sibling(out, "_reference").string());
+        render::write_png(sibling(out, "_diff"), res.difference, 8);
+        written.push_back(sibling(out, "_diff").string());
+      }
+      if (!a->save_scene.empty()) {
+        const auto sj = render::scene_to_json(scene).dump(2) + "\n";
+        write_file_atomically(a->save_scene, [&](std::ostream& os) { os << sj; });
+      }
+    } catch (...) {
+      std::error_code ignored;
+      for (const auto& w : written) std::filesystem::remove(w, ignored);
+      throw;
     }
     nlohmann::json report = scene_report(scene, res);
     report["written"] = written;

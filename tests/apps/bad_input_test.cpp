@@ -126,6 +126,8 @@ class Inputs {
       }
     }
     test::write_text(d / "wrong-magic.xit", "this is not a table\n");
+    // A folder where `render --compare` would write its second image (IN/cmp_reference.png).
+    fs::create_directory(d / "cmp_reference.png");
     fs::create_directory(d / "read-only");
     fs::permissions(d / "read-only", fs::perms::owner_read | fs::perms::owner_exec);
   }
@@ -356,6 +358,11 @@ const std::vector<Row>& rows() {
        "scene-steps-outside.json: steps"},
       {"render", "time outside the series (--steps)",
        "render --effects volume --data synthetic:ramp --interval 1 5 --steps 1:9 -o {out}/x.png", "steps"},
+      // The first image is written before the second fails; it must be removed again (the
+      // inputs folder, where this writes, must be unchanged).
+      {"render", "output is a folder (second image of --compare)",
+       "render --compare --effects volume --data synthetic:ramp --interval 1 5 --size 32 24 -o {in}/cmp.png",
+       "cmp_reference.png"},
       {"render", "output folder read-only",
        "render --effects volume --data synthetic:ramp --interval 1 5 -o {in}/read-only/x.png", "x.png", 0, true},
       // table
