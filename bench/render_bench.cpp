@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <ctime>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -55,9 +56,16 @@ const ThickTetMesh& block() {
   return mesh;
 }
 
+// Stand-in boundary surfaces: the boundary of a 32^3 grid (12,288 triangles) fitted into the
+// volume's bounding box, so that the view (and the fragment count of the volume) is unchanged.
 const TriMesh3& block_surface() {
   static const TriMesh3 surface = [] {
     TriMesh3 s = synthetic::boundary_triangles(synthetic::grid_tets(32, 32, 32));
+    std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (const auto& p : block().points)
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    for (auto& p : s.points)
+      for (int k = 0; k < 3; ++k) p[k] = lo[k] + (hi[k] - lo[k]) * p[k] / 32.0;
     return s;
   }();
   return surface;
@@ -71,10 +79,13 @@ double process_cpu_seconds() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
+// Deliberately never destroyed: Mesa registers its exit handlers when the first context is
+// made, after this map exists, so they run before the map's destructor would, and destroying
+// contexts after them crashed (SIGSEGV in OSMesaMakeCurrent at exit).
 GlRenderer& renderer(int size) {
-  static std::map<int, std::unique_ptr<GlRenderer>> renderers;
-  auto& r = renderers[size];
-  if (!r) r = std::make_unique<GlRenderer>(size, size);
+  static auto* renderers = new std::map<int, GlRenderer*>;
+  auto& r = (*renderers)[size];
+  if (!r) r = new GlRenderer(size, size);
   return *r;
 }
 

@@ -714,6 +714,9 @@ GlRenderer::~GlRenderer() {
     glDeleteBuffers(1, &impl_->surface_vbo);
     GLuint vaos[] = {impl_->vao, impl_->gs_vao, impl_->surface_vao};
     glDeleteVertexArrays(3, vaos);
+    // Unbind before destroying: a destroyed context left current made the next renderer's
+    // OSMesaMakeCurrent crash (two renderers destroyed at exit).
+    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
     OSMesaDestroyContext(impl_->context);
   }
 }

@@ -17,8 +17,10 @@ using test::camera_for;
 using test::volume_list;
 
 GlRenderer& renderer(int size) {
-  static std::unique_ptr<GlRenderer> r;  // one OSMesa context per test binary (0.2 s warm-up)
-  if (!r) r = std::make_unique<GlRenderer>(size, size);
+  // One OSMesa context per test binary (0.2 s warm-up), deliberately never destroyed: Mesa's exit
+  // handlers are registered after this static and run before its destructor would, and
+  // destroying a context after them can crash at exit.
+  static GlRenderer* r = new GlRenderer(size, size);
   r->resize(size, size);
   return *r;
 }
