@@ -197,6 +197,29 @@ Extraction run_extraction_streaming(const ExtractArgs& a, const std::filesystem:
   return x;
 }
 
+// `tviv validate`: the extraction streamed through every check (extract's, plus the slices at
+// the first and last step against the 3D interval table and TetGen on the surface boundaries
+// there), without keeping the volume.
+std::shared_ptr<Extraction> run_validation_streaming(const ExtractArgs& a, ConsistencyReport& report) {
+  keep_large_blocks_out_of_the_heap();
+  Extraction x = prepare_extraction(a);
+  const bool hex = cell_kind(x.series.grid()) == CellKind::Hexahedron;
+  const auto table3 = make_interval_table(hex ? make_cube(3) : make_simplex(3));
+  ValidateOptions vo = extract_validate_options(a, x.series);
+  vo.tetgen = true;
+  vo.table3 = table3.get();
+  vo.series = &x.series;
+  {
+    StreamingConsistency checks(x.context, vo);
+    extract_interval_volume_streaming(
+        x.series, extract_tables(x), extract_options(a),
+        [&](const ExtractedPiece& piece) { checks.add(piece); }, &x.stats);
+    report = checks.finish();
+  }
+  save_table_cache(a, x);
+  return std::make_shared<Extraction>(std::move(x));
+}
+
 // The closed-form total 4-volume where the field has one (synthetic linear fields and the
 // constant plate on box domains), with what it is.
 std::optional<std::pair<double, std::string>> expected_volume(const ExtractArgs& a,

@@ -1,6 +1,7 @@
 // tviv validate: extraction plus every consistency check (facets, exact orientations, the
 // closed-form volume where the field has one, slices at t1 and t2 against the 3D interval table,
-// TetGen on the surface boundaries); exit 1 if any fails.
+// TetGen on the surface boundaries), run pair by pair as the volume is extracted; exit 1 if any
+// fails.
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -19,10 +20,8 @@ namespace tviv::cli {
 struct ExtractArgs;
 struct Extraction;
 std::shared_ptr<ExtractArgs> add_extract_options(CLI::App* sub);
-std::shared_ptr<Extraction> run_extraction_shared(const ExtractArgs& a);
+std::shared_ptr<Extraction> run_validation_streaming(const ExtractArgs& a, ConsistencyReport& report);
 const TimeSeries& extraction_series(const Extraction& x);
-const SimplexMesh4& extraction_mesh(const Extraction& x);
-const VolumeContext& extraction_context(const Extraction& x);
 double extraction_alpha(const ExtractArgs& a);
 double extraction_beta(const ExtractArgs& a);
 std::optional<std::pair<double, std::string>> extraction_expected_volume(const ExtractArgs& a,
@@ -35,21 +34,13 @@ namespace {
 
 int run_validate(const ExtractArgs& a, Context& ctx, bool json, bool stats) {
   const auto t0 = std::chrono::steady_clock::now();
-  const auto xp = run_extraction_shared(a);
+  // Streamed: every check runs pair by pair (StreamingConsistency), so a long series costs the
+  // memory of a few step pairs; the report is the one the whole volume would give.
+  ConsistencyReport r;
+  const auto xp = run_validation_streaming(a, r);
   const Extraction& x = *xp;
   const TimeSeries& series = extraction_series(x);
-  const SimplexMesh4& mesh = extraction_mesh(x);
-  warn_if_empty_volume("validate", mesh.simplices.size(), extraction_alpha(a), extraction_beta(a));
-  ValidateOptions vo;
-  const bool hex = cell_kind(series.grid()) == CellKind::Hexahedron;
-  const auto table3 = make_interval_table(hex ? make_cube(3) : make_simplex(3));
-  vo.table3 = table3.get();
-  vo.series = &series;
-  if (const auto e = extraction_expected_volume(a, x)) {
-    vo.expected_volume = e->first;
-    vo.expected_volume_what = e->second;
-  }
-  const ConsistencyReport r = validate_interval_volume(mesh, extraction_context(x), vo);
+  warn_if_empty_volume("validate", r.simplices, extraction_alpha(a), extraction_beta(a));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (json) {
     nlohmann::json report = {{"command", "validate"},
@@ -62,7 +53,7 @@ int run_validate(const ExtractArgs& a, Context& ctx, bool json, bool stats) {
   } else {
     std::cout << r.summary();
     if (stats) print_stats(std::cout, x);
-    std::cout << (r.passed() ? "PASS" : "FAIL") << ": " << mesh.simplices.size()
+    std::cout << (r.passed() ? "PASS" : "FAIL") << ": " << r.simplices
               << " 4-simplices over " << series.step_count() << " steps\n";
   }
   (void)ctx;

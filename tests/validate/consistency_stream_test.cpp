@@ -81,10 +81,17 @@ void expect_same(const ConsistencyReport& a, const ConsistencyReport& b) {
 // Runs the streamed checks, letting `edit` change each piece first (and the whole mesh the same
 // way), and compares with the whole-volume checks.
 template <class Edit>
-void compare(Edit edit, ConsistencyReport* streamed_out = nullptr) {
+void compare(Edit edit, ConsistencyReport* streamed_out = nullptr, bool all_checks = false) {
   const TimeSeries s = wavy_series();
   const VolumeContext ctx = volume_context(s, 0, s.step_count() - 1, options().alpha, options().beta);
-  StreamingConsistency streamed(ctx, checks());
+  static const auto cube3 = make_interval_table(make_cube(3));
+  ValidateOptions vo = checks();
+  if (all_checks) {  // what `tviv validate` runs: slices at both ends and TetGen
+    vo.tetgen = true;
+    vo.table3 = cube3.get();
+    vo.series = &s;
+  }
+  StreamingConsistency streamed(ctx, vo);
   SimplexMesh4 whole;
   extract_interval_volume_streaming(s, ExtractTables{&cube4(), nullptr}, options(),
                                     [&](const ExtractedPiece& p) {
@@ -93,7 +100,7 @@ void compare(Edit edit, ConsistencyReport* streamed_out = nullptr) {
                                       streamed.add(q);
                                       append_piece(whole, q);
                                     });
-  const ConsistencyReport a = validate_interval_volume(whole, ctx, checks());
+  const ConsistencyReport a = validate_interval_volume(whole, ctx, vo);
   const ConsistencyReport b = streamed.finish();
   ASSERT_GT(whole.simplices.size(), 1000u);
   expect_same(a, b);
@@ -106,6 +113,16 @@ TEST(ConsistencyStream, SameReportAsTheWholeVolume) {
   EXPECT_TRUE(r.find("facets")->passed) << r.summary();
   EXPECT_FALSE(r.find("volume")->passed);  // the made-up expected volume
   EXPECT_GT(r.facets.interior, 0u);
+}
+
+TEST(ConsistencyStream, SlicesAndTetgenAtTheEndsGiveTheSameReport) {
+  ConsistencyReport r;
+  compare([](ExtractedPiece&) {}, &r, true);
+  ASSERT_NE(r.find("slice@0"), nullptr) << r.summary();
+  ASSERT_NE(r.find("slice@5"), nullptr) << r.summary();
+  EXPECT_TRUE(r.find("slice@0")->passed) << r.summary();
+  EXPECT_TRUE(r.find("slice@5")->passed) << r.summary();
+  ASSERT_NE(r.find("tetgen:alpha@t2"), nullptr) << r.summary();
 }
 
 TEST(ConsistencyStream, FindsACrackInTheTimeStepTwoPairsShare) {

@@ -55,6 +55,10 @@ struct StreamingConsistency::Impl {
   // The previous pair's facets in its later step, when that step is inside the volume.
   std::vector<Occurrence> pending;
   std::uint64_t simplices = 0, points = 0;
+  // The first and the last pair as meshes of their own, for the slice and TetGen checks at the
+  // volume's first and last step (no other pair reaches those steps).
+  SimplexMesh4 first_pair, last_pair;
+  bool keep_ends = false;
 
   // facets
   ConsistencyCheck facets;
@@ -72,7 +76,8 @@ struct StreamingConsistency::Impl {
       : ctx(c),
         options(o),
         classifier(c.grid, c.first_step, c.last_step, c.alpha, c.beta),
-        nodes(static_cast<SpaceTimeNode>(node_count(*c.grid))) {
+        nodes(static_cast<SpaceTimeNode>(node_count(*c.grid))),
+        keep_ends(o.tetgen || (o.table3 && o.series)) {
     facets.name = "facets";
   }
 
@@ -256,6 +261,8 @@ struct StreamingConsistency::Impl {
       }
       orientation_failures += c.failures;
     }
+    if (keep_ends && k == ctx.first_step) first_pair = local;
+    if (keep_ends && k + 1 == ctx.last_step) last_pair = local;
     for (const auto& s : local.simplices)
       total += simplex_volume4(local.points[s[0]], local.points[s[1]], local.points[s[2]],
                                local.points[s[3]], local.points[s[4]]);
@@ -336,17 +343,27 @@ struct StreamingConsistency::Impl {
       if (!c.passed) c.worst = "total 4-volume differs from " + options.expected_volume_what;
       r.checks.push_back(c);
     }
+    // As validate_interval_volume, on the only pair that reaches each end step. A worst
+    // simplex or cell named by these checks is the pair's own index (they name none today).
+    if (options.table3 && options.series) {
+      r.checks.push_back(check_slice_at_step(first_pair, *options.series, ctx.first_step, ctx, *options.table3));
+      r.checks.push_back(check_slice_at_step(last_pair, *options.series, ctx.last_step, ctx, *options.table3));
+    }
+    if (options.tetgen) {
+      const BoundaryPieces start = extract_boundary_pieces(first_pair, classifier);
+      const BoundaryPieces end = extract_boundary_pieces(last_pair, classifier);
+      r.checks.push_back(check_surface_self_intersections(start.surface_alpha_start, "alpha@t1"));
+      r.checks.push_back(check_surface_self_intersections(start.surface_beta_start, "beta@t1"));
+      r.checks.push_back(check_surface_self_intersections(end.surface_alpha_end, "alpha@t2"));
+      r.checks.push_back(check_surface_self_intersections(end.surface_beta_end, "beta@t2"));
+    }
     return r;
   }
 };
 
 StreamingConsistency::StreamingConsistency(const VolumeContext& context,
-                                           const ValidateOptions& options) {
-  if (options.tetgen || options.table3)
-    throw InputError("", "validate",
-                     "the slice and TetGen checks need the whole volume; not available streamed");
-  impl_ = std::make_unique<Impl>(context, options);
-}
+                                           const ValidateOptions& options)
+    : impl_(std::make_unique<Impl>(context, options)) {}
 
 StreamingConsistency::~StreamingConsistency() = default;
 

@@ -1,7 +1,7 @@
 #pragma once
-// The facet, orientation and total-volume checks of validate_interval_volume (consistency.hpp)
-// run on the pieces of extract_interval_volume_streaming, one step pair at a time, so that a
-// validated extraction of a long series needs the memory of one pair, not of the whole volume.
+// The checks of validate_interval_volume (consistency.hpp) run on the pieces of
+// extract_interval_volume_streaming, one step pair at a time, so that a validated extraction
+// of a long series needs the memory of a few pairs, not of the whole volume.
 //
 // The report is the one validate_interval_volume gives on the concatenated volume (same counts,
 // verdicts, worst offenders with global simplex indices, and a bit-identical total volume,
@@ -20,9 +20,10 @@ namespace tviv {
 
 class StreamingConsistency {
  public:
-  // `context` describes the whole extraction (all its steps); `options` may ask for facets,
-  // orientations and the expected volume (the slice and TetGen checks need the whole volume
-  // and are not available here: an InputError if asked for).
+  // `context` describes the whole extraction (all its steps); `options` as for
+  // validate_interval_volume: facets, orientations, the expected volume, and the slice and TetGen
+  // checks at the first and last step (run on the first and last pair, the only ones that reach
+  // those steps; those two pairs are kept until finish()).
   StreamingConsistency(const VolumeContext& context, const ValidateOptions& options);
   ~StreamingConsistency();
   StreamingConsistency(const StreamingConsistency&) = delete;
