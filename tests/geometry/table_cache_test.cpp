@@ -149,7 +149,10 @@ TEST_P(TableCachePolicyTest, CapacityIsNeverExceededUnderConcurrentLookups) {
   // Each shard stays within its share under its own lock, so even this unsynchronized sum of
   // the shards' sizes must never exceed the capacity.
   std::thread watcher([&] {
-    while (!done.load()) most = std::max(most.load(), table.stats().entries);
+    while (!done.load()) {
+      most = std::max(most.load(), table.stats().entries);
+      std::this_thread::yield();  // let the writers at the shard locks
+    }
   });
   {
     tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 4);
