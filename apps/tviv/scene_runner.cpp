@@ -151,6 +151,7 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
   // Draw lists: the volume with its surfaces; the volumetric boundaries as layers.
   DrawList volume_list;
   volume_list.variant = scene.variant;
+  volume_list.classification = scene.classification;
   volume_list.compositing = scene.maximum_intensity ? Compositing::maximum : Compositing::additive;
   if (scene.volume) volume_list.volumes.push_back({&thick, tau, scene_colour_map(scene, times)});
   const TriMesh3* surfaces[4] = {&pieces.surface_alpha_start, &pieces.surface_beta_start,
@@ -202,6 +203,7 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
   auto layer_list = [&](std::size_t i) {
     DrawList l;
     l.variant = PtVariant::plain;
+    l.classification = scene.classification;
     l.volumes.push_back({&layer_meshes[i], layer_tau,
                          ColorMap::constant(scene.boundary_colours[int(layers[i].which)])});
     return l;
@@ -252,6 +254,7 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
       StageTimer t(res.stages, prefix + "render_boundaries");
       DrawList all;
       all.variant = PtVariant::plain;
+      all.classification = scene.classification;
       for (std::size_t i = 0; i < layers.size(); ++i) all.volumes.push_back(layer_list(i).volumes[0]);
       layered = tone_map(render_list(all));
       t.done(std::to_string(layers.size()) + " layers, additive");

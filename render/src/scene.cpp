@@ -133,7 +133,7 @@ Scene parse_scene(const json& j, const std::string& source) {
   Reader r{source};
   Scene s;
   r.only_keys(j, "", {"data", "array", "interval", "steps", "projection_direction", "camera",
-                      "image", "transfer", "variant", "effects", "comment"});
+                      "image", "transfer", "variant", "classification", "effects", "comment"});
   if (!j.contains("data")) r.fail("data", "missing (a file, a list of files, or synthetic:NAME)");
   if (j["data"].is_string()) {
     s.data = {j["data"].get<std::string>()};
@@ -243,6 +243,10 @@ Scene parse_scene(const json& j, const std::string& source) {
     s.variant = pick<PtVariant>(r, j["variant"], "variant",
                                 {{"exact", PtVariant::exact}, {"cheap", PtVariant::cheap},
                                  {"plain", PtVariant::plain}, {"ray", PtVariant::ray}});
+  if (j.contains("classification"))
+    s.classification = pick<PtClassification>(
+        r, j["classification"], "classification",
+        {{"geometry_shader", PtClassification::geometry_shader}, {"cpu", PtClassification::cpu}});
   if (!j.contains("effects")) r.fail("effects", "missing (for example [\"volume\"])");
   const json& ef = j["effects"];
   if (!ef.is_array() || ef.empty()) r.fail("effects", "expected a non-empty array");
@@ -359,6 +363,7 @@ json scene_to_json(const Scene& s) {
   for (const auto& [name, e] : kVolumeNames) tr["boundary_colours"][name] = s.boundary_colours[int(e)];
   j["transfer"] = tr;
   j["variant"] = to_string(s.variant);
+  j["classification"] = to_string(s.classification);
   json ef = json::array();
   if (s.volume) ef.push_back("volume");
   if (!s.boundary_surfaces.empty()) {

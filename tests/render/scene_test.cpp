@@ -25,7 +25,16 @@ TEST(Scene, MinimalSceneTakesDefaults) {
   EXPECT_FALSE(s.needs_boundaries());
   EXPECT_FALSE(s.reference);
   EXPECT_EQ(s.variant, PtVariant::exact);
+  EXPECT_EQ(s.classification, PtClassification::geometry_shader);
   EXPECT_EQ(s.width, 512);
+}
+
+TEST(Scene, ClassificationIsSelectableAndRoundTrips) {
+  json j = minimal();
+  j["classification"] = "cpu";
+  const Scene s = parse_scene(j, "s.json");
+  EXPECT_EQ(s.classification, PtClassification::cpu);
+  EXPECT_EQ(parse_scene(scene_to_json(s), "again").classification, PtClassification::cpu);
 }
 
 TEST(Scene, EffectsNameWhichBoundaries) {
@@ -99,6 +108,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"({"transfer": {"boundary_colours": {"volume_middle": [1, 1, 1]}}})",
                 "transfer.boundary_colours.volume_middle"},
         BadCase{R"({"variant": "fast"})", "variant"},
+        BadCase{R"({"classification": "gpu"})", "classification"},
         BadCase{R"({"projection_direction": [0, 0, 0, 0]})", "projection_direction"},
         BadCase{R"({"effects": []})", "effects"},
         BadCase{R"({"effects": ["volume", "glow"]})", "effects[1]"},

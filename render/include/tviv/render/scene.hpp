@@ -13,6 +13,7 @@
 //     "transfer": {"tau": "auto", "colours": "paper", "surface_opacity": 0.5,
 //                  "boundary_colours": {"volume_start": [1, 1, 0], ...}},
 //     "variant": "exact",                   // exact | cheap | plain | ray
+//     "classification": "geometry_shader",  // where PT classification runs: geometry_shader | cpu
 //     "effects": ["volume",
 //                 {"boundary_surfaces": ["alpha_start", "beta_end"]},
 //                 {"volumetric_boundaries": ["volume_start", "volume_end"]},
@@ -67,6 +68,7 @@ struct Scene {
   std::array<std::array<float, 3>, 4> boundary_colours{{{0.2f, 0.6f, 1}, {1, 0.3f, 1},
                                                         {1, 1, 0}, {1, 0, 0}}};
   PtVariant variant = PtVariant::exact;
+  PtClassification classification = DrawList{}.classification;
   // Effects.
   bool volume = false;
   std::vector<SurfaceBoundary> boundary_surfaces;
