@@ -80,6 +80,19 @@ TEST(TableCache, OutOfRangeCaseIsBadInput) {
 constexpr CachePolicy kPolicies[] = {CachePolicy::clock, CachePolicy::lru, CachePolicy::fifo,
                                      CachePolicy::random};
 
+TEST(TableCachePolicy, FactoryPassesCapacityAndPolicyToTheLazyCache) {
+  for (CachePolicy p : kPolicies) {
+    TableOptions o;
+    o.capacity = 24;
+    o.policy = p;
+    const auto table = make_interval_table(make_cube(4), o);
+    const auto* lazy = dynamic_cast<const LazyIntervalTable*>(table.get());
+    ASSERT_NE(lazy, nullptr);
+    EXPECT_EQ(lazy->policy(), p);
+    EXPECT_EQ(lazy->capacity(), 24u);
+  }
+}
+
 TEST(TableCachePolicy, NamesRoundTripAndUnknownNameIsBadInput) {
   for (CachePolicy p : kPolicies) EXPECT_EQ(parse_cache_policy(to_string(p)), p);
   EXPECT_THROW(parse_cache_policy("mru"), InputError);
