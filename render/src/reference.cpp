@@ -183,30 +183,31 @@ ImageF render_reference(const DrawList& list, const Camera& cam) {
   const glm::dvec3 screen_up = glm::cross(screen_right, fwd);
 
   // Precompute per-primitive data and pixel bounds; bin into tiles in a fixed order.
-  std::vector<std::vector<TetRows>> rows(list.volumes.size());
+  // Pixel bounds first; the barycentric rows only for tetrahedra that cover a pixel centre (a
+  // small image, such as the auto tau estimate, skips most of them).
   std::vector<Prim> prims;
   for (std::size_t v = 0; v < list.volumes.size(); ++v) {
     const ThickTetMesh& mesh = *list.volumes[v].mesh;
     if (mesh.t.size() != mesh.points.size() || mesh.dt.size() != mesh.points.size())
       throw std::invalid_argument("ThickTetMesh: t and dt need one value per point");
-    rows[v].resize(mesh.tets.size());
     std::vector<Prim> local(mesh.tets.size());
     tbb::parallel_for(std::size_t(0), mesh.tets.size(), [&](std::size_t k) {
-      rows[v][k] = tet_rows(mesh, k);
       glm::dvec3 p[4];
       for (int i = 0; i < 4; ++i) {
         const auto& q = mesh.points[mesh.tets[k][i]];
         p[i] = glm::dvec3(q[0], q[1], q[2]);
       }
       Prim pr{0, std::uint32_t(v), std::uint32_t(k), 0, 0, -1, -1};
-      if (!rows[v][k].flat && !pixel_bounds(vp, cam, p, 4, pr.x0, pr.y0, pr.x1, pr.y1))
-        pr.x1 = -1;
-      if (rows[v][k].flat) pr.x1 = -1;
+      if (!pixel_bounds(vp, cam, p, 4, pr.x0, pr.y0, pr.x1, pr.y1)) pr.x1 = -1;
       local[k] = pr;
     });
     for (const Prim& pr : local)
       if (pr.x1 >= pr.x0) prims.push_back(pr);
   }
+  std::vector<TetRows> rows(prims.size());
+  tbb::parallel_for(std::size_t(0), prims.size(), [&](std::size_t i) {
+    rows[i] = tet_rows(*list.volumes[prims[i].item].mesh, prims[i].index);
+  });
   for (std::size_t s = 0; s < list.surfaces.size(); ++s) {
     const TriMesh3& mesh = *list.surfaces[s].mesh;
     for (std::size_t k = 0; k < mesh.triangles.size(); ++k) {
@@ -251,11 +252,12 @@ ImageF render_reference(const DrawList& list, const Camera& cam) {
           const PixelLine& line = lines[y - py0][x - px0];
           double contrib[4];
           if (pr.kind == 0) {
+            const TetRows& r = rows[pi];
+            if (r.flat) continue;  // no ray has length inside a flat tetrahedron
             const ThickTetMesh& mesh = *list.volumes[pr.item].mesh;
             CgalPoint corners[4];
             for (int i = 0; i < 4; ++i) corners[i] = cgal_point(mesh.points[mesh.tets[pr.index][i]]);
             if (!crosses_tet(line, corners)) continue;  // the exact decision, with the tie rule
-            const TetRows& r = rows[pr.item][pr.index];
             double a[4], bb[4], s0 = -std::numeric_limits<double>::infinity(),
                               s1 = std::numeric_limits<double>::infinity();
             for (int i = 0; i < 4; ++i) {
