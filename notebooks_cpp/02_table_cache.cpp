@@ -4,6 +4,8 @@
 #include <tbb/global_control.h>
 
 #include <memory>
+#include <set>
+#include <unordered_map>
 
 #include "notebook.hpp"
 #include "tviv/core/derived_series.hpp"
@@ -35,6 +37,53 @@ ExtractStats run_extraction(const Case& c, const IntervalTable& table, bool dist
   const ExtractTables tables{&table, nullptr};
   extract_interval_volume(c.series, tables, o, &stats);
   return stats;
+}
+
+// Forwards to another table and records the case codes looked up, in order (one thread).
+class RecordingTable final : public IntervalTable {
+ public:
+  explicit RecordingTable(const IntervalTable& inner) : inner_(inner) {}
+  const Polytope& polytope() const override { return inner_.polytope(); }
+  std::shared_ptr<const TableEntry> entry(std::uint64_t code) const override {
+    trace_.push_back(code);
+    return inner_.entry(code);
+  }
+  TableStats stats() const override { return inner_.stats(); }
+  const std::vector<std::uint64_t>& trace() const { return trace_; }
+
+ private:
+  const IntervalTable& inner_;
+  mutable std::vector<std::uint64_t> trace_;
+};
+
+// Hits of Belady's optimal offline policy (evict the entry used furthest in the future) on
+// `trace` with one cache of `capacity` entries: no policy, sharded or not, with that many
+// entries can hit more often on this lookup sequence.
+std::uint64_t optimal_hits(const std::vector<std::uint64_t>& trace, std::uint64_t capacity) {
+  const std::size_t n = trace.size();
+  std::vector<std::size_t> next(n, SIZE_MAX);  // index of the next lookup of the same code
+  std::unordered_map<std::uint64_t, std::size_t> later;
+  for (std::size_t i = n; i-- > 0;) {
+    if (auto it = later.find(trace[i]); it != later.end()) next[i] = it->second;
+    later[trace[i]] = i;
+  }
+  std::unordered_map<std::uint64_t, std::size_t> held;  // code -> its next use
+  std::set<std::pair<std::size_t, std::uint64_t>> by_next;
+  std::uint64_t hits = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint64_t c = trace[i];
+    if (auto it = held.find(c); it != held.end()) {
+      ++hits;
+      by_next.erase({it->second, c});
+    } else if (held.size() >= capacity) {
+      const auto victim = std::prev(by_next.end());  // used furthest ahead (or never)
+      held.erase(victim->second);
+      by_next.erase(victim);
+    }
+    held[c] = next[i];
+    by_next.insert({next[i], c});
+  }
+  return hits;
 }
 
 }  // namespace
@@ -112,25 +161,43 @@ int main(int argc, char** argv) {
               "every run. The output is identical for every policy and capacity "
               "(tests/geometry/table_cache_test.cpp); only the time spent on misses changes. "
               "The unbounded cache's hit rate is the ceiling: only the first use of each distinct "
-              "case misses.");
+              "case misses. The *optimal* column is Belady's offline policy (evict the entry "
+              "needed furthest ahead) replayed on the recorded lookup sequence with one cache of "
+              "the same capacity: the most any policy could hit there.");
   const auto t_sweep = std::chrono::steady_clock::now();
+  bool checks_failed = false;
   for (std::size_t ci = 0; ci < cases.size(); ++ci) {
     const Case& c = cases[ci];
     LazyIntervalTable unbounded(cube4, TableKernel::filtered_exact);
-    const ExtractStats u = run_extraction(c, unbounded, false, false);
+    const RecordingTable recording(unbounded);
+    const ExtractStats u = run_extraction(c, recording, false, false);
     const double ceiling = 100.0 * double(u.hits) / double(std::max<std::uint64_t>(1, u.lookups));
+    const std::vector<std::uint64_t>& trace = recording.trace();
     std::vector<std::vector<double>> plot_rows;
     std::vector<std::vector<std::string>> cap_rows;
     for (std::uint64_t cap : capacities) {
       std::vector<double> prow{double(cap)};
       std::vector<std::string> trow{fmt_int(static_cast<long long>(cap))};
+      const std::uint64_t best_hits = optimal_hits(trace, cap);
       for (CachePolicy p : policies) {
         LazyIntervalTable table(cube4, TableKernel::filtered_exact, cap, p);
         const ExtractStats s = run_extraction(c, table, false, false);
         const double rate = 100.0 * double(s.hits) / double(std::max<std::uint64_t>(1, s.lookups));
         prow.push_back(rate);
         trow.push_back(fmt(rate, 2) + " (" + fmt(s.miss_seconds, 2) + " s)");
+        // Self-check: the same lookup sequence, and no policy beats the offline optimum.
+        if (s.lookups != trace.size() || s.hits > best_hits) {
+          report.text(std::string("**Check failed**: ") + to_string(p) + " at capacity " +
+                      std::to_string(cap) + " made " + std::to_string(s.lookups) + " lookups (" +
+                      std::to_string(trace.size()) + " recorded) and " + std::to_string(s.hits) +
+                      " hits (optimal " + std::to_string(best_hits) + ")");
+          checks_failed = true;
+        }
       }
+      const double best =
+          100.0 * double(best_hits) / double(std::max<std::size_t>(1, trace.size()));
+      prow.push_back(best);
+      trow.push_back(fmt(best, 2));
       prow.push_back(ceiling);
       plot_rows.push_back(prow);
       cap_rows.push_back(trow);
@@ -141,9 +208,11 @@ int main(int argc, char** argv) {
                 "entries).");
     std::vector<std::string> header{"capacity"};
     for (CachePolicy p : policies) header.push_back(to_string(p));
+    header.push_back("optimal (Belady, offline)");
     report.table(header, cap_rows);
     std::vector<std::string> series;
     for (CachePolicy p : policies) series.push_back(to_string(p));
+    series.push_back("optimal (Belady)");
     series.push_back("unbounded");
     report.plot("hit_rate_vs_capacity_" + std::to_string(ci), "Hit rate against capacity: " + c.name,
                 "capacity (entries)", "hit rate (%)", series, plot_rows, true);
@@ -188,5 +257,5 @@ int main(int argc, char** argv) {
                 "cache file KB", "load ms", "reloaded s", "reloaded misses", "cold / warm"},
                warm_rows);
   report.write();
-  return 0;
+  return checks_failed ? 1 : 0;
 }
