@@ -53,22 +53,22 @@ int main(int argc, char** argv) {
               "tetrahedra that are not flat (CGAL's exact orientation predicate).");
 
   std::vector<DataSet> sets;
-  sets.push_back({"Test function (ramp, 2 x 20 x 10 x 10)", "--data synthetic:ramp --interval 8 12",
+  sets.push_back({"Test function (ramp, 2 x 20 x 10 x 10)", "--data synthetic:ramp",
                   make_synthetic_series("ramp"), 8, 12});
   const bool vf = report.has_data("viscous-fingers/data.csv");
   const std::string dd = options.data_dir.string();
   if (vf) {
     const TimeSeries fingers = open_series({report.data("viscous-fingers/data.csv").string()});
     sets.push_back({"Viscous fingers steps 1-2 (2 x 64^3)",
-                    "--data " + dd + "/viscous-fingers/data.csv --steps 1:2 --interval 20 40",
+                    "--data " + dd + "/viscous-fingers/data.csv --steps 1:2",
                     fingers.slice(0, 1), 20, 40});
     if (!options.quick) {
       sets.push_back({"Viscous fingers steps 1-3 (3 x 64^3)",
-                      "--data " + dd + "/viscous-fingers/data.csv --steps 1:3 --interval 20 40",
+                      "--data " + dd + "/viscous-fingers/data.csv --steps 1:3",
                       fingers.slice(0, 2), 20, 40});
       sets.push_back({"Viscous fingers 1-2 on a TetGen sphere (tetrahedral)",
                       "--data " + dd + "/viscous-fingers/data.csv --steps 1:2 --resample-tetgen "
-                      "sphere --resample-max-volume 0.0005 --interval 20 40",
+                      "sphere --resample-max-volume 0.0005",
                       sample_on_tetgen_mesh(fingers.slice(0, 1), "sphere", 0.0005), 20, 40});
     }
   } else {
@@ -82,8 +82,7 @@ int main(int argc, char** argv) {
     sets.push_back({"Combustor (curvilinear 2 x 57 x 33 x 25), density x (1 + 0.05 t) (a known "
                     "time transformation: the data is steady)",
                     "--data '" + dd + "/plot3d-combustor/combxyz.bin+" + dd +
-                        "/plot3d-combustor/combq.bin' --array density --scale-steps 2 --scale 0.05 "
-                        "--interval 0.4 0.5",
+                        "/plot3d-combustor/combq.bin' --array density --scale-steps 2 --scale 0.05",
                     scaled_in_time(open_series({spec}, so), 2, 0.05), 0.4, 0.5});
   } else if (!options.quick) {
     report.skipped("the combustor (real data absent)");
@@ -100,7 +99,7 @@ int main(int argc, char** argv) {
     report.text("Renderer: " + renderer->info().renderer + ", OpenGL " + renderer->info().version);
 
   std::vector<std::vector<std::string>> rows, hist_rows;
-  std::vector<std::string> commands;  // the `tviv render` command that draws each image
+  std::vector<std::string> commands;  // the tviv command that makes each row's tetrahedra / image
   for (const DataSet& d : sets) {
     const bool tetrahedral = grid_kind(d.series.grid()) == GridKind::Tetrahedral;
     const auto start = std::chrono::steady_clock::now();
@@ -139,9 +138,21 @@ int main(int argc, char** argv) {
       render_ms = fmt(1000 * s, 0);
       const std::string png = "table3_" + std::to_string(rows.size()) + ".png";
       render::write_png(report.dir() / png, render::tone_map(renderer->render(list, cam)));
-      commands.push_back(d.command + " --effects volume --size 512 512 --tau " + fmt_sci(list.volumes[0].tau, 3));
+      // `tviv render` builds series from files and synthetic names only; the derived series
+      // (--scale-steps, --resample-tetgen) go through `tviv project`, which makes the same
+      // tetrahedra (the counts of this table).
+      const bool derived = d.command.find("--scale-steps") != std::string::npos ||
+                           d.command.find("--resample-tetgen") != std::string::npos;
+      const std::string png_name = "table3_" + std::to_string(rows.size());
+      commands.push_back(
+          derived ? "tviv project " + d.command + " --alpha " + fmt(d.alpha, 2) + " --beta " +
+                        fmt(d.beta, 2) + " -o " + png_name + ".vtu"
+                  : "tviv render " + d.command + " --interval " + fmt(d.alpha, 2) + " " +
+                        fmt(d.beta, 2) + " --effects volume --size 512 512 --tau " +
+                        fmt_sci(list.volumes[0].tau, 3) + " -o " + png_name + ".png");
     } else {
-      commands.push_back(d.command);
+      commands.push_back("tviv project " + d.command + " --alpha " + fmt(d.alpha, 2) + " --beta " +
+                         fmt(d.beta, 2) + " -o out.vtu");
     }
     rows.push_back({d.name, fmt(construct_s, 3) + " s", fmt_int(simplices.simplices.size()),
                     fmt_int(with_volume) + " of " + fmt_int(tets.tets.size()), render_ms + " ms",
@@ -179,12 +190,13 @@ int main(int argc, char** argv) {
               "blue, green, red); regions present throughout mix to yellow (white for three). "
               "Each image is framed on its tetrahedra, with tau chosen so that 95 % of the covered "
               "pixels have optical depth at most 2.5 (notebooks_cpp/exposure.hpp; the value is in "
-              "the table above and in the command). The command draws the same picture with "
-              "`tviv render` (framed on the grid's box instead).");
+              "the table above and in the command). A `tviv render` command draws the same "
+              "picture (framed on the grid's box instead); for the derived series (the scaled "
+              "combustor, the TetGen resampling) `tviv render` takes no such options, so the "
+              "command shown is the `tviv project` that makes the same tetrahedra.");
   for (std::size_t i = 0; i < sets.size() && renderer; ++i)
     report.image("table3_" + std::to_string(i) + ".png",
-                 sets[i].name + " (`tviv render " + commands[i] + " -o table3_" +
-                     std::to_string(i) + ".png`)");
+                 sets[i].name + " (`" + commands[i] + "`)");
   report.write();
   return 0;
 }

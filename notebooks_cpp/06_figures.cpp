@@ -135,7 +135,8 @@ int main(int argc, char** argv) {
       render::write_png(report.dir() / png, render::tone_map(gl->render(list, cam)));
       report.image(png, "slice at t = " + fmt(c, 1) + " (" + fmt_int(slice.tets.size()) + " tetrahedra)");
     }
-    report.code("tviv extract --data blobs --synth-dims 24 24 24 --steps 1:2 --alpha 20 --beta 40 --slice 0.5 -o slice.vtu");
+    report.code("tviv extract --data blobs --synth-dims 24 24 24 --steps 1:2 --alpha 20 --beta 40 "
+                "--slice 0.5 -o blobs.tv4   # the slice is written beside it: blobs_slice_0.5.vtu");
   }
 
   // Figures 4 and 7: the constant plate with Table 1 (no dt) and with Table 2 (dt).
@@ -160,6 +161,8 @@ int main(int argc, char** argv) {
                            : "Figure 7 analogue: Table 2 with dt (uniform)");
     }
     report.code("tviv project --data constant-plate --alpha 0.5 --beta 1.5 [--table1] -o plate.vtu");
+    report.text("With `--table1` the command writes the mesh and exits 1: its own thickness and "
+                "fibre checks fail, as they must on the paper's wrong first attempt.");
   }
 
   report.heading("Figure 8: the test function (ramp), green at t1 to red at t2");
