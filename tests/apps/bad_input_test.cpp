@@ -38,6 +38,23 @@ class Inputs {
   }
   fs::path dir() const { return dir_.path(); }
 
+  // Table files, written by the tviv program itself (the tables live in tviv_geometry, which
+  // this test does not link): a 3-cube isosurface table as .xit and as the binary cache, and
+  // their first halves. Only the table rows need them (ctest runs each row in its own process,
+  // so the other rows skip the two tviv runs).
+  void ensure_tables() const {
+    std::call_once(tables_once_, [&] {
+      for (const char* ext : {"xit", "tvc"}) {
+        const fs::path table = dir() / (std::string("valid.") + ext);
+        const auto r = test::run_tviv("table generate --cell cube --dim 3 --quiet -o '" +
+                                      table.string() + "'");
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        const std::string bytes = test::read_text(table);
+        test::write_text(dir() / (std::string("truncated.") + ext), bytes.substr(0, bytes.size() / 2));
+      }
+    });
+  }
+
  private:
   Inputs() {
     const fs::path d = dir_.path();
@@ -114,17 +131,6 @@ class Inputs {
     test::write_text(d / "scene-steps-outside.json",
                      "{\"data\": \"synthetic:ramp\", \"interval\": [1, 5], \"effects\": [\"volume\"], "
                      "\"steps\": [1, 9]}\n");
-    // Table files, written by the tviv program itself (the tables live in tviv_geometry, which
-    // this test does not link): a 3-cube isosurface table as .xit and as the binary cache.
-    for (const char* ext : {"xit", "tvc"}) {
-      const fs::path table = d / (std::string("valid.") + ext);
-      const auto r = test::run_tviv("table generate --cell cube --dim 3 --quiet -o '" +
-                                    table.string() + "'");
-      if (r.exit_code == 0) {
-        const std::string bytes = test::read_text(table);
-        test::write_text(d / (std::string("truncated.") + ext), bytes.substr(0, bytes.size() / 2));
-      }
-    }
     test::write_text(d / "wrong-magic.xit", "this is not a table\n");
     // A folder where `render --compare` would write its second image (IN/cmp_reference.png).
     fs::create_directory(d / "cmp_reference.png");
@@ -132,6 +138,7 @@ class Inputs {
     fs::permissions(d / "read-only", fs::perms::owner_read | fs::perms::owner_exec);
   }
   test::TempDir dir_;
+  mutable std::once_flag tables_once_;
 };
 
 bool running_as_root() { return ::geteuid() == 0; }
@@ -464,6 +471,7 @@ TEST_P(BadInput, ExitsTwoWithOneLineAndWritesNothing) {
     GTEST_SKIP() << "running as root: permission bits do not stop root (covered by the "
                     "folder-as-file rows)";
   const fs::path in = Inputs::get().dir();
+  if (row.command == "table") Inputs::get().ensure_tables();
   const test::TempDir out;
   const std::string args = replace_all(replace_all(row.args, "{in}", in.string()), "{out}",
                                        out.path().string());
