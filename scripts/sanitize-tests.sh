@@ -8,8 +8,9 @@
 #        once for both. Runs what handles untrusted bytes and memory:
 #          - every core test (all readers and writers, series, atomic writes, the committed fuzz
 #            regression inputs),
-#          - the table cache and .xit tests (binary cache file, bounded cache with eviction) and
-#            the table-cache fuzz regressions,
+#          - the table cache and .xit tests (binary cache file, bounded cache with eviction,
+#            held entries across eviction) and the table-cache fuzz regressions, less the few
+#            cases listed in asan_skip below,
 #          - the scene JSON tests,
 #          - the CLI tests and the bad-input matrix (tests/apps: the ASan-built tviv program is
 #            run on every bad input class; a sanitizer report there changes its exit code or
@@ -40,17 +41,26 @@ asan_tests=(
   test_core_io_nrrd_raw test_core_io_plot3d test_core_io_series test_core_io_vtk_legacy
   test_core_io_vtk_xml test_core_io_writers test_core_regression test_core_synthetic
   test_core_time_series
-  test_geometry_table_cache test_geometry_table_xit test_geometry_fuzz_regression test_geometry_threads
+  test_geometry_table_cache test_geometry_table_xit test_geometry_fuzz_regression
   test_render_scene
   test_apps_bad_input test_apps_cli
 )
+# Left out of the ASan run although their programs are built: cases whose time under ASan
+# (40-130 s each, 2026-12-12) is CGAL generating whole tables or thousands of entries in
+# memory, not reading or writing bytes; the same reader, writer and eviction code runs in the
+# other TableXit and TableCache cases (sparse round trip, bad files, persist and reload,
+# eviction with held entries, capacity under concurrent lookups) and in the fuzz targets.
+asan_skip='^TableXit\.(ImportMapsAnotherNumbering|RoundTripsWholeTables)$|^AllPolicies/TableCachePolicyTest\.CapacityIsNeverExceeded/'
 tsan_tests=(test_geometry_threads)
 
 # ctest runs only the executables that were built: the test folders of the narrowed stages
 # list the others as <name>_NOT_BUILT, which -E drops.
 
+# print_suppressions=0: LSan's table of suppressed leaks (Mesa's, scripts/lsan.supp) would
+# otherwise be appended to the stderr of every tviv render/demo run and break the bad-input
+# matrix's one-line check.
 asan_env=(ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
-          LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp
+          LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp:print_suppressions=0
           UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:abort_on_error=1)
 tsan_env=(TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp)
 
@@ -102,7 +112,8 @@ for pass in $passes; do
       echo "sanitize-tests: asan build took $((SECONDS - start)) s" >&2
       run=$SECONDS
       canaries_asan
-      env "${asan_env[@]}" ctest --test-dir "$build" -j "$jobs" --output-on-failure --timeout 900 -E '_NOT_BUILT$'
+      env "${asan_env[@]}" ctest --test-dir "$build" -j "$jobs" --output-on-failure --timeout 900 \
+        -E "_NOT_BUILT\$|$asan_skip"
       echo "sanitize-tests: asan tests took $((SECONDS - run)) s" >&2
       ;;
     tsan)
