@@ -28,7 +28,8 @@
 #
 # A finding fails the run: ASan and UBSan abort the process (abort_on_error, halt_on_error),
 # TSan exits at its first report (halt_on_error); ctest then reports the test as failed and
-# this script exits non-zero.
+# this script exits non-zero. Before each pass a canary with one known bug of each kind must be
+# reported under the same flags and options, or the script stops (expect_caught below).
 #   SANITIZE_PASSES="asan tsan"   (default both)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -46,7 +47,7 @@ asan_tests=(
   test_apps_bad_input test_apps_cli
 )
 # Left out of the ASan run although their programs are built: cases whose time under ASan
-# (40-130 s each, 2026-12-12) is CGAL generating whole tables or thousands of entries in
+# (22-71 s each at load 9-10, 2026-12-12; 270 s of test time in all) is CGAL generating whole tables or thousands of entries in
 # memory, not reading or writing bytes; the same reader, writer and eviction code runs in the
 # other TableXit and TableCache cases (sparse round trip, bad files, persist and reload,
 # eviction with held entries, capacity under concurrent lookups) and in the fuzz targets.
@@ -73,7 +74,7 @@ expect_caught() {  # KIND FLAGS ENV... -- SOURCE
   printf '%s\n' "$1" >"$dir/c.cpp"
   # shellcheck disable=SC2086  # flags is a list
   clang++ -std=c++20 -g $flags "$dir/c.cpp" -o "$dir/c" -lpthread
-  if (env "${envs[@]}" "$dir/c" >"$dir/log" 2>&1) 2>/dev/null; then
+  if (env "${envs[@]}" "$dir/c" >"$dir/log" 2>&1; exit $?) 2>/dev/null; then
     echo "sanitize-tests: a $kind bug was NOT reported; the pass would prove nothing" >&2
     cat "$dir/log" >&2; rm -rf "$dir"; exit 1
   fi

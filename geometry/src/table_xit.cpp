@@ -388,7 +388,9 @@ LookupTable read_xit_text(const std::string& text, const std::string& src) {
     const auto x = ctx.numbers(*s);
     if (x.empty()) ctx.fail(s, "empty <s>");
     const long long ns = x[0];
-    if (ns < 0 || static_cast<long long>(x.size()) != 1 + ns * (S + 1))
+    // ns bounded by the count first, so that ns * (S + 1) cannot overflow (found by fuzz_xit).
+    if (ns < 0 || ns > static_cast<long long>(x.size()) ||
+        static_cast<long long>(x.size()) != 1 + ns * (S + 1))
       ctx.fail(s, "entry " + std::to_string(their_code) + " announces " + std::to_string(ns) + " simplices but lists " + std::to_string(x.size() - 1) + " indices");
     TableEntry e;
     e.simplex_dim = S;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "../../fuzz/fuzz_table_cache_input.hpp"
+#include "../../fuzz/fuzz_xit_input.hpp"
 #include "test_support.hpp"
 
 namespace tviv {
@@ -43,6 +44,29 @@ TEST(FuzzRegressions, EveryCommittedTableCacheInputIsACleanInputError) {
   ASSERT_TRUE(fs::is_directory(table_cache_regressions()));
   for (const auto& input : fs::directory_iterator(table_cache_regressions()))
     expect_input_error(input.path());
+}
+
+// .xit inputs (tests/data/regressions/xit/), through fuzz_xit's harness. huge-simplex-count.xit:
+// an entry announcing 2^63 - 1 simplices; the reader multiplied the count by S + 1 before
+// comparing it with the numbers present (signed overflow, UBSan; a plain build happened to
+// reject it). Each must be an InputError naming the file.
+TEST(FuzzRegressions, EveryCommittedXitInputIsACleanInputError) {
+  const fs::path dir = table_cache_regressions().parent_path() / "xit";
+  ASSERT_TRUE(fs::is_directory(dir));
+  int replayed = 0;
+  for (const auto& input : fs::directory_iterator(dir)) {
+    SCOPED_TRACE(input.path().string());
+    try {
+      fuzz::feed_xit(test::read_text(input.path()));
+      ADD_FAILURE() << "accepted; a committed crash input is malformed and must be rejected";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("input.xit"), std::string::npos) << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "not an InputError: " << typeid(e).name() << ": " << e.what();
+    }
+    ++replayed;
+  }
+  EXPECT_GT(replayed, 0);
 }
 
 }  // namespace

@@ -236,7 +236,8 @@ std::array<std::int64_t, 6> parse_extent(const Context& ctx, const pugi::xml_nod
   const std::vector<double> v = parse_numbers(a.value(), 6, ctx.source, where);
   std::array<std::int64_t, 6> e{};
   for (int i = 0; i < 6; ++i) {
-    if (v[i] != static_cast<double>(static_cast<std::int64_t>(v[i])) || std::abs(v[i]) > 1e15)
+    // Range first: casting a value outside int64 (or NaN) is undefined (found by fuzz_vts).
+    if (!(std::abs(v[i]) <= 1e15) || v[i] != std::floor(v[i]))
       throw InputError(ctx.source, where, "extent values must be integers");
     e[i] = static_cast<std::int64_t>(v[i]);
   }
