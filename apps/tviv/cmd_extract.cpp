@@ -33,6 +33,8 @@ struct ExtractArgs {
   double alpha = std::nan("");
   double beta = std::nan("");
   std::string table_cache;       // lazy 4-cube table cache file (load if present, save after)
+  std::uint64_t table_capacity = 0;  // lazy 4-cube cache: most entries held (0 = unbounded)
+  std::string table_policy = "clock";
   std::int64_t chunk_cells = 2048;
 };
 
@@ -64,6 +66,10 @@ void add_extract_options(CLI::App* sub, ExtractArgs& a) {
   sub->add_option("--beta", a.beta, "upper isovalue (alpha <= beta)")->required();
   sub->add_option("--table-cache", a.table_cache,
                   "4-cube table cache file: loaded if it exists, saved after extraction");
+  sub->add_option("--table-capacity", a.table_capacity,
+                  "4-cube table cache: most entries held at once (0 = unbounded; output ignores it)");
+  sub->add_option("--table-policy", a.table_policy, "4-cube table cache eviction policy")
+      ->check(CLI::IsMember({"clock", "lru", "fifo", "random"}));
   sub->add_option("--chunk-cells", a.chunk_cells, "cells per parallel task (output ignores it)")
       ->check(CLI::PositiveNumber);
 }
@@ -98,6 +104,8 @@ Extraction prepare_extraction(const ExtractArgs& a) {
   const auto t_table = Clock::now();
   TableOptions topt;
   if (kind == CellKind::Hexahedron && !a.table_cache.empty()) topt.cache_file = a.table_cache;
+  topt.capacity = a.table_capacity;
+  topt.policy = parse_cache_policy(a.table_policy);
   x.table = make_interval_table(kind == CellKind::Hexahedron ? make_cube(4)
                                                              : make_prism(make_simplex(3)),
                                 topt);
@@ -265,6 +273,9 @@ std::optional<std::pair<double, std::string>> extraction_expected_volume(const E
 nlohmann::json stats_json(const Extraction& x) {
   const ExtractStats& s = x.stats;
   const TableStats t = x.table->stats();
+  const auto* lazy = dynamic_cast<const LazyIntervalTable*>(x.table.get());
+  const std::uint64_t cache_capacity = lazy ? lazy->capacity() : 0;
+  const std::string cache_policy = lazy ? to_string(lazy->policy()) : "whole table";
   return {{"grid", grid_kind_name(grid_kind(x.series.grid()))},
           {"steps", x.series.step_count()},
           {"cells_visited", s.cells_visited},
@@ -283,6 +294,9 @@ nlohmann::json stats_json(const Extraction& x) {
             {"miss_seconds", s.miss_seconds},
             {"entries", t.entries},
             {"bytes", t.bytes},
+            {"evictions", t.evictions},
+            {"capacity", cache_capacity},
+            {"policy", cache_policy},
             {"loaded_from_file", x.cache_loaded},
             {"saved_to_file", x.cache_saved}}},
           {"seconds",
@@ -332,7 +346,8 @@ void print_stats(std::ostream& os, const Extraction& x) {
   os << "cells " << s.cells_visited << " visited, " << s.cells_crossed << " crossed ("
      << s.distinct_cases << " distinct cases); " << s.simplices << " 4-simplices, " << s.vertices
      << " vertices\ncache: " << s.lookups << " lookups, " << s.hits << " hits, " << s.misses
-     << " misses (" << s.miss_seconds << " s in misses)\ntime: table " << x.table_seconds
+     << " misses (" << s.miss_seconds << " s in misses), " << x.table->stats().evictions
+     << " evictions\ntime: table " << x.table_seconds
      << " s, load " << s.load_seconds << " s, scan " << s.scan_seconds << " s, lookup "
      << s.lookup_seconds << " s, emit " << s.emit_seconds << " s, merge " << s.merge_seconds
      << " s; extraction " << s.total_seconds << " s wall\n";

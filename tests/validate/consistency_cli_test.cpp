@@ -80,6 +80,34 @@ TEST(ConsistencyCli, OutputIsByteIdenticalAtOneAndTwoThreads) {
   }
 }
 
+// A bounded table cache evicts (so entries are regenerated on later misses) yet the volume is
+// the same bytes: entries are a function of the case alone, whichever policy drops them.
+TEST(ConsistencyCli, BoundedTableCacheGivesTheSameVolumeUnderEveryPolicy) {
+  test::TempDir dir;
+  const std::string args =
+      "extract --data blobs --synth-steps 2 --alpha 20 --beta 40 --json --quiet --no-validate";
+  const auto unbounded = run_tviv(args + " -o " + q(dir / "unbounded.tv4"));
+  ASSERT_EQ(unbounded.exit_code, 0) << unbounded.err;
+  const auto distinct =
+      nlohmann::json::parse(unbounded.out)["stats"]["cache"]["entries"].get<std::uint64_t>();
+  ASSERT_GT(distinct, 64u) << "the series must need more cases than the bounded cache holds";
+  const auto reference = test::read_text(dir / "unbounded.tv4");
+  for (const char* policy : {"clock", "lru", "fifo", "random"}) {
+    const fs::path out = dir / (std::string(policy) + ".tv4");
+    const auto r = run_tviv(args + " --table-capacity 32 --table-policy " + policy + " -o " + q(out));
+    ASSERT_EQ(r.exit_code, 0) << policy << ": " << r.err;
+    const auto cache = nlohmann::json::parse(r.out)["stats"]["cache"];
+    EXPECT_EQ(cache["policy"], policy);
+    EXPECT_EQ(cache["capacity"].get<std::uint64_t>(), 32u);
+    EXPECT_LE(cache["entries"].get<std::uint64_t>(), 32u) << policy;
+    EXPECT_GT(cache["evictions"].get<std::uint64_t>(), 0u) << policy;
+    EXPECT_TRUE(test::read_text(out) == reference) << policy << ": volume differs with eviction";
+  }
+  const auto bad = run_tviv(args + " --table-policy mru -o " + q(dir / "bad.tv4"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_FALSE(fs::exists(dir / "bad.tv4"));
+}
+
 TEST(ConsistencyCli, BadInputIsOneLineAndExitTwoWithoutOutput) {
   test::TempDir dir;
   const std::string out = " -o " + q(dir / "v.tv4");
