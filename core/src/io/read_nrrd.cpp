@@ -126,7 +126,8 @@ Dataset read_nrrd(const std::filesystem::path& file, const ReadOptions& options)
     throw InputError(source, at_line(type_line), "unsupported type '" + type_name + "'");
   const auto [dim_text, dim_line] = required("dimension");
   double dim_d;
-  if (!parse_double(dim_text, dim_d) || dim_d < 1 || dim_d > 4 || dim_d != static_cast<int>(dim_d))
+  if (!parse_double(dim_text, dim_d) || !(dim_d >= 1 && dim_d <= 4) ||  // NaN fails here, before the cast
+      dim_d != static_cast<int>(dim_d))
     throw InputError(source, at_line(dim_line), "dimension must be 1 to 4, got '" + dim_text + "'");
   const int dimension = static_cast<int>(dim_d);
   const auto [sizes_text, sizes_line] = required("sizes");
