@@ -10,6 +10,7 @@
 #include <atomic>
 #include <random>
 
+#include "lazy_cache_lookups.hpp"
 #include "tviv/geometry/table_cache.hpp"
 #include "tviv/geometry/table_generation.hpp"
 #include "tviv/validate/table_checks.hpp"
@@ -167,32 +168,9 @@ BENCHMARK(BM_TranslatedCube3Interval)
 // with a capacity of half the working set (CLOCK eviction, misses regenerate).
 void BM_LazyCacheLookups(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
-  const std::uint64_t working_set = 512;
   const std::uint64_t capacity = static_cast<std::uint64_t>(state.range(1));
   LazyIntervalTable table(make_cube(4), TableKernel::filtered_exact, capacity);
-  std::mt19937_64 rng(7);
-  std::vector<std::uint64_t> keys(working_set);
-  for (auto& k : keys) k = rng() % 43046721;
-  for (auto k : keys) table.entry(k);  // warm
-  std::vector<std::uint64_t> stream(1 << 16);
-  for (auto& s : stream) s = keys[rng() % working_set];
-  tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
-  const TableStats before = table.stats();
-  for (auto _ : state) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, stream.size(), 256),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        std::size_t simplices = 0;
-                        for (auto i = r.begin(); i != r.end(); ++i) simplices += table.entry(stream[i])->simplex_count();
-                        benchmark::DoNotOptimize(simplices);
-                      });
-  }
-  const TableStats after = table.stats();
-  state.counters["lookups/s"] = benchmark::Counter(static_cast<double>(stream.size()),
-                                                   benchmark::Counter::kIsIterationInvariantRate);
-  const double lookups = static_cast<double>(after.lookups - before.lookups);
-  state.counters["hit_rate"] = lookups > 0 ? (after.hits - before.hits) / lookups : 0.0;
-  state.counters["evictions"] = static_cast<double>(after.evictions - before.evictions);
-  state.counters["bytes/entry"] = after.entries ? static_cast<double>(after.bytes) / after.entries : 0.0;
+  bench::run_lazy_cache_lookups(state, table, threads);
 }
 BENCHMARK(BM_LazyCacheLookups)
     ->Args({1, 0})
