@@ -13,35 +13,20 @@
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/extract_io.hpp"
 #include "tviv/geometry/interval_table.hpp"
+#include "volume_fixtures.hpp"
 
 namespace tviv {
 namespace {
 
 namespace fs = std::filesystem;
 
-const IntervalTable& cube4() {
-  static const auto table = make_interval_table(make_cube(4));
-  return *table;
-}
-
-// Five steps of a wavy field on 12^3 nodes: every pair crosses many cells.
+// A wavy field on 12^3 nodes (spacing 0.1), steps 0.25 apart: every pair crosses many cells.
 TimeSeries wavy_series(int steps) {
-  RegularGrid g;
-  g.dims = {12, 12, 12};
-  g.spacing = {0.1, 0.1, 0.1};
   std::vector<double> times;
-  std::vector<std::vector<double>> fields;
-  for (int k = 0; k < steps; ++k) {
-    const double t = 0.25 * k;
-    times.push_back(t);
-    std::vector<double> v(static_cast<std::size_t>(node_count(g)));
-    for (std::int64_t i = 0; i < node_count(g); ++i) {
-      const Vec3 p = node_position(g, i);
-      v[static_cast<std::size_t>(i)] = std::sin(6 * p[0] + 3 * t) + std::cos(5 * p[1]) * p[2];
-    }
-    fields.push_back(std::move(v));
-  }
-  return make_in_memory_series(g, times, std::move(fields), "wavy");
+  for (int k = 0; k < steps; ++k) times.push_back(0.25 * k);
+  return test::series_of(test::box(12, 1.1), times, [](const Vec3& p, double t) {
+    return std::sin(6 * p[0] + 3 * t) + std::cos(5 * p[1]) * p[2];
+  });
 }
 
 ExtractOptions options() {
@@ -71,11 +56,11 @@ std::string bytes_of(const fs::path& p) {
 
 TEST(ExtractStream, PiecesConcatenateToTheWholeMesh) {
   const TimeSeries s = wavy_series(5);
-  const SimplexMesh4 whole = extract_interval_volume(s, ExtractTables{&cube4(), nullptr}, options());
+  const SimplexMesh4 whole = extract_interval_volume(s, ExtractTables{&test::cube4_table(), nullptr}, options());
   SimplexMesh4 joined;
   std::vector<std::size_t> steps;
   std::uint64_t expected_first = 0;
-  extract_interval_volume_streaming(s, ExtractTables{&cube4(), nullptr}, options(),
+  extract_interval_volume_streaming(s, ExtractTables{&test::cube4_table(), nullptr}, options(),
                                     [&](const ExtractedPiece& p) {
                                       steps.push_back(p.step);
                                       EXPECT_EQ(p.first_point, expected_first);
@@ -94,7 +79,7 @@ TEST(ExtractStream, PiecesReferOnlyToTheirOwnAndThePreviousPairsPoints) {
   const TimeSeries s = wavy_series(5);
   std::uint64_t previous_first = 0;
   std::size_t older = 0;
-  extract_interval_volume_streaming(s, ExtractTables{&cube4(), nullptr}, options(),
+  extract_interval_volume_streaming(s, ExtractTables{&test::cube4_table(), nullptr}, options(),
                                     [&](const ExtractedPiece& p) {
                                       for (const auto& simplex : p.mesh.simplices)
                                         for (std::uint32_t v : simplex) older += v < previous_first;
@@ -106,10 +91,10 @@ TEST(ExtractStream, PiecesReferOnlyToTheirOwnAndThePreviousPairsPoints) {
 TEST(ExtractStream, StreamWriterWritesTheSameBytesAsWriteSimplexMesh) {
   const TimeSeries s = wavy_series(5);
   Folder dir;
-  const SimplexMesh4 whole = extract_interval_volume(s, ExtractTables{&cube4(), nullptr}, options());
+  const SimplexMesh4 whole = extract_interval_volume(s, ExtractTables{&test::cube4_table(), nullptr}, options());
   write_simplex_mesh(dir.path / "whole.tv4", whole);
   SimplexMeshStreamWriter writer(dir.path / "streamed.tv4");
-  extract_interval_volume_streaming(s, ExtractTables{&cube4(), nullptr}, options(),
+  extract_interval_volume_streaming(s, ExtractTables{&test::cube4_table(), nullptr}, options(),
                                     [&](const ExtractedPiece& p) { writer.append(p.mesh); });
   EXPECT_FALSE(fs::exists(dir.path / "streamed.tv4")) << "visible before finish()";
   writer.finish();
@@ -127,7 +112,7 @@ TEST(ExtractStream, UnfinishedWriterLeavesNothing) {
   Folder dir;
   {
     SimplexMeshStreamWriter writer(dir.path / "x.tv4");
-    writer.append(extract_interval_volume(wavy_series(2), ExtractTables{&cube4(), nullptr}, options()));
+    writer.append(extract_interval_volume(wavy_series(2), ExtractTables{&test::cube4_table(), nullptr}, options()));
   }  // destroyed without finish(), as when extraction throws
   EXPECT_TRUE(fs::is_empty(dir.path));
 }
@@ -150,7 +135,7 @@ TEST(ExtractStream, EmptyVolumeStreamsToAValidEmptyFile) {
   o.beta = 20;  // above every value
   SimplexMeshStreamWriter writer(dir.path / "empty.tv4");
   ExtractStats st;
-  extract_interval_volume_streaming(wavy_series(3), ExtractTables{&cube4(), nullptr}, o,
+  extract_interval_volume_streaming(wavy_series(3), ExtractTables{&test::cube4_table(), nullptr}, o,
                                     [&](const ExtractedPiece& p) { writer.append(p.mesh); }, &st);
   writer.finish();
   EXPECT_EQ(st.simplices, 0u);

@@ -8,34 +8,18 @@
 #include "tviv/geometry/extract.hpp"
 #include "tviv/validate/consistency.hpp"
 #include "tviv/validate/consistency_stream.hpp"
+#include "volume_fixtures.hpp"
 
 namespace tviv {
 namespace {
 
-const IntervalTable& cube4() {
-  static const auto table = make_interval_table(make_cube(4));
-  return *table;
-}
-
 // Six steps of a wavy field on 10^3 nodes: every pair has crossings, inverted simplices are
 // possible, and the shared time steps carry thousands of facets.
 TimeSeries wavy_series() {
-  RegularGrid g;
-  g.dims = {10, 10, 10};
-  g.spacing = {0.1, 0.1, 0.1};
-  std::vector<double> times;
-  std::vector<std::vector<double>> fields;
-  for (int k = 0; k < 6; ++k) {
-    const double t = 0.2 * k;
-    times.push_back(t);
-    std::vector<double> v(static_cast<std::size_t>(node_count(g)));
-    for (std::int64_t i = 0; i < node_count(g); ++i) {
-      const Vec3 p = node_position(g, i);
-      v[static_cast<std::size_t>(i)] = std::sin(7 * p[0] + 4 * t) + std::cos(5 * p[1] - t) * p[2];
-    }
-    fields.push_back(std::move(v));
-  }
-  return make_in_memory_series(g, times, std::move(fields), "wavy");
+  return test::series_of(test::box(10, 0.9), {0.0, 0.2, 0.4, 0.6, 0.8, 1.0},
+                         [](const Vec3& p, double t) {
+                           return std::sin(7 * p[0] + 4 * t) + std::cos(5 * p[1] - t) * p[2];
+                         });
 }
 
 ExtractOptions options() {
@@ -93,7 +77,7 @@ void compare(Edit edit, ConsistencyReport* streamed_out = nullptr, bool all_chec
   }
   StreamingConsistency streamed(ctx, vo);
   SimplexMesh4 whole;
-  extract_interval_volume_streaming(s, ExtractTables{&cube4(), nullptr}, options(),
+  extract_interval_volume_streaming(s, ExtractTables{&test::cube4_table(), nullptr}, options(),
                                     [&](const ExtractedPiece& p) {
                                       ExtractedPiece q = p;
                                       edit(q);
