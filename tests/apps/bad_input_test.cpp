@@ -157,6 +157,9 @@ struct Row {
   bool warning_only = false;
 };
 
+// How gtest (and so ctest's test list) prints a row: its command line, not the struct's bytes.
+void PrintTo(const Row& row, std::ostream* os) { *os << "tviv " << row.args; }
+
 // A row that is a warning, not an error (see Row::warning_only).
 Row warning_row(std::string command, std::string klass, std::string args, std::string needle) {
   Row r{std::move(command), std::move(klass), std::move(args), std::move(needle)};
@@ -412,12 +415,27 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
 
 // Runs tviv like test::run_tviv, optionally under a file-size limit (in a subshell, so only
 // tviv and its redirections are limited; the captured stderr stays far below the limit).
-test::CommandResult run_limited(const std::string& args, int limit_kb) {
+// As root, the permission rows run tviv as the unprivileged user nobody (setpriv drops the ids
+// after the shell has opened the redirections), so that they run in CI too.
+const char* kAsNobody = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+
+// Whether tviv runs as nobody here (setpriv present, the binary reachable by nobody).
+bool can_run_as_nobody() {
+  static const bool ok = [] {
+    const char* bin = std::getenv("TVIV_BIN");
+    const std::string cmd = std::string(kAsNobody) + "'" + (bin ? bin : "tviv") +
+                            "' --version >/dev/null 2>&1 </dev/null";
+    return std::system(cmd.c_str()) == 0;
+  }();
+  return ok;
+}
+
+test::CommandResult run_limited(const std::string& args, int limit_kb, bool as_nobody = false) {
   const char* bin = std::getenv("TVIV_BIN");
   test::TempDir tmp;
   const auto out = tmp / "out.txt", err = tmp / "err.txt";
-  std::string cmd = std::string("'") + (bin ? bin : "tviv") + "' " + args + " >'" + out.string() +
-                    "' 2>'" + err.string() + "' </dev/null";
+  std::string cmd = std::string(as_nobody ? kAsNobody : "") + "'" + (bin ? bin : "tviv") + "' " +
+                    args + " >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
   if (limit_kb > 0) cmd = "ulimit -f " + std::to_string(limit_kb) + "; " + cmd;
   const int status = std::system(cmd.c_str());  // sh -c: the limit applies to this shell only
   test::CommandResult r;
@@ -467,9 +485,10 @@ TEST_P(BadInput, ExitsTwoWithOneLineAndWritesNothing) {
       ASSERT_NE(row.command, base) << "tviv " << base << " --help failed (TVIV_BIN wrong?)";
     GTEST_SKIP() << "tviv " << row.command << ": not yet in this build";
   }
-  if (row.needs_non_root && running_as_root())
-    GTEST_SKIP() << "running as root: permission bits do not stop root (covered by the "
-                    "folder-as-file rows)";
+  const bool as_nobody = row.needs_non_root && running_as_root();
+  if (as_nobody && !can_run_as_nobody())
+    GTEST_SKIP() << "running as root and tviv cannot run as nobody here (setpriv missing or the "
+                    "binary not reachable): permission bits do not stop root";
   const fs::path in = Inputs::get().dir();
   if (row.command == "table") Inputs::get().ensure_tables();
   const test::TempDir out;
@@ -477,7 +496,7 @@ TEST_P(BadInput, ExitsTwoWithOneLineAndWritesNothing) {
                                        out.path().string());
   const std::string needle = replace_all(row.needle, "{out}", out.path().string());
   const auto inputs_before = tree(in);
-  const auto r = run_limited(args + " --quiet", row.file_size_limit_kb);
+  const auto r = run_limited(args + " --quiet", row.file_size_limit_kb, as_nobody);
   SCOPED_TRACE("tviv " + args);
   EXPECT_EQ(r.exit_code, row.warning_only ? 0 : 2) << r.err;
   EXPECT_EQ(test::count_lines(r.err), 1) << r.err;

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include <unistd.h>  // access(): is the output folder writable
+
 #include "io_common.hpp"
 #include "tviv/core/error.hpp"
 #include "tviv/core/io_vtk.hpp"
@@ -279,6 +281,8 @@ std::vector<fs::path> write_series(const fs::path& pvd, const TimeSeries& series
   std::error_code ec;
   if (!fs::is_directory(folder, ec))
     throw InputError(pvd.string(), "", "output folder '" + folder.string() + "' does not exist");
+  if (::access(folder.c_str(), W_OK) != 0)
+    throw InputError(pvd.string(), "", "output folder '" + folder.string() + "' is not writable");
   const std::string stem = pvd.stem().string();
   std::vector<fs::path> files;
   // A failure part way (disk full, interrupted read of a step) removes the step files already
