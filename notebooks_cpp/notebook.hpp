@@ -164,6 +164,21 @@ class Report {
 
   // Plots columns of `rows` with gnuplot into NAME.png (x = column 0, one line per other
   // column). Returns false (and says so in the report) when gnuplot is not installed.
+
+  // Writes the gnuplot script NAME.gp and runs it; the report shows NAME.png, or says where the
+  // plot's data is when gnuplot is missing.
+  bool run_gnuplot(const std::string& name, const std::string& title, const std::string& script_text) {
+    const fs::path script = dir_ / (name + ".gp");
+    std::ofstream(script) << script_text << "\n";
+    const int rc = std::system(("gnuplot '" + script.string() + "' 2>/dev/null").c_str());
+    if (rc != 0) {
+      md_ << "> gnuplot is not available: the data of this plot is in `" << name << ".dat`.\n\n";
+      return false;
+    }
+    image(name + ".png", title);
+    return true;
+  }
+
   bool plot(const std::string& name, const std::string& title, const std::string& xlabel,
             const std::string& ylabel, const std::vector<std::string>& series_names,
             const std::vector<std::vector<double>>& rows, bool logx = false) {
@@ -188,15 +203,7 @@ class Report {
     for (std::size_t s = 0; s < series_names.size(); ++s)
       gp << (s ? ", " : "") << q(data_file.string()) << " using 1:" << s + 2
          << " with linespoints title " << q(series_names[s]);
-    const fs::path script = dir_ / (name + ".gp");
-    std::ofstream(script) << gp.str() << "\n";
-    const int rc = std::system(("gnuplot '" + script.string() + "' 2>/dev/null").c_str());
-    if (rc != 0) {
-      md_ << "> gnuplot is not available: the data of this plot is in `" << name << ".dat`.\n\n";
-      return false;
-    }
-    image(name + ".png", title);
-    return true;
+    return run_gnuplot(name, title, gp.str());
   }
 
   struct Point {
@@ -230,15 +237,7 @@ class Report {
        << q(data_file.string()) << " using 2:3 with points pointtype 7 pointsize 1.5, "
        << q(data_file.string()) << " every 2 using 2:3:1 with labels left offset 1,0.7, "
        << q(data_file.string()) << " every 2::1 using 2:3:1 with labels left offset 1,-0.9";
-    const fs::path script = dir_ / (name + ".gp");
-    std::ofstream(script) << gp.str() << "\n";
-    const int rc = std::system(("gnuplot '" + script.string() + "' 2>/dev/null").c_str());
-    if (rc != 0) {
-      md_ << "> gnuplot is not available: the data of this plot is in `" << name << ".dat`.\n\n";
-      return false;
-    }
-    image(name + ".png", title);
-    return true;
+    return run_gnuplot(name, title, gp.str());
   }
 
   // Writes report.md (through a temporary and a rename) and prints where.
