@@ -20,6 +20,17 @@ std::string facet_text(const SimplexMesh4& m, const FacetRecord& f) {
 }
 }  // namespace
 
+bool count_boundary_facet(FacetCounts& n, std::uint32_t kinds) {
+  n.on_alpha += (kinds & kOnAlpha) != 0;
+  n.on_beta += (kinds & kOnBeta) != 0;
+  n.on_grid += (kinds & kOnGrid) != 0;
+  n.on_time_start += (kinds & kOnTimeStart) != 0;
+  n.on_time_end += (kinds & kOnTimeEnd) != 0;
+  if (kinds) return true;
+  ++n.unmatched;
+  return false;
+}
+
 ConsistencyCheck check_facets(const SimplexMesh4& mesh, const BoundaryClassifier& classifier,
                               FacetCounts* counts_out) {
   ConsistencyCheck c;
@@ -62,13 +73,7 @@ ConsistencyCheck check_facets(const SimplexMesh4& mesh, const BoundaryClassifier
         values[v] = mesh.values[facets[i].v[v]];
       }
       const std::uint32_t kinds = classifier.facet_kinds(keys, values);
-      n.on_alpha += (kinds & kOnAlpha) != 0;
-      n.on_beta += (kinds & kOnBeta) != 0;
-      n.on_grid += (kinds & kOnGrid) != 0;
-      n.on_time_start += (kinds & kOnTimeStart) != 0;
-      n.on_time_end += (kinds & kOnTimeEnd) != 0;
-      if (!kinds) {
-        ++n.unmatched;
+      if (!count_boundary_facet(n, kinds)) {
         offend(2, facets[i], "used once but on no boundary (a crack)");
       }
     }

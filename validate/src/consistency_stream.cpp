@@ -124,13 +124,7 @@ struct StreamingConsistency::Impl {
       }
     } else {
       const std::uint32_t kinds = classifier.facet_kinds(keys, values);
-      n.on_alpha += (kinds & kOnAlpha) != 0;
-      n.on_beta += (kinds & kOnBeta) != 0;
-      n.on_grid += (kinds & kOnGrid) != 0;
-      n.on_time_start += (kinds & kOnTimeStart) != 0;
-      n.on_time_end += (kinds & kOnTimeEnd) != 0;
-      if (!kinds) {
-        ++n.unmatched;
+      if (!count_boundary_facet(n, kinds)) {
         offend(2, first(), keys, "used once but on no boundary (a crack)");
       }
     }

@@ -52,6 +52,10 @@ struct FacetCounts {
   std::uint64_t same_orientation = 0;  // used twice with the same induced orientation
 };
 
+// Counts a facet used by one simplex on each boundary it lies on (`kinds`: the FacetKind bits of
+// tviv/geometry/boundary.hpp). Returns false, counting it unmatched, if it lies on none: a crack.
+bool count_boundary_facet(FacetCounts& counts, std::uint32_t kinds);
+
 struct VolumeCounts {
   std::uint64_t positive = 0, inverted = 0, zero = 0, zero_forced = 0;
   double total = 0.0;  // signed 4-volume
