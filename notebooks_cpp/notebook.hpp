@@ -165,6 +165,20 @@ class Report {
   // Plots columns of `rows` with gnuplot into NAME.png (x = column 0, one line per other
   // column). Returns false (and says so in the report) when gnuplot is not installed.
 
+  // A gnuplot string in double quotes; labels may contain apostrophes but not double quotes.
+  static std::string gnuplot_string(std::string text) {
+    std::replace(text.begin(), text.end(), '"', '\'');
+    return "\"" + text + "\"";
+  }
+  // The terminal, output NAME.png, title, axis labels and grid every plot starts with.
+  std::string gnuplot_header(const std::string& name, const std::string& title,
+                             const std::string& xlabel, const std::string& ylabel) const {
+    const auto q = gnuplot_string;
+    return "set terminal pngcairo size 800,500 noenhanced; set output " +
+           q((dir_ / (name + ".png")).string()) + "; set title " + q(title) + "; set xlabel " +
+           q(xlabel) + "; set ylabel " + q(ylabel) + "; set grid;";
+  }
+
   // Writes the gnuplot script NAME.gp and runs it; the report shows NAME.png, or says where the
   // plot's data is when gnuplot is missing.
   bool run_gnuplot(const std::string& name, const std::string& title, const std::string& script_text) {
@@ -191,15 +205,9 @@ class Report {
         d << "\n";
       }
     }
-    // gnuplot strings in double quotes; labels may contain apostrophes but not double quotes.
-    auto q = [](std::string text) {
-      std::replace(text.begin(), text.end(), '"', '\'');
-      return "\"" + text + "\"";
-    };
+    const auto q = gnuplot_string;
     std::ostringstream gp;
-    gp << "set terminal pngcairo size 800,500 noenhanced; set output " << q((dir_ / (name + ".png")).string())
-       << "; set title " << q(title) << "; set xlabel " << q(xlabel) << "; set ylabel " << q(ylabel)
-       << "; set grid; set key below;" << (logx ? " set logscale x;" : "") << " plot ";
+    gp << gnuplot_header(name, title, xlabel, ylabel) << " set key below;" << (logx ? " set logscale x;" : "") << " plot ";
     for (std::size_t s = 0; s < series_names.size(); ++s)
       gp << (s ? ", " : "") << q(data_file.string()) << " using 1:" << s + 2
          << " with linespoints title " << q(series_names[s]);
@@ -225,14 +233,9 @@ class Report {
         d << '"' << label << "\" " << p.x << " " << p.y << "\n";
       }
     }
-    auto q = [](std::string text) {
-      std::replace(text.begin(), text.end(), '"', '\'');
-      return "\"" + text + "\"";
-    };
+    const auto q = gnuplot_string;
     std::ostringstream gp;
-    gp << "set terminal pngcairo size 800,500 noenhanced; set output " << q((dir_ / (name + ".png")).string())
-       << "; set title " << q(title) << "; set xlabel " << q(xlabel) << "; set ylabel " << q(ylabel)
-       << "; set grid; set key off; set offsets graph 0.05, graph 0.25, graph 0.1, graph 0.1;"
+    gp << gnuplot_header(name, title, xlabel, ylabel) << " set key off; set offsets graph 0.05, graph 0.25, graph 0.1, graph 0.1;"
        << (logx ? " set logscale x;" : "") << (logy ? " set logscale y; set format y '%.0e';" : "") << " plot "
        << q(data_file.string()) << " using 2:3 with points pointtype 7 pointsize 1.5, "
        << q(data_file.string()) << " every 2 using 2:3:1 with labels left offset 1,0.7, "
