@@ -134,9 +134,11 @@ void run(benchmark::State& state, const DrawList& list, Projection p) {
   const Camera cam = camera(list, size, p);
   r.render(list, cam);  // warm-up (shader compilation, first-draw cost)
   PtStats stats, sum;
+  ImageF img;  // reused, as an animation would: a fresh 1024^2 image costs ~45 ms of page faults
+  r.render(list, cam, img);
   const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
-    ImageF img = r.render(list, cam, &stats);
+    r.render(list, cam, img, &stats);
     benchmark::DoNotOptimize(img.data.data());
     sum.classify_s += stats.classify_s;
     sum.upload_draw_s += stats.upload_draw_s;
@@ -154,6 +156,7 @@ void run(benchmark::State& state, const DrawList& list, Projection p) {
   state.counters["raster_ms"] = 1e3 * sum.upload_draw_s / n;
   state.counters["readback_ms"] = 1e3 * sum.readback_s / n;
   state.counters["tets"] = double(stats.tets);
+  state.counters["moments"] = stats.moment_pieces;
   const double pixels = projected_pixels(list, cam);
   state.counters["px/tet"] = stats.tets ? pixels / double(stats.tets) : 0;
   state.counters["Mfrag/cpu_s"] = 1e-6 * pixels / cpu_s;

@@ -88,6 +88,22 @@ void main() {
 }
 )";
 
+// The piecewise-linear colour map as a sum of clamped ramps (fragment and geometry shaders): the
+// loop bound and the array indices are uniform, so llvmpipe runs it without per-lane branches or
+// gathers (a search loop with an early return cost about a third of the fragment time).
+const char* kColourMap = R"(
+uniform int u_knots;
+uniform float u_knot_t[16];
+uniform vec3 u_knot_c[16];
+uniform float u_knot_inv[16];  // 1 / (t[i+1] - t[i])
+vec3 colour_at(float t) {
+  vec3 c = u_knot_c[0];
+  for (int i = 0; i + 1 < u_knots; ++i)
+    c += (u_knot_c[i + 1] - u_knot_c[i]) * clamp((t - u_knot_t[i]) * u_knot_inv[i], 0.0, 1.0);
+  return c;
+}
+)";
+
 const char* kFragmentShader = R"(
 in float v_dz;
 in vec2 v_t;
@@ -98,21 +114,7 @@ flat in uint v_tet;
 #endif
 flat in vec3 v_limits;
 uniform float u_tau;
-uniform int u_knots;
-uniform float u_knot_t[16];
-uniform vec3 u_knot_c[16];
-uniform float u_knot_inv[16];  // 1 / (t[i+1] - t[i])
 layout(location = 0) out vec4 o_depth;
-
-// The piecewise-linear colour map as a sum of clamped ramps: the loop bound and the array
-// indices are uniform, so llvmpipe runs it without per-lane branches or gathers (a search loop
-// with an early return cost about a third of the fragment time).
-vec3 colour_at(float t) {
-  vec3 c = u_knot_c[0];
-  for (int i = 0; i + 1 < u_knots; ++i)
-    c += (u_knot_c[i + 1] - u_knot_c[i]) * clamp((t - u_knot_t[i]) * u_knot_inv[i], 0.0, 1.0);
-  return c;
-}
 
 // Optical depth of a segment of length len with t and dt linear from (t0, dt0) to (t1, dt1):
 // alpha = tau len (dt0 + dt1) / 2. Colour: while the colour map c is linear over [t0, t1] (always
@@ -125,6 +127,18 @@ vec4 segment(float len, float t0, float t1, float dt0, float dt1) {
   return u_tau * len * 0.5 * sum * vec4(colour_at(tw), 1.0);
 }
 
+#if VARIANT == 4
+noperspective in vec3 v_entry;  // ray parameter at the planes of the faces the ray enters by
+noperspective in vec3 v_exit;   // ... and leaves by (repeated faces where fewer than three)
+noperspective in vec2 v_base;   // t and tau dt at ray parameter 0
+flat in vec3 v_slope;           // d t / ds, d (tau dt) / ds along the ray, and their product / 3
+#if MOMENTS == 0
+flat in vec3 v_ca;              // the colour map over the tetrahedron's t: A + B t
+flat in vec3 v_cb;
+#elif MOMENTS == 2
+flat in float v_piece;          // which linear piece of the colour map: 0 or 1
+#endif
+#endif
 #if VARIANT == 3
 #if GS
 flat in vec3 v_origin;
@@ -150,6 +164,21 @@ void main() {
   // (dt is signed: inverted 4-simplices carry negative dt that cancels overlaps.)
   o_depth = segment(clamp(v_dz, 0.0, v_limits.x), v_t.x, v_t.y,
                     clamp(v_dt.x, v_limits.y, v_limits.z), clamp(v_dt.y, v_limits.y, v_limits.z));
+#elif VARIANT == 4
+  float s0 = max(max(v_entry.x, v_entry.y), v_entry.z);
+  float s1 = min(min(v_exit.x, v_exit.y), v_exit.z);
+  float len = max(s1 - s0, 0.0), mid = 0.5 * (s0 + s1);
+  // D = tau integral dt ds and Dt = tau integral t dt ds over the segment: with t and dt linear
+  // in s, D = len dt(mid) and Dt = len (t(mid) dt(mid) + t' dt' len^2 / 12).
+  float D = len * (v_base.y + v_slope.y * mid);
+  float Dt = D * (v_base.x + v_slope.x * mid) + len * len * len * (0.25 * v_slope.z);
+#if MOMENTS == 0
+  o_depth = vec4(v_ca * D + v_cb * Dt, D);
+#elif MOMENTS == 1
+  o_depth = vec4(D, Dt, 0.0, 0.0);
+#else
+  o_depth = vec4(D, Dt, D, Dt) * vec4(1.0 - v_piece, 1.0 - v_piece, v_piece, v_piece);
+#endif
 #elif VARIANT == 3
   vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
   vec3 o, d;
@@ -234,6 +263,24 @@ flat out vec4 v_row[4];
 flat out vec4 v_tt;
 flat out vec4 v_dtt;
 #endif
+#if VARIANT == 4
+uniform vec3 u_forward;
+noperspective out vec3 v_entry;
+noperspective out vec3 v_exit;
+noperspective out vec2 v_base;
+flat out vec3 v_slope;
+#if MOMENTS == 0
+flat out vec3 v_ca;
+flat out vec3 v_cb;
+#elif MOMENTS == 2
+flat out float v_piece;
+#endif
+vec4 z4, inv_b;
+float piece;
+int entry_face[3], exit_face[3];
+vec2 slope;
+vec3 colour_a, colour_b;
+#endif
 
 vec3 limits;
 #if VARIANT == 3
@@ -263,7 +310,26 @@ void emit(vec4 pos, float dz, vec2 t, vec2 dt) {
 #endif
   EmitVertex();
 }
+#if VARIANT == 4
+void rim(int k) {
+  gl_Position = gl_in[k].gl_Position;
+  vec4 c = vec4(z4[k]);
+  c[k] -= inv_b[k];
+  v_entry = vec3(c[entry_face[0]], c[entry_face[1]], c[entry_face[2]]);
+  v_exit = vec3(c[exit_face[0]], c[exit_face[1]], c[exit_face[2]]);
+  v_base = vec2(g_t[k], u_tau * g_dt[k]) - z4[k] * slope;
+  v_slope = vec3(slope, slope.x * slope.y * (1.0 / 3.0));
+#if MOMENTS == 0
+  v_ca = colour_a;
+  v_cb = colour_b;
+#elif MOMENTS == 2
+  v_piece = piece;
+#endif
+  EmitVertex();
+}
+#else
 void rim(int k) { emit(gl_in[k].gl_Position, 0.0, vec2(g_t[k]), vec2(g_dt[k])); }
+#endif
 
 float orient2(vec2 a, vec2 b, vec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
 
@@ -275,6 +341,37 @@ void main() {
     if (!(w[i] > 0.0)) return;  // a vertex behind the eye: not drawn
     s[i] = gl_in[i].gl_Position.xy / w[i];
   }
+#if VARIANT == 4
+  {
+    vec3 o = g_pos[0];
+    mat3 m = mat3(g_pos[1] - o, g_pos[2] - o, g_pos[3] - o);
+    if (determinant(m) == 0.0) return;
+    vec3 bi = inverse(m) * u_forward;
+    vec4 b = vec4(-(bi.x + bi.y + bi.z), bi);
+    int n_entry = 0, n_exit = 0;
+    for (int k = 0; k < 4; ++k) {
+      z4[k] = dot(g_pos[k] - o, u_forward);
+      inv_b[k] = b[k] != 0.0 ? 1.0 / b[k] : 0.0;
+      if (b[k] > 0.0 && n_entry < 3) entry_face[n_entry++] = k;
+      if (b[k] < 0.0 && n_exit < 3) exit_face[n_exit++] = k;
+    }
+    if (n_entry == 0 || n_exit == 0) return;
+    for (int k = n_entry; k < 3; ++k) entry_face[k] = entry_face[0];
+    for (int k = n_exit; k < 3; ++k) exit_face[k] = exit_face[0];
+    vec4 t4 = vec4(g_t[0], g_t[1], g_t[2], g_t[3]);
+    slope = vec2(dot(b, t4), u_tau * dot(b, vec4(g_dt[0], g_dt[1], g_dt[2], g_dt[3])));
+    float t_lo = min(min(t4.x, t4.y), min(t4.z, t4.w)), t_hi = max(max(t4.x, t4.y), max(t4.z, t4.w));
+#if MOMENTS == 0
+    // The colour map as A + B t over the tetrahedron's range of t (one piece of it for
+    // tetrahedra of one step pair): the colour integral is then A D + B (integral of t dt ds).
+    vec3 c_lo = colour_at(t_lo), c_hi = colour_at(t_hi);
+    colour_b = t_hi > t_lo ? (c_hi - c_lo) / (t_hi - t_lo) : vec3(0.0);
+    colour_a = c_lo - colour_b * t_lo;
+#elif MOMENTS == 2
+    piece = 0.5 * (t_lo + t_hi) < u_knot_t[1] ? 0.0 : 1.0;
+#endif
+  }
+#endif
 #if VARIANT == 3
   vec3 o = g_pos[0];
   mat3 m = mat3(g_pos[1] - o, g_pos[2] - o, g_pos[3] - o);
@@ -302,7 +399,7 @@ void main() {
     n_pos += mu[q] > 0.0 ? 1 : 0;
     n_neg += mu[q] < 0.0 ? 1 : 0;
   }
-#if VARIANT == 3
+#if VARIANT >= 3
   // The fragment shader intersects its own ray with the tetrahedron, so only the silhouette is
   // drawn: 1 triangle (one vertex inside the others' triangle) or 2 (a quadrilateral), not 3-4.
   limits = vec3(0.0, dt_min, dt_max);
@@ -416,9 +513,11 @@ GLuint link(const std::string& vs, const std::string& gs, const std::string& fs)
   return p;
 }
 
-std::string with_header(int variant, bool gs, const char* body) {
+// moments: 0 = colour in the shader (RGBA), 1 or 2 = that many linear pieces of the colour map as
+// moment pairs (see Impl::programs).
+std::string with_header(int variant, bool gs, const char* body, int moments = 0) {
   return "#version 430 core\n#define VARIANT " + std::to_string(variant) + "\n#define GS " +
-         (gs ? "1" : "0") + "\n" + body;
+         (gs ? "1" : "0") + "\n#define MOMENTS " + std::to_string(moments) + "\n" + kColourMap + body;
 }
 
 double orient2(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
@@ -584,6 +683,46 @@ struct PersistentBuffer {
   template <class T> T* as() const { return static_cast<T*>(data); }
 };
 
+// Additive compositing is linear, and where the colour map is linear in t over a tetrahedron its
+// colour integral is A D + B Dt, with D = tau integral dt ds and Dt = tau integral t dt ds. So
+// instead of colour the framebuffer can accumulate the moments (D, Dt) of each linear piece of
+// the map, two channels per piece, and the colour be formed once per pixel after readback: one
+// piece fits an RG32F target, two an RGBA32F one, and the shader needs no colour at all. Returns
+// the number of pieces (0: not applicable, colour in the shader). Applicable when every volume
+// has the same map, of 1 to 3 knots at increasing times, and every t lies within the knots
+// (outside them the map is clamped, not linear).
+int moment_pieces(const DrawList& list) {
+  if (list.compositing != Compositing::additive || !list.surfaces.empty() || list.volumes.empty())
+    return 0;
+  const ColorMap& map = list.volumes.front().colours;
+  for (const VolumeItem& item : list.volumes)
+    if (item.colours.times != map.times || item.colours.colours != map.colours) return 0;
+  const std::size_t knots = map.colours.size();
+  if (knots == 1) return 1;  // constant colour
+  if (knots > 3 || map.times.size() != knots) return 0;
+  for (std::size_t i = 0; i + 1 < knots; ++i)
+    if (!(map.times[i] < map.times[i + 1])) return 0;
+  for (const VolumeItem& item : list.volumes) {
+    const auto [lo, hi] = std::minmax_element(item.mesh->t.begin(), item.mesh->t.end());
+    if (lo != item.mesh->t.end() && (*lo < map.times.front() || *hi > map.times.back())) return 0;
+  }
+  return int(knots) - 1;
+}
+
+// Colour of piece j of the map as A_j + B_j t.
+void piece_coefficients(const ColorMap& map, int piece, float a[3], float b[3]) {
+  for (int c = 0; c < 3; ++c) {
+    if (map.colours.size() == 1) {
+      a[c] = map.colours[0][c], b[c] = 0;
+      continue;
+    }
+    const double t0 = map.times[piece], t1 = map.times[piece + 1];
+    const double c0 = map.colours[piece][c], c1 = map.colours[piece + 1][c];
+    const double slope = (c1 - c0) / (t1 - t0);
+    a[c] = float(c0 - slope * t0), b[c] = float(slope);
+  }
+}
+
 }  // namespace
 
 struct GlRenderer::Impl {
@@ -591,9 +730,12 @@ struct GlRenderer::Impl {
   unsigned char dummy[4 * 4 * 4] = {};
   GlInfo info;
   int width = 0, height = 0;
-  GLuint fbo = 0, colour_rb = 0;
+  // [0]: RGBA32F (colour in the shader, or two pieces of moments), [1]: RG32F (one piece).
+  GLuint fbo[2] = {0, 0}, colour_rb[2] = {0, 0};
   // [classification][variant]: variant exact (interpolated), cheap, plain, exact (ray).
   GLuint programs[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};
+  // The orthographic ray variant on the geometry-shader path, by moments (0, 1, 2 pieces).
+  GLuint ortho_ray[3] = {0, 0, 0};
   GLuint surface_program = 0;
   GLuint vao = 0, gs_vao = 0, surface_vao = 0, surface_vbo = 0;
   PersistentBuffer vbo, ebo, ssbo, gs_vbo, gs_ebo;
@@ -604,19 +746,24 @@ struct GlRenderer::Impl {
       throw std::runtime_error("OSMesaMakeCurrent failed");
   }
 
-  void make_framebuffer() {
-    if (fbo) {
-      glDeleteFramebuffers(1, &fbo);
-      glDeleteRenderbuffers(1, &colour_rb);
+  void delete_framebuffers() {
+    glDeleteFramebuffers(2, fbo);
+    glDeleteRenderbuffers(2, colour_rb);
+    fbo[0] = fbo[1] = colour_rb[0] = colour_rb[1] = 0;
+  }
+  void make_framebuffers() {
+    delete_framebuffers();
+    glGenFramebuffers(2, fbo);
+    glGenRenderbuffers(2, colour_rb);
+    const GLenum formats[2] = {GL_RGBA32F, GL_RG32F};
+    for (int i = 0; i < 2; ++i) {
+      glBindRenderbuffer(GL_RENDERBUFFER, colour_rb[i]);
+      glRenderbufferStorage(GL_RENDERBUFFER, formats[i], width, height);
+      glBindFramebuffer(GL_FRAMEBUFFER, fbo[i]);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_rb[i]);
+      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw std::runtime_error(i == 0 ? "RGBA32F framebuffer incomplete" : "RG32F framebuffer incomplete");
     }
-    glGenFramebuffers(1, &fbo);
-    glGenRenderbuffers(1, &colour_rb);
-    glBindRenderbuffer(GL_RENDERBUFFER, colour_rb);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, width, height);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_rb);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw std::runtime_error("RGBA32F framebuffer incomplete");
   }
 
   void reserve_cpu(std::size_t tets, bool ray) {
@@ -652,7 +799,11 @@ GlRenderer::GlRenderer(int width, int height) : impl_(std::make_unique<Impl>()) 
   impl_->info = {str(GL_VERSION), str(GL_RENDERER), str(GL_SHADING_LANGUAGE_VERSION)};
   impl_->width = width;
   impl_->height = height;
-  impl_->make_framebuffer();
+  impl_->make_framebuffers();
+  for (int m = 0; m < 3; ++m)
+    impl_->ortho_ray[m] =
+        link(with_header(4, true, kGsVertexShader), with_header(4, true, kGeometryShader, m),
+             with_header(4, true, kFragmentShader, m));
   for (int v = 0; v < 4; ++v) {
     impl_->programs[0][v] = link(with_header(v, false, kVertexShader), "",
                                  with_header(v, false, kFragmentShader));
@@ -704,10 +855,10 @@ GlRenderer::GlRenderer(int width, int height) : impl_(std::make_unique<Impl>()) 
 GlRenderer::~GlRenderer() {
   if (impl_->context) {
     impl_->make_current();
-    glDeleteFramebuffers(1, &impl_->fbo);
-    glDeleteRenderbuffers(1, &impl_->colour_rb);
+    impl_->delete_framebuffers();
     for (auto& row : impl_->programs)
       for (GLuint p : row) glDeleteProgram(p);
+    for (GLuint p : impl_->ortho_ray) glDeleteProgram(p);
     glDeleteProgram(impl_->surface_program);
     for (PersistentBuffer* b : {&impl_->vbo, &impl_->ebo, &impl_->ssbo, &impl_->gs_vbo, &impl_->gs_ebo})
       b->release();
@@ -730,10 +881,10 @@ void GlRenderer::resize(int width, int height) {
   impl_->make_current();
   impl_->width = width;
   impl_->height = height;
-  impl_->make_framebuffer();
+  impl_->make_framebuffers();
 }
 
-ImageF GlRenderer::render(const DrawList& list, const Camera& camera, PtStats* stats) {
+void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& image, PtStats* stats) {
   Impl& g = *impl_;
   if (camera.width != g.width || camera.height != g.height)
     throw std::invalid_argument("GlRenderer::render: camera size differs from the renderer's");
@@ -741,7 +892,21 @@ ImageF GlRenderer::render(const DrawList& list, const Camera& camera, PtStats* s
   PtStats& st = stats ? *stats : local_stats;
   st = PtStats{};
   g.make_current();
-  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
+  const glm::dmat4 vp = camera.view_proj();
+  const glm::mat4 vpf(vp);
+  const bool perspective = camera.projection == Projection::perspective;
+  const bool use_ray =
+      list.variant == PtVariant::ray || (list.variant == PtVariant::exact && perspective);
+  const bool gs = list.classification == PtClassification::geometry_shader;
+  // Orthographic rays on the geometry-shader path: the ray parameters at the four face planes
+  // are affine in the pixel, so they are interpolated instead of intersected per fragment.
+  const bool ortho_ray = use_ray && gs && !perspective;
+  const int pieces = ortho_ray ? moment_pieces(list) : 0;
+  const GLuint program = ortho_ray ? g.ortho_ray[pieces]
+                                   : g.programs[gs ? 1 : 0][use_ray ? 3 : int(list.variant)];
+  st.moment_pieces = pieces;
+
+  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo[pieces == 1 ? 1 : 0]);
   glViewport(0, 0, g.width, g.height);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
@@ -750,15 +915,6 @@ ImageF GlRenderer::render(const DrawList& list, const Camera& camera, PtStats* s
   glBlendEquation(list.compositing == Compositing::maximum ? GL_MAX : GL_FUNC_ADD);
   glClearColor(0, 0, 0, 0);
   glClear(GL_COLOR_BUFFER_BIT);
-
-  const glm::dmat4 vp = camera.view_proj();
-  const glm::mat4 vpf(vp);
-  const bool perspective = camera.projection == Projection::perspective;
-  const bool use_ray =
-      list.variant == PtVariant::ray || (list.variant == PtVariant::exact && perspective);
-  const bool gs = list.classification == PtClassification::geometry_shader;
-  const int program_index = use_ray ? 3 : int(list.variant);
-  const GLuint program = g.programs[gs ? 1 : 0][program_index];
 
   // Camera frame for the ray variant.
   const glm::dvec3 fwd = camera.forward();
@@ -812,7 +968,10 @@ ImageF GlRenderer::render(const DrawList& list, const Camera& camera, PtStats* s
     glUniform1i(glGetUniformLocation(program, "u_knots"), std::max(1, knots));
     glUniform1fv(glGetUniformLocation(program, "u_knot_t"), kMaxKnots, kt.data());
     glUniform3fv(glGetUniformLocation(program, "u_knot_c"), kMaxKnots, kc.data());
-    if (use_ray) {
+    if (ortho_ray) {
+      const glm::vec3 f(fwd);
+      glUniform3fv(glGetUniformLocation(program, "u_forward"), 1, glm::value_ptr(f));
+    } else if (use_ray) {
       const glm::vec3 e(ray_eye), f(fwd), r(right * half_h * aspect), u(up * half_h);
       glUniform3fv(glGetUniformLocation(program, "u_eye"), 1, glm::value_ptr(e));
       glUniform3fv(glGetUniformLocation(program, "u_forward"), 1, glm::value_ptr(f));
@@ -927,18 +1086,44 @@ ImageF GlRenderer::render(const DrawList& list, const Camera& camera, PtStats* s
   glFinish();
   st.upload_draw_s += seconds_since(t0);
   t0 = Clock::now();
-  g.readback.resize(std::size_t(g.width) * g.height * 4);
+  const int channels = pieces == 1 ? 2 : 4;
+  g.readback.resize(std::size_t(g.width) * g.height * channels);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, g.width, g.height, GL_RGBA, GL_FLOAT, g.readback.data());
-  ImageF image(g.width, g.height);
-  const std::size_t row = std::size_t(g.width) * 4;
-  for (int y = 0; y < g.height; ++y)  // OpenGL's row 0 is the bottom
-    std::memcpy(&image.data[std::size_t(g.height - 1 - y) * row], &g.readback[std::size_t(y) * row],
-                row * sizeof(float));
+  glReadPixels(0, 0, g.width, g.height, channels == 2 ? GL_RG : GL_RGBA, GL_FLOAT,
+               g.readback.data());
+  if (image.width != g.width || image.height != g.height) image = ImageF(g.width, g.height);
+  const std::size_t in_row = std::size_t(g.width) * channels, out_row = std::size_t(g.width) * 4;
+  if (pieces == 0) {
+    for (int y = 0; y < g.height; ++y)  // OpenGL's row 0 is the bottom
+      std::memcpy(&image.data[std::size_t(g.height - 1 - y) * out_row],
+                  &g.readback[std::size_t(y) * in_row], out_row * sizeof(float));
+  } else {
+    float a[2][3], b[2][3];
+    for (int j = 0; j < pieces; ++j)
+      piece_coefficients(list.volumes.front().colours, j, a[j], b[j]);
+    tbb::parallel_for(0, g.height, [&](int y) {
+      const float* in = &g.readback[std::size_t(y) * in_row];
+      float* out = &image.data[std::size_t(g.height - 1 - y) * out_row];
+      for (int x = 0; x < g.width; ++x, in += channels, out += 4) {
+        float D = 0, rgb[3] = {0, 0, 0};
+        for (int j = 0; j < pieces; ++j) {
+          const float m0 = in[2 * j], m1 = in[2 * j + 1];
+          D += m0;
+          for (int c = 0; c < 3; ++c) rgb[c] += a[j][c] * m0 + b[j][c] * m1;
+        }
+        out[0] = rgb[0], out[1] = rgb[1], out[2] = rgb[2], out[3] = D;
+      }
+    });
+  }
   st.readback_s = seconds_since(t0);
   glBindVertexArray(0);
   if (const GLenum err = glGetError(); err != GL_NO_ERROR)
     throw std::runtime_error("OpenGL error " + std::to_string(err) + " while rendering");
+}
+
+ImageF GlRenderer::render(const DrawList& list, const Camera& camera, PtStats* stats) {
+  ImageF image;
+  render(list, camera, image, stats);
   return image;
 }
 

@@ -149,6 +149,71 @@ TEST_P(ExactVsReference, MaxAbsErrorAtMost1e3) {
     }
 }
 
+// The orthographic ray path accumulates moments (D, Dt) per linear piece of the colour map and
+// forms the colour after readback (moment_pieces in gl_renderer.cpp). The same function of t
+// written with more knots (collinear, so the map is unchanged) has too many knots for that,
+// so it takes the colour-in-the-shader path: the images must agree with each other and with the
+// reference, and the stats must say which path ran.
+TEST(OrthoRay, MomentsEqualColourInTheShader) {
+  // Two step pairs: t in [0, 1] and in [1, 2], so that each tetrahedron lies in one piece of the
+  // three-step map.
+  const ThickTetMesh early = synthetic::random_thick_tets(300, 11, 0.3, 0.0, 1.0);
+  const ThickTetMesh late = synthetic::random_thick_tets(300, 12, 0.3, 1.0, 2.0);
+  const ColorMap two_steps = ColorMap::paper({0.0, 2.0});
+  const ColorMap three_steps = ColorMap::paper({0.0, 1.0, 2.0});
+  auto with_extra_knots = [](ColorMap m) {  // collinear knots in the first piece, to 4 knots
+    while (m.colours.size() < 4) {
+      std::array<float, 3> mid;
+      for (int c = 0; c < 3; ++c) mid[c] = 0.5f * (m.colours[0][c] + m.colours[1][c]);
+      m.times.insert(m.times.begin() + 1, 0.5 * (m.times[0] + m.times[1]));
+      m.colours.insert(m.colours.begin() + 1, mid);
+    }
+    return m;
+  };
+  for (const ColorMap* map : {&two_steps, &three_steps}) {
+    DrawList list;
+    list.variant = PtVariant::ray;
+    list.volumes = {{&early, 0.8, *map}, {&late, 0.8, *map}};
+    DrawList shader_colour = list;
+    for (VolumeItem& v : shader_colour.volumes) v.colours = with_extra_knots(*map);
+    const Camera cam = camera_for(list, Projection::orthographic, 160);
+    PtStats moments_stats, shader_stats;
+    const ImageF moments = renderer(160).render(list, cam, &moments_stats);
+    const ImageF shader = renderer(160).render(shader_colour, cam, &shader_stats);
+    const ImageF ref = render_reference(list, cam);
+    const int pieces = int(map->colours.size()) - 1;
+    EXPECT_EQ(moments_stats.moment_pieces, pieces);
+    EXPECT_EQ(shader_stats.moment_pieces, 0);
+    // Same optical model, two float summation orders: depths are below 2 and each pixel sums
+    // fewer than 100 fragments of float (relative 6e-8 per operation), so 1e-4 is generous
+    // while a wrong piece or coefficient gives errors of order 0.1.
+    const ImageMetrics between = compare_images(moments, shader, -1);
+    const ImageMetrics vs_ref = compare_images(tone_map(moments), tone_map(ref), -1);
+    std::printf("%d pieces: moments vs shader colour max %.3g; vs reference (display) max %.3g\n",
+                pieces, between.max_abs, vs_ref.max_abs);
+    EXPECT_LE(between.max_abs, 1e-4);
+    EXPECT_LE(vs_ref.max_abs, 1e-3);
+    EXPECT_GT(compare_images(moments, ImageF(160, 160), 3).max_abs, 0.1) << "nothing drawn";
+  }
+  // Where moments do not apply: maximum compositing, and t outside the map's knots (clamped; all
+  // of t beyond the last knot, so that the map is still linear over every tetrahedron).
+  DrawList maximum;
+  maximum.variant = PtVariant::ray;
+  maximum.compositing = Compositing::maximum;
+  maximum.volumes = {{&early, 0.8, two_steps}};
+  PtStats stats;
+  renderer(160).render(maximum, camera_for(maximum, Projection::orthographic, 160), &stats);
+  EXPECT_EQ(stats.moment_pieces, 0);
+  DrawList outside = maximum;
+  outside.compositing = Compositing::additive;
+  outside.volumes = {{&late, 0.8, ColorMap::paper({0.0, 0.5})}};
+  const Camera cam = camera_for(outside, Projection::orthographic, 160);
+  const ImageF clamped = renderer(160).render(outside, cam, &stats);
+  EXPECT_EQ(stats.moment_pieces, 0);
+  EXPECT_LE(compare_images(tone_map(clamped), tone_map(render_reference(outside, cam)), -1).max_abs,
+            1e-3);
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Scenes, ExactVsReference,
     ::testing::Values(Case{"plate_ortho", Projection::orthographic, 0},

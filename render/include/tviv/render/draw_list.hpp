@@ -28,7 +28,8 @@ enum class PtVariant {
           // perspective: the fragment's ray intersected with the tetrahedron's faces
   cheap,  // dz x mean dt multiplied at the triangle vertices, the product interpolated
   plain,  // plain PT, no dt: tau x dz (the paper's Table 1 / Figure 4 baseline)
-  ray,    // exact by ray / face intersection in the fragment shader, for any camera
+  ray,    // exact by ray / face intersection per fragment over the silhouette, for any camera
+          // (orthographic + geometry shader: face-plane ray parameters interpolated; fastest)
 };
 
 // Where the Shirley-Tuchman classification of each tetrahedron runs (see bench/RESULTS.md for

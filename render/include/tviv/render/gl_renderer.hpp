@@ -11,8 +11,17 @@
 // the vertices (cheap), or tau dz (plain). Under a perspective camera the exact variant
 // intersects the fragment's ray with the tetrahedron's four face planes (barycentric rows from
 // the geometry shader, or from a shader storage buffer on the CPU path). Accumulation is in an
-// RGBA32F framebuffer with additive (or max) blending. bench/RESULTS.md (Rendering) has the
-// measurements behind the default and where a frame's time goes (llvmpipe's rasteriser threads).
+// RGBA32F framebuffer with additive (or max) blending.
+//
+// The ray variant under an orthographic camera on the geometry-shader path (the fastest exact
+// path): only the silhouette is drawn (1 or 2 triangles instead of 3 or 4), and since every
+// ray is parallel the ray parameters at the four face planes are affine in the pixel, so they
+// are interpolated (entry = max over the faces the ray enters by, exit = min over the others)
+// together with t and dt at ray parameter 0. When the colour map is linear over each
+// tetrahedron and the same for every volume, additive frames accumulate the moments
+// (D, integral of t dt) of each piece of the map in an RG32F (one piece) or RGBA32F (two) target
+// and the colour is formed after readback. bench/RESULTS.md (Rendering) has the measurements
+// behind these choices and where a frame's time goes (llvmpipe's rasteriser threads).
 #include <memory>
 #include <string>
 
@@ -33,6 +42,9 @@ struct PtStats {
   // classify_s: CPU classification, or filling the point / index buffers for the geometry
   // shader; upload_draw_s: draw calls and the final glFinish (vertex work, setup, rasterisation).
   double classify_s = 0, upload_draw_s = 0, readback_s = 0;
+  // Pieces of the colour map accumulated as moments (0: colour formed in the shader); see
+  // moment_pieces in gl_renderer.cpp.
+  int moment_pieces = 0;
 };
 
 class GlRenderer {
@@ -52,6 +64,9 @@ class GlRenderer {
   // Renders the list into a depth image (D_r, D_g, D_b, D), row 0 at the top. camera.width and
   // camera.height must equal the renderer's size.
   ImageF render(const DrawList& list, const Camera& camera, PtStats* stats = nullptr);
+  // The same into `image`, whose storage is reused when it already has the renderer's size (a
+  // fresh 1024^2 float image costs about 45 ms of page faults in this VM, a tenth of a frame).
+  void render(const DrawList& list, const Camera& camera, ImageF& image, PtStats* stats = nullptr);
 
  private:
   struct Impl;
