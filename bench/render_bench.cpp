@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <vector>
 
 #include "tviv/core/io.hpp"
 #include "tviv/geometry/extract.hpp"
@@ -107,10 +108,12 @@ Camera camera(const DrawList& list, int size, Projection p) {
 
 // Total projected area of the tetrahedra in pixels (the number of fragments the rasteriser
 // shades, up to edge rules): each tetrahedron's silhouette area is sum |mu_i| / 4, with mu_i the
-// doubled signed areas of the four screen triangles.
-double projected_pixels(const DrawList& list, const Camera& cam) {
+// doubled signed areas of the four screen triangles. `covering` gets the area the ray variant's
+// geometry shader draws: a quadrilateral silhouette is covered by one triangle of 1 + r times
+// its area, r = the smaller of min / max |mu| over the ends of each diagonal.
+double projected_pixels(const DrawList& list, const Camera& cam, double* covering = nullptr) {
   const glm::dmat4 vp = cam.view_proj();
-  double total = 0;
+  double total = 0, cover = 0;
   for (const VolumeItem& item : list.volumes)
     for (const auto& tet : item.mesh->tets) {
       glm::dvec2 s[4];
@@ -122,9 +125,21 @@ double projected_pixels(const DrawList& list, const Camera& cam) {
       auto o2 = [](glm::dvec2 a, glm::dvec2 b, glm::dvec2 c) {
         return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
       };
-      total += (std::abs(o2(s[1], s[2], s[3])) + std::abs(o2(s[0], s[2], s[3])) +
-                std::abs(o2(s[0], s[1], s[3])) + std::abs(o2(s[0], s[1], s[2]))) / 4.0;
+      const double mu[4] = {o2(s[1], s[2], s[3]), -o2(s[0], s[2], s[3]), o2(s[0], s[1], s[3]),
+                            -o2(s[0], s[1], s[2])};
+      const double area = (std::abs(mu[0]) + std::abs(mu[1]) + std::abs(mu[2]) + std::abs(mu[3])) / 4.0;
+      total += area;
+      std::vector<double> pos, neg;
+      for (double m : mu) (m > 0 ? pos : neg).push_back(std::abs(m));
+      if (pos.size() == 2 && neg.size() == 2) {
+        const double r1 = std::min(pos[0], pos[1]) / std::max(pos[0], pos[1]);
+        const double r2 = std::min(neg[0], neg[1]) / std::max(neg[0], neg[1]);
+        cover += area * (1 + std::min(r1, r2));
+      } else {
+        cover += area;
+      }
     }
+  if (covering) *covering = cover;
   return total;
 }
 
@@ -157,8 +172,10 @@ void run(benchmark::State& state, const DrawList& list, Projection p) {
   state.counters["readback_ms"] = 1e3 * sum.readback_s / n;
   state.counters["tets"] = double(stats.tets);
   state.counters["moments"] = stats.moment_pieces;
-  const double pixels = projected_pixels(list, cam);
+  double covering = 0;
+  const double pixels = projected_pixels(list, cam, &covering);
   state.counters["px/tet"] = stats.tets ? pixels / double(stats.tets) : 0;
+  state.counters["cover/px"] = pixels > 0 ? covering / pixels : 0;
   state.counters["Mfrag/cpu_s"] = 1e-6 * pixels / cpu_s;
 }
 

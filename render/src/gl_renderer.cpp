@@ -311,13 +311,27 @@ void emit(vec4 pos, float dz, vec2 t, vec2 dt) {
   EmitVertex();
 }
 #if VARIANT == 4
-void rim(int k) {
-  gl_Position = gl_in[k].gl_Position;
-  vec4 c = vec4(z4[k]);
-  c[k] -= inv_b[k];
+// Every output is affine in the screen position (orthographic), so the values at a point
+// P + k (X - P) of the screen are those extrapolated from the vertices P and X.
+struct Corner { vec4 pos; vec4 cross; vec2 base; };
+Corner corner(int k) {
+  Corner r;
+  r.pos = gl_in[k].gl_Position;
+  r.cross = vec4(z4[k]);
+  r.cross[k] -= inv_b[k];
+  r.base = vec2(g_t[k], u_tau * g_dt[k]) - z4[k] * slope;
+  return r;
+}
+Corner extrapolate(Corner p, Corner x, float k) {
+  return Corner(p.pos + k * (x.pos - p.pos), p.cross + k * (x.cross - p.cross),
+                p.base + k * (x.base - p.base));
+}
+void put(Corner r) {
+  gl_Position = r.pos;
+  vec4 c = r.cross;
   v_entry = vec3(c[entry_face[0]], c[entry_face[1]], c[entry_face[2]]);
   v_exit = vec3(c[exit_face[0]], c[exit_face[1]], c[exit_face[2]]);
-  v_base = vec2(g_t[k], u_tau * g_dt[k]) - z4[k] * slope;
+  v_base = r.base;
   v_slope = vec3(slope, slope.x * slope.y * (1.0 / 3.0));
 #if MOMENTS == 0
   v_ca = colour_a;
@@ -327,11 +341,19 @@ void rim(int k) {
 #endif
   EmitVertex();
 }
+void rim(int k) { put(corner(k)); }
 #else
 void rim(int k) { emit(gl_in[k].gl_Position, 0.0, vec2(g_t[k]), vec2(g_dt[k])); }
 #endif
 
 float orient2(vec2 a, vec2 b, vec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+
+// The screen point P + k (X - P) at P's depth, as a clip-space position with w = 1.
+vec4 ndc_extrapolate(int p, int x, float k) {
+  vec3 P = gl_in[p].gl_Position.xyz / gl_in[p].gl_Position.w;
+  vec2 X = gl_in[x].gl_Position.xy / gl_in[x].gl_Position.w;
+  return vec4(P.xy + k * (X - P.xy), P.z, 1.0);
+}
 
 void main() {
   vec2 s[4];
@@ -401,7 +423,8 @@ void main() {
   }
 #if VARIANT >= 3
   // The fragment shader intersects its own ray with the tetrahedron, so only the silhouette is
-  // drawn: 1 triangle (one vertex inside the others' triangle) or 2 (a quadrilateral), not 3-4.
+  // covered, by one triangle: the others' triangle when one vertex is inside it, else a triangle
+  // around the quadrilateral.
   limits = vec3(0.0, dt_min, dt_max);
   if (n_pos == 1 || n_neg == 1) {
     float sgn = n_pos == 1 ? 1.0 : -1.0;
@@ -415,7 +438,29 @@ void main() {
       if (mu[q] > 0.0) { if (a < 0) a = q; else b = q; }
       else { if (c < 0) c = q; else d = q; }
     }
-    rim(a); rim(c); rim(d); rim(b);  // the quadrilateral a c b d, split along c d
+    // One triangle covers the quadrilateral a c b d: its apex P is an end of one diagonal, its
+    // other corners lie on the rays from P through the ends X, Y of the other diagonal, scaled
+    // by k so that their edge (parallel to X Y) passes through the fourth vertex. |mu_q| is twice
+    // the area of the triangle of the other three vertices, so k = 1 + |mu_P| / |mu_Q| with P
+    // the end of smaller |mu|, and the triangle has k times the quadrilateral's area. Its pixels
+    // outside the silhouette get an empty ray segment (entry after exit) and add nothing: one
+    // triangle with up to k - 1 more fragments instead of two triangles, because llvmpipe's
+    // per-triangle work costs more than the extra fragments (bench/RESULTS.md, Rendering).
+    float ra = abs(mu[a]), rb = abs(mu[b]), rc = abs(mu[c]), rd = abs(mu[d]);
+    float r1 = min(ra, rb) / max(ra, rb), r2 = min(rc, rd) / max(rc, rd);
+    int P, X, Y;
+    float k;
+    if (r1 <= r2) { P = ra <= rb ? a : b; X = c; Y = d; k = 1.0 + r1; }
+    else { P = rc <= rd ? c : d; X = a; Y = b; k = 1.0 + r2; }
+#if VARIANT == 4
+    Corner cp = corner(P);
+    put(cp); put(extrapolate(cp, corner(X), k)); put(extrapolate(cp, corner(Y), k));
+#else
+    // The ray variant reads only gl_FragCoord and flat values: place the corners in NDC.
+    rim(P);
+    emit(ndc_extrapolate(P, X, k), 0.0, vec2(0.0), vec2(0.0));
+    emit(ndc_extrapolate(P, Y, k), 0.0, vec2(0.0), vec2(0.0));
+#endif
     EndPrimitive();
   }
   return;
