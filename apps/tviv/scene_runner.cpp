@@ -204,9 +204,14 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
   }
   if (!(layer_tau > 0)) layer_tau = 4.0 / diagonal;
   res.counts["boundary_tau"] = layer_tau;
+  // A layer has dt = 1, where plain PT (tau dz) is already exact; the ray variant computes the
+  // same length and is the faster path with the geometry shader (bench/RESULTS.md, Rendering).
+  const PtVariant layer_variant = scene.classification == PtClassification::geometry_shader
+                                      ? PtVariant::ray
+                                      : PtVariant::plain;
   auto layer_list = [&](std::size_t i) {
     DrawList l;
-    l.variant = PtVariant::plain;
+    l.variant = layer_variant;
     l.classification = scene.classification;
     l.volumes.push_back({&layer_meshes[i], layer_tau,
                          ColorMap::constant(scene.boundary_colours[int(layers[i].which)])});
@@ -257,7 +262,7 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
     } else {
       StageTimer t(res.stages, prefix + "render_boundaries");
       DrawList all;
-      all.variant = PtVariant::plain;
+      all.variant = layer_variant;
       all.classification = scene.classification;
       for (std::size_t i = 0; i < layers.size(); ++i) all.volumes.push_back(layer_list(i).volumes[0]);
       layered = tone_map(render_list(all));
