@@ -131,7 +131,7 @@ vec4 segment(float len, float t0, float t1, float dt0, float dt1) {
 noperspective in vec3 v_entry;  // ray parameter at the planes of the faces the ray enters by
 noperspective in vec3 v_exit;   // ... and leaves by (repeated faces where fewer than three)
 noperspective in vec2 v_base;   // t and tau dt at ray parameter 0
-flat in vec3 v_slope;           // d t / ds, d (tau dt) / ds along the ray, and their product / 3
+flat in vec3 v_slope;           // d t / ds, d (tau dt) / ds along the ray, their product / 12
 #if MOMENTS == 0
 flat in vec3 v_ca;              // the colour map over the tetrahedron's t: A + B t
 flat in vec3 v_cb;
@@ -171,7 +171,7 @@ void main() {
   // D = tau integral dt ds and Dt = tau integral t dt ds over the segment: with t and dt linear
   // in s, D = len dt(mid) and Dt = len (t(mid) dt(mid) + t' dt' len^2 / 12).
   float D = len * (v_base.y + v_slope.y * mid);
-  float Dt = D * (v_base.x + v_slope.x * mid) + len * len * len * (0.25 * v_slope.z);
+  float Dt = D * (v_base.x + v_slope.x * mid) + len * len * len * v_slope.z;
 #if MOMENTS == 0
   o_depth = vec4(v_ca * D + v_cb * Dt, D);
 #elif MOMENTS == 1
@@ -264,7 +264,7 @@ flat out vec4 v_tt;
 flat out vec4 v_dtt;
 #endif
 #if VARIANT == 4
-uniform vec3 u_forward;
+uniform float u_dt_scale;  // tau x world length per unit of NDC depth along the rays
 noperspective out vec3 v_entry;
 noperspective out vec3 v_exit;
 noperspective out vec2 v_base;
@@ -319,7 +319,7 @@ Corner corner(int k) {
   r.pos = gl_in[k].gl_Position;
   r.cross = vec4(z4[k]);
   r.cross[k] -= inv_b[k];
-  r.base = vec2(g_t[k], u_tau * g_dt[k]) - z4[k] * slope;
+  r.base = vec2(g_t[k], u_dt_scale * g_dt[k]) - z4[k] * slope;
   return r;
 }
 Corner extrapolate(Corner p, Corner x, float k) {
@@ -332,7 +332,7 @@ void put(Corner r) {
   v_entry = vec3(c[entry_face[0]], c[entry_face[1]], c[entry_face[2]]);
   v_exit = vec3(c[exit_face[0]], c[exit_face[1]], c[exit_face[2]]);
   v_base = r.base;
-  v_slope = vec3(slope, slope.x * slope.y * (1.0 / 3.0));
+  v_slope = vec3(slope, slope.x * slope.y * (1.0 / 12.0));
 #if MOMENTS == 0
   v_ca = colour_a;
   v_cb = colour_b;
@@ -363,37 +363,6 @@ void main() {
     if (!(w[i] > 0.0)) return;  // a vertex behind the eye: not drawn
     s[i] = gl_in[i].gl_Position.xy / w[i];
   }
-#if VARIANT == 4
-  {
-    vec3 o = g_pos[0];
-    mat3 m = mat3(g_pos[1] - o, g_pos[2] - o, g_pos[3] - o);
-    if (determinant(m) == 0.0) return;
-    vec3 bi = inverse(m) * u_forward;
-    vec4 b = vec4(-(bi.x + bi.y + bi.z), bi);
-    int n_entry = 0, n_exit = 0;
-    for (int k = 0; k < 4; ++k) {
-      z4[k] = dot(g_pos[k] - o, u_forward);
-      inv_b[k] = b[k] != 0.0 ? 1.0 / b[k] : 0.0;
-      if (b[k] > 0.0 && n_entry < 3) entry_face[n_entry++] = k;
-      if (b[k] < 0.0 && n_exit < 3) exit_face[n_exit++] = k;
-    }
-    if (n_entry == 0 || n_exit == 0) return;
-    for (int k = n_entry; k < 3; ++k) entry_face[k] = entry_face[0];
-    for (int k = n_exit; k < 3; ++k) exit_face[k] = exit_face[0];
-    vec4 t4 = vec4(g_t[0], g_t[1], g_t[2], g_t[3]);
-    slope = vec2(dot(b, t4), u_tau * dot(b, vec4(g_dt[0], g_dt[1], g_dt[2], g_dt[3])));
-    float t_lo = min(min(t4.x, t4.y), min(t4.z, t4.w)), t_hi = max(max(t4.x, t4.y), max(t4.z, t4.w));
-#if MOMENTS == 0
-    // The colour map as A + B t over the tetrahedron's range of t (one piece of it for
-    // tetrahedra of one step pair): the colour integral is then A D + B (integral of t dt ds).
-    vec3 c_lo = colour_at(t_lo), c_hi = colour_at(t_hi);
-    colour_b = t_hi > t_lo ? (c_hi - c_lo) / (t_hi - t_lo) : vec3(0.0);
-    colour_a = c_lo - colour_b * t_lo;
-#elif MOMENTS == 2
-    piece = 0.5 * (t_lo + t_hi) < u_knot_t[1] ? 0.0 : 1.0;
-#endif
-  }
-#endif
 #if VARIANT == 3
   vec3 o = g_pos[0];
   mat3 m = mat3(g_pos[1] - o, g_pos[2] - o, g_pos[3] - o);
@@ -421,6 +390,46 @@ void main() {
     n_pos += mu[q] > 0.0 ? 1 : 0;
     n_neg += mu[q] < 0.0 ? 1 : 0;
   }
+#if VARIANT == 4
+  {
+    // Ray parameter: NDC depth, affine along every (parallel) ray. Along a ray at a fixed
+    // screen point the barycentric coordinates change by d lambda with sum d lambda_i = 0,
+    // sum d lambda_i s_i = 0 and sum d lambda_i z_i = dz: so d lambda is proportional to the
+    // affine dependence mu, and d lambda_i / dz = mu_i / sum_k mu_k (z_k - z_0). The same four
+    // numbers that classify the silhouette decide the entry and exit faces.
+    float z0 = gl_in[0].gl_Position.z;
+    float depth = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      z4[k] = gl_in[k].gl_Position.z - z0;
+      depth += mu[k] * z4[k];
+    }
+    if (depth == 0.0) return;  // flat: no ray has length inside it
+    vec4 b = vec4(mu[0], mu[1], mu[2], mu[3]) / depth;
+    int n_entry = 0, n_exit = 0;
+    for (int k = 0; k < 4; ++k) {
+      inv_b[k] = b[k] != 0.0 ? depth / mu[k] : 0.0;
+      if (b[k] > 0.0 && n_entry < 3) entry_face[n_entry++] = k;
+      if (b[k] < 0.0 && n_exit < 3) exit_face[n_exit++] = k;
+    }
+    if (n_entry == 0 || n_exit == 0) return;
+    for (int k = n_entry; k < 3; ++k) entry_face[k] = entry_face[0];
+    for (int k = n_exit; k < 3; ++k) exit_face[k] = exit_face[0];
+    vec4 t4 = vec4(g_t[0], g_t[1], g_t[2], g_t[3]);
+    // dt carries tau and the world length of a unit of NDC depth, so that D comes out in the
+    // optical depth's own units.
+    slope = vec2(dot(b, t4), u_dt_scale * dot(b, vec4(g_dt[0], g_dt[1], g_dt[2], g_dt[3])));
+    float t_lo = min(min(t4.x, t4.y), min(t4.z, t4.w)), t_hi = max(max(t4.x, t4.y), max(t4.z, t4.w));
+#if MOMENTS == 0
+    // The colour map as A + B t over the tetrahedron's range of t (one piece of it for
+    // tetrahedra of one step pair): the colour integral is then A D + B (integral of t dt ds).
+    vec3 c_lo = colour_at(t_lo), c_hi = colour_at(t_hi);
+    colour_b = t_hi > t_lo ? (c_hi - c_lo) / (t_hi - t_lo) : vec3(0.0);
+    colour_a = c_lo - colour_b * t_lo;
+#elif MOMENTS == 2
+    piece = 0.5 * (t_lo + t_hi) < u_knot_t[1] ? 0.0 : 1.0;
+#endif
+  }
+#endif
 #if VARIANT >= 3
   // The fragment shader intersects its own ray with the tetrahedron, so only the silhouette is
   // covered, by one triangle: the others' triangle when one vertex is inside it, else a triangle
@@ -1014,8 +1023,10 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
     glUniform1fv(glGetUniformLocation(program, "u_knot_t"), kMaxKnots, kt.data());
     glUniform3fv(glGetUniformLocation(program, "u_knot_c"), kMaxKnots, kc.data());
     if (ortho_ray) {
-      const glm::vec3 f(fwd);
-      glUniform3fv(glGetUniformLocation(program, "u_forward"), 1, glm::value_ptr(f));
+      // NDC depth per world unit along the view direction (row 2 of the view-projection).
+      const double depth_rate = vp[0][2] * fwd.x + vp[1][2] * fwd.y + vp[2][2] * fwd.z;
+      glUniform1f(glGetUniformLocation(program, "u_dt_scale"),
+                  float(item.tau / std::abs(depth_rate)));
     } else if (use_ray) {
       const glm::vec3 e(ray_eye), f(fwd), r(right * half_h * aspect), u(up * half_h);
       glUniform3fv(glGetUniformLocation(program, "u_eye"), 1, glm::value_ptr(e));
