@@ -99,7 +99,7 @@ void register_render(CLI::App& app, Context& ctx) {
                   "volume, boundary_surfaces, volumetric_boundaries, maximum_intensity, "
                   "priority_sort, reference")
       ->delimiter(',');
-  sub->add_option("--variant", a->variant, "exact (default), cheap, plain, ray");
+  sub->add_option("--variant", a->variant, "ray (default: exact, fastest), exact (the paper's PT), cheap, plain");
   sub->add_option("--projection", a->projection, "orthographic (default) or perspective");
   sub->add_option("--view", a->view, "view direction x y z")->expected(3);
   sub->add_option("--direction", a->direction, "4D projection direction x y z t")->expected(4);

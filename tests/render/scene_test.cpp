@@ -24,7 +24,7 @@ TEST(Scene, MinimalSceneTakesDefaults) {
   EXPECT_TRUE(s.volume);
   EXPECT_FALSE(s.needs_boundaries());
   EXPECT_FALSE(s.reference);
-  EXPECT_EQ(s.variant, PtVariant::exact);
+  EXPECT_EQ(s.variant, PtVariant::ray);  // the documented default (scene.hpp)
   EXPECT_EQ(s.classification, PtClassification::geometry_shader);
   EXPECT_EQ(s.width, 512);
 }

@@ -12,7 +12,7 @@
 //     "image": {"width": 512, "height": 512, "bits": 8},
 //     "transfer": {"tau": "auto", "colours": "paper", "surface_opacity": 0.5,
 //                  "boundary_colours": {"volume_start": [1, 1, 0], ...}},
-//     "variant": "exact",                   // exact | cheap | plain | ray
+//     "variant": "ray",                     // ray (default) | exact | cheap | plain
 //     "classification": "geometry_shader",  // where PT classification runs: geometry_shader | cpu
 //     "effects": ["volume",
 //                 {"boundary_surfaces": ["alpha_start", "beta_end"]},
@@ -67,7 +67,9 @@ struct Scene {
                                                        {0.6f, 0.8f, 1}, {1, 0.4f, 0.8f}}};
   std::array<std::array<float, 3>, 4> boundary_colours{{{0.2f, 0.6f, 1}, {1, 0.3f, 1},
                                                         {1, 1, 0}, {1, 0, 0}}};
-  PtVariant variant = PtVariant::exact;
+  // ray: exact, and with the geometry shader the fastest path (bench/RESULTS.md, Rendering);
+  // exact is the paper's PT with dz and dt at the thick vertex.
+  PtVariant variant = PtVariant::ray;
   PtClassification classification = DrawList{}.classification;
   // Effects.
   bool volume = false;
