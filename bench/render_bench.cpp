@@ -186,19 +186,20 @@ void BM_Volume(benchmark::State& state, PtClassification where, PtVariant v, Com
   run(state, volume(v, c, where), p);
 }
 
-void BM_VolumeWithSurfaces(benchmark::State& state) {
-  DrawList list = volume(PtVariant::exact, Compositing::additive);
+void BM_VolumeWithSurfaces(benchmark::State& state, PtVariant variant) {
+  DrawList list = volume(variant, Compositing::additive);
   list.surfaces.push_back({&block_surface(), {1, 1, 1}, 0.5});
   run(state, list, Projection::orthographic);
 }
 
 // Two volumetric boundary layers over-composited by priority (two passes plus a CPU composite)
-// against the same two layers drawn additively in one pass.
-void BM_Layers(benchmark::State& state, bool priority_sort) {
+// against the same two layers drawn additively in one pass. Layers have dt = 1: scenes draw them
+// with the ray variant (exact length, like plain PT there); plain PT is the other row.
+void BM_Layers(benchmark::State& state, bool priority_sort, PtVariant variant) {
   const int size = int(state.range(0));
   GlRenderer& r = renderer(size);
   DrawList a, b;
-  a.variant = b.variant = PtVariant::plain;
+  a.variant = b.variant = variant;
   a.volumes.push_back({&block(), 0.05, ColorMap::constant({1, 1, 0})});
   b.volumes.push_back({&block(), 0.05, ColorMap::constant({1, 0, 0})});
   const Camera cam = camera(a, size, Projection::orthographic);
@@ -269,9 +270,11 @@ TVIV_VOLUME_BENCH(cpu_exact_additive_persp, cpu, exact, additive, perspective);
 TVIV_VOLUME_BENCH(gs_exact_additive_persp, geometry_shader, exact, additive, perspective);
 TVIV_VOLUME_BENCH(cpu_cheap_additive_persp, cpu, cheap, additive, perspective);
 TVIV_VOLUME_BENCH(gs_cheap_additive_persp, geometry_shader, cheap, additive, perspective);
-BENCHMARK(BM_VolumeWithSurfaces)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Layers, priority_sort, true)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Layers, additive_one_pass, false)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_VolumeWithSurfaces, exact, PtVariant::exact)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_VolumeWithSurfaces, ray, PtVariant::ray)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Layers, priority_sort_ray, true, PtVariant::ray)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Layers, priority_sort_plain, true, PtVariant::plain)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Layers, additive_one_pass_ray, false, PtVariant::ray)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Reference)->Arg(512)->Arg(1024)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_AutoTau)->Arg(512)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
