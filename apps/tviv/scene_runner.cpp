@@ -244,7 +244,9 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
       StageTimer t(res.stages, prefix + (scene.volume ? "render_volume" : "render_surfaces"));
       volume_display = tone_map(render_list(volume_list));
       t.done(std::string(to_string(volume_list.compositing)) + ", " +
-             (reference ? "reference" : to_string(volume_list.variant)));
+             (reference ? std::string("reference")
+                        : std::string(to_string(volume_list.variant)) + ", " +
+                              to_string(volume_list.classification)));
     }
     if (layers.empty()) return volume_display;
     ImageF layered;

@@ -78,6 +78,27 @@ TEST(RenderCli, CompareReportsSmallErrorForExactVariant) {
   EXPECT_TRUE(std::filesystem::exists(dir / "out_diff.png"));
 }
 
+std::string stage_detail(const nlohmann::json& report, const std::string& name) {
+  for (const auto& st : report["stages"])
+    if (st["name"] == name) return st.value("detail", std::string());
+  return {};
+}
+
+TEST(RenderCli, VariantAndClassificationFlagsReachTheRenderer) {
+  TempDir dir;
+  EXPECT_EQ(stage_detail(render_json(dir, "--effects volume"), "render_volume"),
+            "additive, ray, geometry_shader");  // the documented defaults (scene.hpp)
+  EXPECT_EQ(stage_detail(render_json(dir, "--effects volume --variant exact --classification cpu"),
+                         "render_volume"),
+            "additive, exact, cpu");
+  const auto bad = run_tviv("render --data synthetic:ramp --interval 8 12 --classification gpu -o '" +
+                            (dir / "bad.png").string() + "'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(tviv::test::count_lines(bad.err), 1) << bad.err;
+  EXPECT_NE(bad.err.find("classification"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
+}
+
 TEST(RenderCli, BadSceneIsOneLineNamingThePathAndWritesNothing) {
   TempDir dir;
   tviv::test::write_text(dir / "bad.json",
