@@ -132,29 +132,42 @@ noperspective in vec3 v_entry;  // ray parameter at the planes of the faces the 
 noperspective in vec3 v_exit;   // ... and leaves by (repeated faces where fewer than three)
 noperspective in vec2 v_base;   // t and tau dt at ray parameter 0
 flat in vec3 v_slope;           // d t / ds, d (tau dt) / ds along the ray, their product / 12
+#endif
+#if VARIANT == 5
+noperspective in vec4 v_rate;   // d lambda_i / ds along the pixel's ray (affine in the pixel)
+noperspective in vec2 v_rate_t; // d t / ds and d (tau dt) / ds along it
+flat in vec4 v_eye_l;           // lambda_i at the eye
+flat in vec2 v_eye_t;           // t and tau dt at the eye (the tetrahedron's linear functions)
+#endif
+#if VARIANT >= 4
 #if MOMENTS == 0
 flat in vec3 v_ca;              // the colour map over the tetrahedron's t: A + B t
 flat in vec3 v_cb;
 #elif MOMENTS == 2
 flat in float v_piece;          // which linear piece of the colour map: 0 or 1
 #endif
+// D = tau integral dt ds, Dt = tau integral t dt ds: colour in the shader, or moments.
+vec4 ray_output(float D, float Dt) {
+#if MOMENTS == 0
+  return vec4(v_ca * D + v_cb * Dt, D);
+#elif MOMENTS == 1
+  return vec4(D, Dt, 0.0, 0.0);
+#else
+  return vec4(D, Dt, D, Dt) * vec4(1.0 - v_piece, 1.0 - v_piece, v_piece, v_piece);
+#endif
+}
 #endif
 #if VARIANT == 3
-#if GS
-flat in vec3 v_origin;
-flat in vec4 v_row[4];
-flat in vec4 v_tt;
-flat in vec4 v_dtt;
-#else
 struct RayTet { vec4 row[4]; vec4 t; vec4 dt; };
 layout(std430, binding = 0) readonly buffer Tets { RayTet tets[]; };
-#endif
 uniform vec3 u_eye;
+uniform int u_ortho;
+#endif
+#if VARIANT == 3 || VARIANT == 5
 uniform vec3 u_forward;
 uniform vec3 u_right;   // screen x axis scaled to the half view width (ortho) or tan (persp)
 uniform vec3 u_up;
 uniform vec2 u_viewport;
-uniform int u_ortho;
 #endif
 
 void main() {
@@ -172,13 +185,25 @@ void main() {
   // in s, D = len dt(mid) and Dt = len (t(mid) dt(mid) + t' dt' len^2 / 12).
   float D = len * (v_base.y + v_slope.y * mid);
   float Dt = D * (v_base.x + v_slope.x * mid) + len * len * len * v_slope.z;
-#if MOMENTS == 0
-  o_depth = vec4(v_ca * D + v_cb * Dt, D);
-#elif MOMENTS == 1
-  o_depth = vec4(D, Dt, 0.0, 0.0);
-#else
-  o_depth = vec4(D, Dt, D, Dt) * vec4(1.0 - v_piece, 1.0 - v_piece, v_piece, v_piece);
-#endif
+  o_depth = ray_output(D, Dt);
+#elif VARIANT == 5
+  // The ray e + s d, d = forward + ndc.x right + ndc.y up (s in units of |d|): lambda_i =
+  // a_i + s b_i with a_i at the eye (flat) and b_i affine in the pixel (interpolated).
+  vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
+  float unit = length(u_forward + ndc.x * u_right + ndc.y * u_up);
+  float s0 = -3.0e38, s1 = 3.0e38;
+  for (int i = 0; i < 4; ++i) {
+    float si = -v_eye_l[i] / v_rate[i];
+    if (v_rate[i] > 0.0) s0 = max(s0, si);
+    else if (v_rate[i] < 0.0) s1 = min(s1, si);
+    else if (v_eye_l[i] < 0.0) s1 = -3.0e38;  // parallel to face i and outside it
+  }
+  bool hit = s1 > s0 && s0 > -1.0e38 && s1 < 1.0e38;
+  float len = hit ? s1 - s0 : 0.0, mid = hit ? 0.5 * (s0 + s1) : 0.0;
+  float D = unit * len * (v_eye_t.y + v_rate_t.y * mid);
+  float Dt = D * (v_eye_t.x + v_rate_t.x * mid) +
+             unit * len * len * len * v_rate_t.x * v_rate_t.y * (1.0 / 12.0);
+  o_depth = ray_output(D, Dt);
 #elif VARIANT == 3
   vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
   vec3 o, d;
@@ -189,16 +214,9 @@ void main() {
     o = u_eye;
     d = normalize(u_forward + ndc.x * u_right + ndc.y * u_up);
   }
-#if GS
-  // Rows from the geometry shader are relative to the tetrahedron's first vertex.
-  o -= v_origin;
-  vec4 T_row[4] = v_row;
-  vec4 T_t = v_tt, T_dt = v_dtt;
-#else
   RayTet T = tets[v_tet];
   vec4 T_row[4] = T.row;
   vec4 T_t = T.t, T_dt = T.dt;
-#endif
   vec4 a, b;
   for (int i = 0; i < 4; ++i) {
     a[i] = dot(T_row[i].xyz, o) + T_row[i].w;
@@ -257,35 +275,51 @@ out vec2 v_t;
 out vec2 v_dt;
 out float v_product;
 flat out vec3 v_limits;
-#if VARIANT == 3
-flat out vec3 v_origin;
-flat out vec4 v_row[4];
-flat out vec4 v_tt;
-flat out vec4 v_dtt;
-#endif
 #if VARIANT == 4
 uniform float u_dt_scale;  // tau x world length per unit of NDC depth along the rays
 noperspective out vec3 v_entry;
 noperspective out vec3 v_exit;
 noperspective out vec2 v_base;
 flat out vec3 v_slope;
+vec4 z4, inv_b;
+int entry_face[3], exit_face[3];
+vec2 slope;
+#endif
+#if VARIANT == 5
+uniform vec3 u_eye;
+uniform vec3 u_forward;
+noperspective out vec4 v_rate;
+noperspective out vec2 v_rate_t;
+flat out vec4 v_eye_l;
+flat out vec2 v_eye_t;
+vec4 rate[4], eye_l;
+vec2 rate_t[4], eye_t;
+#endif
+#if VARIANT >= 4
 #if MOMENTS == 0
 flat out vec3 v_ca;
 flat out vec3 v_cb;
 #elif MOMENTS == 2
 flat out float v_piece;
 #endif
-vec4 z4, inv_b;
 float piece;
-int entry_face[3], exit_face[3];
-vec2 slope;
 vec3 colour_a, colour_b;
+// The colour of the tetrahedron's t range: A + B t, or which piece of the map it lies in.
+void colour_of(vec4 t4) {
+  float t_lo = min(min(t4.x, t4.y), min(t4.z, t4.w)), t_hi = max(max(t4.x, t4.y), max(t4.z, t4.w));
+#if MOMENTS == 0
+  // The colour map as A + B t over the tetrahedron's range of t (one piece of it for
+  // tetrahedra of one step pair): the colour integral is then A D + B (integral of t dt ds).
+  vec3 c_lo = colour_at(t_lo), c_hi = colour_at(t_hi);
+  colour_b = t_hi > t_lo ? (c_hi - c_lo) / (t_hi - t_lo) : vec3(0.0);
+  colour_a = c_lo - colour_b * t_lo;
+#elif MOMENTS == 2
+  piece = 0.5 * (t_lo + t_hi) < u_knot_t[1] ? 0.0 : 1.0;
+#endif
+}
 #endif
 
 vec3 limits;
-#if VARIANT == 3
-vec4 rows[4];
-#endif
 
 float product_of(float dz, vec2 dt) {
 #if VARIANT == 1
@@ -302,37 +336,44 @@ void emit(vec4 pos, float dz, vec2 t, vec2 dt) {
   v_dt = dt;
   v_product = product_of(dz, dt);
   v_limits = limits;
-#if VARIANT == 3
-  v_origin = g_pos[0];
-  v_row = rows;
-  v_tt = vec4(g_t[0], g_t[1], g_t[2], g_t[3]);
-  v_dtt = vec4(g_dt[0], g_dt[1], g_dt[2], g_dt[3]);
-#endif
   EmitVertex();
 }
-#if VARIANT == 4
-// Every output is affine in the screen position (orthographic), so the values at a point
-// P + k (X - P) of the screen are those extrapolated from the vertices P and X.
-struct Corner { vec4 pos; vec4 cross; vec2 base; };
+#if VARIANT >= 4
+// Every interpolated output is affine in the screen position (noperspective), so the values at
+// a point P + k (X - P) of the screen are those extrapolated from the vertices P and X. Positions
+// are NDC with w = 1, and extrapolated corners keep P's depth (inside the clip volume).
+struct Corner { vec4 pos; vec4 v4; vec2 v2; };
 Corner corner(int k) {
   Corner r;
-  r.pos = gl_in[k].gl_Position;
-  r.cross = vec4(z4[k]);
-  r.cross[k] -= inv_b[k];
-  r.base = vec2(g_t[k], u_dt_scale * g_dt[k]) - z4[k] * slope;
+  r.pos = vec4(gl_in[k].gl_Position.xyz / gl_in[k].gl_Position.w, 1.0);
+#if VARIANT == 4
+  r.v4 = vec4(z4[k]);
+  r.v4[k] -= inv_b[k];
+  r.v2 = vec2(g_t[k], u_dt_scale * g_dt[k]) - z4[k] * slope;
+#else
+  r.v4 = rate[k];
+  r.v2 = rate_t[k];
+#endif
   return r;
 }
 Corner extrapolate(Corner p, Corner x, float k) {
-  return Corner(p.pos + k * (x.pos - p.pos), p.cross + k * (x.cross - p.cross),
-                p.base + k * (x.base - p.base));
+  return Corner(vec4(p.pos.xy + k * (x.pos.xy - p.pos.xy), p.pos.zw), p.v4 + k * (x.v4 - p.v4),
+                p.v2 + k * (x.v2 - p.v2));
 }
 void put(Corner r) {
   gl_Position = r.pos;
-  vec4 c = r.cross;
+#if VARIANT == 4
+  vec4 c = r.v4;
   v_entry = vec3(c[entry_face[0]], c[entry_face[1]], c[entry_face[2]]);
   v_exit = vec3(c[exit_face[0]], c[exit_face[1]], c[exit_face[2]]);
-  v_base = r.base;
+  v_base = r.v2;
   v_slope = vec3(slope, slope.x * slope.y * (1.0 / 12.0));
+#else
+  v_rate = r.v4;
+  v_rate_t = r.v2;
+  v_eye_l = eye_l;
+  v_eye_t = eye_t;
+#endif
 #if MOMENTS == 0
   v_ca = colour_a;
   v_cb = colour_b;
@@ -348,12 +389,6 @@ void rim(int k) { emit(gl_in[k].gl_Position, 0.0, vec2(g_t[k]), vec2(g_dt[k])); 
 
 float orient2(vec2 a, vec2 b, vec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
 
-// The screen point P + k (X - P) at P's depth, as a clip-space position with w = 1.
-vec4 ndc_extrapolate(int p, int x, float k) {
-  vec3 P = gl_in[p].gl_Position.xyz / gl_in[p].gl_Position.w;
-  vec2 X = gl_in[x].gl_Position.xy / gl_in[x].gl_Position.w;
-  return vec4(P.xy + k * (X - P.xy), P.z, 1.0);
-}
 
 void main() {
   vec2 s[4];
@@ -363,18 +398,28 @@ void main() {
     if (!(w[i] > 0.0)) return;  // a vertex behind the eye: not drawn
     s[i] = gl_in[i].gl_Position.xy / w[i];
   }
-#if VARIANT == 3
-  vec3 o = g_pos[0];
-  mat3 m = mat3(g_pos[1] - o, g_pos[2] - o, g_pos[3] - o);
-  if (determinant(m) == 0.0) return;  // flat: no ray has length inside it
-  mat3 inv = inverse(m);
-  vec3 sum = vec3(0.0);
-  for (int i = 1; i < 4; ++i) {
-    vec3 r = vec3(inv[0][i - 1], inv[1][i - 1], inv[2][i - 1]);
-    rows[i] = vec4(r, 0.0);
-    sum += r;
+#if VARIANT == 5
+  {
+    // Barycentric coordinates of the tetrahedron: (lambda_1..3) = inv (p - o), lambda_0 = 1 -
+    // their sum. At the eye they are a_i; along the ray through vertex k's pixel, d_k = (p_k -
+    // eye) / its depth, they change at the rate inv d_k, affine in the pixel like d itself.
+    vec3 o = g_pos[0];
+    mat3 m = mat3(g_pos[1] - o, g_pos[2] - o, g_pos[3] - o);
+    if (determinant(m) == 0.0) return;  // flat: no ray has length inside it
+    mat3 inv = inverse(m);
+    vec3 l = inv * (u_eye - o);
+    eye_l = vec4(1.0 - l.x - l.y - l.z, l);
+    vec4 t4 = vec4(g_t[0], g_t[1], g_t[2], g_t[3]);
+    vec4 dt4 = u_tau * vec4(g_dt[0], g_dt[1], g_dt[2], g_dt[3]);
+    eye_t = vec2(dot(eye_l, t4), dot(eye_l, dt4));
+    for (int k = 0; k < 4; ++k) {
+      vec3 d = g_pos[k] - u_eye;
+      vec3 q = inv * (d / dot(d, u_forward));
+      rate[k] = vec4(-(q.x + q.y + q.z), q);
+      rate_t[k] = vec2(dot(rate[k], t4), dot(rate[k], dt4));
+    }
+    colour_of(t4);
   }
-  rows[0] = vec4(-sum, 1.0);
 #endif
   float dt_min = min(min(g_dt[0], g_dt[1]), min(g_dt[2], g_dt[3]));
   float dt_max = max(max(g_dt[0], g_dt[1]), max(g_dt[2], g_dt[3]));
@@ -418,19 +463,10 @@ void main() {
     // dt carries tau and the world length of a unit of NDC depth, so that D comes out in the
     // optical depth's own units.
     slope = vec2(dot(b, t4), u_dt_scale * dot(b, vec4(g_dt[0], g_dt[1], g_dt[2], g_dt[3])));
-    float t_lo = min(min(t4.x, t4.y), min(t4.z, t4.w)), t_hi = max(max(t4.x, t4.y), max(t4.z, t4.w));
-#if MOMENTS == 0
-    // The colour map as A + B t over the tetrahedron's range of t (one piece of it for
-    // tetrahedra of one step pair): the colour integral is then A D + B (integral of t dt ds).
-    vec3 c_lo = colour_at(t_lo), c_hi = colour_at(t_hi);
-    colour_b = t_hi > t_lo ? (c_hi - c_lo) / (t_hi - t_lo) : vec3(0.0);
-    colour_a = c_lo - colour_b * t_lo;
-#elif MOMENTS == 2
-    piece = 0.5 * (t_lo + t_hi) < u_knot_t[1] ? 0.0 : 1.0;
-#endif
+    colour_of(t4);
   }
 #endif
-#if VARIANT >= 3
+#if VARIANT >= 4
   // The fragment shader intersects its own ray with the tetrahedron, so only the silhouette is
   // covered, by one triangle: the others' triangle when one vertex is inside it, else a triangle
   // around the quadrilateral.
@@ -461,15 +497,8 @@ void main() {
     float k;
     if (r1 <= r2) { P = ra <= rb ? a : b; X = c; Y = d; k = 1.0 + r1; }
     else { P = rc <= rd ? c : d; X = a; Y = b; k = 1.0 + r2; }
-#if VARIANT == 4
     Corner cp = corner(P);
     put(cp); put(extrapolate(cp, corner(X), k)); put(extrapolate(cp, corner(Y), k));
-#else
-    // The ray variant reads only gl_FragCoord and flat values: place the corners in NDC.
-    rim(P);
-    emit(ndc_extrapolate(P, X, k), 0.0, vec2(0.0), vec2(0.0));
-    emit(ndc_extrapolate(P, Y, k), 0.0, vec2(0.0), vec2(0.0));
-#endif
     EndPrimitive();
   }
   return;
@@ -786,10 +815,12 @@ struct GlRenderer::Impl {
   int width = 0, height = 0;
   // [0]: RGBA32F (colour in the shader, or two pieces of moments), [1]: RG32F (one piece).
   GLuint fbo[2] = {0, 0}, colour_rb[2] = {0, 0};
-  // [classification][variant]: variant exact (interpolated), cheap, plain, exact (ray).
+  // [classification][variant]: variant exact (interpolated), cheap, plain, exact (ray; CPU
+  // classification only, from a storage buffer).
   GLuint programs[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};
-  // The orthographic ray variant on the geometry-shader path, by moments (0, 1, 2 pieces).
-  GLuint ortho_ray[3] = {0, 0, 0};
+  // The ray variant on the geometry-shader path, orthographic and perspective cameras, by
+  // moments (0, 1, 2 pieces).
+  GLuint ortho_ray[3] = {0, 0, 0}, persp_ray[3] = {0, 0, 0};
   GLuint surface_program = 0;
   GLuint vao = 0, gs_vao = 0, surface_vao = 0, surface_vbo = 0;
   PersistentBuffer vbo, ebo, ssbo, gs_vbo, gs_ebo;
@@ -855,15 +886,17 @@ GlRenderer::GlRenderer(int width, int height) : impl_(std::make_unique<Impl>()) 
   impl_->height = height;
   impl_->make_framebuffers();
   for (int m = 0; m < 3; ++m)
-    impl_->ortho_ray[m] =
-        link(with_header(4, true, kGsVertexShader), with_header(4, true, kGeometryShader, m),
-             with_header(4, true, kFragmentShader, m));
+    for (int v : {4, 5})
+      (v == 4 ? impl_->ortho_ray : impl_->persp_ray)[m] =
+          link(with_header(v, true, kGsVertexShader), with_header(v, true, kGeometryShader, m),
+               with_header(v, true, kFragmentShader, m));
   for (int v = 0; v < 4; ++v) {
     impl_->programs[0][v] = link(with_header(v, false, kVertexShader), "",
                                  with_header(v, false, kFragmentShader));
-    impl_->programs[1][v] =
-        link(with_header(v, true, kGsVertexShader), with_header(v, true, kGeometryShader),
-             with_header(v, true, kFragmentShader));
+    if (v != 3)
+      impl_->programs[1][v] =
+          link(with_header(v, true, kGsVertexShader), with_header(v, true, kGeometryShader),
+               with_header(v, true, kFragmentShader));
   }
   impl_->surface_program = link(with_header(0, false, kSurfaceVertexShader), "",
                                 with_header(0, false, kSurfaceFragmentShader));
@@ -913,6 +946,7 @@ GlRenderer::~GlRenderer() {
     for (auto& row : impl_->programs)
       for (GLuint p : row) glDeleteProgram(p);
     for (GLuint p : impl_->ortho_ray) glDeleteProgram(p);
+    for (GLuint p : impl_->persp_ray) glDeleteProgram(p);
     glDeleteProgram(impl_->surface_program);
     for (PersistentBuffer* b : {&impl_->vbo, &impl_->ebo, &impl_->ssbo, &impl_->gs_vbo, &impl_->gs_ebo})
       b->release();
@@ -952,11 +986,12 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
   const bool use_ray =
       list.variant == PtVariant::ray || (list.variant == PtVariant::exact && perspective);
   const bool gs = list.classification == PtClassification::geometry_shader;
-  // Orthographic rays on the geometry-shader path: the ray parameters at the four face planes
-  // are affine in the pixel, so they are interpolated instead of intersected per fragment.
-  const bool ortho_ray = use_ray && gs && !perspective;
-  const int pieces = ortho_ray ? moment_pieces(list) : 0;
-  const GLuint program = ortho_ray ? g.ortho_ray[pieces]
+  // The ray variant on the geometry-shader path interpolates what is affine in the pixel instead
+  // of intersecting per fragment: orthographic, the ray parameters at the four face planes;
+  // perspective, the barycentric rates along the ray (the eye's barycentrics are flat).
+  const bool ray_gs = use_ray && gs, ortho_ray = ray_gs && !perspective;
+  const int pieces = ray_gs ? moment_pieces(list) : 0;
+  const GLuint program = ray_gs ? (perspective ? g.persp_ray[pieces] : g.ortho_ray[pieces])
                                    : g.programs[gs ? 1 : 0][use_ray ? 3 : int(list.variant)];
   st.moment_pieces = pieces;
 

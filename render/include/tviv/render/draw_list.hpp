@@ -29,7 +29,8 @@ enum class PtVariant {
   cheap,  // dz x mean dt multiplied at the triangle vertices, the product interpolated
   plain,  // plain PT, no dt: tau x dz (the paper's Table 1 / Figure 4 baseline)
   ray,    // exact by ray / face intersection per fragment over the silhouette, for any camera
-          // (orthographic + geometry shader: face-plane ray parameters interpolated; fastest)
+          // (with the geometry shader: one covering triangle per tetrahedron, what is affine in
+          // the pixel interpolated; the fastest exact path)
 };
 
 // Where the Shirley-Tuchman classification of each tetrahedron runs (see bench/RESULTS.md for

@@ -13,11 +13,11 @@
 // the geometry shader, or from a shader storage buffer on the CPU path). Accumulation is in an
 // RGBA32F framebuffer with additive (or max) blending.
 //
-// The ray variant under an orthographic camera on the geometry-shader path (the fastest exact
-// path): only the silhouette is drawn (1 or 2 triangles instead of 3 or 4), and since every
-// ray is parallel the ray parameters at the four face planes are affine in the pixel, so they
-// are interpolated (entry = max over the faces the ray enters by, exit = min over the others)
-// together with t and dt at ray parameter 0. When the colour map is linear over each
+// The ray variant on the geometry-shader path (the fastest exact path) draws one triangle per
+// tetrahedron covering its silhouette (pixels outside it get an empty segment) and interpolates
+// what is affine in the pixel: orthographic, the ray parameters at the four face planes (entry =
+// max over the faces the ray enters by, exit = min over the others) with t and dt at parameter
+// 0; perspective, the barycentric rates along the ray, with the eye's barycentrics flat. When the colour map is linear over each
 // tetrahedron and the same for every volume, additive frames accumulate the moments
 // (D, integral of t dt) of each piece of the map in an RG32F (one piece) or RGBA32F (two) target
 // and the colour is formed after readback. bench/RESULTS.md (Rendering) has the measurements
