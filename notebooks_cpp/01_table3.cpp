@@ -49,7 +49,9 @@ int main(int argc, char** argv) {
               "4-simplex extraction + projection, classification and decomposition into "
               "tetrahedra (wall clock, both cores, cold table cache), as in the paper. Render time "
               "= one 512 x 512 frame of the exact per-fragment PT variant with additive "
-              "compositing on OSMesa llvmpipe (CPU), after one warm-up frame. *With volume* counts "
+              "compositing on OSMesa llvmpipe (CPU), after one warm-up frame; *ray* is the same frame "
+              "with the default ray variant (also exact; one covering triangle per tetrahedron). "
+              "*With volume* counts "
               "tetrahedra that are not flat (CGAL's exact orientation predicate).");
 
   std::vector<DataSet> sets;
@@ -119,7 +121,7 @@ int main(int argc, char** argv) {
     std::uint64_t with_volume = 0;
     for (const auto& t : tets.tets) with_volume += has_volume(tets, t);
 
-    std::string render_ms = "-", tau_text = "-";
+    std::string render_ms = "-", ray_ms = "-", tau_text = "-";
     if (renderer) {
       render::DrawList list;
       std::vector<double> times;
@@ -136,6 +138,10 @@ int main(int argc, char** argv) {
       tau_text = fmt_sci(list.volumes[0].tau, 3);
       const double s = time_best([&] { renderer->render(list, cam); }, 2);
       render_ms = fmt(1000 * s, 0);
+      render::DrawList ray = list;
+      ray.variant = render::PtVariant::ray;
+      renderer->render(ray, cam);  // warm-up of its shaders
+      ray_ms = fmt(1000 * time_best([&] { renderer->render(ray, cam); }, 2), 0);
       const std::string png = "table3_" + std::to_string(rows.size()) + ".png";
       render::write_png(report.dir() / png, render::tone_map(renderer->render(list, cam)));
       // `tviv render` builds series from files and synthetic names only; the derived series
@@ -156,6 +162,7 @@ int main(int argc, char** argv) {
     }
     rows.push_back({d.name, fmt(construct_s, 3) + " s", fmt_int(simplices.simplices.size()),
                     fmt_int(with_volume) + " of " + fmt_int(tets.tets.size()), render_ms + " ms",
+                    ray_ms == "-" ? ray_ms : ray_ms + " ms",
                     fmt(ps.tets_per_simplex(), 2), tau_text});
     std::vector<std::string> h{d.name};
     for (int c = 0; c < kProjectionClassCount; ++c) h.push_back(fmt_int(ps.class_count[c]));
@@ -165,7 +172,8 @@ int main(int argc, char** argv) {
   report.heading("This run (" + cpu_model() + ", " + std::to_string(std::thread::hardware_concurrency()) +
                  " hardware threads, " + (renderer ? renderer->info().renderer : std::string("no renderer")) + ")");
   report.table({"data set", "construction + decomposition", "4-simplices",
-                "tetrahedra with volume", "render 512^2", "tets per 4-simplex", "tau (images)"},
+                "tetrahedra with volume", "render 512^2", "ray 512^2", "tets per 4-simplex",
+                "tau (images)"},
                rows);
   report.heading("The paper's Table 3 (Pentium IV 3.4 GHz, Quadro FX 3000, 2005)");
   report.table({"data set", "construction + decomposition", "4-simplices", "tetrahedra (with volume)",
