@@ -52,15 +52,16 @@ TEST_P(GoldenImage, PtMatchesReferenceGolden) {
   ASSERT_TRUE(std::filesystem::exists(file)) << file << " missing (TVIV_WRITE_GOLDEN=1 makes it)";
   const ImageF golden = read_png(file);
   GlRenderer renderer(64, 64);
-  const ImageF pt = tone_map(renderer.render(list, cam));
-  const ImageMetrics m = compare_images(pt, golden, 0);
-  const ImageMetrics m1 = compare_images(pt, golden, 1);
-  const ImageMetrics m2 = compare_images(pt, golden, 2);
-  // 16-bit golden: quantisation 0.5/65535; PT accuracy 1e-3 (see pt_accuracy_test).
-  const double tolerance = 1e-3 + 0.5 / 65535;
-  EXPECT_LE(m.max_abs, tolerance);
-  EXPECT_LE(m1.max_abs, tolerance);
-  EXPECT_LE(m2.max_abs, tolerance);
+  // Both exact variants: the paper's PT and the ray variant (the reference ignores the variant).
+  for (PtVariant v : {PtVariant::exact, PtVariant::ray}) {
+    DrawList drawn = list;
+    drawn.variant = v;
+    const ImageF pt = tone_map(renderer.render(drawn, cam));
+    // 16-bit golden: quantisation 0.5/65535; PT accuracy 1e-3 (see pt_accuracy_test).
+    const double tolerance = 1e-3 + 0.5 / 65535;
+    for (int c = 0; c < 3; ++c)
+      EXPECT_LE(compare_images(pt, golden, c).max_abs, tolerance) << to_string(v) << " channel " << c;
+  }
   // And the image is not blank: the golden test must be able to fail.
   double sum = 0;
   for (std::size_t p = 0; p < golden.pixel_count(); ++p) sum += golden.data[p * 4 + 1];
