@@ -204,6 +204,15 @@ TEST(OrthoRay, MomentsEqualColourInTheShader) {
   PtStats stats;
   renderer(160).render(maximum, camera_for(maximum, Projection::orthographic, 160), &stats);
   EXPECT_EQ(stats.moment_pieces, 0);
+  DrawList two_maps = maximum;  // volumes with different maps: no common moments
+  two_maps.compositing = Compositing::additive;
+  two_maps.volumes = {{&early, 0.8, two_steps}, {&late, 0.8, ColorMap::constant({1, 0, 0})}};
+  renderer(160).render(two_maps, camera_for(two_maps, Projection::orthographic, 160), &stats);
+  EXPECT_EQ(stats.moment_pieces, 0);
+  DrawList one_map = two_maps;
+  one_map.volumes[1].colours = two_steps;
+  renderer(160).render(one_map, camera_for(one_map, Projection::orthographic, 160), &stats);
+  EXPECT_EQ(stats.moment_pieces, 1) << "the same map on both volumes: one piece";
   DrawList outside = maximum;
   outside.compositing = Compositing::additive;
   outside.volumes = {{&late, 0.8, ColorMap::paper({0.0, 0.5})}};
@@ -212,6 +221,24 @@ TEST(OrthoRay, MomentsEqualColourInTheShader) {
   EXPECT_EQ(stats.moment_pieces, 0);
   EXPECT_LE(compare_images(tone_map(clamped), tone_map(render_reference(outside, cam)), -1).max_abs,
             1e-3);
+}
+
+// render(list, camera, image) reuses the image's storage: every pixel must be rewritten, in the
+// moments path (RG readback) and the colour path (RGBA readback) alike.
+TEST(PtRenderer, RenderIntoAReusedImageLeavesNothingBehind) {
+  const ThickTetMesh block = test::moving_block();
+  const ThickTetMesh plate = test::constant_plate();
+  for (PtVariant v : {PtVariant::ray, PtVariant::exact}) {
+    const DrawList a = volume_list(block, 0.3, v), b = volume_list(plate, 0.3, v);
+    const Camera cam = camera_for(a, Projection::orthographic, 128);
+    ImageF reused;
+    renderer(128).render(a, cam, reused);
+    renderer(128).render(b, cam, reused);
+    const ImageF fresh = renderer(128).render(b, cam);
+    EXPECT_EQ(reused.data, fresh.data) << to_string(v);
+    EXPECT_GT(compare_images(fresh, renderer(128).render(a, cam), 3).max_abs, 0.01)
+        << "the two scenes must differ for the test to mean anything";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
