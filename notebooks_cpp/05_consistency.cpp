@@ -11,6 +11,7 @@
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/polytope.hpp"
 #include "tviv/validate/consistency.hpp"
+#include "tviv/validate/mutations.hpp"
 
 using namespace tviv;
 using namespace tviv::notebook;
@@ -150,6 +151,14 @@ int main(int argc, char** argv) {
   SimplexMesh4 moved = good;
   moved.simplices[11][4] = moved.simplices[11][4] == 0 ? 1 : moved.simplices[11][4] - 1;
   run("one simplex with a vertex replaced by another", moved);
+  // A cell triangulated with another vertex order: its x-mirrored table entry mapped back (what
+  // a table built without lexicographic insertion would give a neighbour).
+  if (const auto r = retriangulate_cell_mirrored(good, ramp, 8, 12, *table4))
+    run("one cell triangulated with another vertex order (cell " + std::to_string(r->cell) + ")",
+        r->mesh);
+  else
+    gallery.push_back({"one cell triangulated with another vertex order", "not found",
+                       "no cell of the ramp whose mirrored entry differs on its faces"});
   report.table({"input", "verdict", "first failing check, worst offender"}, gallery);
   report.write();
   return 0;

@@ -12,6 +12,7 @@
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/interval_table.hpp"
 #include "tviv/validate/consistency.hpp"
+#include "tviv/validate/mutations.hpp"
 #include "volume_fixtures.hpp"
 
 namespace tviv {
@@ -117,98 +118,25 @@ TEST(ConsistencyChecks, FlippedSimplexIsCaughtByFacetsAndOrientation) {
 // the same points and region, but its faces triangulated with another vertex order.
 TEST(ConsistencyChecks, CellTriangulatedWithAnotherVertexOrderIsCaught) {
   const Fixture f = smooth_volume();
-  const Polytope& cube = test::cube4_table().polytope();
+  const auto broken =
+      retriangulate_cell_mirrored(f.mesh, f.series, f.alpha, f.beta, test::cube4_table());
+  ASSERT_TRUE(broken) << "no cell whose mirrored triangulation differs on its faces";
+  FacetCounts n;
+  const BoundaryClassifier cls(f.ctx.grid, 0, 1, f.alpha, f.beta);
+  const ConsistencyCheck c = check_facets(broken->mesh, cls, &n);
+  EXPECT_FALSE(c.passed) << c.detail;
+  EXPECT_GT(n.unmatched, 0u);
+  // The worst offender is in the cell or in a neighbour across one of its faces.
   const RegularGrid& g = std::get<RegularGrid>(f.series.grid());
-  const std::int64_t N = node_count(g);
-  const auto v0 = f.series.values(0), v1 = f.series.values(1);
-  std::map<std::array<int, 2>, int> edge_index;
-  for (int e = 0; e < cube.edge_count(); ++e) edge_index[cube.edges[e]] = e;
-  std::map<VertexKey, std::uint32_t> index;
-  for (std::uint32_t i = 0; i < f.mesh.keys.size(); ++i) index[f.mesh.keys[i]] = i;
-  bool tested = false;
-  for (std::int64_t cell = 0; cell < cell_count(g) && !tested; ++cell) {
-    std::array<std::int64_t, 8> nodes;
-    cell_nodes(g, cell, nodes);
-    const Index3 d = g.dims;
-    const std::int64_t i = cell % (d[0] - 1), j = cell / (d[0] - 1) % (d[1] - 1),
-                       k = cell / ((d[0] - 1) * (d[1] - 1));
-    if (i == 0 || j == 0 || k == 0 || i == d[0] - 2 || j == d[1] - 2 || k == d[2] - 2) continue;
-    std::array<double, 16> vals, mirrored;
-    std::array<SpaceTimeNode, 16> st;
-    for (int v = 0; v < 16; ++v) {
-      vals[v] = (v < 8 ? v0 : v1)[static_cast<std::size_t>(nodes[v & 7])];
-      st[v] = space_time_node(nodes[v & 7], static_cast<std::size_t>(v >> 3), N);
-    }
-    for (int v = 0; v < 16; ++v) mirrored[v] = vals[v ^ 1];
-    const std::uint64_t code = interval_case_code(vals, f.alpha, f.beta);
-    if (is_trivial_case(code, 16)) continue;
-    const auto entry = test::cube4_table().entry(interval_case_code(mirrored, f.alpha, f.beta));
-    // Mirrored codes back to this cell's numbering.
-    auto unmirror = [&](int c) {
-      const int two_e = 2 * cube.edge_count();
-      if (c >= two_e) return two_e + ((c - two_e) ^ 1);
-      auto e = cube.edges[c / 2];
-      std::array<int, 2> m{e[0] ^ 1, e[1] ^ 1};
-      if (m[0] > m[1]) std::swap(m[0], m[1]);
-      return 2 * edge_index.at(m) + c % 2;
-    };
-    std::vector<std::array<std::uint32_t, 5>> replacement;
-    bool missing = false;
-    for (std::size_t s = 0; s + 5 <= entry->vertices.size(); s += 5) {
-      std::array<std::uint32_t, 5> sx;
-      for (int q = 0; q < 5; ++q) {
-        const auto it = index.find(iso_vertex_key(cube, unmirror(entry->vertices[s + q]), st));
-        if (it == index.end()) missing = true;
-        else sx[q] = it->second;
-      }
-      std::swap(sx[3], sx[4]);  // the mirror reverses orientation
-      replacement.push_back(sx);
-    }
-    ASSERT_FALSE(missing) << "the mirrored entry uses the same points";
-    // Only a cell whose faces come out triangulated differently is a test of the check.
-    SimplexMesh4 original_cell, new_cell;
-    original_cell.points = new_cell.points = f.mesh.points;
-    for (std::size_t s = 0; s < f.mesh.simplices.size(); ++s)
-      if (f.mesh.simplex_cell[s] == static_cast<std::uint64_t>(cell))
-        original_cell.simplices.push_back(f.mesh.simplices[s]);
-    new_cell.simplices = replacement;
-    auto outer = [](const SimplexMesh4& m) {
-      std::set<std::array<std::uint32_t, 4>> once;
-      const auto fs = sorted_facets(m);
-      for (std::size_t a = 0; a < fs.size();) {
-        std::size_t b = a + 1;
-        while (b < fs.size() && fs[b].v == fs[a].v) ++b;
-        if (b - a == 1) once.insert(fs[a].v);
-        a = b;
-      }
-      return once;
-    };
-    if (outer(original_cell) == outer(new_cell)) continue;
-    SimplexMesh4 broken = f.mesh;
-    broken.simplices.clear();
-    broken.simplex_cell.clear();
-    for (std::size_t s = 0; s < f.mesh.simplices.size(); ++s)
-      if (f.mesh.simplex_cell[s] != static_cast<std::uint64_t>(cell)) {
-        broken.simplices.push_back(f.mesh.simplices[s]);
-        broken.simplex_cell.push_back(f.mesh.simplex_cell[s]);
-      }
-    for (const auto& sx : replacement) {
-      broken.simplices.push_back(sx);
-      broken.simplex_cell.push_back(static_cast<std::uint64_t>(cell));
-    }
-    FacetCounts n;
-    const BoundaryClassifier cls(f.ctx.grid, 0, 1, f.alpha, f.beta);
-    const ConsistencyCheck c = check_facets(broken, cls, &n);
-    EXPECT_FALSE(c.passed) << c.detail;
-    EXPECT_GT(n.unmatched, 0u);
-    // The worst offender is in the cell or in a neighbour across one of its faces.
-    const std::int64_t w = c.worst_cell % cell_count(g);
-    const std::int64_t wi = w % (d[0] - 1), wj = w / (d[0] - 1) % (d[1] - 1),
-                       wk = w / ((d[0] - 1) * (d[1] - 1));
-    EXPECT_LE(std::abs(wi - i) + std::abs(wj - j) + std::abs(wk - k), 1) << c.worst;
-    tested = true;
-  }
-  EXPECT_TRUE(tested) << "no cell whose mirrored triangulation differs on its faces";
+  const Index3 d = g.dims;
+  auto ijk = [&](std::int64_t c) {
+    return std::array<std::int64_t, 3>{c % (d[0] - 1), c / (d[0] - 1) % (d[1] - 1),
+                                       c / ((d[0] - 1) * (d[1] - 1))};
+  };
+  const auto w = ijk(c.worst_cell % cell_count(g)), at = ijk(broken->cell);
+  EXPECT_LE(std::abs(w[0] - at[0]) + std::abs(w[1] - at[1]) + std::abs(w[2] - at[2]), 1) << c.worst;
+  // The same points and region: only the faces' triangulation differs.
+  EXPECT_EQ(broken->mesh.points.size(), f.mesh.points.size());
 }
 
 TEST(ConsistencyChecks, UnforcedFlatSimplexFailsForcedOnePasses) {
