@@ -368,6 +368,9 @@ const std::vector<Row>& rows() {
        "scene-steps-outside.json: steps"},
       {"render", "time outside the series (--steps)",
        "render --effects volume --data synthetic:ramp --interval 1 5 --steps 1:9 -o {out}/x.png", "steps"},
+      {"render", "unknown value (--classification)",
+       "render --effects volume --data synthetic:ramp --interval 1 5 --classification gpu -o {out}/x.png",
+       "classification"},
       // The first image is written before the second fails; it must be removed again (the
       // inputs folder, where this writes, must be unchanged).
       {"render", "output is a folder (second image of --compare)",
