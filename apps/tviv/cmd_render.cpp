@@ -21,7 +21,7 @@ struct RenderArgs {
   bool reference = false, compare = false, json = false;
   // Scene-building flags (override the file's keys).
   std::vector<std::string> data;
-  std::string array, steps, variant, classification, projection, colours;
+  std::string array, steps, variant, classification, projection, frame, colours;
   std::vector<double> interval, view, direction, size;
   std::vector<std::string> effects;
   double tau = 0;
@@ -67,6 +67,7 @@ nlohmann::json build_scene_json(const RenderArgs& a) {
   if (!a.variant.empty()) j["variant"] = a.variant;
   if (!a.classification.empty()) j["classification"] = a.classification;
   if (!a.projection.empty()) j["camera"]["projection"] = a.projection;
+  if (!a.frame.empty()) j["camera"]["frame"] = a.frame;
   if (!a.view.empty()) j["camera"]["view_direction"] = a.view;
   if (!a.direction.empty()) j["projection_direction"] = a.direction;
   if (!a.size.empty()) {
@@ -104,6 +105,8 @@ void register_render(CLI::App& app, Context& ctx) {
   sub->add_option("--classification", a->classification,
                   "where PT classification runs: geometry_shader (default) or cpu");
   sub->add_option("--projection", a->projection, "orthographic (default) or perspective");
+  sub->add_option("--frame", a->frame,
+                  "what the camera frames: grid (default, the grid's box) or volume (what is drawn)");
   sub->add_option("--view", a->view, "view direction x y z")->expected(3);
   sub->add_option("--direction", a->direction, "4D projection direction x y z t")->expected(4);
   sub->add_option("--size", a->size, "image width height")->expected(2);

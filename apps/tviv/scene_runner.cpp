@@ -119,7 +119,8 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
     boundary_t.done(std::to_string(pieces.boundary_facets) + " boundary facets");
   }
 
-  // Framing: the grid's box (projected along the scene's direction when that is not t).
+  // Framing: the grid's box (projected along the scene's direction when that is not t), or with
+  // camera.frame "volume" the box of what is drawn.
   const auto gb = grid_bounds(series.grid());
   std::array<double, 3> lo = gb[0], hi = gb[1];
   if (!frame.along_t()) {
@@ -130,6 +131,25 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
       const auto p = frame.project(c);
       for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
     }
+  }
+  if (scene.camera.frame == Framing::volume) {
+    // The box of what the scene draws (the grid's box when that is empty).
+    std::array<double, 3> dlo, dhi;
+    dlo.fill(1e300), dhi.fill(-1e300);
+    auto add = [&](const auto& points) {
+      for (const auto& p : points)
+        for (int k = 0; k < 3; ++k) dlo[k] = std::min(dlo[k], p[k]), dhi[k] = std::max(dhi[k], p[k]);
+    };
+    if (scene.volume) add(thick.points);
+    const TriMesh3* drawn_surfaces[4] = {&pieces.surface_alpha_start, &pieces.surface_beta_start,
+                                         &pieces.surface_alpha_end, &pieces.surface_beta_end};
+    for (SurfaceBoundary b : scene.boundary_surfaces) add(drawn_surfaces[int(b)]->points);
+    for (VolumeBoundary b : scene.volumetric_boundaries)
+      add(b == VolumeBoundary::iso_alpha   ? projected_iso[0].points
+          : b == VolumeBoundary::iso_beta  ? projected_iso[1].points
+          : b == VolumeBoundary::volume_start ? pieces.volume_start.points
+                                              : pieces.volume_end.points);
+    if (dlo[0] <= dhi[0]) lo = dlo, hi = dhi;
   }
   const Camera camera = scene_camera(scene, lo, hi);
   const double diagonal = std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);

@@ -165,8 +165,11 @@ Scene parse_scene(const json& j, const std::string& source) {
   }
   if (j.contains("camera")) {
     const json& c = j["camera"];
-    r.only_keys(c, "camera", {"projection", "view_direction", "fovy", "eye", "target", "up",
-                              "half_height"});
+    r.only_keys(c, "camera", {"projection", "frame", "view_direction", "fovy", "eye", "target",
+                              "up", "half_height"});
+    if (c.contains("frame"))
+      s.camera.frame = pick<Framing>(r, c["frame"], "camera.frame",
+                                     {{"grid", Framing::grid}, {"volume", Framing::volume}});
     if (c.contains("projection"))
       s.camera.projection = pick<Projection>(r, c["projection"], "camera.projection",
                                              {{"orthographic", Projection::orthographic},
@@ -343,6 +346,7 @@ json scene_to_json(const Scene& s) {
   j["projection_direction"] = s.projection_direction;
   json c;
   c["projection"] = s.camera.projection == Projection::orthographic ? "orthographic" : "perspective";
+  c["frame"] = s.camera.frame == Framing::grid ? "grid" : "volume";
   c["view_direction"] = {s.camera.view_direction.x, s.camera.view_direction.y,
                          s.camera.view_direction.z};
   c["fovy"] = s.camera.fovy_degrees;

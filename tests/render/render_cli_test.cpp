@@ -99,6 +99,26 @@ TEST(RenderCli, VariantAndClassificationFlagsReachTheRenderer) {
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
 }
 
+// The ramp's interval [8, 12] is a slab of its grid: framed on the volume it covers more of the
+// image than framed on the grid's box.
+TEST(RenderCli, FrameVolumeFillsMoreOfTheImageThanFrameGrid) {
+  TempDir dir;
+  auto covered = [&](const std::string& frame) {
+    const auto r = run_tviv("render --data synthetic:ramp --interval 8 12 --size 96 96 --effects volume "
+                            "--quiet --frame " + frame + " -o '" + (dir / (frame + ".png")).string() + "'");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const auto img = tviv::render::read_png(dir / (frame + ".png"));
+    std::size_t n = 0;
+    for (std::size_t p = 0; p < img.pixel_count(); ++p)
+      n += img.data[p * 4] + img.data[p * 4 + 1] + img.data[p * 4 + 2] > 0.02;
+    return n;
+  };
+  const std::size_t grid = covered("grid"), volume = covered("volume");
+  std::printf("covered pixels: frame grid %zu, frame volume %zu (of %d)\n", grid, volume, 96 * 96);
+  EXPECT_GT(grid, 0u);
+  EXPECT_GT(double(volume), 1.3 * double(grid));
+}
+
 TEST(RenderCli, BadSceneIsOneLineNamingThePathAndWritesNothing) {
   TempDir dir;
   tviv::test::write_text(dir / "bad.json",

@@ -26,7 +26,16 @@ TEST(Scene, MinimalSceneTakesDefaults) {
   EXPECT_FALSE(s.reference);
   EXPECT_EQ(s.variant, PtVariant::ray);  // the documented default (scene.hpp)
   EXPECT_EQ(s.classification, PtClassification::geometry_shader);
+  EXPECT_EQ(s.camera.frame, Framing::grid);
   EXPECT_EQ(s.width, 512);
+}
+
+TEST(Scene, FrameIsSelectableAndRoundTrips) {
+  json j = minimal();
+  j["camera"]["frame"] = "volume";
+  const Scene s = parse_scene(j, "s.json");
+  EXPECT_EQ(s.camera.frame, Framing::volume);
+  EXPECT_EQ(parse_scene(scene_to_json(s), "again.json").camera.frame, Framing::volume);
 }
 
 TEST(Scene, ClassificationIsSelectableAndRoundTrips) {
@@ -108,6 +117,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"({"transfer": {"boundary_colours": {"volume_middle": [1, 1, 1]}}})",
                 "transfer.boundary_colours.volume_middle"},
         BadCase{R"({"variant": "fast"})", "variant"},
+        BadCase{R"({"camera": {"frame": "tight"}})", "camera.frame"},
         BadCase{R"({"classification": "gpu"})", "classification"},
         BadCase{R"({"projection_direction": [0, 0, 0, 0]})", "projection_direction"},
         BadCase{R"({"effects": []})", "effects"},

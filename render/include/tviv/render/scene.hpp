@@ -8,6 +8,7 @@
 //     "steps": [1, 2],                      // first and last step, 1-based, inclusive
 //     "projection_direction": [0, 0, 0, 1], // 4D direction the 4-simplices are projected along
 //     "camera": {"projection": "orthographic", "view_direction": [0.3, -0.5, -1],
+//                "frame": "grid",           // grid | volume (the box of what is drawn)
 //                "fovy": 30, "eye": [..], "target": [..], "up": [..], "half_height": 1},
 //     "image": {"width": 512, "height": 512, "bits": 8},
 //     "transfer": {"tau": "auto", "colours": "paper", "surface_opacity": 0.5,
@@ -42,8 +43,13 @@ enum class VolumeBoundary { iso_alpha, iso_beta, volume_start, volume_end };
 const char* to_string(SurfaceBoundary b);
 const char* to_string(VolumeBoundary b);
 
+// What a fitted camera frames: the grid's box (the same view for every interval and step range,
+// the default) or the box of what the scene draws.
+enum class Framing { grid, volume };
+
 struct SceneCamera {
   Projection projection = Projection::orthographic;
+  Framing frame = Framing::grid;
   glm::dvec3 view_direction{0.35, -0.55, -1.0};  // used unless eye and target are both given
   double fovy_degrees = 30.0;
   std::optional<glm::dvec3> eye, target, up;
