@@ -246,7 +246,8 @@ void main() {
 
 // Geometry-shader classification: the vertex shader only transforms; one lines_adjacency
 // primitive (the tetrahedron's four vertices) is classified here, in float, and emitted as
-// two triangle strips (4 triangles: A C T B | B D T A; 3 triangles: J K T L | L J T).
+// two triangle strips (4 triangles: A C T B | B D T A; 3 triangles: J K T L | L J T), or for the
+// ray variants (4 orthographic, 5 perspective) as one triangle covering the silhouette.
 const char* kGsVertexShader = R"(
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in float a_t;
@@ -470,7 +471,6 @@ void main() {
   // The fragment shader intersects its own ray with the tetrahedron, so only the silhouette is
   // covered, by one triangle: the others' triangle when one vertex is inside it, else a triangle
   // around the quadrilateral.
-  limits = vec3(0.0, dt_min, dt_max);
   if (n_pos == 1 || n_neg == 1) {
     float sgn = n_pos == 1 ? 1.0 : -1.0;
     int i = 0;
