@@ -32,28 +32,32 @@ namespace {
 using namespace tviv;
 using namespace tviv::render;
 
+// Viscous fingers from step 1 to step 1 + pairs (or the synthetic block without the data).
+ThickTetMesh viscous_fingers(std::size_t pairs) {
+  const char* env = std::getenv("TVIV_DATA_DIR");
+  const std::filesystem::path csv =
+      std::filesystem::path(env ? env : TVIV_DEFAULT_DATA_DIR) / "viscous-fingers/data.csv";
+  if (!std::filesystem::exists(csv)) {
+    std::fprintf(stderr, "render_bench: %s not found, using the synthetic block\n",
+                 csv.string().c_str());
+    return synthetic::project_along_t(
+        synthetic::swept_cubes(12, 12, 12, {2, 1, 0}, 1.0, 1.0 + double(pairs)));
+  }
+  const TimeSeries series = open_series({csv.string()}).slice(0, pairs);
+  const auto table = make_interval_table(make_cube(4));
+  ExtractTables tables;
+  tables.cube4 = table.get();
+  ExtractOptions eo;
+  eo.alpha = 20;
+  eo.beta = 40;
+  const SimplexMesh4 simplices = extract_interval_volume(series, tables, eo);
+  ProjectOptions po;
+  po.spatial_node_count = std::uint64_t(node_count(series.grid()));
+  return project_simplices(simplices, po);
+}
+
 const ThickTetMesh& block() {
-  static const ThickTetMesh mesh = [] {
-    const char* env = std::getenv("TVIV_DATA_DIR");
-    const std::filesystem::path csv =
-        std::filesystem::path(env ? env : TVIV_DEFAULT_DATA_DIR) / "viscous-fingers/data.csv";
-    if (!std::filesystem::exists(csv)) {
-      std::fprintf(stderr, "render_bench: %s not found, using the synthetic block\n",
-                   csv.string().c_str());
-      return synthetic::project_along_t(synthetic::swept_cubes(12, 12, 12, {2, 1, 0}, 0.0, 1.0));
-    }
-    const TimeSeries series = open_series({csv.string()}).slice(0, 1);
-    const auto table = make_interval_table(make_cube(4));
-    ExtractTables tables;
-    tables.cube4 = table.get();
-    ExtractOptions eo;
-    eo.alpha = 20;
-    eo.beta = 40;
-    const SimplexMesh4 simplices = extract_interval_volume(series, tables, eo);
-    ProjectOptions po;
-    po.spatial_node_count = std::uint64_t(node_count(series.grid()));
-    return project_simplices(simplices, po);
-  }();
+  static const ThickTetMesh mesh = viscous_fingers(1);
   return mesh;
 }
 
@@ -186,6 +190,16 @@ void BM_Volume(benchmark::State& state, PtClassification where, PtVariant v, Com
   run(state, volume(v, c, where), p);
 }
 
+// Steps 1-3 with the paper's three-step map (blue, green, red): two linear pieces, so the ray
+// variant accumulates four moments (RGBA32F) instead of two.
+void BM_ThreeSteps(benchmark::State& state, PtVariant variant) {
+  static const ThickTetMesh mesh = viscous_fingers(2);
+  DrawList list;
+  list.volumes.push_back({&mesh, 0.05, ColorMap::paper({1.0, 2.0, 3.0})});
+  list.variant = variant;
+  run(state, list, Projection::orthographic);
+}
+
 void BM_VolumeWithSurfaces(benchmark::State& state, PtVariant variant) {
   DrawList list = volume(variant, Compositing::additive);
   list.surfaces.push_back({&block_surface(), {1, 1, 1}, 0.5});
@@ -270,6 +284,8 @@ TVIV_VOLUME_BENCH(cpu_exact_additive_persp, cpu, exact, additive, perspective);
 TVIV_VOLUME_BENCH(gs_exact_additive_persp, geometry_shader, exact, additive, perspective);
 TVIV_VOLUME_BENCH(cpu_cheap_additive_persp, cpu, cheap, additive, perspective);
 TVIV_VOLUME_BENCH(gs_cheap_additive_persp, geometry_shader, cheap, additive, perspective);
+BENCHMARK_CAPTURE(BM_ThreeSteps, ray, PtVariant::ray)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_ThreeSteps, exact, PtVariant::exact)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_VolumeWithSurfaces, exact, PtVariant::exact)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_VolumeWithSurfaces, ray, PtVariant::ray)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Layers, priority_sort_ray, true, PtVariant::ray)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
