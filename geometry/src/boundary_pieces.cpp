@@ -83,14 +83,14 @@ const Grid& BoundaryClassifier::grid() const { return *impl_->grid; }
 std::size_t BoundaryClassifier::first_step() const { return impl_->first; }
 std::size_t BoundaryClassifier::last_step() const { return impl_->last; }
 
-std::uint32_t BoundaryClassifier::vertex_mask(const VertexKey& key, double value) const {
+std::uint32_t BoundaryClassifier::vertex_mask(const VertexKey& key) const {
   const Impl& m = *impl_;
   std::uint32_t mask = 0;
-  if (key.is_node()) {
-    if (value == m.alpha) mask |= kOnAlpha;
-  } else {
-    mask |= key.level ? kOnBeta : kOnAlpha;
-  }
+  // Only crossings lie on an isovalue boundary. A node at exactly alpha is an interval node
+  // (f >= alpha is inside, table_entry.hpp); where the volume ends next to it, the boundary
+  // runs through the crossing vertex on the edge to the node below alpha, which has its own
+  // key (and the node's position). So a facet holding a node vertex is never on f = alpha.
+  if (!key.is_node()) mask |= key.level ? kOnBeta : kOnAlpha;
   const auto n = static_cast<SpaceTimeNode>(m.nodes);
   const std::size_t ka = static_cast<std::size_t>(key.a / n), kb = static_cast<std::size_t>(key.b / n);
   if (ka == m.first && kb == m.first) mask |= kOnTimeStart;
@@ -101,11 +101,19 @@ std::uint32_t BoundaryClassifier::vertex_mask(const VertexKey& key, double value
   return mask;
 }
 
+std::uint32_t BoundaryClassifier::vertex_mask(const VertexKey& key, double /*value*/) const {
+  return vertex_mask(key);
+}
+
 std::uint32_t BoundaryClassifier::facet_kinds(std::span<const VertexKey> keys,
-                                              std::span<const double> values) const {
+                                              std::span<const double> /*values*/) const {
+  return facet_kinds(keys);
+}
+
+std::uint32_t BoundaryClassifier::facet_kinds(std::span<const VertexKey> keys) const {
   const Impl& m = *impl_;
   std::uint32_t all = ~0u;
-  for (std::size_t i = 0; i < keys.size(); ++i) all &= vertex_mask(keys[i], values[i]);
+  for (const VertexKey& k : keys) all &= vertex_mask(k);
   std::uint32_t kinds = all & (kOnAlpha | kOnBeta | kOnTimeStart | kOnTimeEnd);
   if (m.structured) {
     if (all >> kFaceShift) kinds |= kOnGrid;
@@ -221,7 +229,7 @@ void surfaces_of(const SimplexMesh4& mesh, const BoundaryClassifier& cls,
       if (i != o) tri[n++] = tets4[t][i];
     if (o & 1) std::swap(tri[1], tri[2]);  // induced (outward) orientation
     std::uint32_t all = ~0u;
-    for (std::uint32_t v : tri) all &= cls.vertex_mask(mesh.keys[v], mesh.values[v]);
+    for (std::uint32_t v : tri) all &= cls.vertex_mask(mesh.keys[v]);
     if (all & kOnAlpha) alpha_out.triangles.push_back({ca(tri[0]), ca(tri[1]), ca(tri[2])});
     if (all & kOnBeta) beta_out.triangles.push_back({cb(tri[0]), cb(tri[1]), cb(tri[2])});
   }
@@ -260,12 +268,8 @@ BoundaryPieces extract_boundary_pieces(const SimplexMesh4& mesh,
     for (int i = 0; i < 5; ++i)
       if (i != o) face[n++] = mesh.simplices[s][i];
     std::array<VertexKey, 4> keys;
-    std::array<double, 4> values;
-    for (int i = 0; i < 4; ++i) {
-      keys[i] = mesh.keys[face[i]];
-      values[i] = mesh.values[face[i]];
-    }
-    const std::uint32_t kinds = classifier.facet_kinds(keys, values);
+    for (int i = 0; i < 4; ++i) keys[i] = mesh.keys[face[i]];
+    const std::uint32_t kinds = classifier.facet_kinds(keys);
     if (kinds & kOnGrid) ++out.grid_facets;
     if (!kinds) ++out.unclassified_facets;
     auto induced = face;  // boundary orientation: (-1)^o times the listed order

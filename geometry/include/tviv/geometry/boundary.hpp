@@ -32,10 +32,17 @@ class BoundaryClassifier {
   ~BoundaryClassifier();
   BoundaryClassifier(BoundaryClassifier&&) noexcept;
 
-  // Alpha, beta, time and (structured grids) grid-face bits of one vertex: f = alpha for an
-  // alpha crossing or a node whose value equals alpha; f = beta for a beta crossing.
-  std::uint32_t vertex_mask(const VertexKey& key, double value) const;
+  // Alpha, beta, time and (structured grids) grid-face bits of one vertex, from its key alone:
+  // f = alpha for an alpha crossing, f = beta for a beta crossing. A node vertex is on neither,
+  // whatever its value: a node at exactly alpha is inside the interval (table_entry.hpp), and
+  // the alpha boundary next to it runs through the crossing vertices on its edges to nodes
+  // below alpha (same position, own key). So a facet with a node vertex (a 3-face inside a
+  // plateau at alpha, or a grid-boundary face there) is never an alpha-boundary facet.
+  std::uint32_t vertex_mask(const VertexKey& key) const;
   // The boundary kinds (BoundaryKind bits) shared by all the vertices of a facet.
+  std::uint32_t facet_kinds(std::span<const VertexKey> keys) const;
+  // The same, for callers that pass the vertices' values: the values do not enter the decision.
+  std::uint32_t vertex_mask(const VertexKey& key, double value) const;
   std::uint32_t facet_kinds(std::span<const VertexKey> keys, std::span<const double> values) const;
 
   const Grid& grid() const;

@@ -1,0 +1,53 @@
+// check_facets on a plateau at alpha (issue 13, item 1): a simplex dropped inside the plateau
+// leaves five facets of four nodes at alpha used once. They lie on no boundary (a node at alpha
+// is inside the interval), so the facet check must report a crack.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tviv/geometry/boundary.hpp"
+#include "tviv/geometry/extract.hpp"
+#include "tviv/validate/consistency.hpp"
+#include "volume_fixtures.hpp"
+
+namespace tviv {
+namespace {
+
+TEST(FacetsPlateau, SimplexDroppedInsideAPlateauAtAlphaIsACrack) {
+  constexpr double alpha = 2.0, beta = 5.0;
+  // The stress family extract-plateau's shape: a slab of constant alpha, above beta elsewhere.
+  const auto s = test::series_of(test::box(6), {0.0, 1.0}, [](const Vec3& p, double) {
+    return std::abs(p[0] - 0.5) < 0.35 ? alpha : 9.0;
+  });
+  ExtractOptions o;
+  o.alpha = alpha;
+  o.beta = beta;
+  SimplexMesh4 m = extract_interval_volume(s, ExtractTables{&test::cube4_table(), nullptr}, o);
+  const BoundaryClassifier cls(s.grid_ptr(), 0, 1, alpha, beta);
+  ASSERT_TRUE(check_facets(m, cls).passed);
+  // A simplex of five nodes at alpha, all of whose facets are shared.
+  const auto facets = sorted_facets(m);
+  std::vector<int> shared(m.simplices.size(), 0);
+  for (std::size_t i = 0; i + 1 < facets.size(); ++i)
+    if (facets[i].v == facets[i + 1].v) {
+      ++shared[facets[i].simplex];
+      ++shared[facets[i + 1].simplex];
+    }
+  std::int64_t drop = -1;
+  for (std::size_t k = 0; k < m.simplices.size() && drop < 0; ++k) {
+    bool plateau = shared[k] == 5;
+    for (auto v : m.simplices[k]) plateau = plateau && m.keys[v].is_node() && m.values[v] == alpha;
+    if (plateau) drop = static_cast<std::int64_t>(k);
+  }
+  ASSERT_GE(drop, 0) << "no simplex inside the plateau";
+  m.simplices.erase(m.simplices.begin() + drop);
+  m.simplex_cell.erase(m.simplex_cell.begin() + drop);
+  FacetCounts n;
+  const ConsistencyCheck c = check_facets(m, cls, &n);
+  EXPECT_FALSE(c.passed) << c.detail;
+  EXPECT_EQ(n.unmatched, 5u) << c.detail;
+  EXPECT_NE(c.worst.find("crack"), std::string::npos) << c.worst;
+}
+
+}  // namespace
+}  // namespace tviv
