@@ -282,6 +282,7 @@ nlohmann::json stats_json(const Extraction& x) {
           {"cells_trivial", s.cells_trivial},
           {"cells_crossed", s.cells_crossed},
           {"cells_flipped", s.cells_flipped},
+          {"cells_folded", s.cells_folded},
           {"cells_degenerate", s.cells_degenerate},
           {"distinct_cases", s.distinct_cases},
           {"simplices", s.simplices},

@@ -1,11 +1,11 @@
 // 4D interval volume extraction over spatial cell x [t_k, t_k+1] (see extract.hpp).
 #include <tbb/parallel_for.h>
 #include <tbb/blocked_range.h>
-
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <numeric>
 #include <unordered_map>
@@ -13,6 +13,7 @@
 
 #include "tviv/core/error.hpp"
 #include "tviv/geometry/extract.hpp"
+#include "tviv/geometry/orientation_predicates.hpp"
 #include "tviv/geometry/table_entry.hpp"
 
 namespace tviv {
@@ -52,6 +53,8 @@ struct StepPair {
   double alpha = 0, beta = 0;
   // Spatial node positions (cached: node_position visits the grid variant).
   std::vector<Vec3> node_points;
+  int handedness = 1;  // grid_handedness(*grid): how every hexahedral cell is listed
+  bool curvilinear = false;
 };
 
 struct ChunkBuffer {
@@ -61,43 +64,31 @@ struct ChunkBuffer {
   std::vector<std::array<std::uint32_t, 5>> simplices;
   std::vector<std::uint64_t> simplex_cell;
   std::vector<std::uint64_t> codes;  // distinct codes, when counted
-  std::uint64_t trivial = 0, crossed = 0, flipped = 0, degenerate = 0;
+  std::uint64_t trivial = 0, crossed = 0, flipped = 0, folded = 0, degenerate = 0;
   double scan = 0, lookup = 0, emit = 0;
 };
 
 int cell_vertices(CellKind kind) { return kind == CellKind::Hexahedron ? 8 : 4; }
 
-// Sign of the map from the table's polytope to the real cell (time always increases).
-int hexahedron_orientation(const Grid& grid, const std::vector<Vec3>& pts,
-                           const std::array<std::int64_t, 8>& nodes) {
-  if (std::holds_alternative<RegularGrid>(grid)) return 1;  // positive spacing (check_grid)
-  // Curvilinear: the sign of the trilinear map's Jacobian at the cell centre, from the averaged
-  // edge vectors. This chooses which way the whole cell's simplices are listed; it is not a
-  // geometric decision about any simplex (those are counted by the validator with predicates).
+// Sign of a hexahedral cell's trilinear map at its centre: det of the averaged edge vectors
+// along the three axes, exactly for those (rounded) vectors. Only a vote on which way the grid
+// is listed (grid_handedness) and a count of folded cells; no simplex is decided by it.
+int hexahedron_centre_sign(const std::vector<Vec3>& pts, const std::array<std::int64_t, 8>& nodes) {
   Vec3 e[3] = {};
   for (int axis = 0; axis < 3; ++axis)
     for (int v = 0; v < 8; ++v)
       if (!(v >> axis & 1))
         for (int c = 0; c < 3; ++c)
-          e[axis][c] += pts[nodes[v | 1 << axis]][c] - pts[nodes[v]][c];
-  const double det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
-                     e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
-                     e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
-  return det > 0 ? 1 : (det < 0 ? -1 : 0);
+          e[axis][c] += pts[static_cast<std::size_t>(nodes[v | 1 << axis])][c] -
+                        pts[static_cast<std::size_t>(nodes[v])][c];
+  return orient3d(Vec3{0, 0, 0}, e[0], e[1], e[2]);
 }
 
+// The table's tetrahedron (origin, 2e0, 2e1, 2e2) is positive, so a tet's own orientation is
+// orient3d of its (reordered) nodes.
 int tetrahedron_orientation(const std::vector<Vec3>& pts, const std::array<std::int64_t, 8>& n) {
-  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-  auto P = [&](int v) {
-    const Vec3& p = pts[n[v]];
-    return K::Point_3(p[0], p[1], p[2]);
-  };
-  // The table's tetrahedron (origin, 2e0, 2e1, 2e2) is positive in CGAL's convention too.
-  static const CGAL::Orientation reference = CGAL::orientation(
-      K::Point_3(0, 0, 0), K::Point_3(2, 0, 0), K::Point_3(0, 2, 0), K::Point_3(0, 0, 2));
-  const CGAL::Orientation o = CGAL::orientation(P(0), P(1), P(2), P(3));
-  if (o == CGAL::ZERO) return 0;
-  return o == reference ? 1 : -1;
+  auto P = [&](int v) -> const Vec3& { return pts[static_cast<std::size_t>(n[v])]; };
+  return orient3d(P(0), P(1), P(2), P(3));
 }
 
 class StepPairExtractor {
@@ -168,11 +159,23 @@ class StepPairExtractor {
       for (int v = 0; v < tv; ++v)
         st[v] = space_time_node(nd[v % nv], sp_.k + static_cast<std::size_t>(v / nv),
                                 sp_.node_count);
-      int sign = sp_.kind == CellKind::Hexahedron
-                     ? hexahedron_orientation(*sp_.grid, sp_.node_points, nd)
-                     : tetrahedron_orientation(sp_.node_points, nd);
+      // Hexahedra: one listing for the whole grid, so a folded cell (centre Jacobian against
+      // the grid's handedness) gives negative simplices that cancel the volume it overlaps
+      // (signed-volume policy, DESIGN.md section 1). Tetrahedra: each by its own orientation,
+      // since prism_local_order reorders its nodes.
+      int sign;
+      if (sp_.kind == CellKind::Hexahedron) {
+        sign = sp_.handedness;
+        if (sp_.curvilinear) {
+          const int own = hexahedron_centre_sign(sp_.node_points, nd);
+          if (own == 0) ++out.degenerate;
+          if (own == -sign) ++out.folded;
+        }
+      } else {
+        sign = tetrahedron_orientation(sp_.node_points, nd);
+        if (sign == 0) ++out.degenerate;
+      }
       if (sign < 0) ++out.flipped;
-      if (sign == 0) ++out.degenerate;
       std::fill(code_index.begin(), code_index.begin() + code_count, ~std::uint32_t{0});
       const std::uint64_t cell_id =
           static_cast<std::uint64_t>(first + i) +
@@ -235,6 +238,25 @@ class StepPairExtractor {
 };
 
 }  // namespace
+
+int grid_handedness(const Grid& grid) {
+  const auto* cg = std::get_if<CurvilinearGrid>(&grid);
+  if (!cg) return 1;  // regular: positive spacing (check_grid); tetrahedral: not used
+  const std::int64_t cells = cell_count(grid);
+  // Votes counted per block and summed: an integer, the same at any thread count.
+  const std::int64_t balance = tbb::parallel_reduce(
+      tbb::blocked_range<std::int64_t>(0, cells, 4096), std::int64_t{0},
+      [&](const tbb::blocked_range<std::int64_t>& r, std::int64_t acc) {
+        std::array<std::int64_t, 8> nd{};
+        for (std::int64_t c = r.begin(); c < r.end(); ++c) {
+          cell_nodes(grid, c, std::span<std::int64_t>(nd.data(), 8));
+          acc += hexahedron_centre_sign(cg->points, nd);
+        }
+        return acc;
+      },
+      std::plus<>());
+  return balance < 0 ? -1 : 1;
+}
 
 std::uint64_t interval_case_code(std::span<const double> values, double alpha, double beta) {
   std::uint64_t code = 0;
@@ -348,6 +370,8 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
   sp.node_points.resize(static_cast<std::size_t>(sp.node_count));
   for (std::int64_t i = 0; i < sp.node_count; ++i)
     sp.node_points[static_cast<std::size_t>(i)] = node_position(grid, i);
+  sp.curvilinear = std::holds_alternative<CurvilinearGrid>(grid);
+  sp.handedness = grid_handedness(grid);
 
   const std::int64_t cells = cell_count(grid);
   const std::int64_t chunk = std::max<std::int64_t>(1, options.chunk_cells);
@@ -433,6 +457,7 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
       st.cells_trivial += b.trivial;
       st.cells_crossed += b.crossed;
       st.cells_flipped += b.flipped;
+      st.cells_folded += b.folded;
       st.cells_degenerate += b.degenerate;
       st.scan_seconds += b.scan;
       st.lookup_seconds += b.lookup;

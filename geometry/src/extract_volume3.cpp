@@ -1,40 +1,20 @@
 // The 3D interval volume of one time step from a 3D interval table (see extract.hpp).
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-
 #include <unordered_map>
 
 #include "tviv/core/error.hpp"
 #include "tviv/geometry/extract.hpp"
+#include "tviv/geometry/orientation_predicates.hpp"
 
 namespace tviv {
 
 namespace {
-int cell_sign(const Grid& grid, CellKind kind, const std::array<std::int64_t, 8>& n) {
-  if (std::holds_alternative<RegularGrid>(grid)) return 1;
-  if (kind == CellKind::Tetrahedron) {
-    using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-    auto P = [&](int v) {
-      const Vec3 p = node_position(grid, n[v]);
-      return K::Point_3(p[0], p[1], p[2]);
-    };
-    static const CGAL::Orientation ref = CGAL::orientation(
-        K::Point_3(0, 0, 0), K::Point_3(2, 0, 0), K::Point_3(0, 2, 0), K::Point_3(0, 0, 2));
-    const CGAL::Orientation o = CGAL::orientation(P(0), P(1), P(2), P(3));
-    return o == CGAL::ZERO ? 0 : (o == ref ? 1 : -1);
-  }
-  // Curvilinear: sign of the averaged-edge Jacobian, as in the 4D extraction (a listing
-  // choice per cell, not a geometric decision).
-  Vec3 e[3] = {};
-  for (int axis = 0; axis < 3; ++axis)
-    for (int v = 0; v < 8; ++v)
-      if (!(v >> axis & 1)) {
-        const Vec3 a = node_position(grid, n[v]), b = node_position(grid, n[v | 1 << axis]);
-        for (int c = 0; c < 3; ++c) e[axis][c] += b[c] - a[c];
-      }
-  const double det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
-                     e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
-                     e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
-  return det > 0 ? 1 : (det < 0 ? -1 : 0);
+// How a cell's tets are listed (extract.hpp): hexahedra by the grid's handedness, one sign for
+// the whole grid (a folded cell's tets come out negative and cancel); tetrahedra by their own
+// exact orientation, since prism_local_order reorders their nodes.
+int cell_sign(const Grid& grid, CellKind kind, int handedness, const std::array<std::int64_t, 8>& n) {
+  if (kind == CellKind::Hexahedron) return handedness;
+  return orient3d(node_position(grid, n[0]), node_position(grid, n[1]), node_position(grid, n[2]),
+                  node_position(grid, n[3]));
 }
 }  // namespace
 
@@ -45,6 +25,7 @@ TetMesh3 extract_interval_volume_3d(const Grid& grid, std::span<const double> va
   const Polytope& poly = table.polytope();
   if (poly.dim != 3 || poly.vertex_count() != nv)
     throw InputError("", "tables", "the 3D interval table's polytope does not match the cells");
+  const int handedness = kind == CellKind::Hexahedron ? grid_handedness(grid) : 1;
   TetMesh3 out;
   std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> index;
   std::array<std::int64_t, 8> n{};
@@ -64,7 +45,7 @@ TetMesh3 extract_interval_volume_3d(const Grid& grid, std::span<const double> va
     if (is_trivial_case(code, nv)) continue;
     const auto entry = table.entry(code);
     if (entry->vertices.empty()) continue;
-    const int sign = cell_sign(grid, kind, n);
+    const int sign = cell_sign(grid, kind, handedness, n);
     for (std::size_t s = 0; s + 4 <= entry->vertices.size(); s += 4) {
       std::array<std::uint32_t, 4> tet;
       for (int j = 0; j < 4; ++j) {

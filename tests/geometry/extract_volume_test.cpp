@@ -177,6 +177,38 @@ TEST(ExtractVolume, CurvilinearAffineGridScalesTheVolume) {
   }
 }
 
+// Issue 13, item 4: a curvilinear grid of three cells in a row whose node columns sit at
+// x = 0, 2, 1, 3. The middle cell is folded (it runs from x = 2 back to x = 1), so the grid
+// covers [0, 3] x [0, 1]^2 once with signed multiplicity: 2 - 1 + 2 = 3. Listing every cell by
+// the grid's one handedness makes the folded cell's simplices negative and the total 3; listing
+// each cell by its own Jacobian (as before) counted it positively, 2 + 1 + 2 = 5. The mirror
+// image (a left-handed grid with the same fold) must give +3 too.
+TEST(ExtractVolume, FoldedCurvilinearCellCancelsInsteadOfCountingTwice) {
+  for (double mirror : {1.0, -1.0}) {
+    CurvilinearGrid c;
+    c.dims = {4, 2, 2};
+    const double column_x[4] = {0, 2, 1, 3};
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 4; ++i) c.points.push_back({mirror * column_x[i], double(j), double(k)});
+    EXPECT_EQ(grid_handedness(Grid{c}), mirror > 0 ? 1 : -1);
+    const std::vector<double> inside(16, 0.5);
+    const auto s = make_in_memory_series(c, {0.0, 1.0}, {inside, inside}, "folded");
+    ExtractStats st;
+    const auto m = extract(s, 0.0, 1.0, &st);
+    EXPECT_EQ(st.cells_folded, 1u);
+    EXPECT_EQ(st.cells_flipped, mirror < 0 ? 3u : 0u);
+    EXPECT_NEAR(total_volume4(m), 3.0, 3.0 * kVolumeTolerance) << "mirror " << mirror;
+    // One listing for all cells: every shared facet is used with opposite orientations.
+    const auto f = sorted_facets(m);
+    for (std::size_t i = 0; i + 1 < f.size(); ++i)
+      if (f[i].v == f[i + 1].v) EXPECT_NE(f[i].sign, f[i + 1].sign) << "simplex " << f[i].simplex;
+    // The 3D extraction of one step follows the same policy.
+    const TetMesh3 v3 = extract_interval_volume_3d(s.grid(), s.values(0), 0.0, 1.0, test::cube3_table());
+    EXPECT_NEAR(total_volume3(v3), 3.0, 3.0 * kVolumeTolerance) << "mirror " << mirror;
+  }
+}
+
 TEST(ExtractVolume, OutputIsIdenticalAtOneAndTwoThreads) {
   const RegularGrid g = box(9);
   const auto s = series_of(g, {0.0, 0.5, 1.0}, [](const Vec3& p, double t) {

@@ -11,6 +11,16 @@
 // chunk fills its own buffer, and the buffers are merged in cell order; vertices are numbered by
 // first use in that order. So the output is bit-identical at any thread count.
 //
+// Orientation (signed-volume policy, DESIGN.md section 1): the table's simplices are positive in
+// the table's own coordinates; a cell's are listed so that they are positive where the map from
+// the table's polytope to the cell preserves orientation. Hexahedral cells are listed by ONE sign
+// for the whole grid, grid_handedness(): +1 for regular grids, and for curvilinear grids the
+// sign most cells' centre Jacobians have. So a left-handed grid (a mirror image) comes out
+// positive, while a folded cell, whose Jacobian has the other sign, gives negative simplices that
+// cancel the volume it overlaps instead of counting it twice. Tetrahedral cells are listed by
+// their own exact orientation (orient3d): the prism table takes their nodes in ascending id
+// order, which says nothing about the orientation, and each tet is affine.
+//
 // Memory: one step pair is loaded at a time; extract_interval_volume's output grows with the
 // output, extract_interval_volume_streaming hands each pair's piece to a sink instead.
 #include <cstdint>
@@ -50,8 +60,13 @@ struct ExtractStats {
   std::uint64_t cells_visited = 0;
   std::uint64_t cells_trivial = 0;    // all below alpha or all at/above beta: no lookup
   std::uint64_t cells_crossed = 0;    // looked up in the table (may still give no simplex)
-  std::uint64_t cells_flipped = 0;    // negatively oriented cells (simplices reoriented)
-  std::uint64_t cells_degenerate = 0; // cells whose orientation is zero
+  // Of the cells that gave simplices: listed reversed (every one of a left-handed curvilinear
+  // grid; negatively listed tetrahedra), folded (curvilinear hexahedra whose centre Jacobian
+  // opposes the grid's handedness: their simplices come out negative), and of zero orientation
+  // (centre Jacobian or tetrahedron).
+  std::uint64_t cells_flipped = 0;
+  std::uint64_t cells_folded = 0;
+  std::uint64_t cells_degenerate = 0;
   std::uint64_t simplices = 0;
   std::uint64_t vertices = 0;
   std::uint64_t distinct_cases = 0;   // when ExtractOptions::count_distinct_cases
@@ -95,11 +110,17 @@ void check_extract_options(const TimeSeries& series, const ExtractOptions& optio
 
 // The 3D interval volume of one step, straight from a 3D interval table (make_cube(3) for
 // hexahedral grids, make_simplex(3) for tetrahedral ones): the independent reference for time
-// slices at t = t_k. Serial; tets positively oriented for positively oriented cells.
+// slices at t = t_k. Serial; tets oriented as the 4D extraction orients its cells (above).
 TetMesh3 extract_interval_volume_3d(const Grid& grid, std::span<const double> values, double alpha,
                                     double beta, const IntervalTable& table, double time = 0.0);
 
 // --- Building blocks (exposed for tests and benchmarks) ---
+
+// The one orientation sign of a grid's hexahedral cells (see Orientation above): +1 for regular
+// grids; for curvilinear grids -1 if more cells have a negative centre Jacobian (the exact sign
+// of det of the cell's averaged edge vectors along i, j, k) than a positive one, else +1 (ties
+// and all-degenerate grids: +1). Tetrahedral grids: +1 (not used).
+int grid_handedness(const Grid& grid);
 
 struct VertexKeyHash {
   std::size_t operator()(const VertexKey& k) const noexcept {
