@@ -61,7 +61,8 @@ Camera fit_camera(const std::array<double, 3>& lo, const std::array<double, 3>& 
   } else {
     const double distance = half / std::tan(glm::radians(fovy_degrees) / 2.0) + radius;
     cam.eye = centre - dir * distance;
-    cam.near_plane = std::max(1e-6, distance - 1.5 * radius);
+    // The floor is relative to the box: an absolute one would clip a box of 1e-9 cells.
+    cam.near_plane = std::max(1e-6 * radius, distance - 1.5 * radius);
     cam.far_plane = distance + 1.5 * radius;
   }
   return cam;

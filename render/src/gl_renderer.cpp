@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <limits>
 #include <chrono>
@@ -603,6 +604,11 @@ std::string with_header(int variant, bool gs, const char* body, int moments = 0)
          (gs ? "1" : "0") + "\n#define MOMENTS " + std::to_string(moments) + "\n" + kColourMap + body;
 }
 
+// A point relative to the frame's centre, in double: only such differences are converted to float.
+glm::dvec3 relative_to(const std::array<double, 3>& q, const glm::dvec3& centre) {
+  return glm::dvec3(q[0] - centre.x, q[1] - centre.y, q[2] - centre.z);
+}
+
 double orient2(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
   return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
 }
@@ -617,15 +623,17 @@ void put(PtVertex& v, const glm::dvec3& p, double dz, double tf, double tb, doub
 // vertex) and 12 indices (unused triangles degenerate). Returns the number of real triangles.
 // `local` is the tetrahedron's index within its mesh (the ray variant's storage buffer range is
 // bound per mesh), `global` its index in the frame's buffers (for the vertex indices).
-int classify_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dmat4& vp,
-                 std::uint32_t local, std::uint32_t global, PtVertex* verts, std::uint32_t* idx) {
+// Positions are taken relative to `centre` (in double) and `vp` is the camera's view-projection
+// in those coordinates (see render()).
+int classify_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dvec3& centre,
+                 const glm::dmat4& vp, std::uint32_t local, std::uint32_t global, PtVertex* verts,
+                 std::uint32_t* idx) {
   const auto& tet = mesh.tets[tet_index];
   glm::dvec3 p[4];
   glm::dvec2 s[4];
   double w[4], t[4], dt[4];
   for (int i = 0; i < 4; ++i) {
-    const auto& q = mesh.points[tet[i]];
-    p[i] = glm::dvec3(q[0], q[1], q[2]);
+    p[i] = relative_to(mesh.points[tet[i]], centre);
     const glm::dvec4 c = vp * glm::dvec4(p[i], 1.0);
     w[i] = c.w;
     s[i] = glm::dvec2(c.x, c.y) / c.w;
@@ -702,13 +710,14 @@ int classify_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dma
   return 0;
 }
 
-// Barycentric rows of one tetrahedron (double, then float) for the ray variant.
-void ray_tet(const ThickTetMesh& mesh, std::size_t tet_index, RayTet& out) {
+// Barycentric rows of one tetrahedron (double, then float) for the ray variant, as functions of
+// the position relative to `centre`.
+void ray_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dvec3& centre,
+             RayTet& out) {
   const auto& tet = mesh.tets[tet_index];
   glm::dvec3 v[4];
   for (int i = 0; i < 4; ++i) {
-    const auto& q = mesh.points[tet[i]];
-    v[i] = glm::dvec3(q[0], q[1], q[2]);
+    v[i] = relative_to(mesh.points[tet[i]], centre);
     out.t[i] = float(mesh.t[tet[i]]);
     out.dt[i] = float(mesh.dt[tet[i]]);
   }
@@ -980,7 +989,15 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
   PtStats& st = stats ? *stats : local_stats;
   st = PtStats{};
   g.make_current();
-  const glm::dmat4 vp = camera.view_proj();
+  // Every position sent to OpenGL is relative to the camera's target, subtracted in double, and
+  // so is the camera: float world coordinates of a grid at 2^30 would be rounded to 128 units
+  // (and a 1e-9 cell far from the origin to nothing). What is visible lies around the target, so
+  // the differences are as small as the view and float keeps them to its relative precision.
+  const glm::dvec3 centre = camera.target;
+  Camera local_camera = camera;
+  local_camera.eye -= centre;
+  local_camera.target = glm::dvec3(0.0);
+  const glm::dmat4 vp = local_camera.view_proj();
   const glm::mat4 vpf(vp);
   const bool perspective = camera.projection == Projection::perspective;
   const bool use_ray =
@@ -1006,14 +1023,15 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
   glClear(GL_COLOR_BUFFER_BIT);
 
   // Camera frame for the ray variant.
-  const glm::dvec3 fwd = camera.forward();
+  const glm::dvec3 fwd = local_camera.forward();
   const glm::dvec3 right = glm::normalize(glm::cross(fwd, camera.up));
   const glm::dvec3 up = glm::cross(right, fwd);
   const double aspect = double(camera.width) / camera.height;
   const double half_h = perspective ? std::tan(glm::radians(camera.fovy_degrees) / 2.0)
                                     : camera.ortho_half_height;
   // Orthographic rays start on the near plane (so s >= 0 inside the view volume).
-  const glm::dvec3 ray_eye = perspective ? camera.eye : camera.eye + fwd * camera.near_plane;
+  const glm::dvec3 ray_eye =
+      perspective ? local_camera.eye : local_camera.eye + fwd * camera.near_plane;
 
   // Every volume of the frame gets its own range of the persistent buffers, so no range is
   // rewritten while a draw that reads it may still be queued.
@@ -1083,8 +1101,8 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.points.size(), 16384),
                         [&](const tbb::blocked_range<std::size_t>& r) {
                           for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                            const auto& q = mesh.points[i];
-                            pts[i] = GsPoint{float(q[0]), float(q[1]), float(q[2]),
+                            const glm::dvec3 q = relative_to(mesh.points[i], centre);
+                            pts[i] = GsPoint{float(q.x), float(q.y), float(q.z),
                                              float(mesh.t[i]), float(mesh.dt[i])};
                           }
                         });
@@ -1121,9 +1139,10 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
                             std::size_t local = 0;
                             for (std::size_t i = r.begin(); i != r.end(); ++i) {
                               local += std::size_t(classify_tet(
-                                  mesh, i, vp, std::uint32_t(i), std::uint32_t(tet_offset + i),
-                                  verts + i * kVerticesPerTet, idx + i * kIndicesPerTet));
-                              if (rays) ray_tet(mesh, i, rays[i]);
+                                  mesh, i, centre, vp, std::uint32_t(i),
+                                  std::uint32_t(tet_offset + i), verts + i * kVerticesPerTet,
+                                  idx + i * kIndicesPerTet));
+                              if (rays) ray_tet(mesh, i, centre, rays[i]);
                             }
                             triangles += local;
                           });
@@ -1148,8 +1167,7 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
     tbb::parallel_for(std::size_t(0), mesh.triangles.size(), [&](std::size_t i) {
       const auto& tri = mesh.triangles[i];
       glm::dvec3 p[3];
-      for (int k = 0; k < 3; ++k)
-        p[k] = glm::dvec3(mesh.points[tri[k]][0], mesh.points[tri[k]][1], mesh.points[tri[k]][2]);
+      for (int k = 0; k < 3; ++k) p[k] = relative_to(mesh.points[tri[k]], centre);
       const glm::dvec3 nrm = glm::cross(p[1] - p[0], p[2] - p[0]);
       const double len = glm::length(nrm);
       const double shade = len > 0 ? 0.3 + 0.7 * std::abs(glm::dot(nrm / len, fwd)) : 0.0;

@@ -4,6 +4,9 @@
 
 #include <cstdio>
 #include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
 
 #include "render_fixtures.hpp"
 #include "tviv/render/gl_renderer.hpp"
@@ -108,22 +111,53 @@ TEST(ConstantPlate, UniformWithDtAndPatternedWithout) {
   }
 }
 
-struct Case {
+// Where a scene sits: at its own coordinates, moved far from the origin (as a grid whose Origin
+// is 2^20 or 2^30), or shrunk to cells of 2^-30 (about 1e-9). Both maps are exact on the dyadic
+// coordinates of the plate and the block (the random scene's points round to the offset's
+// spacing, the same points for both renderers), and tau is divided by the scale so that every
+// placement has the same image.
+struct Placement {
   const char* name;
+  double offset, scale;
+};
+constexpr Placement kAtOrigin{"", 0.0, 1.0};
+
+ThickTetMesh placed(ThickTetMesh mesh, const Placement& where) {
+  for (auto& p : mesh.points)
+    for (double& x : p) x = where.offset + where.scale * x;
+  return mesh;
+}
+
+struct Case {
+  std::string name;
   Projection projection;
   int scene;  // 0 plate, 1 moving block, 2 random tets
+  Placement where = kAtOrigin;
 };
+
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 class ExactVsReference : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ExactVsReference, MaxAbsErrorAtMost1e3) {
   const Case c = GetParam();
-  const ThickTetMesh mesh = c.scene == 0   ? test::constant_plate()
-                            : c.scene == 1 ? test::moving_block()
-                                           : synthetic::random_thick_tets(400, 7, 0.3);
-  const double tau = c.scene == 2 ? 0.8 : 0.3;
+  const ThickTetMesh original = c.scene == 0   ? test::constant_plate()
+                                : c.scene == 1 ? test::moving_block()
+                                               : synthetic::random_thick_tets(400, 7, 0.3);
+  const ThickTetMesh mesh = placed(original, c.where);
+  const double tau = (c.scene == 2 ? 0.8 : 0.3) / c.where.scale;
   const Camera cam = camera_for(volume_list(mesh, tau, PtVariant::exact), c.projection, 192);
   const ImageF ref = render_reference(volume_list(mesh, tau, PtVariant::exact), cam);
+  ASSERT_GT(compare_images(ref, ImageF(192, 192), 3).max_abs, 0.1) << "nothing in view";
+  if (c.where.scale != 1.0 || c.where.offset != 0.0) {
+    // The reference (double, exact ray decisions) sees the same picture wherever the scene sits:
+    // the comparison below then holds the PT renderer to the un-moved scene's bound.
+    const double tau0 = c.scene == 2 ? 0.8 : 0.3;
+    const DrawList at_origin = volume_list(original, tau0, PtVariant::exact);
+    const ImageF ref0 = render_reference(at_origin, camera_for(at_origin, c.projection, 192));
+    EXPECT_LE(compare_images(tone_map(ref), tone_map(ref0), -1).max_abs, 1e-3)
+        << "the reference moves with the scene";
+  }
   for (PtClassification where : {PtClassification::cpu, PtClassification::geometry_shader})
     for (PtVariant v : {PtVariant::exact, PtVariant::cheap, PtVariant::plain, PtVariant::ray}) {
       DrawList list = volume_list(mesh, tau, v);
@@ -134,7 +168,7 @@ TEST_P(ExactVsReference, MaxAbsErrorAtMost1e3) {
       const ImageMetrics colour = compare_images(tone_map(pt), tone_map(ref), -1);
       std::printf("%-22s %-3s %-5s depth max %.3g rmse %.3g | opacity max %.3g psnr %.1f dB | "
                   "colour max %.3g\n",
-                  c.name, where == PtClassification::cpu ? "cpu" : "gs", to_string(v),
+                  c.name.c_str(), where == PtClassification::cpu ? "cpu" : "gs", to_string(v),
                   depth.max_abs, depth.rmse, opacity.max_abs, opacity.psnr_db, colour.max_abs);
       if (v == PtVariant::exact || v == PtVariant::ray) {
         EXPECT_LE(opacity.max_abs, 1e-3)
@@ -241,15 +275,62 @@ TEST(PtRenderer, RenderIntoAReusedImageLeavesNothingBehind) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Scenes, ExactVsReference,
-    ::testing::Values(Case{"plate_ortho", Projection::orthographic, 0},
-                      Case{"plate_persp", Projection::perspective, 0},
-                      Case{"moving_block_ortho", Projection::orthographic, 1},
-                      Case{"moving_block_persp", Projection::perspective, 1},
-                      Case{"random_ortho", Projection::orthographic, 2},
-                      Case{"random_persp", Projection::perspective, 2}),
-    [](const auto& info) { return std::string(info.param.name); });
+// Boundary surfaces (rasterised triangles, each crossing adds a shaded weight) with a volume,
+// wherever the scene sits: the same agreement with the reference as at the origin. Surfaces
+// differ from the reference only at pixels whose centre is within rounding of a silhouette
+// edge, so the bound is on the RMSE (a 40 dB PSNR allows about 15 such pixels of full error in
+// 192^2); at 2^30 float positions rounded to 128 units lose the picture entirely.
+TEST(SurfacesVsReference, AgreeWhereverTheSceneSits) {
+  const TriMesh3 box = synthetic::boundary_triangles(synthetic::grid_tets(4, 3, 2));
+  const ThickTetMesh block = test::moving_block();
+  for (const Placement& where :
+       {kAtOrigin, Placement{"at 2^20", 1048576.0, 1.0}, Placement{"at 2^30", 1073741824.0, 1.0},
+        Placement{"cells of 2^-30", 0.0, 1.0 / 1073741824.0}})
+    for (Projection p : {Projection::orthographic, Projection::perspective}) {
+      SCOPED_TRACE(std::string(where.name) + (p == Projection::orthographic ? " ortho" : " persp"));
+      TriMesh3 surface = box;
+      for (auto& q : surface.points)
+        for (double& x : q) x = where.offset + where.scale * x;
+      const ThickTetMesh volume = placed(block, where);
+      DrawList list = volume_list(volume, 0.3 / where.scale, PtVariant::ray);
+      list.surfaces.push_back({&surface, {0.9f, 0.8f, 0.2f}, 0.5});
+      const Camera cam = camera_for(list, p, 192);
+      const ImageF ref = render_reference(list, cam);
+      ASSERT_GT(compare_images(ref, ImageF(192, 192), 3).max_abs, 0.1) << "nothing in view";
+      const ImageMetrics m =
+          compare_images(tone_map(renderer(192).render(list, cam)), tone_map(ref), -1);
+      std::printf("surfaces %-14s %s: max %.3g psnr %.1f dB\n", where.name[0] ? where.name : "at origin",
+                  p == Projection::orthographic ? "ortho" : "persp", m.max_abs, m.psnr_db);
+      EXPECT_GE(m.psnr_db, 40.0);
+    }
+}
+
+// The three scenes under both projections at one placement.
+std::vector<Case> scenes_at(const Placement& where) {
+  std::vector<Case> cases;
+  for (int scene : {0, 1, 2})
+    for (Projection p : {Projection::orthographic, Projection::perspective})
+      cases.push_back({std::string(scene == 0 ? "plate" : scene == 1 ? "moving_block" : "random") +
+                           (p == Projection::orthographic ? "_ortho" : "_persp") + where.name,
+                       p, scene, where});
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, ExactVsReference, ::testing::ValuesIn(scenes_at(kAtOrigin)),
+                         [](const auto& info) { return info.param.name; });
+// Far from the origin (float world coordinates would round to 1/8 and to 128 units) and tiny
+// cells: the same bound as at the origin.
+INSTANTIATE_TEST_SUITE_P(Offset, ExactVsReference,
+                         ::testing::ValuesIn([] {
+                           std::vector<Case> all;
+                           for (const Placement& w :
+                                {Placement{"_at_2p20", 1048576.0, 1.0},
+                                 Placement{"_at_2p30", 1073741824.0, 1.0},
+                                 Placement{"_cells_2m30", 0.0, 1.0 / 1073741824.0}})
+                             for (const Case& c : scenes_at(w)) all.push_back(c);
+                           return all;
+                         }()),
+                         [](const auto& info) { return info.param.name; });
 
 }  // namespace
 }  // namespace tviv::render

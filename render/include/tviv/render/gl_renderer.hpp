@@ -20,7 +20,9 @@
 // 0; perspective, the barycentric rates along the ray, with the eye's barycentrics flat. When the colour map is linear over each
 // tetrahedron and the same for every volume, additive frames accumulate the moments
 // (D, integral of t dt) of each piece of the map in an RG32F (one piece) or RGBA32F (two) target
-// and the colour is formed after readback. bench/RESULTS.md (Rendering) has the measurements
+// and the colour is formed after readback. Positions reach OpenGL in float relative to the camera's target
+// (subtracted in double, the camera likewise), so a grid far from the origin renders as it does
+// at the origin. bench/RESULTS.md (Rendering) has the measurements
 // behind these choices and where a frame's time goes (llvmpipe's rasteriser threads).
 #include <memory>
 #include <string>
