@@ -22,10 +22,14 @@ static_assert(std::endian::native == std::endian::little, "the .tv4 writer assum
 namespace {
 
 constexpr char kMagic[8] = {'T', 'V', 'I', 'V', '4', 'S', 'X', '\n'};
-constexpr std::uint32_t kVersion = 1;
+// Version 2: the checksum is FNV-1a 64 as documented. Version 1 started it from 1469598103934665603
+// (FNV's offset basis with its last digit dropped); such files are still read with that basis.
+constexpr std::uint32_t kVersion = 2;
+constexpr std::uint64_t kFnvOffsetBasis = 14695981039346656037ull;
+constexpr std::uint64_t kVersion1Basis = 1469598103934665603ull;
 
 struct Fnv {
-  std::uint64_t h = 1469598103934665603ull;
+  std::uint64_t h = kFnvOffsetBasis;
   void add(const void* data, std::size_t n) {
     const auto* p = static_cast<const unsigned char*>(data);
     for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
@@ -265,7 +269,7 @@ void SimplexMeshStreamWriter::finish() {
   for (std::FILE*& f : sections_) std::fclose(f), f = nullptr;
 }
 
-SimplexMesh4 read_simplex_mesh(const std::filesystem::path& path) {
+SimplexMesh4 read_simplex_mesh(const std::filesystem::path& path, SimplexMeshFileInfo* info) {
   const std::string file = path.string();
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(file, "", "cannot open for reading");
@@ -277,9 +281,16 @@ SimplexMesh4 read_simplex_mesh(const std::filesystem::path& path) {
   r.bytes(magic, 8, "the magic");
   if (std::memcmp(magic, kMagic, 8) != 0)
     throw InputError(file, at_byte(0), "not a .tv4 file (expected magic \"TVIV4SX\")");
+  // The magic's bytes are hashed with the basis of the version that follows; version 1 files
+  // restart the hash from their own basis.
   const auto version = r.value<std::uint32_t>("the version");
-  if (version != kVersion)
-    throw InputError(file, at_byte(8), "unsupported .tv4 version " + std::to_string(version));
+  if (version != kVersion && version != 1)
+    throw InputError(file, at_byte(8),
+                     "unsupported .tv4 version " + std::to_string(version) + " (reads 1 and 2)");
+  if (version == 1) {
+    r.fnv = Fnv{kVersion1Basis};
+    r.fnv.add(data.data(), 12);
+  }
   r.value<std::uint32_t>("the header");
   const auto np = r.value<std::uint64_t>("the point count");
   const auto ns = r.value<std::uint64_t>("the simplex count");
@@ -305,6 +316,7 @@ SimplexMesh4 read_simplex_mesh(const std::filesystem::path& path) {
       if (v >= np)
         throw InputError(file, "simplex " + std::to_string(s),
                          "vertex index " + std::to_string(v) + " out of range");
+  if (info) *info = SimplexMeshFileInfo{version, sum, static_cast<std::uint64_t>(data.size())};
   return m;
 }
 

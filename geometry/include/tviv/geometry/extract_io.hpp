@@ -3,14 +3,17 @@
 //
 // 4-simplices: the ".tv4" binary form (little-endian), read back identically:
 //   bytes 0..7    magic "TVIV4SX\n"
-//   u32 version (1), u32 reserved (0)
+//   u32 version (2), u32 reserved (0)
 //   u64 P (points), u64 S (simplices)
 //   P x 4 f64     points (x, y, z, t)
 //   P x f64       values (f at each point)
 //   P x 3 u64     keys (a, b, level) as in meshes.hpp VertexKey
 //   S x 5 u32     simplices (point indices, positively oriented)
 //   S x u64       space-time cell of each simplex (cell + step * cell_count)
-//   u64           FNV-1a 64 checksum of every byte before it
+//   u64           FNV-1a 64 checksum of every byte before it (offset basis 14695981039346656037,
+//                 prime 1099511628211, one byte at a time)
+// Version 1 files (written before 2026-12) have the same layout, but their checksum starts from
+// 1469598103934665603 (the basis with its last digit dropped); they are still read.
 // Slices and boundary pieces: VTK XML UnstructuredGrid (.vtu), inline base64 binary, UInt64
 // headers, Float64 points, point arrays "t" and "f" (ParaView opens them). A TetMesh4 (3-simplices
 // in 4D) is written with (x, y, z) as points and t as a point array.
@@ -47,9 +50,17 @@ class SimplexMeshStreamWriter {
   std::uint64_t points_ = 0, simplices_ = 0;
 };
 
+// What a .tv4 says about itself besides the mesh (for `tviv info`).
+struct SimplexMeshFileInfo {
+  std::uint32_t version = 0;
+  std::uint64_t checksum = 0;  // stored, and equal to the one computed (else the read throws)
+  std::uint64_t bytes = 0;
+};
+
 // Throws InputError naming the file and the byte offset on a wrong magic, version, size or
 // checksum, or on simplex indices out of range.
-SimplexMesh4 read_simplex_mesh(const std::filesystem::path& file);
+SimplexMesh4 read_simplex_mesh(const std::filesystem::path& file,
+                               SimplexMeshFileInfo* info = nullptr);
 
 void write_vtu(const std::filesystem::path& file, const TetMesh3& mesh);
 void write_vtu(const std::filesystem::path& file, const TriMesh3& mesh);

@@ -1,0 +1,116 @@
+// The .tv4 format as extract_io.hpp documents it, checked against bytes built here from that
+// documentation (not from extract_io.cpp): a reader written from the documentation must accept
+// what tviv writes, and tviv must accept what such a writer writes (version 2), and still read
+// version 1 files, whose checksum started from FNV's offset basis with its last digit dropped.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <string>
+
+#include "test_support.hpp"
+#include "tviv/core/error.hpp"
+#include "tviv/geometry/extract_io.hpp"
+
+namespace tviv {
+namespace {
+
+// FNV-1a 64 from its specification (Fowler, Noll, Vo; draft-eastlake-fnv): offset basis
+// 14695981039346656037, prime 1099511628211.
+constexpr std::uint64_t kSpecBasis = 14695981039346656037ull;
+constexpr std::uint64_t kVersion1Basis = 1469598103934665603ull;  // what version 1 used
+
+std::uint64_t fnv1a(const std::string& bytes, std::uint64_t basis) {
+  std::uint64_t h = basis;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+template <class T>
+void put(std::string& s, T v) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof v);  // the test machine is little-endian, as the format
+  s.append(b, sizeof v);
+}
+
+// One 4-simplex over the unit simplex of (x, y, z, t), following the documented layout.
+std::string documented_tv4(std::uint32_t version, std::uint64_t basis) {
+  std::string s = "TVIV4SX\n";
+  put<std::uint32_t>(s, version);
+  put<std::uint32_t>(s, 0);
+  put<std::uint64_t>(s, 5);  // points
+  put<std::uint64_t>(s, 1);  // simplices
+  const double pts[5][4] = {{0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+  for (const auto& p : pts)
+    for (double c : p) put<double>(s, c);
+  for (int i = 0; i < 5; ++i) put<double>(s, 0.5 + i);
+  for (int i = 0; i < 5; ++i) {
+    put<std::uint64_t>(s, 10 + i);  // key a
+    put<std::uint64_t>(s, 10 + i);  // key b (a node)
+    put<std::uint64_t>(s, 0);       // level
+  }
+  for (std::uint32_t v = 0; v < 5; ++v) put<std::uint32_t>(s, v);
+  put<std::uint64_t>(s, 7);  // space-time cell
+  put<std::uint64_t>(s, fnv1a(s, basis));
+  return s;
+}
+
+void expect_documented_mesh(const SimplexMesh4& m) {
+  ASSERT_EQ(m.points.size(), 5u);
+  ASSERT_EQ(m.simplices.size(), 1u);
+  EXPECT_EQ(m.points[4][3], 1.0);
+  EXPECT_EQ(m.values[2], 2.5);
+  EXPECT_EQ(m.keys[3].a, 13u);
+  EXPECT_TRUE(m.keys[3].is_node());
+  EXPECT_EQ(m.simplex_cell[0], 7u);
+}
+
+TEST(Tv4Format, ReadsAVersion2FileWrittenFromTheDocumentation) {
+  test::TempDir dir;
+  test::write_text(dir / "doc.tv4", documented_tv4(2, kSpecBasis));
+  SimplexMeshFileInfo info;
+  expect_documented_mesh(read_simplex_mesh(dir / "doc.tv4", &info));
+  EXPECT_EQ(info.version, 2u);
+}
+
+TEST(Tv4Format, ReadsAVersion1FileWithItsOldBasis) {
+  test::TempDir dir;
+  test::write_text(dir / "v1.tv4", documented_tv4(1, kVersion1Basis));
+  SimplexMeshFileInfo info;
+  expect_documented_mesh(read_simplex_mesh(dir / "v1.tv4", &info));
+  EXPECT_EQ(info.version, 1u);
+}
+
+TEST(Tv4Format, RefusesAChecksumFromTheWrongBasisOrCorrupted) {
+  test::TempDir dir;
+  test::write_text(dir / "a.tv4", documented_tv4(2, kVersion1Basis));
+  EXPECT_THROW(read_simplex_mesh(dir / "a.tv4"), InputError);
+  test::write_text(dir / "b.tv4", documented_tv4(1, kSpecBasis));
+  EXPECT_THROW(read_simplex_mesh(dir / "b.tv4"), InputError);
+  std::string bytes = documented_tv4(2, kSpecBasis);
+  bytes[bytes.size() - 3] ^= 0x10;
+  test::write_text(dir / "c.tv4", bytes);
+  try {
+    read_simplex_mesh(dir / "c.tv4");
+    FAIL() << "a corrupted checksum was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Tv4Format, WhatTvivWritesCarriesTheDocumentedChecksum) {
+  test::TempDir dir;
+  SimplexMesh4 m;
+  m.points = {{0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+  m.values = {0.5, 1.5, 2.5, 3.5, 4.5};
+  for (std::uint64_t i = 0; i < 5; ++i) m.keys.push_back(VertexKey{10 + i, 10 + i, 0});
+  m.simplices = {{0, 1, 2, 3, 4}};
+  m.simplex_cell = {7};
+  write_simplex_mesh(dir / "w.tv4", m);
+  const std::string bytes = test::read_text(dir / "w.tv4");
+  // Byte for byte what the documentation describes.
+  EXPECT_EQ(bytes, documented_tv4(2, kSpecBasis));
+}
+
+}  // namespace
+}  // namespace tviv
