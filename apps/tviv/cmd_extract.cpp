@@ -58,6 +58,7 @@ const TimeSeries& extraction_series(const Extraction& x) { return x.series; }
 const SimplexMesh4& extraction_mesh(const Extraction& x) { return x.mesh; }
 const VolumeContext& extraction_context(const Extraction& x) { return x.context; }
 double extraction_alpha(const ExtractArgs& a) { return a.alpha; }
+const SeriesArgs& extraction_series_args(const ExtractArgs& a) { return a.series; }
 double extraction_beta(const ExtractArgs& a) { return a.beta; }
 
 void add_extract_options(CLI::App* sub, ExtractArgs& a) {

@@ -29,6 +29,8 @@ std::optional<std::pair<double, std::string>> extraction_expected_volume(const E
 nlohmann::json stats_json(const Extraction& x);
 nlohmann::json report_json(const ConsistencyReport& r);
 void print_stats(std::ostream& os, const Extraction& x);
+// cmd_validate_volume.cpp: --volume FILE, a volume another program may have made.
+int run_validate_volume(const ExtractArgs& a, const std::string& volume, bool json);
 
 namespace {
 
@@ -70,7 +72,14 @@ void register_validate(CLI::App& app, Context& ctx) {
   auto stats = std::make_shared<bool>(false);
   sub->add_flag("--json", *json, "print the report as JSON on standard output");
   sub->add_flag("--stats", *stats, "also print the extraction's counts and times");
-  ctx.add(sub, [=, &ctx] { return run_validate(*a, ctx, *json, *stats); });
+  auto volume = std::make_shared<std::string>();
+  sub->add_option("--volume", *volume,
+                  "check this volume file instead of extracting: a .tv4, or a tetrahedral "
+                  ".vtu/.vtk (one step: the one --data/--steps give) against the data");
+  ctx.add(sub, [=, &ctx] {
+    if (!volume->empty()) return run_validate_volume(*a, *volume, *json);
+    return run_validate(*a, ctx, *json, *stats);
+  });
 }
 
 }  // namespace tviv::cli

@@ -1,0 +1,115 @@
+// tviv validate --volume FILE: the checks of validate/external_volume.hpp on a volume another
+// program may have made, against the data (--data, --steps, --alpha, --beta) it claims to come
+// from. A .tv4 is checked against the series (all of it after --steps); a tetrahedral .vtu/.vtk
+// is a 3D interval volume of one time step, the one step the series has after --steps.
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include "cli.hpp"
+#include "series_arg.hpp"
+#include "tviv/core/error.hpp"
+#include "tviv/core/io.hpp"
+#include "tviv/geometry/extract_io.hpp"
+#include "tviv/validate/external_volume.hpp"
+
+namespace tviv::cli {
+
+struct ExtractArgs;
+const SeriesArgs& extraction_series_args(const ExtractArgs& a);
+double extraction_alpha(const ExtractArgs& a);
+double extraction_beta(const ExtractArgs& a);
+std::optional<std::pair<double, std::string>> expected_volume(const ExtractArgs& a,
+                                                              const TimeSeries& series);
+nlohmann::json report_json(const ConsistencyReport& r);
+
+namespace {
+
+std::string extension_of(const std::string& file) {
+  std::string e = std::filesystem::path(file).extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+// The tetrahedra of a .vtu / .vtk, refusing what the checks cannot see as written: any cell but
+// a linear tetrahedron (the reader would split wedges, pyramids and quadratic tetrahedra,
+// reorienting the pieces).
+TetrahedralGrid read_tetrahedra(const std::string& file) {
+  Dataset data;
+  try {
+    ReadOptions ro;
+    ro.grid_only = true;
+    data = read_dataset(file, ro);
+  } catch (const InputError& e) {
+    if (e.detail().rfind("cell type ", 0) != 0) throw;
+    throw InputError(file, e.where(),
+                     e.detail().substr(0, e.detail().find(';')) +
+                         ": --volume checks tetrahedral meshes only (tetrahedralize it first)");
+  }
+  for (const std::string& w : data.warnings)
+    if (w.rfind("split ", 0) == 0)
+      throw InputError(file, "", "holds cells other than linear tetrahedra (the reader " + w +
+                                     "): --volume checks tetrahedral meshes only (tetrahedralize it first)");
+  auto* tets = std::get_if<TetrahedralGrid>(&data.grid);
+  if (!tets)
+    throw InputError(file, "", "a " + grid_kind_name(grid_kind(data.grid)) +
+                                   " grid, not a tetrahedral mesh: --volume takes a .tv4 or a "
+                                   "tetrahedral .vtu/.vtk");
+  return std::move(*tets);
+}
+
+}  // namespace
+
+int run_validate_volume(const ExtractArgs& a, const std::string& volume, bool json) {
+  const double alpha = extraction_alpha(a), beta = extraction_beta(a);
+  check_interval(alpha, beta);
+  const std::string ext = extension_of(volume);
+  if (ext != ".tv4" && ext != ".vtu" && ext != ".vtk")
+    throw InputError(volume, "--volume", "expected a .tv4, .vtu or .vtk volume file");
+  if (!std::filesystem::exists(volume)) throw InputError(volume, "", "cannot open for reading");
+  const TimeSeries series = open_series_arg(extraction_series_args(a));
+  ExternalVolumeOptions options;
+  options.source = volume;
+  ConsistencyReport r;
+  std::string what;
+  if (ext == ".tv4") {
+    const SimplexMesh4 mesh = read_simplex_mesh(volume);
+    if (series.step_count() < 2)
+      throw InputError(volume, "--steps", "a .tv4 spans time steps; the data has only " +
+                                              std::to_string(series.step_count()) + " step");
+    if (const auto e = expected_volume(a, series)) {
+      options.expected_volume = e->first;
+      options.expected_volume_what = e->second;
+    }
+    r = validate_external_volume4(mesh, series, alpha, beta, options);
+    what = std::to_string(r.simplices) + " 4-simplices over " +
+           std::to_string(series.step_count()) + " steps";
+  } else {
+    const TetrahedralGrid mesh = read_tetrahedra(volume);
+    if (series.step_count() != 1)
+      throw InputError(volume, "--steps", "a 3D volume is one time step; the data has " +
+                                              std::to_string(series.step_count()) +
+                                              " steps: choose one with --steps k");
+    const std::vector<double> values = series.values(0);
+    r = validate_external_volume3(mesh, series.grid(), values, alpha, beta, options);
+    what = std::to_string(r.simplices) + " tetrahedra at t = " + std::to_string(series.time(0));
+  }
+  if (json) {
+    const nlohmann::json report = {{"command", "validate"},
+                                   {"volume", volume},
+                                   {"alpha", alpha},
+                                   {"beta", beta},
+                                   {"simplices", r.simplices},
+                                   {"vertices", r.vertices},
+                                   {"validation", report_json(r)}};
+    std::cout << report.dump(2) << "\n";
+  } else {
+    std::cout << r.summary() << (r.passed() ? "PASS" : "FAIL") << ": " << volume << ": " << what
+              << "\n";
+  }
+  return r.passed() ? kExitOk : kExitCheckFailed;
+}
+
+}  // namespace tviv::cli
