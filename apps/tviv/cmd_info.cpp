@@ -1,14 +1,19 @@
-// tviv info FILE...: grid kind, dimensions, bounds, value range and time steps of each input.
+// tviv info FILE...: grid kind, dimensions, bounds, value range and time steps of each input;
+// for a .tv4 (4D interval volume) its counts, bounds, steps, interval, version and checksum.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <limits>
+#include <optional>
+#include <set>
 
 #include "cli.hpp"
 #include "tviv/core/io.hpp"
 #include "tviv/core/synthetic.hpp"
+#include "tviv/geometry/extract.hpp"
+#include "tviv/geometry/extract_io.hpp"
 
 namespace tviv::cli {
 
@@ -49,6 +54,72 @@ nlohmann::json describe_series(const std::string& spec, const TimeSeries& series
           {"times", times}};
 }
 
+bool is_volume_file(const std::string& spec) {
+  return spec.size() >= 4 && spec.compare(spec.size() - 4, 4, ".tv4") == 0;
+}
+
+// A .tv4 read whole (the read checks the checksum; a mismatch is bad input, exit 2). The file
+// does not store alpha and beta as fields, but every crossing vertex carries its isovalue.
+nlohmann::json describe_volume(const std::string& spec) {
+  SimplexMeshFileInfo file;
+  const SimplexMesh4 m = read_simplex_mesh(spec, &file);
+  std::array<double, 4> lo, hi;
+  lo.fill(std::numeric_limits<double>::infinity());
+  hi.fill(-std::numeric_limits<double>::infinity());
+  std::set<double> times;
+  std::optional<double> alpha, beta;
+  std::uint64_t nodes = 0;
+  for (std::size_t i = 0; i < m.points.size(); ++i) {
+    for (int c = 0; c < 4; ++c) {
+      lo[c] = std::min(lo[c], m.points[i][c]);
+      hi[c] = std::max(hi[c], m.points[i][c]);
+    }
+    if (m.keys[i].is_node()) {
+      ++nodes;
+      times.insert(m.points[i][3]);
+    } else {
+      (m.keys[i].level ? beta : alpha) = m.values[i];
+    }
+  }
+  char checksum[17];
+  std::snprintf(checksum, sizeof checksum, "%016llx", static_cast<unsigned long long>(file.checksum));
+  nlohmann::json j = {{"file", spec},
+                      {"kind", "4D interval volume (.tv4)"},
+                      {"version", file.version},
+                      {"bytes", file.bytes},
+                      {"checksum", std::string(checksum)},
+                      {"checksum_ok", true},
+                      {"simplices", m.simplices.size()},
+                      {"points", m.points.size()},
+                      {"node_points", nodes},
+                      {"total_4_volume", total_volume4(m)},
+                      {"steps_with_nodes", times.size()}};
+  if (!m.points.empty()) {
+    j["bounds"] = {{lo[0], lo[1], lo[2], lo[3]}, {hi[0], hi[1], hi[2], hi[3]}};
+    j["times"] = {lo[3], hi[3]};
+  }
+  j["alpha"] = alpha ? nlohmann::json(*alpha) : nlohmann::json(nullptr);
+  j["beta"] = beta ? nlohmann::json(*beta) : nlohmann::json(nullptr);
+  return j;
+}
+
+void print_volume_text(const nlohmann::json& j) {
+  auto or_none = [](const nlohmann::json& v) { return v.is_null() ? std::string("(no crossing)") : v.dump(); };
+  std::cout << j["file"].get<std::string>() << "\n"
+            << "  volume: " << j["kind"].get<std::string>() << ", version " << j["version"]
+            << ", " << j["bytes"] << " bytes, checksum " << j["checksum"].get<std::string>()
+            << " (FNV-1a 64, ok)\n"
+            << "  mesh:   " << j["simplices"] << " 4-simplices, " << j["points"] << " points ("
+            << j["node_points"] << " grid nodes), total 4-volume " << j["total_4_volume"] << "\n";
+  if (j.contains("bounds"))
+    std::cout << "  bounds: " << j["bounds"][0].dump() << " to " << j["bounds"][1].dump()
+              << " (x, y, z, t)\n"
+              << "  time:   " << j["times"][0] << " to " << j["times"][1] << "; nodes at "
+              << j["steps_with_nodes"] << " distinct times\n";
+  std::cout << "  interval: alpha " << or_none(j["alpha"]) << ", beta " << or_none(j["beta"])
+            << " (from the crossing vertices)\n";
+}
+
 void print_text(const nlohmann::json& j) {
   std::cout << j["file"].get<std::string>() << "\n"
             << "  grid:   " << j["grid"].get<std::string>() << " " << j["dims"][0] << " x "
@@ -64,7 +135,7 @@ void print_text(const nlohmann::json& j) {
 }  // namespace
 
 void register_info(CLI::App& app, Context& ctx) {
-  auto* sub = app.add_subcommand("info", "describe grids, value ranges and time steps");
+  auto* sub = app.add_subcommand("info", "describe grids, value ranges and time steps, or a .tv4 volume");
   struct Args {
     std::vector<std::string> files;
     std::string array;
@@ -72,7 +143,7 @@ void register_info(CLI::App& app, Context& ctx) {
   };
   auto args = std::make_shared<Args>();
   sub->add_option("FILE", args->files,
-                  "data files, series (.pvd, .csv), GRID+Q pairs or synthetic field names")
+                  "data files, series (.pvd, .csv), GRID+Q pairs, synthetic field names or .tv4 volumes")
       ->required();
   sub->add_option("--array", args->array, "scalar point array (NAME or NAME:component)");
   sub->add_flag("--json", args->json, "one JSON object per input, one per line");
@@ -80,6 +151,12 @@ void register_info(CLI::App& app, Context& ctx) {
     for (const std::string& spec : args->files) {
       nlohmann::json j;
       std::string name = spec.rfind("synthetic:", 0) == 0 ? spec.substr(10) : spec;
+      if (is_volume_file(spec)) {
+        j = describe_volume(spec);
+        if (args->json) std::cout << j.dump() << "\n";
+        else print_volume_text(j);
+        continue;
+      }
       if (is_synthetic_name(name)) {
         j = describe_series(spec, make_synthetic_series(name));
       } else if (is_series_file(spec)) {
