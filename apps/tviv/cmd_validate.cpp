@@ -29,6 +29,9 @@ std::optional<std::pair<double, std::string>> extraction_expected_volume(const E
 nlohmann::json stats_json(const Extraction& x);
 nlohmann::json report_json(const ConsistencyReport& r);
 void print_stats(std::ostream& os, const Extraction& x);
+// cmd_validate_mutations.cpp: --mutations, the mutation catalog's matrix on built-in inputs.
+std::function<bool()> add_mutations_option(CLI::App* sub);
+int run_validate_mutations(bool json);
 
 namespace {
 
@@ -70,7 +73,8 @@ void register_validate(CLI::App& app, Context& ctx) {
   auto stats = std::make_shared<bool>(false);
   sub->add_flag("--json", *json, "print the report as JSON on standard output");
   sub->add_flag("--stats", *stats, "also print the extraction's counts and times");
-  ctx.add(sub, [=, &ctx] { return run_validate(*a, ctx, *json, *stats); });
+  const auto mutations = add_mutations_option(sub);
+  ctx.add(sub, [=, &ctx] { return mutations() ? run_validate_mutations(*json) : run_validate(*a, ctx, *json, *stats); });
 }
 
 }  // namespace tviv::cli
