@@ -31,6 +31,9 @@ nlohmann::json report_json(const ConsistencyReport& r);
 void print_stats(std::ostream& os, const Extraction& x);
 // cmd_validate_volume.cpp: --volume FILE, a volume another program may have made.
 int run_validate_volume(const ExtractArgs& a, const std::string& volume, bool json);
+// cmd_validate_mutations.cpp: --mutations, the mutation catalog's matrix on built-in inputs.
+std::function<bool()> add_mutations_option(CLI::App* sub);
+int run_validate_mutations(bool json);
 
 namespace {
 
@@ -76,7 +79,9 @@ void register_validate(CLI::App& app, Context& ctx) {
   sub->add_option("--volume", *volume,
                   "check this volume file instead of extracting: a .tv4, or a tetrahedral "
                   ".vtu/.vtk (one step: the one --data/--steps give) against the data");
+  const auto mutations = add_mutations_option(sub);
   ctx.add(sub, [=, &ctx] {
+    if (mutations()) return run_validate_mutations(*json);
     if (!volume->empty()) return run_validate_volume(*a, *volume, *json);
     return run_validate(*a, ctx, *json, *stats);
   });
