@@ -36,6 +36,7 @@ struct ExtractArgs {
   std::uint64_t table_capacity = 0;  // lazy 4-cube cache: most entries held (0 = unbounded)
   std::string table_policy = "clock";
   std::int64_t chunk_cells = 2048;
+  bool exhaustive_checks = false;  // the per-facet facet check instead of the certificate
 };
 
 struct Extraction {
@@ -72,6 +73,9 @@ void add_extract_options(CLI::App* sub, ExtractArgs& a) {
       ->check(CLI::IsMember({"clock", "lru", "fifo", "random"}));
   sub->add_option("--chunk-cells", a.chunk_cells, "cells per parallel task (output ignores it)")
       ->check(CLI::PositiveNumber);
+  sub->add_flag("--exhaustive-checks", a.exhaustive_checks,
+                "check every facet one by one (sorted) instead of the facet certificate "
+                "(cells against their table entries; same verdict, slower)");
 }
 
 namespace {
@@ -173,6 +177,11 @@ ValidateOptions extract_validate_options(const ExtractArgs& a, const TimeSeries&
   return vo;
 }
 
+// The facet certificate against the extraction's own table, or the per-facet form.
+FacetCheckForm facet_check_form(const ExtractArgs& a, const Extraction& x) {
+  return FacetCheckForm{x.table.get(), a.exhaustive_checks, &x.series};
+}
+
 // The extraction written to `out` pair by pair, and validated pair by pair when `validate`
 // (StreamingConsistency: the same report as on the whole volume): memory does not grow with the
 // number of steps (x.mesh stays empty).
@@ -183,7 +192,8 @@ Extraction run_extraction_streaming(const ExtractArgs& a, const std::filesystem:
   SimplexMeshStreamWriter writer(out);  // checks the output folder before any work
   std::unique_ptr<StreamingConsistency> checks;
   if (validate)
-    checks = std::make_unique<StreamingConsistency>(x.context, extract_validate_options(a, x.series));
+    checks = std::make_unique<StreamingConsistency>(x.context, extract_validate_options(a, x.series),
+                                                    facet_check_form(a, x));
   extract_interval_volume_streaming(
       x.series, extract_tables(x), extract_options(a),
       [&](const ExtractedPiece& piece) {
@@ -218,7 +228,7 @@ std::shared_ptr<Extraction> run_validation_streaming(const ExtractArgs& a, Consi
   vo.table3 = table3.get();
   vo.series = &x.series;
   {
-    StreamingConsistency checks(x.context, vo);
+    StreamingConsistency checks(x.context, vo, facet_check_form(a, x));
     extract_interval_volume_streaming(
         x.series, extract_tables(x), extract_options(a),
         [&](const ExtractedPiece& piece) { checks.add(piece); }, &x.stats);

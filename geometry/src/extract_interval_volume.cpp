@@ -449,8 +449,10 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
     ++st.step_pairs;
     point_total += m.points.size();
     simplex_total += m.simplices.size();
-    f0 = std::move(f1);
+    piece.values0 = f0;
+    piece.values1 = f1;
     sink(piece);
+    f0 = std::move(f1);
   }
   const TableStats after = table->stats();
   st.lookups = after.lookups - before.lookups;

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "tviv/core/error.hpp"
+#include "facet_certificate.hpp"
 #include "tviv/geometry/boundary.hpp"
 
 namespace tviv {
@@ -72,13 +73,20 @@ struct StreamingConsistency::Impl {
   double orientation_worst_value = 0.0;
   double total = 0.0;  // summed in global simplex order, as total_volume4 does
 
-  Impl(const VolumeContext& c, const ValidateOptions& o)
+  // The facet certificate, unless the check is exhaustive.
+  std::unique_ptr<detail::FacetCertificate> certificate;
+  const TimeSeries* series = nullptr;
+
+  Impl(const VolumeContext& c, const ValidateOptions& o, const FacetCheckForm& form)
       : ctx(c),
         options(o),
         classifier(c.grid, c.first_step, c.last_step, c.alpha, c.beta),
         nodes(static_cast<SpaceTimeNode>(node_count(*c.grid))),
-        keep_ends(o.tetgen || (o.table3 && o.series)) {
+        keep_ends(o.tetgen || (o.table3 && o.series)),
+        series(form.series) {
     facets.name = "facets";
+    if (o.facets && form.table && !form.exhaustive)
+      certificate = std::make_unique<detail::FacetCertificate>(ctx, classifier, *form.table);
   }
 
   bool on_step(const VertexKey& k, std::size_t s) const {
@@ -182,7 +190,18 @@ struct StreamingConsistency::Impl {
       local.simplices.push_back({to_local(s[0]), to_local(s[1]), to_local(s[2]), to_local(s[3]),
                                  to_local(s[4])});
 
-    if (options.facets) {
+    if (options.facets && certificate) {
+      std::vector<double> v0, v1;
+      std::span<const double> s0 = piece.values0, s1 = piece.values1;
+      if (s0.empty() || s1.empty()) {
+        if (!series) throw std::logic_error("StreamingConsistency: the certificate needs the step values");
+        v0 = series->values(k);
+        v1 = series->values(k + 1);
+        s0 = v0;
+        s1 = v1;
+      }
+      certificate->add(k, local, simplices, s0, s1);
+    } else if (options.facets) {
       // Facets in a time step this pair shares with a neighbour are held (as occurrences with
       // global indices); all others are counted straight from the sorted local records.
       const bool start_inside = k > ctx.first_step, end_inside = k + 1 < ctx.last_step;
@@ -280,7 +299,9 @@ struct StreamingConsistency::Impl {
     ConsistencyReport r;
     r.simplices = simplices;
     r.vertices = points;
-    if (options.facets) {
+    if (options.facets && certificate) {
+      r.checks.push_back(certificate->finish(r.facets));
+    } else if (options.facets) {
       // Facets are held only for a step inside the volume, which the next pair counts.
       if (!pending.empty())
         throw std::logic_error("StreamingConsistency: the pieces stop before the volume's last step");
@@ -356,8 +377,9 @@ struct StreamingConsistency::Impl {
 };
 
 StreamingConsistency::StreamingConsistency(const VolumeContext& context,
-                                           const ValidateOptions& options)
-    : impl_(std::make_unique<Impl>(context, options)) {}
+                                           const ValidateOptions& options,
+                                           const FacetCheckForm& form)
+    : impl_(std::make_unique<Impl>(context, options, form)) {}
 
 StreamingConsistency::~StreamingConsistency() = default;
 

@@ -79,6 +79,8 @@ struct ExtractedPiece {
   std::size_t step = 0;            // the pair is steps step, step + 1 (global indices)
   std::uint64_t first_point = 0;   // global index of mesh.points[0]
   SimplexMesh4 mesh;               // this pair's new points and its simplices
+  // The values of steps `step` and `step + 1` at every grid node (valid during the sink call).
+  std::span<const double> values0, values1;
 };
 using ExtractSink = std::function<void(const ExtractedPiece&)>;
 

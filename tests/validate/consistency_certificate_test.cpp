@@ -1,0 +1,296 @@
+// The facet certificate (consistency_stream.hpp) against the exhaustive per-facet check: the
+// same counts on correct volumes (regular, curvilinear, mirrored curvilinear and tetrahedral
+// grids), the same verdict on each broken volume the consistency tests use (a dropped,
+// duplicated or flipped simplex, a cell re-triangulated with another vertex order, a crack in
+// the step two pairs share, a whole pair flipped, a point duplicated), and a report that is
+// bit-identical at one and two threads.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <functional>
+
+#include "tviv/geometry/boundary.hpp"
+#include "tviv/geometry/extract.hpp"
+#include "tviv/validate/consistency.hpp"
+#include "tviv/validate/consistency_stream.hpp"
+#include "tviv/validate/mutations.hpp"
+#include "volume_fixtures.hpp"
+
+namespace tviv {
+namespace {
+
+using Edit = std::function<void(ExtractedPiece&)>;
+
+double wavy(const Vec3& p, double t) {
+  return std::sin(7 * p[0] + 4 * t) + std::cos(5 * p[1] - t) * p[2];
+}
+
+TimeSeries regular_series() {
+  return test::series_of(test::box(9, 0.9), {0.0, 0.2, 0.4, 0.6, 0.8}, wavy);
+}
+
+// A smoothly warped grid (cells are not parallelepipeds), optionally mirrored in x.
+TimeSeries curvilinear_series(double mirror) {
+  const RegularGrid r = test::box(8, 0.9);
+  CurvilinearGrid c;
+  c.dims = r.dims;
+  for (std::int64_t i = 0; i < node_count(r); ++i) {
+    const Vec3 p = node_position(r, i);
+    c.points.push_back({mirror * (p[0] + 0.05 * std::sin(3 * p[1])), p[1] + 0.04 * p[0] * p[2],
+                        p[2] + 0.03 * std::cos(4 * p[0])});
+  }
+  return test::series_of(c, {0.0, 0.3, 0.6, 0.9}, wavy);
+}
+
+// Cubes of a 7^3 box, each split into 6 tetrahedra along its main diagonal (Kuhn).
+TimeSeries tetrahedral_series() {
+  const RegularGrid r = test::box(7, 0.9);
+  TetrahedralGrid tg;
+  for (std::int64_t i = 0; i < node_count(r); ++i) tg.points.push_back(node_position(r, i));
+  const Index3 d = r.dims;
+  const int perms[6][3] = {{1, 2, 4}, {1, 4, 2}, {2, 1, 4}, {2, 4, 1}, {4, 1, 2}, {4, 2, 1}};
+  for (std::int64_t k = 0; k + 1 < d[2]; ++k)
+    for (std::int64_t j = 0; j + 1 < d[1]; ++j)
+      for (std::int64_t i = 0; i + 1 < d[0]; ++i) {
+        auto node = [&](int bits) {
+          return structured_node(d, i + (bits & 1), j + (bits >> 1 & 1), k + (bits >> 2 & 1));
+        };
+        for (const auto& p : perms) {
+          const int a = p[0], b = a | p[1], c = b | p[2];
+          tg.tets.push_back({node(0), node(a), node(b), node(c)});
+        }
+      }
+  return test::series_of(tg, {0.0, 0.25, 0.5}, wavy);
+}
+
+ExtractOptions options() {
+  ExtractOptions o;
+  o.alpha = -0.3;
+  o.beta = 0.4;
+  return o;
+}
+
+const IntervalTable& table_for(const TimeSeries& s) {
+  return cell_kind(s.grid()) == CellKind::Hexahedron ? test::cube4_table() : test::prism_table();
+}
+
+// The streamed checks in one form, each piece changed by `edit` first.
+ConsistencyReport run(const TimeSeries& s, bool exhaustive, const Edit& edit = {}) {
+  const VolumeContext ctx = volume_context(s, 0, s.step_count() - 1, options().alpha, options().beta);
+  ValidateOptions vo;
+  vo.tetgen = false;
+  const IntervalTable& table = table_for(s);
+  StreamingConsistency checks(ctx, vo, FacetCheckForm{&table, exhaustive, &s});
+  ExtractTables tables;
+  (cell_kind(s.grid()) == CellKind::Hexahedron ? tables.cube4 : tables.prism) = &table;
+  extract_interval_volume_streaming(s, tables, options(), [&](const ExtractedPiece& p) {
+    if (!edit) return checks.add(p);
+    ExtractedPiece q = p;
+    edit(q);
+    checks.add(q);
+  });
+  return checks.finish();
+}
+
+void expect_same_counts(const ConsistencyReport& a, const ConsistencyReport& b) {
+  EXPECT_EQ(a.facets.facets, b.facets.facets);
+  EXPECT_EQ(a.facets.interior, b.facets.interior);
+  EXPECT_EQ(a.facets.on_alpha, b.facets.on_alpha);
+  EXPECT_EQ(a.facets.on_beta, b.facets.on_beta);
+  EXPECT_EQ(a.facets.on_grid, b.facets.on_grid);
+  EXPECT_EQ(a.facets.on_time_start, b.facets.on_time_start);
+  EXPECT_EQ(a.facets.on_time_end, b.facets.on_time_end);
+  EXPECT_EQ(a.facets.unmatched, b.facets.unmatched);
+  EXPECT_EQ(a.facets.same_orientation, b.facets.same_orientation);
+  EXPECT_EQ(a.volumes.total, b.volumes.total);
+}
+
+void expect_same_on_correct(const TimeSeries& s) {
+  const ConsistencyReport fast = run(s, false), full = run(s, true);
+  ASSERT_GT(full.simplices, 1000u);
+  EXPECT_TRUE(full.find("facets")->passed) << full.summary();
+  EXPECT_TRUE(fast.find("facets")->passed) << fast.summary();
+  EXPECT_NE(fast.find("facets")->detail.find("certificate"), std::string::npos);
+  EXPECT_EQ(full.find("facets")->detail.find("certificate"), std::string::npos);
+  EXPECT_GT(fast.facets.interior, 0u);
+  EXPECT_GT(fast.facets.on_alpha + fast.facets.on_beta, 0u);
+  expect_same_counts(fast, full);
+}
+
+TEST(ConsistencyCertificate, SameCountsAsTheExhaustiveCheckOnARegularGrid) {
+  expect_same_on_correct(regular_series());
+}
+
+TEST(ConsistencyCertificate, SameCountsOnCurvilinearGridsBothHanded) {
+  expect_same_on_correct(curvilinear_series(1.0));
+  expect_same_on_correct(curvilinear_series(-1.0));
+}
+
+TEST(ConsistencyCertificate, SameCountsOnATetrahedralGrid) {
+  expect_same_on_correct(tetrahedral_series());
+}
+
+// Index of the first simplex of pair `step` all of whose facets are shared (its neighbours
+// inside the pair), or of any simplex if none.
+std::size_t interior_simplex(const ExtractedPiece& p) {
+  SimplexMesh4 m = p.mesh;  // indices are global; sorted_facets only compares them
+  const auto facets = sorted_facets(m);
+  std::vector<int> shared(m.simplices.size(), 0);
+  for (std::size_t i = 0; i + 1 < facets.size(); ++i)
+    if (facets[i].v == facets[i + 1].v) {
+      ++shared[facets[i].simplex];
+      ++shared[facets[i + 1].simplex];
+    }
+  for (std::size_t s = 0; s < m.simplices.size(); ++s)
+    if (shared[s] == 5) return s;
+  return m.simplices.size() / 2;
+}
+
+// Both forms fail on the broken volume; the exhaustive one is the reference.
+void expect_both_fail(const TimeSeries& s, const Edit& edit, const char* what) {
+  SCOPED_TRACE(what);
+  const ConsistencyReport fast = run(s, false, edit), full = run(s, true, edit);
+  EXPECT_FALSE(full.find("facets")->passed) << full.summary();
+  EXPECT_FALSE(fast.find("facets")->passed) << fast.summary();
+  EXPECT_GE(fast.find("facets")->worst_cell, 0) << fast.summary();
+}
+
+Edit on_pair(std::size_t step, std::function<void(ExtractedPiece&)> f) {
+  return [=](ExtractedPiece& p) {
+    if (p.step == step) f(p);
+  };
+}
+
+TEST(ConsistencyCertificate, BrokenVolumesFailInBothForms) {
+  for (const TimeSeries& s : {regular_series(), curvilinear_series(-1.0), tetrahedral_series()}) {
+    SCOPED_TRACE(grid_kind_name(grid_kind(s.grid())));
+    const double t1 = s.time(1);
+    expect_both_fail(s, on_pair(1, [](ExtractedPiece& p) {
+                       const std::size_t i = interior_simplex(p);
+                       p.mesh.simplices.erase(p.mesh.simplices.begin() + static_cast<std::ptrdiff_t>(i));
+                       p.mesh.simplex_cell.erase(p.mesh.simplex_cell.begin() + static_cast<std::ptrdiff_t>(i));
+                     }),
+                     "dropped simplex");
+    expect_both_fail(s, on_pair(1, [](ExtractedPiece& p) {
+                       const std::size_t i = interior_simplex(p);
+                       p.mesh.simplices.push_back(p.mesh.simplices[i]);
+                       p.mesh.simplex_cell.push_back(p.mesh.simplex_cell[i]);
+                     }),
+                     "duplicated simplex (appended)");
+    expect_both_fail(s, on_pair(1, [](ExtractedPiece& p) {
+                       const std::size_t i = interior_simplex(p);
+                       p.mesh.simplices.insert(p.mesh.simplices.begin() + static_cast<std::ptrdiff_t>(i),
+                                               p.mesh.simplices[i]);
+                       p.mesh.simplex_cell.insert(p.mesh.simplex_cell.begin() + static_cast<std::ptrdiff_t>(i),
+                                                  p.mesh.simplex_cell[i]);
+                     }),
+                     "duplicated simplex (in its cell)");
+    expect_both_fail(s, on_pair(1, [](ExtractedPiece& p) {
+                       auto& x = p.mesh.simplices[interior_simplex(p)];
+                       std::swap(x[0], x[1]);
+                     }),
+                     "flipped simplex");
+    expect_both_fail(s, on_pair(1, [](ExtractedPiece& p) {
+                       for (auto& x : p.mesh.simplices) std::swap(x[3], x[4]);
+                     }),
+                     "a whole pair flipped");
+    expect_both_fail(s, on_pair(1, [t1](ExtractedPiece& p) {
+                       // Drop the first simplex with a facet in the step it shares with pair 0.
+                       auto& m = p.mesh;
+                       const double t = t1;
+                       for (std::size_t i = 0; i < m.simplices.size(); ++i) {
+                         int on = 0;
+                         for (std::uint32_t v : m.simplices[i])
+                           on += v >= p.first_point ? m.points[v - p.first_point][3] == t : 1;
+                         if (on >= 4) {
+                           m.simplices.erase(m.simplices.begin() + static_cast<std::ptrdiff_t>(i));
+                           m.simplex_cell.erase(m.simplex_cell.begin() + static_cast<std::ptrdiff_t>(i));
+                           return;
+                         }
+                       }
+                       ADD_FAILURE() << "no simplex with a facet in the shared step";
+                     }),
+                     "crack in the step two pairs share");
+    expect_both_fail(s, on_pair(s.step_count() - 2, [](ExtractedPiece& p) {
+                       // A point given twice, the copy used by one simplex (in the last pair:
+                       // a point added earlier would renumber the later pairs).
+                       auto& m = p.mesh;
+                       const std::size_t i = interior_simplex(p);
+                       int q = 0;
+                       while (q < 5 && m.simplices[i][static_cast<std::size_t>(q)] < p.first_point) ++q;
+                       if (q == 5) {
+                         ADD_FAILURE() << "a simplex of carried points only";
+                         return;
+                       }
+                       const std::uint32_t v = m.simplices[i][static_cast<std::size_t>(q)];
+                       m.points.push_back(m.points[v - p.first_point]);
+                       m.keys.push_back(m.keys[v - p.first_point]);
+                       m.values.push_back(m.values[v - p.first_point]);
+                       m.simplices[i][static_cast<std::size_t>(q)] =
+                           static_cast<std::uint32_t>(p.first_point + m.points.size() - 1);
+                     }),
+                     "duplicated point");
+  }
+}
+
+TEST(ConsistencyCertificate, ACellTriangulatedWithAnotherVertexOrderFailsInBothForms) {
+  // The mutation works on a whole two-step volume: hand it over as one piece.
+  const TimeSeries s = test::series_of(test::box(7), {0.0, 0.5}, [](const Vec3& p, double t) {
+    return std::sin(5 * p[0] + 2 * t) + std::cos(4 * p[1]) * p[2] + 0.3 * t;
+  });
+  const double alpha = 0.1, beta = 0.9;
+  ExtractOptions o;
+  o.alpha = alpha;
+  o.beta = beta;
+  const SimplexMesh4 mesh = extract_interval_volume(s, ExtractTables{&test::cube4_table(), nullptr}, o);
+  const auto broken = retriangulate_cell_mirrored(mesh, s, alpha, beta, test::cube4_table());
+  ASSERT_TRUE(broken);
+  const std::vector<double> v0 = s.values(0), v1 = s.values(1);
+  const VolumeContext ctx = volume_context(s, 0, 1, alpha, beta);
+  ValidateOptions vo;
+  vo.tetgen = false;
+  for (const SimplexMesh4* m : {&mesh, &broken->mesh})
+    for (bool exhaustive : {false, true}) {
+      StreamingConsistency checks(ctx, vo, FacetCheckForm{&test::cube4_table(), exhaustive, &s});
+      ExtractedPiece piece;
+      piece.mesh = *m;
+      piece.values0 = v0;
+      piece.values1 = v1;
+      checks.add(piece);
+      const ConsistencyReport r = checks.finish();
+      EXPECT_EQ(r.find("facets")->passed, m == &mesh) << (exhaustive ? "exhaustive " : "certificate ")
+                                                      << r.summary();
+      if (!exhaustive && m != &mesh)  // the certificate names the re-triangulated cell
+        EXPECT_EQ(r.find("facets")->worst_cell, broken->cell) << r.summary();
+    }
+}
+
+TEST(ConsistencyCertificate, ReportIsBitIdenticalAtOneAndTwoThreads) {
+  const TimeSeries s = regular_series();
+  const Edit drop = on_pair(2, [](ExtractedPiece& p) {
+    p.mesh.simplices.erase(p.mesh.simplices.begin() + 7);
+    p.mesh.simplex_cell.erase(p.mesh.simplex_cell.begin() + 7);
+  });
+  for (const Edit& e : {Edit{}, drop}) {
+    ConsistencyReport one, two;
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+      one = run(s, false, e);
+    }
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+      two = run(s, false, e);
+    }
+    EXPECT_EQ(one.summary(), two.summary());
+    for (std::size_t i = 0; i < one.checks.size(); ++i) {
+      EXPECT_EQ(one.checks[i].worst, two.checks[i].worst);
+      EXPECT_EQ(one.checks[i].worst_simplex, two.checks[i].worst_simplex);
+      EXPECT_EQ(one.checks[i].worst_cell, two.checks[i].worst_cell);
+    }
+    expect_same_counts(one, two);
+  }
+}
+
+}  // namespace
+}  // namespace tviv

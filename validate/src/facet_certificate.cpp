@@ -1,0 +1,811 @@
+// The facet certificate (consistency_stream.hpp): the facet check's counts from the table
+// entries the cells claim to be, without sorting the volume's facets.
+//
+// What a pass proves, and why it gives check_facets' counts:
+//  1. Every cell's simplices are exactly the simplices of its table entry (case code recomputed
+//     from the step values) on its vertex keys, all with the entry's orientation or all with the
+//     opposite one, and no two points of a pair share a key. So the volume is the table applied
+//     to the data, vertex for vertex.
+//  2. Every entry used pairs its own facets inside the cell (twice, opposite orientation) or
+//     leaves each on one 3-face of the cell or on none (analysed once per distinct case). The
+//     table's simplices are not flat at the table's own vertex positions, so a facet lies on at
+//     most one 3-face and two cells can share it only across a common 3-face.
+//  3. For every two cells with a common 3-face (in space; in time, the same cell in consecutive
+//     pairs) the two entries restricted to that face are the same facets with opposite
+//     orientation: decided once per distinct (case, case, face correspondence, relative cell
+//     sign) and counted for the rest.
+//  4. Facets used once (on no face, or on a face without a neighbour: grid boundary, first or
+//     last step) are classified one by one by the BoundaryClassifier, as check_facets does.
+// Every facet of the volume is in exactly one of these groups, so the counts are check_facets'.
+//
+// Determinism: cells and faces are processed in chunks of a fixed size, chunk results merged in
+// chunk order; the worst offender is the highest rank, then the smallest space-time cell, then
+// the smallest simplex. Caches only hold pure functions of their keys.
+#include "facet_certificate.hpp"
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <unordered_map>
+
+#include "tviv/geometry/extract.hpp"
+
+namespace tviv::detail {
+
+namespace {
+
+constexpr std::int64_t kChunk = 2048;  // cells (or faces) per task; fixed: output ignores threads
+
+// Offence ranks: the worst offender is the highest rank.
+enum Rank : int { kNone = 0, kSameOrientation = 1, kCrack = 2, kEntryFault = 3, kNotTheEntry = 4 };
+
+struct Offence {
+  int rank = kNone;
+  std::int64_t cell = -1, simplex = -1;
+  std::string what;
+  // Whether an offence (r, c, s) is worse than this one.
+  bool beaten_by(int r, std::int64_t c, std::int64_t s) const {
+    if (r != rank) return r > rank;
+    if (c != cell) return c < cell;
+    return s < simplex;
+  }
+};
+
+void add_counts(FacetCounts& a, const FacetCounts& b) {
+  a.facets += b.facets;
+  a.interior += b.interior;
+  a.on_alpha += b.on_alpha;
+  a.on_beta += b.on_beta;
+  a.on_grid += b.on_grid;
+  a.on_time_start += b.on_time_start;
+  a.on_time_end += b.on_time_end;
+  a.unmatched += b.unmatched;
+  a.overshared += b.overshared;
+  a.same_orientation += b.same_orientation;
+}
+
+struct Tally {
+  FacetCounts n;
+  std::uint64_t failures = 0;
+  Offence worst;
+  template <class What>
+  void offend(int rank, std::int64_t cell, std::int64_t simplex, const What& what) {
+    ++failures;
+    if (worst.beaten_by(rank, cell, simplex)) worst = {rank, cell, simplex, what()};
+  }
+  void merge(const Tally& o) {
+    add_counts(n, o.n);
+    failures += o.failures;
+    if (o.worst.rank != kNone && worst.beaten_by(o.worst.rank, o.worst.cell, o.worst.simplex))
+      worst = o.worst;
+  }
+};
+
+// Sorts five (or four) codes ascending; returns +1 for an even permutation, -1 for odd.
+template <std::size_t N>
+int sort_with_parity(std::array<std::uint8_t, N>& c) {
+  int parity = 1;
+  for (std::size_t a = 0; a < N; ++a)
+    for (std::size_t b = 0; b + 1 < N - a; ++b)
+      if (c[b] > c[b + 1]) {
+        std::swap(c[b], c[b + 1]);
+        parity = -parity;
+      }
+  return parity;
+}
+
+// A facet of an entry: its codes ascending, the sign of its induced orientation relative to
+// that order, and the entry simplex it belongs to.
+struct EntryFacet {
+  std::array<std::uint8_t, 4> codes;
+  std::int8_t sign;
+  std::uint16_t simplex;
+};
+
+// What the certificate needs to know about one table entry (a pure function of the case).
+struct EntryInfo {
+  std::vector<std::array<std::uint8_t, 5>> sorted;  // per simplex, codes ascending
+  std::vector<std::int8_t> parity;                  // listed order vs `sorted`
+  std::vector<std::uint32_t> order;                 // simplices by (sorted, parity)
+  std::vector<std::uint8_t> codes;                  // distinct codes used
+  std::uint64_t internal_pairs = 0;                 // facets shared inside the cell
+  std::vector<EntryFacet> loose;                    // used once, on no 3-face of the cell
+  std::vector<std::vector<EntryFacet>> on_facet;    // per polytope facet, by codes
+  std::string fault;                                // the entry's own facets are inconsistent
+  bool empty() const { return sorted.empty(); }
+};
+
+// How the vertices of one cell's 3-face meet those of its neighbour's.
+struct Correspondence {
+  int facet_a = -1, facet_b = -1;
+  std::array<std::int8_t, 16> vertex{};  // A's table vertex -> B's (-1 off the face)
+  auto key() const { return std::tuple(facet_a, facet_b, vertex); }
+};
+
+struct FaceResult {
+  std::uint32_t opposite = 0, same = 0, unmatched = 0;
+};
+
+// Two spatial cells with a common 3-face, through correspondence `corr`.
+struct Adjacency {
+  std::int64_t a, b;
+  std::uint8_t corr;
+};
+
+}  // namespace
+
+struct FacetCertificate::Impl {
+  VolumeContext ctx;
+  const BoundaryClassifier& classifier;
+  const IntervalTable& table;
+  const Polytope& poly;
+  const Grid& grid;
+  CellKind kind;
+  int nv = 0, tv = 0, two_e = 0, code_count = 0;
+  std::int64_t cells = 0, nodes = 0;
+  std::vector<std::uint32_t> code_mask;   // polytope vertices a code lies on
+  std::vector<std::uint32_t> facet_mask;  // vertices of each polytope facet
+  std::array<std::array<std::int8_t, 16>, 16> edge_index{};
+  int time_low = -1, time_high = -1;
+  std::vector<Correspondence> corrs;  // [0] is the time correspondence (later face -> earlier)
+  std::vector<Adjacency> adjacency;   // spatial, a < b
+  std::vector<std::uint16_t> open_faces;  // per cell: spatial facets without a neighbour
+
+  std::unordered_map<std::uint64_t, std::unique_ptr<const EntryInfo>> entries;
+  std::unordered_map<std::uint64_t, FaceResult> faces;
+  // The previous pair's case codes and cell signs (for the faces in the step two pairs share).
+  std::vector<std::uint64_t> prev_codes;
+  std::vector<std::int8_t> prev_signs;
+  bool have_prev = false;
+  Tally total;
+
+  Impl(const VolumeContext& c, const BoundaryClassifier& cls, const IntervalTable& t)
+      : ctx(c), classifier(cls), table(t), poly(t.polytope()), grid(*c.grid), kind(cell_kind(grid)) {
+    nv = cell_vertex_count(kind);
+    tv = 2 * nv;
+    if (poly.vertex_count() != tv || poly.dim != 4 || tv > 16)
+      throw std::logic_error("FacetCertificate: the table's polytope does not match the cells");
+    two_e = 2 * poly.edge_count();
+    code_count = two_e + tv;
+    cells = cell_count(grid);
+    nodes = node_count(grid);
+    for (auto& row : edge_index) row.fill(-1);
+    code_mask.resize(static_cast<std::size_t>(code_count));
+    for (int e = 0; e < poly.edge_count(); ++e) {
+      const auto [u, w] = poly.edges[static_cast<std::size_t>(e)];
+      edge_index[u][w] = edge_index[w][u] = static_cast<std::int8_t>(e);
+      code_mask[2 * e] = code_mask[2 * e + 1] = (1u << u) | (1u << w);
+    }
+    for (int v = 0; v < tv; ++v) code_mask[static_cast<std::size_t>(two_e + v)] = 1u << v;
+    for (std::size_t f = 0; f < poly.facets.size(); ++f) {
+      std::uint32_t m = 0;
+      for (int v : poly.facets[f]) m |= 1u << v;
+      facet_mask.push_back(m);
+      const std::uint32_t low = (1u << nv) - 1;
+      if (m == low) time_low = static_cast<int>(f);
+      if (m == low << nv) time_high = static_cast<int>(f);
+    }
+    Correspondence time;
+    time.facet_a = time_high;
+    time.facet_b = time_low;
+    time.vertex.fill(-1);
+    for (int v = 0; v < nv; ++v) time.vertex[static_cast<std::size_t>(v + nv)] = static_cast<std::int8_t>(v);
+    corrs.push_back(time);
+    build_adjacency();
+  }
+
+  std::array<std::int64_t, 8> cell_table_nodes(std::int64_t c) const {
+    std::array<std::int64_t, 8> raw{};
+    cell_nodes(grid, c, std::span<std::int64_t>(raw.data(), static_cast<std::size_t>(nv)));
+    if (kind == CellKind::Tetrahedron) {
+      const auto o = prism_local_order(std::span<const std::int64_t>(raw.data(), 4));
+      std::copy(o.begin(), o.end(), raw.begin());
+    }
+    return raw;
+  }
+
+  // Spatial nodes of polytope facet f of a cell (sorted, padded), or nothing for time facets.
+  std::array<std::int64_t, 4> facet_nodes(const std::array<std::int64_t, 8>& nd, int f) const {
+    std::array<std::int64_t, 4> s;
+    s.fill(-1);
+    int n = 0;
+    for (int v : poly.facets[static_cast<std::size_t>(f)])
+      if (v < nv) s[static_cast<std::size_t>(n++)] = nd[static_cast<std::size_t>(v)];
+    std::sort(s.begin(), s.begin() + n);
+    return s;
+  }
+
+  bool spatial_facet(int f) const { return f != time_low && f != time_high; }
+
+  // The correspondence of two cells known to share a spatial 3-face (interned).
+  std::optional<std::uint8_t> correspondence(std::int64_t a, std::int64_t b) {
+    const auto na = cell_table_nodes(a), nb = cell_table_nodes(b);
+    for (int fa = 0; fa < static_cast<int>(poly.facets.size()); ++fa) {
+      if (!spatial_facet(fa)) continue;
+      const auto sa = facet_nodes(na, fa);
+      for (int fb = 0; fb < static_cast<int>(poly.facets.size()); ++fb) {
+        if (!spatial_facet(fb) || facet_nodes(nb, fb) != sa) continue;
+        Correspondence c;
+        c.facet_a = fa;
+        c.facet_b = fb;
+        c.vertex.fill(-1);
+        for (int v : poly.facets[static_cast<std::size_t>(fa)])
+          for (int w : poly.facets[static_cast<std::size_t>(fb)])
+            if (v / nv == w / nv && na[static_cast<std::size_t>(v % nv)] == nb[static_cast<std::size_t>(w % nv)])
+              c.vertex[static_cast<std::size_t>(v)] = static_cast<std::int8_t>(w);
+        for (std::size_t i = 0; i < corrs.size(); ++i)
+          if (corrs[i].key() == c.key()) return static_cast<std::uint8_t>(i);
+        if (corrs.size() >= 255) throw std::logic_error("FacetCertificate: too many face correspondences");
+        corrs.push_back(c);
+        return static_cast<std::uint8_t>(corrs.size() - 1);
+      }
+    }
+    return std::nullopt;
+  }
+
+  // Which cells share a spatial 3-face. Structured grids: the neighbour along each axis, one
+  // correspondence per axis (cell vertex order is the same in every cell). Tetrahedral grids:
+  // tetrahedra sharing a triangle.
+  void build_adjacency() {
+    open_faces.assign(static_cast<std::size_t>(cells), 0);
+    std::uint16_t spatial = 0;
+    for (int f = 0; f < static_cast<int>(poly.facets.size()); ++f)
+      if (spatial_facet(f)) spatial |= static_cast<std::uint16_t>(1u << f);
+    if (kind == CellKind::Hexahedron) {
+      const Index3 d = grid_dims(grid);
+      const std::int64_t cd[3] = {d[0] - 1, d[1] - 1, d[2] - 1};
+      const std::int64_t stride[3] = {1, cd[0], cd[0] * cd[1]};
+      for (std::int64_t c = 0; c < cells; ++c) open_faces[static_cast<std::size_t>(c)] = spatial;
+      for (int a = 0; a < 3; ++a) {
+        if (cd[a] < 2) continue;
+        const auto corr = correspondence(0, stride[a]);
+        if (!corr) throw std::logic_error("FacetCertificate: neighbouring cells share no face");
+        const Correspondence& cc = corrs[*corr];
+        for (std::int64_t c = 0; c < cells; ++c) {
+          const std::int64_t i = c / stride[a] % cd[a];
+          if (i + 1 < cd[a]) {
+            adjacency.push_back({c, c + stride[a], *corr});
+            open_faces[static_cast<std::size_t>(c)] &= static_cast<std::uint16_t>(~(1u << cc.facet_a));
+            open_faces[static_cast<std::size_t>(c + stride[a])] &=
+                static_cast<std::uint16_t>(~(1u << cc.facet_b));
+          }
+        }
+      }
+      std::sort(adjacency.begin(), adjacency.end(),
+                [](const Adjacency& x, const Adjacency& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
+      return;
+    }
+    struct Rec {
+      std::array<std::int64_t, 4> nodes;
+      std::int64_t cell;
+      int facet;
+    };
+    std::vector<Rec> recs;
+    recs.reserve(static_cast<std::size_t>(cells) * 4);
+    for (std::int64_t c = 0; c < cells; ++c) {
+      const auto nd = cell_table_nodes(c);
+      for (int f = 0; f < static_cast<int>(poly.facets.size()); ++f)
+        if (spatial_facet(f)) recs.push_back({facet_nodes(nd, f), c, f});
+      open_faces[static_cast<std::size_t>(c)] = spatial;
+    }
+    std::sort(recs.begin(), recs.end(), [](const Rec& x, const Rec& y) {
+      return std::tie(x.nodes, x.cell, x.facet) < std::tie(y.nodes, y.cell, y.facet);
+    });
+    for (std::size_t i = 0; i < recs.size();) {
+      std::size_t j = i + 1;
+      while (j < recs.size() && recs[j].nodes == recs[i].nodes) ++j;
+      if (j - i == 2) {  // a triangle of three or more tetrahedra stays open: classified per facet
+        const auto corr = correspondence(recs[i].cell, recs[i + 1].cell);
+        if (corr) {
+          adjacency.push_back({recs[i].cell, recs[i + 1].cell, *corr});
+          open_faces[static_cast<std::size_t>(recs[i].cell)] &= static_cast<std::uint16_t>(~(1u << recs[i].facet));
+          open_faces[static_cast<std::size_t>(recs[i + 1].cell)] &=
+              static_cast<std::uint16_t>(~(1u << recs[i + 1].facet));
+        }
+      }
+      i = j;
+    }
+    std::sort(adjacency.begin(), adjacency.end(),
+              [](const Adjacency& x, const Adjacency& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
+  }
+
+  int facet_of(std::uint32_t mask) const {
+    for (std::size_t f = 0; f < facet_mask.size(); ++f)
+      if ((mask & ~facet_mask[f]) == 0) return static_cast<int>(f);
+    return -1;
+  }
+
+  std::unique_ptr<EntryInfo> analyse(std::uint64_t code) const {
+    auto info = std::make_unique<EntryInfo>();
+    info->on_facet.resize(poly.facets.size());
+    if (is_trivial_case(code, tv)) return info;
+    const auto entry = table.entry(code);
+    if (!entry || entry->vertices.empty()) return info;
+    if (entry->simplex_dim != 4 || entry->vertices.size() % 5 != 0) {
+      info->fault = "table entry of case " + std::to_string(code) + " is not made of 4-simplices";
+      return info;
+    }
+    const std::size_t n = entry->vertices.size() / 5;
+    std::vector<EntryFacet> facets;
+    for (std::size_t s = 0; s < n; ++s) {
+      std::array<std::uint8_t, 5> c;
+      for (int q = 0; q < 5; ++q) {
+        c[static_cast<std::size_t>(q)] = entry->vertices[s * 5 + static_cast<std::size_t>(q)];
+        if (c[static_cast<std::size_t>(q)] >= code_count) {
+          info->fault = "table entry of case " + std::to_string(code) + " uses an unknown vertex code";
+          return info;
+        }
+      }
+      const int parity = sort_with_parity(c);
+      info->sorted.push_back(c);
+      info->parity.push_back(static_cast<std::int8_t>(parity));
+      for (int o = 0; o < 5; ++o) {
+        EntryFacet f;
+        int m = 0;
+        for (int q = 0; q < 5; ++q)
+          if (q != o) f.codes[static_cast<std::size_t>(m++)] = c[static_cast<std::size_t>(q)];
+        // Facet opposite sorted position o: (-1)^o times the simplex's sign relative to `c`.
+        f.sign = static_cast<std::int8_t>((o & 1) ? -parity : parity);
+        f.simplex = static_cast<std::uint16_t>(s);
+        facets.push_back(f);
+      }
+      info->codes.insert(info->codes.end(), c.begin(), c.end());
+    }
+    std::sort(info->codes.begin(), info->codes.end());
+    info->codes.erase(std::unique(info->codes.begin(), info->codes.end()), info->codes.end());
+    info->order.resize(n);
+    std::iota(info->order.begin(), info->order.end(), 0u);
+    std::sort(info->order.begin(), info->order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return std::tie(info->sorted[a], info->parity[a]) < std::tie(info->sorted[b], info->parity[b]);
+    });
+    std::sort(facets.begin(), facets.end(), [](const EntryFacet& a, const EntryFacet& b) {
+      return std::tie(a.codes, a.simplex) < std::tie(b.codes, b.simplex);
+    });
+    for (std::size_t i = 0; i < facets.size();) {
+      std::size_t j = i + 1;
+      while (j < facets.size() && facets[j].codes == facets[i].codes) ++j;
+      std::uint32_t mask = 0;
+      for (auto c : facets[i].codes) mask |= code_mask[c];
+      const int on = facet_of(mask);
+      if (j - i == 1) {
+        (on >= 0 ? info->on_facet[static_cast<std::size_t>(on)] : info->loose).push_back(facets[i]);
+      } else if (j - i > 2 || on >= 0 || facets[i].sign == facets[i + 1].sign) {
+        info->fault = "table entry of case " + std::to_string(code) + ": a facet of simplex " +
+                      std::to_string(facets[i].simplex) +
+                      (j - i > 2 ? " is used by three or more of its simplices"
+                       : on >= 0 ? " on the cell's boundary is used twice"
+                                 : " is shared with the same orientation");
+      } else {
+        ++info->internal_pairs;
+      }
+      i = j;
+    }
+    return info;
+  }
+
+  std::uint8_t map_code(std::uint8_t c, const Correspondence& corr) const {
+    if (c >= two_e) return static_cast<std::uint8_t>(two_e + corr.vertex[static_cast<std::size_t>(c - two_e)]);
+    const auto e = poly.edges[c / 2];
+    const int u = corr.vertex[static_cast<std::size_t>(e[0])], w = corr.vertex[static_cast<std::size_t>(e[1])];
+    return static_cast<std::uint8_t>(2 * edge_index[static_cast<std::size_t>(u)][static_cast<std::size_t>(w)] + c % 2);
+  }
+
+  // Entry A and entry B on their common face: the same facets with opposite orientation once
+  // the cells' signs are applied (relative sign r = sign A * sign B).
+  FaceResult compare_face(const EntryInfo& a, const EntryInfo& b, const Correspondence& corr, int r) const {
+    std::vector<EntryFacet> mapped = a.on_facet[static_cast<std::size_t>(corr.facet_a)];
+    for (auto& f : mapped) {
+      for (auto& c : f.codes) c = map_code(c, corr);
+      f.sign = static_cast<std::int8_t>(f.sign * sort_with_parity(f.codes));
+    }
+    std::sort(mapped.begin(), mapped.end(),
+              [](const EntryFacet& x, const EntryFacet& y) { return x.codes < y.codes; });
+    const auto& other = b.on_facet[static_cast<std::size_t>(corr.facet_b)];
+    FaceResult res;
+    std::size_t i = 0, j = 0;
+    while (i < mapped.size() || j < other.size()) {
+      if (j == other.size() || (i < mapped.size() && mapped[i].codes < other[j].codes)) {
+        ++res.unmatched;
+        ++i;
+      } else if (i == mapped.size() || other[j].codes < mapped[i].codes) {
+        ++res.unmatched;
+        ++j;
+      } else {
+        (mapped[i].sign * other[j].sign == -r ? res.opposite : res.same) += 1;
+        ++i;
+        ++j;
+      }
+    }
+    return res;
+  }
+
+  // Case codes of every cell (the same digits extraction uses).
+  std::vector<std::uint64_t> case_codes(std::span<const double> v0, std::span<const double> v1) const {
+    return scan_case_codes(grid, v0, v1, ctx.alpha, ctx.beta);
+  }
+
+  // The entries of all cases of a pair, analysed (in parallel) where not yet cached.
+  void fill_entries(const std::vector<std::uint64_t>& codes) {
+    const std::int64_t chunks = (cells + kChunk - 1) / kChunk;
+    std::vector<std::vector<std::uint64_t>> missing(static_cast<std::size_t>(chunks));
+    tbb::parallel_for(std::int64_t{0}, chunks, [&](std::int64_t ch) {
+      auto& out = missing[static_cast<std::size_t>(ch)];
+      std::uint64_t last = ~std::uint64_t{0};
+      for (std::int64_t c = ch * kChunk; c < std::min(cells, (ch + 1) * kChunk); ++c) {
+        const std::uint64_t code = codes[static_cast<std::size_t>(c)];
+        if (code == last || is_trivial_case(code, tv)) continue;
+        last = code;
+        if (!entries.count(code)) out.push_back(code);
+      }
+      std::sort(out.begin(), out.end());
+      out.erase(std::unique(out.begin(), out.end()), out.end());
+    });
+    std::vector<std::uint64_t> all;
+    for (auto& m : missing) all.insert(all.end(), m.begin(), m.end());
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());
+    std::vector<std::unique_ptr<EntryInfo>> made(all.size());
+    tbb::parallel_for(std::size_t{0}, all.size(), [&](std::size_t i) { made[i] = analyse(all[i]); });
+    for (std::size_t i = 0; i < all.size(); ++i) entries.emplace(all[i], std::move(made[i]));
+  }
+
+  const EntryInfo* info(std::uint64_t code) const {
+    if (is_trivial_case(code, tv)) return nullptr;
+    return entries.at(code).get();
+  }
+
+  std::string key_text(const VertexKey& k) const {
+    std::ostringstream os;
+    if (k.is_node()) os << "node " << k.a;
+    else os << "edge " << k.a << "-" << k.b << (k.level ? " beta" : " alpha");
+    return os.str();
+  }
+
+  // Classifies a facet used once (codes of cell `c`), as check_facets does.
+  void classify(Tally& t, const EntryFacet& f, const std::array<std::uint32_t, 96>& index_of,
+                const SimplexMesh4& local, std::int64_t st_cell, std::int64_t simplex) const {
+    std::array<VertexKey, 4> keys;
+    std::array<double, 4> values;
+    for (int v = 0; v < 4; ++v) {
+      const std::uint32_t i = index_of[f.codes[static_cast<std::size_t>(v)]];
+      keys[static_cast<std::size_t>(v)] = local.keys[i];
+      values[static_cast<std::size_t>(v)] = local.values[i];
+    }
+    ++t.n.facets;
+    const std::uint32_t kinds = classifier.facet_kinds(keys, values);
+    if (!count_boundary_facet(t.n, kinds))
+      t.offend(kCrack, st_cell, simplex, [&] {
+        std::ostringstream os;
+        os << "used once but on no boundary (a crack): facet (";
+        for (int v = 0; v < 4; ++v) os << (v ? ", " : "") << key_text(keys[static_cast<std::size_t>(v)]);
+        os << ") of simplex " << simplex;
+        return os.str();
+      });
+  }
+
+  // One cell: its output simplices (local indices `mine`) against its entry. Returns the
+  // cell's sign (+1: the entry's orientation, -1: the opposite one), 0 if they differ.
+  int verify_cell(Tally& t, std::size_t k, std::int64_t c, std::uint64_t code, const EntryInfo* e,
+                  std::span<const std::uint32_t> mine, const SimplexMesh4& local,
+                  std::uint64_t first_simplex, bool first_pair, bool last_pair) const {
+    const std::int64_t st_cell = c + static_cast<std::int64_t>(k) * cells;
+    const std::size_t expected = e ? e->sorted.size() : 0;
+    auto global = [&](std::size_t i) { return static_cast<std::int64_t>(first_simplex + mine[i]); };
+    const std::int64_t first_global = mine.empty() ? -1 : global(0);
+    if (e && !e->fault.empty()) {
+      t.offend(kEntryFault, st_cell, first_global, [&] { return e->fault; });
+      return 0;
+    }
+    if (mine.size() != expected) {
+      t.offend(kNotTheEntry, st_cell, first_global, [&] {
+        return "cell " + std::to_string(st_cell) + " has " + std::to_string(mine.size()) +
+               " simplices, its table entry (case " + std::to_string(code) + ") " +
+               std::to_string(expected);
+      });
+      return 0;
+    }
+    if (!e || expected == 0) return 1;
+    const auto nd = cell_table_nodes(c);
+    std::array<SpaceTimeNode, 16> st{};
+    for (int v = 0; v < tv; ++v)
+      st[static_cast<std::size_t>(v)] =
+          space_time_node(nd[static_cast<std::size_t>(v % nv)], k + static_cast<std::size_t>(v / nv), nodes);
+    std::array<std::pair<VertexKey, std::uint8_t>, 96> kc;
+    const std::size_t ncodes = e->codes.size();
+    for (std::size_t i = 0; i < ncodes; ++i)
+      kc[i] = {iso_vertex_key(poly, e->codes[i], st), e->codes[i]};
+    std::sort(kc.begin(), kc.begin() + static_cast<std::ptrdiff_t>(ncodes));
+    std::array<std::uint32_t, 96> index_of;
+    index_of.fill(~std::uint32_t{0});
+    std::vector<std::array<std::uint8_t, 5>> got(expected);
+    std::vector<std::int8_t> got_parity(expected);
+    for (std::size_t j = 0; j < expected; ++j) {
+      const auto& s = local.simplices[mine[j]];
+      for (int q = 0; q < 5; ++q) {
+        const std::uint32_t idx = s[static_cast<std::size_t>(q)];
+        const VertexKey& key = local.keys[idx];
+        const auto it = std::lower_bound(kc.begin(), kc.begin() + static_cast<std::ptrdiff_t>(ncodes), key,
+                                         [](const auto& p, const VertexKey& x) { return p.first < x; });
+        if (it == kc.begin() + static_cast<std::ptrdiff_t>(ncodes) || it->first != key ||
+            (index_of[it->second] != ~std::uint32_t{0} && index_of[it->second] != idx)) {
+          t.offend(kNotTheEntry, st_cell, global(j), [&] {
+            return "simplex " + std::to_string(global(j)) + " of cell " + std::to_string(st_cell) +
+                   " uses a point (" + key_text(key) + ") that is no vertex of its table entry (case " +
+                   std::to_string(code) + ")";
+          });
+          return 0;
+        }
+        index_of[it->second] = idx;
+        got[j][static_cast<std::size_t>(q)] = it->second;
+      }
+      got_parity[j] = static_cast<std::int8_t>(sort_with_parity(got[j]));
+    }
+    const int sign = got_parity[0] * e->parity[0];
+    bool in_order = true;
+    for (std::size_t j = 0; j < expected && in_order; ++j)
+      in_order = got[j] == e->sorted[j] && got_parity[j] == sign * e->parity[j];
+    std::vector<std::size_t> out_of(expected);  // entry simplex -> position in `mine`
+    std::iota(out_of.begin(), out_of.end(), std::size_t{0});
+    if (!in_order) {
+      std::vector<std::uint32_t> order(expected);
+      std::iota(order.begin(), order.end(), 0u);
+      std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return std::tie(got[a], got_parity[a]) < std::tie(got[b], got_parity[b]);
+      });
+      // With one sign for the whole cell, sorting by (codes, parity) pairs the same simplices
+      // up to orientation; the orientation is checked per simplex below.
+      std::vector<std::uint32_t> entry_order = e->order;
+      std::vector<std::uint32_t> got_order = order;
+      auto by_codes = [](const auto& v) {
+        return [&v](std::uint32_t a, std::uint32_t b) { return v[a] < v[b]; };
+      };
+      std::stable_sort(entry_order.begin(), entry_order.end(), by_codes(e->sorted));
+      std::stable_sort(got_order.begin(), got_order.end(), by_codes(got));
+      for (std::size_t i = 0; i < expected; ++i) {
+        const std::uint32_t ej = entry_order[i], gj = got_order[i];
+        if (got[gj] != e->sorted[ej]) {
+          t.offend(kNotTheEntry, st_cell, global(gj), [&] {
+            return "simplex " + std::to_string(global(gj)) + " of cell " + std::to_string(st_cell) +
+                   " is not a simplex of its table entry (case " + std::to_string(code) +
+                   "): a simplex dropped, duplicated or re-triangulated";
+          });
+          return 0;
+        }
+        if (got_parity[gj] != sign * e->parity[ej]) {
+          t.offend(kNotTheEntry, st_cell, global(gj), [&] {
+            return "simplex " + std::to_string(global(gj)) + " of cell " + std::to_string(st_cell) +
+                   " has the other orientation than the rest of its cell";
+          });
+          return 0;
+        }
+        out_of[ej] = gj;
+      }
+    }
+    t.n.facets += e->internal_pairs;
+    t.n.interior += e->internal_pairs;
+    for (const EntryFacet& f : e->loose) classify(t, f, index_of, local, st_cell, global(out_of[f.simplex]));
+    std::uint32_t open = open_faces[static_cast<std::size_t>(c)];
+    if (first_pair) open |= 1u << time_low;
+    if (last_pair) open |= 1u << time_high;
+    for (std::size_t f = 0; f < facet_mask.size(); ++f)
+      if (open >> f & 1)
+        for (const EntryFacet& ef : e->on_facet[f])
+          classify(t, ef, index_of, local, st_cell, global(out_of[ef.simplex]));
+    return sign;
+  }
+
+  void tally_face(Tally& t, const FaceResult& r, std::int64_t st_cell_a, std::int64_t st_cell_b) const {
+    t.n.facets += r.opposite + r.same + r.unmatched;
+    t.n.interior += r.opposite + r.same;
+    t.n.same_orientation += r.same;
+    t.n.unmatched += r.unmatched;
+    if (r.unmatched)
+      t.offend(kCrack, st_cell_a, -1, [&] {
+        return "cells " + std::to_string(st_cell_a) + " and " + std::to_string(st_cell_b) +
+               ": their table entries differ on the common face (" + std::to_string(r.unmatched) +
+               " facets used once; a crack)";
+      });
+    if (r.same)
+      t.offend(kSameOrientation, st_cell_a, -1, [&] {
+        return "cells " + std::to_string(st_cell_a) + " and " + std::to_string(st_cell_b) + ": " +
+               std::to_string(r.same) + " facets of their common face shared with the same orientation";
+      });
+  }
+
+  static std::uint64_t face_key(std::uint64_t a, std::uint64_t b, std::uint8_t corr, int r) {
+    return a | b << 26 | std::uint64_t{corr} << 52 | std::uint64_t{r < 0} << 60;
+  }
+
+  struct FaceJob {
+    std::uint64_t key;
+    std::int64_t a, b;  // space-time cells
+  };
+
+  // Tallies the faces of chunk `ch` that are cached; returns the others in `misses`.
+  template <class Each>
+  void face_chunk(Tally& t, std::vector<FaceJob>& misses, const Each& each) const {
+    std::uint64_t last_key = ~std::uint64_t{0};
+    const FaceResult* last = nullptr;
+    each([&](const FaceJob& j) {
+      if (j.key != last_key) {
+        const auto it = faces.find(j.key);
+        if (it == faces.end()) {
+          misses.push_back(j);
+          return;
+        }
+        last_key = j.key;
+        last = &it->second;
+      }
+      tally_face(t, *last, j.a, j.b);
+    });
+  }
+
+  // The face pairings not cached yet, decided (in parallel) and tallied.
+  void run_misses(const std::vector<std::vector<FaceJob>>& misses, Tally& t) {
+    std::vector<std::uint64_t> keys;
+    for (const auto& m : misses)
+      for (const FaceJob& j : m) keys.push_back(j.key);
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    std::vector<FaceResult> made(keys.size());
+    tbb::parallel_for(std::size_t{0}, keys.size(), [&](std::size_t i) {
+      const std::uint64_t key = keys[i];
+      const std::uint64_t ca = key & ((1ull << 26) - 1), cb = key >> 26 & ((1ull << 26) - 1);
+      const Correspondence& corr = corrs[key >> 52 & 0xff];
+      EntryInfo blank;
+      blank.on_facet.resize(poly.facets.size());
+      const EntryInfo* ea = info(ca);
+      const EntryInfo* eb = info(cb);
+      made[i] = compare_face(ea ? *ea : blank, eb ? *eb : blank, corr, (key >> 60 & 1) ? -1 : 1);
+    });
+    for (std::size_t i = 0; i < keys.size(); ++i) faces.emplace(keys[i], made[i]);
+    for (const auto& m : misses)
+      for (const FaceJob& j : m) tally_face(t, faces.at(j.key), j.a, j.b);
+  }
+
+  void add(std::size_t k, const SimplexMesh4& local, std::uint64_t first_simplex,
+           std::span<const double> v0, std::span<const double> v1) {
+    Tally pair_tally;
+    // No two points share a key (cells then share points exactly when they share keys).
+    {
+      std::vector<VertexKey> keys = local.keys;
+      tbb::parallel_sort(keys.begin(), keys.end());
+      const auto dup = std::adjacent_find(keys.begin(), keys.end());
+      if (dup != keys.end())
+        pair_tally.offend(kNotTheEntry, static_cast<std::int64_t>(k) * cells, -1,
+                          [&] { return "two points share the vertex key " + key_text(*dup); });
+    }
+    const std::vector<std::uint64_t> codes = case_codes(v0, v1);
+    fill_entries(codes);
+    // The pair's simplices by cell (in output order within a cell).
+    std::vector<std::uint32_t> begin(static_cast<std::size_t>(cells) + 1, 0);
+    const std::uint64_t base = static_cast<std::uint64_t>(k) * static_cast<std::uint64_t>(cells);
+    std::int64_t stray = -1;
+    for (std::size_t s = 0; s < local.simplices.size(); ++s) {
+      const std::uint64_t cell = s < local.simplex_cell.size() ? local.simplex_cell[s] : ~std::uint64_t{0};
+      if (cell < base || cell - base >= static_cast<std::uint64_t>(cells)) {
+        if (stray < 0) stray = static_cast<std::int64_t>(s);
+        continue;
+      }
+      ++begin[cell - base + 1];
+    }
+    if (stray >= 0)
+      pair_tally.offend(kNotTheEntry, static_cast<std::int64_t>(base), static_cast<std::int64_t>(first_simplex) + stray, [&] {
+        return "simplex " + std::to_string(first_simplex + static_cast<std::uint64_t>(stray)) +
+               " names no cell of its step pair";
+      });
+    for (std::size_t c = 0; c < static_cast<std::size_t>(cells); ++c) begin[c + 1] += begin[c];
+    std::vector<std::uint32_t> by_cell(begin.back());
+    {
+      std::vector<std::uint32_t> fill(begin.begin(), begin.end() - 1);
+      for (std::size_t s = 0; s < local.simplices.size(); ++s) {
+        const std::uint64_t cell = s < local.simplex_cell.size() ? local.simplex_cell[s] : ~std::uint64_t{0};
+        if (cell < base || cell - base >= static_cast<std::uint64_t>(cells)) continue;
+        by_cell[fill[cell - base]++] = static_cast<std::uint32_t>(s);
+      }
+    }
+    const bool first_pair = k == ctx.first_step, last_pair = k + 1 == ctx.last_step;
+    std::vector<std::int8_t> signs(static_cast<std::size_t>(cells), 1);
+    const std::int64_t chunks = (cells + kChunk - 1) / kChunk;
+    std::vector<Tally> parts(static_cast<std::size_t>(chunks));
+    tbb::parallel_for(std::int64_t{0}, chunks, [&](std::int64_t ch) {
+      Tally& t = parts[static_cast<std::size_t>(ch)];
+      for (std::int64_t c = ch * kChunk; c < std::min(cells, (ch + 1) * kChunk); ++c) {
+        const std::size_t ci = static_cast<std::size_t>(c);
+        const std::uint64_t code = codes[ci];
+        const EntryInfo* e = info(code);
+        if (!e && begin[ci] == begin[ci + 1]) continue;  // trivial and empty, as it should be
+        signs[ci] = static_cast<std::int8_t>(
+            verify_cell(t, k, c, code, e, std::span<const std::uint32_t>(by_cell).subspan(begin[ci], begin[ci + 1] - begin[ci]),
+                        local, first_simplex, first_pair, last_pair));
+      }
+    });
+    for (const Tally& p : parts) pair_tally.merge(p);
+    // Spatial faces, then the faces in step k shared with the previous pair.
+    auto empty = [&](std::uint64_t code) {
+      const EntryInfo* e = info(code);
+      return !e || e->empty();
+    };
+    const std::int64_t fchunks = (static_cast<std::int64_t>(adjacency.size()) + kChunk - 1) / kChunk;
+    const std::int64_t all = fchunks + (have_prev ? chunks : 0);
+    std::vector<std::vector<FaceJob>> misses(static_cast<std::size_t>(all));
+    std::vector<Tally> face_parts(static_cast<std::size_t>(all));
+    const std::int64_t sbase = static_cast<std::int64_t>(base);
+    tbb::parallel_for(std::int64_t{0}, all, [&](std::int64_t ch) {
+      Tally& t = face_parts[static_cast<std::size_t>(ch)];
+      auto& miss = misses[static_cast<std::size_t>(ch)];
+      if (ch < fchunks) {
+        face_chunk(t, miss, [&](const auto& visit) {
+          const std::size_t hi = std::min(adjacency.size(), static_cast<std::size_t>((ch + 1) * kChunk));
+          for (std::size_t i = static_cast<std::size_t>(ch * kChunk); i < hi; ++i) {
+            const Adjacency& a = adjacency[i];
+            const std::uint64_t ca = codes[static_cast<std::size_t>(a.a)], cb = codes[static_cast<std::size_t>(a.b)];
+            const int sa = signs[static_cast<std::size_t>(a.a)], sb = signs[static_cast<std::size_t>(a.b)];
+            if ((empty(ca) && empty(cb)) || sa == 0 || sb == 0) continue;
+            visit(FaceJob{face_key(ca, cb, a.corr, sa * sb), a.a + sbase, a.b + sbase});
+          }
+        });
+      } else {
+        const std::int64_t cc = ch - fchunks;
+        face_chunk(t, miss, [&](const auto& visit) {
+          for (std::int64_t c = cc * kChunk; c < std::min(cells, (cc + 1) * kChunk); ++c) {
+            const std::size_t ci = static_cast<std::size_t>(c);
+            const std::uint64_t ca = prev_codes[ci], cb = codes[ci];
+            const int sa = prev_signs[ci], sb = signs[ci];
+            if ((empty(ca) && empty(cb)) || sa == 0 || sb == 0) continue;
+            visit(FaceJob{face_key(ca, cb, 0, sa * sb), c + sbase - cells, c + sbase});
+          }
+        });
+      }
+    });
+    for (const Tally& p : face_parts) pair_tally.merge(p);
+    run_misses(misses, pair_tally);
+    total.merge(pair_tally);
+    if (!last_pair) {
+      prev_codes = codes;
+      prev_signs = std::move(signs);
+      have_prev = true;
+    }
+  }
+
+  ConsistencyCheck finish(FacetCounts& n) const {
+    ConsistencyCheck c;
+    c.name = "facets";
+    n = total.n;
+    c.checked = n.facets;
+    c.failures = total.failures;
+    c.passed = total.failures == 0;
+    if (total.worst.rank != kNone) {
+      c.worst = total.worst.what;
+      c.worst_cell = total.worst.cell;
+      c.worst_simplex = total.worst.simplex;
+    }
+    std::ostringstream d;
+    d << n.facets << " facets: " << n.interior << " interior, boundary alpha " << n.on_alpha
+      << ", beta " << n.on_beta << ", grid " << n.on_grid << ", t1 " << n.on_time_start
+      << ", t2 " << n.on_time_end << "; cracks " << n.unmatched << ", overshared "
+      << n.overshared << ", same-orientation pairs " << n.same_orientation
+      << " (certificate: " << entries.size() << " table entries, " << faces.size()
+      << " face pairings checked)";
+    c.detail = d.str();
+    return c;
+  }
+};
+
+FacetCertificate::FacetCertificate(const VolumeContext& ctx, const BoundaryClassifier& classifier,
+                                   const IntervalTable& table)
+    : impl_(std::make_unique<Impl>(ctx, classifier, table)) {}
+FacetCertificate::~FacetCertificate() = default;
+
+void FacetCertificate::add(std::size_t k, const SimplexMesh4& local, std::uint64_t first_simplex,
+                           std::span<const double> v0, std::span<const double> v1) {
+  impl_->add(k, local, first_simplex, v0, v1);
+}
+
+ConsistencyCheck FacetCertificate::finish(FacetCounts& counts) const { return impl_->finish(counts); }
+
+}  // namespace tviv::detail

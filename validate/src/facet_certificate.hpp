@@ -1,0 +1,38 @@
+#pragma once
+// The facet certificate: the default form of the facet check of StreamingConsistency
+// (consistency_stream.hpp states what it proves). Private to validate/.
+#include <cstdint>
+#include <memory>
+#include <span>
+
+#include "tviv/geometry/boundary.hpp"
+#include "tviv/geometry/interval_table.hpp"
+#include "tviv/validate/consistency.hpp"
+
+namespace tviv::detail {
+
+class FacetCertificate {
+ public:
+  // `table` is the interval table the volume claims to come from (4-cube for hexahedral grids,
+  // tetrahedron x time prism for tetrahedral ones).
+  FacetCertificate(const VolumeContext& ctx, const BoundaryClassifier& classifier,
+                   const IntervalTable& table);
+  ~FacetCertificate();
+  FacetCertificate(const FacetCertificate&) = delete;
+  FacetCertificate& operator=(const FacetCertificate&) = delete;
+
+  // Step pair k as one mesh: `local` holds the carried points first, local order = global
+  // order; `first_simplex` is the global index of its first simplex; v0 and v1 are the values
+  // of steps k and k + 1 at every grid node. Pairs come in order.
+  void add(std::size_t k, const SimplexMesh4& local, std::uint64_t first_simplex,
+           std::span<const double> v0, std::span<const double> v1);
+
+  // The "facets" check (same name, counts and detail format as check_facets) and its counts.
+  ConsistencyCheck finish(FacetCounts& counts) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tviv::detail
