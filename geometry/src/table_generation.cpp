@@ -226,7 +226,13 @@ struct EntryGenerator::Impl {
       masks.push_back(c.facet_mask);
       which.push_back(ci);
     }
-    hull(q.dim, coords, static_cast<int>(which.size()), masks, facets);
+    try {
+      hull(q.dim, coords, static_cast<int>(which.size()), masks, facets);
+    } catch (const std::logic_error& e) {  // name the case (hull_impl.hpp knows only points)
+      throw std::logic_error(std::string(e.what()) + ", case " + std::to_string(code) + " of the " +
+                             std::to_string(polytope.dim) + "D " + polytope.name + " " +
+                             to_string(type) + " table");
+    }
     const int k = q.dim;  // points per hull facet
     entry.vertices.reserve(facets.size());
     for (std::size_t f = 0; f < facets.size(); f += k) {

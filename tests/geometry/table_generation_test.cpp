@@ -9,6 +9,7 @@
 #include "tviv/geometry/interval_table.hpp"
 #include "tviv/geometry/table_cache.hpp"
 #include "tviv/geometry/table_generation.hpp"
+#include "../../geometry/src/table/hull.hpp"
 
 namespace tviv {
 namespace {
@@ -82,6 +83,37 @@ TEST(TableGeneration, EmptyAndFullCasesHaveNoSimplices) {
   EXPECT_EQ(generate_entry<HullFilteredExactKernel>(c, TableType::isosurface, 65535).simplex_count(), 0u);
   EXPECT_EQ(generate_entry<HullFilteredExactKernel>(c, TableType::interval, 0).simplex_count(), 0u);
   EXPECT_THROW(generate_entry<HullFilteredExactKernel>(c, TableType::isosurface, 65536), InputError);
+}
+
+// Issue 13, item 7: a flat hull used to give no facets, i.e. a silently empty entry. The table
+// construction never makes one, so the hull step now throws a logic error that says what it met.
+template <class Kernel>
+void expect_flat_hull_throws() {
+  std::vector<int> out;
+  // Four coplanar points of R^3 (z = 0) and two points of R^3 (fewer than dim + 1).
+  const std::vector<int> square{0, 0, 0, 2, 0, 0, 0, 2, 0, 2, 2, 0};
+  const std::vector<std::uint64_t> masks(4, 0);
+  try {
+    detail::hull_boundary_facets<Kernel>(3, square, 4, masks, out);
+    ADD_FAILURE() << "a flat hull gave " << out.size() << " facet indices and no error";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("flat hull"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("spanning 2 of 3"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(detail::hull_boundary_facets<Kernel>(3, {0, 0, 0, 2, 0, 0}, 2, {0, 0}, out),
+               std::logic_error);
+  // No points at all is the empty case, not an error.
+  detail::hull_boundary_facets<Kernel>(3, {}, 0, {}, out);
+  EXPECT_TRUE(out.empty());
+  // A tetrahedron (full-dimensional) gives its four facets.
+  detail::hull_boundary_facets<Kernel>(3, {0, 0, 0, 2, 0, 0, 0, 2, 0, 0, 0, 2}, 4, {0, 0, 0, 0}, out);
+  EXPECT_EQ(out.size(), 12u);
+}
+
+TEST(TableGeneration, FlatHullIsALogicErrorNotAnEmptyEntry) {
+  expect_flat_hull_throws<HullFilteredExactKernel>();
+  expect_flat_hull_throws<HullExactKernel>();
+  expect_flat_hull_throws<HullNaiveDoubleKernel>();
 }
 
 TEST(TableGeneration, AllInsideIntervalCubeIsTheCube) {

@@ -11,8 +11,9 @@ namespace tviv::detail {
 // not lie in a facet of the polytope: facet_masks[i] has bit k set when point i lies in polytope
 // facet k, and a hull facet is skipped when the AND of its points' masks is not zero.
 // Each facet is written as `dim` point indices, ordered so that
-// det(q1 - q0, ..., q_{dim-1} - q0, x - q0) > 0 for x inside the hull. Points spanning less than
-// R^dim give no facets.
+// det(q1 - q0, ..., q_{dim-1} - q0, x - q0) > 0 for x inside the hull. No points give no facets;
+// points spanning less than R^dim throw std::logic_error (the table construction never makes
+// them, so an empty entry there would hide a bug).
 template <class KernelTag>
 void hull_boundary_facets(int dim, const std::vector<int>& coords, int count,
                           const std::vector<std::uint64_t>& facet_masks, std::vector<int>& out);

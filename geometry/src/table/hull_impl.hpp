@@ -8,6 +8,7 @@
 
 #include <array>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "hull.hpp"
@@ -23,7 +24,16 @@ void hull_facets_with(int dim, const std::vector<int>& coords, int count,
   using Tr = CGAL::Triangulation<K, Tds>;
   using Point = typename Tr::Point;
   out.clear();
-  if (count <= dim) return;  // cannot span R^dim
+  if (count == 0) return;  // no + point: no hull, no facets
+  // A nonempty point set here always spans R^dim (a + vertex of the polytope and the points on
+  // its dim or more edges, midpoints or + neighbours, span it). A flat one is a bug upstream, not
+  // a case with an empty entry: say so instead of returning nothing.
+  auto flat = [&](int spanned) {
+    return std::logic_error("tviv tables: flat hull: " + std::to_string(count) +
+                            " points spanning " + std::to_string(spanned) + " of " +
+                            std::to_string(dim) + " dimensions");
+  };
+  if (count <= dim) throw flat(count - 1);
   Tr tr(dim);
   std::vector<Point> points;
   points.reserve(count);
@@ -39,7 +49,7 @@ void hull_facets_with(int dim, const std::vector<int>& coords, int count,
     last = last == typename Tr::Vertex_handle() ? tr.insert(points[i]) : tr.insert(points[i], last);
     last->data() = i;
   }
-  if (tr.current_dimension() < dim) return;
+  if (tr.current_dimension() < dim) throw flat(tr.current_dimension());
   auto orient = tr.geom_traits().orientation_d_object();
   std::vector<Point> simplex(dim + 1);
   std::vector<int> idx(dim);

@@ -11,7 +11,9 @@
 // that share a face (translated cubes; simplices or prisms whose local vertex order follows one
 // global vertex order) triangulate it identically. The entry's simplices are the hull facets that
 // do not lie in a facet of Q (decided combinatorially: all their points on one facet of Q).
-// Input of lower dimension (no points, or all on a hyperplane) gives an empty entry.
+// No points (all vertices -, or all + for an isosurface) gives an empty entry; a nonempty point
+// set always spans R^D (a + vertex and the points on its edges), so a flat one is a logic error
+// (std::logic_error naming the case), never an empty entry.
 //
 // Interval entry of Q (digits 0/1/2, see table_entry.hpp): the isosurface entry of
 // make_prism(Q) = Q x [0,1] for F(x, w) = f(x) - (alpha (1 - w) + beta w), so vertex (v, layer 0)
