@@ -3,6 +3,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <typeinfo>
+
+#include "../../fuzz/fuzz_scene_input.hpp"
+
 #include "test_support.hpp"
 #include "tviv/core/error.hpp"
 #include "tviv/render/scene.hpp"
@@ -151,6 +159,31 @@ TEST(Scene, RelativeDataPathsAreRelativeToTheSceneFile) {
   EXPECT_EQ(s.data[0], (dir.path() / "a.vti").string());
   EXPECT_EQ(s.data[1], "synthetic:ramp");
   EXPECT_EQ(s.data[2], "/abs/b.vti");
+}
+
+// The scene inputs the fuzzer found crashes with (tests/data/regressions/scene/), replayed
+// through fuzz_scene's harness: each must be one InputError naming the file.
+// number-overflow.json: a width of 1e999 escaped read_scene_file as json::out_of_range.
+TEST(Scene, EveryCommittedFuzzRegressionIsACleanInputError) {
+  const char* src = std::getenv("TVIV_SOURCE_DIR");
+  const std::filesystem::path dir =
+      std::filesystem::path(src ? src : ".") / "tests" / "data" / "regressions" / "scene";
+  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
+  std::set<std::string> replayed;
+  for (const auto& input : std::filesystem::directory_iterator(dir)) {
+    SCOPED_TRACE(input.path().string());
+    try {
+      fuzz::feed_scene(tviv::test::read_text(input.path()));
+      ADD_FAILURE() << "accepted; a committed crash input is malformed and must be rejected";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("input.json"), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "not an InputError: " << typeid(e).name() << ": " << e.what();
+    }
+    replayed.insert(input.path().filename().string());
+  }
+  EXPECT_EQ(replayed, std::set<std::string>{"number-overflow.json"});
 }
 
 }  // namespace
