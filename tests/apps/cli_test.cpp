@@ -2,7 +2,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "test_support.hpp"
 
@@ -21,13 +29,98 @@ void expect_one_line_error(const test::CommandResult& r, const std::string& need
   EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
 }
 
-TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"info", "convert", "synth", "demo"}) {
-    const auto r = run_tviv(std::string(sub) + " --help");
-    EXPECT_EQ(r.exit_code, 0) << sub;
-    EXPECT_NE(r.out.find("--threads"), std::string::npos) << sub;
-    EXPECT_NE(r.out.find("--quiet"), std::string::npos) << sub;
+// The subcommand names of a CLI11 help text (its "Subcommands:" section: one indented name per
+// line; continuation lines of long descriptions are indented further).
+std::vector<std::string> subcommands_in_help(const std::string& help) {
+  std::vector<std::string> names;
+  std::istringstream in(help);
+  std::string line;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("Subcommands:", 0) == 0) {
+      inside = true;
+    } else if (inside && line.size() > 2 && line.rfind("  ", 0) == 0 && line[2] != ' ') {
+      names.push_back(line.substr(2, line.find(' ', 2) - 2));
+    } else if (inside && !line.empty() && line[0] != ' ') {
+      inside = false;
+    }
   }
+  return names;
+}
+
+// Does a help text list the option `name` (e.g. "--json", or "-o" of "-o,--output TEXT")?
+bool help_names(const std::string& help, const std::string& name) {
+  return std::regex_search(help, std::regex("(^|[\\s,])" + name + "([\\s,=]|$)"));
+}
+
+// The command table of README.md: command path ("info", "table generate", ...) -> the options
+// its row names in code spans. This is the documentation a user reads, written independently of
+// the program's help: the test checks that the two agree.
+std::map<std::string, std::set<std::string>> documented_commands() {
+  const char* src = std::getenv("TVIV_SOURCE_DIR");
+  std::istringstream readme(test::read_text(fs::path(src ? src : ".") / "README.md"));
+  std::map<std::string, std::set<std::string>> commands;
+  const std::regex code_span("`([^`]*)`"), option("(^|[\\s\\[(])(--?[a-z][a-z0-9-]*)");
+  std::string line;
+  while (std::getline(readme, line)) {
+    if (line.rfind("| `tviv ", 0) != 0) continue;
+    std::vector<std::string> spans;
+    for (std::sregex_iterator m(line.begin(), line.end(), code_span), end; m != end; ++m)
+      spans.push_back((*m)[1]);
+    std::istringstream usage(spans.front());
+    std::string tviv, command, next;
+    usage >> tviv >> command >> next;
+    std::set<std::string> options;
+    for (const std::string& span : spans)
+      for (std::sregex_iterator m(span.begin(), span.end(), option), end; m != end; ++m)
+        options.insert((*m)[2]);
+    if (next.find("\\|") != std::string::npos) {  // "table generate\|info\|...": a group
+      std::istringstream group(std::regex_replace(next, std::regex("\\\\\\|"), " "));
+      for (std::string sub; group >> sub;) commands[command + " " + sub] = options;
+    } else {
+      commands[command] = options;
+    }
+  }
+  return commands;
+}
+
+// Every command and subcommand, found from the program's own help (so a new one is covered
+// without editing this test): `--help` exits 0 and names the options every command takes, the
+// commands are the ones README.md documents, and each help names the options its README row
+// mentions.
+TEST(Cli, HelpOnEveryCommandAndSubcommand) {
+  const auto documented = documented_commands();
+  ASSERT_FALSE(documented.empty()) << "no command table in README.md";
+  const auto top = run_tviv("--help");
+  ASSERT_EQ(top.exit_code, 0) << top.err;
+  std::vector<std::string> pending = subcommands_in_help(top.out);
+  ASSERT_GE(pending.size(), 10u) << top.out;  // the ten commands of apps/tviv/main.cpp
+  std::set<std::string> leaves;
+  while (!pending.empty()) {
+    const std::string command = pending.back();
+    pending.pop_back();
+    SCOPED_TRACE(command);
+    const auto r = run_tviv(command + " --help");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("Usage:"), std::string::npos) << r.out;
+    EXPECT_TRUE(help_names(r.out, "--help")) << r.out;
+    const auto subs = subcommands_in_help(r.out);
+    for (const std::string& sub : subs) pending.push_back(command + " " + sub);
+    if (!subs.empty()) continue;  // a group: its subcommands take the options
+    leaves.insert(command);
+    for (const char* common : {"--threads", "--quiet"})  // README: every subcommand takes them
+      EXPECT_TRUE(help_names(r.out, common)) << common << " missing from\n" << r.out;
+    if (const auto d = documented.find(command); d != documented.end())
+      for (const std::string& opt : d->second)
+        EXPECT_TRUE(help_names(r.out, opt)) << "README names " << opt << "; help:\n" << r.out;
+  }
+  std::string listed;
+  for (const std::string& leaf : leaves) listed += " [" + leaf + "]";
+  std::printf("%zu commands:%s\n", leaves.size(), listed.c_str());
+  std::set<std::string> documented_names;
+  for (const auto& [name, options] : documented) documented_names.insert(name);
+  EXPECT_EQ(leaves, documented_names) << "the commands of tviv --help and of README.md differ";
+  EXPECT_TRUE(leaves.count("table sample")) << "subcommands must be found too";
 }
 
 TEST(Cli, UnknownCommandAndBadOptionsExit2) {
