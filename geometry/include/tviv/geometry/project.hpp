@@ -19,9 +19,10 @@
 //   all zero                          flat    0 (counted, skipped)
 //
 // Special vertex R (the paper's P5 or P6) = the Radon point, the common point of the hulls of the
-// two sides. Its fibre runs from s+ (weighted mean of s over the positive side) to s- (negative
+// two sides. Its fibre runs between s+ (weighted mean of s over the positive side) and s- (negative
 // side), where s is the coordinate along the projection direction. The emitted dt at R is the
-// SIGNED fibre length s- - s+: positive for a positively oriented 4-simplex, negative for an
+// SIGNED fibre length s+ - s- (the one statement of the sign convention; SimplexProjection::dt and
+// ThickTetMesh::dt refer here): positive for a positively oriented 4-simplex, negative for an
 // inverted one, so that overlapping shadows of a consistently triangulated volume add up to the
 // right thickness (DESIGN.md section 1: signed volumes everywhere). The t at R is the mean of the
 // time coordinate at the two fibre ends.
