@@ -3,6 +3,7 @@
 // compared PT and reference images agree.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -76,6 +77,42 @@ TEST(RenderCli, CompareReportsSmallErrorForExactVariant) {
   EXPECT_LE(report["metrics"]["max_abs"].get<double>(), 1e-3);
   EXPECT_TRUE(std::filesystem::exists(dir / "out_reference.png"));
   EXPECT_TRUE(std::filesystem::exists(dir / "out_diff.png"));
+}
+
+// Viscous fingers 1-2 with the grid's Origin moved to (2^30, 2^30, 0): the PT image must agree
+// with the reference as well as at the origin (float world coordinates made it black: PSNR
+// 9.6 dB). The two runs see the same field on a translated grid, so their errors are of the
+// same size; 6 dB (a factor 2 in RMSE) leaves room for the different rounding of the two.
+TEST(RenderCli, ViscousFingersFarFromTheOriginCompareAsAtTheOrigin) {
+  const char* steps[] = {"viscous-fingers/001_density_001_064_2.0.vti",
+                         "viscous-fingers/002_density_002_064_2.0.vti"};
+  for (const char* step : steps) TVIV_REQUIRE_DATA(step);
+  TempDir dir;
+  std::string at_origin, far_away;
+  for (const char* step : steps) {
+    const std::filesystem::path in = tviv::test::data_dir() / step;
+    std::string text = tviv::test::read_text(in);
+    const std::string origin = "Origin=\"0 0 0\"";
+    const auto at = text.find(origin);
+    ASSERT_NE(at, std::string::npos) << in;
+    text.replace(at, origin.size(), "Origin=\"1073741824 1073741824 0\"");
+    const std::filesystem::path out = dir / in.filename().string();
+    tviv::test::write_text(out, text);
+    at_origin += " '" + in.string() + "'";
+    far_away += " '" + out.string() + "'";
+  }
+  auto compare = [&](const std::string& data, const std::string& name) {
+    const auto r = run_tviv("render --data" + data + " --interval 20 40 --effects volume --size 128 128 -o '" +
+                            (dir / name).string() + "' --compare --json --quiet");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? nlohmann::json::parse(r.out)["metrics"] : nlohmann::json();
+  };
+  const auto near = compare(at_origin, "origin.png"), far = compare(far_away, "far.png");
+  ASSERT_FALSE(near.is_null() || far.is_null());
+  std::printf("PT vs reference PSNR: at the origin %.1f dB, at 2^30 %.1f dB\n",
+              near["psnr_db"].get<double>(), far["psnr_db"].get<double>());
+  EXPECT_GE(far["psnr_db"].get<double>(), near["psnr_db"].get<double>() - 6.0);
+  EXPECT_LE(far["max_abs"].get<double>(), 2 * near["max_abs"].get<double>() + 1e-3);
 }
 
 std::string stage_detail(const nlohmann::json& report, const std::string& name) {
