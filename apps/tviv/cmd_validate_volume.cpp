@@ -68,14 +68,18 @@ int run_validate_volume(const ExtractArgs& a, const std::string& volume, bool js
   const std::string ext = extension_of(volume);
   if (ext != ".tv4" && ext != ".vtu" && ext != ".vtk")
     throw InputError(volume, "--volume", "expected a .tv4, .vtu or .vtk volume file");
-  if (!std::filesystem::exists(volume)) throw InputError(volume, "", "cannot open for reading");
+  // The volume is read first: a broken volume file is named before the data is opened.
+  std::optional<SimplexMesh4> mesh4;
+  std::optional<TetrahedralGrid> mesh3;
+  if (ext == ".tv4") mesh4 = read_simplex_mesh(volume);
+  else mesh3 = read_tetrahedra(volume);
   const TimeSeries series = open_series_arg(extraction_series_args(a));
   ExternalVolumeOptions options;
   options.source = volume;
   ConsistencyReport r;
   std::string what;
-  if (ext == ".tv4") {
-    const SimplexMesh4 mesh = read_simplex_mesh(volume);
+  if (mesh4) {
+    const SimplexMesh4& mesh = *mesh4;
     if (series.step_count() < 2)
       throw InputError(volume, "--steps", "a .tv4 spans time steps; the data has only " +
                                               std::to_string(series.step_count()) + " step");
@@ -87,7 +91,7 @@ int run_validate_volume(const ExtractArgs& a, const std::string& volume, bool js
     what = std::to_string(r.simplices) + " 4-simplices over " +
            std::to_string(series.step_count()) + " steps";
   } else {
-    const TetrahedralGrid mesh = read_tetrahedra(volume);
+    const TetrahedralGrid& mesh = *mesh3;
     if (series.step_count() != 1)
       throw InputError(volume, "--steps", "a 3D volume is one time step; the data has " +
                                               std::to_string(series.step_count()) +

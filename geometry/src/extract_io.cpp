@@ -271,6 +271,10 @@ void SimplexMeshStreamWriter::finish() {
 
 SimplexMesh4 read_simplex_mesh(const std::filesystem::path& path, SimplexMeshFileInfo* info) {
   const std::string file = path.string();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(file, "", "file not found");
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(file, "", "is a folder, expected a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(file, "", "cannot open for reading");
   std::ostringstream ss;

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "hand_vtu.hpp"
 #include "test_support.hpp"
 #include "tviv/core/io.hpp"
 
@@ -52,6 +53,37 @@ class Inputs {
         const std::string bytes = test::read_text(table);
         test::write_text(dir() / (std::string("truncated.") + ext), bytes.substr(0, bytes.size() / 2));
       }
+    });
+  }
+
+  // Volume files for `validate --volume` and `info` on a .tv4: a .tv4 of series.csv written by
+  // the tviv program, and broken copies; one of big.vti (another grid); a hand-written
+  // tetrahedral .vtu reaching outside valid.vti's bounds; and two files VTK wrote (hexahedra;
+  // wedges and pyramids, tests/data/io).
+  void ensure_volumes() const {
+    std::call_once(volumes_once_, [&] {
+      const fs::path d = dir();
+      for (const char* data : {"series.csv", "big-series.csv"}) {
+        const std::string name = std::string(data) == "series.csv" ? "valid.tv4" : "big.tv4";
+        const auto r = test::run_tviv("extract --data '" + (d / data).string() +
+                                      "' --alpha 1 --beta 2 --no-validate --quiet -o '" +
+                                      (d / name).string() + "'");
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+      }
+      const std::string bytes = test::read_text(d / "valid.tv4");
+      test::write_text(d / "truncated.tv4", bytes.substr(0, bytes.size() / 2));
+      std::string corrupt = bytes;
+      corrupt[bytes.size() - 1] ^= 1;
+      test::write_text(d / "checksum.tv4", corrupt);
+      test::write_text(d / "wrong-magic.tv4", "this is not a volume\n");
+      test::HandMesh outside = test::slab_mesh();
+      outside.points[5][2] = 2.0;  // z = 2, above valid.vti's [0, 1]
+      test::write_text(d / "outside.vtu", test::vtu_text(outside));
+      const std::string vtu = test::vtu_text(test::slab_mesh());
+      test::write_text(d / "truncated-volume.vtu", vtu.substr(0, vtu.size() / 2));
+      const fs::path io = fs::path(TVIV_TEST_SOURCE_DIR) / "tests" / "data" / "io";
+      for (const char* vtk : {"vtu_hexahedron.vtu", "vtu_wedge_pyramid.vtu"})
+        fs::copy_file(io / vtk, d / vtk, fs::copy_options::overwrite_existing);
     });
   }
 
@@ -139,6 +171,7 @@ class Inputs {
   }
   test::TempDir dir_;
   mutable std::once_flag tables_once_;
+  mutable std::once_flag volumes_once_;
 };
 
 bool running_as_root() { return ::geteuid() == 0; }
@@ -182,6 +215,9 @@ const std::vector<Row>& rows() {
       {"info", "dims overflow (.vtk)", "info {in}/dims-overflow.vtk", "dims-overflow.vtk"},
       {"info", "dims overflow (.vti)", "info {in}/dims-overflow.vti", "dims-overflow.vti"},
       {"info", "unknown array", "info --array nope {in}/valid.vti", "nope"},
+      {"info", "truncated (.tv4)", "info {in}/truncated.tv4", "truncated.tv4"},
+      {"info", "checksum mismatch (.tv4)", "info {in}/checksum.tv4", "checksum.tv4"},
+      {"info", "missing file (.tv4)", "info {in}/none.tv4", "none.tv4"},
       // convert
       {"convert", "missing file", "convert {in}/none.vti {out}/x.vti", "none.vti"},
       {"convert", "unreadable (a folder)", "convert {in}/a-folder.vti {out}/x.vti", "a-folder.vti"},
@@ -313,6 +349,35 @@ const std::vector<Row>& rows() {
       {"validate", "NaN (alpha)", "validate --data {in}/series.csv --alpha nan --beta 1", "alpha"},
       warning_row("validate", "empty interval (warning, exit 0)",
                   "validate --data {in}/series.csv --alpha 100 --beta 200", "[100, 200]"),
+      // validate --volume (a volume file against the data it claims to come from)
+      {"validate", "missing file (--volume)",
+       "validate --volume {in}/none.tv4 --data {in}/series.csv --alpha 1 --beta 2", "none.tv4"},
+      {"validate", "truncated (.tv4)",
+       "validate --volume {in}/truncated.tv4 --data {in}/series.csv --alpha 1 --beta 2", "truncated.tv4"},
+      {"validate", "wrong magic (.tv4)",
+       "validate --volume {in}/wrong-magic.tv4 --data {in}/series.csv --alpha 1 --beta 2",
+       "wrong-magic.tv4"},
+      {"validate", "checksum mismatch (.tv4)",
+       "validate --volume {in}/checksum.tv4 --data {in}/series.csv --alpha 1 --beta 2", "checksum.tv4"},
+      {"validate", "mismatched grids (.tv4 of other data)",
+       "validate --volume {in}/big.tv4 --data {in}/series.csv --alpha 1 --beta 2", "big.tv4"},
+      {"validate", "wrong type (--volume extension)",
+       "validate --volume {in}/valid.vti --data {in}/series.csv --alpha 1 --beta 2", "valid.vti"},
+      {"validate", "truncated (.vtu volume)",
+       "validate --volume {in}/truncated-volume.vtu --data {in}/valid.vti --alpha 1 --beta 2",
+       "truncated-volume.vtu"},
+      {"validate", "wrong type (hexahedral volume)",
+       "validate --volume {in}/vtu_hexahedron.vtu --data {in}/valid.vti --alpha 1 --beta 2",
+       "vtu_hexahedron.vtu"},
+      {"validate", "wrong type (wedges and pyramids)",
+       "validate --volume {in}/vtu_wedge_pyramid.vtu --data {in}/valid.vti --alpha 1 --beta 2",
+       "vtu_wedge_pyramid.vtu"},
+      {"validate", "mismatched grids (.vtu outside the data)",
+       "validate --volume {in}/outside.vtu --data {in}/valid.vti --alpha 1 --beta 2", "outside.vtu"},
+      {"validate", "time outside the series (.vtu needs one step)",
+       "validate --volume {in}/outside.vtu --data {in}/series.csv --alpha 1 --beta 2", "--steps"},
+      {"validate", "alpha > beta (--volume)",
+       "validate --volume {in}/valid.tv4 --data {in}/series.csv --alpha 5 --beta 1", "alpha"},
       // project
       {"project", "missing file", "project --data {in}/none.vti --alpha 1 --beta 2 -o {out}/x.vtu", "none.vti"},
       {"project", "unreadable (a folder)",
@@ -494,6 +559,8 @@ TEST_P(BadInput, ExitsTwoWithOneLineAndWritesNothing) {
                     "binary not reachable): permission bits do not stop root";
   const fs::path in = Inputs::get().dir();
   if (row.command == "table") Inputs::get().ensure_tables();
+  if (row.args.find(".tv4") != std::string::npos || row.args.find("--volume") != std::string::npos)
+    Inputs::get().ensure_volumes();
   const test::TempDir out;
   const std::string args = replace_all(replace_all(row.args, "{in}", in.string()), "{out}",
                                        out.path().string());

@@ -88,4 +88,19 @@ inline std::string vtu_text(const HandMesh& m, int cell_type = 10) {
   return os.str();
 }
 
+// The same mesh as a legacy VTK file (ASCII, DataFile Version 4.2 layout: CELLS n size with a
+// count before each cell's indices).
+inline std::string vtk_legacy_text(const HandMesh& m) {
+  std::ostringstream os;
+  os.precision(9);
+  os << "# vtk DataFile Version 4.2\nhand-written interval volume\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+     << "POINTS " << m.points.size() << " float\n";
+  for (const auto& p : m.points) os << p[0] << " " << p[1] << " " << p[2] << "\n";
+  os << "CELLS " << m.tets.size() << " " << 5 * m.tets.size() << "\n";
+  for (const auto& t : m.tets) os << "4 " << t[0] << " " << t[1] << " " << t[2] << " " << t[3] << "\n";
+  os << "CELL_TYPES " << m.tets.size() << "\n";
+  for (std::size_t c = 0; c < m.tets.size(); ++c) os << "10\n";
+  return os.str();
+}
+
 }  // namespace tviv::test

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 
@@ -19,6 +20,37 @@ namespace fs = std::filesystem;
 using test::run_tviv;
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// Sum of det / 24 over the simplices, written out here rather than taken from tviv.
+double total_volume4_of(const SimplexMesh4& m) {
+  double total = 0;
+  for (const auto& s : m.simplices) {
+    double a[4][4];
+    for (int i = 0; i < 4; ++i)
+      for (int c = 0; c < 4; ++c) a[i][c] = m.points[s[i + 1]][c] - m.points[s[0]][c];
+    double det = 1;  // Gaussian elimination with partial pivoting
+    for (int col = 0; col < 4; ++col) {
+      int p = col;
+      for (int r = col + 1; r < 4; ++r)
+        if (std::abs(a[r][col]) > std::abs(a[p][col])) p = r;
+      if (a[p][col] == 0) {
+        det = 0;
+        break;
+      }
+      if (p != col) {
+        for (int c = 0; c < 4; ++c) std::swap(a[p][c], a[col][c]);
+        det = -det;
+      }
+      det *= a[col][col];
+      for (int r = col + 1; r < 4; ++r) {
+        const double f = a[r][col] / a[col][col];
+        for (int c = col; c < 4; ++c) a[r][c] -= f * a[col][c];
+      }
+    }
+    total += det / 24;
+  }
+  return total;
+}
 
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
@@ -36,7 +68,7 @@ TEST(ExternalVolumeCli, ATv4PassesWithTheClosedFormAndTheReextraction) {
   test::TempDir dir;
   const auto r = run_tviv("validate --volume " + q(linear_tv4(dir)) + " " + kLinear);
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  for (const char* line : {"pass  facets", "pass  orientations", "pass  keys", "pass  positions",
+  for (const char* line : {"pass  facets", "pass  orientations", "pass  values", "pass  positions",
                            "pass  volume:", "pass  volume_vs_extraction", "PASS: "})
     EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
   const auto j = run_tviv("validate --json --volume " + q(dir / "v.tv4") + " " + kLinear);
@@ -132,6 +164,28 @@ TEST(ExternalVolumeCli, BadTv4FilesAreOneLineExit2) {
   EXPECT_NE(run_tviv("info " + q(dir / "checksum.tv4")).err.find("checksum"), std::string::npos);
 }
 
+TEST(ExternalVolumeCli, InfoDescribesATv4) {
+  test::TempDir dir;
+  const fs::path file = linear_tv4(dir);
+  const SimplexMesh4 m = read_simplex_mesh(file);
+  const auto r = run_tviv("info --json " + q(file));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["simplices"].get<std::size_t>(), m.simplices.size());
+  EXPECT_EQ(j["points"].get<std::size_t>(), m.points.size());
+  EXPECT_EQ(j["version"].get<int>(), 2);
+  EXPECT_TRUE(j["checksum_ok"].get<bool>());
+  EXPECT_EQ(j["alpha"].get<double>(), 0.8);  // the interval of kLinear, carried by the crossings
+  EXPECT_EQ(j["beta"].get<double>(), 1.6);
+  EXPECT_EQ(j["bounds"][0][3].get<double>(), 0.0);
+  // Two determinant formulas: equal to rounding (85,400 terms of ~1e-16 relative error each).
+  EXPECT_NEAR(j["total_4_volume"].get<double>(), total_volume4_of(m), 1e-12);
+  const auto text = run_tviv("info " + q(file));
+  EXPECT_NE(text.out.find("version 2"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find(std::to_string(m.simplices.size()) + " 4-simplices"), std::string::npos)
+      << text.out;
+}
+
 // ---- 3D: a hand-written .vtu (another program's file) against a .vti of f = x
 
 struct SlabFiles {
@@ -155,6 +209,16 @@ TEST(ExternalVolumeCli, AHandWrittenVtuPassesAndBrokenOnesFailNamingTheTetrahedr
   const auto ok = f.check("ok.vtu", test::slab_mesh());
   EXPECT_EQ(ok.exit_code, 0) << ok.out << ok.err;
   EXPECT_NE(ok.out.find("pass  volume_vs_extraction"), std::string::npos) << ok.out;
+  // The same as a legacy .vtk, and with one tetrahedron flipped there.
+  test::write_text(f.dir / "ok.vtk", test::vtk_legacy_text(test::slab_mesh()));
+  const auto legacy = run_tviv("validate --volume " + q(f.dir / "ok.vtk") + " " + f.data);
+  EXPECT_EQ(legacy.exit_code, 0) << legacy.out << legacy.err;
+  test::HandMesh flipped = test::slab_mesh();
+  std::swap(flipped.tets[8][0], flipped.tets[8][3]);
+  test::write_text(f.dir / "flipped.vtk", test::vtk_legacy_text(flipped));
+  const auto bad = run_tviv("validate --volume " + q(f.dir / "flipped.vtk") + " " + f.data);
+  EXPECT_EQ(bad.exit_code, 1) << bad.out << bad.err;
+  EXPECT_NE(bad.out.find("inverted tetrahedron 8 "), std::string::npos) << bad.out;
   struct Case {
     const char* name;
     test::HandMesh mesh;

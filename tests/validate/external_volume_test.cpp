@@ -54,7 +54,7 @@ TEST(ExternalVolume4, TvivsOwnExtractionPassesEveryCheck) {
   const ConsistencyReport r = check4(volume4().mesh);
   ASSERT_GT(volume4().mesh.simplices.size(), 100u);
   EXPECT_TRUE(r.passed()) << r.summary();
-  for (const char* name : {"facets", "orientations", "keys", "positions", "volume_vs_extraction"})
+  for (const char* name : {"facets", "orientations", "values", "positions", "volume_vs_extraction"})
     EXPECT_NE(r.find(name), nullptr) << name;
 }
 
@@ -136,8 +136,8 @@ TEST(ExternalVolume4, AWrongKeyOrValueFails) {
   while (m.keys[v].is_node()) ++v;
   m.keys[v].level ^= 1;  // the other isovalue: the edge does not straddle it, or the value is wrong
   const ConsistencyReport r = check4(m);
-  ASSERT_FALSE(r.find("keys")->passed);
-  EXPECT_NE(r.find("keys")->worst.find("vertex " + std::to_string(v) + " "), std::string::npos);
+  ASSERT_FALSE(r.find("values")->passed);
+  EXPECT_NE(r.find("values")->worst.find("vertex " + std::to_string(v) + " "), std::string::npos);
 }
 
 TEST(ExternalVolume4, KeysOutsideTheDataAreBadInput) {

@@ -94,7 +94,7 @@ ConsistencyCheck check_volume_against(const std::string& name, double total, dou
 KeyChecks check_vertex_keys4(const SimplexMesh4& mesh, const TimeSeries& series, double alpha,
                              double beta, const std::string& source) {
   KeyChecks out;
-  out.keys.name = "keys";
+  out.keys.name = "values";
   out.positions.name = "positions";
   const Grid& grid = series.grid();
   const auto nodes = static_cast<SpaceTimeNode>(node_count(grid));
@@ -189,8 +189,8 @@ KeyChecks check_vertex_keys4(const SimplexMesh4& mesh, const TimeSeries& series,
     c->passed = c->failures == 0;
   }
   std::ostringstream dk, dp;
-  dk << mesh.points.size() << " vertex keys against the data: " << out.keys.failures
-     << " not an edge crossing or node of the interval";
+  dk << mesh.points.size() << " vertices' keys and values against the data: " << out.keys.failures
+     << " not a node inside [alpha, beta] or a crossing at alpha or beta of a grid edge";
   dp << mesh.points.size() << " positions recomputed from their keys: "
      << mesh.points.size() - within_tolerance - out.positions.failures << " bitwise, "
      << within_tolerance << " within " << kPositionUlps << " roundings, " << out.positions.failures

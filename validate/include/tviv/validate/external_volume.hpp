@@ -9,7 +9,7 @@
 // mismatch between volume and data: InputError (bad input, exit 2), not a failed check.
 //   facets        check_facets with the BoundaryClassifier of the data (consistency.hpp)
 //   orientations  check_simplex_orientations (exact)
-//   keys          every crossing key is a space-time grid edge whose end values straddle its
+//   values        every crossing key is a space-time grid edge whose end values straddle its
 //                 isovalue ((fa < iso) != (fb < iso), the extraction's digit rule, exact) and
 //                 carries value alpha or beta; every node key is a node with alpha <= f <= beta
 //                 and carries f. Decided on the data's values, without tolerance.
@@ -78,7 +78,7 @@ ConsistencyReport validate_external_volume4(const SimplexMesh4& mesh, const Time
                                             double alpha, double beta,
                                             const ExternalVolumeOptions& options = {});
 
-// The keys and positions checks alone (the series' steps are loaded as the keys need them).
+// The values (keys) and positions checks alone (the series' steps are loaded as the keys need them).
 struct KeyChecks {
   ConsistencyCheck keys, positions;
   double max_position_deviation = 0;  // largest |coordinate - extraction's|, 0 when bitwise
