@@ -30,7 +30,8 @@ nlohmann::json stats_json(const Extraction& x);
 nlohmann::json report_json(const ConsistencyReport& r);
 void print_stats(std::ostream& os, const Extraction& x);
 // cmd_validate_volume.cpp: --volume FILE, a volume another program may have made.
-int run_validate_volume(const ExtractArgs& a, const std::string& volume, bool json);
+int run_validate_volume(const ExtractArgs& a, const std::string& volume, double volume_tolerance,
+                        bool json);
 
 namespace {
 
@@ -76,8 +77,12 @@ void register_validate(CLI::App& app, Context& ctx) {
   sub->add_option("--volume", *volume,
                   "check this volume file instead of extracting: a .tv4, or a tetrahedral "
                   ".vtu/.vtk (one step: the one --data/--steps give) against the data");
+  auto volume_tolerance = std::make_shared<double>(0.0);
+  sub->add_option("--volume-tolerance", *volume_tolerance,
+                  "--volume: accept this relative volume difference from tviv's (another program's "
+                  "cell tables; default 0: rounding only)");
   ctx.add(sub, [=, &ctx] {
-    if (!volume->empty()) return run_validate_volume(*a, *volume, *json);
+    if (!volume->empty()) return run_validate_volume(*a, *volume, *volume_tolerance, *json);
     return run_validate(*a, ctx, *json, *stats);
   });
 }

@@ -62,7 +62,8 @@ TetrahedralGrid read_tetrahedra(const std::string& file) {
 
 }  // namespace
 
-int run_validate_volume(const ExtractArgs& a, const std::string& volume, bool json) {
+int run_validate_volume(const ExtractArgs& a, const std::string& volume, double volume_tolerance,
+                        bool json) {
   const double alpha = extraction_alpha(a), beta = extraction_beta(a);
   check_interval(alpha, beta);
   const std::string ext = extension_of(volume);
@@ -76,6 +77,9 @@ int run_validate_volume(const ExtractArgs& a, const std::string& volume, bool js
   const TimeSeries series = open_series_arg(extraction_series_args(a));
   ExternalVolumeOptions options;
   options.source = volume;
+  if (!(volume_tolerance >= 0))
+    throw InputError("", "--volume-tolerance", "must be a number >= 0");
+  options.volume_relative_tolerance = volume_tolerance;
   ConsistencyReport r;
   std::string what;
   if (mesh4) {

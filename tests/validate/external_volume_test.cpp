@@ -4,12 +4,14 @@
 // tviv's writers), read back with tviv's reader, as a file from another program would be.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "test_support.hpp"
 #include "tviv/core/error.hpp"
 #include "tviv/core/io.hpp"
+#include "tviv/core/synthetic.hpp"
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/extract_io.hpp"
 #include "tviv/validate/external_volume.hpp"
@@ -138,6 +140,41 @@ TEST(ExternalVolume4, AWrongKeyOrValueFails) {
   const ConsistencyReport r = check4(m);
   ASSERT_FALSE(r.find("values")->passed);
   EXPECT_NE(r.find("values")->worst.find("vertex " + std::to_string(v) + " "), std::string::npos);
+}
+
+// A tetrahedral grid (TetGen's box): prism cells, keys on tetrahedron edges.
+TEST(ExternalVolume4, ATetrahedralGridVolumePassesAndANonEdgeKeyFails) {
+  const TetrahedralGrid grid = tetgen_mesh("box", 0.01);
+  const TimeSeries series = test::series_of(grid, {0.0, 1.0}, wave);
+  ExtractTables tables;
+  tables.prism = &test::prism_table();
+  ExtractOptions o;
+  o.alpha = 0.2;
+  o.beta = 1.1;
+  SimplexMesh4 m = extract_interval_volume(series, tables, o);
+  ASSERT_GT(m.simplices.size(), 50u);
+  const ExternalVolumeOptions opt{"tets.tv4", {}, "", true, &test::prism_table()};
+  const ConsistencyReport r = validate_external_volume4(m, series, 0.2, 1.1, opt);
+  EXPECT_TRUE(r.passed()) << r.summary();
+  std::size_t v = 0;
+  while (m.keys[v].is_node() || m.keys[v].a / node_count(grid) != m.keys[v].b / node_count(grid)) ++v;
+  // A crossing re-keyed onto two nodes of one step that share no tetrahedron: not an edge.
+  const auto N = static_cast<SpaceTimeNode>(node_count(grid));
+  const auto n = static_cast<std::int64_t>(m.keys[v].a % N);
+  const SpaceTimeNode step = m.keys[v].a / N;
+  std::int64_t other = 0;
+  auto joined = [&](std::int64_t x) {
+    for (const auto& t : grid.tets)
+      if (std::count(t.begin(), t.end(), n) && std::count(t.begin(), t.end(), x)) return true;
+    return false;
+  };
+  while (other == n || joined(other)) ++other;
+  m.keys[v].a = static_cast<SpaceTimeNode>(std::min(n, other)) + step * N;
+  m.keys[v].b = static_cast<SpaceTimeNode>(std::max(n, other)) + step * N;
+  const ConsistencyReport bad = validate_external_volume4(m, series, 0.2, 1.1, opt);
+  ASSERT_FALSE(bad.find("values")->passed);
+  EXPECT_NE(bad.find("values")->worst.find("not a space-time grid edge"), std::string::npos)
+      << bad.find("values")->worst;
 }
 
 TEST(ExternalVolume4, KeysOutsideTheDataAreBadInput) {

@@ -298,7 +298,8 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
       for (double x : p) max_coord = std::max(max_coord, std::abs(x));
     const double tol = std::sqrt(3.0) * roundoff * max_coord * boundary_area +
                        summation_tolerance(tets.size(), abs_sum) +
-                       summation_tolerance(ref.tets.size(), ref_abs);
+                       summation_tolerance(ref.tets.size(), ref_abs) +
+                       options.volume_relative_tolerance * std::abs(ref_total);
     r.checks.push_back(check_volume_against(
         "volume_vs_extraction", total, ref_total, tol,
         "tviv's 3D interval volume (" + std::to_string(ref.tets.size()) + " tetrahedra)"));

@@ -45,27 +45,37 @@ class StepValues {
 };
 
 // Whether spatial nodes a and b (a != b) are the ends of one cell edge.
-bool spatial_edge(const Grid& grid, std::int64_t a, std::int64_t b) {
-  if (const auto* tets = std::get_if<TetrahedralGrid>(&grid)) {
-    // Any two nodes of one tetrahedron are joined by one of its edges.
-    for (const auto& t : tets->tets)
-      if (std::find(t.begin(), t.end(), a) != t.end() && std::find(t.begin(), t.end(), b) != t.end())
-        return true;
-    return false;
+class SpatialEdges {
+ public:
+  explicit SpatialEdges(const Grid& grid) : grid_(grid) {
+    if (const auto* tets = std::get_if<TetrahedralGrid>(&grid)) {
+      // Any two nodes of one tetrahedron are joined by one of its edges.
+      for (const auto& t : tets->tets)
+        for (int i = 0; i < 4; ++i)
+          for (int j = i + 1; j < 4; ++j) edges_.emplace_back(std::minmax(t[i], t[j]));
+      std::sort(edges_.begin(), edges_.end());
+      edges_.erase(std::unique(edges_.begin(), edges_.end()), edges_.end());
+    }
   }
-  const Index3 d = grid_dims(grid);
-  auto ijk = [&](std::int64_t n) {
-    return Index3{n % d[0], (n / d[0]) % d[1], n / (d[0] * d[1])};
-  };
-  const Index3 p = ijk(a), q = ijk(b);
-  int differing = 0;
-  for (int c = 0; c < 3; ++c) {
-    const std::int64_t diff = p[c] > q[c] ? p[c] - q[c] : q[c] - p[c];
-    if (diff > 1) return false;
-    differing += diff == 1;
+  bool contains(std::int64_t a, std::int64_t b) const {
+    if (std::holds_alternative<TetrahedralGrid>(grid_))
+      return std::binary_search(edges_.begin(), edges_.end(), std::pair{std::min(a, b), std::max(a, b)});
+    const Index3 d = grid_dims(grid_);
+    auto ijk = [&](std::int64_t n) { return Index3{n % d[0], (n / d[0]) % d[1], n / (d[0] * d[1])}; };
+    const Index3 p = ijk(a), q = ijk(b);
+    int differing = 0;
+    for (int c = 0; c < 3; ++c) {
+      const std::int64_t diff = p[c] > q[c] ? p[c] - q[c] : q[c] - p[c];
+      if (diff > 1) return false;
+      differing += diff == 1;
+    }
+    return differing == 1;
   }
-  return differing == 1;
-}
+
+ private:
+  const Grid& grid_;
+  std::vector<std::pair<std::int64_t, std::int64_t>> edges_;
+};
 
 }  // namespace
 
@@ -108,6 +118,7 @@ KeyChecks check_vertex_keys4(const SimplexMesh4& mesh, const TimeSeries& series,
   for (std::size_t s = mesh.simplices.size(); s-- > 0;)
     for (std::uint32_t v : mesh.simplices[s]) user[v] = static_cast<std::int64_t>(s);
   StepValues values(series);
+  const SpatialEdges spatial_edges(grid);
   auto locate = [&](std::size_t v, SpaceTimeNode id, std::array<double, 4>& p, double& f) {
     const std::size_t k = static_cast<std::size_t>(id / nodes);
     if (k >= steps)
@@ -151,7 +162,7 @@ KeyChecks check_vertex_keys4(const SimplexMesh4& mesh, const TimeSeries& series,
       const std::size_t ka = static_cast<std::size_t>(key.a / nodes), kb = static_cast<std::size_t>(key.b / nodes);
       const auto na = static_cast<std::int64_t>(key.a % nodes), nb = static_cast<std::int64_t>(key.b % nodes);
       const bool edge = key.a < key.b && key.level <= 1 &&
-                        ((ka == kb && spatial_edge(grid, na, nb)) || (na == nb && kb == ka + 1));
+                        ((ka == kb && spatial_edges.contains(na, nb)) || (na == nb && kb == ka + 1));
       if (!edge)
         fail(out.keys, v, "not a space-time grid edge");
       else if ((fa < iso) == (fb < iso))
@@ -279,7 +290,8 @@ ConsistencyReport validate_external_volume4(const SimplexMesh4& mesh, const Time
                            : 0.0;
   if (options.expected_volume) {
     const double tol = summation_tolerance(mesh.simplices.size(), own.abs_sum) + moved +
-                       summation_tolerance(0, std::abs(*options.expected_volume));
+                       summation_tolerance(0, std::abs(*options.expected_volume)) +
+                       options.volume_relative_tolerance * std::abs(*options.expected_volume);
     r.checks.push_back(check_volume_against("volume", own.total, *options.expected_volume, tol,
                                             options.expected_volume_what));
   }
@@ -295,7 +307,8 @@ ConsistencyReport validate_external_volume4(const SimplexMesh4& mesh, const Time
     const SimplexMesh4 ref = extract_interval_volume(series, tables, eo);
     const VolumeSums theirs = volume_sums(ref);
     const double tol = summation_tolerance(mesh.simplices.size(), own.abs_sum) +
-                       summation_tolerance(ref.simplices.size(), theirs.abs_sum) + moved;
+                       summation_tolerance(ref.simplices.size(), theirs.abs_sum) + moved +
+                       options.volume_relative_tolerance * std::abs(theirs.total);
     r.checks.push_back(check_volume_against(
         "volume_vs_extraction", own.total, theirs.total, tol,
         "tviv's extraction (" + std::to_string(ref.simplices.size()) + " simplices)"));

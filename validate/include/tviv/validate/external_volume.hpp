@@ -68,6 +68,13 @@ struct ExternalVolumeOptions {
   // The table for that extraction: the 4-cube (or prism) table in 4D, the 3-cube table in 3D;
   // made when null.
   const IntervalTable* table = nullptr;
+  // Added to the volume checks' rounding tolerance, relative to the reference's |volume|. 0 by
+  // default: the same vertices joined by the same tables give the same volume to rounding. A
+  // mesh from another cell table (VTK's clip tables cut a cell along other diagonals and
+  // polygons through the same edge crossings) differs by O(h^2 |f''|) per crossed cell where f
+  // is not linear: that is a real difference of the two piecewise-linear volumes, which the
+  // caller can choose to accept here.
+  double volume_relative_tolerance = 0.0;
 };
 
 // ---- 4D (.tv4) ----
