@@ -1,7 +1,8 @@
 // tviv validate: extraction plus every consistency check (facets, exact orientations, the
 // closed-form volume where the field has one, slices at t1 and t2 against the 3D interval table,
 // TetGen on the surface boundaries), run pair by pair as the volume is extracted; exit 1 if any
-// fails.
+// fails. With --volume FILE it checks that volume file against the data instead, extracting
+// nothing of its own but the reference (cmd_validate_volume.cpp).
 #include <nlohmann/json.hpp>
 
 #include <chrono>

@@ -280,5 +280,36 @@ TEST(ExternalVolumeCli, TvivsVolumeAtT1PassesAgainstStep1) {
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
 }
 
+// Real data: viscous fingers steps 1-2, [20, 40]. The .tv4 passes; its volume at t1 (a
+// tetrahedral .vtu) passes with 29 tetrahedra inverted by interpolation (positive at the cell
+// table's vertex positions), and fails once one tetrahedron is flipped.
+TEST(ExternalVolumeCli, ViscousFingersVolumesPassAndAFlippedTetrahedronFails) {
+  TVIV_REQUIRE_DATA("viscous-fingers/002_density_002_064_2.0.vti");
+  const std::string d = test::data_file("viscous-fingers").string();
+  const std::string data = "--data " + q(d + "/001_density_001_064_2.0.vti") + " " +
+                           q(d + "/002_density_002_064_2.0.vti") + " --alpha 20 --beta 40";
+  test::TempDir dir;
+  const auto x = run_tviv("extract " + data + " --boundaries --no-validate --quiet -o " + q(dir / "vf.tv4"));
+  ASSERT_EQ(x.exit_code, 0) << x.err;
+  const auto v4 = run_tviv("validate --volume " + q(dir / "vf.tv4") + " " + data);
+  EXPECT_EQ(v4.exit_code, 0) << v4.out << v4.err;
+  const auto v3 = run_tviv("validate --volume " + q(dir / "vf_volume_t1.vtu") + " --steps 1 " + data);
+  EXPECT_EQ(v3.exit_code, 0) << v3.out << v3.err;
+  EXPECT_EQ(v3.out.find(" 0 inverted by interpolation"), std::string::npos) << v3.out;
+  EXPECT_NE(v3.out.find("inverted by interpolation only"), std::string::npos) << v3.out;
+  const Dataset t1 = read_dataset((dir / "vf_volume_t1.vtu").string());
+  const auto& g = std::get<TetrahedralGrid>(t1.grid);
+  TetMesh3 flipped;
+  flipped.points = g.points;
+  for (const auto& t : g.tets)
+    flipped.tets.push_back({static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
+                            static_cast<std::uint32_t>(t[2]), static_cast<std::uint32_t>(t[3])});
+  std::swap(flipped.tets[1000][0], flipped.tets[1000][1]);
+  write_vtu(dir / "flipped.vtu", flipped);
+  const auto bad = run_tviv("validate --volume " + q(dir / "flipped.vtu") + " --steps 1 " + data);
+  EXPECT_EQ(bad.exit_code, 1) << bad.out << bad.err;
+  EXPECT_NE(bad.out.find("inverted tetrahedron 1000 "), std::string::npos) << bad.out;
+}
+
 }  // namespace
 }  // namespace tviv

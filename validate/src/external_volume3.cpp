@@ -93,6 +93,27 @@ int sort3(std::array<std::uint32_t, 3>& a) {
   return sign;
 }
 
+// Where the cell table puts each vertex: a vertex on a grid edge (exactly two coordinates on grid
+// planes, compared as stored: rounded to float for Float32 files) at the edge's middle; any other
+// vertex where it is.
+std::vector<Vec3> table_positions(const RegularGrid& g, const std::vector<Vec3>& pts, bool float32) {
+  std::vector<Vec3> out = pts;
+  for (Vec3& p : out) {
+    int free_axis = -1, on_planes = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double u = std::round((p[c] - g.origin[c]) / g.spacing[c]);
+      double plane = g.origin[c] + g.spacing[c] * u;  // node_position's formula
+      if (float32) plane = static_cast<double>(static_cast<float>(plane));
+      if (plane == p[c]) ++on_planes;
+      else free_axis = c;
+    }
+    if (on_planes != 2) continue;
+    const double i = std::floor((p[free_axis] - g.origin[free_axis]) / g.spacing[free_axis]);
+    p[free_axis] = g.origin[free_axis] + g.spacing[free_axis] * (i + 0.5);
+  }
+  return out;
+}
+
 }  // namespace
 
 double coordinate_roundoff(std::span<const Vec3> points) {
@@ -141,35 +162,45 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
   std::vector<double> f(pts.size()), ftol(pts.size());
   for (std::size_t v = 0; v < pts.size(); ++v) std::tie(f[v], ftol[v]) = field.at(pts[v]);
 
-  // Orientation: exact orient3d; CGAL's POSITIVE for (0, e0, e1, e2) is det > 0.
+  // Orientation: exact orient3d; CGAL's POSITIVE for (0, e0, e1, e2) is det > 0. Interpolation
+  // can invert a tetrahedron that the cell table made positive (a crossing near one end of its
+  // edge, another near the other end), so an inverted one is tested again at the table's own
+  // vertex positions: a crossing at the middle of its grid edge, a node where it is. Negative
+  // there too, it is wrong (a flipped cell): that fails; positive or flat there, it is counted.
   {
     ConsistencyCheck c;
     c.name = "orientations";
     const CGAL::Orientation positive = CGAL::orientation(K::Point_3(0, 0, 0), K::Point_3(1, 0, 0),
                                                          K::Point_3(0, 1, 0), K::Point_3(0, 0, 1));
-    std::uint64_t zero = 0;
+    const std::vector<Vec3> table_pts = table_positions(*regular, pts, roundoff > 0x1p-30);
+    auto orient = [&](const std::vector<Vec3>& at, const std::array<std::uint32_t, 4>& t) {
+      auto P = [&](int j) { return K::Point_3(at[t[j]][0], at[t[j]][1], at[t[j]][2]); };
+      return CGAL::orientation(P(0), P(1), P(2), P(3));
+    };
+    std::uint64_t zero = 0, by_interpolation = 0;
     for (std::size_t t = 0; t < tets.size(); ++t) {
-      auto P = [&](int j) {
-        const Vec3& p = pts[tets[t][j]];
-        return K::Point_3(p[0], p[1], p[2]);
-      };
-      const CGAL::Orientation o = CGAL::orientation(P(0), P(1), P(2), P(3));
+      const CGAL::Orientation o = orient(pts, tets[t]);
       if (o == positive) continue;
       if (o == CGAL::ZERO) {
         ++zero;
         continue;
       }
+      if (orient(table_pts, tets[t]) != CGAL::opposite(positive)) {
+        ++by_interpolation;
+        continue;
+      }
       if (c.failures++ == 0) {
-        c.worst = "inverted " + tet_text(pts, tets[t], t);
+        c.worst = "inverted " + tet_text(pts, tets[t], t) + " (inverted at the cell table's vertex positions too)";
         c.worst_simplex = static_cast<std::int64_t>(t);
       }
     }
     c.checked = tets.size();
     c.passed = c.failures == 0;
     c.detail = std::to_string(tets.size()) + " tetrahedra: " +
-               std::to_string(tets.size() - c.failures - zero) + " positive, " +
-               std::to_string(c.failures) + " inverted, " + std::to_string(zero) +
-               " zero-volume (counted, not failed: they hold no volume)";
+               std::to_string(tets.size() - c.failures - zero - by_interpolation) + " positive, " +
+               std::to_string(c.failures) + " inverted, " + std::to_string(by_interpolation) +
+               " inverted by interpolation only, " + std::to_string(zero) +
+               " zero-volume (the last two counted, not failed)";
     r.checks.push_back(std::move(c));
   }
 

@@ -29,7 +29,10 @@
 // merged by exact coordinates. The data's grid must be regular (point location by cell index;
 // other grids are an InputError); vertices outside the grid's bounds are an InputError.
 //   orientations  every tetrahedron positive (det(p1 - p0, p2 - p0, p3 - p0) > 0, CGAL's exact
-//                 orient3d); inverted ones fail, zero-volume ones are counted.
+//                 orient3d). An inverted one is tested again with every vertex on a grid edge
+//                 moved to the edge's middle (where the cell table put it): inverted there too
+//                 fails (a flipped tetrahedron); positive there it is "inverted by
+//                 interpolation" (a fold the data makes), counted like zero-volume ones.
 //   facets        every triangle used once or twice, twice with opposite orientation; once
 //                 only on f = alpha or f = beta (all three vertices' interpolated values within
 //                 their value tolerance of the isovalue) or on one of the grid's six bounding
