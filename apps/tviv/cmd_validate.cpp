@@ -1,7 +1,8 @@
 // tviv validate: extraction plus every consistency check (facets, exact orientations, the
 // closed-form volume where the field has one, slices at t1 and t2 against the 3D interval table,
 // TetGen on the surface boundaries), run pair by pair as the volume is extracted; exit 1 if any
-// fails.
+// fails. With --volume FILE it checks that volume file against the data instead, extracting
+// nothing of its own but the reference (cmd_validate_volume.cpp).
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -30,7 +31,8 @@ nlohmann::json stats_json(const Extraction& x);
 nlohmann::json report_json(const ConsistencyReport& r);
 void print_stats(std::ostream& os, const Extraction& x);
 // cmd_validate_volume.cpp: --volume FILE, a volume another program may have made.
-int run_validate_volume(const ExtractArgs& a, const std::string& volume, bool json);
+int run_validate_volume(const ExtractArgs& a, const std::string& volume, double volume_tolerance,
+                        bool json);
 // cmd_validate_mutations.cpp: --mutations, the mutation catalog's matrix on built-in inputs.
 std::function<bool()> add_mutations_option(CLI::App* sub);
 int run_validate_mutations(bool json);
@@ -79,10 +81,14 @@ void register_validate(CLI::App& app, Context& ctx) {
   sub->add_option("--volume", *volume,
                   "check this volume file instead of extracting: a .tv4, or a tetrahedral "
                   ".vtu/.vtk (one step: the one --data/--steps give) against the data");
+  auto volume_tolerance = std::make_shared<double>(0.0);
+  sub->add_option("--volume-tolerance", *volume_tolerance,
+                  "--volume: accept this relative volume difference from tviv's (another program's "
+                  "cell tables; default 0: rounding only)");
   const auto mutations = add_mutations_option(sub);
   ctx.add(sub, [=, &ctx] {
     if (mutations()) return run_validate_mutations(*json);
-    if (!volume->empty()) return run_validate_volume(*a, *volume, *json);
+    if (!volume->empty()) return run_validate_volume(*a, *volume, *volume_tolerance, *json);
     return run_validate(*a, ctx, *json, *stats);
   });
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 
@@ -19,6 +20,37 @@ namespace fs = std::filesystem;
 using test::run_tviv;
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// Sum of det / 24 over the simplices, written out here rather than taken from tviv.
+double total_volume4_of(const SimplexMesh4& m) {
+  double total = 0;
+  for (const auto& s : m.simplices) {
+    double a[4][4];
+    for (int i = 0; i < 4; ++i)
+      for (int c = 0; c < 4; ++c) a[i][c] = m.points[s[i + 1]][c] - m.points[s[0]][c];
+    double det = 1;  // Gaussian elimination with partial pivoting
+    for (int col = 0; col < 4; ++col) {
+      int p = col;
+      for (int r = col + 1; r < 4; ++r)
+        if (std::abs(a[r][col]) > std::abs(a[p][col])) p = r;
+      if (a[p][col] == 0) {
+        det = 0;
+        break;
+      }
+      if (p != col) {
+        for (int c = 0; c < 4; ++c) std::swap(a[p][c], a[col][c]);
+        det = -det;
+      }
+      det *= a[col][col];
+      for (int r = col + 1; r < 4; ++r) {
+        const double f = a[r][col] / a[col][col];
+        for (int c = col; c < 4; ++c) a[r][c] -= f * a[col][c];
+      }
+    }
+    total += det / 24;
+  }
+  return total;
+}
 
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
@@ -36,7 +68,7 @@ TEST(ExternalVolumeCli, ATv4PassesWithTheClosedFormAndTheReextraction) {
   test::TempDir dir;
   const auto r = run_tviv("validate --volume " + q(linear_tv4(dir)) + " " + kLinear);
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  for (const char* line : {"pass  facets", "pass  orientations", "pass  keys", "pass  positions",
+  for (const char* line : {"pass  facets", "pass  orientations", "pass  values", "pass  positions",
                            "pass  volume:", "pass  volume_vs_extraction", "PASS: "})
     EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
   const auto j = run_tviv("validate --json --volume " + q(dir / "v.tv4") + " " + kLinear);
@@ -132,6 +164,28 @@ TEST(ExternalVolumeCli, BadTv4FilesAreOneLineExit2) {
   EXPECT_NE(run_tviv("info " + q(dir / "checksum.tv4")).err.find("checksum"), std::string::npos);
 }
 
+TEST(ExternalVolumeCli, InfoDescribesATv4) {
+  test::TempDir dir;
+  const fs::path file = linear_tv4(dir);
+  const SimplexMesh4 m = read_simplex_mesh(file);
+  const auto r = run_tviv("info --json " + q(file));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["simplices"].get<std::size_t>(), m.simplices.size());
+  EXPECT_EQ(j["points"].get<std::size_t>(), m.points.size());
+  EXPECT_EQ(j["version"].get<int>(), 2);
+  EXPECT_TRUE(j["checksum_ok"].get<bool>());
+  EXPECT_EQ(j["alpha"].get<double>(), 0.8);  // the interval of kLinear, carried by the crossings
+  EXPECT_EQ(j["beta"].get<double>(), 1.6);
+  EXPECT_EQ(j["bounds"][0][3].get<double>(), 0.0);
+  // Two determinant formulas: equal to rounding (85,400 terms of ~1e-16 relative error each).
+  EXPECT_NEAR(j["total_4_volume"].get<double>(), total_volume4_of(m), 1e-12);
+  const auto text = run_tviv("info " + q(file));
+  EXPECT_NE(text.out.find("version 2"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find(std::to_string(m.simplices.size()) + " 4-simplices"), std::string::npos)
+      << text.out;
+}
+
 // ---- 3D: a hand-written .vtu (another program's file) against a .vti of f = x
 
 struct SlabFiles {
@@ -155,6 +209,16 @@ TEST(ExternalVolumeCli, AHandWrittenVtuPassesAndBrokenOnesFailNamingTheTetrahedr
   const auto ok = f.check("ok.vtu", test::slab_mesh());
   EXPECT_EQ(ok.exit_code, 0) << ok.out << ok.err;
   EXPECT_NE(ok.out.find("pass  volume_vs_extraction"), std::string::npos) << ok.out;
+  // The same as a legacy .vtk, and with one tetrahedron flipped there.
+  test::write_text(f.dir / "ok.vtk", test::vtk_legacy_text(test::slab_mesh()));
+  const auto legacy = run_tviv("validate --volume " + q(f.dir / "ok.vtk") + " " + f.data);
+  EXPECT_EQ(legacy.exit_code, 0) << legacy.out << legacy.err;
+  test::HandMesh flipped = test::slab_mesh();
+  std::swap(flipped.tets[8][0], flipped.tets[8][3]);
+  test::write_text(f.dir / "flipped.vtk", test::vtk_legacy_text(flipped));
+  const auto bad = run_tviv("validate --volume " + q(f.dir / "flipped.vtk") + " " + f.data);
+  EXPECT_EQ(bad.exit_code, 1) << bad.out << bad.err;
+  EXPECT_NE(bad.out.find("inverted tetrahedron 8 "), std::string::npos) << bad.out;
   struct Case {
     const char* name;
     test::HandMesh mesh;
@@ -214,6 +278,37 @@ TEST(ExternalVolumeCli, TvivsVolumeAtT1PassesAgainstStep1) {
   const auto r = run_tviv("validate --volume " + q(dir / "b_volume_t1.vtu") +
                           " --data blobs --synth-steps 2 --steps 1 --alpha 20 --beta 40");
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+}
+
+// Real data: viscous fingers steps 1-2, [20, 40]. The .tv4 passes; its volume at t1 (a
+// tetrahedral .vtu) passes with 29 tetrahedra inverted by interpolation (positive at the cell
+// table's vertex positions), and fails once one tetrahedron is flipped.
+TEST(ExternalVolumeCli, ViscousFingersVolumesPassAndAFlippedTetrahedronFails) {
+  TVIV_REQUIRE_DATA("viscous-fingers/002_density_002_064_2.0.vti");
+  const std::string d = test::data_file("viscous-fingers").string();
+  const std::string data = "--data " + q(d + "/001_density_001_064_2.0.vti") + " " +
+                           q(d + "/002_density_002_064_2.0.vti") + " --alpha 20 --beta 40";
+  test::TempDir dir;
+  const auto x = run_tviv("extract " + data + " --boundaries --no-validate --quiet -o " + q(dir / "vf.tv4"));
+  ASSERT_EQ(x.exit_code, 0) << x.err;
+  const auto v4 = run_tviv("validate --volume " + q(dir / "vf.tv4") + " " + data);
+  EXPECT_EQ(v4.exit_code, 0) << v4.out << v4.err;
+  const auto v3 = run_tviv("validate --volume " + q(dir / "vf_volume_t1.vtu") + " --steps 1 " + data);
+  EXPECT_EQ(v3.exit_code, 0) << v3.out << v3.err;
+  EXPECT_EQ(v3.out.find(" 0 inverted by interpolation"), std::string::npos) << v3.out;
+  EXPECT_NE(v3.out.find("inverted by interpolation only"), std::string::npos) << v3.out;
+  const Dataset t1 = read_dataset((dir / "vf_volume_t1.vtu").string());
+  const auto& g = std::get<TetrahedralGrid>(t1.grid);
+  TetMesh3 flipped;
+  flipped.points = g.points;
+  for (const auto& t : g.tets)
+    flipped.tets.push_back({static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
+                            static_cast<std::uint32_t>(t[2]), static_cast<std::uint32_t>(t[3])});
+  std::swap(flipped.tets[1000][0], flipped.tets[1000][1]);
+  write_vtu(dir / "flipped.vtu", flipped);
+  const auto bad = run_tviv("validate --volume " + q(dir / "flipped.vtu") + " --steps 1 " + data);
+  EXPECT_EQ(bad.exit_code, 1) << bad.out << bad.err;
+  EXPECT_NE(bad.out.find("inverted tetrahedron 1000 "), std::string::npos) << bad.out;
 }
 
 }  // namespace

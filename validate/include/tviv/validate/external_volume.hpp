@@ -9,7 +9,7 @@
 // mismatch between volume and data: InputError (bad input, exit 2), not a failed check.
 //   facets        check_facets with the BoundaryClassifier of the data (consistency.hpp)
 //   orientations  check_simplex_orientations (exact)
-//   keys          every crossing key is a space-time grid edge whose end values straddle its
+//   values        every crossing key is a space-time grid edge whose end values straddle its
 //                 isovalue ((fa < iso) != (fb < iso), the extraction's digit rule, exact) and
 //                 carries value alpha or beta; every node key is a node with alpha <= f <= beta
 //                 and carries f. Decided on the data's values, without tolerance.
@@ -29,7 +29,10 @@
 // merged by exact coordinates. The data's grid must be regular (point location by cell index;
 // other grids are an InputError); vertices outside the grid's bounds are an InputError.
 //   orientations  every tetrahedron positive (det(p1 - p0, p2 - p0, p3 - p0) > 0, CGAL's exact
-//                 orient3d); inverted ones fail, zero-volume ones are counted.
+//                 orient3d). An inverted one is tested again with every vertex on a grid edge
+//                 moved to the edge's middle (where the cell table put it): inverted there too
+//                 fails (a flipped tetrahedron); positive there it is "inverted by
+//                 interpolation" (a fold the data makes), counted like zero-volume ones.
 //   facets        every triangle used once or twice, twice with opposite orientation; once
 //                 only on f = alpha or f = beta (all three vertices' interpolated values within
 //                 their value tolerance of the isovalue) or on one of the grid's six bounding
@@ -68,6 +71,13 @@ struct ExternalVolumeOptions {
   // The table for that extraction: the 4-cube (or prism) table in 4D, the 3-cube table in 3D;
   // made when null.
   const IntervalTable* table = nullptr;
+  // Added to the volume checks' rounding tolerance, relative to the reference's |volume|. 0 by
+  // default: the same vertices joined by the same tables give the same volume to rounding. A
+  // mesh from another cell table (VTK's clip tables cut a cell along other diagonals and
+  // polygons through the same edge crossings) differs by O(h^2 |f''|) per crossed cell where f
+  // is not linear: that is a real difference of the two piecewise-linear volumes, which the
+  // caller can choose to accept here.
+  double volume_relative_tolerance = 0.0;
 };
 
 // ---- 4D (.tv4) ----
@@ -78,7 +88,7 @@ ConsistencyReport validate_external_volume4(const SimplexMesh4& mesh, const Time
                                             double alpha, double beta,
                                             const ExternalVolumeOptions& options = {});
 
-// The keys and positions checks alone (the series' steps are loaded as the keys need them).
+// The values (keys) and positions checks alone (the series' steps are loaded as the keys need them).
 struct KeyChecks {
   ConsistencyCheck keys, positions;
   double max_position_deviation = 0;  // largest |coordinate - extraction's|, 0 when bitwise
