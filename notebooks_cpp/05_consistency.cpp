@@ -1,6 +1,7 @@
 // Notebook 5: consistency. The cross-cell validator on every real data set, and a gallery of
 // what it catches on deliberately broken inputs (a dropped simplex, a flipped simplex, a cell
-// triangulated with a different vertex order).
+// triangulated with a different vertex order), and the mutation catalog's matrix "mutation x
+// validator -> caught" (validate/mutations.hpp).
 #include <algorithm>
 #include <memory>
 
@@ -160,6 +161,31 @@ int main(int argc, char** argv) {
     gallery.push_back({"one cell triangulated with another vertex order", "not found",
                        "no cell of the ramp whose mirrored entry differs on its faces"});
   report.table({"input", "verdict", "first failing check, worst offender"}, gallery);
+
+  report.heading("The mutation catalog: which validator catches which defect");
+  report.text("Every mutation of the catalog (validate/mutations.hpp) applies one defect to a "
+              "small built-in input and runs every validator of its stage (the same matrix as "
+              "`tviv validate --mutations`; tests/validate/mutation_catalog_test.cpp asserts it "
+              "against the expected one). **X** caught, . missed, blank: the validator does not "
+              "read that stage's output.");
+  const MutationMatrix matrix = run_mutation_matrix();
+  std::string inputs;
+  for (const std::string& i : matrix.inputs) inputs += "- " + i + "\n";
+  report.text("Inputs:\n\n" + inputs);
+  report.text(mutation_matrix_markdown(matrix));
+  std::vector<std::vector<std::string>> described;
+  for (const Mutation& m : mutation_catalog()) described.push_back({m.name, to_string(m.stage), m.description});
+  report.table({"mutation", "stage", "defect"}, described);
+  std::vector<std::vector<std::string>> columns;
+  for (const MutationValidator& v : mutation_validators())
+    columns.push_back({v.name, v.description, v.silent_reason.empty() ? "-" : v.silent_reason});
+  report.table({"validator", "checks", "why it may catch none"}, columns);
+  std::string verdict = matrix.passed() ? "Every mutation is caught by a validator, every validator catches one."
+                                        : "Not yet complete:";
+  for (const auto& u : matrix.uncaught_mutations()) verdict += " caught by none: " + u + ";";
+  for (const auto& b : matrix.blind_validators()) verdict += " catches none: " + b + ";";
+  for (const auto& b : matrix.baseline_failures) verdict += " fails a correct input: " + b + ";";
+  report.text(verdict + " (" + fmt(matrix.seconds, 1) + " s)");
   report.write();
   return 0;
 }

@@ -2,8 +2,6 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <sstream>
 
@@ -77,14 +75,11 @@ MutationMatrix run_mutation_matrix(std::uint64_t seed) {
   const auto t0 = std::chrono::steady_clock::now();
   MutationMatrix mx;
   const auto fx = make_mutation_fixtures();
-  const bool times = std::getenv("TVIV_MUTATION_TIMES") != nullptr;
-  auto since = [](auto t) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count(); };
-  if (times) std::fprintf(stderr, "fixtures %.2f s\n", since(t0));
   mx.inputs.push_back("table: the tetrahedron's interval table, " + std::to_string(fx->table.entries.size()) + " entries");
   for (const MutationVolumeInput* in : {&fx->linear, &fx->plateau})
     mx.inputs.push_back("volume:" + in->name + ": " + std::to_string(in->mesh.simplices.size()) +
                         " 4-simplices, 6^3 grid on [0,1]^3, t in {0, 1}");
-  mx.inputs.push_back("projection: the linear volume along t, " + std::to_string(fx->tets.tets.size()) +
+  mx.inputs.push_back("projection: a 3^3 block of cells of the linear volume along t, " + std::to_string(fx->tets.tets.size()) +
                       " tetrahedra, " + std::to_string(fx->constant_cells.size()) + " fully inside cells");
   mx.inputs.push_back("image: " + std::to_string(fx->image.width) + "x" + std::to_string(fx->image.height) +
                       " PT depth image of the projection");
@@ -101,9 +96,7 @@ MutationMatrix run_mutation_matrix(std::uint64_t seed) {
     const std::string key = input_key(m);
     if (!correct.count(key)) correct.emplace(key, correct_subject(fx, m.input, m.volume));
     const MutationSubject& good = correct.at(key);
-    auto ta = std::chrono::steady_clock::now();
     const MutationSubject bad = m.apply(good, seed);
-    if (times) std::fprintf(stderr, "%s apply %.2f s\n", m.name.c_str(), since(ta));
     std::vector<MutationCell> row(validators.size(), MutationCell::not_applicable);
     std::vector<std::string> details(validators.size());
     for (std::size_t v = 0; v < validators.size(); ++v) {
@@ -115,13 +108,11 @@ MutationMatrix run_mutation_matrix(std::uint64_t seed) {
         if (b && !b->passed) mx.baseline_failures.push_back(validators[v].name + " on " + key + ": " + b->detail);
       }
       if (!baseline[bk]) continue;  // not trusted on this input
-      ta = std::chrono::steady_clock::now();
       if (validators[v].reads && validators[v].reads(bad) == validators[v].reads(good)) {
         row[v] = MutationCell::missed;  // reads what the correct subject has, which it passes
         continue;
       }
       const auto r = validators[v].run(bad);
-      if (times) std::fprintf(stderr, "  %s %.3f s\n", validators[v].name.c_str(), since(ta));
       if (!r) continue;
       row[v] = r->passed ? MutationCell::missed : MutationCell::caught;
       if (!r->passed) details[v] = r->detail;
