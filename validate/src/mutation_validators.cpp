@@ -79,8 +79,8 @@ ValidatorVerdict check_surfaces(const BoundaryPieces& p, const MutationVolumeInp
           if (i != o) f[n++] = vol.points[t[i]];
         ++faces[sorted_tri(f)];
       }
-    std::map<Tri, int> covered;  // 1 alpha, 2 beta
-    auto add = [&](const TriMesh3& s, int which, double level, const char* name) {
+    std::map<Tri, int> covered;  // how many surface triangles name each triangle
+    auto add = [&](const TriMesh3& s, double level, const char* name) {
       for (std::size_t k = 0; k < s.triangles.size(); ++k) {
         Tri f;
         bool level_ok = true;
@@ -97,11 +97,10 @@ ValidatorVerdict check_surfaces(const BoundaryPieces& p, const MutationVolumeInp
           fail(std::string(name) + " triangle " + std::to_string(k) + " at " + when +
                " has a point whose value is not " + name);
         if (covered[f]++) fail(std::string(name) + " triangle " + std::to_string(k) + " at " + when + " is on two surfaces");
-        (void)which;
       }
     };
-    add(alpha, 1, in.alpha, "alpha");
-    add(beta, 2, in.beta, "beta");
+    add(alpha, in.alpha, "alpha");
+    add(beta, in.beta, "beta");
     for (const auto& [f, uses] : faces)
       if (uses == 1 && !covered.count(f) && !on_grid(f))
         fail("a boundary triangle of the interval volume at " + when +
@@ -170,7 +169,8 @@ const std::vector<MutationValidator>& mutation_validators() {
                  [](S s) -> Verdict {
                    const auto& in = volume_of(s);
                    if (!in.expected_volume) return std::nullopt;
-                   return of(check_total_volume(s.mesh, *in.expected_volume, 1.0, in.expected_volume_what));
+                   constexpr double domain = 1.0;  // [0, 1]^3 x [0, 1], the fixtures' space-time box
+                   return of(check_total_volume(s.mesh, *in.expected_volume, domain, in.expected_volume_what));
                  }});
     v.push_back({"volume.slice@t1", I::volume, "check_slice_at_step at the first step against the 3-cube table", "",
                  [](S s) -> Verdict {

@@ -165,7 +165,7 @@ struct MutationValidator {
   // Optional: the bytes of what the validator reads. Where a mutation leaves them equal to the
   // correct subject's, the verdict is the correct subject's (validators are deterministic), and
   // the run is skipped (TetGen forks four processes per run).
-  std::function<std::string(const MutationSubject&)> reads;
+  std::function<std::string(const MutationSubject&)> reads = nullptr;
 };
 
 // Every validator of validate/ (table checks, consistency checks, thickness checks) and the
