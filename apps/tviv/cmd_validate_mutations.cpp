@@ -23,6 +23,7 @@ std::function<bool()> add_mutations_option(CLI::App* sub) {
   for (CLI::Option* o : sub->get_options())
     if (o->get_required()) {
       o->required(false);
+      o->description(o->get_description() + " (required without --mutations)");
       required.push_back(o);
     }
   sub->parse_complete_callback([flag, required] {
