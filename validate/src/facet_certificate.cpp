@@ -104,10 +104,16 @@ struct EntryFacet {
   std::array<std::uint8_t, 4> codes;
   std::int8_t sign;
   std::uint16_t simplex;
+  // The codes as one number that orders as the array does (cheaper to compare).
+  std::uint32_t packed() const {
+    return std::uint32_t{codes[0]} << 24 | std::uint32_t{codes[1]} << 16 |
+           std::uint32_t{codes[2]} << 8 | codes[3];
+  }
 };
 
 // What the certificate needs to know about one table entry (a pure function of the case).
 struct EntryInfo {
+  std::vector<std::array<std::uint8_t, 5>> listed;  // per simplex, codes as the entry lists them
   std::vector<std::array<std::uint8_t, 5>> sorted;  // per simplex, codes ascending
   std::vector<std::int8_t> parity;                  // listed order vs `sorted`
   std::vector<std::uint32_t> order;                 // simplices by (sorted, parity)
@@ -331,6 +337,8 @@ struct FacetCertificate::Impl {
     }
     const std::size_t n = entry->vertices.size() / 5;
     std::vector<EntryFacet> facets;
+    facets.reserve(n * 5);
+    std::array<bool, 256> used{};
     for (std::size_t s = 0; s < n; ++s) {
       std::array<std::uint8_t, 5> c;
       for (int q = 0; q < 5; ++q) {
@@ -340,6 +348,7 @@ struct FacetCertificate::Impl {
           return info;
         }
       }
+      info->listed.push_back(c);
       const int parity = sort_with_parity(c);
       info->sorted.push_back(c);
       info->parity.push_back(static_cast<std::int8_t>(parity));
@@ -353,21 +362,22 @@ struct FacetCertificate::Impl {
         f.simplex = static_cast<std::uint16_t>(s);
         facets.push_back(f);
       }
-      info->codes.insert(info->codes.end(), c.begin(), c.end());
+      for (const std::uint8_t x : c) used[x] = true;
     }
-    std::sort(info->codes.begin(), info->codes.end());
-    info->codes.erase(std::unique(info->codes.begin(), info->codes.end()), info->codes.end());
+    for (int x = 0; x < code_count; ++x)
+      if (used[static_cast<std::size_t>(x)]) info->codes.push_back(static_cast<std::uint8_t>(x));
     info->order.resize(n);
     std::iota(info->order.begin(), info->order.end(), 0u);
     std::sort(info->order.begin(), info->order.end(), [&](std::uint32_t a, std::uint32_t b) {
       return std::tie(info->sorted[a], info->parity[a]) < std::tie(info->sorted[b], info->parity[b]);
     });
     std::sort(facets.begin(), facets.end(), [](const EntryFacet& a, const EntryFacet& b) {
-      return std::tie(a.codes, a.simplex) < std::tie(b.codes, b.simplex);
+      const std::uint32_t pa = a.packed(), pb = b.packed();
+      return pa != pb ? pa < pb : a.simplex < b.simplex;
     });
     for (std::size_t i = 0; i < facets.size();) {
       std::size_t j = i + 1;
-      while (j < facets.size() && facets[j].codes == facets[i].codes) ++j;
+      while (j < facets.size() && facets[j].packed() == facets[i].packed()) ++j;
       std::uint32_t mask = 0;
       for (auto c : facets[i].codes) mask |= code_mask[c];
       const int on = facet_of(mask);
@@ -403,15 +413,15 @@ struct FacetCertificate::Impl {
       f.sign = static_cast<std::int8_t>(f.sign * sort_with_parity(f.codes));
     }
     std::sort(mapped.begin(), mapped.end(),
-              [](const EntryFacet& x, const EntryFacet& y) { return x.codes < y.codes; });
+              [](const EntryFacet& x, const EntryFacet& y) { return x.packed() < y.packed(); });
     const auto& other = b.on_facet[static_cast<std::size_t>(corr.facet_b)];
     FaceResult res;
     std::size_t i = 0, j = 0;
     while (i < mapped.size() || j < other.size()) {
-      if (j == other.size() || (i < mapped.size() && mapped[i].codes < other[j].codes)) {
+      if (j == other.size() || (i < mapped.size() && mapped[i].packed() < other[j].packed())) {
         ++res.unmatched;
         ++i;
-      } else if (i == mapped.size() || other[j].codes < mapped[i].codes) {
+      } else if (i == mapped.size() || other[j].packed() < mapped[i].packed()) {
         ++res.unmatched;
         ++j;
       } else {
@@ -514,13 +524,43 @@ struct FacetCertificate::Impl {
     for (int v = 0; v < tv; ++v)
       st[static_cast<std::size_t>(v)] =
           space_time_node(nd[static_cast<std::size_t>(v % nv)], k + static_cast<std::size_t>(v / nv), nodes);
+    std::array<std::uint32_t, 96> index_of;
+    index_of.fill(~std::uint32_t{0});
+    // The common case, without sorting: the cell lists its entry's simplices in the entry's
+    // order, each as the entry lists it (sign +1) or with its last two vertices swapped (sign
+    // -1, how extraction flips a negatively oriented cell).
+    {
+      std::array<VertexKey, 96> key_of;
+      for (const std::uint8_t code : e->codes) key_of[code] = iso_vertex_key(poly, code, st);
+      auto matches = [&](std::size_t j, int sign) {
+        const auto& out = local.simplices[mine[j]];
+        const auto& l = e->listed[j];
+        for (std::size_t q = 0; q < 5; ++q) {
+          const std::size_t from = sign > 0 || q < 3 ? q : 7 - q;  // 3 <-> 4 when flipped
+          const std::uint8_t code = l[from];
+          if (local.keys[out[q]] != key_of[code] ||
+              (index_of[code] != ~std::uint32_t{0} && index_of[code] != out[q]))
+            return false;
+        }
+        for (std::size_t q = 0; q < 5; ++q)
+          index_of[l[sign > 0 || q < 3 ? q : 7 - q]] = out[q];
+        return true;
+      };
+      const int sign = matches(0, 1) ? 1 : matches(0, -1) ? -1 : 0;
+      bool all = sign != 0;
+      for (std::size_t j = 1; j < expected && all; ++j) all = matches(j, sign);
+      if (all) {
+        count_cell_facets(t, *e, index_of, local, st_cell, c, first_pair, last_pair,
+                          [&](std::size_t j) { return global(j); });
+        return sign;
+      }
+      index_of.fill(~std::uint32_t{0});
+    }
     std::array<std::pair<VertexKey, std::uint8_t>, 96> kc;
     const std::size_t ncodes = e->codes.size();
     for (std::size_t i = 0; i < ncodes; ++i)
       kc[i] = {iso_vertex_key(poly, e->codes[i], st), e->codes[i]};
     std::sort(kc.begin(), kc.begin() + static_cast<std::ptrdiff_t>(ncodes));
-    std::array<std::uint32_t, 96> index_of;
-    index_of.fill(~std::uint32_t{0});
     std::vector<std::array<std::uint8_t, 5>> got(expected);
     std::vector<std::int8_t> got_parity(expected);
     for (std::size_t j = 0; j < expected; ++j) {
@@ -585,17 +625,27 @@ struct FacetCertificate::Impl {
         out_of[ej] = gj;
       }
     }
-    t.n.facets += e->internal_pairs;
-    t.n.interior += e->internal_pairs;
-    for (const EntryFacet& f : e->loose) classify(t, f, index_of, local, st_cell, global(out_of[f.simplex]));
+    count_cell_facets(t, *e, index_of, local, st_cell, c, first_pair, last_pair,
+                      [&](std::size_t j) { return global(out_of[j]); });
+    return sign;
+  }
+
+  // The facets of a cell that matches its entry: its internal pairs, and those used once on no
+  // face or on a face without a neighbour, classified. `simplex_of(j)`: entry simplex j's
+  // global index.
+  template <class SimplexOf>
+  void count_cell_facets(Tally& t, const EntryInfo& e, const std::array<std::uint32_t, 96>& index_of,
+                         const SimplexMesh4& local, std::int64_t st_cell, std::int64_t c,
+                         bool first_pair, bool last_pair, const SimplexOf& simplex_of) const {
+    t.n.facets += e.internal_pairs;
+    t.n.interior += e.internal_pairs;
+    for (const EntryFacet& f : e.loose) classify(t, f, index_of, local, st_cell, simplex_of(f.simplex));
     std::uint32_t open = open_faces[static_cast<std::size_t>(c)];
     if (first_pair) open |= 1u << time_low;
     if (last_pair) open |= 1u << time_high;
     for (std::size_t f = 0; f < facet_mask.size(); ++f)
       if (open >> f & 1)
-        for (const EntryFacet& ef : e->on_facet[f])
-          classify(t, ef, index_of, local, st_cell, global(out_of[ef.simplex]));
-    return sign;
+        for (const EntryFacet& ef : e.on_facet[f]) classify(t, ef, index_of, local, st_cell, simplex_of(ef.simplex));
   }
 
   void tally_face(Tally& t, const FaceResult& r, std::int64_t st_cell_a, std::int64_t st_cell_b) const {
