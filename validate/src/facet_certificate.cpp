@@ -27,6 +27,7 @@
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
+#include <atomic>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -104,6 +105,7 @@ struct EntryFacet {
   std::array<std::uint8_t, 4> codes;
   std::int8_t sign;
   std::uint16_t simplex;
+  bool has_node = false;  // a vertex at a grid node (its boundary kinds depend on the data)
   // The codes as one number that orders as the array does (cheaper to compare).
   std::uint32_t packed() const {
     return std::uint32_t{codes[0]} << 24 | std::uint32_t{codes[1]} << 16 |
@@ -122,6 +124,13 @@ struct EntryInfo {
   std::vector<EntryFacet> loose;                    // used once, on no 3-face of the cell
   std::vector<std::vector<EntryFacet>> on_facet;    // per polytope facet, by codes
   std::string fault;                                // the entry's own facets are inconsistent
+  // The BoundaryClassifier's kinds of each facet used once without a node vertex (loose ones
+  // first, then by polytope facet from facet_offset), filled on first use: for these they
+  // depend only on the entry (a loose facet lies on no time step or grid face, a facet on an
+  // open face always on the same one), so one call stands for every cell with this case.
+  std::unique_ptr<std::atomic<std::uint32_t>[]> kinds;
+  std::vector<std::size_t> facet_offset;
+  static constexpr std::uint32_t kUnknown = ~std::uint32_t{0};
   bool empty() const { return sorted.empty(); }
 };
 
@@ -360,6 +369,8 @@ struct FacetCertificate::Impl {
         // Facet opposite sorted position o: (-1)^o times the simplex's sign relative to `c`.
         f.sign = static_cast<std::int8_t>((o & 1) ? -parity : parity);
         f.simplex = static_cast<std::uint16_t>(s);
+        f.has_node = false;
+        for (const std::uint8_t x : f.codes) f.has_node = f.has_node || x >= two_e;
         facets.push_back(f);
       }
       for (const std::uint8_t x : c) used[x] = true;
@@ -394,6 +405,13 @@ struct FacetCertificate::Impl {
       }
       i = j;
     }
+    std::size_t n_once = info->loose.size();
+    for (const auto& f : info->on_facet) {
+      info->facet_offset.push_back(n_once);
+      n_once += f.size();
+    }
+    info->kinds = std::make_unique<std::atomic<std::uint32_t>[]>(n_once);
+    for (std::size_t i = 0; i < n_once; ++i) info->kinds[i].store(EntryInfo::kUnknown, std::memory_order_relaxed);
     return info;
   }
 
@@ -476,18 +494,27 @@ struct FacetCertificate::Impl {
   }
 
   // Classifies a facet used once (codes of cell `c`), as check_facets does.
-  void classify(Tally& t, const EntryFacet& f, const std::array<std::uint32_t, 96>& index_of,
-                const SimplexMesh4& local, std::int64_t st_cell, std::int64_t simplex) const {
+  void classify(Tally& t, const EntryFacet& f, std::atomic<std::uint32_t>& cached,
+                const std::array<std::uint32_t, 96>& index_of, const SimplexMesh4& local,
+                std::int64_t st_cell, std::int64_t simplex) const {
     std::array<VertexKey, 4> keys;
     std::array<double, 4> values;
-    for (int v = 0; v < 4; ++v) {
-      const std::uint32_t i = index_of[f.codes[static_cast<std::size_t>(v)]];
-      keys[static_cast<std::size_t>(v)] = local.keys[i];
-      values[static_cast<std::size_t>(v)] = local.values[i];
-    }
+    auto gather = [&] {
+      for (int v = 0; v < 4; ++v) {
+        const std::uint32_t i = index_of[f.codes[static_cast<std::size_t>(v)]];
+        keys[static_cast<std::size_t>(v)] = local.keys[i];
+        values[static_cast<std::size_t>(v)] = local.values[i];
+      }
+    };
     ++t.n.facets;
-    const std::uint32_t kinds = classifier.facet_kinds(keys, values);
-    if (!count_boundary_facet(t.n, kinds))
+    std::uint32_t kinds = f.has_node ? EntryInfo::kUnknown : cached.load(std::memory_order_relaxed);
+    if (kinds == EntryInfo::kUnknown) {
+      gather();
+      kinds = classifier.facet_kinds(keys, values);
+      if (!f.has_node) cached.store(kinds, std::memory_order_relaxed);
+    }
+    if (!count_boundary_facet(t.n, kinds)) {
+      gather();
       t.offend(kCrack, st_cell, simplex, [&] {
         std::ostringstream os;
         os << "used once but on no boundary (a crack): facet (";
@@ -495,6 +522,7 @@ struct FacetCertificate::Impl {
         os << ") of simplex " << simplex;
         return os.str();
       });
+    }
   }
 
   // One cell: its output simplices (local indices `mine`) against its entry. Returns the
@@ -639,13 +667,16 @@ struct FacetCertificate::Impl {
                          bool first_pair, bool last_pair, const SimplexOf& simplex_of) const {
     t.n.facets += e.internal_pairs;
     t.n.interior += e.internal_pairs;
-    for (const EntryFacet& f : e.loose) classify(t, f, index_of, local, st_cell, simplex_of(f.simplex));
+    for (std::size_t i = 0; i < e.loose.size(); ++i)
+      classify(t, e.loose[i], e.kinds[i], index_of, local, st_cell, simplex_of(e.loose[i].simplex));
     std::uint32_t open = open_faces[static_cast<std::size_t>(c)];
     if (first_pair) open |= 1u << time_low;
     if (last_pair) open |= 1u << time_high;
     for (std::size_t f = 0; f < facet_mask.size(); ++f)
       if (open >> f & 1)
-        for (const EntryFacet& ef : e.on_facet[f]) classify(t, ef, index_of, local, st_cell, simplex_of(ef.simplex));
+        for (std::size_t i = 0; i < e.on_facet[f].size(); ++i)
+          classify(t, e.on_facet[f][i], e.kinds[e.facet_offset[f] + i], index_of, local, st_cell,
+                   simplex_of(e.on_facet[f][i].simplex));
   }
 
   void tally_face(Tally& t, const FaceResult& r, std::int64_t st_cell_a, std::int64_t st_cell_b) const {
@@ -678,19 +709,20 @@ struct FacetCertificate::Impl {
   // Tallies the faces of chunk `ch` that are cached; returns the others in `misses`.
   template <class Each>
   void face_chunk(Tally& t, std::vector<FaceJob>& misses, const Each& each) const {
-    std::uint64_t last_key = ~std::uint64_t{0};
-    const FaceResult* last = nullptr;
+    // A small direct-mapped memo in front of the map: a chunk meets few distinct pairings.
+    std::array<std::pair<std::uint64_t, const FaceResult*>, 256> memo;
+    memo.fill({~std::uint64_t{0}, nullptr});
     each([&](const FaceJob& j) {
-      if (j.key != last_key) {
+      auto& slot = memo[(j.key * 0x9E3779B97F4A7C15ull) >> 56];
+      if (slot.first != j.key) {
         const auto it = faces.find(j.key);
         if (it == faces.end()) {
           misses.push_back(j);
           return;
         }
-        last_key = j.key;
-        last = &it->second;
+        slot = {j.key, &it->second};
       }
-      tally_face(t, *last, j.a, j.b);
+      tally_face(t, *slot.second, j.a, j.b);
     });
   }
 
