@@ -27,6 +27,7 @@
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
+#include <atomic>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -104,10 +105,17 @@ struct EntryFacet {
   std::array<std::uint8_t, 4> codes;
   std::int8_t sign;
   std::uint16_t simplex;
+  bool has_node = false;  // a vertex at a grid node (its boundary kinds depend on the data)
+  // The codes as one number that orders as the array does (cheaper to compare).
+  std::uint32_t packed() const {
+    return std::uint32_t{codes[0]} << 24 | std::uint32_t{codes[1]} << 16 |
+           std::uint32_t{codes[2]} << 8 | codes[3];
+  }
 };
 
 // What the certificate needs to know about one table entry (a pure function of the case).
 struct EntryInfo {
+  std::vector<std::array<std::uint8_t, 5>> listed;  // per simplex, codes as the entry lists them
   std::vector<std::array<std::uint8_t, 5>> sorted;  // per simplex, codes ascending
   std::vector<std::int8_t> parity;                  // listed order vs `sorted`
   std::vector<std::uint32_t> order;                 // simplices by (sorted, parity)
@@ -116,6 +124,13 @@ struct EntryInfo {
   std::vector<EntryFacet> loose;                    // used once, on no 3-face of the cell
   std::vector<std::vector<EntryFacet>> on_facet;    // per polytope facet, by codes
   std::string fault;                                // the entry's own facets are inconsistent
+  // The BoundaryClassifier's kinds of each facet used once without a node vertex (loose ones
+  // first, then by polytope facet from facet_offset), filled on first use: for these they
+  // depend only on the entry (a loose facet lies on no time step or grid face, a facet on an
+  // open face always on the same one), so one call stands for every cell with this case.
+  std::unique_ptr<std::atomic<std::uint32_t>[]> kinds;
+  std::vector<std::size_t> facet_offset;
+  static constexpr std::uint32_t kUnknown = ~std::uint32_t{0};
   bool empty() const { return sorted.empty(); }
 };
 
@@ -331,6 +346,8 @@ struct FacetCertificate::Impl {
     }
     const std::size_t n = entry->vertices.size() / 5;
     std::vector<EntryFacet> facets;
+    facets.reserve(n * 5);
+    std::array<bool, 256> used{};
     for (std::size_t s = 0; s < n; ++s) {
       std::array<std::uint8_t, 5> c;
       for (int q = 0; q < 5; ++q) {
@@ -340,6 +357,7 @@ struct FacetCertificate::Impl {
           return info;
         }
       }
+      info->listed.push_back(c);
       const int parity = sort_with_parity(c);
       info->sorted.push_back(c);
       info->parity.push_back(static_cast<std::int8_t>(parity));
@@ -351,23 +369,26 @@ struct FacetCertificate::Impl {
         // Facet opposite sorted position o: (-1)^o times the simplex's sign relative to `c`.
         f.sign = static_cast<std::int8_t>((o & 1) ? -parity : parity);
         f.simplex = static_cast<std::uint16_t>(s);
+        f.has_node = false;
+        for (const std::uint8_t x : f.codes) f.has_node = f.has_node || x >= two_e;
         facets.push_back(f);
       }
-      info->codes.insert(info->codes.end(), c.begin(), c.end());
+      for (const std::uint8_t x : c) used[x] = true;
     }
-    std::sort(info->codes.begin(), info->codes.end());
-    info->codes.erase(std::unique(info->codes.begin(), info->codes.end()), info->codes.end());
+    for (int x = 0; x < code_count; ++x)
+      if (used[static_cast<std::size_t>(x)]) info->codes.push_back(static_cast<std::uint8_t>(x));
     info->order.resize(n);
     std::iota(info->order.begin(), info->order.end(), 0u);
     std::sort(info->order.begin(), info->order.end(), [&](std::uint32_t a, std::uint32_t b) {
       return std::tie(info->sorted[a], info->parity[a]) < std::tie(info->sorted[b], info->parity[b]);
     });
     std::sort(facets.begin(), facets.end(), [](const EntryFacet& a, const EntryFacet& b) {
-      return std::tie(a.codes, a.simplex) < std::tie(b.codes, b.simplex);
+      const std::uint32_t pa = a.packed(), pb = b.packed();
+      return pa != pb ? pa < pb : a.simplex < b.simplex;
     });
     for (std::size_t i = 0; i < facets.size();) {
       std::size_t j = i + 1;
-      while (j < facets.size() && facets[j].codes == facets[i].codes) ++j;
+      while (j < facets.size() && facets[j].packed() == facets[i].packed()) ++j;
       std::uint32_t mask = 0;
       for (auto c : facets[i].codes) mask |= code_mask[c];
       const int on = facet_of(mask);
@@ -384,6 +405,13 @@ struct FacetCertificate::Impl {
       }
       i = j;
     }
+    std::size_t n_once = info->loose.size();
+    for (const auto& f : info->on_facet) {
+      info->facet_offset.push_back(n_once);
+      n_once += f.size();
+    }
+    info->kinds = std::make_unique<std::atomic<std::uint32_t>[]>(n_once);
+    for (std::size_t i = 0; i < n_once; ++i) info->kinds[i].store(EntryInfo::kUnknown, std::memory_order_relaxed);
     return info;
   }
 
@@ -403,15 +431,15 @@ struct FacetCertificate::Impl {
       f.sign = static_cast<std::int8_t>(f.sign * sort_with_parity(f.codes));
     }
     std::sort(mapped.begin(), mapped.end(),
-              [](const EntryFacet& x, const EntryFacet& y) { return x.codes < y.codes; });
+              [](const EntryFacet& x, const EntryFacet& y) { return x.packed() < y.packed(); });
     const auto& other = b.on_facet[static_cast<std::size_t>(corr.facet_b)];
     FaceResult res;
     std::size_t i = 0, j = 0;
     while (i < mapped.size() || j < other.size()) {
-      if (j == other.size() || (i < mapped.size() && mapped[i].codes < other[j].codes)) {
+      if (j == other.size() || (i < mapped.size() && mapped[i].packed() < other[j].packed())) {
         ++res.unmatched;
         ++i;
-      } else if (i == mapped.size() || other[j].codes < mapped[i].codes) {
+      } else if (i == mapped.size() || other[j].packed() < mapped[i].packed()) {
         ++res.unmatched;
         ++j;
       } else {
@@ -466,18 +494,27 @@ struct FacetCertificate::Impl {
   }
 
   // Classifies a facet used once (codes of cell `c`), as check_facets does.
-  void classify(Tally& t, const EntryFacet& f, const std::array<std::uint32_t, 96>& index_of,
-                const SimplexMesh4& local, std::int64_t st_cell, std::int64_t simplex) const {
+  void classify(Tally& t, const EntryFacet& f, std::atomic<std::uint32_t>& cached,
+                const std::array<std::uint32_t, 96>& index_of, const SimplexMesh4& local,
+                std::int64_t st_cell, std::int64_t simplex) const {
     std::array<VertexKey, 4> keys;
     std::array<double, 4> values;
-    for (int v = 0; v < 4; ++v) {
-      const std::uint32_t i = index_of[f.codes[static_cast<std::size_t>(v)]];
-      keys[static_cast<std::size_t>(v)] = local.keys[i];
-      values[static_cast<std::size_t>(v)] = local.values[i];
-    }
+    auto gather = [&] {
+      for (int v = 0; v < 4; ++v) {
+        const std::uint32_t i = index_of[f.codes[static_cast<std::size_t>(v)]];
+        keys[static_cast<std::size_t>(v)] = local.keys[i];
+        values[static_cast<std::size_t>(v)] = local.values[i];
+      }
+    };
     ++t.n.facets;
-    const std::uint32_t kinds = classifier.facet_kinds(keys, values);
-    if (!count_boundary_facet(t.n, kinds))
+    std::uint32_t kinds = f.has_node ? EntryInfo::kUnknown : cached.load(std::memory_order_relaxed);
+    if (kinds == EntryInfo::kUnknown) {
+      gather();
+      kinds = classifier.facet_kinds(keys, values);
+      if (!f.has_node) cached.store(kinds, std::memory_order_relaxed);
+    }
+    if (!count_boundary_facet(t.n, kinds)) {
+      gather();
       t.offend(kCrack, st_cell, simplex, [&] {
         std::ostringstream os;
         os << "used once but on no boundary (a crack): facet (";
@@ -485,6 +522,7 @@ struct FacetCertificate::Impl {
         os << ") of simplex " << simplex;
         return os.str();
       });
+    }
   }
 
   // One cell: its output simplices (local indices `mine`) against its entry. Returns the
@@ -514,13 +552,43 @@ struct FacetCertificate::Impl {
     for (int v = 0; v < tv; ++v)
       st[static_cast<std::size_t>(v)] =
           space_time_node(nd[static_cast<std::size_t>(v % nv)], k + static_cast<std::size_t>(v / nv), nodes);
+    std::array<std::uint32_t, 96> index_of;
+    index_of.fill(~std::uint32_t{0});
+    // The common case, without sorting: the cell lists its entry's simplices in the entry's
+    // order, each as the entry lists it (sign +1) or with its last two vertices swapped (sign
+    // -1, how extraction flips a negatively oriented cell).
+    {
+      std::array<VertexKey, 96> key_of;
+      for (const std::uint8_t code : e->codes) key_of[code] = iso_vertex_key(poly, code, st);
+      auto matches = [&](std::size_t j, int sign) {
+        const auto& out = local.simplices[mine[j]];
+        const auto& l = e->listed[j];
+        for (std::size_t q = 0; q < 5; ++q) {
+          const std::size_t from = sign > 0 || q < 3 ? q : 7 - q;  // 3 <-> 4 when flipped
+          const std::uint8_t code = l[from];
+          if (local.keys[out[q]] != key_of[code] ||
+              (index_of[code] != ~std::uint32_t{0} && index_of[code] != out[q]))
+            return false;
+        }
+        for (std::size_t q = 0; q < 5; ++q)
+          index_of[l[sign > 0 || q < 3 ? q : 7 - q]] = out[q];
+        return true;
+      };
+      const int sign = matches(0, 1) ? 1 : matches(0, -1) ? -1 : 0;
+      bool all = sign != 0;
+      for (std::size_t j = 1; j < expected && all; ++j) all = matches(j, sign);
+      if (all) {
+        count_cell_facets(t, *e, index_of, local, st_cell, c, first_pair, last_pair,
+                          [&](std::size_t j) { return global(j); });
+        return sign;
+      }
+      index_of.fill(~std::uint32_t{0});
+    }
     std::array<std::pair<VertexKey, std::uint8_t>, 96> kc;
     const std::size_t ncodes = e->codes.size();
     for (std::size_t i = 0; i < ncodes; ++i)
       kc[i] = {iso_vertex_key(poly, e->codes[i], st), e->codes[i]};
     std::sort(kc.begin(), kc.begin() + static_cast<std::ptrdiff_t>(ncodes));
-    std::array<std::uint32_t, 96> index_of;
-    index_of.fill(~std::uint32_t{0});
     std::vector<std::array<std::uint8_t, 5>> got(expected);
     std::vector<std::int8_t> got_parity(expected);
     for (std::size_t j = 0; j < expected; ++j) {
@@ -585,17 +653,30 @@ struct FacetCertificate::Impl {
         out_of[ej] = gj;
       }
     }
-    t.n.facets += e->internal_pairs;
-    t.n.interior += e->internal_pairs;
-    for (const EntryFacet& f : e->loose) classify(t, f, index_of, local, st_cell, global(out_of[f.simplex]));
+    count_cell_facets(t, *e, index_of, local, st_cell, c, first_pair, last_pair,
+                      [&](std::size_t j) { return global(out_of[j]); });
+    return sign;
+  }
+
+  // The facets of a cell that matches its entry: its internal pairs, and those used once on no
+  // face or on a face without a neighbour, classified. `simplex_of(j)`: entry simplex j's
+  // global index.
+  template <class SimplexOf>
+  void count_cell_facets(Tally& t, const EntryInfo& e, const std::array<std::uint32_t, 96>& index_of,
+                         const SimplexMesh4& local, std::int64_t st_cell, std::int64_t c,
+                         bool first_pair, bool last_pair, const SimplexOf& simplex_of) const {
+    t.n.facets += e.internal_pairs;
+    t.n.interior += e.internal_pairs;
+    for (std::size_t i = 0; i < e.loose.size(); ++i)
+      classify(t, e.loose[i], e.kinds[i], index_of, local, st_cell, simplex_of(e.loose[i].simplex));
     std::uint32_t open = open_faces[static_cast<std::size_t>(c)];
     if (first_pair) open |= 1u << time_low;
     if (last_pair) open |= 1u << time_high;
     for (std::size_t f = 0; f < facet_mask.size(); ++f)
       if (open >> f & 1)
-        for (const EntryFacet& ef : e->on_facet[f])
-          classify(t, ef, index_of, local, st_cell, global(out_of[ef.simplex]));
-    return sign;
+        for (std::size_t i = 0; i < e.on_facet[f].size(); ++i)
+          classify(t, e.on_facet[f][i], e.kinds[e.facet_offset[f] + i], index_of, local, st_cell,
+                   simplex_of(e.on_facet[f][i].simplex));
   }
 
   void tally_face(Tally& t, const FaceResult& r, std::int64_t st_cell_a, std::int64_t st_cell_b) const {
@@ -628,19 +709,20 @@ struct FacetCertificate::Impl {
   // Tallies the faces of chunk `ch` that are cached; returns the others in `misses`.
   template <class Each>
   void face_chunk(Tally& t, std::vector<FaceJob>& misses, const Each& each) const {
-    std::uint64_t last_key = ~std::uint64_t{0};
-    const FaceResult* last = nullptr;
+    // A small direct-mapped memo in front of the map: a chunk meets few distinct pairings.
+    std::array<std::pair<std::uint64_t, const FaceResult*>, 256> memo;
+    memo.fill({~std::uint64_t{0}, nullptr});
     each([&](const FaceJob& j) {
-      if (j.key != last_key) {
+      auto& slot = memo[(j.key * 0x9E3779B97F4A7C15ull) >> 56];
+      if (slot.first != j.key) {
         const auto it = faces.find(j.key);
         if (it == faces.end()) {
           misses.push_back(j);
           return;
         }
-        last_key = j.key;
-        last = &it->second;
+        slot = {j.key, &it->second};
       }
-      tally_face(t, *last, j.a, j.b);
+      tally_face(t, *slot.second, j.a, j.b);
     });
   }
 
