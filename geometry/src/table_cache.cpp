@@ -289,7 +289,8 @@ void LazyIntervalTable::insert(std::uint64_t code, TableEntry entry) {
 
 std::uint64_t LazyIntervalTable::load(const std::filesystem::path& file) {
   TableKernel k;
-  LookupTable t = read_table_cache(file, &k);
+  std::uint64_t fingerprint = 0;
+  LookupTable t = read_table_cache(file, &k, &fingerprint);
   const std::string f = file.string();
   if (t.type != TableType::interval) throw InputError(f, "", "cache holds an isosurface table");
   if (k != kernel())
@@ -300,6 +301,26 @@ std::uint64_t LazyIntervalTable::load(const std::filesystem::path& file) {
       t.polytope.edges != p.edges)
     throw InputError(f, "", "cache was made for another polytope (" + t.polytope.name + " " +
                                 std::to_string(t.polytope.dim) + "D)");
+  // Staleness: a cache made by another generator under the same convention number (an older
+  // build, another insertion or orientation rule) is refused, by two checks that cost a few
+  // entry generations (about 1 ms each for the 4-cube) instead of trusting the file.
+  if (fingerprint == 0)
+    throw InputError(f, "", "cache file version 1 has no generator fingerprint, so it may be "
+                            "stale; delete it and it is regenerated");
+  const std::uint64_t mine = generator_fingerprint(impl_->generator);
+  if (fingerprint != mine)
+    throw InputError(f, "", "stale cache: made by another table generator (fingerprint " +
+                                std::to_string(fingerprint) + ", this build's " +
+                                std::to_string(mine) + "); delete it and it is regenerated");
+  // And the file's own entries, a few spread over them, must be what this build generates.
+  const std::size_t n = t.entries.size(), probes = std::min<std::size_t>(n, 8);
+  for (std::size_t k = 0; k < probes; ++k) {
+    const std::size_t i = k * n / probes;
+    if (t.entries[i] != impl_->generator.generate(t.code_of(i)))
+      throw InputError(f, "case " + std::to_string(t.code_of(i)),
+                       "stale cache: the stored entry differs from what this build generates; "
+                       "delete it and it is regenerated");
+  }
   for (std::size_t i = 0; i < t.entries.size(); ++i) insert(t.code_of(i), std::move(t.entries[i]));
   return t.entries.size();
 }
@@ -308,7 +329,7 @@ std::uint64_t LazyIntervalTable::load(const std::filesystem::path& file) {
 
 namespace {
 constexpr char kMagic[8] = {'T', 'V', 'I', 'V', 'L', 'U', 'T', 'C'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2 adds the generator fingerprint; 1 is still read
 constexpr std::uint32_t kConvention = 1;
 
 struct Writer {
@@ -347,8 +368,35 @@ struct Reader {
 };
 }  // namespace
 
+std::uint64_t generator_fingerprint(const EntryGenerator& gen) {
+  // Entries of 12 fixed nonempty cases (codes from a fixed splitmix sequence), in canonical
+  // bytes, with the convention number: any change of the rules that shapes entries (insertion
+  // order, orientation, canonical order, the kernel's decisions) changes nearly every entry, so
+  // 12 of them suffice; a change confined to rare cases is left to load()'s spot check.
+  Writer w;
+  w.put<std::uint32_t>(kConvention);
+  w.put<std::uint8_t>(static_cast<std::uint8_t>(gen.type()));
+  w.put<std::uint8_t>(static_cast<std::uint8_t>(gen.kernel()));
+  int taken = 0;
+  for (std::uint64_t i = 0; i < 256 && taken < 12; ++i) {
+    const std::uint64_t code = mix(i + 1) % gen.case_count();
+    const TableEntry e = gen.generate(code);
+    if (e.vertices.empty()) continue;
+    ++taken;
+    w.put<std::uint64_t>(code);
+    w.put<std::uint8_t>(static_cast<std::uint8_t>(e.simplex_dim));
+    w.put<std::uint32_t>(static_cast<std::uint32_t>(e.simplex_count()));
+    w.buf.append(reinterpret_cast<const char*>(e.vertices.data()), e.vertices.size());
+  }
+  const std::uint64_t h = fnv(w.buf.data(), w.buf.size());
+  return h ? h : 1;  // 0 means "no fingerprint" in the file
+}
+
 void write_table_cache(const std::filesystem::path& file, const LookupTable& t,
                        TableKernel kernel) {
+  // Tables of a polytope without facets (an unknown family) cannot be regenerated: fingerprint 0.
+  const std::uint64_t fingerprint =
+      t.polytope.facets.empty() ? 0 : generator_fingerprint(EntryGenerator(t.polytope, t.type, kernel));
   Writer w;
   w.buf.append(kMagic, 8);
   w.put<std::uint32_t>(kVersion);
@@ -356,6 +404,7 @@ void write_table_cache(const std::filesystem::path& file, const LookupTable& t,
   w.put<std::uint8_t>(static_cast<std::uint8_t>(t.type));
   w.put<std::uint8_t>(static_cast<std::uint8_t>(kernel));
   w.put<std::uint16_t>(0);
+  w.put<std::uint64_t>(fingerprint);
   w.put<std::uint32_t>(static_cast<std::uint32_t>(t.polytope.name.size()));
   w.buf += t.polytope.name;
   w.put<std::uint32_t>(static_cast<std::uint32_t>(t.polytope.dim));
@@ -379,7 +428,8 @@ void write_table_cache(const std::filesystem::path& file, const LookupTable& t,
   write_file_atomically(file, [&](std::ostream& os) { os.write(w.buf.data(), w.buf.size()); });
 }
 
-LookupTable read_table_cache(const std::filesystem::path& path, TableKernel* kernel) {
+LookupTable read_table_cache(const std::filesystem::path& path, TableKernel* kernel,
+                             std::uint64_t* fingerprint) {
   const std::string file = path.string();
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(file, "", "cannot open table cache file");
@@ -394,7 +444,7 @@ LookupTable read_table_cache(const std::filesystem::path& path, TableKernel* ker
       throw InputError(file, at_byte(buf.size() - 8), "checksum mismatch (file corrupt or truncated)");
   }
   const auto version = r.get<std::uint32_t>("version");
-  if (version != kVersion)
+  if (version != 1 && version != kVersion)
     throw InputError(file, at_byte(8), "unsupported cache version " + std::to_string(version));
   const auto convention = r.get<std::uint32_t>("convention");
   if (convention != kConvention)
@@ -408,6 +458,8 @@ LookupTable read_table_cache(const std::filesystem::path& path, TableKernel* ker
   if (k > 2) throw InputError(file, at_byte(r.pos - 1), "bad kernel id");
   if (kernel) *kernel = static_cast<TableKernel>(k);
   r.get<std::uint16_t>("padding");
+  const std::uint64_t stored_fingerprint = version >= 2 ? r.get<std::uint64_t>("generator fingerprint") : 0;
+  if (fingerprint) *fingerprint = stored_fingerprint;
   const auto name_len = r.get<std::uint32_t>("name length");
   if (name_len > 64 || r.pos + name_len > r.end)
     throw InputError(file, at_byte(r.pos), "bad polytope name length");
@@ -448,6 +500,15 @@ LookupTable read_table_cache(const std::filesystem::path& path, TableKernel* ker
       throw InputError(file, at_byte(r.pos - 8), "case code out of range or not increasing");
     TableEntry e;
     e.simplex_dim = r.get<std::uint8_t>("simplex dimension");
+    // Extraction reads dim + 1 codes per simplex (five for the 4-cube): any other width would
+    // shift every simplex after the first.
+    const int want_dim = t.type == TableType::interval ? t.polytope.dim : t.polytope.dim - 1;
+    if (e.simplex_dim != want_dim)
+      throw InputError(file, at_byte(r.pos - 1),
+                       "entry of case " + std::to_string(code) + " has simplex dimension " +
+                           std::to_string(e.simplex_dim) + ", expected " + std::to_string(want_dim) +
+                           " for a " + std::to_string(t.polytope.dim) + "D " + to_string(t.type) +
+                           " table");
     const auto ns = r.get<std::uint32_t>("simplex count");
     const std::uint64_t n = static_cast<std::uint64_t>(ns) * (e.simplex_dim + 1);
     if (r.pos + n > r.end) throw InputError(file, at_byte(r.pos), "file truncated (simplices)");

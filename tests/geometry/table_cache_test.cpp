@@ -14,6 +14,8 @@
 #include "tviv/core/synthetic.hpp"
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/table_cache.hpp"
+#include "../../fuzz/fuzz_table_cache_input.hpp"
+#include "test_support.hpp"
 
 namespace tviv {
 namespace {
@@ -73,6 +75,87 @@ TEST(TableCache, CapacityEvictsAndKeepsHeldEntriesValid) {
 TEST(TableCache, OutOfRangeCaseIsBadInput) {
   LazyIntervalTable table(make_cube(4), TableKernel::filtered_exact);
   EXPECT_THROW(table.entry(43046721), InputError);
+}
+
+// ---------------------------------------------------------------- trusting a cache file (issue 13, item 6)
+
+// A lazy 4-cube cache with a few entries, as a sparse table.
+LookupTable warm_snapshot() {
+  LazyIntervalTable lazy(make_cube(4), TableKernel::filtered_exact);
+  for (std::uint64_t c : {1ull, 4ull, 13ull, 40ull, 121ull, 5000000ull, 21523360ull}) lazy.entry(c);
+  return lazy.snapshot();
+}
+
+// Loads `file` into a fresh table: the InputError's text, or "" if it loaded.
+std::string load_error(const std::filesystem::path& file) {
+  LazyIntervalTable table(make_cube(4), TableKernel::filtered_exact);
+  try {
+    table.load(file);
+  } catch (const InputError& e) {
+    EXPECT_EQ(table.stats().entries, 0u);  // nothing half-loaded
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TableCacheTrust, EntryOfAnotherSimplexDimensionIsRefused) {
+  test::TempDir dir;
+  LookupTable t = warm_snapshot();
+  // Extraction takes five codes per 4-cube simplex; an entry of tetrahedra (four codes each)
+  // would be read shifted. 20 codes are 5 tetrahedra of dimension 3 or 4 simplices of dim 4.
+  TableEntry& e = t.entries[2];
+  ASSERT_GE(e.vertices.size(), 20u);
+  e.vertices.resize(20);  // a size both widths divide, so only the dimension is wrong
+  e.simplex_dim = 3;
+  write_table_cache(dir / "dim.tvc", t, TableKernel::filtered_exact);
+  const std::string err = load_error(dir / "dim.tvc");
+  EXPECT_NE(err.find("simplex dimension 3, expected 4"), std::string::npos) << err;
+  EXPECT_NE(err.find("dim.tvc"), std::string::npos) << err;
+  EXPECT_EQ(err.find('\n'), std::string::npos) << err;  // one line
+}
+
+TEST(TableCacheTrust, StaleEntriesUnderTheSameConventionAreRefused) {
+  test::TempDir dir;
+  // What an older generator with another orientation rule would have written: every simplex's
+  // last two codes swapped, under the same convention number and a valid checksum.
+  LookupTable t = warm_snapshot();
+  write_table_cache(dir / "fresh.tvc", t, TableKernel::filtered_exact);
+  EXPECT_EQ(load_error(dir / "fresh.tvc"), "");
+  for (TableEntry& e : t.entries)
+    for (std::size_t s = 0; s + 5 <= e.vertices.size(); s += 5) std::swap(e.vertices[s + 3], e.vertices[s + 4]);
+  write_table_cache(dir / "stale.tvc", t, TableKernel::filtered_exact);
+  const std::string err = load_error(dir / "stale.tvc");
+  EXPECT_NE(err.find("stale cache"), std::string::npos) << err;
+  EXPECT_NE(err.find("stale.tvc"), std::string::npos) << err;
+}
+
+TEST(TableCacheTrust, AnotherGeneratorsFingerprintIsRefused) {
+  test::TempDir dir;
+  write_table_cache(dir / "fresh.tvc", warm_snapshot(), TableKernel::filtered_exact);
+  const EntryGenerator gen(make_cube(4), TableType::interval);
+  const std::uint64_t mine = generator_fingerprint(gen);
+  EXPECT_NE(mine, 0u);
+  EXPECT_EQ(mine, generator_fingerprint(EntryGenerator(make_cube(4), TableType::interval)));
+  std::uint64_t stored = 0;
+  read_table_cache(dir / "fresh.tvc", nullptr, &stored);
+  EXPECT_EQ(stored, mine);
+  // The fingerprint depends on the generator: another kernel or polytope gives another one.
+  EXPECT_NE(mine, generator_fingerprint(EntryGenerator(make_cube(4), TableType::interval, TableKernel::exact)));
+  EXPECT_NE(mine, generator_fingerprint(EntryGenerator(make_cube(3), TableType::interval)));
+  // The same file with its fingerprint changed (bytes 20..27, after magic, version, convention,
+  // type, kernel, padding) and its checksum fixed up: entries fine, generator unknown.
+  std::string bytes = test::read_text(dir / "fresh.tvc");
+  bytes[20] ^= 0x01;
+  test::write_text(dir / "other.tvc", fuzz::with_cache_checksum(bytes));
+  const std::string err = load_error(dir / "other.tvc");
+  EXPECT_NE(err.find("another table generator"), std::string::npos) << err;
+  // A version-1 file (no fingerprint field) cannot be vouched for either.
+  std::string v1 = bytes.substr(0, 20) + bytes.substr(28);
+  v1[8] = 1;  // u32 version at byte 8
+  test::write_text(dir / "v1.tvc", fuzz::with_cache_checksum(v1));
+  EXPECT_NO_THROW(read_table_cache(dir / "v1.tvc"));  // still readable as a table
+  const std::string err1 = load_error(dir / "v1.tvc");
+  EXPECT_NE(err1.find("version 1"), std::string::npos) << err1;
 }
 
 // ---------------------------------------------------------------- eviction policies

@@ -7,13 +7,15 @@
 //     file. A bounded cache never holds more than its capacity entries (the capacity is split
 //     exactly over the shards; small capacities use fewer shards).
 //
-// Cache file (little-endian), version 1:
-//   "TVIVLUTC" (8 bytes), u32 version = 1, u32 convention = 1 (table_entry.hpp digits and
+// Cache file (little-endian), version 2:
+//   "TVIVLUTC" (8 bytes), u32 version = 2, u32 convention = 1 (table_entry.hpp digits and
 //   tie rule, table_generation.hpp colex insertion and orientation rules), u8 table type,
-//   u8 kernel, u16 0, u32 polytope-name length, name bytes, u32 dim, u32 V, u32 E,
+//   u8 kernel, u16 0, u64 generator fingerprint (generator_fingerprint; 0 = none; absent in
+//   version 1, which is still read), u32 polytope-name length, name bytes, u32 dim, u32 V, u32 E,
 //   V*dim i32 coordinates, 2E u32 edge endpoints, u64 entry count, then per entry (codes
 //   increasing): u64 case code, u8 simplex_dim, u32 simplex count, codes (u8 each); then a u64
-//   FNV-1a checksum of every preceding byte.
+//   FNV-1a checksum of every preceding byte. Every entry's simplex_dim must be the table's (D
+//   for interval tables, D - 1 for isosurfaces): extraction takes D + 1 codes per simplex.
 #include <atomic>
 #include <filesystem>
 #include <memory>
@@ -61,8 +63,10 @@ class LazyIntervalTable final : public IntervalTable {
   // Writes the cache file (atomically). Returns the number of entries written.
   std::uint64_t save(const std::filesystem::path& file) const;
   // Adds the entries of a cache file (InputError if it is malformed or was made for another
-  // polytope, kernel, table type or convention). Loaded entries count neither as hits nor
-  // misses. Returns the number of entries loaded.
+  // polytope, kernel, table type or convention). A cache is trusted only if it is not stale:
+  // its fingerprint must equal this build's generator_fingerprint (a version-1 file has none and
+  // is refused), and up to 8 of its entries, spread over the file, must equal freshly generated
+  // ones. Loaded entries count neither as hits nor misses. Returns the number of entries loaded.
   std::uint64_t load(const std::filesystem::path& file);
   // Inserts entries (e.g. from a sparse .xit); they must belong to this table's cases.
   void insert(std::uint64_t case_code, TableEntry entry);
@@ -76,6 +80,14 @@ class LazyIntervalTable final : public IntervalTable {
 // code). `kernel` is recorded and checked on read.
 void write_table_cache(const std::filesystem::path& file, const LookupTable& table,
                        TableKernel kernel);
-LookupTable read_table_cache(const std::filesystem::path& file, TableKernel* kernel = nullptr);
+// `fingerprint`, when given, receives the stored generator fingerprint (0: none).
+LookupTable read_table_cache(const std::filesystem::path& file, TableKernel* kernel = nullptr,
+                             std::uint64_t* fingerprint = nullptr);
+
+// What identifies the generator that made a table's entries: FNV-1a over the convention
+// number, table type, kernel and the canonical bytes of the entries of 12 fixed nonempty cases,
+// generated now (about 12 entry generations). Two builds whose rules give different entries on
+// those cases get different fingerprints; never 0.
+std::uint64_t generator_fingerprint(const EntryGenerator& generator);
 
 }  // namespace tviv
