@@ -11,6 +11,7 @@
 #include <string>
 
 #include "tviv/core/error.hpp"
+#include "tviv/geometry/orientation_predicates.hpp"
 #include "tviv/geometry/project.hpp"
 
 namespace tviv {
@@ -41,39 +42,11 @@ inline double orient_value(const P3& p, const P3& q, const P3& r, const P3& s) {
 
 inline std::int8_t sign_of(double v) { return static_cast<std::int8_t>((v > 0) - (v < 0)); }
 
-// The same determinant with Shewchuk's stage-A error bound (orient3d, "Adaptive precision
-// floating-point arithmetic and fast robust geometric predicates", 1997): with rounded
-// differences and this evaluation order, |det - computed| <= (7 + 56 eps) eps * permanent,
-// eps = 2^-53. Outside that band the sign is certain; inside it CGAL decides. The bound assumes
-// no underflow or overflow, so a permanent outside [2^-900, 2^900] also goes to CGAL.
-struct FilteredValue {
-  double value;
-  bool certain;
-};
+// The filtered kernel's determinant: orient3d_filtered (orientation_predicates.hpp), the static
+// error-bound filter shared by every exact orientation in tviv, then orient3d_exact (CGAL).
+using FilteredValue = FilteredDeterminant;
 inline FilteredValue orient_filtered(const P3& p, const P3& q, const P3& r, const P3& s) {
-  const double ax = q[0] - p[0], ay = q[1] - p[1], az = q[2] - p[2];
-  const double bx = r[0] - p[0], by = r[1] - p[1], bz = r[2] - p[2];
-  const double cx = s[0] - p[0], cy = s[1] - p[1], cz = s[2] - p[2];
-  const double m1 = by * cz, m2 = bz * cy, m3 = bz * cx, m4 = bx * cz, m5 = bx * cy, m6 = by * cx;
-  const double det = ax * (m1 - m2) + ay * (m3 - m4) + az * (m5 - m6);
-  const double permanent = std::abs(ax) * (std::abs(m1) + std::abs(m2)) +
-                           std::abs(ay) * (std::abs(m3) + std::abs(m4)) +
-                           std::abs(az) * (std::abs(m5) + std::abs(m6));
-  constexpr double eps = 0x1p-53;
-  constexpr double bound_factor = (7.0 + 56.0 * eps) * eps;
-  const bool in_range = permanent > 0x1p-900 && permanent < 0x1p900;
-  if (in_range) return {det, std::abs(det) > bound_factor * permanent};
-  // An exactly zero permanent certifies an exact zero when no product can have underflowed:
-  // a rounded difference is zero only if the coordinates are equal, and with every nonzero
-  // difference at least 2^-300 a product of three is zero only if a factor is. Grid
-  // degeneracies (points on one axis-aligned edge or face, a repeated base point) look like this.
-  if (permanent == 0) {
-    const double d[9] = {ax, ay, az, bx, by, bz, cx, cy, cz};
-    bool tiny = false;
-    for (double x : d) tiny = tiny || (x != 0 && std::abs(x) < 0x1p-300);
-    return {0.0, !tiny};
-  }
-  return {det, false};
+  return orient3d_filtered(p, q, r, s);
 }
 
 // Two equal points among the four: the orientation is exactly zero.
@@ -101,8 +74,7 @@ struct Orient<FilteredExactKernel> {
     const FilteredValue f = orient_filtered(in_.u[i[0]], in_.u[i[1]], in_.u[i[2]], in_.u[i[3]]);
     if (f.certain) return sign_of(f.value);
     if (has_repeated_point(in_.u[i[0]], in_.u[i[1]], in_.u[i[2]], in_.u[i[3]])) return 0;
-    const auto pt = [&](int k) { return Epick::Point_3(in_.u[k][0], in_.u[k][1], in_.u[k][2]); };
-    return static_cast<std::int8_t>(CGAL::orientation(pt(i[0]), pt(i[1]), pt(i[2]), pt(i[3])));
+    return static_cast<std::int8_t>(orient3d_exact(in_.u[i[0]], in_.u[i[1]], in_.u[i[2]], in_.u[i[3]]));
   }
   const Projected5& in_;
 };
@@ -228,7 +200,7 @@ void construct_exact(const Projected5& in, SimplexProjection& out) {
 // Full classification: five orientations. The double kernels keep the determinant values as the
 // weights of the constructions.
 template <class Kernel>
-void classify_full(const Projected5& in, SimplexProjection& out) {
+void classify_full(const Projected5& in, SimplexProjection& out, PredicateStats* stats = nullptr) {
   out.from_shortcut = false;
   double value[5];
   if constexpr (std::is_same_v<Kernel, ExactConstructionsKernel>) {
@@ -253,12 +225,17 @@ void classify_full(const Projected5& in, SimplexProjection& out) {
       } else {
         const FilteredValue f = orient_filtered(in.u[o[0]], in.u[o[1]], in.u[o[2]], in.u[o[3]]);
         value[i] = f.value;
+        if constexpr (kPredicateStats)
+          if (stats) {
+            ++stats->calls;
+            stats->filter_failures += !f.certain;
+          }
         if (f.certain)
           d = sign_of(f.value);
         else if (has_repeated_point(in.u[o[0]], in.u[o[1]], in.u[o[2]], in.u[o[3]]))
           d = 0;
         else
-          d = cgal_orientation(in, o);
+          d = static_cast<std::int8_t>(orient3d_exact(in.u[o[0]], in.u[o[1]], in.u[o[2]], in.u[o[3]]));
       }
       out.sign[i] = (i % 2) ? static_cast<std::int8_t>(-d) : d;
     }
@@ -396,8 +373,10 @@ std::vector<SimplexProjection> classify_simplices(const SimplexMesh4& mesh,
 
   std::vector<SimplexProjection> result(ns);
   std::atomic<std::uint64_t> decided{0}, rejected{0}, calls{0};
+  std::atomic<std::uint64_t> predicate_calls{0}, predicate_failures{0};
   auto work = [&](const tbb::blocked_range<std::size_t>& range) {
     std::uint64_t n_decided = 0, n_rejected = 0, n_calls = 0;
+    PredicateStats predicates;  // this range's; summed below (no shared counter in the loop)
     std::array<std::array<double, 4>, 5> p;
     std::array<std::uint64_t, 5> node{};
     for (std::size_t s = range.begin(); s != range.end(); ++s) {
@@ -415,8 +394,12 @@ std::vector<SimplexProjection> classify_simplices(const SimplexMesh4& mesh,
         }
         if (r == ShortcutResult::rejected) ++n_rejected;
       }
-      classify_full<Kernel>(in, result[s]);
+      classify_full<Kernel>(in, result[s], &predicates);
       n_calls += 5;
+    }
+    if constexpr (kPredicateStats) {
+      predicate_calls += predicates.calls;
+      predicate_failures += predicates.filter_failures;
     }
     decided += n_decided;
     rejected += n_rejected;
@@ -435,6 +418,8 @@ std::vector<SimplexProjection> classify_simplices(const SimplexMesh4& mesh,
     stats->shortcut_decided = decided;
     stats->shortcut_rejected = rejected;
     stats->orientation_calls = calls;
+    stats->predicates.calls = predicate_calls;
+    stats->predicates.filter_failures = predicate_failures;
     stats->classify_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   }
   return result;

@@ -61,6 +61,7 @@
 #include <string_view>
 #include <vector>
 
+#include "tviv/geometry/orientation_predicates.hpp"
 #include "tviv/core/meshes.hpp"
 
 namespace tviv {
@@ -136,6 +137,9 @@ struct ProjectStats {
   std::uint64_t shortcut_decided = 0;   // simplices classified by the structural shortcut
   std::uint64_t shortcut_rejected = 0;  // keys named one node but coordinates differed
   std::uint64_t orientation_calls = 0;  // orientation predicates evaluated
+  // The filtered kernel's full classifications: predicate calls and filter failures (decided by
+  // CGAL). Counted only when built with TVIV_PREDICATE_STATS; zero otherwise.
+  PredicateStats predicates;
   double classify_seconds = 0.0;
   double emit_seconds = 0.0;
   double tets_per_simplex() const {
