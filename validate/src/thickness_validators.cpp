@@ -8,7 +8,6 @@
 // C = 64: the computations chain fewer than ~30 rounded operations, so 64 covers them with
 // margin, while any real error (a missing tetrahedron, a wrong dt, Table 1) is of the order of
 // the quantity itself, far above the bound for any simplex not degenerate to rounding.
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
 #include <cmath>
@@ -17,12 +16,12 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "tviv/geometry/orientation_predicates.hpp"
 #include "tviv/validate/thickness.hpp"
 
 namespace tviv {
 namespace {
 
-using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
 using P3 = std::array<double, 3>;
 using P4 = std::array<double, 4>;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
@@ -139,13 +138,11 @@ TetGeom tet_geom(const ThickTetMesh& m, std::size_t k, double source_magnitude) 
 // Interpolated dt of `g` at q when q lies in the closed tetrahedron (exact orientation tests
 // against the tet's own orientation); false outside.
 bool interpolate(const TetGeom& g, const P3& q, double& value) {
-  const Epick::Point_3 a(g.p[0][0], g.p[0][1], g.p[0][2]), b(g.p[1][0], g.p[1][1], g.p[1][2]),
-      c(g.p[2][0], g.p[2][1], g.p[2][2]), d(g.p[3][0], g.p[3][1], g.p[3][2]),
-      x(q[0], q[1], q[2]);
-  const auto o = CGAL::orientation(a, b, c, d);
-  if (o == CGAL::ZERO) return false;
-  const std::array<CGAL::Orientation, 4> s{CGAL::orientation(x, b, c, d), CGAL::orientation(a, x, c, d),
-                                           CGAL::orientation(a, b, x, d), CGAL::orientation(a, b, c, x)};
+  const auto &a = g.p[0], &b = g.p[1], &c = g.p[2], &d = g.p[3];
+  const int o = orient3d(a, b, c, d);
+  if (o == 0) return false;
+  const std::array<int, 4> s{orient3d(q, b, c, d), orient3d(a, q, c, d), orient3d(a, b, q, d),
+                             orient3d(a, b, c, q)};
   for (auto si : s)
     if (si == -o) return false;
   const double w[4] = {signed_volume3(q, g.p[1], g.p[2], g.p[3]),

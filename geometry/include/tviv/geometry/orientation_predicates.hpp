@@ -18,9 +18,11 @@
 // differences is at least the exact one times (1 - u)^n, so the error is below
 // 8 u (1 + 17 u) P < 9 u P (3D) and 13 u (1 + 27 u) P < 14 u P (4D): outside that band the
 // double sign is the exact sign. The band's slack (about u P) also covers underflow, which the (1 + delta)
-// model ignores, as long as every difference is at most 2^200 in magnitude and P >= 2^-400 (an
-// underflowed intermediate is off by at most 2^-1074 times at most three later factors, each
-// <= 2^200); and it rules out overflow. Otherwise, or inside the band, CGAL decides exactly
+// model ignores, as long as 2^-400 <= P < infinity and every difference that multiplies a
+// computed product later (q - p in 3D; p1 - p0 and p2 - p0 in 4D) is at most 2^200 in magnitude:
+// an underflowed intermediate is then off by at most 2^-1074 times at most two such factors,
+// while its own share of P is at least 2^-400 times them. A finite P also rules out overflow (an
+// infinite intermediate makes P infinite or NaN). Otherwise, or inside the band, CGAL decides exactly
 // (Epick for 3D, Epick_d<4> for 4D: their own filters, then exact arithmetic). An exactly zero
 // permanent with no nonzero difference below 2^-250 (so no product could underflow) certifies an
 // exact zero without CGAL: grid degeneracies (points on one axis-aligned line or plane) do this.
@@ -66,10 +68,11 @@ constexpr double kBound4 = 14 * kUnit;  // > gamma_13 (1 - u)^-13
 constexpr double kMaxDifference = 0x1p200;
 constexpr double kMinPermanent = 0x1p-400;
 constexpr double kMinNonzeroForZero = 0x1p-250;
+constexpr double kMaxFinite = 0x1.fffffffffffffp1023;
 
 inline FilteredDeterminant verdict(double det, double permanent, double bound, double max_abs,
                                    const double* d, int n) {
-  if (max_abs <= kMaxDifference && permanent >= kMinPermanent)
+  if (max_abs <= kMaxDifference && permanent >= kMinPermanent && permanent <= kMaxFinite)
     return {det, std::abs(det) > bound * permanent};
   if (permanent == 0) {
     for (int i = 0; i < n; ++i)
@@ -94,8 +97,7 @@ inline FilteredDeterminant orient3d_filtered(const std::array<double, 3>& p,
   const double permanent = std::abs(ax) * (std::abs(m1) + std::abs(m2)) +
                            std::abs(ay) * (std::abs(m3) + std::abs(m4)) +
                            std::abs(az) * (std::abs(m5) + std::abs(m6));
-  double max_abs = 0;
-  for (double x : d) max_abs = std::max(max_abs, std::abs(x));
+  const double max_abs = std::max(std::abs(ax), std::max(std::abs(ay), std::abs(az)));
   return predicate_detail::verdict(det, permanent, predicate_detail::kBound3, max_abs, d, 9);
 }
 
@@ -112,7 +114,7 @@ inline FilteredDeterminant orient4d_filtered(const std::array<double, 4>& p0,
     for (int c = 0; c < 4; ++c) {
       m[r][c] = (*q[r])[c] - p0[c];
       a[r][c] = std::abs(m[r][c]);
-      max_abs = std::max(max_abs, a[r][c]);
+      if (r < 2) max_abs = std::max(max_abs, a[r][c]);
     }
   // Laplace expansion along row 0, with the 2x2 minors of rows 2 and 3 (as simplex_volume4).
   auto minors = [](const double (&x)[4][4], bool abs_sum, double (&s)[6]) {
