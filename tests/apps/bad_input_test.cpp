@@ -378,6 +378,9 @@ const std::vector<Row>& rows() {
        "validate --volume {in}/outside.vtu --data {in}/series.csv --alpha 1 --beta 2", "--steps"},
       {"validate", "alpha > beta (--volume)",
        "validate --volume {in}/valid.tv4 --data {in}/series.csv --alpha 5 --beta 1", "alpha"},
+      {"validate", "NaN (--volume-tolerance)",
+       "validate --volume {in}/valid.tv4 --data {in}/series.csv --alpha 1 --beta 2 --volume-tolerance nan",
+       "--volume-tolerance"},
       // project
       {"project", "missing file", "project --data {in}/none.vti --alpha 1 --beta 2 -o {out}/x.vtu", "none.vti"},
       {"project", "unreadable (a folder)",
