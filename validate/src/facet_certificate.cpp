@@ -175,6 +175,7 @@ struct FacetCertificate::Impl {
   // The previous pair's case codes and cell signs (for the faces in the step two pairs share).
   std::vector<std::uint64_t> prev_codes;
   std::vector<std::int8_t> prev_signs;
+  std::vector<std::uint8_t> prev_empty;
   bool have_prev = false;
   Tally total;
 
@@ -792,6 +793,7 @@ struct FacetCertificate::Impl {
     }
     const bool first_pair = k == ctx.first_step, last_pair = k + 1 == ctx.last_step;
     std::vector<std::int8_t> signs(static_cast<std::size_t>(cells), 1);
+    std::vector<std::uint8_t> empty_cell(static_cast<std::size_t>(cells), 1);  // no simplex in its entry
     const std::int64_t chunks = (cells + kChunk - 1) / kChunk;
     std::vector<Tally> parts(static_cast<std::size_t>(chunks));
     tbb::parallel_for(std::int64_t{0}, chunks, [&](std::int64_t ch) {
@@ -800,6 +802,7 @@ struct FacetCertificate::Impl {
         const std::size_t ci = static_cast<std::size_t>(c);
         const std::uint64_t code = codes[ci];
         const EntryInfo* e = info(code);
+        empty_cell[ci] = !e || e->empty();
         if (!e && begin[ci] == begin[ci + 1]) continue;  // trivial and empty, as it should be
         signs[ci] = static_cast<std::int8_t>(
             verify_cell(t, k, c, code, e, std::span<const std::uint32_t>(by_cell).subspan(begin[ci], begin[ci + 1] - begin[ci]),
@@ -808,10 +811,6 @@ struct FacetCertificate::Impl {
     });
     for (const Tally& p : parts) pair_tally.merge(p);
     // Spatial faces, then the faces in step k shared with the previous pair.
-    auto empty = [&](std::uint64_t code) {
-      const EntryInfo* e = info(code);
-      return !e || e->empty();
-    };
     const std::int64_t fchunks = (static_cast<std::int64_t>(adjacency.size()) + kChunk - 1) / kChunk;
     const std::int64_t all = fchunks + (have_prev ? chunks : 0);
     std::vector<std::vector<FaceJob>> misses(static_cast<std::size_t>(all));
@@ -827,7 +826,9 @@ struct FacetCertificate::Impl {
             const Adjacency& a = adjacency[i];
             const std::uint64_t ca = codes[static_cast<std::size_t>(a.a)], cb = codes[static_cast<std::size_t>(a.b)];
             const int sa = signs[static_cast<std::size_t>(a.a)], sb = signs[static_cast<std::size_t>(a.b)];
-            if ((empty(ca) && empty(cb)) || sa == 0 || sb == 0) continue;
+            if ((empty_cell[static_cast<std::size_t>(a.a)] && empty_cell[static_cast<std::size_t>(a.b)]) ||
+                sa == 0 || sb == 0)
+              continue;
             visit(FaceJob{face_key(ca, cb, a.corr, sa * sb), a.a + sbase, a.b + sbase});
           }
         });
@@ -838,7 +839,7 @@ struct FacetCertificate::Impl {
             const std::size_t ci = static_cast<std::size_t>(c);
             const std::uint64_t ca = prev_codes[ci], cb = codes[ci];
             const int sa = prev_signs[ci], sb = signs[ci];
-            if ((empty(ca) && empty(cb)) || sa == 0 || sb == 0) continue;
+            if ((prev_empty[ci] && empty_cell[ci]) || sa == 0 || sb == 0) continue;
             visit(FaceJob{face_key(ca, cb, 0, sa * sb), c + sbase - cells, c + sbase});
           }
         });
@@ -850,6 +851,7 @@ struct FacetCertificate::Impl {
     if (!last_pair) {
       prev_codes = codes;
       prev_signs = std::move(signs);
+      prev_empty = std::move(empty_cell);
       have_prev = true;
     }
   }
