@@ -23,6 +23,7 @@
 // the smallest simplex. Caches only hold pure functions of their keys.
 #include "facet_certificate.hpp"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
@@ -169,6 +170,7 @@ struct FacetCertificate::Impl {
   std::vector<Correspondence> corrs;  // [0] is the time correspondence (later face -> earlier)
   std::vector<Adjacency> adjacency;   // spatial, a < b
   std::vector<std::uint16_t> open_faces;  // per cell: spatial facets without a neighbour
+  std::vector<std::int64_t> table_nodes;  // per cell: its nodes in table vertex order
 
   std::unordered_map<std::uint64_t, std::unique_ptr<const EntryInfo>> entries;
   std::unordered_map<std::uint64_t, FaceResult> faces;
@@ -212,6 +214,13 @@ struct FacetCertificate::Impl {
     for (int v = 0; v < nv; ++v) time.vertex[static_cast<std::size_t>(v + nv)] = static_cast<std::int8_t>(v);
     corrs.push_back(time);
     build_adjacency();
+    table_nodes.resize(static_cast<std::size_t>(cells) * static_cast<std::size_t>(nv));
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, cells, 4096), [&](const auto& r) {
+      for (std::int64_t c = r.begin(); c < r.end(); ++c) {
+        const auto nd = cell_table_nodes(c);
+        std::copy(nd.begin(), nd.begin() + nv, table_nodes.begin() + c * nv);
+      }
+    });
   }
 
   std::array<std::int64_t, 8> cell_table_nodes(std::int64_t c) const {
@@ -452,23 +461,52 @@ struct FacetCertificate::Impl {
     return res;
   }
 
-  // Case codes of every cell (the same digits extraction uses).
+  // Case codes of every cell (interval_digit, vertex 0 least significant, as extraction).
   std::vector<std::uint64_t> case_codes(std::span<const double> v0, std::span<const double> v1) const {
-    return scan_case_codes(grid, v0, v1, ctx.alpha, ctx.beta);
+    std::array<std::uint64_t, 16> pow3{};
+    pow3[0] = 1;
+    for (std::size_t i = 1; i < pow3.size(); ++i) pow3[i] = pow3[i - 1] * 3;
+    std::vector<std::uint8_t> d0(v0.size()), d1(v1.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, v0.size(), 16384), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i) {
+        d0[i] = static_cast<std::uint8_t>(interval_digit(v0[i], ctx.alpha, ctx.beta));
+        d1[i] = static_cast<std::uint8_t>(interval_digit(v1[i], ctx.alpha, ctx.beta));
+      }
+    });
+    std::vector<std::uint64_t> codes(static_cast<std::size_t>(cells));
+    const std::size_t w = static_cast<std::size_t>(nv);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, codes.size(), 4096), [&](const auto& r) {
+      for (std::size_t c = r.begin(); c < r.end(); ++c) {
+        const std::int64_t* nd = &table_nodes[c * w];
+        std::uint64_t code = 0;
+        for (std::size_t v = 0; v < w; ++v)
+          code += d0[static_cast<std::size_t>(nd[v])] * pow3[v] + d1[static_cast<std::size_t>(nd[v])] * pow3[v + w];
+        codes[c] = code;
+      }
+    });
+    return codes;
   }
 
   // The entries of all cases of a pair, analysed (in parallel) where not yet cached.
-  void fill_entries(const std::vector<std::uint64_t>& codes) {
+  // Returns every cell's entry (null for trivial cases).
+  std::vector<const EntryInfo*> fill_entries(const std::vector<std::uint64_t>& codes) {
     const std::int64_t chunks = (cells + kChunk - 1) / kChunk;
+    std::vector<const EntryInfo*> per_cell(codes.size(), nullptr);
     std::vector<std::vector<std::uint64_t>> missing(static_cast<std::size_t>(chunks));
     tbb::parallel_for(std::int64_t{0}, chunks, [&](std::int64_t ch) {
       auto& out = missing[static_cast<std::size_t>(ch)];
       std::uint64_t last = ~std::uint64_t{0};
+      const EntryInfo* last_info = nullptr;
       for (std::int64_t c = ch * kChunk; c < std::min(cells, (ch + 1) * kChunk); ++c) {
         const std::uint64_t code = codes[static_cast<std::size_t>(c)];
-        if (code == last || is_trivial_case(code, tv)) continue;
-        last = code;
-        if (!entries.count(code)) out.push_back(code);
+        if (is_trivial_case(code, tv)) continue;
+        if (code != last) {
+          const auto it = entries.find(code);
+          last = code;
+          last_info = it == entries.end() ? nullptr : it->second.get();
+          if (!last_info) out.push_back(code);
+        }
+        per_cell[static_cast<std::size_t>(c)] = last_info;
       }
       std::sort(out.begin(), out.end());
       out.erase(std::unique(out.begin(), out.end()), out.end());
@@ -480,6 +518,14 @@ struct FacetCertificate::Impl {
     std::vector<std::unique_ptr<EntryInfo>> made(all.size());
     tbb::parallel_for(std::size_t{0}, all.size(), [&](std::size_t i) { made[i] = analyse(all[i]); });
     for (std::size_t i = 0; i < all.size(); ++i) entries.emplace(all[i], std::move(made[i]));
+    if (!all.empty())
+      tbb::parallel_for(std::int64_t{0}, chunks, [&](std::int64_t ch) {
+        for (std::int64_t c = ch * kChunk; c < std::min(cells, (ch + 1) * kChunk); ++c) {
+          const std::size_t ci = static_cast<std::size_t>(c);
+          if (!per_cell[ci] && !is_trivial_case(codes[ci], tv)) per_cell[ci] = entries.at(codes[ci]).get();
+        }
+      });
+    return per_cell;
   }
 
   const EntryInfo* info(std::uint64_t code) const {
@@ -548,7 +594,7 @@ struct FacetCertificate::Impl {
       return 0;
     }
     if (!e || expected == 0) return 1;
-    const auto nd = cell_table_nodes(c);
+    const std::int64_t* nd = &table_nodes[static_cast<std::size_t>(c) * static_cast<std::size_t>(nv)];
     std::array<SpaceTimeNode, 16> st{};
     for (int v = 0; v < tv; ++v)
       st[static_cast<std::size_t>(v)] =
@@ -763,7 +809,7 @@ struct FacetCertificate::Impl {
                           [&] { return "two points share the vertex key " + key_text(*dup); });
     }
     const std::vector<std::uint64_t> codes = case_codes(v0, v1);
-    fill_entries(codes);
+    const std::vector<const EntryInfo*> cell_entries = fill_entries(codes);
     // The pair's simplices by cell (in output order within a cell).
     std::vector<std::uint32_t> begin(static_cast<std::size_t>(cells) + 1, 0);
     const std::uint64_t base = static_cast<std::uint64_t>(k) * static_cast<std::uint64_t>(cells);
@@ -801,7 +847,7 @@ struct FacetCertificate::Impl {
       for (std::int64_t c = ch * kChunk; c < std::min(cells, (ch + 1) * kChunk); ++c) {
         const std::size_t ci = static_cast<std::size_t>(c);
         const std::uint64_t code = codes[ci];
-        const EntryInfo* e = info(code);
+        const EntryInfo* e = cell_entries[ci];
         empty_cell[ci] = !e || e->empty();
         if (!e && begin[ci] == begin[ci + 1]) continue;  // trivial and empty, as it should be
         signs[ci] = static_cast<std::int8_t>(
