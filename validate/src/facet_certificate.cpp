@@ -169,6 +169,7 @@ struct FacetCertificate::Impl {
   int time_low = -1, time_high = -1;
   std::vector<Correspondence> corrs;  // [0] is the time correspondence (later face -> earlier)
   std::vector<Adjacency> adjacency;   // spatial, a < b
+  std::vector<std::uint32_t> incident_begin, incident;  // per cell, its adjacencies (CSR)
   std::vector<std::uint16_t> open_faces;  // per cell: spatial facets without a neighbour
   std::vector<std::int64_t> table_nodes;  // per cell: its nodes in table vertex order
 
@@ -177,7 +178,7 @@ struct FacetCertificate::Impl {
   // The previous pair's case codes and cell signs (for the faces in the step two pairs share).
   std::vector<std::uint64_t> prev_codes;
   std::vector<std::int8_t> prev_signs;
-  std::vector<std::uint8_t> prev_empty;
+  std::vector<std::uint32_t> prev_busy;  // its non-empty cells
   bool have_prev = false;
   Tally total;
 
@@ -214,6 +215,20 @@ struct FacetCertificate::Impl {
     for (int v = 0; v < nv; ++v) time.vertex[static_cast<std::size_t>(v + nv)] = static_cast<std::int8_t>(v);
     corrs.push_back(time);
     build_adjacency();
+    incident_begin.assign(static_cast<std::size_t>(cells) + 1, 0);
+    for (const Adjacency& a : adjacency) {
+      ++incident_begin[static_cast<std::size_t>(a.a) + 1];
+      ++incident_begin[static_cast<std::size_t>(a.b) + 1];
+    }
+    for (std::size_t c = 0; c < static_cast<std::size_t>(cells); ++c) incident_begin[c + 1] += incident_begin[c];
+    incident.resize(incident_begin.back());
+    {
+      std::vector<std::uint32_t> fill(incident_begin.begin(), incident_begin.end() - 1);
+      for (std::size_t i = 0; i < adjacency.size(); ++i) {
+        incident[fill[static_cast<std::size_t>(adjacency[i].a)]++] = static_cast<std::uint32_t>(i);
+        incident[fill[static_cast<std::size_t>(adjacency[i].b)]++] = static_cast<std::uint32_t>(i);
+      }
+    }
     table_nodes.resize(static_cast<std::size_t>(cells) * static_cast<std::size_t>(nv));
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, cells, 4096), [&](const auto& r) {
       for (std::int64_t c = r.begin(); c < r.end(); ++c) {
@@ -857,8 +872,18 @@ struct FacetCertificate::Impl {
     });
     for (const Tally& p : parts) pair_tally.merge(p);
     // Spatial faces, then the faces in step k shared with the previous pair.
-    const std::int64_t fchunks = (static_cast<std::int64_t>(adjacency.size()) + kChunk - 1) / kChunk;
-    const std::int64_t all = fchunks + (have_prev ? chunks : 0);
+    // Only faces with a non-empty cell on one side: each visited from its first non-empty cell.
+    std::vector<std::uint32_t> busy;  // non-empty cells, ascending
+    for (std::size_t c = 0; c < empty_cell.size(); ++c)
+      if (!empty_cell[c]) busy.push_back(static_cast<std::uint32_t>(c));
+    std::vector<std::uint32_t> time_cells = busy;  // cells non-empty in this pair or the previous
+    if (have_prev)
+      for (const std::uint32_t c : prev_busy)
+        if (empty_cell[c]) time_cells.push_back(c);
+    const std::int64_t fchunks = (static_cast<std::int64_t>(busy.size()) + kChunk - 1) / kChunk;
+    const std::int64_t tchunks =
+        have_prev ? (static_cast<std::int64_t>(time_cells.size()) + kChunk - 1) / kChunk : 0;
+    const std::int64_t all = fchunks + tchunks;
     std::vector<std::vector<FaceJob>> misses(static_cast<std::size_t>(all));
     std::vector<Tally> face_parts(static_cast<std::size_t>(all));
     const std::int64_t sbase = static_cast<std::int64_t>(base);
@@ -867,26 +892,29 @@ struct FacetCertificate::Impl {
       auto& miss = misses[static_cast<std::size_t>(ch)];
       if (ch < fchunks) {
         face_chunk(t, miss, [&](const auto& visit) {
-          const std::size_t hi = std::min(adjacency.size(), static_cast<std::size_t>((ch + 1) * kChunk));
-          for (std::size_t i = static_cast<std::size_t>(ch * kChunk); i < hi; ++i) {
-            const Adjacency& a = adjacency[i];
-            const std::uint64_t ca = codes[static_cast<std::size_t>(a.a)], cb = codes[static_cast<std::size_t>(a.b)];
-            const int sa = signs[static_cast<std::size_t>(a.a)], sb = signs[static_cast<std::size_t>(a.b)];
-            if ((empty_cell[static_cast<std::size_t>(a.a)] && empty_cell[static_cast<std::size_t>(a.b)]) ||
-                sa == 0 || sb == 0)
-              continue;
-            visit(FaceJob{face_key(ca, cb, a.corr, sa * sb), a.a + sbase, a.b + sbase});
+          const std::size_t hi = std::min(busy.size(), static_cast<std::size_t>((ch + 1) * kChunk));
+          for (std::size_t n = static_cast<std::size_t>(ch * kChunk); n < hi; ++n) {
+            const std::uint32_t c = busy[n];
+            for (std::uint32_t q = incident_begin[c]; q < incident_begin[c + 1]; ++q) {
+              const Adjacency& a = adjacency[incident[q]];
+              const std::size_t ia = static_cast<std::size_t>(a.a), ib = static_cast<std::size_t>(a.b);
+              if (ia != c && !empty_cell[ia]) continue;  // visited from a
+              const int sa = signs[ia], sb = signs[ib];
+              if (sa == 0 || sb == 0) continue;
+              visit(FaceJob{face_key(codes[ia], codes[ib], a.corr, sa * sb), a.a + sbase, a.b + sbase});
+            }
           }
         });
       } else {
         const std::int64_t cc = ch - fchunks;
         face_chunk(t, miss, [&](const auto& visit) {
-          for (std::int64_t c = cc * kChunk; c < std::min(cells, (cc + 1) * kChunk); ++c) {
-            const std::size_t ci = static_cast<std::size_t>(c);
-            const std::uint64_t ca = prev_codes[ci], cb = codes[ci];
+          const std::size_t hi = std::min(time_cells.size(), static_cast<std::size_t>((cc + 1) * kChunk));
+          for (std::size_t n = static_cast<std::size_t>(cc * kChunk); n < hi; ++n) {
+            const std::size_t ci = time_cells[n];
+            const std::int64_t c = static_cast<std::int64_t>(ci);
             const int sa = prev_signs[ci], sb = signs[ci];
-            if ((prev_empty[ci] && empty_cell[ci]) || sa == 0 || sb == 0) continue;
-            visit(FaceJob{face_key(ca, cb, 0, sa * sb), c + sbase - cells, c + sbase});
+            if (sa == 0 || sb == 0) continue;
+            visit(FaceJob{face_key(prev_codes[ci], codes[ci], 0, sa * sb), c + sbase - cells, c + sbase});
           }
         });
       }
@@ -897,7 +925,7 @@ struct FacetCertificate::Impl {
     if (!last_pair) {
       prev_codes = codes;
       prev_signs = std::move(signs);
-      prev_empty = std::move(empty_cell);
+      prev_busy = std::move(busy);
       have_prev = true;
     }
   }
