@@ -111,8 +111,8 @@ void expect_same_on_correct(const TimeSeries& s) {
   ASSERT_GT(full.simplices, 1000u);
   EXPECT_TRUE(full.find("facets")->passed) << full.summary();
   EXPECT_TRUE(fast.find("facets")->passed) << fast.summary();
-  EXPECT_NE(fast.find("facets")->detail.find("certificate"), std::string::npos);
-  EXPECT_EQ(full.find("facets")->detail.find("certificate"), std::string::npos);
+  EXPECT_EQ(fast.find("facets")->detail, full.find("facets")->detail);  // the same report
+  EXPECT_EQ(fast.find("facets")->checked, full.find("facets")->checked);
   EXPECT_GT(fast.facets.interior, 0u);
   EXPECT_GT(fast.facets.on_alpha + fast.facets.on_beta, 0u);
   expect_same_counts(fast, full);

@@ -946,9 +946,7 @@ struct FacetCertificate::Impl {
     d << n.facets << " facets: " << n.interior << " interior, boundary alpha " << n.on_alpha
       << ", beta " << n.on_beta << ", grid " << n.on_grid << ", t1 " << n.on_time_start
       << ", t2 " << n.on_time_end << "; cracks " << n.unmatched << ", overshared "
-      << n.overshared << ", same-orientation pairs " << n.same_orientation
-      << " (certificate: " << entries.size() << " table entries, " << faces.size()
-      << " face pairings checked)";
+      << n.overshared << ", same-orientation pairs " << n.same_orientation;
     c.detail = d.str();
     return c;
   }

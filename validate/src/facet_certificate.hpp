@@ -27,7 +27,8 @@ class FacetCertificate {
   void add(std::size_t k, const SimplexMesh4& local, std::uint64_t first_simplex,
            std::span<const double> v0, std::span<const double> v1);
 
-  // The "facets" check (same name, counts and detail format as check_facets) and its counts.
+  // The "facets" check and its counts: on a volume that passes, the very check check_facets
+  // gives (name, counts, detail); on one that fails, the first offending cell.
   ConsistencyCheck finish(FacetCounts& counts) const;
 
  private:
