@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <functional>
+#include <map>
 
 #include "tviv/geometry/boundary.hpp"
 #include "tviv/geometry/extract.hpp"
@@ -264,6 +265,75 @@ TEST(ConsistencyCertificate, ACellTriangulatedWithAnotherVertexOrderFailsInBothF
       if (!exhaustive && m != &mesh)  // the certificate names the re-triangulated cell
         EXPECT_EQ(r.find("facets")->worst_cell, broken->cell) << r.summary();
     }
+}
+
+// The 4-cube table with one case answered by its x-mirrored case's entry, mapped back: the same
+// region, its faces triangulated with another vertex order. A volume extracted with it matches
+// its (wrong) table cell for cell, so only the check of the entries' shared faces can see it.
+class OneCaseMirrored : public IntervalTable {
+ public:
+  OneCaseMirrored(const IntervalTable& base, std::uint64_t code, std::uint64_t mirrored_code)
+      : base_(base), code_(code) {
+    const Polytope& cube = base.polytope();
+    std::map<std::array<int, 2>, int> edge_index;
+    for (int e = 0; e < cube.edge_count(); ++e) edge_index[cube.edges[static_cast<std::size_t>(e)]] = e;
+    const int two_e = 2 * cube.edge_count();
+    auto unmirror = [&](int c) {
+      if (c >= two_e) return two_e + ((c - two_e) ^ 1);
+      const auto e = cube.edges[static_cast<std::size_t>(c / 2)];
+      std::array<int, 2> m{e[0] ^ 1, e[1] ^ 1};
+      if (m[0] > m[1]) std::swap(m[0], m[1]);
+      return 2 * edge_index.at(m) + c % 2;
+    };
+    auto entry = std::make_shared<TableEntry>(*base.entry(mirrored_code));
+    for (auto& c : entry->vertices) c = static_cast<IsoVertexCode>(unmirror(c));
+    for (std::size_t s = 0; s + 5 <= entry->vertices.size(); s += 5)
+      std::swap(entry->vertices[s + 3], entry->vertices[s + 4]);  // the mirror reverses orientation
+    entry_ = entry;
+  }
+  const Polytope& polytope() const override { return base_.polytope(); }
+  std::shared_ptr<const TableEntry> entry(std::uint64_t c) const override {
+    return c == code_ ? entry_ : base_.entry(c);
+  }
+  TableStats stats() const override { return base_.stats(); }
+
+ private:
+  const IntervalTable& base_;
+  std::uint64_t code_;
+  std::shared_ptr<const TableEntry> entry_;
+};
+
+TEST(ConsistencyCertificate, ATableWhoseEntriesDisagreeOnASharedFaceFailsInBothForms) {
+  const TimeSeries s = test::series_of(test::box(7), {0.0, 0.5}, [](const Vec3& p, double t) {
+    return std::sin(5 * p[0] + 2 * t) + std::cos(4 * p[1]) * p[2] + 0.3 * t;
+  });
+  const double alpha = 0.1, beta = 0.9;
+  ExtractOptions o;
+  o.alpha = alpha;
+  o.beta = beta;
+  const SimplexMesh4 mesh = extract_interval_volume(s, ExtractTables{&test::cube4_table(), nullptr}, o);
+  const auto broken = retriangulate_cell_mirrored(mesh, s, alpha, beta, test::cube4_table());
+  ASSERT_TRUE(broken);
+  std::array<std::int64_t, 8> nodes;
+  cell_nodes(s.grid(), broken->cell, nodes);
+  const std::vector<double> v0 = s.values(0), v1 = s.values(1);
+  std::array<double, 16> vals, mirrored;
+  for (int v = 0; v < 16; ++v) vals[v] = (v < 8 ? v0 : v1)[static_cast<std::size_t>(nodes[v & 7])];
+  for (int v = 0; v < 16; ++v) mirrored[v] = vals[v ^ 1];
+  const OneCaseMirrored table(test::cube4_table(), interval_case_code(vals, alpha, beta),
+                              interval_case_code(mirrored, alpha, beta));
+  const VolumeContext ctx = volume_context(s, 0, 1, alpha, beta);
+  ValidateOptions vo;
+  vo.tetgen = false;
+  for (bool exhaustive : {false, true}) {
+    StreamingConsistency checks(ctx, vo, FacetCheckForm{&table, exhaustive, &s});
+    extract_interval_volume_streaming(s, ExtractTables{&table, nullptr}, o,
+                                      [&](const ExtractedPiece& p) { checks.add(p); });
+    const ConsistencyReport r = checks.finish();
+    EXPECT_FALSE(r.find("facets")->passed) << (exhaustive ? "exhaustive " : "certificate ") << r.summary();
+    EXPECT_GT(r.facets.unmatched, 0u) << r.summary();
+    if (!exhaustive) EXPECT_NE(r.find("facets")->worst.find("common face"), std::string::npos) << r.summary();
+  }
 }
 
 TEST(ConsistencyCertificate, ReportIsBitIdenticalAtOneAndTwoThreads) {
