@@ -128,6 +128,15 @@ TEST(ConsistencyCertificate, SameCountsOnCurvilinearGridsBothHanded) {
   expect_same_on_correct(curvilinear_series(-1.0));
 }
 
+TEST(ConsistencyCertificate, SameCountsWithPlateausAtTheIsovalues) {
+  // Values rounded to tenths: many nodes equal alpha (-0.3) or beta (0.4) exactly, so facets
+  // with node vertices on the level sets and zero-volume simplices occur.
+  const TimeSeries s = test::series_of(test::box(9, 0.9), {0.0, 0.2, 0.4}, [](const Vec3& p, double t) {
+    return std::round(10 * wavy(p, t)) / 10;
+  });
+  expect_same_on_correct(s);
+}
+
 TEST(ConsistencyCertificate, SameCountsOnATetrahedralGrid) {
   expect_same_on_correct(tetrahedral_series());
 }
