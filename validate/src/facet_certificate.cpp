@@ -476,29 +476,40 @@ struct FacetCertificate::Impl {
     return res;
   }
 
-  // Case codes of every cell (interval_digit, vertex 0 least significant, as extraction).
-  std::vector<std::uint64_t> case_codes(std::span<const double> v0, std::span<const double> v1) const {
+  // Case codes of every cell (interval_digit, vertex 0 least significant, as extraction). The
+  // half of a code on the later step is kept for the next pair, whose earlier half it is.
+  std::vector<std::uint32_t> later_half;
+  std::size_t later_step = ~std::size_t{0};
+  std::vector<std::uint64_t> case_codes(std::size_t k, std::span<const double> v0, std::span<const double> v1) {
     std::array<std::uint64_t, 16> pow3{};
     pow3[0] = 1;
     for (std::size_t i = 1; i < pow3.size(); ++i) pow3[i] = pow3[i - 1] * 3;
-    std::vector<std::uint8_t> d0(v0.size()), d1(v1.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, v0.size(), 16384), [&](const auto& r) {
+    const bool carried = later_step == k;
+    std::vector<std::uint8_t> d0(carried ? 0 : v0.size()), d1(v1.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, v1.size(), 16384), [&](const auto& r) {
       for (std::size_t i = r.begin(); i < r.end(); ++i) {
-        d0[i] = static_cast<std::uint8_t>(interval_digit(v0[i], ctx.alpha, ctx.beta));
+        if (!carried) d0[i] = static_cast<std::uint8_t>(interval_digit(v0[i], ctx.alpha, ctx.beta));
         d1[i] = static_cast<std::uint8_t>(interval_digit(v1[i], ctx.alpha, ctx.beta));
       }
     });
     std::vector<std::uint64_t> codes(static_cast<std::size_t>(cells));
+    std::vector<std::uint32_t> later(static_cast<std::size_t>(cells));
     const std::size_t w = static_cast<std::size_t>(nv);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, codes.size(), 4096), [&](const auto& r) {
       for (std::size_t c = r.begin(); c < r.end(); ++c) {
         const std::int64_t* nd = &table_nodes[c * w];
-        std::uint64_t code = 0;
-        for (std::size_t v = 0; v < w; ++v)
-          code += d0[static_cast<std::size_t>(nd[v])] * pow3[v] + d1[static_cast<std::size_t>(nd[v])] * pow3[v + w];
-        codes[c] = code;
+        std::uint64_t lo = 0, hi = 0;
+        for (std::size_t v = 0; v < w; ++v) {
+          if (!carried) lo += d0[static_cast<std::size_t>(nd[v])] * pow3[v];
+          hi += d1[static_cast<std::size_t>(nd[v])] * pow3[v];
+        }
+        if (carried) lo = later_half[c];
+        codes[c] = lo + hi * pow3[w];
+        later[c] = static_cast<std::uint32_t>(hi);
       }
     });
+    later_half = std::move(later);
+    later_step = k + 1;
     return codes;
   }
 
@@ -510,18 +521,19 @@ struct FacetCertificate::Impl {
     std::vector<std::vector<std::uint64_t>> missing(static_cast<std::size_t>(chunks));
     tbb::parallel_for(std::int64_t{0}, chunks, [&](std::int64_t ch) {
       auto& out = missing[static_cast<std::size_t>(ch)];
-      std::uint64_t last = ~std::uint64_t{0};
-      const EntryInfo* last_info = nullptr;
+      // A direct-mapped memo in front of the map: a chunk meets few distinct cases.
+      std::array<std::pair<std::uint64_t, const EntryInfo*>, 256> memo;
+      memo.fill({~std::uint64_t{0}, nullptr});
       for (std::int64_t c = ch * kChunk; c < std::min(cells, (ch + 1) * kChunk); ++c) {
         const std::uint64_t code = codes[static_cast<std::size_t>(c)];
         if (is_trivial_case(code, tv)) continue;
-        if (code != last) {
+        auto& slot = memo[(code * 0x9E3779B97F4A7C15ull) >> 56];
+        if (slot.first != code) {
           const auto it = entries.find(code);
-          last = code;
-          last_info = it == entries.end() ? nullptr : it->second.get();
-          if (!last_info) out.push_back(code);
+          slot = {code, it == entries.end() ? nullptr : it->second.get()};
+          if (!slot.second) out.push_back(code);
         }
-        per_cell[static_cast<std::size_t>(c)] = last_info;
+        per_cell[static_cast<std::size_t>(c)] = slot.second;
       }
       std::sort(out.begin(), out.end());
       out.erase(std::unique(out.begin(), out.end()), out.end());
@@ -823,7 +835,7 @@ struct FacetCertificate::Impl {
         pair_tally.offend(kNotTheEntry, static_cast<std::int64_t>(k) * cells, -1,
                           [&] { return "two points share the vertex key " + key_text(*dup); });
     }
-    const std::vector<std::uint64_t> codes = case_codes(v0, v1);
+    const std::vector<std::uint64_t> codes = case_codes(k, v0, v1);
     const std::vector<const EntryInfo*> cell_entries = fill_entries(codes);
     // The pair's simplices by cell (in output order within a cell).
     std::vector<std::uint32_t> begin(static_cast<std::size_t>(cells) + 1, 0);
