@@ -117,9 +117,6 @@ struct EntryFacet {
 // What the certificate needs to know about one table entry (a pure function of the case).
 struct EntryInfo {
   std::vector<std::array<std::uint8_t, 5>> listed;  // per simplex, codes as the entry lists them
-  std::vector<std::array<std::uint8_t, 5>> sorted;  // per simplex, codes ascending
-  std::vector<std::int8_t> parity;                  // listed order vs `sorted`
-  std::vector<std::uint32_t> order;                 // simplices by (sorted, parity)
   std::vector<std::uint8_t> codes;                  // distinct codes used
   std::uint64_t internal_pairs = 0;                 // facets shared inside the cell
   std::vector<EntryFacet> loose;                    // used once, on no 3-face of the cell
@@ -132,7 +129,7 @@ struct EntryInfo {
   std::unique_ptr<std::atomic<std::uint32_t>[]> kinds;
   std::vector<std::size_t> facet_offset;
   static constexpr std::uint32_t kUnknown = ~std::uint32_t{0};
-  bool empty() const { return sorted.empty(); }
+  bool empty() const { return listed.empty(); }
 };
 
 // How the vertices of one cell's 3-face meet those of its neighbour's.
@@ -384,8 +381,6 @@ struct FacetCertificate::Impl {
       }
       info->listed.push_back(c);
       const int parity = sort_with_parity(c);
-      info->sorted.push_back(c);
-      info->parity.push_back(static_cast<std::int8_t>(parity));
       for (int o = 0; o < 5; ++o) {
         EntryFacet f;
         int m = 0;
@@ -402,11 +397,6 @@ struct FacetCertificate::Impl {
     }
     for (int x = 0; x < code_count; ++x)
       if (used[static_cast<std::size_t>(x)]) info->codes.push_back(static_cast<std::uint8_t>(x));
-    info->order.resize(n);
-    std::iota(info->order.begin(), info->order.end(), 0u);
-    std::sort(info->order.begin(), info->order.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return std::tie(info->sorted[a], info->parity[a]) < std::tie(info->sorted[b], info->parity[b]);
-    });
     std::sort(facets.begin(), facets.end(), [](const EntryFacet& a, const EntryFacet& b) {
       const std::uint32_t pa = a.packed(), pb = b.packed();
       return pa != pb ? pa < pb : a.simplex < b.simplex;
@@ -430,6 +420,10 @@ struct FacetCertificate::Impl {
       }
       i = j;
     }
+    info->loose.shrink_to_fit();
+    for (auto& f : info->on_facet) f.shrink_to_fit();
+    info->listed.shrink_to_fit();
+    info->codes.shrink_to_fit();
     std::size_t n_once = info->loose.size();
     for (const auto& f : info->on_facet) {
       info->facet_offset.push_back(n_once);
@@ -605,7 +599,7 @@ struct FacetCertificate::Impl {
                   std::span<const std::uint32_t> mine, const SimplexMesh4& local,
                   std::uint64_t first_simplex, bool first_pair, bool last_pair) const {
     const std::int64_t st_cell = c + static_cast<std::int64_t>(k) * cells;
-    const std::size_t expected = e ? e->sorted.size() : 0;
+    const std::size_t expected = e ? e->listed.size() : 0;
     auto global = [&](std::size_t i) { return static_cast<std::int64_t>(first_simplex + mine[i]); };
     const std::int64_t first_global = mine.empty() ? -1 : global(0);
     if (e && !e->fault.empty()) {
@@ -686,10 +680,14 @@ struct FacetCertificate::Impl {
       }
       got_parity[j] = static_cast<std::int8_t>(sort_with_parity(got[j]));
     }
-    const int sign = got_parity[0] * e->parity[0];
+    // The entry's simplices sorted (kept out of the cache: only this path needs them).
+    std::vector<std::array<std::uint8_t, 5>> e_sorted(e->listed);
+    std::vector<std::int8_t> e_parity(expected);
+    for (std::size_t j = 0; j < expected; ++j) e_parity[j] = static_cast<std::int8_t>(sort_with_parity(e_sorted[j]));
+    const int sign = got_parity[0] * e_parity[0];
     bool in_order = true;
     for (std::size_t j = 0; j < expected && in_order; ++j)
-      in_order = got[j] == e->sorted[j] && got_parity[j] == sign * e->parity[j];
+      in_order = got[j] == e_sorted[j] && got_parity[j] == sign * e_parity[j];
     std::vector<std::size_t> out_of(expected);  // entry simplex -> position in `mine`
     std::iota(out_of.begin(), out_of.end(), std::size_t{0});
     if (!in_order) {
@@ -700,16 +698,17 @@ struct FacetCertificate::Impl {
       });
       // With one sign for the whole cell, sorting by (codes, parity) pairs the same simplices
       // up to orientation; the orientation is checked per simplex below.
-      std::vector<std::uint32_t> entry_order = e->order;
+      std::vector<std::uint32_t> entry_order(expected);
+      std::iota(entry_order.begin(), entry_order.end(), 0u);
       std::vector<std::uint32_t> got_order = order;
       auto by_codes = [](const auto& v) {
         return [&v](std::uint32_t a, std::uint32_t b) { return v[a] < v[b]; };
       };
-      std::stable_sort(entry_order.begin(), entry_order.end(), by_codes(e->sorted));
+      std::stable_sort(entry_order.begin(), entry_order.end(), by_codes(e_sorted));
       std::stable_sort(got_order.begin(), got_order.end(), by_codes(got));
       for (std::size_t i = 0; i < expected; ++i) {
         const std::uint32_t ej = entry_order[i], gj = got_order[i];
-        if (got[gj] != e->sorted[ej]) {
+        if (got[gj] != e_sorted[ej]) {
           t.offend(kNotTheEntry, st_cell, global(gj), [&] {
             return "simplex " + std::to_string(global(gj)) + " of cell " + std::to_string(st_cell) +
                    " is not a simplex of its table entry (case " + std::to_string(code) +
@@ -717,7 +716,7 @@ struct FacetCertificate::Impl {
           });
           return 0;
         }
-        if (got_parity[gj] != sign * e->parity[ej]) {
+        if (got_parity[gj] != sign * e_parity[ej]) {
           t.offend(kNotTheEntry, st_cell, global(gj), [&] {
             return "simplex " + std::to_string(global(gj)) + " of cell " + std::to_string(st_cell) +
                    " has the other orientation than the rest of its cell";
