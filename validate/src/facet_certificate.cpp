@@ -23,6 +23,7 @@
 // the smallest simplex. Caches only hold pure functions of their keys.
 #include "facet_certificate.hpp"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
@@ -116,9 +117,6 @@ struct EntryFacet {
 // What the certificate needs to know about one table entry (a pure function of the case).
 struct EntryInfo {
   std::vector<std::array<std::uint8_t, 5>> listed;  // per simplex, codes as the entry lists them
-  std::vector<std::array<std::uint8_t, 5>> sorted;  // per simplex, codes ascending
-  std::vector<std::int8_t> parity;                  // listed order vs `sorted`
-  std::vector<std::uint32_t> order;                 // simplices by (sorted, parity)
   std::vector<std::uint8_t> codes;                  // distinct codes used
   std::uint64_t internal_pairs = 0;                 // facets shared inside the cell
   std::vector<EntryFacet> loose;                    // used once, on no 3-face of the cell
@@ -131,7 +129,7 @@ struct EntryInfo {
   std::unique_ptr<std::atomic<std::uint32_t>[]> kinds;
   std::vector<std::size_t> facet_offset;
   static constexpr std::uint32_t kUnknown = ~std::uint32_t{0};
-  bool empty() const { return sorted.empty(); }
+  bool empty() const { return listed.empty(); }
 };
 
 // How the vertices of one cell's 3-face meet those of its neighbour's.
@@ -168,13 +166,16 @@ struct FacetCertificate::Impl {
   int time_low = -1, time_high = -1;
   std::vector<Correspondence> corrs;  // [0] is the time correspondence (later face -> earlier)
   std::vector<Adjacency> adjacency;   // spatial, a < b
+  std::vector<std::uint32_t> incident_begin, incident;  // per cell, its adjacencies (CSR)
   std::vector<std::uint16_t> open_faces;  // per cell: spatial facets without a neighbour
+  std::vector<std::int64_t> table_nodes;  // per cell: its nodes in table vertex order
 
   std::unordered_map<std::uint64_t, std::unique_ptr<const EntryInfo>> entries;
   std::unordered_map<std::uint64_t, FaceResult> faces;
   // The previous pair's case codes and cell signs (for the faces in the step two pairs share).
   std::vector<std::uint64_t> prev_codes;
   std::vector<std::int8_t> prev_signs;
+  std::vector<std::uint32_t> prev_busy;  // its non-empty cells
   bool have_prev = false;
   Tally total;
 
@@ -211,6 +212,27 @@ struct FacetCertificate::Impl {
     for (int v = 0; v < nv; ++v) time.vertex[static_cast<std::size_t>(v + nv)] = static_cast<std::int8_t>(v);
     corrs.push_back(time);
     build_adjacency();
+    incident_begin.assign(static_cast<std::size_t>(cells) + 1, 0);
+    for (const Adjacency& a : adjacency) {
+      ++incident_begin[static_cast<std::size_t>(a.a) + 1];
+      ++incident_begin[static_cast<std::size_t>(a.b) + 1];
+    }
+    for (std::size_t c = 0; c < static_cast<std::size_t>(cells); ++c) incident_begin[c + 1] += incident_begin[c];
+    incident.resize(incident_begin.back());
+    {
+      std::vector<std::uint32_t> fill(incident_begin.begin(), incident_begin.end() - 1);
+      for (std::size_t i = 0; i < adjacency.size(); ++i) {
+        incident[fill[static_cast<std::size_t>(adjacency[i].a)]++] = static_cast<std::uint32_t>(i);
+        incident[fill[static_cast<std::size_t>(adjacency[i].b)]++] = static_cast<std::uint32_t>(i);
+      }
+    }
+    table_nodes.resize(static_cast<std::size_t>(cells) * static_cast<std::size_t>(nv));
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, cells, 4096), [&](const auto& r) {
+      for (std::int64_t c = r.begin(); c < r.end(); ++c) {
+        const auto nd = cell_table_nodes(c);
+        std::copy(nd.begin(), nd.begin() + nv, table_nodes.begin() + c * nv);
+      }
+    });
   }
 
   std::array<std::int64_t, 8> cell_table_nodes(std::int64_t c) const {
@@ -359,8 +381,6 @@ struct FacetCertificate::Impl {
       }
       info->listed.push_back(c);
       const int parity = sort_with_parity(c);
-      info->sorted.push_back(c);
-      info->parity.push_back(static_cast<std::int8_t>(parity));
       for (int o = 0; o < 5; ++o) {
         EntryFacet f;
         int m = 0;
@@ -377,11 +397,6 @@ struct FacetCertificate::Impl {
     }
     for (int x = 0; x < code_count; ++x)
       if (used[static_cast<std::size_t>(x)]) info->codes.push_back(static_cast<std::uint8_t>(x));
-    info->order.resize(n);
-    std::iota(info->order.begin(), info->order.end(), 0u);
-    std::sort(info->order.begin(), info->order.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return std::tie(info->sorted[a], info->parity[a]) < std::tie(info->sorted[b], info->parity[b]);
-    });
     std::sort(facets.begin(), facets.end(), [](const EntryFacet& a, const EntryFacet& b) {
       const std::uint32_t pa = a.packed(), pb = b.packed();
       return pa != pb ? pa < pb : a.simplex < b.simplex;
@@ -405,6 +420,10 @@ struct FacetCertificate::Impl {
       }
       i = j;
     }
+    info->loose.shrink_to_fit();
+    for (auto& f : info->on_facet) f.shrink_to_fit();
+    info->listed.shrink_to_fit();
+    info->codes.shrink_to_fit();
     std::size_t n_once = info->loose.size();
     for (const auto& f : info->on_facet) {
       info->facet_offset.push_back(n_once);
@@ -451,23 +470,64 @@ struct FacetCertificate::Impl {
     return res;
   }
 
-  // Case codes of every cell (the same digits extraction uses).
-  std::vector<std::uint64_t> case_codes(std::span<const double> v0, std::span<const double> v1) const {
-    return scan_case_codes(grid, v0, v1, ctx.alpha, ctx.beta);
+  // Case codes of every cell (interval_digit, vertex 0 least significant, as extraction). The
+  // half of a code on the later step is kept for the next pair, whose earlier half it is.
+  std::vector<std::uint32_t> later_half;
+  std::size_t later_step = ~std::size_t{0};
+  std::vector<std::uint64_t> case_codes(std::size_t k, std::span<const double> v0, std::span<const double> v1) {
+    std::array<std::uint64_t, 16> pow3{};
+    pow3[0] = 1;
+    for (std::size_t i = 1; i < pow3.size(); ++i) pow3[i] = pow3[i - 1] * 3;
+    const bool carried = later_step == k;
+    std::vector<std::uint8_t> d0(carried ? 0 : v0.size()), d1(v1.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, v1.size(), 16384), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i) {
+        if (!carried) d0[i] = static_cast<std::uint8_t>(interval_digit(v0[i], ctx.alpha, ctx.beta));
+        d1[i] = static_cast<std::uint8_t>(interval_digit(v1[i], ctx.alpha, ctx.beta));
+      }
+    });
+    std::vector<std::uint64_t> codes(static_cast<std::size_t>(cells));
+    std::vector<std::uint32_t> later(static_cast<std::size_t>(cells));
+    const std::size_t w = static_cast<std::size_t>(nv);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, codes.size(), 4096), [&](const auto& r) {
+      for (std::size_t c = r.begin(); c < r.end(); ++c) {
+        const std::int64_t* nd = &table_nodes[c * w];
+        std::uint64_t lo = 0, hi = 0;
+        for (std::size_t v = 0; v < w; ++v) {
+          if (!carried) lo += d0[static_cast<std::size_t>(nd[v])] * pow3[v];
+          hi += d1[static_cast<std::size_t>(nd[v])] * pow3[v];
+        }
+        if (carried) lo = later_half[c];
+        codes[c] = lo + hi * pow3[w];
+        later[c] = static_cast<std::uint32_t>(hi);
+      }
+    });
+    later_half = std::move(later);
+    later_step = k + 1;
+    return codes;
   }
 
   // The entries of all cases of a pair, analysed (in parallel) where not yet cached.
-  void fill_entries(const std::vector<std::uint64_t>& codes) {
+  // Returns every cell's entry (null for trivial cases).
+  std::vector<const EntryInfo*> fill_entries(const std::vector<std::uint64_t>& codes) {
     const std::int64_t chunks = (cells + kChunk - 1) / kChunk;
+    std::vector<const EntryInfo*> per_cell(codes.size(), nullptr);
     std::vector<std::vector<std::uint64_t>> missing(static_cast<std::size_t>(chunks));
     tbb::parallel_for(std::int64_t{0}, chunks, [&](std::int64_t ch) {
       auto& out = missing[static_cast<std::size_t>(ch)];
-      std::uint64_t last = ~std::uint64_t{0};
+      // A direct-mapped memo in front of the map: a chunk meets few distinct cases.
+      std::array<std::pair<std::uint64_t, const EntryInfo*>, 256> memo;
+      memo.fill({~std::uint64_t{0}, nullptr});
       for (std::int64_t c = ch * kChunk; c < std::min(cells, (ch + 1) * kChunk); ++c) {
         const std::uint64_t code = codes[static_cast<std::size_t>(c)];
-        if (code == last || is_trivial_case(code, tv)) continue;
-        last = code;
-        if (!entries.count(code)) out.push_back(code);
+        if (is_trivial_case(code, tv)) continue;
+        auto& slot = memo[(code * 0x9E3779B97F4A7C15ull) >> 56];
+        if (slot.first != code) {
+          const auto it = entries.find(code);
+          slot = {code, it == entries.end() ? nullptr : it->second.get()};
+          if (!slot.second) out.push_back(code);
+        }
+        per_cell[static_cast<std::size_t>(c)] = slot.second;
       }
       std::sort(out.begin(), out.end());
       out.erase(std::unique(out.begin(), out.end()), out.end());
@@ -479,6 +539,14 @@ struct FacetCertificate::Impl {
     std::vector<std::unique_ptr<EntryInfo>> made(all.size());
     tbb::parallel_for(std::size_t{0}, all.size(), [&](std::size_t i) { made[i] = analyse(all[i]); });
     for (std::size_t i = 0; i < all.size(); ++i) entries.emplace(all[i], std::move(made[i]));
+    if (!all.empty())
+      tbb::parallel_for(std::int64_t{0}, chunks, [&](std::int64_t ch) {
+        for (std::int64_t c = ch * kChunk; c < std::min(cells, (ch + 1) * kChunk); ++c) {
+          const std::size_t ci = static_cast<std::size_t>(c);
+          if (!per_cell[ci] && !is_trivial_case(codes[ci], tv)) per_cell[ci] = entries.at(codes[ci]).get();
+        }
+      });
+    return per_cell;
   }
 
   const EntryInfo* info(std::uint64_t code) const {
@@ -531,7 +599,7 @@ struct FacetCertificate::Impl {
                   std::span<const std::uint32_t> mine, const SimplexMesh4& local,
                   std::uint64_t first_simplex, bool first_pair, bool last_pair) const {
     const std::int64_t st_cell = c + static_cast<std::int64_t>(k) * cells;
-    const std::size_t expected = e ? e->sorted.size() : 0;
+    const std::size_t expected = e ? e->listed.size() : 0;
     auto global = [&](std::size_t i) { return static_cast<std::int64_t>(first_simplex + mine[i]); };
     const std::int64_t first_global = mine.empty() ? -1 : global(0);
     if (e && !e->fault.empty()) {
@@ -547,7 +615,7 @@ struct FacetCertificate::Impl {
       return 0;
     }
     if (!e || expected == 0) return 1;
-    const auto nd = cell_table_nodes(c);
+    const std::int64_t* nd = &table_nodes[static_cast<std::size_t>(c) * static_cast<std::size_t>(nv)];
     std::array<SpaceTimeNode, 16> st{};
     for (int v = 0; v < tv; ++v)
       st[static_cast<std::size_t>(v)] =
@@ -612,10 +680,14 @@ struct FacetCertificate::Impl {
       }
       got_parity[j] = static_cast<std::int8_t>(sort_with_parity(got[j]));
     }
-    const int sign = got_parity[0] * e->parity[0];
+    // The entry's simplices sorted (kept out of the cache: only this path needs them).
+    std::vector<std::array<std::uint8_t, 5>> e_sorted(e->listed);
+    std::vector<std::int8_t> e_parity(expected);
+    for (std::size_t j = 0; j < expected; ++j) e_parity[j] = static_cast<std::int8_t>(sort_with_parity(e_sorted[j]));
+    const int sign = got_parity[0] * e_parity[0];
     bool in_order = true;
     for (std::size_t j = 0; j < expected && in_order; ++j)
-      in_order = got[j] == e->sorted[j] && got_parity[j] == sign * e->parity[j];
+      in_order = got[j] == e_sorted[j] && got_parity[j] == sign * e_parity[j];
     std::vector<std::size_t> out_of(expected);  // entry simplex -> position in `mine`
     std::iota(out_of.begin(), out_of.end(), std::size_t{0});
     if (!in_order) {
@@ -626,16 +698,17 @@ struct FacetCertificate::Impl {
       });
       // With one sign for the whole cell, sorting by (codes, parity) pairs the same simplices
       // up to orientation; the orientation is checked per simplex below.
-      std::vector<std::uint32_t> entry_order = e->order;
+      std::vector<std::uint32_t> entry_order(expected);
+      std::iota(entry_order.begin(), entry_order.end(), 0u);
       std::vector<std::uint32_t> got_order = order;
       auto by_codes = [](const auto& v) {
         return [&v](std::uint32_t a, std::uint32_t b) { return v[a] < v[b]; };
       };
-      std::stable_sort(entry_order.begin(), entry_order.end(), by_codes(e->sorted));
+      std::stable_sort(entry_order.begin(), entry_order.end(), by_codes(e_sorted));
       std::stable_sort(got_order.begin(), got_order.end(), by_codes(got));
       for (std::size_t i = 0; i < expected; ++i) {
         const std::uint32_t ej = entry_order[i], gj = got_order[i];
-        if (got[gj] != e->sorted[ej]) {
+        if (got[gj] != e_sorted[ej]) {
           t.offend(kNotTheEntry, st_cell, global(gj), [&] {
             return "simplex " + std::to_string(global(gj)) + " of cell " + std::to_string(st_cell) +
                    " is not a simplex of its table entry (case " + std::to_string(code) +
@@ -643,7 +716,7 @@ struct FacetCertificate::Impl {
           });
           return 0;
         }
-        if (got_parity[gj] != sign * e->parity[ej]) {
+        if (got_parity[gj] != sign * e_parity[ej]) {
           t.offend(kNotTheEntry, st_cell, global(gj), [&] {
             return "simplex " + std::to_string(global(gj)) + " of cell " + std::to_string(st_cell) +
                    " has the other orientation than the rest of its cell";
@@ -761,8 +834,8 @@ struct FacetCertificate::Impl {
         pair_tally.offend(kNotTheEntry, static_cast<std::int64_t>(k) * cells, -1,
                           [&] { return "two points share the vertex key " + key_text(*dup); });
     }
-    const std::vector<std::uint64_t> codes = case_codes(v0, v1);
-    fill_entries(codes);
+    const std::vector<std::uint64_t> codes = case_codes(k, v0, v1);
+    const std::vector<const EntryInfo*> cell_entries = fill_entries(codes);
     // The pair's simplices by cell (in output order within a cell).
     std::vector<std::uint32_t> begin(static_cast<std::size_t>(cells) + 1, 0);
     const std::uint64_t base = static_cast<std::uint64_t>(k) * static_cast<std::uint64_t>(cells);
@@ -792,6 +865,7 @@ struct FacetCertificate::Impl {
     }
     const bool first_pair = k == ctx.first_step, last_pair = k + 1 == ctx.last_step;
     std::vector<std::int8_t> signs(static_cast<std::size_t>(cells), 1);
+    std::vector<std::uint8_t> empty_cell(static_cast<std::size_t>(cells), 1);  // no simplex in its entry
     const std::int64_t chunks = (cells + kChunk - 1) / kChunk;
     std::vector<Tally> parts(static_cast<std::size_t>(chunks));
     tbb::parallel_for(std::int64_t{0}, chunks, [&](std::int64_t ch) {
@@ -799,7 +873,8 @@ struct FacetCertificate::Impl {
       for (std::int64_t c = ch * kChunk; c < std::min(cells, (ch + 1) * kChunk); ++c) {
         const std::size_t ci = static_cast<std::size_t>(c);
         const std::uint64_t code = codes[ci];
-        const EntryInfo* e = info(code);
+        const EntryInfo* e = cell_entries[ci];
+        empty_cell[ci] = !e || e->empty();
         if (!e && begin[ci] == begin[ci + 1]) continue;  // trivial and empty, as it should be
         signs[ci] = static_cast<std::int8_t>(
             verify_cell(t, k, c, code, e, std::span<const std::uint32_t>(by_cell).subspan(begin[ci], begin[ci + 1] - begin[ci]),
@@ -808,12 +883,18 @@ struct FacetCertificate::Impl {
     });
     for (const Tally& p : parts) pair_tally.merge(p);
     // Spatial faces, then the faces in step k shared with the previous pair.
-    auto empty = [&](std::uint64_t code) {
-      const EntryInfo* e = info(code);
-      return !e || e->empty();
-    };
-    const std::int64_t fchunks = (static_cast<std::int64_t>(adjacency.size()) + kChunk - 1) / kChunk;
-    const std::int64_t all = fchunks + (have_prev ? chunks : 0);
+    // Only faces with a non-empty cell on one side: each visited from its first non-empty cell.
+    std::vector<std::uint32_t> busy;  // non-empty cells, ascending
+    for (std::size_t c = 0; c < empty_cell.size(); ++c)
+      if (!empty_cell[c]) busy.push_back(static_cast<std::uint32_t>(c));
+    std::vector<std::uint32_t> time_cells = busy;  // cells non-empty in this pair or the previous
+    if (have_prev)
+      for (const std::uint32_t c : prev_busy)
+        if (empty_cell[c]) time_cells.push_back(c);
+    const std::int64_t fchunks = (static_cast<std::int64_t>(busy.size()) + kChunk - 1) / kChunk;
+    const std::int64_t tchunks =
+        have_prev ? (static_cast<std::int64_t>(time_cells.size()) + kChunk - 1) / kChunk : 0;
+    const std::int64_t all = fchunks + tchunks;
     std::vector<std::vector<FaceJob>> misses(static_cast<std::size_t>(all));
     std::vector<Tally> face_parts(static_cast<std::size_t>(all));
     const std::int64_t sbase = static_cast<std::int64_t>(base);
@@ -822,24 +903,29 @@ struct FacetCertificate::Impl {
       auto& miss = misses[static_cast<std::size_t>(ch)];
       if (ch < fchunks) {
         face_chunk(t, miss, [&](const auto& visit) {
-          const std::size_t hi = std::min(adjacency.size(), static_cast<std::size_t>((ch + 1) * kChunk));
-          for (std::size_t i = static_cast<std::size_t>(ch * kChunk); i < hi; ++i) {
-            const Adjacency& a = adjacency[i];
-            const std::uint64_t ca = codes[static_cast<std::size_t>(a.a)], cb = codes[static_cast<std::size_t>(a.b)];
-            const int sa = signs[static_cast<std::size_t>(a.a)], sb = signs[static_cast<std::size_t>(a.b)];
-            if ((empty(ca) && empty(cb)) || sa == 0 || sb == 0) continue;
-            visit(FaceJob{face_key(ca, cb, a.corr, sa * sb), a.a + sbase, a.b + sbase});
+          const std::size_t hi = std::min(busy.size(), static_cast<std::size_t>((ch + 1) * kChunk));
+          for (std::size_t n = static_cast<std::size_t>(ch * kChunk); n < hi; ++n) {
+            const std::uint32_t c = busy[n];
+            for (std::uint32_t q = incident_begin[c]; q < incident_begin[c + 1]; ++q) {
+              const Adjacency& a = adjacency[incident[q]];
+              const std::size_t ia = static_cast<std::size_t>(a.a), ib = static_cast<std::size_t>(a.b);
+              if (ia != c && !empty_cell[ia]) continue;  // visited from a
+              const int sa = signs[ia], sb = signs[ib];
+              if (sa == 0 || sb == 0) continue;
+              visit(FaceJob{face_key(codes[ia], codes[ib], a.corr, sa * sb), a.a + sbase, a.b + sbase});
+            }
           }
         });
       } else {
         const std::int64_t cc = ch - fchunks;
         face_chunk(t, miss, [&](const auto& visit) {
-          for (std::int64_t c = cc * kChunk; c < std::min(cells, (cc + 1) * kChunk); ++c) {
-            const std::size_t ci = static_cast<std::size_t>(c);
-            const std::uint64_t ca = prev_codes[ci], cb = codes[ci];
+          const std::size_t hi = std::min(time_cells.size(), static_cast<std::size_t>((cc + 1) * kChunk));
+          for (std::size_t n = static_cast<std::size_t>(cc * kChunk); n < hi; ++n) {
+            const std::size_t ci = time_cells[n];
+            const std::int64_t c = static_cast<std::int64_t>(ci);
             const int sa = prev_signs[ci], sb = signs[ci];
-            if ((empty(ca) && empty(cb)) || sa == 0 || sb == 0) continue;
-            visit(FaceJob{face_key(ca, cb, 0, sa * sb), c + sbase - cells, c + sbase});
+            if (sa == 0 || sb == 0) continue;
+            visit(FaceJob{face_key(prev_codes[ci], codes[ci], 0, sa * sb), c + sbase - cells, c + sbase});
           }
         });
       }
@@ -850,6 +936,7 @@ struct FacetCertificate::Impl {
     if (!last_pair) {
       prev_codes = codes;
       prev_signs = std::move(signs);
+      prev_busy = std::move(busy);
       have_prev = true;
     }
   }
@@ -870,9 +957,7 @@ struct FacetCertificate::Impl {
     d << n.facets << " facets: " << n.interior << " interior, boundary alpha " << n.on_alpha
       << ", beta " << n.on_beta << ", grid " << n.on_grid << ", t1 " << n.on_time_start
       << ", t2 " << n.on_time_end << "; cracks " << n.unmatched << ", overshared "
-      << n.overshared << ", same-orientation pairs " << n.same_orientation
-      << " (certificate: " << entries.size() << " table entries, " << faces.size()
-      << " face pairings checked)";
+      << n.overshared << ", same-orientation pairs " << n.same_orientation;
     c.detail = d.str();
     return c;
   }
