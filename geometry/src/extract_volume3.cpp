@@ -39,13 +39,15 @@ int cell_sign(const Grid& grid, CellKind kind, const std::array<std::int64_t, 8>
 }  // namespace
 
 TetMesh3 extract_interval_volume_3d(const Grid& grid, std::span<const double> values, double alpha,
-                                    double beta, const IntervalTable& table, double time) {
+                                    double beta, const IntervalTable& table, double time,
+                                    std::vector<VertexKey>* keys) {
   const CellKind kind = cell_kind(grid);
   const int nv = cell_vertex_count(kind);
   const Polytope& poly = table.polytope();
   if (poly.dim != 3 || poly.vertex_count() != nv)
     throw InputError("", "tables", "the 3D interval table's polytope does not match the cells");
   TetMesh3 out;
+  if (keys) keys->clear();
   std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> index;
   std::array<std::int64_t, 8> n{};
   std::array<SpaceTimeNode, 8> st{};
@@ -71,6 +73,7 @@ TetMesh3 extract_interval_volume_3d(const Grid& grid, std::span<const double> va
         const VertexKey key = iso_vertex_key(poly, entry->vertices[s + j], st);
         auto [it, inserted] = index.try_emplace(key, static_cast<std::uint32_t>(out.points.size()));
         if (inserted) {
+          if (keys) keys->push_back(key);
           const Vec3 a = node_position(grid, static_cast<std::int64_t>(key.a));
           const double fa = values[key.a];
           if (key.is_node()) {

@@ -44,18 +44,43 @@ struct CutPoint {
 constexpr int kPrismPerm[6][6] = {{0, 1, 2, 3, 4, 5}, {1, 2, 0, 4, 5, 3}, {2, 0, 1, 5, 3, 4},
                                   {3, 4, 5, 0, 1, 2}, {4, 5, 3, 1, 2, 0}, {5, 3, 4, 2, 0, 1}};
 
+// Which side of the cut a vertex is on, by its time coordinate (slice_at_time) or, at a time
+// step, by its key (slice_at_step; `nodes` > 0).
+struct CutRule {
+  std::uint64_t nodes = 0;  // spatial node count: sides by keys when set
+  std::uint64_t step = 0;
+};
+
 class Slicer {
  public:
-  Slicer(const SimplexMesh4& mesh, double c, bool zero_above, SliceStats& stats)
-      : mesh_(mesh), c_(c), zero_above_(zero_above), stats_(stats) {}
+  Slicer(const SimplexMesh4& mesh, double c, bool zero_above, SliceStats& stats, CutRule rule = {})
+      : mesh_(mesh), c_(c), zero_above_(zero_above), stats_(stats), rule_(rule) {}
 
   TetMesh3 run() {
     for (const auto& s : mesh_.simplices) cut(s);
     return std::move(out_);
   }
 
+  // The mesh vertex each output vertex is (by keys only; lo != hi: a cut point).
+  const std::vector<std::uint64_t>& origins() const { return origin_; }
+
  private:
+  std::uint64_t first_step(std::uint32_t v) const {
+    const VertexKey& k = mesh_.keys[v];
+    return std::min(k.a, k.b) / rule_.nodes;
+  }
+  std::uint64_t last_step(std::uint32_t v) const {
+    const VertexKey& k = mesh_.keys[v];
+    return std::max(k.a, k.b) / rule_.nodes;
+  }
+  // A grid node of the step or a crossing on one of its spatial edges.
+  bool on_step(std::uint32_t v) const {
+    return first_step(v) == rule_.step && last_step(v) == rule_.step;
+  }
+
   bool above(std::uint32_t v) const {
+    if (rule_.nodes > 0)  // later than the step (a time edge out of it counts), or on it at the end
+      return zero_above_ ? first_step(v) >= rule_.step : last_step(v) > rule_.step;
     const double t = mesh_.points[v][3];
     return zero_above_ ? t >= c_ : t > c_;
   }
@@ -102,6 +127,11 @@ class Slicer {
 
   // The output vertex a cut point resolves to: the 4D vertex itself where it lies on the plane.
   std::uint64_t resolved(const CutPoint& p) const {
+    if (rule_.nodes > 0) {
+      if (on_step(p.gb)) return std::uint64_t{p.gb} << 32 | p.gb;
+      if (on_step(p.ga)) return std::uint64_t{p.ga} << 32 | p.ga;
+      return p.id();
+    }
     const double tb = mesh_.points[p.gb][3], ta = mesh_.points[p.ga][3];
     if (tb == c_) return std::uint64_t{p.gb} << 32 | p.gb;
     if (ta == c_) return std::uint64_t{p.ga} << 32 | p.ga;
@@ -111,6 +141,7 @@ class Slicer {
   std::uint32_t vertex(std::uint64_t rid) {
     auto [it, inserted] = index_.try_emplace(rid, static_cast<std::uint32_t>(out_.points.size()));
     if (!inserted) return it->second;
+    origin_.push_back(rid);
     const auto lo = static_cast<std::uint32_t>(rid >> 32), hi = static_cast<std::uint32_t>(rid);
     const auto& a = mesh_.points[lo];
     const double fa = mesh_.values.empty() ? 0.0 : mesh_.values[lo];
@@ -163,8 +194,10 @@ class Slicer {
   double c_;
   bool zero_above_;
   SliceStats& stats_;
+  CutRule rule_;
   TetMesh3 out_;
   std::unordered_map<std::uint64_t, std::uint32_t> index_;
+  std::vector<std::uint64_t> origin_;
 };
 
 }  // namespace
@@ -177,6 +210,26 @@ TetMesh3 slice_at_time(const SimplexMesh4& mesh, double c, double time_start, do
                          std::to_string(time_start) + ", " + std::to_string(time_end) + "]");
   SliceStats st;
   TetMesh3 out = Slicer(mesh, c, c == time_end, st).run();
+  if (stats) *stats = st;
+  return out;
+}
+
+TetMesh3 slice_at_step(const SimplexMesh4& mesh, std::size_t step, double time,
+                       std::uint64_t node_count, bool last, SliceStats* stats,
+                       std::vector<VertexKey>* keys) {
+  if (node_count == 0 || mesh.keys.size() != mesh.points.size())
+    throw InputError("", "--slice", "a slice at a step needs the grid's node count and every vertex's key");
+  SliceStats st;
+  Slicer slicer(mesh, time, last, st, CutRule{node_count, step});
+  TetMesh3 out = slicer.run();
+  if (keys) {
+    keys->clear();
+    for (const std::uint64_t rid : slicer.origins()) {
+      const auto lo = static_cast<std::uint32_t>(rid >> 32), hi = static_cast<std::uint32_t>(rid);
+      // Every cut at a step resolves to a vertex on it (one end of each cut edge is on it).
+      keys->push_back(lo == hi ? mesh.keys[lo] : VertexKey{~SpaceTimeNode{0}, ~SpaceTimeNode{0}, 255});
+    }
+  }
   if (stats) *stats = st;
   return out;
 }

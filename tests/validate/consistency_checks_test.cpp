@@ -5,14 +5,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <map>
+#include <random>
 #include <set>
 
+#include "tviv/core/io.hpp"
 #include "tviv/geometry/boundary.hpp"
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/interval_table.hpp"
+#include "tviv/geometry/slice.hpp"
 #include "tviv/validate/consistency.hpp"
 #include "tviv/validate/mutations.hpp"
+#include "test_support.hpp"
 #include "volume_fixtures.hpp"
 
 namespace tviv {
@@ -109,9 +114,10 @@ TEST(ConsistencyChecks, FlippedSimplexIsCaughtByFacetsAndOrientation) {
   EXPECT_EQ(n.same_orientation, 5u);
   EXPECT_EQ(c.worst_cell, static_cast<std::int64_t>(m.simplex_cell[s]));
   VolumeCounts good, bad;
-  check_simplex_orientations(f.mesh, f.ctx, &good);
-  check_simplex_orientations(m, f.ctx, &bad);
-  EXPECT_EQ(bad.inverted, good.inverted + 1);
+  EXPECT_TRUE(check_simplex_orientations(f.mesh, f.ctx, &good).passed);
+  EXPECT_FALSE(check_simplex_orientations(m, f.ctx, &bad).passed);
+  EXPECT_EQ(good.wrong, 0u);
+  EXPECT_EQ(bad.wrong, 1u);
 }
 
 // The cell re-triangulated by the table entry of its mirror image (x reflected), mapped back:
@@ -139,14 +145,15 @@ TEST(ConsistencyChecks, CellTriangulatedWithAnotherVertexOrderIsCaught) {
   EXPECT_EQ(broken->mesh.points.size(), f.mesh.points.size());
 }
 
-TEST(ConsistencyChecks, UnforcedFlatSimplexFailsForcedOnePasses) {
+TEST(ConsistencyChecks, UnforcedFlatSimplexFailsEvenWithANodeAtAlpha) {
   const Fixture f = smooth_volume(4);
   SimplexMesh4 m;
   // Five distinct points in the hyperplane t = 0.25, on time edges (no tie with a grid node).
   for (int i = 0; i < 5; ++i) {
     m.points.push_back({0.1 * i, 0.2 * (i % 2), 0.05 * i * i, 0.25});
-    m.keys.push_back(VertexKey{static_cast<SpaceTimeNode>(i), static_cast<SpaceTimeNode>(i + 64), 0});
-    m.values.push_back(f.alpha);
+    const std::uint8_t level = i % 2;  // three at alpha, two at beta: no level set holds four
+    m.keys.push_back(VertexKey{static_cast<SpaceTimeNode>(i), static_cast<SpaceTimeNode>(i + 64), level});
+    m.values.push_back(level ? f.beta : f.alpha);
   }
   m.simplices.push_back({0, 1, 2, 3, 4});
   m.simplex_cell.push_back(7);
@@ -155,10 +162,179 @@ TEST(ConsistencyChecks, UnforcedFlatSimplexFailsForcedOnePasses) {
   EXPECT_FALSE(c.passed);
   EXPECT_EQ(n.zero, 1u);
   EXPECT_EQ(c.worst_cell, 7);
-  m.points[4] = m.points[3];  // coincident points: forced by the data, counted, passes
+  m.points.push_back({0.0, 0.0, 0.0, 0.0});  // a grid node whose value is alpha: no excuse
+  m.keys.push_back(VertexKey{0, 0, 0});
+  m.values.push_back(f.alpha);
+  m.simplices[0][4] = 5;
+  m.points[5] = {0.4, 0.1, 0.3, 0.25};
+  c = check_simplex_orientations(m, f.ctx, &n);
+  EXPECT_FALSE(c.passed) << c.detail;
+  EXPECT_EQ(n.zero_forced, 0u);
+  m.points[4] = m.points[3];  // two coincident points: forced by the data, counted, passes
+  m.simplices[0][4] = 4;
   c = check_simplex_orientations(m, f.ctx, &n);
   EXPECT_TRUE(c.passed) << c.worst;
   EXPECT_EQ(n.zero_forced, 1u);
+}
+
+// A copy of simplex s on its own points (same keys), so that moving them moves no neighbour.
+std::array<std::uint32_t, 5> detach(SimplexMesh4& m, std::size_t s) {
+  std::array<std::uint32_t, 5> copy{};
+  for (int i = 0; i < 5; ++i) {
+    const std::uint32_t v = m.simplices[s][i];
+    copy[i] = static_cast<std::uint32_t>(m.points.size());
+    m.points.push_back(m.points[v]);
+    m.keys.push_back(m.keys[v]);
+    m.values.push_back(m.values[v]);
+  }
+  m.simplices[s] = copy;
+  return copy;
+}
+
+TEST(ConsistencyChecks, EveryOrOneSimplexFlippedFailsTheOrientationCheck) {
+  const Fixture f = smooth_volume();
+  ASSERT_TRUE(check_simplex_orientations(f.mesh, f.ctx).passed);
+  SimplexMesh4 all = f.mesh;
+  for (auto& s : all.simplices) std::swap(s[3], s[4]);
+  VolumeCounts n;
+  const ConsistencyCheck c = check_simplex_orientations(all, f.ctx, &n);
+  EXPECT_FALSE(c.passed) << c.detail;
+  EXPECT_GT(n.wrong, all.simplices.size() / 2);  // all but the table's vertical ones
+  EXPECT_EQ(n.wrong + n.vertical, all.simplices.size());
+  SimplexMesh4 one = f.mesh;
+  std::swap(one.simplices[17][0], one.simplices[17][1]);
+  const ConsistencyCheck d = check_simplex_orientations(one, f.ctx, &n);
+  EXPECT_FALSE(d.passed);
+  EXPECT_EQ(n.wrong, 1u);
+  EXPECT_EQ(d.worst_simplex, 17);
+  EXPECT_EQ(d.worst_cell, static_cast<std::int64_t>(one.simplex_cell[17]));
+}
+
+// Random values invert simplices by interpolation; on regular, curvilinear (jittered, and
+// mirrored: left-handed) and tetrahedral grids with scrambled tets they are counted, not failed.
+TEST(ConsistencyChecks, InterpolationInvertedSimplicesPassOnEveryGridKind) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto random_field = [&](const Vec3&, double) { return u(rng); };
+  const RegularGrid r = box(7);
+  CurvilinearGrid jittered, mirrored;
+  jittered.dims = mirrored.dims = r.dims;
+  std::uniform_real_distribution<double> j(-0.3, 0.3);
+  for (std::int64_t i = 0; i < node_count(r); ++i) {
+    Vec3 p = node_position(r, i);
+    mirrored.points.push_back({-p[0], p[1], p[2]});
+    for (auto& x : p) x += j(rng) / 6.0;
+    jittered.points.push_back(p);
+  }
+  TetrahedralGrid tg;
+  for (std::int64_t i = 0; i < node_count(r); ++i) tg.points.push_back(node_position(r, i));
+  for (std::int64_t c = 0; c < cell_count(r); ++c) {
+    std::array<std::int64_t, 8> nd;
+    cell_nodes(r, c, nd);
+    const int perms[6][3] = {{1, 2, 4}, {1, 4, 2}, {2, 1, 4}, {2, 4, 1}, {4, 1, 2}, {4, 2, 1}};
+    for (const auto& p : perms) {
+      const int a = p[0], b = a | p[1], d = b | p[2];
+      tg.tets.push_back({nd[d], nd[0], nd[b], nd[a]});  // both orientations occur
+    }
+  }
+  EXPECT_EQ(grid_handedness(mirrored), -1);
+  EXPECT_EQ(grid_handedness(jittered), 1);
+  for (const Grid& g : {Grid{r}, Grid{jittered}, Grid{mirrored}, Grid{tg}}) {
+    const auto s = series_of(g, {0.0, 0.5}, random_field);
+    ExtractOptions o;
+    o.alpha = 0.3;
+    o.beta = 0.7;
+    const auto m = extract_interval_volume(s, ExtractTables{&test::cube4_table(), &test::prism_table()}, o);
+    VolumeCounts n;
+    const ConsistencyCheck c = check_simplex_orientations(m, volume_context(s, 0, 1, o.alpha, o.beta), &n);
+    EXPECT_TRUE(c.passed) << grid_kind_name(grid_kind(g)) << ": " << c.detail << "; " << c.worst;
+    EXPECT_GT(n.inverted, 0u) << grid_kind_name(grid_kind(g)) << ": " << c.detail;
+  }
+}
+
+// One folded cell in a curvilinear row (the node layer i = 2 moved back between layers 0 and 1):
+// its simplices are negative at their real points whichever way they are listed. Listed
+// positively in index space (the signed-volume policy) they are inverted, not wrong, and pass;
+// listed the other way round (flipped to look positive) they fail as wrongly oriented.
+TEST(ConsistencyChecks, FoldedCurvilinearCellIsInvertedNotWrong) {
+  CurvilinearGrid g;
+  g.dims = {5, 2, 2};
+  for (std::int64_t k = 0; k < 2; ++k)
+    for (std::int64_t j = 0; j < 2; ++j)
+      for (std::int64_t i = 0; i < 5; ++i)
+        g.points.push_back({i == 2 ? 0.5 : double(i), double(j), double(k)});
+  ASSERT_EQ(grid_handedness(g), 1);
+  const auto s = series_of(g, {0.0, 1.0}, [](const Vec3& p, double t) { return p[1] + 0.5 * p[2] + 0.25 * t; });
+  ExtractOptions o;
+  o.alpha = 0.2;
+  o.beta = 0.9;
+  const SimplexMesh4 m = extract_interval_volume(s, ExtractTables{&test::cube4_table(), nullptr}, o);
+  const VolumeContext ctx = volume_context(s, 0, 1, o.alpha, o.beta);
+  SimplexMesh4 other = m;
+  std::size_t folded = 0;
+  for (std::size_t i = 0; i < other.simplices.size(); ++i)
+    if (other.simplex_cell[i] == 1) {
+      std::swap(other.simplices[i][3], other.simplices[i][4]);
+      ++folded;
+    }
+  ASSERT_GT(folded, 0u);
+  VolumeCounts a, b;
+  const ConsistencyCheck ca = check_simplex_orientations(m, ctx, &a);
+  const ConsistencyCheck cb = check_simplex_orientations(other, ctx, &b);
+  EXPECT_NE(ca.passed, cb.passed) << ca.detail << " | " << cb.detail;
+  const VolumeCounts& pass = ca.passed ? a : b;
+  const VolumeCounts& fail = ca.passed ? b : a;
+  EXPECT_GT(pass.inverted, folded / 2);
+  EXPECT_GT(fail.wrong, 0u);
+  EXPECT_LE(fail.wrong, pass.inverted);  // the cell's non-vertical simplices (+ vertical ones)
+  const ConsistencyCheck& failed = ca.passed ? cb : ca;
+  EXPECT_EQ(failed.worst_cell, 1);
+}
+
+// A simplex made flat at its real points (its own copies of its points moved into t = 0.25)
+// fails, even with a node vertex whose value equals alpha (the old excuse); the zero-volume
+// simplices of plateau data (values on multiples of 4, alpha = 20: crossings at parameter 0)
+// are forced and pass.
+TEST(ConsistencyChecks, ZeroVolumeSimplexPassesOnlyWhenTheDataForcesIt) {
+  const Fixture f = smooth_volume();
+  SimplexMesh4 m = f.mesh;
+  std::size_t s = 0;
+  auto has = [&](std::size_t i, auto pred) {
+    return std::any_of(m.simplices[i].begin(), m.simplices[i].end(), pred);
+  };
+  while (s < m.simplices.size() &&
+         !(has(s, [&](std::uint32_t v) { return m.keys[v].is_node(); }) &&
+           has(s, [&](std::uint32_t v) { return !m.keys[v].is_node() && m.keys[v].level == 1; }) &&
+           has(s, [&](std::uint32_t v) { return !m.keys[v].is_node() && m.keys[v].level == 0; })))
+    ++s;
+  ASSERT_LT(s, m.simplices.size());
+  const auto copy = detach(m, s);
+  for (auto v : copy) m.points[v][3] = 0.25;
+  int at_alpha = 0;
+  for (auto v : copy) at_alpha += !m.keys[v].is_node() && m.keys[v].level == 0;
+  for (auto v : copy)
+    if (m.keys[v].is_node() && at_alpha < 3) {  // the old excuse, keeping fewer than four at alpha
+      m.values[v] = f.alpha;
+      ++at_alpha;
+    }
+  VolumeCounts n;
+  const ConsistencyCheck c = check_simplex_orientations(m, f.ctx, &n);
+  EXPECT_FALSE(c.passed);
+  EXPECT_EQ(c.worst_simplex, static_cast<std::int64_t>(s));
+  EXPECT_EQ(n.zero, 1u);
+  EXPECT_EQ(n.zero_forced, 0u);
+
+  const auto plateau = series_of(box(9), {0.0, 1.0}, [](const Vec3& p, double t) {
+    return 4.0 * std::round(10.0 * (std::sin(4 * p[0] + t) * std::cos(3 * p[1]) + p[2]));
+  });
+  ExtractOptions o;
+  o.alpha = 20;
+  o.beta = 40;
+  const auto pm = extract_interval_volume(plateau, ExtractTables{&test::cube4_table(), nullptr}, o);
+  const ConsistencyCheck pc =
+      check_simplex_orientations(pm, volume_context(plateau, 0, 1, o.alpha, o.beta), &n);
+  EXPECT_TRUE(pc.passed) << pc.detail << "; " << pc.worst;
+  EXPECT_GT(n.zero_forced, 0u) << pc.detail;
 }
 
 TEST(ConsistencyChecks, LinearFieldMatchesTheClosedFormSlabAndADropIsCaught) {
@@ -204,6 +380,130 @@ TEST(ConsistencyChecks, SliceCheckCatchesAMissingSimplexAtTheFirstStep) {
   }
   EXPECT_TRUE(check_slice_at_step(f.mesh, f.series, 0, f.ctx, test::cube3_table()).passed);
   EXPECT_FALSE(check_slice_at_step(m, f.series, 0, f.ctx, test::cube3_table()).passed);
+}
+
+// The old criterion, for the record: slice volume within 1e-9 of the domain of the 3D one.
+bool slice_volumes_agree(const SimplexMesh4& m, const Fixture& f, std::size_t k) {
+  const TetMesh3 slice = slice_at_time(m, f.ctx.times[k], f.ctx.times[f.ctx.first_step],
+                                       f.ctx.times[f.ctx.last_step]);
+  const TetMesh3 direct = extract_interval_volume_3d(f.series.grid(), f.series.values(k), f.alpha,
+                                                     f.beta, test::cube3_table(), f.ctx.times[k]);
+  return std::abs(total_volume3(slice) - total_volume3(direct)) <= 1e-9;  // unit domain
+}
+
+// Tiny tets: nodes a hair above alpha put crossings next to them. Dropping the simplex whose
+// face at t = 0 is the smallest tet changes the volume by far less than 1e-9 of the domain (the
+// volume criterion misses it) but the tet is missing by its keys; moving one vertex of the face
+// by one ulp is caught as a vertex elsewhere.
+TEST(ConsistencyChecks, SliceCheckCatchesATinyMissingTetAndAMovedVertexExactly) {
+  Fixture f;
+  const RegularGrid g = box(7);
+  f.alpha = 0.1;
+  f.beta = 0.9;
+  std::vector<double> v0(static_cast<std::size_t>(node_count(g))), v1 = v0;
+  for (std::int64_t i = 0; i < node_count(g); ++i) {
+    const Vec3 p = node_position(g, i);
+    v0[static_cast<std::size_t>(i)] = std::sin(5 * p[0]) + std::cos(4 * p[1]) * p[2];
+    v1[static_cast<std::size_t>(i)] = v0[static_cast<std::size_t>(i)] + 0.2;
+  }
+  for (double& x : v0)
+    if (x > f.alpha && x < f.alpha + 0.1) x = f.alpha + 1e-7;
+  f.series = make_in_memory_series(g, {0.0, 0.5}, {v0, v1}, "tiny");
+  ExtractOptions o;
+  o.alpha = f.alpha;
+  o.beta = f.beta;
+  f.mesh = extract_interval_volume(f.series, ExtractTables{&test::cube4_table(), nullptr}, o);
+  f.ctx = volume_context(f.series, 0, 1, f.alpha, f.beta);
+  const ConsistencyCheck good = check_slice_at_step(f.mesh, f.series, 0, f.ctx, test::cube3_table());
+  ASSERT_TRUE(good.passed) << good.detail << "; " << good.worst;
+  // The simplex with the smallest face on t = 0.
+  std::size_t smallest = f.mesh.simplices.size();
+  double least = INFINITY;
+  for (std::size_t s = 0; s < f.mesh.simplices.size(); ++s) {
+    std::vector<std::array<double, 3>> face;
+    for (auto v : f.mesh.simplices[s])
+      if (f.mesh.points[v][3] == 0.0) face.push_back({f.mesh.points[v][0], f.mesh.points[v][1], f.mesh.points[v][2]});
+    if (face.size() != 4) continue;
+    const double vol = std::abs(tet_volume3(face[0], face[1], face[2], face[3]));
+    if (vol > 0 && vol < least) least = vol, smallest = s;
+  }
+  ASSERT_LT(least, 1e-10);
+  SimplexMesh4 dropped = f.mesh;
+  dropped.simplices.erase(dropped.simplices.begin() + static_cast<std::ptrdiff_t>(smallest));
+  dropped.simplex_cell.erase(dropped.simplex_cell.begin() + static_cast<std::ptrdiff_t>(smallest));
+  EXPECT_TRUE(slice_volumes_agree(dropped, f, 0));  // what the volume tolerance saw
+  const ConsistencyCheck c = check_slice_at_step(dropped, f.series, 0, f.ctx, test::cube3_table());
+  EXPECT_FALSE(c.passed) << c.detail;
+  EXPECT_EQ(c.failures, 1u) << c.detail;
+  EXPECT_NE(c.worst.find("missing"), std::string::npos) << c.worst;
+
+  SimplexMesh4 moved = f.mesh;
+  std::uint32_t at0 = f.mesh.simplices[smallest][0];
+  for (auto w : f.mesh.simplices[smallest])
+    if (f.mesh.points[w][3] == 0.0) at0 = w;
+  moved.points[at0][0] = std::nextafter(moved.points[at0][0], 2.0);
+  EXPECT_TRUE(slice_volumes_agree(moved, f, 0));
+  const ConsistencyCheck d = check_slice_at_step(moved, f.series, 0, f.ctx, test::cube3_table());
+  EXPECT_FALSE(d.passed) << d.detail;
+  EXPECT_NE(d.worst.find("elsewhere"), std::string::npos) << d.worst;
+
+  SimplexMesh4 flipped = f.mesh;  // the face's tet comes out mirrored
+  std::swap(flipped.simplices[smallest][0], flipped.simplices[smallest][1]);
+  EXPECT_FALSE(check_slice_at_step(flipped, f.series, 0, f.ctx, test::cube3_table()).passed);
+}
+
+// Values on multiples of 4 with [20, 40]: many nodes sit exactly on an isovalue, so time-edge
+// crossings land at parameter 0 or 1, exactly on t_k. The geometric slice then has extra (flat
+// or cancelling) tets; the faces on the step, read by keys, are exactly the 3D table's tets.
+ConsistencyCheck plateau_slice(const TimeSeries& s, std::size_t k, std::uint64_t* geometric_tets,
+                               std::uint64_t* direct_tets) {
+  ExtractOptions o;
+  o.alpha = 20;
+  o.beta = 40;
+  const auto m = extract_interval_volume(s, ExtractTables{&test::cube4_table(), nullptr}, o);
+  const VolumeContext ctx = volume_context(s, 0, 1, o.alpha, o.beta);
+  *geometric_tets = slice_at_time(m, s.time(k), s.time(0), s.time(1)).tets.size();
+  *direct_tets = extract_interval_volume_3d(s.grid(), s.values(k), o.alpha, o.beta,
+                                            test::cube3_table(), s.time(k)).tets.size();
+  return check_slice_at_step(m, s, k, ctx, test::cube3_table());
+}
+
+TimeSeries rounded_to_4(const TimeSeries& s) {
+  std::vector<std::vector<double>> v;
+  std::vector<double> times;
+  for (std::size_t k = 0; k < s.step_count(); ++k) {
+    v.push_back(s.values(k));
+    for (double& x : v.back()) x = 4.0 * std::round(x / 4.0);
+    times.push_back(s.time(k));
+  }
+  return make_in_memory_series(s.grid(), times, std::move(v), "rounded");
+}
+
+TEST(ConsistencyChecks, PlateauSliceMatchesTheTableByKeys) {
+  const auto s = rounded_to_4(series_of(box(12), {0.0, 1.0}, [](const Vec3& p, double t) {
+    return 30 + 25 * std::sin(6 * p[0] + t) * std::cos(5 * p[1] - t) + 10 * p[2];
+  }));
+  for (std::size_t k : {0, 1}) {
+    std::uint64_t geometric = 0, direct = 0;
+    const ConsistencyCheck c = plateau_slice(s, k, &geometric, &direct);
+    EXPECT_TRUE(c.passed) << c.detail << "; " << c.worst;
+    EXPECT_EQ(c.checked, direct);
+    EXPECT_GT(geometric, direct) << "no plateau effect: the test no longer shows the difference";
+  }
+}
+
+TEST(ConsistencyChecks, ViscousFingersRoundedTo4SliceMatchesTheTableByKeys) {
+  const char* f1 = "viscous-fingers/001_density_001_064_2.0.vti";
+  const char* f2 = "viscous-fingers/002_density_002_064_2.0.vti";
+  TVIV_REQUIRE_DATA(f1);
+  TVIV_REQUIRE_DATA(f2);
+  const auto s = rounded_to_4(open_series({test::data_file(f1).string(), test::data_file(f2).string()}));
+  std::uint64_t geometric = 0, direct = 0;
+  const ConsistencyCheck c = plateau_slice(s, 0, &geometric, &direct);
+  std::cout << c.detail << "\n";
+  EXPECT_TRUE(c.passed) << c.detail << "; " << c.worst;
+  EXPECT_EQ(c.checked, direct);
+  EXPECT_GT(geometric, direct);
 }
 
 TEST(ConsistencyChecks, TetGenFindsAnIntersectingSurface) {

@@ -137,16 +137,20 @@ TEST(ConsistencyStream, FindsACrackInTheTimeStepTwoPairsShare) {
 
 TEST(ConsistencyStream, FindsASameOrientationPairAcrossTheCut) {
   // Flip one whole pair's orientation: every facet it shares with its neighbours in t_1 and t_2
-  // is then used twice with the same orientation, and every simplex of it is inverted.
+  // is then used twice with the same orientation, and every simplex of it is wrongly oriented
+  // (negative at the table's vertex positions), which fails the orientation check.
   ConsistencyReport r;
+  std::uint64_t flipped = 0;
   compare(
-      [](ExtractedPiece& p) {
+      [&](ExtractedPiece& p) {
         if (p.step == 1)
-          for (auto& s : p.mesh.simplices) std::swap(s[3], s[4]);
+          for (auto& s : p.mesh.simplices) std::swap(s[3], s[4]), ++flipped;
       },
       &r);
   EXPECT_GT(r.facets.same_orientation, 0u);
-  EXPECT_GT(r.volumes.inverted, 0u);
+  EXPECT_FALSE(r.find("orientations")->passed) << r.summary();
+  EXPECT_GT(r.volumes.wrong, flipped / 2);  // all but the table's vertical simplices
+  EXPECT_LE(r.volumes.wrong, flipped);
 }
 
 }  // namespace

@@ -1,8 +1,13 @@
 // Exact orientation of every 4-simplex (consistency.hpp). The one translation unit with CGAL's
 // dD kernel in validate/.
 #include <CGAL/Epick_d.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <algorithm>
+#include <cmath>
+#include <optional>
 #include <sstream>
+#include <variant>
 
 #include "tviv/geometry/extract.hpp"
 #include "tviv/validate/consistency.hpp"
@@ -11,13 +16,167 @@ namespace tviv {
 
 namespace {
 using K = CGAL::Epick_d<CGAL::Dimension_tag<4>>;
+using Point4 = std::array<double, 4>;
 
-CGAL::Orientation orient(const K& k, const std::array<std::array<double, 4>, 5>& p) {
+CGAL::Orientation orient(const K& k, const std::array<Point4, 5>& p) {
   std::array<K::Point_d, 5> q;
   for (int i = 0; i < 5; ++i) q[i] = K::Point_d(p[i].begin(), p[i].end());
   return k.orientation_d_object()(q.begin(), q.end());
 }
+
+// +1 / -1 / 0 against the standard simplex (det(p1 - p0, ..., p4 - p0) > 0 is positive).
+int orientation_sign(const K& k, const std::array<Point4, 5>& p) {
+  static const CGAL::Orientation positive = [&] {
+    std::array<Point4, 5> ref{};
+    for (int i = 1; i < 5; ++i) ref[i][i - 1] = 1.0;
+    return orient(k, ref);
+  }();
+  const CGAL::Orientation o = orient(k, p);
+  return o == CGAL::ZERO ? 0 : (o == positive ? 1 : -1);
+}
+
+// Sign of a tetrahedron against the prism table's reference tet (origin, 2e0, 2e1, 2e2).
+int tet_sign(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  using K3 = CGAL::Exact_predicates_inexact_constructions_kernel;
+  static const CGAL::Orientation reference = CGAL::orientation(
+      K3::Point_3(0, 0, 0), K3::Point_3(2, 0, 0), K3::Point_3(0, 2, 0), K3::Point_3(0, 0, 2));
+  const CGAL::Orientation o =
+      CGAL::orientation(K3::Point_3(a[0], a[1], a[2]), K3::Point_3(b[0], b[1], b[2]),
+                        K3::Point_3(c[0], c[1], c[2]), K3::Point_3(d[0], d[1], d[2]));
+  return o == CGAL::ZERO ? 0 : (o == reference ? 1 : -1);
+}
+
+// The simplex at the table's own vertex positions, in doubled integer coordinates (a node at
+// twice its table coordinates, a crossing at the sum of its edge's two: the midpoint, doubled),
+// so every coordinate is a small integer and the orientation is exact by construction of the
+// input, not only of the predicate. Returns the sign times the frame's orientation (the grid's
+// handedness, or the tetrahedron's), or nullopt when the frame is unknown (no grid, no cell, a
+// vertex not on its cell).
+class TableFrame {
+ public:
+  TableFrame(const SimplexMesh4& mesh, const VolumeContext& ctx) : mesh_(mesh), ctx_(ctx) {
+    if (!ctx.grid) return;
+    nodes_ = static_cast<std::uint64_t>(node_count(*ctx.grid));
+    cells_ = static_cast<std::uint64_t>(cell_count(*ctx.grid));
+    tetrahedral_ = std::holds_alternative<TetrahedralGrid>(*ctx.grid);
+    if (!tetrahedral_) {
+      dims_ = grid_dims(*ctx.grid);
+      handedness_ = ctx.handedness != 0 ? ctx.handedness : grid_handedness(*ctx.grid);
+    }
+  }
+
+  std::optional<int> sign(const K& k, std::size_t s) {
+    if (!ctx_.grid || nodes_ == 0) return std::nullopt;
+    // Table coordinates of both ends of every vertex's edge (a node: both ends the node).
+    std::array<Point4, 5> end_a{}, end_b{};
+    int frame = handedness_;
+    if (!tetrahedral_) {
+      for (int i = 0; i < 5; ++i) {
+        const VertexKey& key = mesh_.keys[mesh_.simplices[s][i]];
+        end_a[i] = structured_point(key.a);
+        end_b[i] = structured_point(key.b);
+      }
+    } else {
+      if (s >= mesh_.simplex_cell.size()) return std::nullopt;
+      const std::uint64_t st_cell = mesh_.simplex_cell[s];
+      const std::int64_t cell = static_cast<std::int64_t>(st_cell % cells_);
+      const std::uint64_t step = st_cell / cells_;
+      std::array<std::int64_t, 4> raw{};
+      cell_nodes(*ctx_.grid, cell, raw);
+      const auto local = prism_local_order(raw);
+      for (int i = 0; i < 5; ++i) {
+        const VertexKey& key = mesh_.keys[mesh_.simplices[s][i]];
+        const auto a = prism_point(key.a, local, step), b = prism_point(key.b, local, step);
+        if (!a || !b) return std::nullopt;
+        end_a[i] = *a;
+        end_b[i] = *b;
+      }
+      const Grid& g = *ctx_.grid;
+      frame = tet_sign(node_position(g, local[0]), node_position(g, local[1]),
+                       node_position(g, local[2]), node_position(g, local[3]));
+    }
+    std::array<Point4, 5> p{};
+    for (int i = 0; i < 5; ++i)
+      for (int c = 0; c < 4; ++c) p[i][c] = end_a[i][c] + end_b[i][c];
+    // Zero here is a "vertical" simplex of the table (table_generation.hpp): one the table
+    // orients by its lifted isosurface, not by these positions.
+    return frame * orientation_sign(k, p);
+  }
+
+  // True when the simplex's cell is a flat tetrahedron: every simplex of it is flat.
+  bool flat_cell(std::size_t s) const {
+    if (!tetrahedral_ || s >= mesh_.simplex_cell.size()) return false;
+    std::array<std::int64_t, 4> raw{};
+    cell_nodes(*ctx_.grid, static_cast<std::int64_t>(mesh_.simplex_cell[s] % cells_), raw);
+    const Grid& g = *ctx_.grid;
+    return tet_sign(node_position(g, raw[0]), node_position(g, raw[1]), node_position(g, raw[2]),
+                    node_position(g, raw[3])) == 0;
+  }
+
+ private:
+  // Index-space coordinates (i, j, k, step) of a space-time node.
+  Point4 structured_point(SpaceTimeNode id) const {
+    const auto n = static_cast<std::int64_t>(id % nodes_);
+    return Point4{static_cast<double>(n % dims_[0]), static_cast<double>(n / dims_[0] % dims_[1]),
+                  static_cast<double>(n / (dims_[0] * dims_[1])), static_cast<double>(id / nodes_)};
+  }
+
+  // Table coordinates (the prism's vertex v + 4 * layer at (e_{v-1}, layer)) of a space-time node.
+  std::optional<Point4> prism_point(SpaceTimeNode id, const std::array<std::int64_t, 4>& local,
+                                    std::uint64_t step) const {
+    const auto n = static_cast<std::int64_t>(id % nodes_);
+    const std::uint64_t k = id / nodes_;
+    if (k != step && k != step + 1) return std::nullopt;
+    const auto v = std::find(local.begin(), local.end(), n) - local.begin();
+    if (v == 4) return std::nullopt;
+    Point4 p{};
+    if (v > 0) p[static_cast<std::size_t>(v - 1)] = 1.0;
+    p[3] = static_cast<double>(k - step);
+    return p;
+  }
+
+  const SimplexMesh4& mesh_;
+  const VolumeContext& ctx_;
+  std::uint64_t nodes_ = 0, cells_ = 0;
+  bool tetrahedral_ = false;
+  Index3 dims_{1, 1, 1};
+  int handedness_ = 1;
+};
 }  // namespace
+
+int grid_handedness(const Grid& grid) {
+  const auto* cg = std::get_if<CurvilinearGrid>(&grid);
+  if (!cg) return 1;
+  // Jacobian sign at each cell centre from the averaged edge vectors (as extraction computes a
+  // cell's sign); the majority decides. A convention for the whole grid, not a decision about
+  // any simplex.
+  std::int64_t balance = 0;
+  std::array<std::int64_t, 8> nodes{};
+  for (std::int64_t c = 0; c < cell_count(grid); ++c) {
+    cell_nodes(grid, c, nodes);
+    Vec3 e[3] = {};
+    for (int axis = 0; axis < 3; ++axis)
+      for (int v = 0; v < 8; ++v)
+        if (!(v >> axis & 1))
+          for (int i = 0; i < 3; ++i)
+            e[axis][i] += cg->points[static_cast<std::size_t>(nodes[v | 1 << axis])][i] -
+                          cg->points[static_cast<std::size_t>(nodes[v])][i];
+    const double det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+                       e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+                       e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+    balance += det > 0 ? 1 : (det < 0 ? -1 : 0);
+  }
+  return balance < 0 ? -1 : 1;
+}
+
+std::string orientation_detail(std::uint64_t simplices, const VolumeCounts& n) {
+  std::ostringstream d;
+  d << simplices << " simplices: " << n.positive << " positive, " << n.inverted << " inverted, "
+    << n.zero << " zero-volume (" << n.zero_forced << " forced by the data), " << n.wrong
+    << " wrongly oriented at the table's vertex positions, " << n.vertical
+    << " flat there (decided at their real points)";
+  return d.str();
+}
 
 ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const VolumeContext& ctx,
                                             VolumeCounts* counts_out) {
@@ -25,28 +184,46 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
   c.name = "orientations";
   VolumeCounts n;
   const K k;
-  // det(p1 - p0, ..., p4 - p0) > 0 for the standard simplex: CGAL's sign for it is "positive".
-  std::array<std::array<double, 4>, 5> ref{};
-  for (int i = 1; i < 5; ++i) ref[i][i - 1] = 1.0;
-  const CGAL::Orientation positive = orient(k, ref);
+  TableFrame frame(mesh, ctx);
   const std::int64_t nodes = ctx.grid ? node_count(*ctx.grid) : 0;
   auto node_point = [&](SpaceTimeNode id) {
     const Vec3 x = node_position(*ctx.grid, static_cast<std::int64_t>(id % static_cast<SpaceTimeNode>(nodes)));
-    return std::array<double, 4>{x[0], x[1], x[2],
-                                 ctx.times.at(static_cast<std::size_t>(id / static_cast<SpaceTimeNode>(nodes)))};
+    return Point4{x[0], x[1], x[2],
+                  ctx.times.at(static_cast<std::size_t>(id / static_cast<SpaceTimeNode>(nodes)))};
+  };
+  auto fail = [&](std::size_t s, const std::string& why, double vol) {
+    if (c.failures++ > 0) return;
+    c.worst = why;  // the simplex is worst_simplex (so a streamed check can renumber it)
+    c.worst_simplex = static_cast<std::int64_t>(s);
+    c.worst_cell = s < mesh.simplex_cell.size() ? static_cast<std::int64_t>(mesh.simplex_cell[s]) : -1;
+    c.worst_value = vol;
   };
   for (std::size_t s = 0; s < mesh.simplices.size(); ++s) {
-    std::array<std::array<double, 4>, 5> p;
+    std::array<Point4, 5> p;
     for (int i = 0; i < 5; ++i) p[i] = mesh.points[mesh.simplices[s][i]];
-    const CGAL::Orientation o = orient(k, p);
+    const int real = orientation_sign(k, p);
+    const std::optional<int> table = frame.sign(k, s);
     const double vol = simplex_volume4(p[0], p[1], p[2], p[3], p[4]);
     n.total += vol;
-    if (o == positive) {
+    if (real == 0) ++n.zero;
+    if (table && *table < 0 && !(real == 0 && frame.flat_cell(s))) {
+      ++n.wrong;
+      fail(s, "simplex negative at the table's vertex positions (wrong orientation)", vol);
+      continue;
+    }
+    // Flat at the table's positions (the table orients it by the lifted isosurface, which needs
+    // the cell's digits): its real orientation is all there is to go by.
+    if (table && *table == 0) ++n.vertical;
+    if (real > 0) {
       ++n.positive;
       continue;
     }
-    if (o != CGAL::ZERO) {
+    if (real < 0) {
       ++n.inverted;
+      if (!table) {  // no frame to tell interpolation from a wrong orientation: not excused
+        fail(s, "inverted simplex with no table frame to excuse it", vol);
+        continue;
+      }
       if (c.failures == 0 && (c.worst_simplex < 0 || vol < c.worst_value)) {
         c.worst = "most inverted simplex " + std::to_string(s) + " (signed 4-volume " +
                   std::to_string(vol) + ")";
@@ -57,38 +234,44 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
       }
       continue;
     }
-    ++n.zero;
-    // Forced by the data: two coincident points, a crossing at a grid node, or a node whose
-    // value equals alpha (it lies on the level set with the alpha crossings around it).
-    bool forced = false;
+    // Zero at the real points: forced by the data only when two points coincide, a crossing
+    // sits on a grid node (a value equal to an isovalue puts it at parameter 0 or 1), all five
+    // vertices are on one level set, or the tetrahedral cell itself is flat.
+    bool forced = frame.flat_cell(s);
     for (int i = 0; i < 5 && !forced; ++i)
       for (int j = i + 1; j < 5 && !forced; ++j) forced = p[i] == p[j];
     for (int i = 0; i < 5 && !forced && ctx.grid; ++i) {
       const VertexKey& key = mesh.keys[mesh.simplices[s][i]];
-      if (!key.is_node()) forced = p[i] == node_point(key.a) || p[i] == node_point(key.b);
+      if (key.is_node()) continue;
+      // At parameter 0 or 1 as extraction computes it (a + s (b - a), per coordinate): at
+      // s = 1 that can differ from b by a rounding, so compare with the formula, not with b.
+      const Point4 a = node_point(key.a), b = node_point(key.b);
+      Point4 at1;
+      for (int c = 0; c < 4; ++c) at1[c] = a[c] == b[c] ? a[c] : a[c] + 1.0 * (b[c] - a[c]);
+      forced = p[i] == a || p[i] == b || p[i] == at1;
     }
-    for (int i = 0; i < 5 && !forced; ++i) {
-      const std::uint32_t v = mesh.simplices[s][i];
-      forced = mesh.keys[v].is_node() && (mesh.values[v] == ctx.alpha || mesh.values[v] == ctx.beta);
+    // Four or five vertices on one isovalue's level set: where the data is linear (integer data,
+    // plateaus) that set is a flat 3-piece, and four of its points in a face of the cell are
+    // coplanar. Looser than it should be (a simplex with four vertices at alpha is excused
+    // without proof that the data is linear there), tighter than "any node at an isovalue".
+    if (!forced && !mesh.values.empty()) {
+      int at_alpha = 0, at_beta = 0;
+      for (int i = 0; i < 5; ++i) {
+        const double f = mesh.values[mesh.simplices[s][i]];
+        at_alpha += f == ctx.alpha;
+        at_beta += f == ctx.beta;
+      }
+      forced = at_alpha >= 4 || at_beta >= 4;
     }
     if (forced) {
       ++n.zero_forced;
       continue;
     }
-    ++c.failures;
-    if (c.failures == 1) {
-      c.worst = "zero-volume simplex " + std::to_string(s) + " not forced by the data";
-      c.worst_simplex = static_cast<std::int64_t>(s);
-      c.worst_cell = s < mesh.simplex_cell.size() ? static_cast<std::int64_t>(mesh.simplex_cell[s]) : -1;
-      c.worst_value = 0;
-    }
+    fail(s, "zero-volume simplex not forced by the data", 0.0);
   }
   c.checked = mesh.simplices.size();
   c.passed = c.failures == 0;
-  std::ostringstream d;
-  d << mesh.simplices.size() << " simplices: " << n.positive << " positive, " << n.inverted
-    << " inverted, " << n.zero << " zero-volume (" << n.zero_forced << " forced by the data)";
-  c.detail = d.str();
+  c.detail = orientation_detail(mesh.simplices.size(), n);
   if (counts_out) *counts_out = n;
   return c;
 }

@@ -235,12 +235,14 @@ struct StreamingConsistency::Impl {
       volume_counts.inverted += n.inverted;
       volume_counts.zero += n.zero;
       volume_counts.zero_forced += n.zero_forced;
+      volume_counts.wrong += n.wrong;
+      volume_counts.vertical += n.vertical;
       // The whole-volume worst: the first unforced zero-volume simplex if any, else the most
       // inverted one (the first of equals).
       if (c.worst_simplex >= 0) {
         const std::int64_t s = static_cast<std::int64_t>(simplices) + c.worst_simplex;
         if (c.failures > 0 && orientation_failures == 0) {
-          orientation_worst = "zero-volume simplex " + std::to_string(s) + " not forced by the data";
+          orientation_worst = c.worst;
           orientation_worst_simplex = s;
           orientation_worst_cell = c.worst_cell;
           orientation_worst_value = 0;
@@ -307,13 +309,9 @@ struct StreamingConsistency::Impl {
       c.worst_simplex = orientation_worst_simplex;
       c.worst_cell = orientation_worst_cell;
       c.worst_value = orientation_worst_value;
-      const VolumeCounts& n = volume_counts;
-      std::ostringstream d;
-      d << simplices << " simplices: " << n.positive << " positive, " << n.inverted << " inverted, "
-        << n.zero << " zero-volume (" << n.zero_forced << " forced by the data)";
-      c.detail = d.str();
+      c.detail = orientation_detail(simplices, volume_counts);
       r.checks.push_back(c);
-      r.volumes = n;
+      r.volumes = volume_counts;
     }
     if (options.expected_volume) {
       // check_total_volume's rule on the total summed above.

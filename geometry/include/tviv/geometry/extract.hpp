@@ -95,9 +95,11 @@ void check_extract_options(const TimeSeries& series, const ExtractOptions& optio
 
 // The 3D interval volume of one step, straight from a 3D interval table (make_cube(3) for
 // hexahedral grids, make_simplex(3) for tetrahedral ones): the independent reference for time
-// slices at t = t_k. Serial; tets positively oriented for positively oriented cells.
+// slices at t = t_k. Serial; tets positively oriented for positively oriented cells. `keys`
+// (optional) gets each point's key, with spatial node ids (step 0).
 TetMesh3 extract_interval_volume_3d(const Grid& grid, std::span<const double> values, double alpha,
-                                    double beta, const IntervalTable& table, double time = 0.0);
+                                    double beta, const IntervalTable& table, double time = 0.0,
+                                    std::vector<VertexKey>* keys = nullptr);
 
 // --- Building blocks (exposed for tests and benchmarks) ---
 

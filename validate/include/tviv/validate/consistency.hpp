@@ -5,14 +5,25 @@
 //  facets     every 3-face is used by one or two 4-simplices; two with opposite induced
 //             orientation; one only on f = alpha, f = beta, the grid boundary or a time boundary
 //             (decided from the vertices' keys, combinatorially).
-//  volumes    exact 4D orientation of every simplex (CGAL Epick_d predicate): inverted ones are
-//             counted (interpolation can invert a few; reported, not failed), zero-volume ones
-//             are counted and fail unless the data forces them (two coincident points, or a
-//             crossing that coincides with a grid node because a value equals an isovalue).
+//  volumes    exact 4D orientation of every simplex (CGAL Epick_d predicate), at its real points
+//             and at the table's own vertex positions (every node at its node, every crossing at
+//             the midpoint of its space-time edge: an affine image of the table's integer
+//             coordinates; index space (i, j, k, step) on structured grids times the grid's
+//             handedness, the cell's own frame on tetrahedral grids times the tet's orientation).
+//             Negative at the table positions is a wrong orientation and fails. Positive there
+//             but negative at the real points is inverted by interpolation (or a folded
+//             curvilinear cell): counted, not failed. The table's "vertical" simplices are flat at
+//             the table positions (the table orients them by its lifted isosurface, which needs
+//             the cell's digits): counted and judged at their real points only, so a flipped one
+//             is left to the facet check. Zero at the real points fails unless the data forces it
+//             (two coincident points, a crossing at parameter 0 or 1, i.e. at a grid node, four
+//             or five vertices at one isovalue, or a flat tetrahedral cell); one node at alpha or
+//             beta is no excuse by itself.
 //  volume     the total signed 4-volume against a closed form (linear field: the slab in the
 //             domain; a field inside the interval everywhere: the domain).
-//  slice      the slice at a time step against the 3D interval volume computed directly from the
-//             3D interval table at that step (equal volumes).
+//  slice      the volume's 3-faces on a time step (slice_at_step: by keys) against the 3D
+//             interval volume computed directly from the 3D interval table at that step: the same
+//             tetrahedra, exactly (sets of key tuples with orientation) and at the same points.
 //  tetgen     the surface boundaries at t1 and t2 checked for self-intersections with TetGen's
 //             -d detection, run in a child process (TetGen can kill its process on bad input).
 #include <array>
@@ -58,6 +69,9 @@ bool count_boundary_facet(FacetCounts& counts, std::uint32_t kinds);
 
 struct VolumeCounts {
   std::uint64_t positive = 0, inverted = 0, zero = 0, zero_forced = 0;
+  std::uint64_t wrong = 0;     // negative at the table's vertex positions (fail)
+  std::uint64_t vertical = 0;  // flat at the table's vertex positions (lifted-isosurface
+                               // orientation; judged at their real points only)
   double total = 0.0;  // signed 4-volume
 };
 
@@ -67,13 +81,22 @@ struct VolumeContext {
   std::vector<double> times;  // time of every step of the series (global step index)
   std::size_t first_step = 0, last_step = 1;
   double alpha = 0.0, beta = 0.0;
+  int handedness = 0;  // grid_handedness(*grid); 0 = compute it where needed
 };
+
+// +1 or -1: the orientation of the map from index space (i, j, k) to the grid's points. Regular
+// grids are +1 (positive spacing, check_grid). Curvilinear grids: the sign held by most cells of
+// the trilinear map's Jacobian at the cell centre (ties +1), so a few folded cells do not
+// change it. Tetrahedral grids: +1 (each tet's own orientation is used instead).
+int grid_handedness(const Grid& grid);
 
 ConsistencyCheck check_facets(const SimplexMesh4& mesh, const BoundaryClassifier& classifier,
                               FacetCounts* counts = nullptr);
 
 ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const VolumeContext& context,
                                             VolumeCounts* counts = nullptr);
+// The orientation check's detail line (shared with the streamed check, which sums the counts).
+std::string orientation_detail(std::uint64_t simplices, const VolumeCounts& counts);
 
 // |total - expected| <= relative_tolerance * max(|expected|, domain_volume) passes.
 ConsistencyCheck check_total_volume(const SimplexMesh4& mesh, double expected,
@@ -89,8 +112,10 @@ double linear_slab_volume(const std::array<double, 4>& lo, const std::array<doub
 double halfspace_box_volume(const std::array<double, 4>& lo, const std::array<double, 4>& hi,
                             const std::array<double, 4>& gradient, double b);
 
-// The slice at step k's time against the 3D interval volume of step k from `table3` (3-cube or
-// tetrahedron interval table).
+// The faces on step k against the 3D interval volume of step k from `table3` (3-cube or
+// tetrahedron interval table); the worst offender is the first extra or missing tetrahedron
+// (by its keys) or the first vertex at another position. The detail also gives the geometric
+// slice_at_time at t_k (tets and volume; not a pass criterion).
 ConsistencyCheck check_slice_at_step(const SimplexMesh4& mesh, const TimeSeries& series,
                                      std::size_t k, const VolumeContext& context,
                                      const IntervalTable& table3);
