@@ -100,6 +100,7 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
     reports.push_back(check_finite(tets));
     reports.push_back(check_simplex_volumes(mesh, tets, frame));
     reports.push_back(check_fibre_identity(mesh, tets, frame, a.fibre_samples));
+    reports.push_back(check_thick_vertices(mesh, tets, frame));
     if (frame.along_t()) {
       const auto cells = fully_inside_cells(series, a.alpha, a.beta);
       constant_cells = cells.size();

@@ -305,7 +305,10 @@ TEST(ConsistencyChecks, ZeroVolumeSimplexPassesOnlyWhenTheDataForcesIt) {
   while (s < m.simplices.size() &&
          !(has(s, [&](std::uint32_t v) { return m.keys[v].is_node(); }) &&
            has(s, [&](std::uint32_t v) { return !m.keys[v].is_node() && m.keys[v].level == 1; }) &&
-           has(s, [&](std::uint32_t v) { return !m.keys[v].is_node() && m.keys[v].level == 0; })))
+           has(s, [&](std::uint32_t v) { return !m.keys[v].is_node() && m.keys[v].level == 0; }) &&
+           std::count_if(m.simplices[s].begin(), m.simplices[s].end(), [&](std::uint32_t v) {
+             return !m.keys[v].is_node() && m.keys[v].level == 0;
+           }) <= 2))
     ++s;
   ASSERT_LT(s, m.simplices.size());
   const auto copy = detach(m, s);
@@ -317,6 +320,9 @@ TEST(ConsistencyChecks, ZeroVolumeSimplexPassesOnlyWhenTheDataForcesIt) {
       m.values[v] = f.alpha;
       ++at_alpha;
     }
+  ASSERT_EQ(std::count(m.values.end() - 5, m.values.end(), f.alpha), at_alpha);
+  ASSERT_TRUE(std::any_of(copy.begin(), copy.end(),
+                          [&](std::uint32_t v) { return m.keys[v].is_node() && m.values[v] == f.alpha; }));
   VolumeCounts n;
   const ConsistencyCheck c = check_simplex_orientations(m, f.ctx, &n);
   EXPECT_FALSE(c.passed);

@@ -3,7 +3,9 @@
 // classifier agreeing with exact constructions.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <iostream>
+#include <set>
 
 #include "tviv/validate/stress.hpp"
 
@@ -108,6 +110,7 @@ TEST_P(ExtractionStressFamily, PassesEveryValidator) {
     EXPECT_TRUE(rep.passed) << rep.check << ": " << rep.failures << " failures; worst "
                             << rep.worst_detail;
   if (!c.constant_cells.empty()) EXPECT_TRUE(r.table1_fails_constant);
+  if (c.linear) EXPECT_TRUE(r.table1_fails_linear);
   EXPECT_TRUE(r.passed);
 }
 
@@ -133,6 +136,68 @@ TEST(ExtractionStress, ConstantPlateIsExactToOneInTenToTheTwelve) {
     return;
   }
   FAIL() << "no extract-constant-plate family";
+}
+
+// The linear family through the linear-thickness check: it meets every crossed cell (many table
+// entries), passes on Table 2, fails on Table 1, and catches one tetrahedron dropped from a
+// partly inside cell, where the constant-thickness check (all-inside cells only) is blind.
+TEST(ExtractionStress, LinearThicknessMeetsEveryCrossedCellAndCatchesADrop) {
+  const StressCase* lin = nullptr;
+  for (const auto& c : ExtractionStressFamily::cases())
+    if (c.family == "extract-linear") lin = &c;
+  ASSERT_NE(lin, nullptr);
+  ASSERT_TRUE(lin->linear);
+  const ThickTetMesh t = project_simplices(lin->mesh, lin->options);
+  const auto ok = check_linear_thickness(lin->mesh, t, *lin->linear, 8);
+  EXPECT_TRUE(ok.passed) << ok.worst_detail;
+  std::set<std::uint64_t> crossed(lin->mesh.simplex_cell.begin(), lin->mesh.simplex_cell.end());
+  EXPECT_GT(crossed.size(), 2 * lin->constant_cells.size());  // far more than the inside cells
+  EXPECT_GE(ok.checked + ok.skipped, crossed.size() - 1);     // cells with no tets: flat ones only
+
+  ProjectOptions o1 = lin->options;
+  o1.decomposition = Decomposition::table1;
+  EXPECT_FALSE(check_linear_thickness(lin->mesh, project_simplices(lin->mesh, o1), *lin->linear, 8).passed);
+
+  // The largest tet of a partly inside cell.
+  std::set<std::uint64_t> inside;
+  for (const auto& c : lin->constant_cells) inside.insert(c.cell);
+  std::size_t drop = t.tets.size();
+  double largest = 0;
+  for (std::size_t k = 0; k < t.tets.size(); ++k) {
+    if (inside.count(lin->mesh.simplex_cell[t.tet_source[k]])) continue;
+    const auto& q = t.tets[k];
+    const auto &a = t.points[q[0]], &b = t.points[q[1]], &c = t.points[q[2]], &d = t.points[q[3]];
+    const double v = std::abs((b[0] - a[0]) * ((c[1] - a[1]) * (d[2] - a[2]) - (c[2] - a[2]) * (d[1] - a[1])) -
+                              (b[1] - a[1]) * ((c[0] - a[0]) * (d[2] - a[2]) - (c[2] - a[2]) * (d[0] - a[0])) +
+                              (b[2] - a[2]) * ((c[0] - a[0]) * (d[1] - a[1]) - (c[1] - a[1]) * (d[0] - a[0])));
+    double dt = 0;
+    for (auto i : q) dt += std::abs(t.dt[i]);
+    if (v * dt > largest) largest = v * dt, drop = k;
+  }
+  ASSERT_LT(drop, t.tets.size());
+  const std::uint64_t cell = lin->mesh.simplex_cell[t.tet_source[drop]];
+  ThickTetMesh dropped = t;
+  dropped.tets.erase(dropped.tets.begin() + static_cast<std::ptrdiff_t>(drop));
+  dropped.tet_class.erase(dropped.tet_class.begin() + static_cast<std::ptrdiff_t>(drop));
+  dropped.tet_source.erase(dropped.tet_source.begin() + static_cast<std::ptrdiff_t>(drop));
+  EXPECT_TRUE(check_constant_thickness(lin->mesh, dropped, lin->constant_cells, 200).passed);
+  const auto bad = check_linear_thickness(lin->mesh, dropped, *lin->linear, 200);
+  EXPECT_FALSE(bad.passed);
+  EXPECT_EQ(bad.worst_index, cell) << bad.worst_detail;
+}
+
+TEST(ExtractionStress, LinearFibreLengthClosedForm) {
+  LinearField f{{1, 0, 0, 2}, 0, 1, 3, {0, 1}, 1};
+  // f = x + 2t on [0, 1]: at x = 0, t in [0.5, 1]; at x = 2, t in [0, 0.5]; at x = 4, none.
+  EXPECT_DOUBLE_EQ(linear_fibre_length(f, {0, 0, 0}, 0, 1), 0.5);
+  EXPECT_DOUBLE_EQ(linear_fibre_length(f, {2, 0, 0}, 0, 1), 0.5);
+  EXPECT_DOUBLE_EQ(linear_fibre_length(f, {0.5, 0, 0}, 0, 1), 0.75);
+  EXPECT_DOUBLE_EQ(linear_fibre_length(f, {4, 0, 0}, 0, 1), 0.0);
+  f.gradient = {1, 0, 0, -2};  // decreasing in t: f = x - 2t, x = 2: t in [0, 0.5]
+  EXPECT_DOUBLE_EQ(linear_fibre_length(f, {2, 0, 0}, 0, 1), 0.5);
+  f.gradient = {1, 0, 0, 0};  // constant in t: all or nothing
+  EXPECT_DOUBLE_EQ(linear_fibre_length(f, {2, 0, 0}, 0, 1), 1.0);
+  EXPECT_DOUBLE_EQ(linear_fibre_length(f, {3.5, 0, 0}, 0, 1), 0.0);
 }
 
 }  // namespace

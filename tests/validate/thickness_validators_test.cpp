@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
+#include <random>
 
 #include "tviv/validate/stress.hpp"
 #include "tviv/validate/thickness.hpp"
@@ -119,6 +121,100 @@ TEST(ThicknessValidators, CatchAWrongOrUnsignedDt) {
   EXPECT_FALSE(check_simplex_volumes(q.mesh, u, q.frame).passed);
 }
 
+// A jittered one-cell plate seen along an oblique direction: generic simplices (classes 1 and
+// 2), each with its own thick vertex R.
+Plate oblique_plate() {
+  PlateSpec spec;
+  spec.cells = {1, 1, 1};
+  spec.jitter = 0.2;
+  spec.seed = 11;
+  Plate p = plate(spec);
+  p.options.direction = {0.3, -0.2, 0.15, 1.0};
+  p.options.spatial_node_count = 0;
+  p.frame = make_projection_frame(p.options.direction);
+  return p;
+}
+
+// The thick vertex of simplex s in Table 2's layout (the one point after the input points).
+std::uint32_t thick_vertex(const SimplexMesh4& mesh, const ThickTetMesh& t, std::uint32_t s) {
+  for (std::size_t k = 0; k < t.tets.size(); ++k)
+    if (t.tet_source[k] == s)
+      for (auto v : t.tets[k])
+        if (v >= mesh.points.size()) return v;
+  ADD_FAILURE() << "simplex " << s << " has no thick vertex";
+  return 0;
+}
+
+TEST(ThicknessValidators, ThickVertexPassesOnTable2AndFailsTable1) {
+  const Plate p = oblique_plate();
+  const ThickTetMesh t = project_simplices(p.mesh, p.options);
+  const auto ok = check_thick_vertices(p.mesh, t, p.frame);
+  EXPECT_TRUE(ok.passed) << ok.worst_detail;
+  EXPECT_EQ(ok.checked, p.mesh.simplices.size());
+  ProjectOptions o = p.options;
+  o.decomposition = Decomposition::table1;
+  const auto t1 = check_thick_vertices(p.mesh, project_simplices(p.mesh, o), p.frame);
+  EXPECT_FALSE(t1.passed);
+  EXPECT_EQ(t1.failures, p.mesh.simplices.size()) << t1.worst_detail;
+}
+
+// R moved to a random wrong place: the volume integral cannot see it (a cone over the shadow's
+// closed boundary has the shadow's volume wherever its apex is), the fibre and thick-vertex
+// checks do.
+TEST(ThicknessValidators, MovedThickVertexPassesSimplexVolumeButNotFibreOrThickVertex) {
+  const Plate p = oblique_plate();
+  const ThickTetMesh good = project_simplices(p.mesh, p.options);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  int volume_passed = 0;
+  const int trials = 8;
+  for (int trial = 0; trial < trials; ++trial) {
+    ThickTetMesh t = good;
+    const std::uint32_t s = static_cast<std::uint32_t>(rng() % p.mesh.simplices.size());
+    const std::uint32_t r = thick_vertex(p.mesh, t, s);
+    for (auto& c : t.points[r]) c += u(rng);
+    volume_passed += check_simplex_volumes(p.mesh, t, p.frame).passed;
+    const auto tv = check_thick_vertices(p.mesh, t, p.frame);
+    EXPECT_FALSE(tv.passed) << "trial " << trial;
+    EXPECT_EQ(tv.worst_index, s);
+    EXPECT_EQ(tv.failures, 1u);
+    EXPECT_FALSE(check_fibre_identity(p.mesh, t, p.frame, 20000).passed) << "trial " << trial;
+  }
+  EXPECT_EQ(volume_passed, trials);  // the blindness this check exists for
+}
+
+TEST(ThicknessValidators, FlippedDtSignAndSwappedClassAreCaught) {
+  const Plate p = oblique_plate();
+  ThickTetMesh t = project_simplices(p.mesh, p.options);
+  const std::uint32_t s = 5;
+  const std::uint32_t r = thick_vertex(p.mesh, t, s);
+  t.dt[r] = -t.dt[r];
+  const auto tv = check_thick_vertices(p.mesh, t, p.frame);
+  EXPECT_FALSE(tv.passed);
+  EXPECT_EQ(tv.worst_index, s);
+  EXPECT_FALSE(check_simplex_volumes(p.mesh, t, p.frame).passed);
+
+  // A class swapped: simplex s decomposed by another sign pattern (one vertex moved to the
+  // other side of the Radon partition), with the same R.
+  auto projection = classify_simplices(p.mesh, p.options);
+  const auto before = projection[s].cls;
+  ASSERT_NE(before, ProjectionClass::flat);
+  int balance = 0;
+  for (auto g : projection[s].sign) balance += g;
+  ASSERT_NE(balance, 0);  // classes 1 and 2: one side is larger; move one of its vertices
+  int i = 0;
+  while (projection[s].sign[i] * balance <= 0) ++i;
+  projection[s].sign[i] = static_cast<std::int8_t>(-projection[s].sign[i]);
+  projection[s].cls = projection_class_from_signs(projection[s].sign);
+  const ThickTetMesh swapped =
+      decompose_simplices(p.mesh, p.frame, projection, Decomposition::table2, false);
+  const auto vol = check_simplex_volumes(p.mesh, swapped, p.frame);
+  EXPECT_FALSE(vol.passed) << projection_class_name(before) << " -> "
+                           << projection_class_name(projection[s].cls);
+  EXPECT_EQ(vol.worst_index, s);
+  EXPECT_FALSE(check_fibre_identity(p.mesh, swapped, p.frame, 20000).passed);
+}
+
 TEST(ThicknessValidators, CatchNonFiniteOutput) {
   const Plate p = plate();
   ThickTetMesh t = project_simplices(p.mesh, p.options);
@@ -133,15 +229,38 @@ TEST(ThicknessValidators, CatchNonFiniteOutput) {
   EXPECT_FALSE(check_finite(u).passed);
 }
 
-// An inexact classifier: the naive baseline on near-degenerate input breaks the identities
-// where its signs are wrong (the validators see it, the exact kernels pass).
+// An inexact classifier: the naive baseline on near-degenerate input gets signs wrong, and the
+// disagreements are counted (the test fails if the families stop tripping it); the exact kernel
+// passes every validator on the same input. Whether a validator also sees the naive output is
+// printed: on these lattices its wrong signs are between degenerate classes whose
+// decompositions agree to rounding, so the identities do not catch it.
 TEST(ThicknessValidators, CatchTheNaiveClassifierOnPerturbedLattices) {
+  std::uint64_t differences = 0;
+  int families = 0;
   for (const auto& c : make_stress_cases(3, 2)) {
     if (c.family != "lattice-decimal" && c.family != "lattice-1ulp") continue;
+    ++families;
     const ProjectionFrame f = make_projection_frame(c.options.direction);
-    const auto exact = project_simplices<FilteredExactKernel>(c.mesh, c.options);
+    ProjectOptions full = c.options;
+    full.structural_shortcut = false;
+    const auto exact = project_simplices<FilteredExactKernel>(c.mesh, full);
     EXPECT_TRUE(check_simplex_volumes(c.mesh, exact, f).passed) << c.family;
+    EXPECT_TRUE(check_fibre_identity(c.mesh, exact, f, 2000).passed) << c.family;
+    const auto tv = check_thick_vertices(c.mesh, exact, f);
+    EXPECT_TRUE(tv.passed) << c.family << ": " << tv.failures << " of " << tv.checked << "; "
+                           << tv.worst_detail;
+    const auto naive_classes = classify_simplices<NaiveDoubleKernel>(c.mesh, full);
+    const std::uint64_t d =
+        count_classification_differences(naive_classes, classify_simplices<FilteredExactKernel>(c.mesh, full));
+    differences += d;
+    const auto naive = project_simplices<NaiveDoubleKernel>(c.mesh, full);
+    std::cout << c.family << ": naive classifier differs on " << d << " of " << c.mesh.simplices.size()
+              << " simplices; simplex-volume " << check_simplex_volumes(c.mesh, naive, f).passed
+              << ", fibre " << check_fibre_identity(c.mesh, naive, f, 2000).passed << ", thick-vertex "
+              << check_thick_vertices(c.mesh, naive, f).passed << " on its output\n";
   }
+  EXPECT_EQ(families, 2);
+  EXPECT_GT(differences, 0u) << "the families no longer trip the naive classifier";
 }
 
 }  // namespace

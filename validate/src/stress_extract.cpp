@@ -95,6 +95,8 @@ std::vector<StressCase> make_extraction_stress_cases(std::uint64_t seed, int sca
       return field([t](Vec3 x, std::size_t) { return x[0] + 0.7 * x[1] - 0.3 * x[2] + 2.0 * t; });
     };
     add("extract-linear", base, {0, 1, 2}, {lin(0), lin(1), lin(2)}, 1.5, 4.25);
+    out.back().linear = LinearField{{1.0, 0.7, -0.3, 2.0}, 0.0, 1.5, 4.25, {0, 1, 2},
+                                    static_cast<std::uint64_t>(cell_count(Grid{base}))};
   }
   {  // values one ulp either side of the isovalues
     std::vector<std::vector<double>> f = ints;

@@ -38,6 +38,7 @@ StressResult run_stress_case(const StressCase& c, const StressRunOptions& option
   r.reports.push_back(check_finite(tets));
   r.reports.push_back(check_simplex_volumes(c.mesh, tets, frame));
   r.reports.push_back(check_fibre_identity(c.mesh, tets, frame, options.fibre_samples, options.seed));
+  r.reports.push_back(check_thick_vertices(c.mesh, tets, frame));
   if (!c.constant_cells.empty()) {
     r.reports.push_back(check_constant_thickness(c.mesh, tets, c.constant_cells,
                                                  options.samples_per_cell, options.seed));
@@ -48,8 +49,17 @@ StressResult run_stress_case(const StressCase& c, const StressRunOptions& option
                                   options.seed)
              .passed;
   }
+  if (c.linear && frame.along_t()) {
+    r.reports.push_back(check_linear_thickness(c.mesh, tets, *c.linear, options.samples_per_cell,
+                                               options.seed));
+    const ThickTetMesh t1 =
+        decompose_simplices(c.mesh, frame, with_shortcut, Decomposition::table1, true);
+    r.table1_fails_linear =
+        !check_linear_thickness(c.mesh, t1, *c.linear, options.samples_per_cell, options.seed).passed;
+  }
   r.passed = r.shortcut_differences == 0 && r.exact_differences == 0 &&
-             (c.constant_cells.empty() || r.table1_fails_constant);
+             (c.constant_cells.empty() || r.table1_fails_constant) &&
+             (!c.linear || !frame.along_t() || r.table1_fails_linear);
   for (const auto& rep : r.reports) r.passed = r.passed && rep.passed;
   return r;
 }

@@ -15,7 +15,9 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <tuple>
 #include <unordered_map>
+#include <utility>
 
 #include "tviv/validate/thickness.hpp"
 
@@ -234,6 +236,68 @@ class SampleBins {
   std::vector<std::vector<std::size_t>> bins_;
 };
 
+// The line x(l) = sum_j q_j b_j + l d clipped against a 4-simplex v (m = v[1..4] - v[0], with
+// determinant det != 0 and cofactors cof), by its 4D barycentric coordinates
+// beta_i(l) = a_i + l c_i >= 0. `length` is signed like det; `slack` is the rounding scale of the
+// solve (infinite for a simplex of volume below rounding); `meets` allows for that rounding.
+// `position_gradient` bounds |d length / d q| through the two constraints that end the fibre.
+struct FibreClip {
+  double length = 0, lmin = 0, lmax = 0, slack = INFINITY, position_gradient = INFINITY;
+  bool meets = false;
+};
+
+FibreClip clip_fibre(const P4 v[5], const double cof[4][4], double det, double mag,
+                     double longest, const P3& q, const ProjectionFrame& frame) {
+  FibreClip out;
+  P4 x0;
+  for (int c = 0; c < 4; ++c)
+    x0[c] = q[0] * frame.basis[0][c] + q[1] * frame.basis[1][c] + q[2] * frame.basis[2][c] - v[0][c];
+  // Solve m^T beta' = x0 and m^T gamma' = d with the adjugate: beta'_r = sum_c cof[r][c] x_c / det.
+  double a[5], cc[5], grad[5][3] = {};
+  double sa = 0, sc = 0;
+  for (int row = 0; row < 4; ++row) {
+    double ax = 0, dx = 0;
+    for (int c = 0; c < 4; ++c) ax += cof[row][c] * x0[c], dx += cof[row][c] * frame.direction[c];
+    for (int j = 0; j < 3; ++j) {
+      for (int c = 0; c < 4; ++c) grad[row + 1][j] += cof[row][c] * frame.basis[j][c] / det;
+      grad[0][j] -= grad[row + 1][j];
+    }
+    a[row + 1] = ax / det;
+    cc[row + 1] = dx / det;
+    sa += a[row + 1];
+    sc += cc[row + 1];
+  }
+  a[0] = 1.0 - sa;
+  cc[0] = -sc;
+  double lmin = -INFINITY, lmax = INFINITY;
+  int kmin = -1, kmax = -1;
+  for (int k = 0; k < 5; ++k) {
+    if (cc[k] > 0) {
+      if (-a[k] / cc[k] > lmin) lmin = -a[k] / cc[k], kmin = k;
+    } else if (cc[k] < 0) {
+      if (-a[k] / cc[k] < lmax) lmax = -a[k] / cc[k], kmax = k;
+    } else if (a[k] < 0) {
+      lmax = -INFINITY;
+    }
+  }
+  // Relative error of the solve ~ eps * condition (longest^4 / |det|) over a length <= longest.
+  const double cond = longest * longest * longest * (mag + longest) / std::abs(det);
+  out.slack = longest * cond;
+  out.lmin = lmin;
+  out.lmax = lmax;
+  // A 4-simplex of volume below rounding cannot be clipped; its fibres are of rounding length
+  // except over a shadow of rounding thickness, which random samples miss.
+  out.meets = std::isfinite(out.slack) && lmax > lmin - kSafety * kEps * out.slack;
+  const double length = lmax > lmin ? lmax - lmin : 0.0;
+  out.length = det > 0 ? length : -length;
+  auto norm = [&](int k) {
+    return std::sqrt(grad[k][0] * grad[k][0] + grad[k][1] * grad[k][1] + grad[k][2] * grad[k][2]) /
+           std::abs(cc[k]);
+  };
+  out.position_gradient = kmin >= 0 && kmax >= 0 ? norm(kmin) + norm(kmax) : INFINITY;
+  return out;
+}
+
 std::string point_text(const P3& p) {
   std::ostringstream os;
   os.precision(17);
@@ -388,42 +452,11 @@ ThicknessReport check_fibre_identity(const SimplexMesh4& mesh, const ThickTetMes
     bins.for_each_in_box(lo, hi, [&](std::size_t i) {
       any = true;
       if (det == 0) return;
-      P4 x0;
-      for (int c = 0; c < 4; ++c)
-        x0[c] = pts[i][0] * frame.basis[0][c] + pts[i][1] * frame.basis[1][c] +
-                pts[i][2] * frame.basis[2][c] - v[0][c];
-      // Solve m^T beta' = x0 and m^T gamma' = d with the adjugate: beta'_r = sum_c cof[r][c] x_c / det.
-      double a[5], cc[5];
-      double sa = 0, sc = 0;
-      for (int row = 0; row < 4; ++row) {
-        double ax = 0, dx = 0;
-        for (int c = 0; c < 4; ++c) ax += cof[row][c] * x0[c], dx += cof[row][c] * frame.direction[c];
-        a[row + 1] = ax / det;
-        cc[row + 1] = dx / det;
-        sa += a[row + 1];
-        sc += cc[row + 1];
-      }
-      a[0] = 1.0 - sa;
-      cc[0] = -sc;
-      double lmin = -INFINITY, lmax = INFINITY;
-      for (int k = 0; k < 5; ++k) {
-        if (cc[k] > 0)
-          lmin = std::max(lmin, -a[k] / cc[k]);
-        else if (cc[k] < 0)
-          lmax = std::min(lmax, -a[k] / cc[k]);
-        else if (a[k] < 0)
-          lmax = -INFINITY;
-      }
-      // Relative error of the solve ~ eps * condition (longest^4 / |det|) over a length <= longest.
-      const double cond = longest * longest * longest * (mag + longest) / std::abs(det);
-      const double slack = longest * cond;
-      // A 4-simplex of volume below rounding cannot be clipped; its fibres are of rounding
-      // length except over a shadow of rounding thickness, which random samples miss.
-      if (!std::isfinite(slack)) return;
-      if (!(lmax > lmin - kSafety * kEps * slack)) return;  // misses, even allowing for rounding
-      const double length = lmax > lmin ? lmax - lmin : 0.0;
-      clipped[i] += det > 0 ? length : -length;
-      bound[i] += slack;
+      const FibreClip clip = clip_fibre(v, cof, det, mag, longest, pts[i], frame);
+      if (!std::isfinite(clip.slack)) return;
+      if (!clip.meets) return;  // misses, even allowing for rounding
+      clipped[i] += clip.length;
+      bound[i] += clip.slack;
     });
     (void)any;
   }
@@ -448,13 +481,157 @@ ThicknessReport check_fibre_identity(const SimplexMesh4& mesh, const ThickTetMes
   return r;
 }
 
-ThicknessReport check_constant_thickness(const SimplexMesh4& mesh, const ThickTetMesh& tets,
-                                         std::span<const ConstantCell> cells,
-                                         int samples_per_cell, std::uint64_t seed) {
+ThicknessReport check_thick_vertices(const SimplexMesh4& mesh, const ThickTetMesh& tets,
+                                     const ProjectionFrame& frame) {
   ThicknessReport r;
-  r.check = "constant-thickness";
+  r.check = "thick-vertex";
+  const std::size_t ns = mesh.simplices.size(), inputs = mesh.points.size();
+  constexpr std::uint32_t kNone = ~std::uint32_t{0}, kMany = kNone - 1;
+  std::vector<std::uint32_t> thick(ns, kNone);
+  std::vector<std::uint8_t> has_tets(ns, 0);
+  std::vector<std::size_t> tet_of(ns, 0);  // one tet of each simplex (its class code)
+  bool structural = false;  // a layout failure is the worst offender: the first one is kept
+  auto fail = [&](std::uint64_t index, const std::string& what) {
+    ++r.checked;
+    ++r.failures;
+    if (!structural) {
+      structural = true;
+      r.worst_ratio = INFINITY;
+      r.worst_index = index;
+      r.worst_detail = what;
+    }
+  };
+  // The layout of the contract: per tet, the projected input points carry dt = 0, and at most
+  // one point after them (its simplex's R).
+  for (std::size_t k = 0; k < tets.tets.size(); ++k) {
+    const std::uint32_t s = tets.tet_source[k];
+    if (s >= ns) continue;  // reported by check_simplex_volumes
+    has_tets[s] = 1;
+    tet_of[s] = k;
+    for (auto v : tets.tets[k]) {
+      if (v < inputs) {
+        if (v < tets.dt.size() && tets.dt[v] != 0.0 && thick[s] != kMany) {
+          thick[s] = kMany;
+          fail(s, "simplex " + std::to_string(s) + ": projected input point " + std::to_string(v) +
+                      " carries dt = " + std::to_string(tets.dt[v]) + " (a silhouette vertex has 0)");
+        }
+      } else if (thick[s] == kNone) {
+        thick[s] = v;
+      } else if (thick[s] != v && thick[s] != kMany) {
+        fail(s, "simplex " + std::to_string(s) + " has tets with two thick vertices " +
+                    std::to_string(thick[s]) + " and " + std::to_string(v));
+        thick[s] = kMany;
+      }
+    }
+  }
+  for (std::size_t s = 0; s < ns; ++s) {
+    if (!has_tets[s] || thick[s] == kMany) continue;  // flat (no tets) or already failed
+    if (thick[s] == kNone) {
+      fail(s, "simplex " + std::to_string(s) + " has tetrahedra but no thick vertex R");
+      continue;
+    }
+    const std::uint32_t rv = thick[s];
+    if (rv >= tets.points.size() || rv >= tets.dt.size()) continue;  // check_finite's
+    // Classes 3 to 5 put R on the shadow's boundary, its fibre in a face of the simplex parallel
+    // to the direction: the clip there hangs on barycentric zeros that rounding does not keep,
+    // so only R strictly inside the shadow (classes 1 and 2, where the integrals are blind) is
+    // pinned here; the other classes are counted as skipped.
+    const std::uint8_t cls = tet_of[s] < tets.tet_class.size() ? tets.tet_class[tet_of[s]] : 0;
+    if (cls != static_cast<std::uint8_t>(ProjectionClass::c1) &&
+        cls != static_cast<std::uint8_t>(ProjectionClass::c2)) {
+      ++r.checked;  // its layout was
+      ++r.skipped;
+      continue;
+    }
+    P4 v[5];
+    double mag = 0, longest = 0;
+    for (int k = 0; k < 5; ++k) {
+      v[k] = mesh.points[mesh.simplices[s][k]];
+      for (double c : v[k]) mag = std::max(mag, std::abs(c));
+    }
+    for (int a = 0; a < 5; ++a)
+      for (int b = a + 1; b < 5; ++b) {
+        double l2 = 0;
+        for (int c = 0; c < 4; ++c) l2 += (v[a][c] - v[b][c]) * (v[a][c] - v[b][c]);
+        longest = std::max(longest, std::sqrt(l2));
+      }
+    double m[4][4], cof[4][4];
+    for (int row = 0; row < 4; ++row)
+      for (int c = 0; c < 4; ++c) m[row][c] = v[row + 1][c] - v[0][c];
+    const double det = det4_with_cofactors(m, cof);
+    const P3& q = tets.points[rv];
+    const double dt = tets.dt[rv];
+    if (det == 0) {
+      ++r.skipped;
+      continue;
+    }
+    // R and its dt are constructed: R off by eps (|R| + extent) moves the fibre's length by up
+    // to position_gradient times that; dt carries an absolute error of the coordinates' size.
+    const double rmag = std::max({std::abs(q[0]), std::abs(q[1]), std::abs(q[2])});
+    const double shift = kSafety * kEps * (rmag + longest);
+    auto judge = [&](const P3& at, double moved) {
+      const FibreClip clip = clip_fibre(v, cof, det, mag, longest, at, frame);
+      const double bound = kSafety * kEps * (clip.slack + mag + std::abs(dt)) +
+                           clip.position_gradient * (shift + moved);
+      return std::pair<FibreClip, double>{clip, bound};
+    };
+    auto [clip, bound] = judge(q, 0.0);
+    // R within rounding of the shadow's boundary (a near-degenerate class 1 or 2) may clip to
+    // nothing: judge it also a rounding step towards the shadow's centroid, and keep the better.
+    if (!(std::abs(dt - clip.length) <= bound)) {
+      P3 centroid{0, 0, 0};
+      for (int k = 0; k < 5; ++k) {
+        const P3 u = frame.project(v[k]);
+        for (int c = 0; c < 3; ++c) centroid[c] += u[c] / 5;
+      }
+      double dist = 0;
+      for (int c = 0; c < 3; ++c) dist += (centroid[c] - q[c]) * (centroid[c] - q[c]);
+      dist = std::sqrt(dist);
+      if (dist > 0) {
+        P3 inward;
+        for (int c = 0; c < 3; ++c) inward[c] = q[c] + (centroid[c] - q[c]) * (shift / dist);
+        const auto other = judge(inward, shift);
+        if (std::abs(dt - other.first.length) * bound < std::abs(dt - clip.length) * other.second)
+          std::tie(clip, bound) = other;
+      }
+    }
+    if (!std::isfinite(bound)) {  // a simplex of volume below rounding, or R on a sliver
+      ++r.skipped;
+      continue;
+    }
+    const double error = std::abs(dt - clip.length);
+    std::string detail;
+    if (error > r.worst_ratio * bound) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "simplex " << s << ": R " << rv << " at " << point_text(q) << " carries dt " << dt
+         << ", its fibre through s is " << clip.length
+         << (clip.meets ? "" : " (R is outside the shadow)") << ", bound " << bound;
+      detail = os.str();
+    }
+    note(r, s, error, bound, clip.length, detail);
+  }
+  finish(r);
+  return r;
+}
+
+namespace {
+
+// What a cell's summed dt must be at a point q of its shadow, with the bound of that value's
+// own error (beyond the interpolation's rounding, which the sampler adds).
+struct Expectation {
+  double value = 0, bound = 0;
+};
+
+// In every cell of `cells` (simplex_cell ids), at `samples_per_cell` random points of the cell's
+// tetrahedra, the summed interpolated dt of the cell's tetrahedra against expected(c, q) (c: the
+// index into `cells`). The worst sample of a cell is noted for it.
+template <class Expected>
+void check_cells(ThicknessReport& r, const SimplexMesh4& mesh, const ThickTetMesh& tets,
+                 const std::vector<std::uint64_t>& cells, int samples_per_cell,
+                 std::uint64_t seed, Expected&& expected) {
   std::unordered_map<std::uint64_t, std::size_t> index;
-  for (std::size_t c = 0; c < cells.size(); ++c) index.emplace(cells[c].cell, c);
+  for (std::size_t c = 0; c < cells.size(); ++c) index.emplace(cells[c], c);
   std::vector<std::vector<std::size_t>> members(cells.size());
   for (std::size_t k = 0; k < tets.tets.size(); ++k) {
     const std::uint32_t s = tets.tet_source[k];
@@ -475,8 +652,7 @@ ThicknessReport check_constant_thickness(const SimplexMesh4& mesh, const ThickTe
       ++r.skipped;
       continue;
     }
-    const double expected = cells[c].thickness;
-    double worst_error = 0, worst_bound = 1, worst_sum = expected, worst = -1;
+    double worst_error = 0, worst_bound = 1, worst_sum = 0, worst_expected = 0, worst = -1;
     P3 worst_point{};
     for (int n = 0; n < samples_per_cell; ++n) {
       const P3 q = random_point(geom[sampler(rng)], rng);
@@ -485,10 +661,11 @@ ThicknessReport check_constant_thickness(const SimplexMesh4& mesh, const ThickTe
         double v;
         if (interpolate(g, q, v)) sum += v, sens += g.sensitivity + std::abs(v);
       }
-      // 1e-12 relative is the stated target for the constant plate; the rounding term only
-      // grows for thin tetrahedra, whose barycentric coordinates are ill-conditioned.
-      const double b = 1e-12 * std::abs(expected) + kSafety * kEps * sens;
-      const double error = std::abs(sum - expected);
+      const Expectation e = expected(c, q);
+      // The rounding term only grows for thin tetrahedra, whose barycentric coordinates are
+      // ill-conditioned.
+      const double b = e.bound + kSafety * kEps * sens;
+      const double error = std::abs(sum - e.value);
       if (!std::isfinite(b) && std::isfinite(error)) continue;  // on a sliver below rounding
       const double ratio = std::isnan(error) ? INFINITY : error / b;
       if (ratio > worst) {
@@ -496,6 +673,7 @@ ThicknessReport check_constant_thickness(const SimplexMesh4& mesh, const ThickTe
         worst_error = error;
         worst_bound = b;
         worst_sum = sum;
+        worst_expected = e.value;
         worst_point = q;
       }
     }
@@ -507,12 +685,78 @@ ThicknessReport check_constant_thickness(const SimplexMesh4& mesh, const ThickTe
     if (!(worst_error <= r.worst_ratio * worst_bound)) {
       std::ostringstream os;
       os.precision(17);
-      os << "cell " << cells[c].cell << " at " << point_text(worst_point) << ": summed dt "
-         << worst_sum << ", expected " << expected << " (" << members[c].size() << " tets)";
+      os << "cell " << cells[c] << " at " << point_text(worst_point) << ": summed dt " << worst_sum
+         << ", expected " << worst_expected << " (" << members[c].size() << " tets)";
       detail = os.str();
     }
-    note(r, cells[c].cell, worst_error, worst_bound, expected, detail);
+    note(r, cells[c], worst_error, worst_bound, worst_expected, detail);
   }
+}
+
+}  // namespace
+
+ThicknessReport check_constant_thickness(const SimplexMesh4& mesh, const ThickTetMesh& tets,
+                                         std::span<const ConstantCell> cells,
+                                         int samples_per_cell, std::uint64_t seed) {
+  ThicknessReport r;
+  r.check = "constant-thickness";
+  std::vector<std::uint64_t> ids;
+  for (const auto& c : cells) ids.push_back(c.cell);
+  // 1e-12 relative is the stated target for the constant plate.
+  check_cells(r, mesh, tets, ids, samples_per_cell, seed, [&](std::size_t c, const P3&) {
+    return Expectation{cells[c].thickness, 1e-12 * std::abs(cells[c].thickness)};
+  });
+  finish(r);
+  return r;
+}
+
+double linear_fibre_length(const LinearField& field, const std::array<double, 3>& p, double t0,
+                           double t1) {
+  const double a = field.gradient[0] * p[0] + field.gradient[1] * p[1] +
+                   field.gradient[2] * p[2] + field.offset;
+  const double b = field.gradient[3];
+  if (b == 0) return field.alpha <= a && a <= field.beta ? t1 - t0 : 0.0;
+  double lo = (field.alpha - a) / b, hi = (field.beta - a) / b;
+  if (lo > hi) std::swap(lo, hi);
+  lo = std::max(lo, t0);
+  hi = std::min(hi, t1);
+  return hi > lo ? hi - lo : 0.0;
+}
+
+ThicknessReport check_linear_thickness(const SimplexMesh4& mesh, const ThickTetMesh& tets,
+                                       const LinearField& field, int samples_per_cell,
+                                       std::uint64_t seed) {
+  ThicknessReport r;
+  r.check = "linear-thickness";
+  if (field.cell_count == 0 || field.times.size() < 2) {
+    finish(r);
+    return r;
+  }
+  // Every crossed space-time cell that has tetrahedra, in increasing order.
+  std::vector<std::uint64_t> ids;
+  for (std::size_t k = 0; k < tets.tets.size(); ++k)
+    if (tets.tet_source[k] < mesh.simplex_cell.size())
+      ids.push_back(mesh.simplex_cell[tets.tet_source[k]]);
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  const double gs = std::sqrt(field.gradient[0] * field.gradient[0] +
+                              field.gradient[1] * field.gradient[1] +
+                              field.gradient[2] * field.gradient[2]);
+  const double bt = std::abs(field.gradient[3]);
+  check_cells(r, mesh, tets, ids, samples_per_cell, seed, [&](std::size_t c, const P3& q) {
+    const std::size_t step = static_cast<std::size_t>(ids[c] / field.cell_count);
+    if (step + 1 >= field.times.size()) return Expectation{NAN, 0.0};
+    const double t0 = field.times[step], t1 = field.times[step + 1];
+    const double mag = std::max({std::abs(q[0]), std::abs(q[1]), std::abs(q[2]), std::abs(t0),
+                                 std::abs(t1)});
+    // The node values are the field rounded (eps |f|) and the crossings are placed by rounded
+    // interpolation (eps (|x| + extent) in position): the fibre's ends along t move by those
+    // over the field's rate along t, |f| / |f_t| and (|grad_x f| / |f_t|) (|x| + extent).
+    const double fmag = std::abs(field.alpha) + std::abs(field.beta) + gs * mag + std::abs(field.offset);
+    const double ends = bt > 0 ? (fmag + gs * mag) / bt + mag : 0.0;
+    return Expectation{linear_fibre_length(field, q, t0, t1),
+                       1e-12 * (t1 - t0) + kSafety * kEps * ends};
+  });
   finish(r);
   return r;
 }

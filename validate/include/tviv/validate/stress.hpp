@@ -11,6 +11,7 @@
 // make_extraction_stress_cases.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,7 @@ struct StressCase {
   SimplexMesh4 mesh;
   ProjectOptions options;                    // direction, shortcut node count
   std::vector<ConstantCell> constant_cells;  // empty when the family has none
+  std::optional<LinearField> linear;         // the field, when it is linear (check_linear_thickness)
 };
 
 // Every built-in family. `scale` multiplies the sizes (1 = quick, for tests).
@@ -64,8 +66,10 @@ struct StressResult {
   std::uint64_t naive_differences = 0;     // naive double vs exact (reported)
   double max_dt_error = 0.0;               // |dt filtered - dt exact constructions|, max
   double max_dt_relative_error = 0.0;
-  std::vector<ThicknessReport> reports;    // finite, simplex-volume, fibre, constant-thickness
+  std::vector<ThicknessReport> reports;    // finite, simplex-volume, fibre, thick-vertex,
+                                           // constant-thickness, linear-thickness
   bool table1_fails_constant = false;      // when the family has constant cells
+  bool table1_fails_linear = false;        // when the family's field is linear
   bool passed = true;
 };
 

@@ -4,6 +4,7 @@
 // rounding bound (worst_ratio <= 1). The bounds are first-order rounding models (see the .cpp),
 // so a real error (a wrong or missing tetrahedron, a Table 1 decomposition) is orders of
 // magnitude above them.
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -16,7 +17,8 @@
 namespace tviv {
 
 struct ThicknessReport {
-  std::string check;            // "simplex-volume", "fibre", "constant-thickness", "finite"
+  std::string check;            // "simplex-volume", "fibre", "thick-vertex", "constant-thickness",
+                                // "linear-thickness", "finite"
   bool passed = true;
   std::uint64_t checked = 0;    // simplices, sample points or cells checked
   std::uint64_t failures = 0;   // items whose error exceeds their bound
@@ -40,6 +42,20 @@ ThicknessReport check_fibre_identity(const SimplexMesh4& mesh, const ThickTetMes
                                      const ProjectionFrame& frame, int samples = 2000,
                                      std::uint64_t seed = 1);
 
+// Where the thick vertex R of each 4-simplex is (the check the integrals cannot make: Table 2's
+// tets are a cone from R over the shadow's closed boundary, so check_simplex_volumes passes
+// wherever R is). Per simplex with tetrahedra: its tets share exactly one thick vertex (a point
+// after the projected input points, project.hpp's layout), every other vertex carries dt = 0,
+// and the dt at R equals the signed length of the simplex's fibre through R (the line through R
+// along the direction clipped against the 4-simplex in 4D, as the fibre check clips), which is
+// zero unless R lies in the shadow. The position is checked for classes 1 and 2 (R strictly
+// inside the shadow); classes 3-5 put R on the shadow's boundary, where the clip is not
+// decidable in double: their layout is checked (counted in checked), their R's position is
+// not (counted in skipped as well). Table 1
+// (no R, dt = 1 everywhere) fails it.
+ThicknessReport check_thick_vertices(const SimplexMesh4& mesh, const ThickTetMesh& tets,
+                                     const ProjectionFrame& frame);
+
 // A space-time cell whose values lie inside the interval at both steps, and the fibre length
 // every point of its shadow must have (t_k+1 - t_k along t).
 struct ConstantCell {
@@ -58,6 +74,29 @@ std::vector<ConstantCell> fully_inside_cells(const TimeSeries& series, double al
 ThicknessReport check_constant_thickness(const SimplexMesh4& mesh, const ThickTetMesh& tets,
                                          std::span<const ConstantCell> cells,
                                          int samples_per_cell = 8, std::uint64_t seed = 1);
+
+// A field linear in (x, y, z, t): f = gradient . (x, y, z, t) + offset, with the interval
+// [alpha, beta], the series' times and the grid's cell count (to read simplex_cell).
+struct LinearField {
+  std::array<double, 4> gradient{0, 0, 0, 0};
+  double offset = 0.0;
+  double alpha = 0.0, beta = 0.0;
+  std::vector<double> times;
+  std::uint64_t cell_count = 0;
+};
+
+// Length of {t in [t0, t1] : alpha <= f(p, t) <= beta} (closed form).
+double linear_fibre_length(const LinearField& field, const std::array<double, 3>& p, double t0,
+                           double t1);
+
+// Projection along t of a linear field's volume: the PL interpolation reproduces the field, so in
+// every space-time cell with tetrahedra (crossed or inside; many table entries, not only the
+// all-inside one), at `samples_per_cell` random points p of the cell's tetrahedra, the summed dt
+// of the cell's tetrahedra equals linear_fibre_length(p, t_k, t_k+1). Table 1 fails it, and so
+// does a tetrahedron dropped in a partly inside cell (which check_constant_thickness never sees).
+ThicknessReport check_linear_thickness(const SimplexMesh4& mesh, const ThickTetMesh& tets,
+                                       const LinearField& field, int samples_per_cell = 8,
+                                       std::uint64_t seed = 1);
 
 // Every coordinate, t and dt finite; every tet index in range.
 ThicknessReport check_finite(const ThickTetMesh& tets);
