@@ -125,6 +125,11 @@ ConsistencyCheck check_slice_at_step(const SimplexMesh4& mesh, const TimeSeries&
   c.name = "slice@" + std::to_string(k);
   const double time = ctx.times.at(k);
   const std::uint64_t nodes = static_cast<std::uint64_t>(node_count(series.grid()));
+  if (mesh.keys.size() != mesh.points.size() || nodes == 0) {
+    c.skipped = true;
+    c.detail = "the volume carries no vertex keys: its faces on a step cannot be named";
+    return c;
+  }
   // The 4D volume's 3-faces on step k, by keys, against the 3D table's tets there: the same
   // tetrahedra (the 4D table's facet at a step is the 3D table's entry), compared exactly as
   // sets of key tuples with orientation, and every shared vertex at the same position (bits).
