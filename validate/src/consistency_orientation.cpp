@@ -144,31 +144,6 @@ class TableFrame {
 };
 }  // namespace
 
-int grid_handedness(const Grid& grid) {
-  const auto* cg = std::get_if<CurvilinearGrid>(&grid);
-  if (!cg) return 1;
-  // Jacobian sign at each cell centre from the averaged edge vectors (as extraction computes a
-  // cell's sign); the majority decides. A convention for the whole grid, not a decision about
-  // any simplex.
-  std::int64_t balance = 0;
-  std::array<std::int64_t, 8> nodes{};
-  for (std::int64_t c = 0; c < cell_count(grid); ++c) {
-    cell_nodes(grid, c, nodes);
-    Vec3 e[3] = {};
-    for (int axis = 0; axis < 3; ++axis)
-      for (int v = 0; v < 8; ++v)
-        if (!(v >> axis & 1))
-          for (int i = 0; i < 3; ++i)
-            e[axis][i] += cg->points[static_cast<std::size_t>(nodes[v | 1 << axis])][i] -
-                          cg->points[static_cast<std::size_t>(nodes[v])][i];
-    const double det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
-                       e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
-                       e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
-    balance += det > 0 ? 1 : (det < 0 ? -1 : 0);
-  }
-  return balance < 0 ? -1 : 1;
-}
-
 std::string orientation_detail(std::uint64_t simplices, const VolumeCounts& n) {
   std::ostringstream d;
   d << simplices << " simplices: " << n.positive << " positive, " << n.inverted << " inverted, "

@@ -37,6 +37,7 @@
 #include "tviv/core/meshes.hpp"
 #include "tviv/core/time_series.hpp"
 #include "tviv/geometry/boundary.hpp"
+#include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/interval_table.hpp"
 
 namespace tviv {
@@ -84,11 +85,8 @@ struct VolumeContext {
   int handedness = 0;  // grid_handedness(*grid); 0 = compute it where needed
 };
 
-// +1 or -1: the orientation of the map from index space (i, j, k) to the grid's points. Regular
-// grids are +1 (positive spacing, check_grid). Curvilinear grids: the sign held by most cells of
-// the trilinear map's Jacobian at the cell centre (ties +1), so a few folded cells do not
-// change it. Tetrahedral grids: +1 (each tet's own orientation is used instead).
-int grid_handedness(const Grid& grid);
+// grid_handedness (tviv/geometry/extract.hpp) is the one orientation extraction lists every
+// hexahedral cell with; the orientation check reads the table's vertex positions with it.
 
 ConsistencyCheck check_facets(const SimplexMesh4& mesh, const BoundaryClassifier& classifier,
                               FacetCounts* counts = nullptr);
