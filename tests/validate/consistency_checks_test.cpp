@@ -148,20 +148,23 @@ TEST(ConsistencyChecks, CellTriangulatedWithAnotherVertexOrderIsCaught) {
 TEST(ConsistencyChecks, UnforcedFlatSimplexFailsEvenWithANodeAtAlpha) {
   const Fixture f = smooth_volume(4);
   SimplexMesh4 m;
-  // Five distinct points in the hyperplane t = 0.25, on time edges (no tie with a grid node).
+  // Five distinct points in the hyperplane t = 0.25, on time edges of cell 0's nodes (no tie
+  // with a grid node; on the simplex's cell, so only its flatness is wrong).
+  const std::array<SpaceTimeNode, 5> cell0_nodes{0, 1, 4, 5, 16};  // of the 4^3 grid's cell 0
   for (int i = 0; i < 5; ++i) {
     m.points.push_back({0.1 * i, 0.2 * (i % 2), 0.05 * i * i, 0.25});
     const std::uint8_t level = i % 2;  // three at alpha, two at beta: no level set holds four
-    m.keys.push_back(VertexKey{static_cast<SpaceTimeNode>(i), static_cast<SpaceTimeNode>(i + 64), level});
+    const SpaceTimeNode n = cell0_nodes[static_cast<std::size_t>(i)];
+    m.keys.push_back(VertexKey{n, n + 64, level});
     m.values.push_back(level ? f.beta : f.alpha);
   }
   m.simplices.push_back({0, 1, 2, 3, 4});
-  m.simplex_cell.push_back(7);
+  m.simplex_cell.push_back(0);
   VolumeCounts n;
   ConsistencyCheck c = check_simplex_orientations(m, f.ctx, &n);
   EXPECT_FALSE(c.passed);
   EXPECT_EQ(n.zero, 1u);
-  EXPECT_EQ(c.worst_cell, 7);
+  EXPECT_EQ(c.worst_cell, 0);
   m.points.push_back({0.0, 0.0, 0.0, 0.0});  // a grid node whose value is alpha: no excuse
   m.keys.push_back(VertexKey{0, 0, 0});
   m.values.push_back(f.alpha);

@@ -1,49 +1,33 @@
-// Exact orientation of every 4-simplex (consistency.hpp). The one translation unit with CGAL's
-// dD kernel in validate/.
-#include <CGAL/Epick_d.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+// Exact orientation of every 4-simplex (consistency.hpp), with tviv's orientation predicates
+// (tviv/geometry/orientation_predicates.hpp: a static filter, then CGAL exact).
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <variant>
 
 #include "tviv/geometry/extract.hpp"
+#include "tviv/geometry/orientation_predicates.hpp"
 #include "tviv/validate/consistency.hpp"
 
 namespace tviv {
 
 namespace {
-using K = CGAL::Epick_d<CGAL::Dimension_tag<4>>;
 using Point4 = std::array<double, 4>;
 
-CGAL::Orientation orient(const K& k, const std::array<Point4, 5>& p) {
-  std::array<K::Point_d, 5> q;
-  for (int i = 0; i < 5; ++i) q[i] = K::Point_d(p[i].begin(), p[i].end());
-  return k.orientation_d_object()(q.begin(), q.end());
-}
-
 // +1 / -1 / 0 against the standard simplex (det(p1 - p0, ..., p4 - p0) > 0 is positive).
-int orientation_sign(const K& k, const std::array<Point4, 5>& p) {
-  static const CGAL::Orientation positive = [&] {
-    std::array<Point4, 5> ref{};
-    for (int i = 1; i < 5; ++i) ref[i][i - 1] = 1.0;
-    return orient(k, ref);
-  }();
-  const CGAL::Orientation o = orient(k, p);
-  return o == CGAL::ZERO ? 0 : (o == positive ? 1 : -1);
+int orientation_sign(const std::array<Point4, 5>& p) {
+  return orient4d(p[0], p[1], p[2], p[3], p[4]);
 }
 
-// Sign of a tetrahedron against the prism table's reference tet (origin, 2e0, 2e1, 2e2).
+// Sign of a tetrahedron against the prism table's reference tet (origin, 2e0, 2e1, 2e2), which
+// orient3d calls positive.
 int tet_sign(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  using K3 = CGAL::Exact_predicates_inexact_constructions_kernel;
-  static const CGAL::Orientation reference = CGAL::orientation(
-      K3::Point_3(0, 0, 0), K3::Point_3(2, 0, 0), K3::Point_3(0, 2, 0), K3::Point_3(0, 0, 2));
-  const CGAL::Orientation o =
-      CGAL::orientation(K3::Point_3(a[0], a[1], a[2]), K3::Point_3(b[0], b[1], b[2]),
-                        K3::Point_3(c[0], c[1], c[2]), K3::Point_3(d[0], d[1], d[2]));
-  return o == CGAL::ZERO ? 0 : (o == reference ? 1 : -1);
+  return orient3d({a[0], a[1], a[2]}, {b[0], b[1], b[2]}, {c[0], c[1], c[2]}, {d[0], d[1], d[2]});
 }
 
 // The simplex at the table's own vertex positions, in doubled integer coordinates (a node at
@@ -65,7 +49,32 @@ class TableFrame {
     }
   }
 
-  std::optional<int> sign(const K& k, std::size_t s) {
+  // The first vertex (0..4) whose key is not on the simplex's space-time cell (the cell's nodes
+  // at its two steps), or -1; -1 too when the mesh names no cells. A table entry only uses its
+  // own cell's nodes and edges, so such a simplex came from somewhere else.
+  int off_cell_vertex(std::size_t s) const {
+    if (!ctx_.grid || nodes_ == 0 || cells_ == 0 || s >= mesh_.simplex_cell.size()) return -1;
+    const std::uint64_t st_cell = mesh_.simplex_cell[s];
+    const auto cell = static_cast<std::int64_t>(st_cell % cells_);
+    const std::uint64_t step = st_cell / cells_;
+    std::array<std::int64_t, 8> raw{};
+    const std::size_t count = tetrahedral_ ? 4 : 8;
+    cell_nodes(*ctx_.grid, cell, std::span<std::int64_t>(raw.data(), count));
+    auto on_cell = [&](SpaceTimeNode id) {
+      const auto n = static_cast<std::int64_t>(id % nodes_);
+      const std::uint64_t k = id / nodes_;
+      return (k == step || k == step + 1) &&
+             std::find(raw.begin(), raw.begin() + static_cast<std::ptrdiff_t>(count), n) !=
+                 raw.begin() + static_cast<std::ptrdiff_t>(count);
+    };
+    for (int i = 0; i < 5; ++i) {
+      const VertexKey& key = mesh_.keys[mesh_.simplices[s][i]];
+      if (!on_cell(key.a) || !on_cell(key.b)) return i;
+    }
+    return -1;
+  }
+
+  std::optional<int> sign(std::size_t s) const {
     if (!ctx_.grid || nodes_ == 0) return std::nullopt;
     // Table coordinates of both ends of every vertex's edge (a node: both ends the node).
     std::array<Point4, 5> end_a{}, end_b{};
@@ -100,7 +109,7 @@ class TableFrame {
       for (int c = 0; c < 4; ++c) p[i][c] = end_a[i][c] + end_b[i][c];
     // Zero here is a "vertical" simplex of the table (table_generation.hpp): one the table
     // orients by its lifted isosurface, not by these positions.
-    return frame * orientation_sign(k, p);
+    return frame * orientation_sign(p);
   }
 
   // True when the simplex's cell is a flat tetrahedron: every simplex of it is flat.
@@ -158,60 +167,17 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
   ConsistencyCheck c;
   c.name = "orientations";
   VolumeCounts n;
-  const K k;
-  TableFrame frame(mesh, ctx);
+  const TableFrame frame(mesh, ctx);
   const std::int64_t nodes = ctx.grid ? node_count(*ctx.grid) : 0;
   auto node_point = [&](SpaceTimeNode id) {
     const Vec3 x = node_position(*ctx.grid, static_cast<std::int64_t>(id % static_cast<SpaceTimeNode>(nodes)));
     return Point4{x[0], x[1], x[2],
                   ctx.times.at(static_cast<std::size_t>(id / static_cast<SpaceTimeNode>(nodes)))};
   };
-  auto fail = [&](std::size_t s, const std::string& why, double vol) {
-    if (c.failures++ > 0) return;
-    c.worst = why;  // the simplex is worst_simplex (so a streamed check can renumber it)
-    c.worst_simplex = static_cast<std::int64_t>(s);
-    c.worst_cell = s < mesh.simplex_cell.size() ? static_cast<std::int64_t>(mesh.simplex_cell[s]) : -1;
-    c.worst_value = vol;
-  };
-  for (std::size_t s = 0; s < mesh.simplices.size(); ++s) {
-    std::array<Point4, 5> p;
-    for (int i = 0; i < 5; ++i) p[i] = mesh.points[mesh.simplices[s][i]];
-    const int real = orientation_sign(k, p);
-    const std::optional<int> table = frame.sign(k, s);
-    const double vol = simplex_volume4(p[0], p[1], p[2], p[3], p[4]);
-    n.total += vol;
-    if (real == 0) ++n.zero;
-    if (table && *table < 0 && !(real == 0 && frame.flat_cell(s))) {
-      ++n.wrong;
-      fail(s, "simplex negative at the table's vertex positions (wrong orientation)", vol);
-      continue;
-    }
-    // Flat at the table's positions (the table orients it by the lifted isosurface, which needs
-    // the cell's digits): its real orientation is all there is to go by.
-    if (table && *table == 0) ++n.vertical;
-    if (real > 0) {
-      ++n.positive;
-      continue;
-    }
-    if (real < 0) {
-      ++n.inverted;
-      if (!table) {  // no frame to tell interpolation from a wrong orientation: not excused
-        fail(s, "inverted simplex with no table frame to excuse it", vol);
-        continue;
-      }
-      if (c.failures == 0 && (c.worst_simplex < 0 || vol < c.worst_value)) {
-        c.worst = "most inverted simplex " + std::to_string(s) + " (signed 4-volume " +
-                  std::to_string(vol) + ")";
-        c.worst_simplex = static_cast<std::int64_t>(s);
-        c.worst_cell =
-            s < mesh.simplex_cell.size() ? static_cast<std::int64_t>(mesh.simplex_cell[s]) : -1;
-        c.worst_value = vol;
-      }
-      continue;
-    }
-    // Zero at the real points: forced by the data only when two points coincide, a crossing
-    // sits on a grid node (a value equal to an isovalue puts it at parameter 0 or 1), all five
-    // vertices are on one level set, or the tetrahedral cell itself is flat.
+  // Zero at the real points: forced by the data only when two points coincide, a crossing
+  // sits on a grid node (a value equal to an isovalue puts it at parameter 0 or 1), four or
+  // five vertices are on one level set, or the tetrahedral cell itself is flat.
+  auto forced_zero = [&](std::size_t s, const std::array<Point4, 5>& p) {
     bool forced = frame.flat_cell(s);
     for (int i = 0; i < 5 && !forced; ++i)
       for (int j = i + 1; j < 5 && !forced; ++j) forced = p[i] == p[j];
@@ -238,11 +204,91 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
       }
       forced = at_alpha >= 4 || at_beta >= 4;
     }
-    if (forced) {
-      ++n.zero_forced;
-      continue;
+    return forced;
+  };
+
+  // The predicates per simplex in parallel (each simplex's verdict is its own), then the counts,
+  // the total and the worst offender in simplex order, so the report ignores the thread count.
+  enum Verdict : std::uint8_t {
+    positive, inverted, wrong, zero_forced, zero_unforced, no_frame, off_cell
+  };
+  struct Item {
+    Verdict verdict = positive;
+    bool vertical = false, zero = false;
+    double volume = 0.0;
+  };
+  std::vector<Item> items(mesh.simplices.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, items.size(), 2048), [&](const auto& r) {
+    for (std::size_t s = r.begin(); s < r.end(); ++s) {
+      std::array<Point4, 5> p;
+      for (int i = 0; i < 5; ++i) p[i] = mesh.points[mesh.simplices[s][i]];
+      Item& it = items[s];
+      if (frame.off_cell_vertex(s) >= 0) {
+        it.verdict = off_cell;
+        it.volume = simplex_volume4(p[0], p[1], p[2], p[3], p[4]);
+        continue;
+      }
+      const int real = orientation_sign(p);
+      const std::optional<int> table = frame.sign(s);
+      it.volume = simplex_volume4(p[0], p[1], p[2], p[3], p[4]);
+      it.zero = real == 0;
+      if (table && *table < 0 && !(real == 0 && frame.flat_cell(s))) {
+        it.verdict = wrong;
+        continue;
+      }
+      // Flat at the table's positions (the table orients it by the lifted isosurface, which
+      // needs the cell's digits): its real orientation is all there is to go by.
+      it.vertical = table && *table == 0;
+      if (real > 0) it.verdict = positive;
+      else if (real < 0) it.verdict = table ? inverted : no_frame;
+      else it.verdict = forced_zero(s, p) ? zero_forced : zero_unforced;
     }
-    fail(s, "zero-volume simplex not forced by the data", 0.0);
+  });
+
+  auto cell_of = [&](std::size_t s) {
+    return s < mesh.simplex_cell.size() ? static_cast<std::int64_t>(mesh.simplex_cell[s]) : -1;
+  };
+  auto fail = [&](std::size_t s, const std::string& why, double vol) {
+    if (c.failures++ > 0) return;
+    c.worst = why;  // the simplex is worst_simplex (so a streamed check can renumber it)
+    c.worst_simplex = static_cast<std::int64_t>(s);
+    c.worst_cell = cell_of(s);
+    c.worst_value = vol;
+  };
+  for (std::size_t s = 0; s < items.size(); ++s) {
+    const Item& it = items[s];
+    n.total += it.volume;
+    n.zero += it.zero;
+    n.vertical += it.vertical;
+    switch (it.verdict) {
+      case positive: ++n.positive; break;
+      case wrong:
+        ++n.wrong;
+        fail(s, "simplex negative at the table's vertex positions (wrong orientation)", it.volume);
+        break;
+      case no_frame:  // no frame to tell interpolation from a wrong orientation: not excused
+        ++n.inverted;
+        fail(s, "inverted simplex with no table frame to excuse it", it.volume);
+        break;
+      case inverted:
+        ++n.inverted;
+        if (c.failures == 0 && (c.worst_simplex < 0 || it.volume < c.worst_value)) {
+          c.worst = "most inverted simplex " + std::to_string(s) + " (signed 4-volume " +
+                    std::to_string(it.volume) + ")";
+          c.worst_simplex = static_cast<std::int64_t>(s);
+          c.worst_cell = cell_of(s);
+          c.worst_value = it.volume;
+        }
+        break;
+      case zero_forced: ++n.zero_forced; break;
+      case zero_unforced: fail(s, "zero-volume simplex not forced by the data", 0.0); break;
+      case off_cell:
+        ++n.wrong;
+        fail(s, "vertex " + std::to_string(frame.off_cell_vertex(s)) +
+                    " is not on the simplex's space-time cell",
+             it.volume);
+        break;
+    }
   }
   c.checked = mesh.simplices.size();
   c.passed = c.failures == 0;

@@ -46,76 +46,6 @@ std::string facet_text(const std::array<std::uint64_t, 4>& v, const std::array<V
   return os.str();
 }
 
-// The simplices a static filter proves positively oriented, in double: the determinant of the
-// edge vectors evaluated as simplex_volume4 does, against a bound on its rounding error. Along
-// any path of that evaluation a value is rounded at most 10 times (the edge vectors, the 2x2,
-// 3x3 and 4x4 expansions), so the error is below gamma_10 = 10u / (1 - 10u) ~ 1.1e-15 times
-// the same expression in absolute values (Higham, Accuracy and Stability, 3.1); 1e-14 leaves a
-// factor 9 for the rounding of that expression itself. Below 1e-250 it is too close to
-// underflow to bound, and non-finite values fail the test: those and every simplex not proved
-// positive go to check_simplex_orientations, the exact predicate, so every count stays the
-// predicate's. `undecided` gets the others, ascending.
-std::uint64_t certainly_positive(const SimplexMesh4& m, std::vector<std::uint32_t>& undecided) {
-  const std::size_t n = m.simplices.size();
-  std::vector<std::uint8_t> proved(n, 0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
-    for (std::size_t s = r.begin(); s < r.end(); ++s) {
-      const auto& v = m.simplices[s];
-      const auto& p0 = m.points[v[0]];
-      double a[4][4], b[4][4];
-      for (int i = 0; i < 4; ++i)
-        for (int c = 0; c < 4; ++c) {
-          a[i][c] = m.points[v[static_cast<std::size_t>(i + 1)]][static_cast<std::size_t>(c)] -
-                    p0[static_cast<std::size_t>(c)];
-          b[i][c] = std::abs(a[i][c]);
-        }
-      auto det = [](const double (&x)[4][4], double sign) {
-        const double s01 = x[2][0] * x[3][1] + sign * x[2][1] * x[3][0];
-        const double s02 = x[2][0] * x[3][2] + sign * x[2][2] * x[3][0];
-        const double s03 = x[2][0] * x[3][3] + sign * x[2][3] * x[3][0];
-        const double s12 = x[2][1] * x[3][2] + sign * x[2][2] * x[3][1];
-        const double s13 = x[2][1] * x[3][3] + sign * x[2][3] * x[3][1];
-        const double s23 = x[2][2] * x[3][3] + sign * x[2][3] * x[3][2];
-        const double c0 = x[1][1] * s23 + sign * x[1][2] * s13 + x[1][3] * s12;
-        const double c1 = x[1][0] * s23 + sign * x[1][2] * s03 + x[1][3] * s02;
-        const double c2 = x[1][0] * s13 + sign * x[1][1] * s03 + x[1][3] * s01;
-        const double c3 = x[1][0] * s12 + sign * x[1][1] * s02 + x[1][2] * s01;
-        return x[0][0] * c0 + sign * x[0][1] * c1 + x[0][2] * c2 + sign * x[0][3] * c3;
-      };
-      const double d = det(a, -1.0), bound = det(b, 1.0);
-      proved[s] = bound >= 1e-250 && d > 1e-14 * bound;
-    }
-  });
-  std::uint64_t positive = 0;
-  for (std::size_t s = 0; s < n; ++s) {
-    if (proved[s]) ++positive;
-    else undecided.push_back(static_cast<std::uint32_t>(s));
-  }
-  return positive;
-}
-
-// The simplices `which` of `m` as a mesh of their own (points renumbered in first use).
-SimplexMesh4 sub_mesh(const SimplexMesh4& m, const std::vector<std::uint32_t>& which) {
-  SimplexMesh4 out;
-  std::unordered_map<std::uint32_t, std::uint32_t> index;
-  for (const std::uint32_t s : which) {
-    std::array<std::uint32_t, 5> t;
-    for (std::size_t q = 0; q < 5; ++q) {
-      const std::uint32_t v = m.simplices[s][q];
-      const auto [it, inserted] = index.try_emplace(v, static_cast<std::uint32_t>(out.points.size()));
-      if (inserted) {
-        out.points.push_back(m.points[v]);
-        out.keys.push_back(m.keys[v]);
-        out.values.push_back(m.values[v]);
-      }
-      t[q] = it->second;
-    }
-    out.simplices.push_back(t);
-    if (s < m.simplex_cell.size()) out.simplex_cell.push_back(m.simplex_cell[s]);
-  }
-  return out;
-}
-
 }  // namespace
 
 struct StreamingConsistency::Impl {
@@ -326,13 +256,9 @@ struct StreamingConsistency::Impl {
     }
 
     if (options.orientations) {
-      // The exact predicate on the simplices the static filter does not prove positive.
-      std::vector<std::uint32_t> undecided;
-      const std::uint64_t proved = certainly_positive(local, undecided);
+      // Per simplex, as the whole-volume check (its predicates filter first, in parallel).
       VolumeCounts n;
-      ConsistencyCheck c = check_simplex_orientations(sub_mesh(local, undecided), ctx, &n);
-      n.positive += proved;
-      if (c.worst_simplex >= 0) c.worst_simplex = undecided[static_cast<std::size_t>(c.worst_simplex)];
+      ConsistencyCheck c = check_simplex_orientations(local, ctx, &n);
       volume_counts.positive += n.positive;
       volume_counts.inverted += n.inverted;
       volume_counts.zero += n.zero;
