@@ -6,10 +6,11 @@
 // The expected matrix is the one the validators SHOULD give once the blind spots of issue 13
 // are closed; entries marked with a blind-spot number fail until that fix is in:
 //   1  boundary_pieces vertex_mask takes a node at alpha for an alpha vertex
+//   2  the simplex-volume check cannot see where R is (closed by the thick-vertex check)
 //   3  the orientation check counts inverted simplices but never fails on them
 //   5  the slice check compares total volume only, not the tetrahedra by vertex identity
-// (2 and 8, R moved and thickness outside fully inside cells, are closed by new checks: they add
-// columns, and each new column needs its entries here.)
+//   8  constant thickness meets only the all-inside entry (closed by linear-thickness)
+// A new validator is a new column: each needs its entries here.
 #include <gtest/gtest.h>
 
 #include <map>
@@ -53,6 +54,8 @@ const std::map<std::string, std::string> kMissedBecause = {
     {"projection.constant-thickness",
      "the defect is not in a fully inside cell, the only cells it samples (issue 13 item 8)"},
     {"projection.point-times", "the projected input points keep their t"},
+    {"projection.thick-vertex", "every simplex keeps one thick vertex, carrying the simplex's fibre through it"},
+    {"projection.linear-thickness", "the summed dt in every cell still equals the linear field's closed-form fibre"},
     {"image.vs-reference", "the image is what PT gives for the tetrahedra"},
     {"image.re-render", "the image is bit-identical to a re-render"},
 };
@@ -155,6 +158,21 @@ const Expected kExpected[] = {
     {"projection.dt-nan", "projection.finite", caught, 0, "a NaN dt"},
     {"projection.dt-nan", "projection.simplex-volume", caught, 0, "a NaN error counts as a failure"},
     {"projection.dt-nan", "projection.fibre", caught, 0, "summed dt is NaN over the shadow"},
+    // The thick-vertex check reads each simplex's R: its dt against the fibre through it.
+    {"projection.radon-moved", "projection.thick-vertex", caught, 2, "the fibre through the moved R is not the dt R carries"},
+    {"projection.dt-sign-flipped", "projection.thick-vertex", caught, 2, "dt at R is compared with the signed fibre"},
+    {"projection.dt-scaled", "projection.thick-vertex", caught, 2, "dt at R off by 1e-3 relative, far above the bound"},
+    {"projection.table1", "projection.thick-vertex", caught, 2, "Table 1 has no thick vertex: its silhouette vertices carry dt = 1"},
+    // The linear-thickness check samples every one of the block's 27 cells 16 times against the
+    // linear field's closed-form fibre, so a defect of dt or of the tetrahedra in any cell shows.
+    {"projection.radon-moved", "projection.linear-thickness", caught, 8, "dt interpolated from a wrong apex over a crossed cell"},
+    {"projection.dt-sign-flipped", "projection.linear-thickness", caught, 8, "summed dt wrong over the simplex's shadow"},
+    {"projection.dt-scaled", "projection.linear-thickness", caught, 8, "summed dt off by 1e-3 relative, far above rounding"},
+    {"projection.tet-dropped", "projection.linear-thickness", caught, 8, "summed dt short where the tetrahedron was"},
+    {"projection.tet-duplicated", "projection.linear-thickness", caught, 8, "summed dt too large over the tetrahedron"},
+    {"projection.class-swapped", "projection.linear-thickness", caught, 8, "summed dt wrong over the uncovered part"},
+    {"projection.table1", "projection.linear-thickness", caught, 8, "summed dt counts overlapping shadows"},
+    {"projection.dt-nan", "projection.linear-thickness", caught, 8, "summed dt is NaN in the cell (a NaN error fails)"},
     // --- rendered images (64 x 64, exact variant) ---
     {"image.tet-missing", "image.vs-reference", caught, 0, "a thick tetrahedron's optical depth is missing: far above 1e-3"},
     {"image.tet-missing", "image.re-render", caught, 0, "differs from the full render"},

@@ -118,6 +118,11 @@ std::shared_ptr<const MutationFixtures> make_mutation_fixtures() {
   fx->tets = project_simplices(fx->projected, po);
   for (const ConstantCell& c : fully_inside_cells(fx->linear.series, fx->linear.alpha, fx->linear.beta))
     if (in_block(c.cell)) fx->constant_cells.push_back(c);
+  fx->linear_field.gradient = kGradient;
+  fx->linear_field.alpha = fx->linear.alpha;
+  fx->linear_field.beta = fx->linear.beta;
+  fx->linear_field.times = {0.0, 1.0};
+  fx->linear_field.cell_count = static_cast<std::uint64_t>(cell_count(grid));
 
   // A small image: large enough that one tetrahedron covers pixels, small enough for the CPU
   // reference to take milliseconds.

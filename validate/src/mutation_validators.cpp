@@ -217,6 +217,14 @@ const std::vector<MutationValidator>& mutation_validators() {
                  [](S s) -> Verdict {
                    return of(check_constant_thickness(s.mesh, s.tets, s.fixtures->constant_cells, 16, 1));
                  }});
+    v.push_back({"projection.thick-vertex", I::projection,
+                 "check_thick_vertices: one thick vertex per simplex, dt there = the simplex's fibre through it", "",
+                 [](S s) -> Verdict { return of(check_thick_vertices(s.mesh, s.tets, s.fixtures->frame)); }});
+    v.push_back({"projection.linear-thickness", I::projection,
+                 "check_linear_thickness: summed dt = closed-form fibre of the linear field in every cell", "",
+                 [](S s) -> Verdict {
+                   return of(check_linear_thickness(s.mesh, s.tets, s.fixtures->linear_field, 16, 1));
+                 }});
     v.push_back({"projection.point-times", I::projection, "projected input points carry their 4D time", "",
                  [](S s) -> Verdict { return check_point_times(s.mesh, s.tets); }});
     // Images (render/): the PT depth image against the CPU reference and against a re-render.

@@ -97,6 +97,7 @@ struct MutationFixtures {
   ProjectionFrame frame;
   ThickTetMesh tets;
   std::vector<ConstantCell> constant_cells;
+  LinearField linear_field;  // the linear volume's field, for check_linear_thickness
   // Image stage: the projection rendered by the PT renderer (depth image, exact variant).
   render::Camera camera;
   double tau = 0;
