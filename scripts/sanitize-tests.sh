@@ -43,6 +43,7 @@ asan_tests=(
   test_core_io_vtk_xml test_core_io_writers test_core_regression test_core_synthetic
   test_core_time_series
   test_geometry_table_cache test_geometry_table_xit test_geometry_fuzz_regression
+  test_geometry_tv4_format
   test_render_scene
   test_apps_bad_input test_apps_cli
 )
