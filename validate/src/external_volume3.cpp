@@ -1,7 +1,5 @@
 // Checks of a tetrahedral 3D interval volume another program wrote, against one step of the data
-// (external_volume.hpp). The one translation unit here with CGAL's 3D kernel.
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-
+// (external_volume.hpp). Orientations by tviv's predicates (orientation_predicates.hpp).
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -9,6 +7,7 @@
 
 #include "tviv/core/error.hpp"
 #include "tviv/geometry/extract.hpp"
+#include "tviv/geometry/orientation_predicates.hpp"
 #include "tviv/geometry/polytope.hpp"
 #include "tviv/validate/external_volume.hpp"
 
@@ -16,7 +15,6 @@ namespace tviv {
 
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
 std::string point_text(const Vec3& p) {
   std::ostringstream os;
@@ -162,7 +160,7 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
   std::vector<double> f(pts.size()), ftol(pts.size());
   for (std::size_t v = 0; v < pts.size(); ++v) std::tie(f[v], ftol[v]) = field.at(pts[v]);
 
-  // Orientation: exact orient3d; CGAL's POSITIVE for (0, e0, e1, e2) is det > 0. Interpolation
+  // Orientation: exact orient3d (+1 for (0, e0, e1, e2)). Interpolation
   // can invert a tetrahedron that the cell table made positive (a crossing near one end of its
   // edge, another near the other end), so an inverted one is tested again at the table's own
   // vertex positions: a crossing at the middle of its grid edge, a node where it is. Negative
@@ -170,22 +168,20 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
   {
     ConsistencyCheck c;
     c.name = "orientations";
-    const CGAL::Orientation positive = CGAL::orientation(K::Point_3(0, 0, 0), K::Point_3(1, 0, 0),
-                                                         K::Point_3(0, 1, 0), K::Point_3(0, 0, 1));
     const std::vector<Vec3> table_pts = table_positions(*regular, pts, roundoff > 0x1p-30);
     auto orient = [&](const std::vector<Vec3>& at, const std::array<std::uint32_t, 4>& t) {
-      auto P = [&](int j) { return K::Point_3(at[t[j]][0], at[t[j]][1], at[t[j]][2]); };
-      return CGAL::orientation(P(0), P(1), P(2), P(3));
+      auto P = [&](int j) { return std::array<double, 3>{at[t[j]][0], at[t[j]][1], at[t[j]][2]}; };
+      return orient3d(P(0), P(1), P(2), P(3));
     };
     std::uint64_t zero = 0, by_interpolation = 0;
     for (std::size_t t = 0; t < tets.size(); ++t) {
-      const CGAL::Orientation o = orient(pts, tets[t]);
-      if (o == positive) continue;
-      if (o == CGAL::ZERO) {
+      const int o = orient(pts, tets[t]);
+      if (o > 0) continue;
+      if (o == 0) {
         ++zero;
         continue;
       }
-      if (orient(table_pts, tets[t]) != CGAL::opposite(positive)) {
+      if (orient(table_pts, tets[t]) >= 0) {
         ++by_interpolation;
         continue;
       }
