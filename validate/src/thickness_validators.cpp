@@ -592,6 +592,11 @@ ThicknessReport check_thick_vertices(const SimplexMesh4& mesh, const ThickTetMes
           std::tie(clip, bound) = other;
       }
     }
+    if (!std::isfinite(dt)) {  // not a rounding matter: the bound would be NaN too
+      fail(s, "simplex " + std::to_string(s) + ": R " + std::to_string(rv) +
+                  " carries a non-finite dt " + std::to_string(dt));
+      continue;
+    }
     if (!std::isfinite(bound)) {  // a simplex of volume below rounding, or R on a sliver
       ++r.skipped;
       continue;
