@@ -37,24 +37,6 @@ double area(const TriMesh3& m) {
   return a;
 }
 
-// Index of a simplex all of whose vertices are nodes at alpha and all of whose facets are
-// shared with another simplex (so it lies inside the plateau), or -1.
-std::int64_t simplex_inside_plateau(const SimplexMesh4& m) {
-  const auto facets = sorted_facets(m);
-  std::vector<int> shared(m.simplices.size(), 0);
-  for (std::size_t i = 0; i + 1 < facets.size(); ++i)
-    if (facets[i].v == facets[i + 1].v) {
-      ++shared[facets[i].simplex];
-      ++shared[facets[i + 1].simplex];
-    }
-  for (std::size_t s = 0; s < m.simplices.size(); ++s) {
-    bool plateau = shared[s] == 5;
-    for (auto v : m.simplices[s]) plateau = plateau && m.keys[v].is_node() && m.values[v] == kAlpha;
-    if (plateau) return static_cast<std::int64_t>(s);
-  }
-  return -1;
-}
-
 TEST(BoundaryPlateau, SimplexDroppedInsideAPlateauAtAlphaIsACrack) {
   // f = alpha on a block around the centre, above beta elsewhere: the block is a plateau at
   // alpha whose inside is all node simplices.
@@ -65,7 +47,7 @@ TEST(BoundaryPlateau, SimplexDroppedInsideAPlateauAtAlphaIsACrack) {
   SimplexMesh4 m = extract(s);
   const BoundaryClassifier cls(s.grid_ptr(), 0, 1, kAlpha, kBeta);
   EXPECT_EQ(extract_boundary_pieces(m, cls).unclassified_facets, 0u);
-  const std::int64_t drop = simplex_inside_plateau(m);
+  const std::int64_t drop = test::simplex_inside_plateau(m, kAlpha);
   ASSERT_GE(drop, 0) << "no simplex inside the plateau";
   m.simplices.erase(m.simplices.begin() + drop);
   m.simplex_cell.erase(m.simplex_cell.begin() + drop);

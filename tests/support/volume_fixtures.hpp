@@ -6,6 +6,7 @@
 
 #include "tviv/core/grid.hpp"
 #include "tviv/core/time_series.hpp"
+#include "tviv/geometry/boundary.hpp"
 #include "tviv/geometry/interval_table.hpp"
 
 namespace tviv::test {
@@ -47,6 +48,30 @@ TimeSeries series_of(const Grid& grid, const std::vector<double>& times, F f) {
     fields.push_back(std::move(v));
   }
   return make_in_memory_series(grid, times, std::move(fields), "test");
+}
+
+// How many of each simplex's five 3-faces another simplex of the mesh shares (5: interior).
+inline std::vector<int> shared_facet_counts(const SimplexMesh4& m) {
+  const auto facets = sorted_facets(m);
+  std::vector<int> shared(m.simplices.size(), 0);
+  for (std::size_t i = 0; i + 1 < facets.size(); ++i)
+    if (facets[i].v == facets[i + 1].v) {
+      ++shared[facets[i].simplex];
+      ++shared[facets[i + 1].simplex];
+    }
+  return shared;
+}
+
+// The first simplex whose five vertices are grid nodes with value `alpha` and whose facets are
+// all shared (it lies inside a plateau at alpha), or -1.
+inline std::int64_t simplex_inside_plateau(const SimplexMesh4& m, double alpha) {
+  const std::vector<int> shared = shared_facet_counts(m);
+  for (std::size_t s = 0; s < m.simplices.size(); ++s) {
+    bool plateau = shared[s] == 5;
+    for (auto v : m.simplices[s]) plateau = plateau && m.keys[v].is_node() && m.values[v] == alpha;
+    if (plateau) return static_cast<std::int64_t>(s);
+  }
+  return -1;
 }
 
 }  // namespace tviv::test

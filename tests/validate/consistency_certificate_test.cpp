@@ -145,13 +145,7 @@ TEST(ConsistencyCertificate, SameCountsOnATetrahedralGrid) {
 // inside the pair), or of any simplex if none.
 std::size_t interior_simplex(const ExtractedPiece& p) {
   SimplexMesh4 m = p.mesh;  // indices are global; sorted_facets only compares them
-  const auto facets = sorted_facets(m);
-  std::vector<int> shared(m.simplices.size(), 0);
-  for (std::size_t i = 0; i + 1 < facets.size(); ++i)
-    if (facets[i].v == facets[i + 1].v) {
-      ++shared[facets[i].simplex];
-      ++shared[facets[i + 1].simplex];
-    }
+  const std::vector<int> shared = test::shared_facet_counts(m);
   for (std::size_t s = 0; s < m.simplices.size(); ++s)
     if (shared[s] == 5) return s;
   return m.simplices.size() / 2;

@@ -50,13 +50,7 @@ Fixture smooth_volume(std::int64_t n = 7) {
 
 // A simplex all of whose facets are shared (so dropping it opens cracks).
 std::size_t interior_simplex(const SimplexMesh4& m) {
-  const auto facets = sorted_facets(m);
-  std::vector<int> shared(m.simplices.size(), 0);
-  for (std::size_t i = 0; i + 1 < facets.size(); ++i)
-    if (facets[i].v == facets[i + 1].v) {
-      ++shared[facets[i].simplex];
-      ++shared[facets[i + 1].simplex];
-    }
+  const std::vector<int> shared = test::shared_facet_counts(m);
   for (std::size_t s = 0; s < m.simplices.size(); ++s)
     if (shared[s] == 5) return s;
   ADD_FAILURE() << "no interior simplex";

@@ -26,19 +26,7 @@ TEST(FacetsPlateau, SimplexDroppedInsideAPlateauAtAlphaIsACrack) {
   const BoundaryClassifier cls(s.grid_ptr(), 0, 1, alpha, beta);
   ASSERT_TRUE(check_facets(m, cls).passed);
   // A simplex of five nodes at alpha, all of whose facets are shared.
-  const auto facets = sorted_facets(m);
-  std::vector<int> shared(m.simplices.size(), 0);
-  for (std::size_t i = 0; i + 1 < facets.size(); ++i)
-    if (facets[i].v == facets[i + 1].v) {
-      ++shared[facets[i].simplex];
-      ++shared[facets[i + 1].simplex];
-    }
-  std::int64_t drop = -1;
-  for (std::size_t k = 0; k < m.simplices.size() && drop < 0; ++k) {
-    bool plateau = shared[k] == 5;
-    for (auto v : m.simplices[k]) plateau = plateau && m.keys[v].is_node() && m.values[v] == alpha;
-    if (plateau) drop = static_cast<std::int64_t>(k);
-  }
+  const std::int64_t drop = test::simplex_inside_plateau(m, alpha);
   ASSERT_GE(drop, 0) << "no simplex inside the plateau";
   m.simplices.erase(m.simplices.begin() + drop);
   m.simplex_cell.erase(m.simplex_cell.begin() + drop);
