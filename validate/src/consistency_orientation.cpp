@@ -24,6 +24,29 @@ int orientation_sign(const std::array<Point4, 5>& p) {
   return orient4d(p[0], p[1], p[2], p[3], p[4]);
 }
 
+// The same sign for points with integer coordinates (the table positions below), in exact
+// integer arithmetic: within one cell the differences are at most 2 in each coordinate, so the
+// determinant is a small integer. Exact zeros are common there (the table's vertical
+// simplices), and an exact zero is what a floating-point filter cannot certify: the filtered
+// predicate would pay the multiprecision fallback for each. Differences beyond 2^20 (vertices
+// far apart: not one cell's) go to the predicate, where 128-bit products could overflow.
+int integer_orientation_sign(const std::array<Point4, 5>& p) {
+  __int128 m[4][4];
+  for (int i = 0; i < 4; ++i)
+    for (int c = 0; c < 4; ++c) {
+      const double d = p[static_cast<std::size_t>(i + 1)][static_cast<std::size_t>(c)] -
+                       p[0][static_cast<std::size_t>(c)];  // exact: integers below 2^53
+      if (!(std::abs(d) <= 0x1p20)) return orientation_sign(p);
+      m[i][c] = static_cast<std::int64_t>(d);
+    }
+  auto minor2 = [&](int r, int a, int b) { return m[r][a] * m[r + 1][b] - m[r][b] * m[r + 1][a]; };
+  // Laplace expansion along rows 0-1 against rows 2-3 (complementary 2x2 minors).
+  const __int128 det = minor2(0, 0, 1) * minor2(2, 2, 3) - minor2(0, 0, 2) * minor2(2, 1, 3) +
+                       minor2(0, 0, 3) * minor2(2, 1, 2) + minor2(0, 1, 2) * minor2(2, 0, 3) -
+                       minor2(0, 1, 3) * minor2(2, 0, 2) + minor2(0, 2, 3) * minor2(2, 0, 1);
+  return (det > 0) - (det < 0);
+}
+
 // Sign of a tetrahedron against the prism table's reference tet (origin, 2e0, 2e1, 2e2), which
 // orient3d calls positive.
 int tet_sign(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
@@ -46,6 +69,13 @@ class TableFrame {
     if (!tetrahedral_) {
       dims_ = grid_dims(*ctx.grid);
       handedness_ = ctx.handedness != 0 ? ctx.handedness : grid_handedness(*ctx.grid);
+      // Index-space coordinates of both ends of every point's edge, once per point (a point is
+      // shared by many simplices; the divisions that decode a node id dominate otherwise).
+      ends_.resize(mesh.points.size());
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ends_.size(), 4096), [&](const auto& r) {
+        for (std::size_t v = r.begin(); v < r.end(); ++v)
+          ends_[v] = {structured_point(mesh.keys[v].a), structured_point(mesh.keys[v].b)};
+      });
     }
   }
 
@@ -57,6 +87,21 @@ class TableFrame {
     const std::uint64_t st_cell = mesh_.simplex_cell[s];
     const auto cell = static_cast<std::int64_t>(st_cell % cells_);
     const std::uint64_t step = st_cell / cells_;
+    if (!tetrahedral_) {  // the cell's box [i, i + 1] x [j, j + 1] x [k, k + 1] x [step, step + 1]
+      const std::int64_t nx = dims_[0] - 1, ny = dims_[1] - 1;
+      const Point4 lo{static_cast<double>(cell % nx), static_cast<double>(cell / nx % ny),
+                      static_cast<double>(cell / (nx * ny)), static_cast<double>(step)};
+      auto inside = [&](const Point4& q) {
+        for (int c = 0; c < 4; ++c)
+          if (!(q[c] >= lo[c] && q[c] <= lo[c] + 1)) return false;
+        return true;
+      };
+      for (int i = 0; i < 5; ++i) {
+        const auto& e = ends_[mesh_.simplices[s][i]];
+        if (!inside(e[0]) || !inside(e[1])) return i;
+      }
+      return -1;
+    }
     std::array<std::int64_t, 8> raw{};
     const std::size_t count = tetrahedral_ ? 4 : 8;
     cell_nodes(*ctx_.grid, cell, std::span<std::int64_t>(raw.data(), count));
@@ -81,9 +126,9 @@ class TableFrame {
     int frame = handedness_;
     if (!tetrahedral_) {
       for (int i = 0; i < 5; ++i) {
-        const VertexKey& key = mesh_.keys[mesh_.simplices[s][i]];
-        end_a[i] = structured_point(key.a);
-        end_b[i] = structured_point(key.b);
+        const auto& e = ends_[mesh_.simplices[s][i]];
+        end_a[i] = e[0];
+        end_b[i] = e[1];
       }
     } else {
       if (s >= mesh_.simplex_cell.size()) return std::nullopt;
@@ -109,7 +154,7 @@ class TableFrame {
       for (int c = 0; c < 4; ++c) p[i][c] = end_a[i][c] + end_b[i][c];
     // Zero here is a "vertical" simplex of the table (table_generation.hpp): one the table
     // orients by its lifted isosurface, not by these positions.
-    return frame * orientation_sign(p);
+    return frame * integer_orientation_sign(p);
   }
 
   // True when the simplex's cell is a flat tetrahedron: every simplex of it is flat.
@@ -150,6 +195,7 @@ class TableFrame {
   bool tetrahedral_ = false;
   Index3 dims_{1, 1, 1};
   int handedness_ = 1;
+  std::vector<std::array<Point4, 2>> ends_;  // structured grids: per point, its edge's two ends
 };
 }  // namespace
 
