@@ -106,7 +106,7 @@ void BM_GenerateEntries(benchmark::State& state) {
     }
     state.counters["differ_from_epick"] = static_cast<double>(differ);
     state.counters["invalid_entries"] =
-        static_cast<double>(validate::check_entries(sample).failed);
+        static_cast<double>(validate::check_entries(sample).failures);
   }
 }
 

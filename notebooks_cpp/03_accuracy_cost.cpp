@@ -153,11 +153,11 @@ int main(int argc, char** argv) {
     else {
       const validate::TableCheckReport c = validate::compare_tables(reference_table, t);
       cmp = c.summary();
-      differ = c.failed;
+      differ = c.failures;
     }
-    kernel_points.push_back({to_string(k), 1000 * s / entries, double(std::max({e.failed, v.failed, differ}))});
-    kernel_rows.push_back({to_string(k), fmt(entries / s, 0), e.pass ? "pass" : "FAIL: " + e.summary(),
-                           v.pass ? "pass" : "FAIL: " + v.summary(), cmp});
+    kernel_points.push_back({to_string(k), 1000 * s / entries, double(std::max({e.failures, v.failures, differ}))});
+    kernel_rows.push_back({to_string(k), fmt(entries / s, 0), e.passed ? "pass" : "FAIL: " + e.summary(),
+                           v.passed ? "pass" : "FAIL: " + v.summary(), cmp});
   }
   report.table({"kernel", "entries/s", "entry checks", "volume check", "compared with filtered exact"},
                kernel_rows);
@@ -238,7 +238,7 @@ int main(int argc, char** argv) {
     const ThicknessReport r = check_constant_thickness(pm, tets, cells);
     t_rows.push_back({d == Decomposition::table2 ? "Table 2 (dt)" : "Table 1 (no dt)",
                       fmt_int(tets.tets.size()), fmt(1000 * s, 2), r.passed ? "pass" : "FAIL",
-                      fmt_sci(r.max_relative_error), r.worst_detail.empty() ? "-" : r.worst_detail});
+                      fmt_sci(r.max_relative_error), r.worst.empty() ? "-" : r.worst});
     t_points.push_back({d == Decomposition::table2 ? "Table 2 (dt)" : "Table 1 (no dt)", 1000 * s,
                         std::max(r.max_relative_error, 1e-17)});
   }

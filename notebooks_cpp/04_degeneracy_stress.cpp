@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
     failed += !r.passed;
     std::string checks;
     for (const ThicknessReport& t : r.reports)
-      checks += t.check + (t.passed ? " ok" : " FAIL") + "; ";
+      checks += t.name + (t.passed ? " ok" : " FAIL") + "; ";
     verdicts.push_back({r.family, r.passed ? "pass" : "**FAIL**", fmt_int(r.simplices),
                         fmt_int(r.tets), fmt_int(r.shortcut_decided),
                         fmt_int(r.shortcut_differences), fmt_int(r.exact_differences),
@@ -110,8 +110,8 @@ int main(int argc, char** argv) {
     classes.push_back(h);
     for (const ThicknessReport& t : r.reports)
       if (t.checked > 0)
-        worst.push_back({r.family, t.check, fmt_int(t.checked), fmt_int(t.failures),
-                         fmt(t.worst_ratio, 4), t.worst_detail.empty() ? "-" : t.worst_detail});
+        worst.push_back({r.family, t.name, fmt_int(t.checked), fmt_int(t.failures),
+                         fmt(t.worst_ratio, 4), t.worst.empty() ? "-" : t.worst});
     if (!hardest || r.naive_differences > hardest->naive_differences) hardest = &r, hardest_case = &c;
   }
   report.heading("Verdicts");

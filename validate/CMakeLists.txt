@@ -1,5 +1,5 @@
 # tviv_render: the mutation catalog (mutations.hpp) renders images and compares PT with the CPU
 # reference; render depends on core only, so there is no cycle.
 tviv_library(tviv_validate
-  PUBLIC tviv_core tviv_geometry tviv_render
-  PRIVATE CGAL::CGAL CGAL::Eigen3_support tviv_tetgen nlohmann_json::nlohmann_json)
+  PUBLIC tviv_core tviv_geometry tviv_render nlohmann_json::nlohmann_json  # check_report.hpp
+  PRIVATE CGAL::CGAL CGAL::Eigen3_support tviv_tetgen)

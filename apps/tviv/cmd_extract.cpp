@@ -323,15 +323,7 @@ nlohmann::json stats_json(const Extraction& x) {
 
 nlohmann::json report_json(const ConsistencyReport& r) {
   nlohmann::json checks = nlohmann::json::array();
-  for (const auto& c : r.checks)
-    checks.push_back({{"name", c.name},
-                      {"verdict", c.skipped ? "skipped" : c.passed ? "pass" : "fail"},
-                      {"checked", c.checked},
-                      {"failures", c.failures},
-                      {"detail", c.detail},
-                      {"worst", c.worst},
-                      {"worst_simplex", c.worst_simplex},
-                      {"worst_cell", c.worst_cell}});
+  for (const auto& c : r.checks) checks.push_back(to_json(c));
   return {{"passed", r.passed()},
           {"checks", checks},
           {"facets",

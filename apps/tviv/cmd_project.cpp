@@ -39,14 +39,6 @@ struct ProjectArgs {
   int samples_per_cell = 4;
 };
 
-nlohmann::json report_json(const ThicknessReport& r) {
-  return {{"check", r.check},           {"passed", r.passed},
-          {"checked", r.checked},       {"failures", r.failures},
-          {"skipped", r.skipped},       {"worst_ratio", std::isfinite(r.worst_ratio) ? r.worst_ratio : -1.0},
-          {"worst_error", r.worst_error}, {"max_relative_error", r.max_relative_error},
-          {"worst_index", r.worst_index}, {"worst_detail", r.worst_detail}};
-}
-
 int run_project(const ProjectArgs& a, const CommonOptions& common) {
   check_interval(a.alpha, a.beta);
   if (a.direction.size() != 4)
@@ -169,7 +161,7 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
         {"write", write_seconds}}},
       {"validators", nlohmann::json::array()},
       {"passed", passed}};
-  for (const auto& r : reports) j["validators"].push_back(report_json(r));
+  for (const auto& r : reports) j["validators"].push_back(to_json(r));
 
   if (a.json) std::cout << j.dump(2) << "\n";
   if (a.stats) {
@@ -185,7 +177,7 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
        << ps.classify_seconds << " s, decompose " << ps.emit_seconds << " s, validate "
        << validate_seconds << " s\n";
     for (const auto& r : reports)
-      os << "validator         " << r.check << ": " << (r.passed ? "pass" : "FAIL") << " ("
+      os << "validator         " << r.name << ": " << (r.passed ? "pass" : "FAIL") << " ("
          << r.checked << " checked, " << r.failures << " failures, max relative error "
          << r.max_relative_error << ")\n";
     (a.json ? std::cerr : std::cout) << os.str();
@@ -193,7 +185,7 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
   if (!common.quiet && !passed) {
     for (const auto& r : reports)
       if (!r.passed)
-        std::cerr << "tviv project: " << r.check << " check failed: " << r.worst_detail << "\n";
+        std::cerr << "tviv project: " << r.name << " check failed: " << r.worst << "\n";
     if (shortcut_differences)
       std::cerr << "tviv project: the structural shortcut differs from the predicates on "
                 << shortcut_differences << " simplices\n";

@@ -47,14 +47,7 @@ int run_stress(const StressArgs& a, const CommonOptions& common) {
       hist[std::string(projection_class_name(static_cast<ProjectionClass>(k)))] = r.class_count[k];
     nlohmann::json reps = nlohmann::json::array();
     for (const auto& rep : r.reports)
-      reps.push_back({{"check", rep.check},
-                      {"passed", rep.passed},
-                      {"checked", rep.checked},
-                      {"failures", rep.failures},
-                      {"skipped", rep.skipped},
-                      {"max_relative_error", rep.max_relative_error},
-                      {"worst_ratio", std::isfinite(rep.worst_ratio) ? rep.worst_ratio : -1.0},
-                      {"worst_detail", rep.worst_detail}});
+      reps.push_back(to_json(rep));
     families.push_back({{"family", r.family},
                         {"direction", c.options.direction},
                         {"simplices", r.simplices},
@@ -80,8 +73,8 @@ int run_stress(const StressArgs& a, const CommonOptions& common) {
     if (!r.passed && !common.quiet)
       for (const auto& rep : r.reports)
         if (!rep.passed)
-          std::cerr << "tviv stress: " << r.family << ": " << rep.check << " failed: "
-                    << rep.worst_detail << "\n";
+          std::cerr << "tviv stress: " << r.family << ": " << rep.name << " failed: "
+                    << rep.worst << "\n";
   }
   if (run == 0) throw InputError("", "--family", "no stress family matches '" + a.family + "'");
   if (a.json)

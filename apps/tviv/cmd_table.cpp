@@ -36,14 +36,6 @@ Polytope cell_of(const std::string& cell, int dim) {
   throw InputError("", "", "unknown --cell '" + cell + "' (cube, simplex or prism)");
 }
 
-nlohmann::json report_json(const validate::TableCheckReport& r) {
-  nlohmann::json j{{"check", r.check}, {"pass", r.pass}, {"checked", r.checked}, {"failed", r.failed},
-                   {"counts", r.counts}};
-  if (r.check == "quality") j["inverted_fraction"] = r.fraction;
-  if (r.has_worst) j["worst"] = {{"case", r.worst_case}, {"what", r.worst}};
-  return j;
-}
-
 nlohmann::json table_json(const LookupTable& t) {
   std::uint64_t simplices = 0, max_simplices = 0, bytes = 0;
   for (const auto& e : t.entries) {
@@ -74,7 +66,7 @@ void print_reports(const std::vector<validate::TableCheckReport>& reports) {
 
 bool all_pass(const std::vector<validate::TableCheckReport>& reports) {
   for (const auto& r : reports)
-    if (!r.pass) return false;
+    if (!r.passed) return false;
   return true;
 }
 
@@ -192,7 +184,7 @@ void register_table(CLI::App& app, Context& ctx) {
       const bool pass = all_pass(reports);
       if (a->json) {
         nlohmann::json j{{"file", a->file}, {"pass", pass}, {"table", table_json(t)}};
-        for (const auto& r : reports) j["checks"].push_back(report_json(r));
+        for (const auto& r : reports) j["checks"].push_back(to_json(r));
         std::cout << j.dump() << "\n";
       } else {
         std::cout << a->file << ": " << (pass ? "PASS" : "FAIL") << "\n";
@@ -218,12 +210,12 @@ void register_table(CLI::App& app, Context& ctx) {
       const LookupTable ta = read_table_file(a->a), tb = read_table_file(a->b);
       const auto r = validate::compare_tables(ta, tb, a->orientation_free);
       if (a->json) {
-        std::cout << nlohmann::json{{"a", a->a}, {"b", a->b}, {"pass", r.pass}, {"compare", report_json(r)}}.dump()
+        std::cout << nlohmann::json{{"a", a->a}, {"b", a->b}, {"pass", r.passed}, {"compare", to_json(r)}}.dump()
                   << "\n";
       } else {
         std::cout << r.summary() << "\n";
       }
-      return r.pass ? kExitOk : kExitCheckFailed;
+      return r.passed ? kExitOk : kExitCheckFailed;
     });
   }
 
@@ -310,7 +302,7 @@ void register_table(CLI::App& app, Context& ctx) {
                       {"entries", s.entries}, {"bytes", s.bytes},     {"evictions", s.evictions},
                       {"miss_seconds", s.miss_seconds}};
       }
-      for (const auto& r : reports) j["checks"].push_back(report_json(r));
+      for (const auto& r : reports) j["checks"].push_back(to_json(r));
       if (a->json) {
         std::cout << j.dump() << "\n";
       } else {

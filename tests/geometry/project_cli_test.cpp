@@ -20,7 +20,7 @@ std::string vf_args() {
 
 nlohmann::json validator(const nlohmann::json& j, const std::string& name) {
   for (const auto& v : j["validators"])
-    if (v["check"] == name) return v;
+    if (v["name"] == name) return v;
   ADD_FAILURE() << "no validator " << name;
   return {};
 }

@@ -364,7 +364,7 @@ TEST(ConsistencyCertificate, ReportIsBitIdenticalAtOneAndTwoThreads) {
     EXPECT_EQ(one.summary(), two.summary());
     for (std::size_t i = 0; i < one.checks.size(); ++i) {
       EXPECT_EQ(one.checks[i].worst, two.checks[i].worst);
-      EXPECT_EQ(one.checks[i].worst_simplex, two.checks[i].worst_simplex);
+      EXPECT_EQ(one.checks[i].worst_index, two.checks[i].worst_index);
       EXPECT_EQ(one.checks[i].worst_cell, two.checks[i].worst_cell);
     }
     expect_same_counts(one, two);

@@ -209,7 +209,7 @@ TEST(ConsistencyChecks, EveryOrOneSimplexFlippedFailsTheOrientationCheck) {
   const ConsistencyCheck d = check_simplex_orientations(one, f.ctx, &n);
   EXPECT_FALSE(d.passed);
   EXPECT_EQ(n.wrong, 1u);
-  EXPECT_EQ(d.worst_simplex, 17);
+  EXPECT_EQ(d.worst_index, 17);
   EXPECT_EQ(d.worst_cell, static_cast<std::int64_t>(one.simplex_cell[17]));
 }
 
@@ -329,7 +329,7 @@ TEST(ConsistencyChecks, ZeroVolumeSimplexPassesOnlyWhenTheDataForcesIt) {
   VolumeCounts n;
   const ConsistencyCheck c = check_simplex_orientations(m, f.ctx, &n);
   EXPECT_FALSE(c.passed);
-  EXPECT_EQ(c.worst_simplex, static_cast<std::int64_t>(s));
+  EXPECT_EQ(c.worst_index, static_cast<std::int64_t>(s));
   EXPECT_EQ(n.zero, 1u);
   EXPECT_EQ(n.zero_forced, 0u);
 

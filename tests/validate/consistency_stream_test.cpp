@@ -47,7 +47,7 @@ void expect_same(const ConsistencyReport& a, const ConsistencyReport& b) {
     EXPECT_EQ(a.checks[i].failures, b.checks[i].failures);
     EXPECT_EQ(a.checks[i].detail, b.checks[i].detail);
     EXPECT_EQ(a.checks[i].worst, b.checks[i].worst);
-    EXPECT_EQ(a.checks[i].worst_simplex, b.checks[i].worst_simplex);
+    EXPECT_EQ(a.checks[i].worst_index, b.checks[i].worst_index);
     EXPECT_EQ(a.checks[i].worst_cell, b.checks[i].worst_cell);
   }
   EXPECT_EQ(a.facets.facets, b.facets.facets);

@@ -86,7 +86,7 @@ TEST(ExternalVolume4, ADuplicatedSimplexFailsNamingIt) {
   const ConsistencyReport r = check4(m);
   const ConsistencyCheck* f = r.find("facets");
   ASSERT_FALSE(f->passed);
-  EXPECT_EQ(f->worst_simplex, static_cast<std::int64_t>(s)) << f->worst;
+  EXPECT_EQ(f->worst_index, static_cast<std::int64_t>(s)) << f->worst;
   EXPECT_FALSE(r.find("volume_vs_extraction")->passed) << r.summary();
 }
 
@@ -97,7 +97,7 @@ TEST(ExternalVolume4, AFlippedSimplexFailsNamingIt) {
   EXPECT_FALSE(r.passed());
   const ConsistencyCheck* f = r.find("facets");
   ASSERT_FALSE(f->passed);
-  EXPECT_EQ(f->worst_simplex, 0) << f->worst;
+  EXPECT_EQ(f->worst_index, 0) << f->worst;
   EXPECT_NE(f->worst.find("same orientation"), std::string::npos) << f->worst;
 }
 
@@ -226,7 +226,7 @@ TEST(ExternalVolume3, ADuplicatedTetrahedronFailsNamingIt) {
   m.tets.push_back(m.tets[2]);
   const ConsistencyReport r = check3(m);
   ASSERT_FALSE(r.find("facets")->passed);
-  EXPECT_EQ(r.find("facets")->worst_simplex, 2) << r.find("facets")->worst;
+  EXPECT_EQ(r.find("facets")->worst_index, 2) << r.find("facets")->worst;
   EXPECT_NE(r.find("facets")->worst.find("tetrahedron 2 "), std::string::npos);
 }
 
@@ -236,7 +236,7 @@ TEST(ExternalVolume3, AFlippedTetrahedronFailsNamingIt) {
   const ConsistencyReport r = check3(m);
   const ConsistencyCheck* o = r.find("orientations");
   ASSERT_FALSE(o->passed);
-  EXPECT_EQ(o->worst_simplex, 6);
+  EXPECT_EQ(o->worst_index, 6);
   EXPECT_NE(o->worst.find("inverted tetrahedron 6 [("), std::string::npos) << o->worst;
 }
 

@@ -33,9 +33,9 @@ TEST_P(StressFamily, PassesEveryValidator) {
   EXPECT_EQ(r.shortcut_differences, 0u);
   EXPECT_EQ(r.exact_differences, 0u);
   for (const auto& rep : r.reports) {
-    EXPECT_TRUE(rep.passed) << rep.check << ": " << rep.failures << " failures; worst "
-                            << rep.worst_detail;
-    EXPECT_GT(rep.checked, 0u) << rep.check;
+    EXPECT_TRUE(rep.passed) << rep.name << ": " << rep.failures << " failures; worst "
+                            << rep.worst;
+    EXPECT_GT(rep.checked, 0u) << rep.name;
   }
   if (!c.constant_cells.empty()) EXPECT_TRUE(r.table1_fails_constant);
   EXPECT_TRUE(r.passed);
@@ -107,8 +107,8 @@ TEST_P(ExtractionStressFamily, PassesEveryValidator) {
   EXPECT_EQ(r.shortcut_differences, 0u);
   EXPECT_EQ(r.exact_differences, 0u);
   for (const auto& rep : r.reports)
-    EXPECT_TRUE(rep.passed) << rep.check << ": " << rep.failures << " failures; worst "
-                            << rep.worst_detail;
+    EXPECT_TRUE(rep.passed) << rep.name << ": " << rep.failures << " failures; worst "
+                            << rep.worst;
   if (!c.constant_cells.empty()) EXPECT_TRUE(r.table1_fails_constant);
   if (c.linear) EXPECT_TRUE(r.table1_fails_linear);
   EXPECT_TRUE(r.passed);
@@ -130,7 +130,7 @@ TEST(ExtractionStress, ConstantPlateIsExactToOneInTenToTheTwelve) {
     ASSERT_FALSE(c.constant_cells.empty());
     const ThickTetMesh t = project_simplices(c.mesh, c.options);
     const auto r = check_constant_thickness(c.mesh, t, c.constant_cells, 32);
-    EXPECT_TRUE(r.passed) << r.worst_detail;
+    EXPECT_TRUE(r.passed) << r.worst;
     EXPECT_LE(r.max_relative_error, 1e-12);
     EXPECT_EQ(r.checked, c.constant_cells.size());
     return;
@@ -149,10 +149,10 @@ TEST(ExtractionStress, LinearThicknessMeetsEveryCrossedCellAndCatchesADrop) {
   ASSERT_TRUE(lin->linear);
   const ThickTetMesh t = project_simplices(lin->mesh, lin->options);
   const auto ok = check_linear_thickness(lin->mesh, t, *lin->linear, 8);
-  EXPECT_TRUE(ok.passed) << ok.worst_detail;
+  EXPECT_TRUE(ok.passed) << ok.worst;
   std::set<std::uint64_t> crossed(lin->mesh.simplex_cell.begin(), lin->mesh.simplex_cell.end());
   EXPECT_GT(crossed.size(), 2 * lin->constant_cells.size());  // far more than the inside cells
-  EXPECT_GE(ok.checked + ok.skipped, crossed.size() - 1);     // cells with no tets: flat ones only
+  EXPECT_GE(ok.checked + ok.skipped_items, crossed.size() - 1);     // cells with no tets: flat ones only
 
   ProjectOptions o1 = lin->options;
   o1.decomposition = Decomposition::table1;
@@ -183,7 +183,7 @@ TEST(ExtractionStress, LinearThicknessMeetsEveryCrossedCellAndCatchesADrop) {
   EXPECT_TRUE(check_constant_thickness(lin->mesh, dropped, lin->constant_cells, 200).passed);
   const auto bad = check_linear_thickness(lin->mesh, dropped, *lin->linear, 200);
   EXPECT_FALSE(bad.passed);
-  EXPECT_EQ(bad.worst_index, cell) << bad.worst_detail;
+  EXPECT_EQ(bad.worst_index, static_cast<std::int64_t>(cell)) << bad.worst;
 }
 
 TEST(ExtractionStress, LinearFibreLengthClosedForm) {

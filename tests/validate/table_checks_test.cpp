@@ -17,8 +17,8 @@ const LookupTable& cube3_interval() {
   return t;
 }
 
-void expect_pass(const TableCheckReport& r) { EXPECT_TRUE(r.pass) << r.summary(); }
-void expect_fail(const TableCheckReport& r) { EXPECT_FALSE(r.pass) << r.summary(); }
+void expect_pass(const TableCheckReport& r) { EXPECT_TRUE(r.passed) << r.summary(); }
+void expect_fail(const TableCheckReport& r) { EXPECT_FALSE(r.passed) << r.summary(); }
 
 // The case and entry of `t` reflected through axis 0 of the cube (v -> v ^ 1): a valid entry of
 // the reflected case, triangulated as the mirror image (so facets differ from the table's own
@@ -77,7 +77,7 @@ TEST(TableChecks, FlippedSimplexFails) {
   std::swap(e.vertices[0], e.vertices[1]);
   const auto r = validate::check_entries(t);
   expect_fail(r);
-  EXPECT_EQ(r.worst_case, code);
+  EXPECT_EQ(r.worst_index, static_cast<std::int64_t>(code));
   EXPECT_GT(r.counts.at("inverted"), 0u);
   EXPECT_GT(r.counts.at("bad_orientation"), 0u);
   expect_fail(validate::check_volumes(t));
@@ -99,7 +99,7 @@ TEST(TableChecks, DroppedSimplexFails) {
   EXPECT_GT(r.counts.at("stray_boundary"), 0u);
   const auto v = validate::check_volumes(t);
   expect_fail(v);
-  EXPECT_EQ(v.worst_case, code);
+  EXPECT_EQ(v.worst_index, static_cast<std::int64_t>(code));
   expect_fail(validate::compare_tables(cube3_interval(), t));
 }
 

@@ -59,13 +59,13 @@ TEST(ThicknessValidators, PassOnTable2ForThePlate) {
   const ThickTetMesh t = project_simplices(p.mesh, p.options);
   EXPECT_TRUE(check_finite(t).passed);
   const auto vol = check_simplex_volumes(p.mesh, t, p.frame);
-  EXPECT_TRUE(vol.passed) << vol.worst_detail;
+  EXPECT_TRUE(vol.passed) << vol.worst;
   EXPECT_EQ(vol.checked, p.mesh.simplices.size());
   const auto fib = check_fibre_identity(p.mesh, t, p.frame, 500);
-  EXPECT_TRUE(fib.passed) << fib.worst_detail;
+  EXPECT_TRUE(fib.passed) << fib.worst;
   EXPECT_EQ(fib.checked, 500u);
   const auto con = check_constant_thickness(p.mesh, t, p.cells, 16);
-  EXPECT_TRUE(con.passed) << con.worst_detail;
+  EXPECT_TRUE(con.passed) << con.worst;
   EXPECT_EQ(con.checked, p.cells.size());
   // The done-when figure: the constant plate's summed dt exact to 1e-12 relative.
   EXPECT_LE(con.max_relative_error, 1e-12);
@@ -93,7 +93,7 @@ TEST(ThicknessValidators, CatchADroppedTetrahedron) {
   const auto vol = check_simplex_volumes(p.mesh, t, p.frame);
   EXPECT_FALSE(vol.passed);
   EXPECT_EQ(vol.failures, 1u);
-  EXPECT_EQ(vol.worst_index, 7u);  // tets come one per plate simplex, in order
+  EXPECT_EQ(vol.worst_index, 7);  // tets come one per plate simplex, in order
   // Sampling the whole plate densely enough to land in the dropped tet's shadow.
   EXPECT_FALSE(check_fibre_identity(p.mesh, t, p.frame, 4000).passed);
   EXPECT_FALSE(check_constant_thickness(p.mesh, t, p.cells, 200).passed);
@@ -106,7 +106,7 @@ TEST(ThicknessValidators, CatchAWrongOrUnsignedDt) {
   t.dt[r] *= 1.001;
   const auto vol = check_simplex_volumes(p.mesh, t, p.frame);
   EXPECT_FALSE(vol.passed);
-  EXPECT_EQ(vol.worst_index, 3u);
+  EXPECT_EQ(vol.worst_index, 3);
   // An inverted simplex must contribute negatively: a |dt| decomposition fails.
   PlateSpec spec;
   spec.jitter = 0.45;  // strong enough to invert some simplices
@@ -114,7 +114,7 @@ TEST(ThicknessValidators, CatchAWrongOrUnsignedDt) {
   const Plate q = plate(spec);
   ThickTetMesh u = project_simplices(q.mesh, q.options);
   const auto ok = check_simplex_volumes(q.mesh, u, q.frame);
-  EXPECT_TRUE(ok.passed) << ok.worst_detail;
+  EXPECT_TRUE(ok.passed) << ok.worst;
   int negative = 0;
   for (double& d : u.dt) negative += d < 0, d = std::abs(d);
   ASSERT_GT(negative, 0) << "the jittered plate should contain inverted simplices";
@@ -149,13 +149,13 @@ TEST(ThicknessValidators, ThickVertexPassesOnTable2AndFailsTable1) {
   const Plate p = oblique_plate();
   const ThickTetMesh t = project_simplices(p.mesh, p.options);
   const auto ok = check_thick_vertices(p.mesh, t, p.frame);
-  EXPECT_TRUE(ok.passed) << ok.worst_detail;
+  EXPECT_TRUE(ok.passed) << ok.worst;
   EXPECT_EQ(ok.checked, p.mesh.simplices.size());
   ProjectOptions o = p.options;
   o.decomposition = Decomposition::table1;
   const auto t1 = check_thick_vertices(p.mesh, project_simplices(p.mesh, o), p.frame);
   EXPECT_FALSE(t1.passed);
-  EXPECT_EQ(t1.failures, p.mesh.simplices.size()) << t1.worst_detail;
+  EXPECT_EQ(t1.failures, p.mesh.simplices.size()) << t1.worst;
 }
 
 // R moved to a random wrong place: the volume integral cannot see it (a cone over the shadow's
@@ -176,7 +176,7 @@ TEST(ThicknessValidators, MovedThickVertexPassesSimplexVolumeButNotFibreOrThickV
     volume_passed += check_simplex_volumes(p.mesh, t, p.frame).passed;
     const auto tv = check_thick_vertices(p.mesh, t, p.frame);
     EXPECT_FALSE(tv.passed) << "trial " << trial;
-    EXPECT_EQ(tv.worst_index, s);
+    EXPECT_EQ(tv.worst_index, static_cast<std::int64_t>(s));
     EXPECT_EQ(tv.failures, 1u);
     EXPECT_FALSE(check_fibre_identity(p.mesh, t, p.frame, 20000).passed) << "trial " << trial;
   }
@@ -191,7 +191,7 @@ TEST(ThicknessValidators, FlippedDtSignAndSwappedClassAreCaught) {
   t.dt[r] = -t.dt[r];
   const auto tv = check_thick_vertices(p.mesh, t, p.frame);
   EXPECT_FALSE(tv.passed);
-  EXPECT_EQ(tv.worst_index, s);
+  EXPECT_EQ(tv.worst_index, static_cast<std::int64_t>(s));
   EXPECT_FALSE(check_simplex_volumes(p.mesh, t, p.frame).passed);
 
   // A class swapped: simplex s decomposed by another sign pattern (one vertex moved to the
@@ -211,7 +211,7 @@ TEST(ThicknessValidators, FlippedDtSignAndSwappedClassAreCaught) {
   const auto vol = check_simplex_volumes(p.mesh, swapped, p.frame);
   EXPECT_FALSE(vol.passed) << projection_class_name(before) << " -> "
                            << projection_class_name(projection[s].cls);
-  EXPECT_EQ(vol.worst_index, s);
+  EXPECT_EQ(vol.worst_index, static_cast<std::int64_t>(s));
   EXPECT_FALSE(check_fibre_identity(p.mesh, swapped, p.frame, 20000).passed);
 }
 
@@ -248,7 +248,7 @@ TEST(ThicknessValidators, CatchTheNaiveClassifierOnPerturbedLattices) {
     EXPECT_TRUE(check_fibre_identity(c.mesh, exact, f, 2000).passed) << c.family;
     const auto tv = check_thick_vertices(c.mesh, exact, f);
     EXPECT_TRUE(tv.passed) << c.family << ": " << tv.failures << " of " << tv.checked << "; "
-                           << tv.worst_detail;
+                           << tv.worst;
     const auto naive_classes = classify_simplices<NaiveDoubleKernel>(c.mesh, full);
     const std::uint64_t d =
         count_classification_differences(naive_classes, classify_simplices<FilteredExactKernel>(c.mesh, full));

@@ -35,6 +35,7 @@ ConsistencyCheck check_facets(const SimplexMesh4& mesh, const BoundaryClassifier
                               FacetCounts* counts_out) {
   ConsistencyCheck c;
   c.name = "facets";
+  c.worst_kind = "simplex";
   FacetCounts n;
   const auto facets = sorted_facets(mesh);
   // The worst offender: an overshared facet before a crack before an orientation mismatch, the
@@ -42,10 +43,10 @@ ConsistencyCheck check_facets(const SimplexMesh4& mesh, const BoundaryClassifier
   int worst_rank = 0;
   auto offend = [&](int rank, const FacetRecord& f, const std::string& what) {
     ++c.failures;
-    if (rank > worst_rank || (rank == worst_rank && static_cast<std::int64_t>(f.simplex) < c.worst_simplex)) {
+    if (rank > worst_rank || (rank == worst_rank && static_cast<std::int64_t>(f.simplex) < c.worst_index)) {
       worst_rank = rank;
       c.worst = what + ": " + facet_text(mesh, f);
-      c.worst_simplex = f.simplex;
+      c.worst_index = f.simplex;
       c.worst_cell = f.simplex < mesh.simplex_cell.size()
                          ? static_cast<std::int64_t>(mesh.simplex_cell[f.simplex])
                          : -1;

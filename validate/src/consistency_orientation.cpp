@@ -166,6 +166,7 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
                                             VolumeCounts* counts_out) {
   ConsistencyCheck c;
   c.name = "orientations";
+  c.worst_kind = "simplex";
   VolumeCounts n;
   const TableFrame frame(mesh, ctx);
   const std::int64_t nodes = ctx.grid ? node_count(*ctx.grid) : 0;
@@ -250,8 +251,8 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
   };
   auto fail = [&](std::size_t s, const std::string& why, double vol) {
     if (c.failures++ > 0) return;
-    c.worst = why;  // the simplex is worst_simplex (so a streamed check can renumber it)
-    c.worst_simplex = static_cast<std::int64_t>(s);
+    c.worst = why;  // the simplex is worst_index (so a streamed check can renumber it)
+    c.worst_index = static_cast<std::int64_t>(s);
     c.worst_cell = cell_of(s);
     c.worst_value = vol;
   };
@@ -272,10 +273,10 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
         break;
       case inverted:
         ++n.inverted;
-        if (c.failures == 0 && (c.worst_simplex < 0 || it.volume < c.worst_value)) {
+        if (c.failures == 0 && (c.worst_index < 0 || it.volume < c.worst_value)) {
           c.worst = "most inverted simplex " + std::to_string(s) + " (signed 4-volume " +
                     std::to_string(it.volume) + ")";
-          c.worst_simplex = static_cast<std::int64_t>(s);
+          c.worst_index = static_cast<std::int64_t>(s);
           c.worst_cell = cell_of(s);
           c.worst_value = it.volume;
         }

@@ -89,6 +89,7 @@ struct StreamingConsistency::Impl {
         keep_ends(o.tetgen || (o.table3 && o.series)),
         series(form.series) {
     facets.name = "facets";
+    facets.worst_kind = "simplex";
     if (o.facets && form.table && !form.exhaustive)
       certificate = std::make_unique<detail::FacetCertificate>(ctx, classifier, *form.table);
   }
@@ -109,10 +110,10 @@ struct StreamingConsistency::Impl {
               const std::string& what) {
     ++facets.failures;
     if (rank > worst_rank ||
-        (rank == worst_rank && static_cast<std::int64_t>(f.simplex) < facets.worst_simplex)) {
+        (rank == worst_rank && static_cast<std::int64_t>(f.simplex) < facets.worst_index)) {
       worst_rank = rank;
       facets.worst = what + ": " + facet_text(f.v, keys, f.simplex);
-      facets.worst_simplex = static_cast<std::int64_t>(f.simplex);
+      facets.worst_index = static_cast<std::int64_t>(f.simplex);
       facets.worst_cell = f.cell;
     }
   }
@@ -267,8 +268,8 @@ struct StreamingConsistency::Impl {
       volume_counts.vertical += n.vertical;
       // The whole-volume worst: the first unforced zero-volume simplex if any, else the most
       // inverted one (the first of equals).
-      if (c.worst_simplex >= 0) {
-        const std::int64_t s = static_cast<std::int64_t>(simplices) + c.worst_simplex;
+      if (c.worst_index >= 0) {
+        const std::int64_t s = static_cast<std::int64_t>(simplices) + c.worst_index;
         if (c.failures > 0 && orientation_failures == 0) {
           orientation_worst = c.worst;
           orientation_worst_simplex = s;
@@ -332,11 +333,12 @@ struct StreamingConsistency::Impl {
     if (options.orientations) {
       ConsistencyCheck c;
       c.name = "orientations";
+      c.worst_kind = "simplex";
       c.checked = simplices;
       c.failures = orientation_failures;
       c.passed = c.failures == 0;
       c.worst = orientation_worst;
-      c.worst_simplex = orientation_worst_simplex;
+      c.worst_index = orientation_worst_simplex;
       c.worst_cell = orientation_worst_cell;
       c.worst_value = orientation_worst_value;
       c.detail = orientation_detail(simplices, volume_counts);

@@ -170,6 +170,7 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
   {
     ConsistencyCheck c;
     c.name = "orientations";
+    c.worst_kind = "tet";
     const CGAL::Orientation positive = CGAL::orientation(K::Point_3(0, 0, 0), K::Point_3(1, 0, 0),
                                                          K::Point_3(0, 1, 0), K::Point_3(0, 0, 1));
     const std::vector<Vec3> table_pts = table_positions(*regular, pts, roundoff > 0x1p-30);
@@ -191,7 +192,7 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
       }
       if (c.failures++ == 0) {
         c.worst = "inverted " + tet_text(pts, tets[t], t) + " (inverted at the cell table's vertex positions too)";
-        c.worst_simplex = static_cast<std::int64_t>(t);
+        c.worst_index = static_cast<std::int64_t>(t);
       }
     }
     c.checked = tets.size();
@@ -209,6 +210,7 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
   {
     ConsistencyCheck c;
     c.name = "facets";
+    c.worst_kind = "tet";
     std::vector<Triangle> tris;
     tris.reserve(tets.size() * 4);
     // Face i of tet (0 1 2 3), opposite vertex i, oriented outwards for a positive tet.
@@ -224,12 +226,12 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
     int worst_rank = 0;
     auto offend = [&](int rank, const Triangle& tr, const std::string& what) {
       ++c.failures;
-      if (rank > worst_rank || (rank == worst_rank && tr.tet < c.worst_simplex)) {
+      if (rank > worst_rank || (rank == worst_rank && tr.tet < c.worst_index)) {
         worst_rank = rank;
         c.worst = "triangle " + point_text(pts[tr.v[0]]) + " " + point_text(pts[tr.v[1]]) + " " +
                   point_text(pts[tr.v[2]]) + " of " + tet_text(pts, tets[tr.tet], tr.tet) + ": " +
                   what;
-        c.worst_simplex = tr.tet;
+        c.worst_index = tr.tet;
       }
     };
     auto on_level = [&](const Triangle& tr, double iso) {

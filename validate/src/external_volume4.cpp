@@ -136,7 +136,7 @@ KeyChecks check_vertex_keys4(const SimplexMesh4& mesh, const TimeSeries& series,
     if (c.failures++ == 0) {
       c.worst = "vertex " + std::to_string(v) + " " + point_text(mesh.points[v]) + " (" +
                 key_text(mesh.keys[v]) + "): " + what;
-      c.worst_simplex = user[v];
+      c.worst_index = user[v];
       c.worst_cell = user[v] >= 0 && static_cast<std::size_t>(user[v]) < mesh.simplex_cell.size()
                          ? static_cast<std::int64_t>(mesh.simplex_cell[static_cast<std::size_t>(user[v])])
                          : -1;

@@ -944,6 +944,7 @@ struct FacetCertificate::Impl {
   ConsistencyCheck finish(FacetCounts& n) const {
     ConsistencyCheck c;
     c.name = "facets";
+    c.worst_kind = "simplex";
     n = total.n;
     c.checked = n.facets;
     c.failures = total.failures;
@@ -951,7 +952,7 @@ struct FacetCertificate::Impl {
     if (total.worst.rank != kNone) {
       c.worst = total.worst.what;
       c.worst_cell = total.worst.cell;
-      c.worst_simplex = total.worst.simplex;
+      c.worst_index = total.worst.simplex;
     }
     std::ostringstream d;
     d << n.facets << " facets: " << n.interior << " interior, boundary alpha " << n.on_alpha

@@ -16,18 +16,8 @@ namespace {
 
 using Verdict = std::optional<ValidatorVerdict>;
 
-Verdict of(const validate::TableCheckReport& r) { return ValidatorVerdict{r.pass, r.summary()}; }
-
-Verdict of(const ConsistencyCheck& c) {
-  return ValidatorVerdict{c.passed, c.name + ": " + (c.passed ? c.detail : c.worst.empty() ? c.detail : c.worst)};
-}
-
-Verdict of(const ThicknessReport& r) {
-  std::ostringstream os;
-  os << r.check << ": " << r.failures << " of " << r.checked << " fail";
-  if (!r.passed) os << "; worst: " << r.worst_detail;
-  return ValidatorVerdict{r.passed, os.str()};
-}
+// Every validator returns a CheckReport (check_report.hpp); its one-line summary is the detail.
+Verdict of(const CheckReport& r) { return ValidatorVerdict{r.passed, r.summary()}; }
 
 const MutationVolumeInput& volume_of(const MutationSubject& s) { return *s.volume; }
 

@@ -135,7 +135,8 @@ TableCheckReport compare_tables(const LookupTable& a, const LookupTable& b, bool
     what[i] = os.str();
   });
   TableCheckReport rep;
-  rep.check = "compare";
+  rep.name = "compare";
+  rep.worst_kind = "case";
   rep.counts["compared"] = common.size();
   rep.counts["only_in_a"] = a.entries.size() - common.size();
   rep.counts["only_in_b"] = b.entries.size() - common.size();
@@ -144,17 +145,16 @@ TableCheckReport compare_tables(const LookupTable& a, const LookupTable& b, bool
   rep.checked = common.size();
   for (std::size_t i = 0; i < common.size(); ++i) {
     if (!verdict[i]) continue;
-    ++rep.failed;
+    ++rep.failures;
     if (verdict[i] & kMeasure) ++rep.counts["measure_mismatch"];
     if (verdict[i] & kBoundary) ++rep.counts["boundary_mismatch"];
     if (verdict[i] & kVertices) ++rep.counts["vertex_set_mismatch"];
-    if (!rep.has_worst) {
-      rep.has_worst = true;
-      rep.worst_case = a.code_of(common[i].first);
+    if (!rep.has_worst()) {
+      rep.worst_index = static_cast<std::int64_t>(a.code_of(common[i].first));
       rep.worst = what[i];
     }
   }
-  rep.pass = rep.failed == 0 && !common.empty();
+  rep.passed = rep.failures == 0 && !common.empty();
   if (common.empty()) rep.worst = "no case in common";
   return rep;
 }

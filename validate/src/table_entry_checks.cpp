@@ -11,17 +11,6 @@
 
 namespace tviv::validate {
 
-std::string TableCheckReport::summary() const {
-  std::ostringstream os;
-  os << check << ": " << (pass ? "PASS" : "FAIL") << ", " << checked << " checked, " << failed
-     << " failed";
-  if (check == "quality") os << ", inverted fraction " << fraction;
-  for (const auto& [k, v] : counts)
-    if (v) os << ", " << k << " " << v;
-  if (has_worst) os << "; worst: case " << worst_case << ": " << worst;
-  return os.str();
-}
-
 namespace {
 
 using namespace detail;
@@ -196,7 +185,8 @@ TableCheckReport check_entries(const LookupTable& table) {
     results[i] = check_one(g, table.code_of(i), table.entries[i]);
   });
   TableCheckReport rep;
-  rep.check = "entries";
+  rep.name = "entries";
+  rep.worst_kind = "case";
   rep.checked = table.entries.size();
   for (int c = 0; c < kCounterCount; ++c) rep.counts[kCounterNames[c]] = 0;
   std::uint64_t worst_problems = 0;
@@ -205,16 +195,15 @@ TableCheckReport check_entries(const LookupTable& table) {
     for (int c = 0; c < kCounterCount; ++c) rep.counts[kCounterNames[c]] += r.n[c];
     const std::uint64_t pr = r.problems();
     if (pr) {
-      ++rep.failed;
+      ++rep.failures;
       if (pr > worst_problems) {
         worst_problems = pr;
-        rep.has_worst = true;
-        rep.worst_case = table.code_of(i);
+        rep.worst_index = static_cast<std::int64_t>(table.code_of(i));
         rep.worst = r.first_problem + " (" + std::to_string(pr) + " problems)";
       }
     }
   }
-  rep.pass = rep.failed == 0;
+  rep.passed = rep.failures == 0;
   return rep;
 }
 

@@ -203,7 +203,8 @@ TableCheckReport check_facet_consistency(const Polytope& polytope, TableType typ
                                          const EntrySource& entries, std::uint64_t random_pairs,
                                          std::uint64_t seed) {
   TableCheckReport rep;
-  rep.check = "facets";
+  rep.name = "facets";
+  rep.worst_kind = "case";
   if (type == TableType::isosurface && polytope.dim == 1) {
     rep.counts["not_applicable"] = 1;  // isosurface points of a segment never reach its ends
     return rep;
@@ -216,11 +217,10 @@ TableCheckReport check_facet_consistency(const Polytope& polytope, TableType typ
   auto record = [&](Verdict v, std::uint64_t code_a, std::uint64_t code_b, const Pairing& pr,
                     const Signature& sa, const Signature& sb) {
     if (v == Verdict::same) return;
-    ++rep.failed;
+    ++rep.failures;
     ++rep.counts[v == Verdict::triangulation ? "mismatched_triangulation" : "mismatched_orientation"];
-    if (!rep.has_worst || code_a < rep.worst_case) {
-      rep.has_worst = true;
-      rep.worst_case = code_a;
+    if (!rep.has_worst() || static_cast<std::int64_t>(code_a) < rep.worst_index) {
+      rep.worst_index = static_cast<std::int64_t>(code_a);
       std::ostringstream os;
       os << "facet " << pr.fa << " of case " << code_a << " vs facet " << pr.fb << " of case "
          << code_b << ": " << (v == Verdict::triangulation ? "different triangulations " : "same faces, orientation not opposite ")
@@ -288,7 +288,7 @@ TableCheckReport check_facet_consistency(const Polytope& polytope, TableType typ
       record(verdicts[i], jobs[i].a, jobs[i].b, ctx.pairings[jobs[i].pairing], sas[i], sbs[i]);
     }
   }
-  rep.pass = rep.failed == 0;
+  rep.passed = rep.failures == 0;
   return rep;
 }
 

@@ -41,7 +41,8 @@ constexpr double kFlat = 1e-12;
 TableCheckReport check_interpolated_quality(const LookupTable& table, int samples,
                                             std::uint64_t seed, double max_fraction) {
   TableCheckReport rep;
-  rep.check = "quality";
+  rep.name = "quality";
+  rep.worst_kind = "case";
   rep.counts["simplices"] = 0;
   rep.counts["inverted"] = 0;
   if (table.type != TableType::interval) {
@@ -96,17 +97,16 @@ TableCheckReport check_interpolated_quality(const LookupTable& table, int sample
     if (res[i].simplices) ++rep.checked;
     if (res[i].inverted > worst) {
       worst = res[i].inverted;
-      rep.has_worst = true;
-      rep.worst_case = table.code_of(i);
+      rep.worst_index = static_cast<std::int64_t>(table.code_of(i));
       rep.worst = std::to_string(res[i].inverted) + " of " + std::to_string(res[i].simplices) +
                   " sampled simplices inverted or flat";
     }
-    if (res[i].inverted) ++rep.failed;
+    if (res[i].inverted) ++rep.failures;
   }
   rep.fraction = rep.counts["simplices"]
                      ? static_cast<double>(rep.counts["inverted"]) / rep.counts["simplices"]
                      : 0.0;
-  rep.pass = rep.fraction <= max_fraction;
+  rep.passed = rep.fraction <= max_fraction;
   return rep;
 }
 

@@ -53,7 +53,8 @@ std::vector<std::vector<int>> region_points(const Polytope& p, const std::vector
 
 TableCheckReport check_volumes(const LookupTable& table) {
   TableCheckReport rep;
-  rep.check = "volume";
+  rep.name = "volume";
+  rep.worst_kind = "case";
   rep.counts["volume_mismatch"] = 0;
   if (table.type != TableType::interval) {
     rep.counts["not_applicable"] = 1;
@@ -90,19 +91,18 @@ TableCheckReport check_volumes(const LookupTable& table) {
   for (std::size_t i = 0; i < res.size(); ++i) {
     const long long diff = res[i].table - res[i].independent;
     if (diff != 0) {
-      ++rep.failed;
+      ++rep.failures;
       ++rep.counts["volume_mismatch"];
       const long long a = diff < 0 ? -diff : diff;
       if (a > worst) {
         worst = a;
-        rep.has_worst = true;
-        rep.worst_case = table.code_of(i);
+        rep.worst_index = static_cast<std::int64_t>(table.code_of(i));
         rep.worst = "D! volume " + std::to_string(res[i].table) + " from the entry, " +
                     std::to_string(res[i].independent) + " from the hulls";
       }
     }
   }
-  rep.pass = rep.failed == 0;
+  rep.passed = rep.failures == 0;
   return rep;
 }
 

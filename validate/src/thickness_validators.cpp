@@ -95,9 +95,9 @@ void note(ThicknessReport& r, std::uint64_t index, double error, double bound, d
     r.max_relative_error = std::max(r.max_relative_error, error / std::abs(expected));
   if (ratio > r.worst_ratio || (std::isnan(ratio) && !std::isnan(r.worst_ratio))) {
     r.worst_ratio = ratio;
-    r.worst_error = error;
-    r.worst_index = index;
-    r.worst_detail = detail_if_worst;
+    r.worst_value = error;
+    r.worst_index = static_cast<std::int64_t>(index);
+    r.worst = detail_if_worst;
   }
 }
 
@@ -307,7 +307,8 @@ std::string point_text(const P3& p) {
 ThicknessReport check_simplex_volumes(const SimplexMesh4& mesh, const ThickTetMesh& tets,
                                       const ProjectionFrame& frame) {
   ThicknessReport r;
-  r.check = "simplex-volume";
+  r.name = "simplex-volume";
+  r.worst_kind = "simplex";
   const std::size_t ns = mesh.simplices.size();
   std::vector<double> integral(ns, 0.0), slack(ns, 0.0);
   std::vector<std::uint32_t> count(ns, 0);
@@ -315,7 +316,7 @@ ThicknessReport check_simplex_volumes(const SimplexMesh4& mesh, const ThickTetMe
     const std::uint32_t s = tets.tet_source[k];
     if (s >= ns) {
       ++r.failures;
-      r.worst_detail = "tet " + std::to_string(k) + " names simplex " + std::to_string(s);
+      r.worst = "tet " + std::to_string(k) + " names simplex " + std::to_string(s);
       continue;
     }
     const auto& t = tets.tets[k];
@@ -386,7 +387,8 @@ ThicknessReport check_fibre_identity(const SimplexMesh4& mesh, const ThickTetMes
                                      const ProjectionFrame& frame, int samples,
                                      std::uint64_t seed) {
   ThicknessReport r;
-  r.check = "fibre";
+  r.name = "fibre";
+  r.worst_kind = "sample";
   std::vector<TetGeom> geom(tets.tets.size());
   std::vector<double> volumes(tets.tets.size());
   for (std::size_t k = 0; k < tets.tets.size(); ++k) {
@@ -461,7 +463,7 @@ ThicknessReport check_fibre_identity(const SimplexMesh4& mesh, const ThickTetMes
     const double error = std::abs(summed[i] - clipped[i]);
     const double b = kSafety * kEps * bound[i];
     if (!std::isfinite(b) && std::isfinite(error)) {  // a sliver below rounding: not checkable
-      ++r.skipped;
+      ++r.skipped_items;
       continue;
     }
     std::string detail;
@@ -481,7 +483,8 @@ ThicknessReport check_fibre_identity(const SimplexMesh4& mesh, const ThickTetMes
 ThicknessReport check_thick_vertices(const SimplexMesh4& mesh, const ThickTetMesh& tets,
                                      const ProjectionFrame& frame) {
   ThicknessReport r;
-  r.check = "thick-vertex";
+  r.name = "thick-vertex";
+  r.worst_kind = "simplex";
   const std::size_t ns = mesh.simplices.size(), inputs = mesh.points.size();
   constexpr std::uint32_t kNone = ~std::uint32_t{0}, kMany = kNone - 1;
   std::vector<std::uint32_t> thick(ns, kNone);
@@ -494,8 +497,8 @@ ThicknessReport check_thick_vertices(const SimplexMesh4& mesh, const ThickTetMes
     if (!structural) {
       structural = true;
       r.worst_ratio = INFINITY;
-      r.worst_index = index;
-      r.worst_detail = what;
+      r.worst_index = static_cast<std::int64_t>(index);
+      r.worst = what;
     }
   };
   // The layout of the contract: per tet, the projected input points carry dt = 0, and at most
@@ -537,7 +540,7 @@ ThicknessReport check_thick_vertices(const SimplexMesh4& mesh, const ThickTetMes
     if (cls != static_cast<std::uint8_t>(ProjectionClass::c1) &&
         cls != static_cast<std::uint8_t>(ProjectionClass::c2)) {
       ++r.checked;  // its layout was
-      ++r.skipped;
+      ++r.skipped_items;
       continue;
     }
     P4 v[5];
@@ -559,7 +562,7 @@ ThicknessReport check_thick_vertices(const SimplexMesh4& mesh, const ThickTetMes
     const P3& q = tets.points[rv];
     const double dt = tets.dt[rv];
     if (det == 0) {
-      ++r.skipped;
+      ++r.skipped_items;
       continue;
     }
     // R and its dt are constructed: R off by eps (|R| + extent) moves the fibre's length by up
@@ -593,7 +596,7 @@ ThicknessReport check_thick_vertices(const SimplexMesh4& mesh, const ThickTetMes
       }
     }
     if (!std::isfinite(bound)) {  // a simplex of volume below rounding, or R on a sliver
-      ++r.skipped;
+      ++r.skipped_items;
       continue;
     }
     const double error = std::abs(dt - clip.length);
@@ -646,7 +649,7 @@ void check_cells(ThicknessReport& r, const SimplexMesh4& mesh, const ThickTetMes
     }
     const VolumeSampler sampler(volumes);
     if (sampler.empty()) {  // a collapsed cell: its shadow has no volume to sample
-      ++r.skipped;
+      ++r.skipped_items;
       continue;
     }
     double worst_error = 0, worst_bound = 1, worst_sum = 0, worst_expected = 0, worst = -1;
@@ -675,7 +678,7 @@ void check_cells(ThicknessReport& r, const SimplexMesh4& mesh, const ThickTetMes
       }
     }
     if (worst < 0) {  // every sample fell on an uncheckable sliver
-      ++r.skipped;
+      ++r.skipped_items;
       continue;
     }
     std::string detail;
@@ -696,7 +699,8 @@ ThicknessReport check_constant_thickness(const SimplexMesh4& mesh, const ThickTe
                                          std::span<const ConstantCell> cells,
                                          int samples_per_cell, std::uint64_t seed) {
   ThicknessReport r;
-  r.check = "constant-thickness";
+  r.name = "constant-thickness";
+  r.worst_kind = "cell";
   std::vector<std::uint64_t> ids;
   for (const auto& c : cells) ids.push_back(c.cell);
   // 1e-12 relative is the stated target for the constant plate.
@@ -724,7 +728,8 @@ ThicknessReport check_linear_thickness(const SimplexMesh4& mesh, const ThickTetM
                                        const LinearField& field, int samples_per_cell,
                                        std::uint64_t seed) {
   ThicknessReport r;
-  r.check = "linear-thickness";
+  r.name = "linear-thickness";
+  r.worst_kind = "cell";
   if (field.cell_count == 0 || field.times.size() < 2) {
     finish(r);
     return r;
@@ -760,12 +765,13 @@ ThicknessReport check_linear_thickness(const SimplexMesh4& mesh, const ThickTetM
 
 ThicknessReport check_finite(const ThickTetMesh& tets) {
   ThicknessReport r;
-  r.check = "finite";
+  r.name = "finite";
+  r.worst_kind = "point or tet";
   const std::size_t n = tets.points.size();
   auto fail = [&](std::uint64_t i, const std::string& what) {
     if (r.failures++ == 0) {
-      r.worst_index = i;
-      r.worst_detail = what;
+      r.worst_index = static_cast<std::int64_t>(i);
+      r.worst = what;
       r.worst_ratio = INFINITY;
     }
   };

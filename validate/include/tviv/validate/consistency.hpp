@@ -39,21 +39,13 @@
 #include "tviv/geometry/boundary.hpp"
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/interval_table.hpp"
+#include "tviv/validate/check_report.hpp"
 
 namespace tviv {
 
-struct ConsistencyCheck {
-  std::string name;
-  bool passed = true;
-  bool skipped = false;
-  std::uint64_t checked = 0;
-  std::uint64_t failures = 0;
-  std::string detail;             // one line: what was measured
-  std::string worst;              // the worst offender, in words
-  std::int64_t worst_simplex = -1;
-  std::int64_t worst_cell = -1;   // space-time cell (cell + step * cell_count)
-  double worst_value = 0.0;
-};
+// A consistency check's report (check_report.hpp): worst_index is the worst offender's simplex
+// (worst_kind "simplex"), worst_cell its space-time cell.
+using ConsistencyCheck = CheckReport;
 
 struct FacetCounts {
   std::uint64_t facets = 0;       // distinct 3-faces

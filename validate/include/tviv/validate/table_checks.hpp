@@ -12,21 +12,14 @@
 
 #include "tviv/geometry/interval_table.hpp"
 #include "tviv/geometry/table_generation.hpp"
+#include "tviv/validate/check_report.hpp"
 
 namespace tviv::validate {
 
-struct TableCheckReport {
-  std::string check;            // which validator
-  bool pass = true;
-  std::uint64_t checked = 0;    // entries (or entry pairs, or simplices) examined
-  std::uint64_t failed = 0;     // how many of them failed
-  std::map<std::string, std::uint64_t> counts;  // named counters (see each validator)
-  double fraction = 0.0;        // quality: fraction of inverted simplices
-  bool has_worst = false;
-  std::uint64_t worst_case = 0;  // case code of the worst offender (smallest code on ties)
-  std::string worst;             // what is wrong with it
-  std::string summary() const;   // one line
-};
+// A table check's report (check_report.hpp): checked counts entries (or entry pairs, or
+// simplices); worst_index is the case code of the worst offender (worst_kind "case"; the
+// smallest code on ties), worst what is wrong with it; fraction is set by the quality check.
+using TableCheckReport = ::tviv::CheckReport;
 
 // Entry structure, for every entry of `table`:
 //   codes valid (in range, no repeats inside a simplex, no repeated simplex);

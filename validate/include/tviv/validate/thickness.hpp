@@ -13,22 +13,16 @@
 #include "tviv/core/meshes.hpp"
 #include "tviv/core/time_series.hpp"
 #include "tviv/geometry/project.hpp"
+#include "tviv/validate/check_report.hpp"
 
 namespace tviv {
 
-struct ThicknessReport {
-  std::string check;            // "simplex-volume", "fibre", "thick-vertex", "constant-thickness",
-                                // "linear-thickness", "finite"
-  bool passed = true;
-  std::uint64_t checked = 0;    // simplices, sample points or cells checked
-  std::uint64_t failures = 0;   // items whose error exceeds their bound
-  std::uint64_t skipped = 0;    // items that could not be checked (reason in the .cpp)
-  double worst_ratio = 0.0;     // max over items of |error| / bound
-  double worst_error = 0.0;     // |error| of that item
-  double max_relative_error = 0.0;  // max |error| / |expected| over items with expected != 0
-  std::uint64_t worst_index = 0;    // simplex, sample or cell of the worst offender
-  std::string worst_detail;
-};
+// A thickness check's report (check_report.hpp). name: "simplex-volume", "fibre",
+// "thick-vertex", "constant-thickness", "linear-thickness", "finite". checked counts simplices,
+// sample points or cells; failures those whose error exceeds their bound; skipped_items those
+// that could not be checked (reason in the .cpp); worst_value is the worst item's |error| and
+// worst_index its simplex, sample or cell (worst_kind says which).
+using ThicknessReport = CheckReport;
 
 // Per 4-simplex: sum over its tetrahedra (tet_source) of signed volume x mean vertex dt equals
 // its signed 4-volume (det / 24 in the original coordinates).
@@ -51,7 +45,7 @@ ThicknessReport check_fibre_identity(const SimplexMesh4& mesh, const ThickTetMes
 // zero unless R lies in the shadow. The position is checked for classes 1 and 2 (R strictly
 // inside the shadow); classes 3-5 put R on the shadow's boundary, where the clip is not
 // decidable in double: their layout is checked (counted in checked), their R's position is
-// not (counted in skipped as well). Table 1
+// not (counted in skipped_items as well). Table 1
 // (no R, dt = 1 everywhere) fails it.
 ThicknessReport check_thick_vertices(const SimplexMesh4& mesh, const ThickTetMesh& tets,
                                      const ProjectionFrame& frame);
