@@ -168,6 +168,7 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
   {
     ConsistencyCheck c;
     c.name = "orientations";
+    c.worst_kind = "tet";
     const std::vector<Vec3> table_pts = table_positions(*regular, pts, roundoff > 0x1p-30);
     auto orient = [&](const std::vector<Vec3>& at, const std::array<std::uint32_t, 4>& t) {
       auto P = [&](int j) { return std::array<double, 3>{at[t[j]][0], at[t[j]][1], at[t[j]][2]}; };
@@ -187,7 +188,7 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
       }
       if (c.failures++ == 0) {
         c.worst = "inverted " + tet_text(pts, tets[t], t) + " (inverted at the cell table's vertex positions too)";
-        c.worst_simplex = static_cast<std::int64_t>(t);
+        c.worst_index = static_cast<std::int64_t>(t);
       }
     }
     c.checked = tets.size();
@@ -205,6 +206,7 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
   {
     ConsistencyCheck c;
     c.name = "facets";
+    c.worst_kind = "tet";
     std::vector<Triangle> tris;
     tris.reserve(tets.size() * 4);
     // Face i of tet (0 1 2 3), opposite vertex i, oriented outwards for a positive tet.
@@ -220,12 +222,12 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
     int worst_rank = 0;
     auto offend = [&](int rank, const Triangle& tr, const std::string& what) {
       ++c.failures;
-      if (rank > worst_rank || (rank == worst_rank && tr.tet < c.worst_simplex)) {
+      if (rank > worst_rank || (rank == worst_rank && tr.tet < c.worst_index)) {
         worst_rank = rank;
         c.worst = "triangle " + point_text(pts[tr.v[0]]) + " " + point_text(pts[tr.v[1]]) + " " +
                   point_text(pts[tr.v[2]]) + " of " + tet_text(pts, tets[tr.tet], tr.tet) + ": " +
                   what;
-        c.worst_simplex = tr.tet;
+        c.worst_index = tr.tet;
       }
     };
     auto on_level = [&](const Triangle& tr, double iso) {
