@@ -26,6 +26,19 @@ namespace {
 
 using P3 = std::array<double, 3>;
 using P4 = std::array<double, 4>;
+
+// Length of the longest edge between any two of the points (the scale of the rounding bounds).
+template <class Points>  // an array of P3 or P4
+double longest_edge(const Points& p) {
+  double longest = 0;
+  for (std::size_t a = 0; a < std::size(p); ++a)
+    for (std::size_t b = a + 1; b < std::size(p); ++b) {
+      double l2 = 0;
+      for (std::size_t c = 0; c < p[a].size(); ++c) l2 += (p[a][c] - p[b][c]) * (p[a][c] - p[b][c]);
+      longest = std::max(longest, std::sqrt(l2));
+    }
+  return longest;
+}
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kSafety = 64.0;
 
@@ -122,12 +135,7 @@ TetGeom tet_geom(const ThickTetMesh& m, std::size_t k, double source_magnitude) 
     dtmax = std::max(dtmax, std::abs(g.dt[j]));
     for (double c : g.p[j]) mag = std::max(mag, std::abs(c));
   }
-  for (int a = 0; a < 4; ++a)
-    for (int b = a + 1; b < 4; ++b) {
-      double l2 = 0;
-      for (int c = 0; c < 3; ++c) l2 += (g.p[a][c] - g.p[b][c]) * (g.p[a][c] - g.p[b][c]);
-      longest = std::max(longest, std::sqrt(l2));
-    }
+  longest = longest_edge(g.p);
   g.volume = signed_volume3(g.p[0], g.p[1], g.p[2], g.p[3]);
   // A point moved by eps (mag + longest) changes a barycentric coordinate by at most that times
   // (largest face area <= longest^2 / 2) / (3 |volume|).
@@ -431,12 +439,7 @@ ThicknessReport check_fibre_identity(const SimplexMesh4& mesh, const ThickTetMes
       for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], u[c]), hi[c] = std::max(hi[c], u[c]);
       for (double c : v[k]) mag = std::max(mag, std::abs(c));
     }
-    for (int a = 0; a < 5; ++a)
-      for (int b = a + 1; b < 5; ++b) {
-        double l2 = 0;
-        for (int c = 0; c < 4; ++c) l2 += (v[a][c] - v[b][c]) * (v[a][c] - v[b][c]);
-        longest = std::max(longest, std::sqrt(l2));
-      }
+    longest = longest_edge(v);
     // Only culling: widen the box so that rounding in the projection cannot drop a sample.
     for (int c = 0; c < 3; ++c) {
       const double pad = 1e-9 * (hi[c] - lo[c]) + 8 * kEps * (std::abs(lo[c]) + std::abs(hi[c]));
@@ -549,12 +552,7 @@ ThicknessReport check_thick_vertices(const SimplexMesh4& mesh, const ThickTetMes
       v[k] = mesh.points[mesh.simplices[s][k]];
       for (double c : v[k]) mag = std::max(mag, std::abs(c));
     }
-    for (int a = 0; a < 5; ++a)
-      for (int b = a + 1; b < 5; ++b) {
-        double l2 = 0;
-        for (int c = 0; c < 4; ++c) l2 += (v[a][c] - v[b][c]) * (v[a][c] - v[b][c]);
-        longest = std::max(longest, std::sqrt(l2));
-      }
+    longest = longest_edge(v);
     double m[4][4], cof[4][4];
     for (int row = 0; row < 4; ++row)
       for (int c = 0; c < 4; ++c) m[row][c] = v[row + 1][c] - v[0][c];
