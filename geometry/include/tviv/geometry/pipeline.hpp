@@ -1,0 +1,141 @@
+#pragma once
+// The pipeline as one API: the tables a grid needs, the interval volume of a series (whole or as
+// a stream of step pairs), and its projection (whole or per pair), with the classifier kernel
+// chosen at run time. Commands, benchmarks and notebooks call these instead of wiring tables,
+// ExtractOptions and ProjectOptions themselves, so the conventions below are stated and kept
+// here once:
+//  - the interval table follows the grid's cell kind: the 4-cube for hexahedral grids, the
+//    tetrahedron x time prism for tetrahedral ones (extract.hpp);
+//  - projection options made by projection_options() carry the grid's spatial node count, so the
+//    structural shortcut for projections along +-t is on (ProjectOptions::spatial_node_count:
+//    forgetting it silently turns the shortcut off);
+//  - a kernel named at run time is dispatched to the template once per call, not per simplex.
+//
+// Streaming: stream_pair_volumes hands on one step pair at a time as a SELF-CONTAINED mesh
+// (local point indices, with each point's global index), so any per-simplex stage (projection,
+// the thickness validators, a renderer) can run on it and drop it. Memory holds two steps'
+// values, the previous pair's points and the current pair, whatever the number of steps. A pair
+// references only its own new points and those first used by the pair before it (its cells span
+// steps k, k+1; points of earlier pairs lie at steps < k or on time edges before t_k).
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "tviv/core/grid.hpp"
+#include "tviv/core/meshes.hpp"
+#include "tviv/core/time_series.hpp"
+#include "tviv/geometry/extract.hpp"
+#include "tviv/geometry/interval_table.hpp"
+#include "tviv/geometry/project.hpp"
+
+namespace tviv {
+
+// The interval table of a grid's space-time cell, owned, and the view extraction takes.
+struct GridTables {
+  CellKind kind = CellKind::Hexahedron;
+  std::unique_ptr<IntervalTable> interval;  // 4-cube (hexahedra) or tet x time prism
+  ExtractTables view() const;
+};
+
+// The 4D interval table for `grid` (TableOptions as for make_interval_table; a cache file is only
+// used for the lazily cached 4-cube table).
+GridTables make_grid_tables(const Grid& grid, const TableOptions& options = {});
+
+// The 3D interval table of the grid's spatial cell (3-cube or tetrahedron): the independent
+// reference for time slices (extract_interval_volume_3d).
+std::unique_ptr<IntervalTable> make_slice_table(const Grid& grid);
+
+// Extraction options for [alpha, beta] over steps first..last (inclusive; max = to the end).
+ExtractOptions interval_options(double alpha, double beta, std::size_t first_step = 0,
+                                std::size_t last_step = std::numeric_limits<std::size_t>::max());
+
+// The whole 4D interval volume of `series` (extract_interval_volume with the grid's table).
+SimplexMesh4 extract_series(const TimeSeries& series, double alpha, double beta,
+                            ExtractStats* stats = nullptr);
+
+// --- Projection ---
+
+enum class ProjectionKernel : std::uint8_t {
+  filtered = 0,  // FilteredExactKernel: static filter, then CGAL exact (the default)
+  exact = 1,     // ExactConstructionsKernel: exact predicates and constructions
+  naive = 2,     // NaiveDoubleKernel: plain double, a baseline that can be wrong
+};
+const char* to_string(ProjectionKernel kernel);
+// "filtered", "exact", "naive"; InputError (parameter "--kernel") otherwise.
+ProjectionKernel parse_projection_kernel(std::string_view name);
+
+// Projection options for a volume extracted from `grid`: direction, and the spatial node count
+// that lets the structural shortcut decide projections along +-t.
+ProjectOptions projection_options(const Grid& grid,
+                                  const std::array<double, 4>& direction = {0, 0, 0, 1});
+
+// project_simplices / classify_simplices with the kernel chosen at run time.
+ThickTetMesh project_simplices(const SimplexMesh4& mesh, const ProjectOptions& options,
+                               ProjectionKernel kernel, ProjectStats* stats = nullptr);
+std::vector<SimplexProjection> classify_simplices(const SimplexMesh4& mesh,
+                                                  const ProjectOptions& options,
+                                                  ProjectionKernel kernel,
+                                                  ProjectStats* stats = nullptr);
+
+// Adds b's counters and times to a (for per-pair projection stats summed over a stream).
+void accumulate(ProjectStats& a, const ProjectStats& b);
+
+// --- Streams of step pairs ---
+
+// One step pair as a self-contained mesh (see Streaming above). `mesh` uses local indices;
+// global_point[i] is local point i's index in the whole volume (extract_interval_volume's mesh),
+// so concatenating the pairs' simplices through global_point gives that mesh's simplices.
+struct PairVolume {
+  std::size_t step = 0;        // steps step, step + 1 (global indices in the series)
+  std::size_t pair_index = 0;  // 0-based among the extracted pairs
+  std::size_t pair_count = 0;  // pairs in the whole stream
+  SimplexMesh4 mesh;
+  std::vector<std::uint64_t> global_point;
+  std::span<const double> values0, values1;  // the two steps' node values (valid in the sink)
+  const ExtractedPiece* piece = nullptr;     // the raw piece (global indices; valid in the sink)
+};
+using PairVolumeSink = std::function<void(const PairVolume&)>;
+
+// Turns the raw pieces of extract_interval_volume_streaming, in order, into self-contained pairs.
+class PairAssembler {
+ public:
+  explicit PairAssembler(std::size_t pair_count = 0) { pair_.pair_count = pair_count; }
+  // Throws std::logic_error if a simplex names a point older than the previous pair.
+  const PairVolume& add(const ExtractedPiece& piece);
+
+ private:
+  PairVolume pair_;
+  // The previous piece's new points (global indices prev_first_ .. prev_first_ + size - 1).
+  std::uint64_t prev_first_ = 0;
+  std::vector<std::array<double, 4>> prev_points_;
+  std::vector<VertexKey> prev_keys_;
+  std::vector<double> prev_values_;
+  std::vector<std::uint32_t> local_of_prev_;  // scratch: previous point -> local index + 1
+  std::size_t pairs_ = 0;
+};
+
+// Streams the interval volume of `series` pair by pair (options as for extraction; the grid's
+// table from `tables`). pair_count is known up front.
+void stream_pair_volumes(const TimeSeries& series, const GridTables& tables,
+                         const ExtractOptions& options, const PairVolumeSink& sink,
+                         ExtractStats* stats = nullptr);
+
+// One step pair projected: its tetrahedra (points, t, dt; tet_source indexes pair.mesh's
+// simplices) and the pair's projection counters.
+struct ProjectedPair {
+  const PairVolume* volume = nullptr;
+  ThickTetMesh tets;
+  ProjectStats stats;
+};
+using ProjectedPairSink = std::function<void(const ProjectedPair&)>;
+
+// Extraction and projection streamed together: each pair is projected as it comes, handed to
+// the sink and dropped. `total` (optional) gets the projection counters summed over the pairs.
+void stream_projection(const TimeSeries& series, const GridTables& tables,
+                       const ExtractOptions& extract, const ProjectOptions& project,
+                       ProjectionKernel kernel, const ProjectedPairSink& sink,
+                       ExtractStats* extract_stats = nullptr, ProjectStats* total = nullptr);
+
+}  // namespace tviv
