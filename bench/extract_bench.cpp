@@ -20,6 +20,7 @@
 #include "tviv/core/synthetic.hpp"
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/interval_table.hpp"
+#include "tviv/geometry/pipeline.hpp"
 
 namespace {
 
@@ -96,10 +97,8 @@ IntervalTable& warm_table(const Case& c) {
   auto& t = tables[c.name];
   if (!t) {
     t = make_interval_table(make_cube(4));
-    ExtractOptions o;
-    o.alpha = c.alpha;
-    o.beta = c.beta;
-    extract_interval_volume(c.series, ExtractTables{t.get(), nullptr}, o);
+    extract_interval_volume(c.series, ExtractTables{t.get(), nullptr},
+                            interval_options(c.alpha, c.beta));
   }
   return *t;
 }
@@ -149,9 +148,7 @@ void BM_Extract(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(1));
   const bool warm = state.range(2) == 1;
   tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
-  ExtractOptions o;
-  o.alpha = c.alpha;
-  o.beta = c.beta;
+  ExtractOptions o = interval_options(c.alpha, c.beta);
   o.count_distinct_cases = true;
   ExtractStats total;
   int iterations = 0;

@@ -18,6 +18,7 @@
 #include "tviv/core/io.hpp"
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/interval_table.hpp"
+#include "tviv/geometry/pipeline.hpp"
 #include "tviv/geometry/project.hpp"
 #include "tviv/validate/stress.hpp"
 
@@ -67,16 +68,10 @@ std::vector<std::shared_ptr<Workload>> make_workloads() {
   const auto f1 = dir / "001_density_001_064_2.0.vti", f2 = dir / "002_density_002_064_2.0.vti";
   if (std::filesystem::exists(f1) && std::filesystem::exists(f2)) {
     const TimeSeries series = open_series({f1.string(), f2.string()}, {}, {1.0, 2.0});
-    const auto table = make_interval_table(make_cube(4));
-    ExtractTables tables;
-    tables.cube4 = table.get();
-    ExtractOptions eo;
-    eo.alpha = 20;
-    eo.beta = 40;
     StressCase c;
     c.family = "viscous-fingers-1-2";
-    c.mesh = extract_interval_volume(series, tables, eo);
-    c.options.spatial_node_count = static_cast<std::uint64_t>(node_count(series.grid()));
+    c.mesh = extract_series(series, 20, 40);
+    c.options = projection_options(series.grid());
     keep(std::move(c));
   } else {
     std::cerr << "bench_projection: viscous-fingers data not found under " << dir

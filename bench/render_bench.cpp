@@ -19,6 +19,7 @@
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/interval_table.hpp"
 #include "tviv/geometry/polytope.hpp"
+#include "tviv/geometry/pipeline.hpp"
 #include "tviv/geometry/project.hpp"
 
 #include "tviv/render/auto_tau.hpp"
@@ -44,16 +45,8 @@ ThickTetMesh viscous_fingers(std::size_t pairs) {
         synthetic::swept_cubes(12, 12, 12, {2, 1, 0}, 1.0, 1.0 + double(pairs)));
   }
   const TimeSeries series = open_series({csv.string()}).slice(0, pairs);
-  const auto table = make_interval_table(make_cube(4));
-  ExtractTables tables;
-  tables.cube4 = table.get();
-  ExtractOptions eo;
-  eo.alpha = 20;
-  eo.beta = 40;
-  const SimplexMesh4 simplices = extract_interval_volume(series, tables, eo);
-  ProjectOptions po;
-  po.spatial_node_count = std::uint64_t(node_count(series.grid()));
-  return project_simplices(simplices, po);
+  return project_simplices(extract_series(series, 20, 40), projection_options(series.grid()),
+                           ProjectionKernel::filtered);
 }
 
 const ThickTetMesh& block() {

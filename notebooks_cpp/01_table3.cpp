@@ -11,9 +11,7 @@
 #include "tviv/core/derived_series.hpp"
 #include "tviv/core/io.hpp"
 #include "tviv/core/synthetic.hpp"
-#include "tviv/geometry/extract.hpp"
-#include "tviv/geometry/polytope.hpp"
-#include "tviv/geometry/project.hpp"
+#include "tviv/geometry/pipeline.hpp"
 #include "tviv/render/camera.hpp"
 #include "tviv/render/gl_renderer.hpp"
 #include "tviv/render/image.hpp"
@@ -103,20 +101,12 @@ int main(int argc, char** argv) {
   std::vector<std::vector<std::string>> rows, hist_rows;
   std::vector<std::string> commands;  // the tviv command that makes each row's tetrahedra / image
   for (const DataSet& d : sets) {
-    const bool tetrahedral = grid_kind(d.series.grid()) == GridKind::Tetrahedral;
     const auto start = std::chrono::steady_clock::now();
-    const auto table = make_interval_table(tetrahedral ? make_prism(make_simplex(3)) : make_cube(4));
-    ExtractTables tables;
-    (tetrahedral ? tables.prism : tables.cube4) = table.get();
-    ExtractOptions eo;
-    eo.alpha = d.alpha;
-    eo.beta = d.beta;
     ExtractStats es;
-    const SimplexMesh4 simplices = extract_interval_volume(d.series, tables, eo, &es);
-    ProjectOptions po;
-    po.spatial_node_count = std::uint64_t(node_count(d.series.grid()));
+    const SimplexMesh4 simplices = extract_series(d.series, d.alpha, d.beta, &es);
     ProjectStats ps;
-    const ThickTetMesh tets = project_simplices(simplices, po, &ps);
+    const ThickTetMesh tets = project_simplices(simplices, projection_options(d.series.grid()),
+                                                ProjectionKernel::filtered, &ps);
     const double construct_s = seconds_since(start);
     std::uint64_t with_volume = 0;
     for (const auto& t : tets.tets) with_volume += has_volume(tets, t);

@@ -9,8 +9,7 @@
 #include "tviv/core/derived_series.hpp"
 #include "tviv/core/io.hpp"
 #include "tviv/core/synthetic.hpp"
-#include "tviv/geometry/extract.hpp"
-#include "tviv/geometry/polytope.hpp"
+#include "tviv/geometry/pipeline.hpp"
 #include "tviv/validate/consistency.hpp"
 #include "tviv/validate/mutations.hpp"
 
@@ -95,16 +94,9 @@ int main(int argc, char** argv) {
   report.heading("Real and synthetic data");
   std::vector<std::vector<std::string>> rows;
   for (const DataSet& d : sets) {
-    const bool tetrahedral = grid_kind(d.series.grid()) == GridKind::Tetrahedral;
-    const auto table4 = make_interval_table(tetrahedral ? make_prism(make_simplex(3)) : make_cube(4));
-    const auto table3 = make_interval_table(tetrahedral ? make_simplex(3) : make_cube(3));
-    ExtractTables tables;
-    (tetrahedral ? tables.prism : tables.cube4) = table4.get();
-    ExtractOptions eo;
-    eo.alpha = d.alpha;
-    eo.beta = d.beta;
+    const auto table3 = make_slice_table(d.series.grid());
     const auto t0 = std::chrono::steady_clock::now();
-    const SimplexMesh4 mesh = extract_interval_volume(d.series, tables, eo);
+    const SimplexMesh4 mesh = extract_series(d.series, d.alpha, d.beta);
     const double extract_s = seconds_since(t0);
     ValidateOptions vo;
     vo.table3 = table3.get();
@@ -126,13 +118,7 @@ int main(int argc, char** argv) {
   report.text("Each row breaks the ramp's extracted volume in one way and runs the same "
               "validator. A validator that never fails is not trusted.");
   const TimeSeries ramp = make_synthetic_series("ramp");
-  const auto table4 = make_interval_table(make_cube(4));
-  ExtractTables tables;
-  tables.cube4 = table4.get();
-  ExtractOptions eo;
-  eo.alpha = 8;
-  eo.beta = 12;
-  const SimplexMesh4 good = extract_interval_volume(ramp, tables, eo);
+  const SimplexMesh4 good = extract_series(ramp, 8, 12);
   const VolumeContext ctx = volume_context(ramp, 0, 1, 8, 12);
   ValidateOptions vo;
   vo.tetgen = false;

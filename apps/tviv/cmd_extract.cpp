@@ -14,6 +14,7 @@
 #endif
 
 #include "cli.hpp"
+#include "extraction.hpp"
 #include "series_arg.hpp"
 #include "tviv/core/error.hpp"
 #include "tviv/core/synthetic.hpp"
@@ -27,34 +28,6 @@
 
 namespace tviv::cli {
 
-// Options shared by extract and validate.
-struct ExtractArgs {
-  SeriesArgs series;
-  double alpha = std::nan("");
-  double beta = std::nan("");
-  std::string table_cache;       // lazy 4-cube table cache file (load if present, save after)
-  std::uint64_t table_capacity = 0;  // lazy 4-cube cache: most entries held (0 = unbounded)
-  std::string table_policy = "clock";
-  std::int64_t chunk_cells = 2048;
-  bool exhaustive_checks = false;  // the per-facet facet check instead of the certificate
-};
-
-struct Extraction {
-  TimeSeries series;
-  SimplexMesh4 mesh;
-  ExtractStats stats;
-  VolumeContext context;
-  std::unique_ptr<IntervalTable> table;
-  double table_seconds = 0;  // making the table (whole tables are generated up front)
-  std::uint64_t cache_loaded = 0, cache_saved = 0;
-  // Streamed with validation: the report of the checks run pair by pair, and their time.
-  std::optional<ConsistencyReport> streamed_report;
-  double streamed_validate_seconds = 0;
-};
-
-// The interface cmd_validate.cpp uses (declared there; the structs stay opaque to it).
-std::shared_ptr<ExtractArgs> add_extract_options(CLI::App* sub);
-std::shared_ptr<Extraction> run_extraction_shared(const ExtractArgs& a);
 const TimeSeries& extraction_series(const Extraction& x) { return x.series; }
 const SimplexMesh4& extraction_mesh(const Extraction& x) { return x.mesh; }
 const VolumeContext& extraction_context(const Extraction& x) { return x.context; }
@@ -105,40 +78,32 @@ TimeSeries open_extract_series(const ExtractArgs& a) {
 Extraction prepare_extraction(const ExtractArgs& a) {
   Extraction x;
   x.series = open_extract_series(a);
-  const CellKind kind = cell_kind(x.series.grid());
   const auto t_table = Clock::now();
   TableOptions topt;
-  if (kind == CellKind::Hexahedron && !a.table_cache.empty()) topt.cache_file = a.table_cache;
+  topt.cache_file = a.table_cache;  // used for the lazily cached 4-cube table only
   topt.capacity = a.table_capacity;
   topt.policy = parse_cache_policy(a.table_policy);
-  x.table = make_interval_table(kind == CellKind::Hexahedron ? make_cube(4)
-                                                             : make_prism(make_simplex(3)),
-                                topt);
+  x.tables = make_grid_tables(x.series.grid(), topt);
   if (!a.table_cache.empty())
-    if (auto* lazy = dynamic_cast<LazyIntervalTable*>(x.table.get())) x.cache_loaded = lazy->stats().entries;
+    if (auto* lazy = dynamic_cast<LazyIntervalTable*>(x.tables.interval.get()))
+      x.cache_loaded = lazy->stats().entries;
   x.table_seconds = since(t_table);
   x.context = volume_context(x.series, 0, x.series.step_count() - 1, a.alpha, a.beta);
   return x;
 }
 
 ExtractOptions extract_options(const ExtractArgs& a) {
-  ExtractOptions o;
-  o.alpha = a.alpha;
-  o.beta = a.beta;
+  ExtractOptions o = interval_options(a.alpha, a.beta);
   o.chunk_cells = a.chunk_cells;
   o.count_distinct_cases = true;
   return o;
 }
 
-ExtractTables extract_tables(const Extraction& x) {
-  ExtractTables tables;
-  (cell_kind(x.series.grid()) == CellKind::Hexahedron ? tables.cube4 : tables.prism) = x.table.get();
-  return tables;
-}
+ExtractTables extract_tables(const Extraction& x) { return x.tables.view(); }
 
 void save_table_cache(const ExtractArgs& a, Extraction& x) {
   if (!a.table_cache.empty())
-    if (auto* lazy = dynamic_cast<LazyIntervalTable*>(x.table.get()))
+    if (auto* lazy = dynamic_cast<LazyIntervalTable*>(x.tables.interval.get()))
       x.cache_saved = lazy->save(a.table_cache);
 }
 
@@ -180,7 +145,7 @@ ValidateOptions extract_validate_options(const ExtractArgs& a, const TimeSeries&
 
 // The facet certificate against the extraction's own table, or the per-facet form.
 FacetCheckForm facet_check_form(const ExtractArgs& a, const Extraction& x) {
-  return FacetCheckForm{x.table.get(), a.exhaustive_checks, &x.series};
+  return FacetCheckForm{x.tables.interval.get(), a.exhaustive_checks, &x.series};
 }
 
 // The extraction written to `out` pair by pair, and validated pair by pair when `validate`
@@ -222,8 +187,7 @@ Extraction run_extraction_streaming(const ExtractArgs& a, const std::filesystem:
 std::shared_ptr<Extraction> run_validation_streaming(const ExtractArgs& a, ConsistencyReport& report) {
   keep_large_blocks_out_of_the_heap();
   Extraction x = prepare_extraction(a);
-  const bool hex = cell_kind(x.series.grid()) == CellKind::Hexahedron;
-  const auto table3 = make_interval_table(hex ? make_cube(3) : make_simplex(3));
+  const auto table3 = make_slice_table(x.series.grid());
   ValidateOptions vo = extract_validate_options(a, x.series);
   vo.tetgen = true;
   vo.table3 = table3.get();
@@ -283,8 +247,8 @@ std::optional<std::pair<double, std::string>> extraction_expected_volume(const E
 
 nlohmann::json stats_json(const Extraction& x) {
   const ExtractStats& s = x.stats;
-  const TableStats t = x.table->stats();
-  const auto* lazy = dynamic_cast<const LazyIntervalTable*>(x.table.get());
+  const TableStats t = x.tables.interval->stats();
+  const auto* lazy = dynamic_cast<const LazyIntervalTable*>(x.tables.interval.get());
   const std::uint64_t cache_capacity = lazy ? lazy->capacity() : 0;
   const std::string cache_policy = lazy ? to_string(lazy->policy()) : "whole table";
   return {{"grid", grid_kind_name(grid_kind(x.series.grid()))},
@@ -350,7 +314,7 @@ void print_stats(std::ostream& os, const Extraction& x) {
   os << "cells " << s.cells_visited << " visited, " << s.cells_crossed << " crossed ("
      << s.distinct_cases << " distinct cases); " << s.simplices << " 4-simplices, " << s.vertices
      << " vertices\ncache: " << s.lookups << " lookups, " << s.hits << " hits, " << s.misses
-     << " misses (" << s.miss_seconds << " s in misses), " << x.table->stats().evictions
+     << " misses (" << s.miss_seconds << " s in misses), " << x.tables.interval->stats().evictions
      << " evictions\ntime: table " << x.table_seconds
      << " s, load " << s.load_seconds << " s, scan " << s.scan_seconds << " s, lookup "
      << s.lookup_seconds << " s, emit " << s.emit_seconds << " s, merge " << s.merge_seconds

@@ -3,18 +3,20 @@
 // baseline), run the thickness validators and write the tetrahedra as .vtu.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
 #include <sstream>
 
 #include "cli.hpp"
+#include "extraction.hpp"
 #include "series_arg.hpp"
 #include "tviv/core/error.hpp"
 #include "tviv/core/io.hpp"
-#include "tviv/geometry/extract.hpp"
-#include "tviv/geometry/interval_table.hpp"
-#include "tviv/geometry/project.hpp"
+#include "tviv/core/io_vtk.hpp"
+#include "tviv/core/progress.hpp"
+#include "tviv/geometry/pipeline.hpp"
 #include "tviv/validate/thickness.hpp"
 
 namespace tviv::cli {
@@ -39,77 +41,8 @@ struct ProjectArgs {
   int samples_per_cell = 4;
 };
 
-int run_project(const ProjectArgs& a, const CommonOptions& common) {
-  check_interval(a.alpha, a.beta);
-  if (a.direction.size() != 4)
-    throw InputError("", "--direction", "expected four components x,y,z,t");
-  const std::array<double, 4> dir{a.direction[0], a.direction[1], a.direction[2], a.direction[3]};
-  const ProjectionFrame frame = make_projection_frame(dir);  // InputError on zero / NaN
-  if (a.output.empty() || a.output.size() < 4 || a.output.substr(a.output.size() - 4) != ".vtu")
-    throw InputError(a.output, "-o", "the output must be a .vtu file");
-
-  const auto t_open = Clock::now();
-  const TimeSeries series = open_series_arg(a.series);
-  if (series.step_count() < 2)
-    throw InputError(series.step_count() ? series.step(0).source : "", "--steps",
-                     "projection needs at least two time steps, the series has " +
-                         std::to_string(series.step_count()));
-  const double open_seconds = since(t_open);
-
-  const auto t_extract = Clock::now();
-  const CellKind kind = cell_kind(series.grid());
-  auto table = make_interval_table(kind == CellKind::Hexahedron ? make_cube(4)
-                                                                : make_prism(make_simplex(3)));
-  ExtractTables tables;
-  (kind == CellKind::Hexahedron ? tables.cube4 : tables.prism) = table.get();
-  ExtractOptions eo;
-  eo.alpha = a.alpha;
-  eo.beta = a.beta;
-  ExtractStats es;
-  const SimplexMesh4 mesh = extract_interval_volume(series, tables, eo, &es);
-  const double extract_seconds = since(t_extract);
-  warn_if_empty_volume("project", mesh.simplices.size(), a.alpha, a.beta);
-
-  ProjectOptions po;
-  po.direction = dir;
-  po.decomposition = a.table1 ? Decomposition::table1 : Decomposition::table2;
-  po.structural_shortcut = !a.no_shortcut;
-  po.spatial_node_count = static_cast<std::uint64_t>(node_count(series.grid()));
-  ProjectStats ps;
-  ThickTetMesh tets;
-  if (a.kernel == "filtered")
-    tets = project_simplices<FilteredExactKernel>(mesh, po, &ps);
-  else if (a.kernel == "exact")
-    tets = project_simplices<ExactConstructionsKernel>(mesh, po, &ps);
-  else
-    tets = project_simplices<NaiveDoubleKernel>(mesh, po, &ps);
-
-  std::vector<ThicknessReport> reports;
-  std::uint64_t shortcut_differences = 0;
-  const auto t_validate = Clock::now();
-  std::size_t constant_cells = 0;
-  if (!a.no_validate) {
-    reports.push_back(check_finite(tets));
-    reports.push_back(check_simplex_volumes(mesh, tets, frame));
-    reports.push_back(check_fibre_identity(mesh, tets, frame, a.fibre_samples));
-    reports.push_back(check_thick_vertices(mesh, tets, frame));
-    if (frame.along_t()) {
-      const auto cells = fully_inside_cells(series, a.alpha, a.beta);
-      constant_cells = cells.size();
-      if (!cells.empty())
-        reports.push_back(check_constant_thickness(mesh, tets, cells, a.samples_per_cell));
-    }
-    if (po.structural_shortcut && frame.along_t() && a.kernel != "naive") {
-      ProjectOptions full = po;
-      full.structural_shortcut = false;
-      shortcut_differences = count_classification_differences(
-          classify_simplices<FilteredExactKernel>(mesh, po),
-          classify_simplices<FilteredExactKernel>(mesh, full));
-    }
-  }
-  const double validate_seconds = since(t_validate);
-
-  const auto t_write = Clock::now();
+// The tetrahedra as a dataset: points, t and dt per point; class and source simplex per tet.
+Dataset tets_dataset(const ThickTetMesh& tets, std::uint64_t source_offset) {
   Dataset out;
   TetrahedralGrid tg;
   tg.points = tets.points;
@@ -120,12 +53,136 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
   out.point_arrays.push_back({"dt", 1, tets.dt});
   DataArray cls{"class", 1, {}}, src{"source_simplex", 1, {}};
   cls.values.reserve(tets.tets.size());
+  src.values.reserve(tets.tets.size());
   for (auto c : tets.tet_class) cls.values.push_back(c);
-  for (auto s : tets.tet_source) src.values.push_back(s);
+  for (auto s : tets.tet_source) src.values.push_back(double(s + source_offset));
   out.cell_arrays.push_back(std::move(cls));
   out.cell_arrays.push_back(std::move(src));
-  write_dataset(a.output, out);
-  const double write_seconds = since(t_write);
+  return out;
+}
+
+// Appends a pair's tetrahedra to the whole projection (indices shifted).
+void append_tets(ThickTetMesh& all, const ThickTetMesh& part, std::uint32_t source_offset) {
+  const auto base = static_cast<std::uint32_t>(all.points.size());
+  all.points.insert(all.points.end(), part.points.begin(), part.points.end());
+  all.t.insert(all.t.end(), part.t.begin(), part.t.end());
+  all.dt.insert(all.dt.end(), part.dt.begin(), part.dt.end());
+  for (auto t : part.tets) all.tets.push_back({t[0] + base, t[1] + base, t[2] + base, t[3] + base});
+  all.tet_class.insert(all.tet_class.end(), part.tet_class.begin(), part.tet_class.end());
+  for (auto s : part.tet_source) all.tet_source.push_back(s + source_offset);
+}
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+int run_project(const ProjectArgs& a, const CommonOptions& common) {
+  check_interval(a.alpha, a.beta);
+  if (a.direction.size() != 4)
+    throw InputError("", "--direction", "expected four components x,y,z,t");
+  const std::array<double, 4> dir{a.direction[0], a.direction[1], a.direction[2], a.direction[3]};
+  const ProjectionFrame frame = make_projection_frame(dir);  // InputError on zero / NaN
+  const bool streamed = ends_with(a.output, ".pvd");
+  if (!streamed && !ends_with(a.output, ".vtu"))
+    throw InputError(a.output, "-o",
+                     "the output must be a .vtu file (one file) or a .pvd (one .vtu per step pair, "
+                     "written as they come)");
+  const ProjectionKernel kernel = parse_projection_kernel(a.kernel);
+
+  const auto t_open = Clock::now();
+  const TimeSeries series = open_series_arg(a.series);
+  if (series.step_count() < 2)
+    throw InputError(series.step_count() ? series.step(0).source : "", "--steps",
+                     "projection needs at least two time steps, the series has " +
+                         std::to_string(series.step_count()));
+  const double open_seconds = since(t_open);
+
+  // Checks the output folder before any work; removes its pieces unless finished.
+  std::unique_ptr<PieceCollectionWriter> pieces;
+  if (streamed) keep_large_blocks_out_of_the_heap();
+  if (streamed) pieces = std::make_unique<PieceCollectionWriter>(a.output);
+
+  const GridTables tables = make_grid_tables(series.grid());
+  const ExtractOptions eo = interval_options(a.alpha, a.beta);
+  ProjectOptions po = projection_options(series.grid(), dir);
+  po.decomposition = a.table1 ? Decomposition::table1 : Decomposition::table2;
+  po.structural_shortcut = !a.no_shortcut;
+  const bool compare_shortcut = !a.no_validate && po.structural_shortcut && frame.along_t() &&
+                                kernel != ProjectionKernel::naive;
+
+  // Every pair is projected, validated and written (or kept, for one .vtu) as it comes; the
+  // validators' per-pair reports are merged (CheckReport merge_part).
+  ExtractStats es;
+  ProjectStats ps;
+  ThickTetMesh all;  // one .vtu only
+  std::vector<ThicknessReport> reports;
+  std::uint64_t shortcut_differences = 0, simplex_base = 0;
+  std::size_t constant_cells = 0;
+  double sink_seconds = 0, validate_seconds = 0, write_seconds = 0;
+  std::vector<ConstantCell> cells;
+  auto merge = [&](std::size_t i, const ThicknessReport& r, std::int64_t offset) {
+    if (reports.size() <= i) reports.resize(i + 1);
+    merge_part(reports[i], r, offset);
+  };
+  Progress progress("project", series.step_count() - 1, !common.quiet);
+  stream_projection(
+      series, tables, eo, po, kernel,
+      [&](const ProjectedPair& p) {
+        const auto t_sink = Clock::now();
+        const SimplexMesh4& mesh = p.volume->mesh;
+        if (!a.no_validate) {
+          const auto t_validate = Clock::now();
+          const auto offset = static_cast<std::int64_t>(simplex_base);
+          merge(0, check_finite(p.tets), 0);
+          merge(1, check_simplex_volumes(mesh, p.tets, frame), offset);
+          // Samples per pair: the requested total spread over the pairs (at least one each).
+          const int samples = a.fibre_samples > 0
+                                  ? std::max<int>(1, int((a.fibre_samples + p.volume->pair_count - 1) /
+                                                         p.volume->pair_count))
+                                  : 0;
+          merge(2, check_fibre_identity(mesh, p.tets, frame, samples, 1 + p.volume->step), 0);
+          merge(3, check_thick_vertices(mesh, p.tets, frame), offset);
+          if (frame.along_t()) {
+            cells.clear();
+            append_fully_inside_cells(series.grid(), p.volume->values0, p.volume->values1,
+                                      p.volume->step,
+                                      series.time(p.volume->step + 1) - series.time(p.volume->step),
+                                      a.alpha, a.beta, cells);
+            constant_cells += cells.size();
+            if (!cells.empty())
+              merge(4, check_constant_thickness(mesh, p.tets, cells, a.samples_per_cell,
+                                                1 + p.volume->step),
+                    0);
+          }
+          if (compare_shortcut) {
+            ProjectOptions full = po;
+            full.structural_shortcut = false;
+            shortcut_differences += count_classification_differences(
+                classify_simplices(mesh, po, ProjectionKernel::filtered),
+                classify_simplices(mesh, full, ProjectionKernel::filtered));
+          }
+          validate_seconds += since(t_validate);
+        }
+        const auto t_write = Clock::now();
+        if (pieces) pieces->add(tets_dataset(p.tets, simplex_base));
+        else append_tets(all, p.tets, static_cast<std::uint32_t>(simplex_base));
+        write_seconds += since(t_write);
+        simplex_base += mesh.simplices.size();
+        progress.advance();
+        sink_seconds += since(t_sink);
+      },
+      &es, &ps);
+  // Keep the report order stable (constant-thickness only where cells exist).
+  reports.erase(std::remove_if(reports.begin(), reports.end(),
+                               [](const ThicknessReport& r) { return r.name.empty(); }),
+                reports.end());
+  const double extract_seconds = es.total_seconds - sink_seconds;
+  warn_if_empty_volume("project", ps.simplices, a.alpha, a.beta);
+
+  const auto t_write = Clock::now();
+  if (pieces) pieces->finish();
+  else write_dataset(a.output, tets_dataset(all, 0));
+  write_seconds += since(t_write);
 
   bool passed = shortcut_differences == 0;
   for (const auto& r : reports) passed = passed && r.passed;
@@ -135,6 +192,7 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
     hist[std::string(projection_class_name(static_cast<ProjectionClass>(k)))] = ps.class_count[k];
   nlohmann::json j = {
       {"output", a.output},
+      {"pieces", pieces ? pieces->pieces() : 0},
       {"alpha", a.alpha},
       {"beta", a.beta},
       {"steps", series.step_count()},
@@ -206,7 +264,9 @@ void register_project(CLI::App& app, Context& ctx) {
       ->delimiter(',')
       ->expected(4);
   sub->add_flag("--table1", a->table1, "the paper's Table 1 decomposition (no dt; wrong baseline)");
-  sub->add_option("-o,--output", a->output, "output tetrahedra (.vtu)")->required();
+  sub->add_option("-o,--output", a->output,
+                  "output tetrahedra: .vtu (one file) or .pvd (one .vtu per step pair, streamed: "
+                  "memory stays flat)")->required();
   sub->add_flag("--stats", a->stats, "print counts, timings and validator verdicts");
   sub->add_flag("--json", a->json, "print the report as JSON on standard output");
   sub->add_option("--kernel", a->kernel, "classifier: filtered (default), exact, naive")

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "cli.hpp"
+#include "extraction.hpp"
 #include "series_arg.hpp"
 #include "tviv/core/error.hpp"
 #include "tviv/geometry/extract.hpp"
@@ -17,19 +18,6 @@
 
 namespace tviv::cli {
 
-// Defined in cmd_extract.cpp (the two commands share the extraction set-up; opaque here).
-struct ExtractArgs;
-struct Extraction;
-std::shared_ptr<ExtractArgs> add_extract_options(CLI::App* sub);
-std::shared_ptr<Extraction> run_validation_streaming(const ExtractArgs& a, ConsistencyReport& report);
-const TimeSeries& extraction_series(const Extraction& x);
-double extraction_alpha(const ExtractArgs& a);
-double extraction_beta(const ExtractArgs& a);
-std::optional<std::pair<double, std::string>> extraction_expected_volume(const ExtractArgs& a,
-                                                                         const Extraction& x);
-nlohmann::json stats_json(const Extraction& x);
-nlohmann::json report_json(const ConsistencyReport& r);
-void print_stats(std::ostream& os, const Extraction& x);
 // cmd_validate_volume.cpp: --volume FILE, a volume another program may have made.
 int run_validate_volume(const ExtractArgs& a, const std::string& volume, double volume_tolerance,
                         bool json);

@@ -8,10 +8,7 @@
 #include "tviv/core/error.hpp"
 #include "tviv/core/grid.hpp"
 #include "tviv/geometry/boundary.hpp"
-#include "tviv/geometry/extract.hpp"
-#include "tviv/geometry/interval_table.hpp"
-#include "tviv/geometry/polytope.hpp"
-#include "tviv/geometry/project.hpp"
+#include "tviv/geometry/pipeline.hpp"
 #include "tviv/render/auto_tau.hpp"
 #include "tviv/render/reference.hpp"
 
@@ -76,18 +73,13 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
               std::to_string(node_count(series.grid())) + " nodes");
 
   StageTimer table_t(res.stages, "table");
-  const bool tetrahedral = grid_kind(series.grid()) == GridKind::Tetrahedral;
-  const auto table = make_interval_table(tetrahedral ? make_prism(make_simplex(3)) : make_cube(4));
-  ExtractTables tables;
-  (tetrahedral ? tables.prism : tables.cube4) = table.get();
-  table_t.done(tetrahedral ? "prism (tet x time)" : "4-cube (lazy)");
+  const GridTables tables = make_grid_tables(series.grid());
+  table_t.done(tables.kind == CellKind::Tetrahedron ? "prism (tet x time)" : "4-cube (lazy)");
 
   StageTimer extract_t(res.stages, "extract");
-  ExtractOptions eo;
-  eo.alpha = scene.alpha;
-  eo.beta = scene.beta;
   ExtractStats es;
-  const SimplexMesh4 simplices = extract_interval_volume(series, tables, eo, &es);
+  const SimplexMesh4 simplices =
+      extract_interval_volume(series, tables.view(), interval_options(scene.alpha, scene.beta), &es);
   res.counts["simplices"] = simplices.simplices.size();
   extract_t.done(std::to_string(simplices.simplices.size()) + " 4-simplices");
 
@@ -95,11 +87,9 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
   ThickTetMesh thick;
   if (scene.volume) {
     StageTimer project_t(res.stages, "project");
-    ProjectOptions po;
-    po.direction = scene.projection_direction;
-    po.spatial_node_count = std::uint64_t(node_count(series.grid()));
     ProjectStats ps;
-    thick = project_simplices(simplices, po, &ps);
+    thick = project_simplices(simplices, projection_options(series.grid(), scene.projection_direction),
+                              ProjectionKernel::filtered, &ps);
     res.counts["tets"] = thick.tets.size();
     project_t.done(std::to_string(thick.tets.size()) + " tetrahedra");
   }

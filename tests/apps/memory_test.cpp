@@ -138,5 +138,34 @@ TEST(Memory, InMemoryExtractionPeakGrowsWithTheSeries) {
   EXPECT_GT(double(ten.peak_kib - base), 2 * kFlatFactor * double(three.peak_kib - base));
 }
 
+// Issue 14: `tviv project -o X.pvd` projects, validates and writes each step pair as it comes,
+// so its peak does not grow with the steps; `-o X.vtu` (one file) holds every tetrahedron and
+// does (the control that shows the measurement can tell). 24^3 blobs, 3 against 10 steps.
+// Measured: +27 MB over the program for 3 steps, +30 MB for 10 (x1.13; x1.19 on 32^3 at 3 and 12
+// steps); the one-file control +47 MB and +203 MB (x4.3, validators off to keep it short).
+std::string project_args(int steps, const fs::path& out, const std::string& extra = "") {
+  return "project --data synthetic:blobs --synth-dims 24 24 24 --synth-steps " +
+         std::to_string(steps) + " --alpha 20 --beta 40 --quiet " + extra + " -o " + out.string();
+}
+
+TEST(Memory, StreamedProjectionPeakIsFlatAndOneFileGrows) {
+  test::TempDir dir;
+  const long base = program_peak_kib();
+  const MeasuredRun three = run_measured(project_args(3, dir / "three.pvd"));
+  const MeasuredRun ten = run_measured(project_args(10, dir / "ten.pvd"));
+  const MeasuredRun three_one = run_measured(project_args(3, dir / "three.vtu", "--no-validate"));
+  const MeasuredRun ten_one = run_measured(project_args(10, dir / "ten.vtu", "--no-validate"));
+  for (const auto* r : {&three, &ten, &three_one, &ten_one}) ASSERT_EQ(r->exit_code, 0);
+  std::cout << "peak RSS project: program " << base << " KiB; .pvd 3 steps " << three.peak_kib
+            << " KiB, 10 steps " << ten.peak_kib << " KiB; .vtu 3 steps " << three_one.peak_kib
+            << " KiB, 10 steps " << ten_one.peak_kib << " KiB\n";
+  // The streamed run holds two steps' values, a pair's volume and tetrahedra and the table
+  // entries met so far (more distinct cases over more steps): the validated-extraction factor.
+  EXPECT_LE(double(ten.peak_kib - base), kValidatedFlatFactor * double(three.peak_kib - base))
+      << "streamed projection's peak grows with the number of steps";
+  EXPECT_GT(double(ten_one.peak_kib - base), 2 * kValidatedFlatFactor * double(three_one.peak_kib - base))
+      << "the one-file control should grow: the measurement cannot tell";
+}
+
 }  // namespace
 }  // namespace tviv

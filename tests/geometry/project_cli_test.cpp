@@ -4,8 +4,10 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <variant>
 
 #include "test_support.hpp"
+#include "tviv/core/io.hpp"
 
 namespace tviv::test {
 namespace {
@@ -105,6 +107,79 @@ TEST(ProjectCli, BadInputExitsTwoWithOneLineAndNoFile) {
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("none.vti"), std::string::npos) << missing.err;
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// Issue 14: `project -o X.pvd` streams one .vtu per step pair. The pieces, concatenated, are the
+// one-file .vtu's tetrahedra (same points, t, dt, classes and source simplices, in order), and
+// the report (counts, class histogram, verdicts) is the same; 5 steps of blobs give 4 pieces.
+TEST(ProjectCli, StreamedPiecesConcatenateToTheOneFileProjection) {
+  TempDir tmp;
+  const std::string args =
+      "project --data synthetic:blobs --synth-dims 14 14 14 --synth-steps 5 --alpha 20 --beta 40 "
+      "--json --quiet -o '";
+  const auto one = run_tviv(args + (tmp / "one.vtu").string() + "'");
+  const auto streamed = run_tviv(args + (tmp / "many.pvd").string() + "'");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  ASSERT_EQ(streamed.exit_code, 0) << streamed.err;
+  const auto a = nlohmann::json::parse(one.out), b = nlohmann::json::parse(streamed.out);
+  EXPECT_EQ(b["pieces"], 4);
+  for (const char* key : {"simplices_in", "tets_out", "class_histogram", "shortcut", "passed"})
+    EXPECT_EQ(a[key], b[key]) << key;
+  ASSERT_EQ(a["validators"].size(), b["validators"].size());
+  for (std::size_t i = 0; i < a["validators"].size(); ++i) {
+    EXPECT_EQ(a["validators"][i]["name"], b["validators"][i]["name"]);
+    EXPECT_EQ(a["validators"][i]["passed"], b["validators"][i]["passed"]);
+    EXPECT_EQ(a["validators"][i]["checked"], b["validators"][i]["checked"]);
+  }
+  const Dataset whole = read_dataset((tmp / "one.vtu").string());
+  const auto& tg = std::get<TetrahedralGrid>(whole.grid);
+  std::size_t tet = 0;
+  for (int k = 0; k < 4; ++k) {
+    const Dataset part = read_dataset((tmp / ("many/piece_0000" + std::to_string(k) + ".vtu")).string());
+    const auto& pg = std::get<TetrahedralGrid>(part.grid);
+    ASSERT_GT(pg.tets.size(), 0u);
+    for (std::size_t i = 0; i < pg.tets.size(); ++i, ++tet) {
+      ASSERT_LT(tet, tg.tets.size());
+      EXPECT_EQ(part.cell_arrays[0].values[i], whole.cell_arrays[0].values[tet]);  // class
+      EXPECT_EQ(part.cell_arrays[1].values[i], whole.cell_arrays[1].values[tet]);  // source
+      for (int v = 0; v < 4; ++v) {
+        const auto pv = std::size_t(pg.tets[i][v]), wv = std::size_t(tg.tets[tet][v]);
+        EXPECT_EQ(pg.points[pv], tg.points[wv]);
+        EXPECT_EQ(part.point_arrays[0].values[pv], whole.point_arrays[0].values[wv]);  // t
+        EXPECT_EQ(part.point_arrays[1].values[pv], whole.point_arrays[1].values[wv]);  // dt
+      }
+    }
+  }
+  EXPECT_EQ(tet, tg.tets.size());
+}
+
+// A step that cannot be read in the middle of a streamed projection: exit 2 naming it, and no
+// .pvd, no pieces and no temporary folder left.
+TEST(ProjectCli, ABadStepMidStreamLeavesNoPieces) {
+  TempDir tmp;
+  const auto good = tmp / "good.vti", bad = tmp / "bad.vti";
+  {
+    Dataset d;
+    RegularGrid g;
+    g.dims = {10, 10, 10};
+    d.grid = g;
+    DataArray f{"f", 1, {}};
+    for (std::int64_t i = 0; i < 1000; ++i) f.values.push_back(double(i % 10) + 0.01 * double(i / 100));
+    d.point_arrays.push_back(f);
+    write_dataset(good, d);
+  }
+  const std::string text = read_text(good);
+  write_text(bad, text.substr(0, text.size() - text.size() / 3));  // appended data cut short
+  TempDir out;
+  const auto r = run_tviv("project --data '" + good.string() + "' '" + good.string() + "' '" +
+                          bad.string() + "' --times 0 1 2 --alpha 3 --beta 6 --quiet -o '" +
+                          (out / "x.pvd").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("bad.vti"), std::string::npos) << r.err;
+  std::size_t left = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(out.path())) ++left;
+  EXPECT_EQ(left, 0u);
 }
 
 TEST(StressCli, FamiliesPassAndUnknownFamilyIsBadInput) {

@@ -1,6 +1,7 @@
 // The one validator report and its JSON (check_report.hpp).
 #include "tviv/validate/check_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -21,6 +22,34 @@ std::string CheckReport::summary() const {
     os << " " << worst;
   }
   return os.str();
+}
+
+void merge_part(CheckReport& total, const CheckReport& part, std::int64_t index_offset) {
+  const bool first = total.name.empty();
+  if (first) {
+    total.name = part.name;
+    total.detail = part.detail;
+    total.skipped = part.skipped;
+  } else {
+    total.skipped = total.skipped && part.skipped;
+  }
+  total.passed = total.passed && part.passed;
+  total.checked += part.checked;
+  total.failures += part.failures;
+  total.skipped_items += part.skipped_items;
+  for (const auto& [k, v] : part.counts) total.counts[k] += v;
+  const bool worse = part.has_worst() && (!total.has_worst() || part.worst_ratio > total.worst_ratio);
+  if (worse) {
+    total.worst = part.worst;
+    total.worst_kind = part.worst_kind;
+    total.worst_index = part.worst_index + index_offset;
+    total.worst_cell = part.worst_cell;
+    total.worst_value = part.worst_value;
+    total.worst_ratio = part.worst_ratio;
+    if (!first) total.detail = part.detail;
+  }
+  total.max_relative_error = std::max(total.max_relative_error, part.max_relative_error);
+  if (part.fraction >= 0) total.fraction = std::max(total.fraction, part.fraction);
 }
 
 namespace {

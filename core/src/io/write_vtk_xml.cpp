@@ -365,18 +365,32 @@ void write_dataset(const std::filesystem::path& file, const Dataset& data) {
   write_vtk_xml(file, data);
 }
 
-void write_pvd(const std::filesystem::path& pvd,
-               const std::vector<std::pair<double, std::string>>& entries) {
+namespace {
+void write_collection(const std::filesystem::path& pvd,
+                      const std::vector<std::pair<double, std::string>>& entries, bool parts) {
   std::ostringstream xml;
   xml << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\""
       << (std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian")
       << "\">\n  <Collection>\n";
+  std::size_t part = 0;
   for (const auto& [time, file] : entries)
-    xml << "    <DataSet timestep=\"" << number_text(time) << "\" group=\"\" part=\"0\" file=\""
-        << xml_escape(file) << "\"/>\n";
+    xml << "    <DataSet timestep=\"" << number_text(time) << "\" group=\"\" part=\""
+        << (parts ? part++ : 0) << "\" file=\"" << xml_escape(file) << "\"/>\n";
   xml << "  </Collection>\n</VTKFile>\n";
   const std::string text = xml.str();
   write_file_atomically(pvd, [&](std::ostream& out) { out.write(text.data(), text.size()); });
+}
+
+}  // namespace
+
+void write_pvd(const std::filesystem::path& pvd,
+               const std::vector<std::pair<double, std::string>>& entries) {
+  write_collection(pvd, entries, false);
+}
+
+void write_pvd_parts(const std::filesystem::path& pvd,
+                     const std::vector<std::pair<double, std::string>>& entries) {
+  write_collection(pvd, entries, true);
 }
 
 }  // namespace tviv

@@ -39,4 +39,34 @@ std::string vtk_xml_text(const Dataset& data, const std::string& extension,
 void write_pvd(const std::filesystem::path& pvd,
                const std::vector<std::pair<double, std::string>>& entries);
 
+// The same with every entry a part (part="0", "1", ...) of its timestep: entries of one timestep
+// are shown together, as one multiblock.
+void write_pvd_parts(const std::filesystem::path& pvd,
+                     const std::vector<std::pair<double, std::string>>& entries);
+
+// A dataset written piece by piece as it is produced (a streamed projection: one .vtu per step
+// pair), indexed by one .pvd that ParaView opens as a single multiblock (every piece a part of
+// the same timestep). Layout: OUT.pvd and the folder OUT/ holding piece_00000.vtu, ...
+// Nothing partial is left: pieces go to a temporary folder beside the .pvd; finish() replaces
+// OUT/ by it and then writes the .pvd. A writer destroyed unfinished (an error in a later piece)
+// removes its temporary folder, so neither a .pvd pointing at missing pieces nor stray pieces
+// remain. An existing OUT/ is replaced only if it holds nothing but piece_*.vtu files (a previous
+// run's); otherwise the constructor throws InputError before any work.
+class PieceCollectionWriter {
+ public:
+  explicit PieceCollectionWriter(std::filesystem::path pvd);
+  ~PieceCollectionWriter();
+  PieceCollectionWriter(const PieceCollectionWriter&) = delete;
+  PieceCollectionWriter& operator=(const PieceCollectionWriter&) = delete;
+  void add(const Dataset& piece);
+  void finish();
+  std::size_t pieces() const { return count_; }
+  const std::filesystem::path& folder() const { return folder_; }
+
+ private:
+  std::filesystem::path pvd_, folder_, temporary_;
+  std::size_t count_ = 0;
+  bool finished_ = false;
+};
+
 }  // namespace tviv

@@ -38,6 +38,13 @@ struct CheckReport {
   std::string summary() const;
 };
 
+// Adds `part`, the same check run on one piece of the input (a step pair of a stream), to
+// `total`: counts summed, passed and-ed, the worst offender kept from the part with the larger
+// worst_ratio (the earlier part on a tie, so the merge is deterministic), its worst_index shifted
+// by `index_offset` (the piece's first simplex / sample / cell in the whole). `total` takes the
+// part's name and detail when it is still unnamed.
+void merge_part(CheckReport& total, const CheckReport& part, std::int64_t index_offset = 0);
+
 // Every field under its own name; a non-finite double is written as null (JSON has no NaN).
 nlohmann::json to_json(const CheckReport& report);
 

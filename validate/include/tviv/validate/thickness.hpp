@@ -61,6 +61,11 @@ struct ConstantCell {
 // digit 1 (alpha <= f < beta, the tables' convention) at both steps, numbered as extraction
 // numbers them (spatial cell + step * cell count), with thickness t_k+1 - t_k.
 std::vector<ConstantCell> fully_inside_cells(const TimeSeries& series, double alpha, double beta);
+// The same for one step pair (values v0 at step `step`, v1 at step + 1), appended to `out`:
+// what a streamed projection checks pair by pair.
+void append_fully_inside_cells(const Grid& grid, std::span<const double> v0,
+                               std::span<const double> v1, std::size_t step, double thickness,
+                               double alpha, double beta, std::vector<ConstantCell>& out);
 
 // In every listed cell, at `samples_per_cell` random points of the cell's tetrahedra, the summed
 // dt of the cell's tetrahedra equals the cell's thickness (the paper's constant plate).

@@ -1,0 +1,80 @@
+// PieceCollectionWriter (io_vtk.hpp): pieces into a temporary folder, swapped in at the end.
+#include <cstdio>
+#include <random>
+#include <system_error>
+
+#include "tviv/core/error.hpp"
+#include "tviv/core/io.hpp"
+#include "tviv/core/io_vtk.hpp"
+
+namespace tviv {
+namespace fs = std::filesystem;
+
+namespace {
+std::string piece_name(std::size_t k) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "piece_%05zu.vtu", k);
+  return buf;
+}
+
+// A folder a previous run left: only piece_*.vtu files.
+bool is_piece_folder(const fs::path& folder) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    const std::string n = e.path().filename().string();
+    if (!e.is_regular_file() || n.rfind("piece_", 0) != 0 || e.path().extension() != ".vtu")
+      return false;
+  }
+  return !ec;
+}
+}  // namespace
+
+PieceCollectionWriter::PieceCollectionWriter(fs::path pvd) : pvd_(std::move(pvd)) {
+  if (pvd_.extension() != ".pvd")
+    throw InputError(pvd_.string(), "", "a piece collection is indexed by a .pvd file");
+  folder_ = pvd_.parent_path() / pvd_.stem();
+  std::error_code ec;
+  if (fs::exists(folder_, ec) && !(fs::is_directory(folder_, ec) && is_piece_folder(folder_)))
+    throw InputError(folder_.string(), "",
+                     "exists and is not a folder of tviv pieces (piece_*.vtu); will not replace it");
+  const std::string tag = std::to_string(std::random_device{}());
+  temporary_ = pvd_.parent_path() / ("." + pvd_.stem().string() + ".pieces-" + tag);
+  if (!fs::create_directory(temporary_, ec) || ec)
+    throw InputError(pvd_.string(), "", "cannot create the piece folder beside it (" +
+                                            (ec ? ec.message() : std::string("exists")) + ")");
+}
+
+PieceCollectionWriter::~PieceCollectionWriter() {
+  if (finished_) return;
+  std::error_code ec;
+  fs::remove_all(temporary_, ec);
+}
+
+void PieceCollectionWriter::add(const Dataset& piece) {
+  write_dataset(temporary_ / piece_name(count_), piece);
+  ++count_;
+}
+
+void PieceCollectionWriter::finish() {
+  std::error_code ec;
+  if (fs::exists(folder_, ec)) {
+    if (!is_piece_folder(folder_))
+      throw InputError(folder_.string(), "", "changed while writing; not replaced");
+    fs::remove_all(folder_, ec);
+    if (ec) throw InputError(folder_.string(), "", "cannot remove the old pieces: " + ec.message());
+  }
+  fs::rename(temporary_, folder_, ec);
+  if (ec) throw InputError(folder_.string(), "", "cannot move the pieces in place: " + ec.message());
+  finished_ = true;
+  std::vector<std::pair<double, std::string>> entries;
+  const std::string dir = folder_.filename().string();
+  for (std::size_t k = 0; k < count_; ++k) entries.emplace_back(0.0, dir + "/" + piece_name(k));
+  try {
+    write_pvd_parts(pvd_, entries);
+  } catch (...) {
+    fs::remove_all(folder_, ec);  // no pieces without their index
+    throw;
+  }
+}
+
+}  // namespace tviv
