@@ -110,7 +110,7 @@ struct LazyIntervalTable::Impl {
     std::uint64_t random_state = 0;
     std::uint64_t bytes = 0;
     std::atomic<std::uint64_t> tick{0};  // LRU use counter
-    std::atomic<std::uint64_t> lookups{0}, hits{0}, misses{0}, evictions{0}, miss_ns{0};
+    std::atomic<std::uint64_t> lookups{0}, hits{0}, misses{0}, duplicates{0}, evictions{0}, miss_ns{0};
   };
   std::unique_ptr<Shard[]> shards{new Shard[kMaxShards]};
 
@@ -171,9 +171,12 @@ struct LazyIntervalTable::Impl {
   // Inserts under the shard's exclusive lock; returns the entry now held for `code` (an earlier
   // one if another thread got there first: entries are deterministic, so either is the same).
   std::shared_ptr<const TableEntry> put(Shard& s, std::uint64_t code,
-                                        std::shared_ptr<const TableEntry> e) {
+                                        std::shared_ptr<const TableEntry> e,
+                                        bool* stored = nullptr) {
     std::unique_lock lock(s.mutex);
+    if (stored) *stored = false;
     if (auto it = s.map.find(code); it != s.map.end()) return it->second.entry;
+    if (stored) *stored = true;
     std::size_t pos = s.ring.size();
     if (s.capacity != 0 && s.map.size() >= s.capacity) {
       pos = victim(s);
@@ -217,9 +220,13 @@ struct LazyIntervalTable::Impl {
     const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                         std::chrono::steady_clock::now() - t0)
                         .count();
-    s.misses.fetch_add(1, std::memory_order_relaxed);
     s.miss_ns.fetch_add(static_cast<std::uint64_t>(ns), std::memory_order_relaxed);
-    return put(s, code, std::move(e));
+    bool stored = false;
+    auto held = put(s, code, std::move(e), &stored);
+    // Counted once per entry taken in (interval_table.hpp): a racing thread's copy is a hit.
+    (stored ? s.misses : s.hits).fetch_add(1, std::memory_order_relaxed);
+    if (!stored) s.duplicates.fetch_add(1, std::memory_order_relaxed);
+    return held;
   }
 };
 
@@ -244,6 +251,7 @@ TableStats LazyIntervalTable::stats() const {
     t.lookups += s.lookups.load(std::memory_order_relaxed);
     t.hits += s.hits.load(std::memory_order_relaxed);
     t.misses += s.misses.load(std::memory_order_relaxed);
+    t.duplicates += s.duplicates.load(std::memory_order_relaxed);
     t.evictions += s.evictions.load(std::memory_order_relaxed);
     ns += s.miss_ns.load(std::memory_order_relaxed);
     std::shared_lock lock(s.mutex);

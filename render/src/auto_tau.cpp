@@ -1,5 +1,7 @@
 #include "tviv/render/auto_tau.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -9,26 +11,144 @@
 
 namespace tviv::render {
 
-double auto_tau(const ThickTetMesh& mesh, const Camera& camera, const AutoTauOptions& options) {
+namespace {
+
+// The estimate's camera: the same view volume (the projection depends on the aspect ratio
+// only), about estimate_pixels along the longer side.
+Camera estimate_camera(const Camera& camera, const AutoTauOptions& options) {
   Camera small = camera;
   const int longer = std::max(camera.width, camera.height);
   const double scale = double(std::max(8, options.estimate_pixels)) / double(longer);
-  // Same view volume (the projection depends on the aspect ratio only), fewer pixels.
   small.width = std::max(1, int(std::lround(camera.width * scale)));
   small.height = std::max(1, int(std::lround(camera.height * scale)));
+  return small;
+}
+
+// The depths of the covered pixels of the reference integrator's image (tau = 1).
+std::vector<double> reference_depths(const ThickTetMesh& mesh, const Camera& small,
+                                     const AutoTauOptions& options) {
   DrawList list;
   list.volumes.push_back({&mesh, 1.0, ColorMap::constant({1, 1, 1})});
   list.variant = options.ignore_dt ? PtVariant::plain : PtVariant::exact;
   const ImageF depth = render_reference(list, small);
-  std::vector<float> covered;
+  std::vector<double> covered;
   for (std::size_t p = 0; p < depth.pixel_count(); ++p)
     if (depth.data[p * 4 + 3] > 0.0f) covered.push_back(depth.data[p * 4 + 3]);
+  return covered;
+}
+
+// A point seen by the estimate: its pixel (column, row from the top, fractional) and the world
+// area one pixel covers at its depth (orthographic: everywhere the same).
+struct SeenPoint {
+  double x = 0, y = 0, pixel_area = 0;
+  bool visible = false;  // in front of the eye
+};
+
+// Per covered pixel, the mean over the pixel of the ray integral of dt (tau = 1), from the
+// tetrahedra's masses: a tetrahedron carries integral of dt dV = volume x mean vertex dt (dt is
+// linear on it), and a pixel's integral of (ray depth) dA over its footprint is that mass, so
+// the pixel's mean depth is its mass over its footprint area. Each tetrahedron's mass is spread
+// over sample points inside it, one per pixel its screen box spans (at most 64), each point's
+// share divided by the footprint area at its own depth.
+std::vector<double> splat_depths(const ThickTetMesh& mesh, const Camera& small,
+                                 const AutoTauOptions& options) {
+  const glm::dmat4 view = small.view(), vp = small.view_proj();
+  const int w = small.width, h = small.height;
+  const double tan_half = std::tan(glm::radians(small.fovy_degrees) / 2);
+  const bool ortho = small.projection == Projection::orthographic;
+  const double ortho_pixel = 2.0 * small.ortho_half_height / double(h);
+  auto see = [&](const std::array<double, 3>& p) {
+    SeenPoint s;
+    const glm::dvec4 q(p[0], p[1], p[2], 1.0);
+    const glm::dvec4 clip = vp * q;
+    const double depth = -(view * q).z;
+    if (!(clip.w > 0) || (!ortho && !(depth > 0))) return s;
+    s.x = (clip.x / clip.w + 1.0) * 0.5 * double(w);
+    s.y = (1.0 - clip.y / clip.w) * 0.5 * double(h);
+    const double side = ortho ? ortho_pixel : 2.0 * depth * tan_half / double(h);
+    s.pixel_area = side * side;
+    s.visible = s.pixel_area > 0;
+    return s;
+  };
+  std::vector<SeenPoint> seen(mesh.points.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, seen.size(), 16384),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) seen[i] = see(mesh.points[i]);
+                    });
+
+  // Chunks of a fixed size, each with its own image, summed in chunk order: the estimate is the
+  // same at any thread count.
+  constexpr std::size_t kChunk = 1u << 16;
+  const std::size_t chunks = (mesh.tets.size() + kChunk - 1) / kChunk;
+  const std::size_t pixels = std::size_t(w) * std::size_t(h);
+  std::vector<std::vector<double>> parts(chunks);
+  tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
+    std::vector<double>& image = parts[c];
+    image.assign(pixels, 0.0);
+    const std::size_t end = std::min(mesh.tets.size(), (c + 1) * kChunk);
+    for (std::size_t t = c * kChunk; t < end; ++t) {
+      const auto& tet = mesh.tets[t];
+      const std::array<double, 3>& a = mesh.points[tet[0]];
+      std::array<glm::dvec3, 3> e;
+      for (int k = 0; k < 3; ++k) {
+        const auto& b = mesh.points[tet[k + 1]];
+        e[k] = glm::dvec3(b[0] - a[0], b[1] - a[1], b[2] - a[2]);
+      }
+      const double volume = std::abs(glm::dot(e[0], glm::cross(e[1], e[2]))) / 6.0;
+      double dt = 1.0;
+      if (!options.ignore_dt)
+        dt = 0.25 * (mesh.dt[tet[0]] + mesh.dt[tet[1]] + mesh.dt[tet[2]] + mesh.dt[tet[3]]);
+      const double mass = volume * dt;
+      if (mass == 0.0 || !std::isfinite(mass)) continue;
+      const SeenPoint* v[4] = {&seen[tet[0]], &seen[tet[1]], &seen[tet[2]], &seen[tet[3]]};
+      if (!(v[0]->visible && v[1]->visible && v[2]->visible && v[3]->visible)) continue;
+      double x0 = v[0]->x, x1 = x0, y0 = v[0]->y, y1 = y0;
+      for (int k = 1; k < 4; ++k)
+        x0 = std::min(x0, v[k]->x), x1 = std::max(x1, v[k]->x), y0 = std::min(y0, v[k]->y),
+        y1 = std::max(y1, v[k]->y);
+      const int n = int(std::clamp(std::ceil((x1 - x0 + 1.0) * (y1 - y0 + 1.0)), 1.0, 64.0));
+      for (int s = 0; s < n; ++s) {
+        // Barycentric points of a fixed sequence (the centroid first), each 1/n of the mass.
+        double l[4] = {0.25, 0.25, 0.25, 0.25};
+        if (s > 0) {
+          const double u = std::fmod(0.5 + s * 0.6180339887498949, 1.0);
+          const double r = std::fmod(0.5 + s * 0.7548776662466927, 1.0);
+          const double q = std::fmod(0.5 + s * 0.5698402909980532, 1.0);
+          // Fold the unit cube into the simplex (sorted coordinates give barycentric weights).
+          double c[3] = {u, r, q};
+          std::sort(c, c + 3);
+          l[0] = c[0], l[1] = c[1] - c[0], l[2] = c[2] - c[1], l[3] = 1.0 - c[2];
+        }
+        double x = 0, y = 0, area = 0;
+        for (int k = 0; k < 4; ++k) x += l[k] * v[k]->x, y += l[k] * v[k]->y, area += l[k] * v[k]->pixel_area;
+        const int px = int(std::floor(x)), py = int(std::floor(y));
+        if (px < 0 || py < 0 || px >= w || py >= h) continue;
+        image[std::size_t(py) * std::size_t(w) + std::size_t(px)] += mass / double(n) / area;
+      }
+    }
+  });
+  std::vector<double> total(pixels, 0.0);
+  for (const auto& part : parts)
+    for (std::size_t p = 0; p < pixels; ++p) total[p] += part[p];
+  std::vector<double> covered;
+  for (double d : total)
+    if (d > 0) covered.push_back(d);
+  return covered;
+}
+
+}  // namespace
+
+double auto_tau(const ThickTetMesh& mesh, const Camera& camera, const AutoTauOptions& options) {
+  const Camera small = estimate_camera(camera, options);
+  std::vector<double> covered = options.rule == AutoTauRule::reference
+                                    ? reference_depths(mesh, small, options)
+                                    : splat_depths(mesh, small, options);
   if (covered.empty()) return 0.0;
   const double q = std::clamp(options.percentile, 0.0, 1.0);
   const auto k = std::size_t(std::lround(q * double(covered.size() - 1)));
   std::nth_element(covered.begin(), covered.begin() + std::ptrdiff_t(k), covered.end());
   const double target = std::clamp(options.target_opacity, 1e-6, 1.0 - 1e-6);
-  return -std::log(1.0 - target) / double(covered[k]);
+  return -std::log(1.0 - target) / covered[k];
 }
 
 }  // namespace tviv::render

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <random>
 #include <set>
+#include <iostream>
 #include <thread>
 
 #include "tviv/core/error.hpp"
@@ -45,8 +46,38 @@ TEST(TableCache, ConcurrentLookupsGiveTheGeneratorsEntries) {
   EXPECT_EQ(s.hits + s.misses, s.lookups);
   std::set<std::uint64_t> distinct(stream.begin(), stream.end());
   EXPECT_EQ(s.entries, distinct.size());
-  EXPECT_GE(s.misses, distinct.size());  // a race may generate an entry twice, never lose one
+  EXPECT_EQ(s.misses, distinct.size());  // counted once per entry, whatever the races
   EXPECT_GT(s.miss_seconds, 0.0);
+}
+
+// Issue 14, "reports that repeat": threads released together on one cold case all miss it and
+// generate it; the report counts one miss (the stored entry) and the others as hits, so the
+// same input gives the same report. Before the fix this counted up to 8 misses.
+TEST(TableCache, RacingMissesOfOneCaseCountOneMiss) {
+  const EntryGenerator gen(make_cube(4), TableType::interval);
+  std::uint64_t duplicates = 0;
+  for (std::uint64_t code : {std::uint64_t{12345678}, std::uint64_t{20000000}, std::uint64_t{3333333}}) {
+    LazyIntervalTable table(make_cube(4), TableKernel::filtered_exact);
+    constexpr int kThreads = 8;
+    std::atomic<int> ready{0};
+    std::vector<std::thread> threads;
+    std::vector<std::shared_ptr<const TableEntry>> got(kThreads);
+    for (int i = 0; i < kThreads; ++i)
+      threads.emplace_back([&, i] {
+        ready.fetch_add(1);
+        while (ready.load() < kThreads) std::this_thread::yield();
+        got[i] = table.entry(code);
+      });
+    for (auto& t : threads) t.join();
+    const TableStats s = table.stats();
+    EXPECT_EQ(s.lookups, std::uint64_t(kThreads));
+    EXPECT_EQ(s.misses, 1u);
+    EXPECT_EQ(s.hits, std::uint64_t(kThreads - 1));
+    EXPECT_EQ(s.entries, 1u);
+    for (const auto& e : got) EXPECT_EQ(*e, gen.generate(code));
+    duplicates += s.duplicates;
+  }
+  std::cout << "racing generations of one case (not stored): " << duplicates << " over 3 cases\n";
 }
 
 TEST(TableCache, CapacityEvictsAndKeepsHeldEntriesValid) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "render_fixtures.hpp"
@@ -24,12 +25,15 @@ double median_covered_opacity(const ThickTetMesh& mesh, double tau, const Camera
   return covered[covered.size() / 2];
 }
 
-TEST(AutoTau, MedianCoveredPixelReachesTheTargetOpacity) {
+class AutoTauRules : public ::testing::TestWithParam<AutoTauRule> {};
+
+TEST_P(AutoTauRules, MedianCoveredPixelReachesTheTargetOpacity) {
   const ThickTetMesh block = test::moving_block();
   const Camera cam = test::camera_for(test::volume_list(block, 1.0, PtVariant::exact),
                                       Projection::orthographic, 256);
   for (double target : {0.5, 0.85}) {
     AutoTauOptions o;
+    o.rule = GetParam();
     o.target_opacity = target;
     const double tau = auto_tau(block, cam, o);
     ASSERT_GT(tau, 0);
@@ -39,23 +43,53 @@ TEST(AutoTau, MedianCoveredPixelReachesTheTargetOpacity) {
   }
 }
 
-TEST(AutoTau, ScalesInverselyWithDt) {
+TEST_P(AutoTauRules, ScalesInverselyWithDt) {
   ThickTetMesh block = test::moving_block();
   const Camera cam = test::camera_for(test::volume_list(block, 1.0, PtVariant::exact),
                                       Projection::orthographic, 128);
-  const double tau1 = auto_tau(block, cam);
+  AutoTauOptions o;
+  o.rule = GetParam();
+  const double tau1 = auto_tau(block, cam, o);
   for (double& d : block.dt) d *= 4;  // a power of two: every depth scales exactly
-  const double tau4 = auto_tau(block, cam);
+  const double tau4 = auto_tau(block, cam, o);
   EXPECT_DOUBLE_EQ(tau1, 4 * tau4);
 }
 
-TEST(AutoTau, NothingInViewGivesZero) {
+TEST_P(AutoTauRules, NothingInViewGivesZero) {
   const ThickTetMesh block = test::moving_block();
   Camera cam = test::camera_for(test::volume_list(block, 1.0, PtVariant::exact),
                                 Projection::orthographic, 64);
   cam.target += glm::dvec3(1000, 0, 0);  // look far away from the block
   cam.eye += glm::dvec3(1000, 0, 0);
-  EXPECT_EQ(auto_tau(block, cam), 0.0);
+  AutoTauOptions o;
+  o.rule = GetParam();
+  EXPECT_EQ(auto_tau(block, cam, o), 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Rules, AutoTauRules,
+                         ::testing::Values(AutoTauRule::splat, AutoTauRule::reference),
+                         [](const auto& info) {
+                           return std::string(info.param == AutoTauRule::splat ? "splat" : "reference");
+                         });
+
+// Issue 14: the splat rule (no ray casting) chooses within 10 % of the reference rule's tau, with
+// and without dt, orthographic and perspective. A wrong mass (say the volume without the 1/6,
+// or dt ignored) is off by far more than 10 %: the bound can fail.
+TEST(AutoTau, SplatRuleIsWithinTenPercentOfTheReferenceRule) {
+  const ThickTetMesh block = test::moving_block();
+  for (Projection projection : {Projection::orthographic, Projection::perspective})
+    for (bool ignore_dt : {false, true}) {
+      const Camera cam = test::camera_for(test::volume_list(block, 1.0, PtVariant::exact),
+                                          projection, 256);
+      AutoTauOptions splat, reference;
+      splat.ignore_dt = reference.ignore_dt = ignore_dt;
+      reference.rule = AutoTauRule::reference;
+      const double a = auto_tau(block, cam, splat), b = auto_tau(block, cam, reference);
+      ASSERT_GT(b, 0);
+      EXPECT_NEAR(a / b, 1.0, 0.10) << (projection == Projection::orthographic ? "ortho" : "persp")
+                                    << (ignore_dt ? ", dt ignored" : "") << ": splat " << a
+                                    << ", reference " << b;
+    }
 }
 
 }  // namespace

@@ -12,10 +12,16 @@
 
 namespace tviv {
 
+// Counters of a table's lookups. lookups = hits + misses. A miss is counted once per entry the
+// cache takes in: when two threads miss the same case at once and both generate it, the one
+// whose entry is stored counts the miss and the other a hit (its generation counted in
+// duplicates and in miss_seconds), so with an unbounded cache misses is the number of distinct
+// cases met, the same at any thread count and from run to run.
 struct TableStats {
   std::uint64_t lookups = 0;
   std::uint64_t hits = 0;
   std::uint64_t misses = 0;
+  std::uint64_t duplicates = 0;    // entries generated again by a racing thread (not stored)
   std::uint64_t entries = 0;       // entries held now
   std::uint64_t bytes = 0;         // bytes held by entries
   std::uint64_t evictions = 0;

@@ -1,15 +1,30 @@
 #pragma once
 // The "auto" extinction rule: tau chosen from the data, so that an image is readable whatever the
-// volume's size and time span. A cheap estimate (the CPU reference integrator at about 96 x 96
-// pixels with tau = 1, i.e. the per-pixel integral of dt along the ray) gives the distribution of
-// depths over the covered pixels; tau makes the chosen percentile of them reach the target
-// opacity: 1 - exp(-tau q) = target. Deterministic (the reference is).
+// volume's size and time span. An estimate of the per-pixel integral of dt along the ray (tau = 1)
+// at about 96 x 96 pixels gives the distribution of depths over the covered pixels; tau makes
+// the chosen percentile of them reach the target opacity: 1 - exp(-tau q) = target.
+//
+// Two estimates (AutoTauRule):
+//  - splat (the default): each tetrahedron's mass, integral of dt dV = volume x mean vertex dt,
+//    is added to the estimate pixels it projects to (points inside it, one per pixel its screen
+//    box spans), divided by the world area a pixel covers at that depth; a pixel's sum is then
+//    the mean of its ray depths. One pass over points and tetrahedra, no ray casting: a few
+//    percent of a render (bench_render, AutoTau rows), and per-pair masses add, so a stream can
+//    sum them. Covered pixels on the silhouette get a partial mass (the reference samples pixel
+//    centres), which lowers the median a little: within 10 % of the reference rule's tau on the
+//    shared scenes (tests/render/auto_tau_test.cpp, bench/RESULTS.md).
+//  - reference: the CPU reference integrator's image (exact per-pixel-centre depths). Its cost
+//    grows with tetrahedra x covered pixels and exceeded the render itself at 20 steps.
+// Both are deterministic (same value at any thread count).
 #include "tviv/core/meshes.hpp"
 #include "tviv/render/camera.hpp"
 
 namespace tviv::render {
 
+enum class AutoTauRule { splat, reference };
+
 struct AutoTauOptions {
+  AutoTauRule rule = AutoTauRule::splat;
   double percentile = 0.5;       // of the covered pixels' depths (0 = smallest, 1 = largest)
   double target_opacity = 0.85;  // opacity 1 - e^-D of that pixel
   int estimate_pixels = 96;      // size of the estimate image along its longer side
