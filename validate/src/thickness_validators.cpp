@@ -9,6 +9,9 @@
 // margin, while any real error (a missing tetrahedron, a wrong dt, Table 1) is of the order of
 // the quantity itself, far above the bound for any simplex not degenerate to rounding.
 
+#include <CGAL/Exact_rational.h>
+#include <CGAL/Interval_nt.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -303,6 +306,177 @@ FibreClip clip_fibre(const P4 v[5], const double cof[4][4], double det, double m
   return out;
 }
 
+// ---- The thick vertex of classes 3(a), 3(b), 4 and 5, decided in exact arithmetic ----
+//
+// Why R is the Radon point and dt its fibre's length (the statement the check rests on). A
+// point of the 4-simplex is sum mu_k V_k (mu >= 0, sum mu_k = 1). Over a point x of the shadow
+// the fibre is mu0 + l lambda, with lambda the affine dependence of the projected points
+// (sum lambda_k = 0, sum lambda_k P_k = 0; lambda_i = (-1)^i D_i as in project.hpp), along which
+// s changes by l sum lambda_k s_k. The fibre's l-range has length
+//   min_{lambda_k > 0} mu0_k / lambda_k + min_{lambda_k < 0} mu0_k / |lambda_k|
+//   <= (sum_{lambda_k > 0} mu0_k + sum_{lambda_k < 0} mu0_k) / S <= 1 / S,  S = sum_{+} lambda_k,
+// with equality only for mu0 running from lambda+ / S to |lambda-| / S: the fibre over the Radon
+// point R* = sum_{+} lambda_k P_k / S is the unique longest, of signed length
+// dt* = sum_k lambda_k s_k / S = s+ - s-. So R* is the point of the shadow where the fibre is
+// longest (Table 2's P4 in classes 4 and 5, P5 in 3(b), P6 in 3(a)) and dt* its length. Both
+// are rational in the doubles, so they are computed exactly (an interval first, CGAL's exact
+// rationals when the interval cannot decide) and the emitted R and dt are judged against them:
+//   - R: in classes 3(b), 4 and 5 the Radon point is a vertex (the one on the lone side), which
+//     project.hpp constructs without arithmetic: R must be that vertex's point bit for bit. In
+//     3(a) it is the crossing of two segments, constructed in double: R must lie within the
+//     construction's rounding bound (rounding_of_mean) of R*, per coordinate.
+//   - dt: within the rounding bound of the double means (rounding_of_mean) of dt*.
+// Only the comparison with a bound involves the doubles' rounding; the class, the point R* and
+// dt* are exact.
+
+// The four indices other than i, increasing (project.hpp's D_i).
+constexpr std::array<std::array<int, 4>, 5> kOthers{{{1, 2, 3, 4}, {0, 2, 3, 4}, {0, 1, 3, 4},
+                                                     {0, 1, 2, 4}, {0, 1, 2, 3}}};
+
+// The five projected points of a simplex, their coordinate along the direction and the exact
+// signs of lambda.
+struct Projected5 {
+  std::array<P3, 5> u;
+  std::array<double, 5> s;
+  std::array<std::int8_t, 5> sign;
+};
+
+Projected5 project5(const P4 v[5], const ProjectionFrame& frame) {
+  Projected5 in;
+  for (int k = 0; k < 5; ++k) in.u[k] = frame.project(v[k]), in.s[k] = frame.along(v[k]);
+  for (int i = 0; i < 5; ++i) {
+    const auto& o = kOthers[static_cast<std::size_t>(i)];
+    const int d = orient3d(in.u[o[0]], in.u[o[1]], in.u[o[2]], in.u[o[3]]);
+    in.sign[i] = static_cast<std::int8_t>((i % 2) ? -d : d);
+  }
+  return in;
+}
+
+template <class NT>
+struct RadonValues {
+  std::array<NT, 3> r;
+  NT dt;
+};
+
+// R* and dt* (above) in NT, from the doubles and the exact signs.
+template <class NT>
+RadonValues<NT> radon_values(const Projected5& in) {
+  std::array<NT, 5> lambda;
+  NT total(0);
+  for (int i = 0; i < 5; ++i) {
+    lambda[i] = NT(0);
+    if (in.sign[i] == 0) continue;
+    const auto& o = kOthers[static_cast<std::size_t>(i)];
+    NT m[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) m[r][c] = NT(in.u[o[r + 1]][c]) - NT(in.u[o[0]][c]);
+    const NT d = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                 m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                 m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    lambda[i] = (i % 2) ? NT(-d) : d;
+    if (in.sign[i] > 0) total += lambda[i];
+  }
+  RadonValues<NT> out;
+  for (int c = 0; c < 3; ++c) {
+    NT sum(0);
+    for (int i = 0; i < 5; ++i)
+      if (in.sign[i] > 0) sum += lambda[i] * NT(in.u[i][c]);
+    out.r[c] = sum / total;
+  }
+  NT ds(0);
+  for (int i = 0; i < 5; ++i)
+    if (in.sign[i] != 0) ds += lambda[i] * NT(in.s[i]);
+  out.dt = ds / total;
+  return out;
+}
+
+// The exact verdict on one emitted R and dt against R* and dt*, with the bounds given.
+struct RadonVerdict {
+  bool position_ok = true, dt_ok = true;
+  double position_error = 0, dt_error = 0;  // |R - R*| (worst coordinate), |dt - dt*|
+  int position_axis = -1;                   // the coordinate that failed
+  double exact_dt = 0;
+};
+
+template <class NT>
+RadonVerdict judge_radon(const Projected5& in, const P3& r, double dt, bool position,
+                         const P3& position_bound, double dt_bound) {
+  const RadonValues<NT> v = radon_values<NT>(in);
+  RadonVerdict out;
+  const NT dt_error = CGAL::abs(NT(dt) - v.dt);
+  out.dt_ok = dt_error <= NT(dt_bound);  // an uncertain interval throws: the exact type decides
+  out.dt_error = CGAL::to_double(dt_error);
+  out.exact_dt = CGAL::to_double(v.dt);
+  if (position)
+    for (int c = 0; c < 3; ++c) {
+      const NT e = CGAL::abs(NT(r[c]) - v.r[c]);
+      const bool ok = e <= NT(position_bound[c]);
+      const double ed = CGAL::to_double(e);
+      if (!ok && out.position_ok) out.position_axis = c;
+      out.position_ok = out.position_ok && ok;
+      out.position_error = std::max(out.position_error, ed);
+    }
+  return out;
+}
+
+RadonVerdict judge_radon_exactly(const Projected5& in, const P3& r, double dt, bool position,
+                                 const P3& position_bound, double dt_bound) {
+  {
+    CGAL::Protect_FPU_rounding<true> upward;  // CGAL's interval arithmetic rounds upwards
+    try {
+      return judge_radon<CGAL::Interval_nt_advanced>(in, r, dt, position, position_bound, dt_bound);
+    } catch (CGAL::Uncertain_conversion_exception&) {
+    }
+  }
+  return judge_radon<CGAL::Exact_rational>(in, r, dt, position, position_bound, dt_bound);
+}
+
+// The rounding of project.hpp's double construction of a weighted mean over one side, as a
+// bound per unit of the values' spread. The weights |D_k| are double determinants of the
+// differences from the first of their four points, each off by at most 9 u P_k (P_k their
+// permanent; orientation_predicates.hpp's filter bound, taken as kSafety u P_k here); the mean
+// sum w_k x_k / sum w_k then moves by at most (sum of the weights' errors) / (the smallest
+// possible sum of weights) times the spread of x over the side. Returns infinity when the
+// weights' errors reach their sum (weights below rounding: not checkable).
+struct SideRounding {
+  double per_spread = 0;  // the mean's error per unit spread of the averaged values
+  int n = 0;              // points on the side
+  int idx[4] = {0, 0, 0, 0};
+};
+
+SideRounding rounding_of_mean(const Projected5& in, int side) {
+  SideRounding out;
+  double weight = 0, error = 0;
+  for (int i = 0; i < 5; ++i) {
+    if (in.sign[i] != side) continue;
+    if (out.n < 4) out.idx[out.n] = i;
+    ++out.n;
+    const auto& o = kOthers[static_cast<std::size_t>(i)];
+    double m[3][3], a[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        m[r][c] = in.u[o[r + 1]][c] - in.u[o[0]][c], a[r][c] = std::abs(m[r][c]);
+    const double permanent = a[0][0] * (a[1][1] * a[2][2] + a[1][2] * a[2][1]) +
+                             a[0][1] * (a[1][0] * a[2][2] + a[1][2] * a[2][0]) +
+                             a[0][2] * (a[1][0] * a[2][1] + a[1][1] * a[2][0]);
+    weight += std::abs(det3(m));
+    error += kSafety * kEps * permanent;
+  }
+  if (out.n <= 1) return out;  // one point: its value, no arithmetic
+  const double least = weight - 2 * error;  // below the exact sum of weights
+  out.per_spread = least > 0 ? error / least : INFINITY;
+  return out;
+}
+
+// Spread (max - min) of a value over a side's points.
+template <class Value>
+double spread(const SideRounding& side, Value&& value) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (int k = 0; k < side.n && k < 4; ++k)
+    lo = std::min(lo, value(side.idx[k])), hi = std::max(hi, value(side.idx[k]));
+  return side.n > 1 ? hi - lo : 0.0;
+}
+
 std::string point_text(const P3& p) {
   std::ostringstream os;
   os.precision(17);
@@ -535,22 +709,96 @@ ThicknessReport check_thick_vertices(const SimplexMesh4& mesh, const ThickTetMes
     }
     const std::uint32_t rv = thick[s];
     if (rv >= tets.points.size() || rv >= tets.dt.size()) continue;  // check_finite's
-    // Classes 3 to 5 put R on the shadow's boundary, its fibre in a face of the simplex parallel
-    // to the direction: the clip there hangs on barycentric zeros that rounding does not keep,
-    // so only R strictly inside the shadow (classes 1 and 2, where the integrals are blind) is
-    // pinned here; the other classes are counted as skipped.
-    const std::uint8_t cls = tet_of[s] < tets.tet_class.size() ? tets.tet_class[tet_of[s]] : 0;
-    if (cls != static_cast<std::uint8_t>(ProjectionClass::c1) &&
-        cls != static_cast<std::uint8_t>(ProjectionClass::c2)) {
-      ++r.checked;  // its layout was
-      ++r.skipped_items;
-      continue;
-    }
     P4 v[5];
     double mag = 0, longest = 0;
     for (int k = 0; k < 5; ++k) {
       v[k] = mesh.points[mesh.simplices[s][k]];
       for (double c : v[k]) mag = std::max(mag, std::abs(c));
+    }
+    // The class from the exact signs must be the one the tets were emitted for.
+    const Projected5 in = project5(v, frame);
+    const ProjectionClass exact_class = projection_class_from_signs(in.sign);
+    const std::uint8_t cls = tet_of[s] < tets.tet_class.size() ? tets.tet_class[tet_of[s]] : 0;
+    if (cls != static_cast<std::uint8_t>(exact_class)) {
+      fail(s, "simplex " + std::to_string(s) + "'s tets are of class " +
+                  std::string(projection_class_name(static_cast<ProjectionClass>(
+                      cls < kProjectionClassCount ? cls : 0))) +
+                  " (code " + std::to_string(cls) + "), its exact signs give class " +
+                  std::string(projection_class_name(exact_class)));
+      continue;
+    }
+    if (!std::isfinite(tets.dt[rv])) {  // not a rounding matter: the bound would be NaN too
+      fail(s, "simplex " + std::to_string(s) + ": R " + std::to_string(rv) +
+                  " carries a non-finite dt " + std::to_string(tets.dt[rv]));
+      continue;
+    }
+    // Classes 3 to 5 put R on the shadow's boundary, where a clip in double cannot decide
+    // whether R's fibre is inside: R and dt are judged against the exact R* and dt* (above).
+    if (exact_class != ProjectionClass::c1 && exact_class != ProjectionClass::c2) {
+      const P3& q = tets.points[rv];
+      const double dt = tets.dt[rv];
+      const SideRounding pos = rounding_of_mean(in, 1), neg = rounding_of_mean(in, -1);
+      const SideRounding& lone = pos.n == 1 ? pos : neg;  // 3(b), 4, 5: the Radon point's vertex
+      const bool segment = lone.n != 1;                  // 3(a): the crossing of two segments
+      if (!segment && q != in.u[lone.idx[0]]) {
+        const P3& want = in.u[lone.idx[0]];
+        const double error = std::sqrt((q[0] - want[0]) * (q[0] - want[0]) +
+                                       (q[1] - want[1]) * (q[1] - want[1]) +
+                                       (q[2] - want[2]) * (q[2] - want[2]));
+        std::ostringstream os;
+        os.precision(17);
+        os << "simplex " << s << " (class " << projection_class_name(exact_class) << "): R " << rv
+           << " at " << point_text(q) << ", its Radon point is vertex " << lone.idx[0] << " at "
+           << point_text(want);
+        note(r, s, error > 0 ? error : INFINITY, 0.0, 0.0, os.str());  // any bit off fails
+        continue;
+      }
+      double smax = 0;
+      for (double x : in.s) smax = std::max(smax, std::abs(x));
+      const auto s_of = [&](int k) { return in.s[k]; };
+      // dt = s+ - s-: each mean off by its weights' rounding times its spread, plus the
+      // rounding of the sums and the final difference (kSafety u of the largest |s|).
+      const double dt_bound = pos.per_spread * spread(pos, s_of) +
+                              neg.per_spread * spread(neg, s_of) + 2 * kSafety * kEps * smax;
+      P3 position_bound{0, 0, 0};
+      if (segment)  // the crossing, constructed from either side's two points
+        for (int c = 0; c < 3; ++c) {
+          const auto u_of = [&](int k) { return in.u[k][c]; };
+          double umax = 0;
+          for (const auto& u : in.u) umax = std::max(umax, std::abs(u[c]));
+          position_bound[c] = std::max(pos.per_spread * spread(pos, u_of),
+                                       neg.per_spread * spread(neg, u_of)) +
+                              kSafety * kEps * umax;
+        }
+      if (!std::isfinite(dt_bound) ||
+          !std::isfinite(position_bound[0] + position_bound[1] + position_bound[2])) {
+        ++r.checked;  // its layout was; its weights are below rounding
+        ++r.skipped_items;
+        continue;
+      }
+      const RadonVerdict verdict = judge_radon_exactly(in, q, dt, segment, position_bound, dt_bound);
+      std::string detail;
+      std::ostringstream os;
+      os.precision(17);
+      if (!verdict.position_ok) {
+        os << "simplex " << s << " (class " << projection_class_name(exact_class) << "): R " << rv
+           << " at " << point_text(q) << " is " << verdict.position_error
+           << " from the Radon point along axis " << verdict.position_axis << ", bound "
+           << position_bound[verdict.position_axis];
+        note(r, s, INFINITY, 0.0, 0.0, os.str());
+        continue;
+      }
+      if (verdict.dt_error > r.worst_ratio * dt_bound || !verdict.dt_ok) {
+        os << "simplex " << s << " (class " << projection_class_name(exact_class) << "): R " << rv
+           << " at " << point_text(q) << " carries dt " << dt << ", its fibre (the longest) is "
+           << verdict.exact_dt << ", bound " << dt_bound;
+        detail = os.str();
+      }
+      // The exact verdict decides; the reported error is its double rounding.
+      const double error = verdict.dt_ok ? std::min(verdict.dt_error, dt_bound)
+                                         : std::max(verdict.dt_error, std::nextafter(dt_bound, INFINITY));
+      note(r, s, error, dt_bound, verdict.exact_dt, detail);
+      continue;
     }
     longest = longest_edge(v);
     double m[4][4], cof[4][4];
@@ -592,11 +840,6 @@ ThicknessReport check_thick_vertices(const SimplexMesh4& mesh, const ThickTetMes
         if (std::abs(dt - other.first.length) * bound < std::abs(dt - clip.length) * other.second)
           std::tie(clip, bound) = other;
       }
-    }
-    if (!std::isfinite(dt)) {  // not a rounding matter: the bound would be NaN too
-      fail(s, "simplex " + std::to_string(s) + ": R " + std::to_string(rv) +
-                  " carries a non-finite dt " + std::to_string(dt));
-      continue;
     }
     if (!std::isfinite(bound)) {  // a simplex of volume below rounding, or R on a sliver
       ++r.skipped_items;

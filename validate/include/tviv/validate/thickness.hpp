@@ -40,13 +40,16 @@ ThicknessReport check_fibre_identity(const SimplexMesh4& mesh, const ThickTetMes
 // tets are a cone from R over the shadow's closed boundary, so check_simplex_volumes passes
 // wherever R is). Per simplex with tetrahedra: its tets share exactly one thick vertex (a point
 // after the projected input points, project.hpp's layout), every other vertex carries dt = 0,
-// and the dt at R equals the signed length of the simplex's fibre through R (the line through R
-// along the direction clipped against the 4-simplex in 4D, as the fibre check clips), which is
-// zero unless R lies in the shadow. The position is checked for classes 1 and 2 (R strictly
-// inside the shadow); classes 3-5 put R on the shadow's boundary, where the clip is not
-// decidable in double: their layout is checked (counted in checked), their R's position is
-// not (counted in skipped_items as well). Table 1
-// (no R, dt = 1 everywhere) fails it.
+// and the tets' class is the one the exact signs of lambda give. Classes 1 and 2 (R strictly
+// inside the shadow): the dt at R equals the signed length of the simplex's fibre through R (the
+// line through R along the direction clipped against the 4-simplex in 4D, as the fibre check
+// clips), which is zero unless R lies in the shadow. Classes 3(a), 3(b), 4 and 5 (R on the
+// shadow's boundary, where a clip in double cannot decide): R and dt against the exact Radon
+// point R* (the unique point of the shadow with the longest fibre) and that fibre's signed length
+// dt*, in exact arithmetic: R must be R*'s vertex bit for bit in 3(b), 4 and 5, within the
+// double construction's stated rounding of R* in 3(a), and dt within its stated rounding of dt*.
+// skipped_items counts simplices whose bound is not finite (volume or weights below rounding).
+// Table 1 (no R, dt = 1 everywhere) fails it.
 ThicknessReport check_thick_vertices(const SimplexMesh4& mesh, const ThickTetMesh& tets,
                                      const ProjectionFrame& frame);
 
