@@ -164,6 +164,7 @@ const Expected kExpected[] = {
     {"projection.dt-scaled", "projection.thick-vertex", caught, 2, "dt at R off by 1e-3 relative, far above the bound"},
     {"projection.table1", "projection.thick-vertex", caught, 2, "Table 1 has no thick vertex: its silhouette vertices carry dt = 1"},
     {"projection.dt-nan", "projection.thick-vertex", caught, 2, "R carries a non-finite dt"},
+    {"projection.class-swapped", "projection.thick-vertex", caught, 0, "the tets' class is not the one the exact signs of lambda give"},
     // The linear-thickness check samples every one of the block's 27 cells 16 times against the
     // linear field's closed-form fibre, so a defect of dt or of the tetrahedra in any cell shows.
     {"projection.radon-moved", "projection.linear-thickness", caught, 8, "dt interpolated from a wrong apex over a crossed cell"},
