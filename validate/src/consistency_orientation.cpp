@@ -120,41 +120,63 @@ class TableFrame {
   }
 
   std::optional<int> sign(std::size_t s) const {
-    if (!ctx_.grid || nodes_ == 0) return std::nullopt;
-    // Table coordinates of both ends of every vertex's edge (a node: both ends the node).
     std::array<Point4, 5> end_a{}, end_b{};
-    int frame = handedness_;
-    if (!tetrahedral_) {
-      for (int i = 0; i < 5; ++i) {
-        const auto& e = ends_[mesh_.simplices[s][i]];
-        end_a[i] = e[0];
-        end_b[i] = e[1];
-      }
-    } else {
-      if (s >= mesh_.simplex_cell.size()) return std::nullopt;
-      const std::uint64_t st_cell = mesh_.simplex_cell[s];
-      const std::int64_t cell = static_cast<std::int64_t>(st_cell % cells_);
-      const std::uint64_t step = st_cell / cells_;
-      std::array<std::int64_t, 4> raw{};
-      cell_nodes(*ctx_.grid, cell, raw);
-      const auto local = prism_local_order(raw);
-      for (int i = 0; i < 5; ++i) {
-        const VertexKey& key = mesh_.keys[mesh_.simplices[s][i]];
-        const auto a = prism_point(key.a, local, step), b = prism_point(key.b, local, step);
-        if (!a || !b) return std::nullopt;
-        end_a[i] = *a;
-        end_b[i] = *b;
-      }
-      const Grid& g = *ctx_.grid;
-      frame = tet_sign(node_position(g, local[0]), node_position(g, local[1]),
-                       node_position(g, local[2]), node_position(g, local[3]));
-    }
+    int frame = 0;
+    if (!table_ends(s, end_a, end_b, frame)) return std::nullopt;
     std::array<Point4, 5> p{};
     for (int i = 0; i < 5; ++i)
       for (int c = 0; c < 4; ++c) p[i][c] = end_a[i][c] + end_b[i][c];
     // Zero here is a "vertical" simplex of the table (table_generation.hpp): one the table
-    // orients by its lifted isosurface, not by these positions.
+    // orients by its lifted isosurface, not by these positions (vertical_sign).
     return frame * integer_orientation_sign(p);
+  }
+
+  // A simplex flat at the table's positions because it holds the alpha and the beta crossing of
+  // one edge (both at the edge's midpoint there), judged at the table's positions moved an
+  // infinitesimal step eps towards the interpolated ones: a crossing at edge parameter u sits at
+  // mid + eps (u - 1/2) (b - a). The determinant then vanishes at eps = 0 because each such pair
+  // (i < j) coincides; subtracting row i from row j leaves eps (u_j - u_i) (b - a), so the
+  // lowest-order term in eps is the determinant with point j's row replaced by the direction
+  // sign(u_j - u_i) (b - a), one factor eps per pair. That is the lifted isosurface's
+  // orientation the table generator gives these simplices: the beta crossing lies beyond the
+  // alpha crossing towards the edge's larger value, as it does at the interpolated positions.
+  // sign(u_j - u_i) is read from the real points (`real`), which extraction places by
+  // a + u (b - a) per coordinate, monotone in u: any coordinate in which the two differ gives it,
+  // against the real edge's direction there (`edge_end`: real position of a space-time node).
+  // nullopt when the first order vanishes too, or the pair coincides at its real points (then
+  // the real volume is zero, which the zero-volume rules judge).
+  template <class EdgeEnd>
+  std::optional<int> vertical_sign(std::size_t s, const std::array<Point4, 5>& real,
+                                   EdgeEnd&& edge_end) const {
+    std::array<Point4, 5> end_a{}, end_b{};
+    int frame = 0;
+    if (!table_ends(s, end_a, end_b, frame)) return std::nullopt;
+    std::array<Point4, 5> p{};
+    for (int i = 0; i < 5; ++i)
+      for (int c = 0; c < 4; ++c) p[i][c] = end_a[i][c] + end_b[i][c];
+    int pairs = 0;
+    for (int j = 1; j < 5; ++j)
+      for (int i = 0; i < j; ++i) {
+        if (p[i] != p[j] || end_a[i] == end_b[i]) continue;  // not two crossings of one edge
+        const VertexKey& ki = mesh_.keys[mesh_.simplices[s][i]];
+        const VertexKey& kj = mesh_.keys[mesh_.simplices[s][j]];
+        if (ki.a != kj.a || ki.b != kj.b) continue;
+        const Point4 xa = edge_end(ki.a), xb = edge_end(ki.b);
+        int order = 0;  // sign(u_j - u_i)
+        for (int c = 0; c < 4 && order == 0; ++c)
+          if (real[j][c] != real[i][c] && xa[c] != xb[c])
+            order = ((real[j][c] > real[i][c]) == (xb[c] > xa[c])) ? 1 : -1;
+        if (order == 0) return std::nullopt;
+        // Point j := point i + order (b - a), in the doubled table coordinates (row j - p0 of
+        // the determinant becomes the direction when i = 0; otherwise the same after the
+        // integer routine subtracts p0, since p_i - p0 + d - (p_i - p0) = d).
+        for (int c = 0; c < 4; ++c) p[j][c] = p[i][c] + order * (end_b[i][c] - end_a[i][c]);
+        ++pairs;
+      }
+    if (pairs == 0) return std::nullopt;
+    const int first_order = frame * integer_orientation_sign(p);
+    if (first_order == 0) return std::nullopt;
+    return first_order;
   }
 
   // True when the simplex's cell is a flat tetrahedron: every simplex of it is flat.
@@ -168,6 +190,40 @@ class TableFrame {
   }
 
  private:
+  // Table coordinates of both ends of every vertex's edge (a node: both ends the node), and
+  // the frame's orientation (the grid's handedness, or the tetrahedron's); false when unknown.
+  bool table_ends(std::size_t s, std::array<Point4, 5>& end_a, std::array<Point4, 5>& end_b,
+                  int& frame) const {
+    if (!ctx_.grid || nodes_ == 0) return false;
+    frame = handedness_;
+    if (!tetrahedral_) {
+      for (int i = 0; i < 5; ++i) {
+        const auto& e = ends_[mesh_.simplices[s][i]];
+        end_a[i] = e[0];
+        end_b[i] = e[1];
+      }
+      return true;
+    }
+    if (s >= mesh_.simplex_cell.size()) return false;
+    const std::uint64_t st_cell = mesh_.simplex_cell[s];
+    const std::int64_t cell = static_cast<std::int64_t>(st_cell % cells_);
+    const std::uint64_t step = st_cell / cells_;
+    std::array<std::int64_t, 4> raw{};
+    cell_nodes(*ctx_.grid, cell, raw);
+    const auto local = prism_local_order(raw);
+    for (int i = 0; i < 5; ++i) {
+      const VertexKey& key = mesh_.keys[mesh_.simplices[s][i]];
+      const auto a = prism_point(key.a, local, step), b = prism_point(key.b, local, step);
+      if (!a || !b) return false;
+      end_a[i] = *a;
+      end_b[i] = *b;
+    }
+    const Grid& g = *ctx_.grid;
+    frame = tet_sign(node_position(g, local[0]), node_position(g, local[1]),
+                     node_position(g, local[2]), node_position(g, local[3]));
+    return true;
+  }
+
   // Index-space coordinates (i, j, k, step) of a space-time node.
   Point4 structured_point(SpaceTimeNode id) const {
     const auto n = static_cast<std::int64_t>(id % nodes_);
@@ -204,7 +260,8 @@ std::string orientation_detail(std::uint64_t simplices, const VolumeCounts& n) {
   d << simplices << " simplices: " << n.positive << " positive, " << n.inverted << " inverted, "
     << n.zero << " zero-volume (" << n.zero_forced << " forced by the data), " << n.wrong
     << " wrongly oriented at the table's vertex positions, " << n.vertical
-    << " flat there (decided at their real points)";
+    << " flat there (" << n.vertical_undecided
+    << " of them decided at their real points, the rest a step towards them)";
   return d.str();
 }
 
@@ -261,7 +318,7 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
   };
   struct Item {
     Verdict verdict = positive;
-    bool vertical = false, zero = false;
+    bool vertical = false, undecided = false, zero = false;
     double volume = 0.0;
   };
   std::vector<Item> items(mesh.simplices.size());
@@ -276,16 +333,22 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
         continue;
       }
       const int real = orientation_sign(p);
-      const std::optional<int> table = frame.sign(s);
+      std::optional<int> table = frame.sign(s);
       it.volume = simplex_volume4(p[0], p[1], p[2], p[3], p[4]);
       it.zero = real == 0;
+      // Flat at the table's positions: judged a step towards the interpolated positions (the
+      // table's lifted-isosurface orientation); where that cannot decide, at its real points.
+      it.vertical = table && *table == 0;
+      if (it.vertical) {
+        const std::optional<int> perturbed = frame.vertical_sign(s, p, node_point);
+        it.undecided = !perturbed;
+        if (perturbed) table = perturbed;
+      }
       if (table && *table < 0 && !(real == 0 && frame.flat_cell(s))) {
         it.verdict = wrong;
+        it.vertical = it.undecided = false;
         continue;
       }
-      // Flat at the table's positions (the table orients it by the lifted isosurface, which
-      // needs the cell's digits): its real orientation is all there is to go by.
-      it.vertical = table && *table == 0;
       if (real > 0) it.verdict = positive;
       else if (real < 0) it.verdict = table ? inverted : no_frame;
       else it.verdict = forced_zero(s, p) ? zero_forced : zero_unforced;
@@ -307,6 +370,7 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
     n.total += it.volume;
     n.zero += it.zero;
     n.vertical += it.vertical;
+    n.vertical_undecided += it.undecided;
     switch (it.verdict) {
       case positive: ++n.positive; break;
       case wrong:

@@ -266,6 +266,7 @@ struct StreamingConsistency::Impl {
       volume_counts.zero_forced += n.zero_forced;
       volume_counts.wrong += n.wrong;
       volume_counts.vertical += n.vertical;
+      volume_counts.vertical_undecided += n.vertical_undecided;
       // The whole-volume worst: the first unforced zero-volume simplex if any, else the most
       // inverted one (the first of equals).
       if (c.worst_index >= 0) {

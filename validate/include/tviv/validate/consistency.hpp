@@ -63,8 +63,11 @@ bool count_boundary_facet(FacetCounts& counts, std::uint32_t kinds);
 struct VolumeCounts {
   std::uint64_t positive = 0, inverted = 0, zero = 0, zero_forced = 0;
   std::uint64_t wrong = 0;     // negative at the table's vertex positions (fail)
-  std::uint64_t vertical = 0;  // flat at the table's vertex positions (lifted-isosurface
-                               // orientation; judged at their real points only)
+  std::uint64_t vertical = 0;  // flat at the table's vertex positions and not wrong (judged a
+                               // step towards the interpolated positions, the table's
+                               // lifted-isosurface orientation)
+  std::uint64_t vertical_undecided = 0;  // of those, judged at their real points only (the
+                                         // step's first order vanishes)
   double total = 0.0;  // signed 4-volume
 };
 
