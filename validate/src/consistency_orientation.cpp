@@ -47,6 +47,20 @@ int integer_orientation_sign(const std::array<Point4, 5>& p) {
   return (det > 0) - (det < 0);
 }
 
+// Whether four points of R^4 are affinely dependent with rank at most 2 (on one plane): every
+// 3x3 minor of their differences is zero, i.e. each of the four coordinate projections to R^3
+// is flat (exact orient3d).
+bool spans_at_most_a_plane(const std::array<Point4, 4>& q) {
+  for (int drop = 0; drop < 4; ++drop) {
+    std::array<std::array<double, 3>, 4> r;
+    for (int k = 0; k < 4; ++k)
+      for (int c = 0, m = 0; c < 4; ++c)
+        if (c != drop) r[k][m++] = q[k][c];
+    if (orient3d(r[0], r[1], r[2], r[3]) != 0) return false;
+  }
+  return true;
+}
+
 // Sign of a tetrahedron against the prism table's reference tet (origin, 2e0, 2e1, 2e2), which
 // orient3d calls positive.
 int tet_sign(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
@@ -279,8 +293,8 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
                   ctx.times.at(static_cast<std::size_t>(id / static_cast<SpaceTimeNode>(nodes)))};
   };
   // Zero at the real points: forced by the data only when two points coincide, a crossing
-  // sits on a grid node (a value equal to an isovalue puts it at parameter 0 or 1), four or
-  // five vertices are on one level set, or the tetrahedral cell itself is flat.
+  // sits on a grid node (a value equal to an isovalue puts it at parameter 0 or 1), four
+  // vertices on one level set span only a plane, or the tetrahedral cell itself is flat.
   auto forced_zero = [&](std::size_t s, const std::array<Point4, 5>& p) {
     bool forced = frame.flat_cell(s);
     for (int i = 0; i < 5 && !forced; ++i)
@@ -295,19 +309,24 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
       for (int c = 0; c < 4; ++c) at1[c] = a[c] == b[c] ? a[c] : a[c] + 1.0 * (b[c] - a[c]);
       forced = p[i] == a || p[i] == b || p[i] == at1;
     }
-    // Four or five vertices on one isovalue's level set: where the data is linear (integer data,
-    // plateaus) that set is a flat 3-piece, and four of its points in a face of the cell are
-    // coplanar. Looser than it should be (a simplex with four vertices at alpha is excused
-    // without proof that the data is linear there), tighter than "any node at an isovalue".
-    if (!forced && !mesh.values.empty()) {
-      int at_alpha = 0, at_beta = 0;
-      for (int i = 0; i < 5; ++i) {
-        const double f = mesh.values[mesh.simplices[s][i]];
-        at_alpha += f == ctx.alpha;
-        at_beta += f == ctx.beta;
-      }
-      forced = at_alpha >= 4 || at_beta >= 4;
-    }
+    // Four vertices on one isovalue's level set (their values say so: crossings of that level,
+    // or nodes whose value is the isovalue) that span at most a plane, decided exactly: then
+    // every simplex holding them is flat, wherever its fifth vertex is, and the zero comes from
+    // where the data puts its level set (plateaus and integer data make flat pieces of it), not
+    // from the fifth vertex. Four level-set vertices in general position are no excuse: the
+    // fifth vertex lying in their hyperplane is what needs a reason.
+    if (!forced && !mesh.values.empty())
+      for (int skip = 0; skip < 5 && !forced; ++skip)
+        for (const double level : {ctx.alpha, ctx.beta}) {
+          std::array<Point4, 4> q;
+          int n = 0;
+          for (int i = 0; i < 5; ++i)
+            if (i != skip && mesh.values[mesh.simplices[s][i]] == level) q[n++] = p[i];
+          if (n == 4 && spans_at_most_a_plane(q)) {
+            forced = true;
+            break;
+          }
+        }
     return forced;
   };
 

@@ -1,6 +1,8 @@
-// The orientation check's judgement of the table's vertical simplices (flat at the table's own
-// positions because they hold the alpha and the beta crossing of one edge): judged a step
-// towards the interpolated positions, a rule that can fail (consistency_orientation.cpp).
+// Two rules of the orientation check (consistency_orientation.cpp) that need the vertex values:
+// the table's vertical simplices (flat at the table's own positions because they hold the alpha
+// and the beta crossing of one edge) are judged a step towards the interpolated positions, a
+// rule that can fail; and a zero-volume simplex is excused by its level-set vertices only when
+// four of them span no more than a plane.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +10,7 @@
 #include <string>
 
 #include "tviv/geometry/extract.hpp"
+#include "tviv/geometry/orientation_predicates.hpp"
 #include "tviv/validate/consistency.hpp"
 #include "volume_fixtures.hpp"
 
@@ -79,6 +82,7 @@ TEST(ConsistencyVertical, ExtractedVolumesPassAndAFlippedVerticalSimplexFails) {
     VolumeCounts n;
     const ConsistencyCheck ok = check_simplex_orientations(v.mesh, v.ctx, &n);
     EXPECT_TRUE(ok.passed) << v.name << ": " << ok.detail << "; " << ok.worst;
+    if (v.name != "smooth") EXPECT_GT(n.zero_forced, 0u) << v.name << ": plateaus make flat simplices";
     std::cout << v.name << ": " << ok.detail << "\n";
     const std::int64_t s = vertical_simplex(v.mesh);
     if (s < 0) continue;
@@ -92,6 +96,43 @@ TEST(ConsistencyVertical, ExtractedVolumesPassAndAFlippedVerticalSimplexFails) {
     EXPECT_EQ(nf.wrong, n.wrong + 1) << v.name;
   }
   EXPECT_GE(flipped, 2) << "the fixtures should hold vertical simplices";
+}
+
+
+// Four alpha crossings in general position and a node, all moved into the hyperplane t = 0.25:
+// zero volume, with four vertices on the alpha level set. The old rule ("four vertices on one
+// isovalue") excused it; the four span a 3-space, so nothing about the data makes it flat.
+TEST(ConsistencyZeroVolume, FourLevelSetVerticesInGeneralPositionAreNoExcuse) {
+  const Volume v = volumes()[2];  // smooth
+  SimplexMesh4 m = v.mesh;
+  std::int64_t found = -1;
+  for (std::size_t s = 0; s < m.simplices.size() && found < 0; ++s) {
+    std::vector<std::array<double, 3>> at_alpha;
+    int nodes = 0;
+    for (auto k : m.simplices[s]) {
+      if (m.keys[k].is_node()) ++nodes;
+      else if (m.keys[k].level == 0 && m.values[k] == v.ctx.alpha)
+        at_alpha.push_back({m.points[k][0], m.points[k][1], m.points[k][2]});
+    }
+    if (nodes == 1 && at_alpha.size() == 4 &&
+        orient3d(at_alpha[0], at_alpha[1], at_alpha[2], at_alpha[3]) != 0)
+      found = static_cast<std::int64_t>(s);
+  }
+  ASSERT_GE(found, 0) << "no simplex of four alpha crossings and a node";
+  const auto s = static_cast<std::size_t>(found);
+  for (auto& k : m.simplices[s]) {  // its own copies of its points, all at t = 0.25
+    m.points.push_back(m.points[k]);
+    m.points.back()[3] = 0.25;
+    m.keys.push_back(m.keys[k]);
+    m.values.push_back(m.values[k]);
+    k = static_cast<std::uint32_t>(m.points.size() - 1);
+  }
+  VolumeCounts n;
+  const ConsistencyCheck c = check_simplex_orientations(m, v.ctx, &n);
+  EXPECT_FALSE(c.passed) << c.detail;
+  EXPECT_EQ(c.worst_index, found) << c.worst;
+  EXPECT_EQ(n.zero, 1u);
+  EXPECT_EQ(n.zero_forced, 0u);
 }
 
 }  // namespace
