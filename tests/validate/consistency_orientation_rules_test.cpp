@@ -56,6 +56,12 @@ std::vector<Volume> volumes() {
                             return 4.0 * std::round(10.0 * (std::sin(4 * p[0] + t) *
                                                                 std::cos(3 * p[1]) + p[2]));
                           }));
+  // The extract-isovalue-ties family's kind of data: integers 0..4 with [1, 3], so that many
+  // nodes sit exactly on an isovalue (a fixed hash of the node instead of its random digits).
+  out.push_back(extracted("isovalue-ties", g, {0, 1, 2}, 1.0, 3.0, [](const Vec3& x, double t) {
+    const auto h = static_cast<unsigned>(x[0] * 7 + x[1] * 13 + x[2] * 29 + t * 31);
+    return static_cast<double>((h * 2654435761u >> 7) % 5);
+  }));
   out.push_back(extracted("smooth", test::box(7), {0.0, 0.5}, 0.1, 0.9, [](const Vec3& p, double t) {
     return std::sin(5 * p[0] + 2 * t) + std::cos(4 * p[1]) * p[2] + 0.3 * t;
   }));
@@ -103,7 +109,7 @@ TEST(ConsistencyVertical, ExtractedVolumesPassAndAFlippedVerticalSimplexFails) {
 // zero volume, with four vertices on the alpha level set. The old rule ("four vertices on one
 // isovalue") excused it; the four span a 3-space, so nothing about the data makes it flat.
 TEST(ConsistencyZeroVolume, FourLevelSetVerticesInGeneralPositionAreNoExcuse) {
-  const Volume v = volumes()[2];  // smooth
+  const Volume v = volumes().back();  // smooth
   SimplexMesh4 m = v.mesh;
   std::int64_t found = -1;
   for (std::size_t s = 0; s < m.simplices.size() && found < 0; ++s) {

@@ -313,9 +313,22 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
     // or nodes whose value is the isovalue) that span at most a plane, decided exactly: then
     // every simplex holding them is flat, wherever its fifth vertex is, and the zero comes from
     // where the data puts its level set (plateaus and integer data make flat pieces of it), not
-    // from the fifth vertex. Four level-set vertices in general position are no excuse: the
-    // fifth vertex lying in their hyperplane is what needs a reason.
-    if (!forced && !mesh.values.empty())
+    // from the fifth vertex.
+    // Otherwise, four on one level set in general position excuse the zero only when the fifth
+    // vertex is on a level set too (a crossing, or a node at an isovalue): integer data puts
+    // all five crossings of a simplex in one hyperplane at dyadic edge parameters (the
+    // isovalue-ties fixture of consistency_orientation_rules_test.cpp). That is still no proof:
+    // proving it needs the edges' node values, which VolumeContext does not carry. A fifth
+    // vertex that is a node with a value strictly between the isovalues, lying in the
+    // hyperplane of four level-set points, is no longer excused.
+    if (!forced && !mesh.values.empty()) {
+      int at_alpha = 0, at_beta = 0, on_a_level = 0;
+      for (int i = 0; i < 5; ++i) {
+        const double f = mesh.values[mesh.simplices[s][i]];
+        at_alpha += f == ctx.alpha;
+        at_beta += f == ctx.beta;
+        on_a_level += f == ctx.alpha || f == ctx.beta;
+      }
       for (int skip = 0; skip < 5 && !forced; ++skip)
         for (const double level : {ctx.alpha, ctx.beta}) {
           std::array<Point4, 4> q;
@@ -327,6 +340,8 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
             break;
           }
         }
+      forced = forced || ((at_alpha >= 4 || at_beta >= 4) && on_a_level == 5);
+    }
     return forced;
   };
 
