@@ -5,6 +5,9 @@
 #include <map>
 #include <sstream>
 
+#include <charconv>
+
+#include "external_volume_cells.hpp"
 #include "tviv/core/error.hpp"
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/orientation_predicates.hpp"
@@ -114,12 +117,48 @@ std::vector<Vec3> table_positions(const RegularGrid& g, const std::vector<Vec3>&
 
 }  // namespace
 
-double coordinate_roundoff(std::span<const Vec3> points) {
-  for (const Vec3& p : points)
-    for (double c : p)
-      if (static_cast<double>(static_cast<float>(c)) != c) return 0x1p-53;
-  return 0x1p-24;
+namespace {
+
+// Significant digits of the shortest decimal that reads back as x (0 for 0).
+int shortest_digits(double x) {
+  char buf[64];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x);
+  int digits = 0, pending_zeros = 0;
+  bool started = false;
+  for (const char* c = buf; c != end && *c != 'e' && *c != 'E'; ++c) {
+    if (*c < '0' || *c > '9') continue;
+    if (*c == '0') {
+      if (started) ++pending_zeros;  // trailing zeros of an integer part count only if followed
+      continue;
+    }
+    started = true;
+    digits += pending_zeros + 1;
+    pending_zeros = 0;
+  }
+  return digits;
 }
+
+}  // namespace
+
+CoordinatePrecision coordinate_precision(std::span<const Vec3> points) {
+  bool all_float = true;
+  int digits = 0;
+  for (const Vec3& p : points)
+    for (double c : p) {
+      all_float = all_float && static_cast<double>(static_cast<float>(c)) == c;
+      digits = std::max(digits, shortest_digits(c));
+    }
+  if (all_float) return {0x1p-24, "Float32"};
+  // A double needs 16 or 17 digits in general; every coordinate shorter than that says the file
+  // held decimals of that many digits (a legacy ASCII .vtk prints floats with 6).
+  if (digits <= 15) {
+    return {std::max(0x1p-53, 5.0 * std::pow(10.0, -digits)),
+            "decimal, " + std::to_string(digits) + " significant digits"};
+  }
+  return {0x1p-53, "Float64"};
+}
+
+double coordinate_roundoff(std::span<const Vec3> points) { return coordinate_precision(points).roundoff; }
 
 ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Grid& grid,
                                             std::span<const double> values, double alpha,
@@ -127,10 +166,6 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
   const std::string& source = options.source;
   if (!(alpha <= beta)) throw InputError("", "--alpha/--beta", "alpha must not exceed beta");
   const auto* regular = std::get_if<RegularGrid>(&grid);
-  if (!regular)
-    throw InputError(source, "",
-                     "checking a 3D volume needs data on a regular grid (point location); the "
-                     "data's grid is " + grid_kind_name(grid_kind(grid)));
   ConsistencyReport r;
   // Vertices merged by exact coordinates, numbered by first use.
   std::vector<Vec3> pts;
@@ -144,8 +179,14 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
     }
   }
   std::vector<std::array<std::uint32_t, 4>> tets(in.tets.size());
-  for (std::size_t t = 0; t < in.tets.size(); ++t)
+  std::vector<bool> collapsed(in.tets.size(), false);
+  std::uint64_t collapsed_count = 0;
+  for (std::size_t t = 0; t < in.tets.size(); ++t) {
     for (int j = 0; j < 4; ++j) tets[t][j] = id[static_cast<std::size_t>(in.tets[t][j])];
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) collapsed[t] = collapsed[t] || tets[t][i] == tets[t][j];
+    collapsed_count += collapsed[t];
+  }
   r.simplices = tets.size();
   r.vertices = pts.size();
   const auto box = grid_bounds(grid);
@@ -155,10 +196,33 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
         throw InputError(source, "point " + point_text(pts[v]),
                          "outside the data's bounds " + point_text(box[0]) + " to " +
                              point_text(box[1]) + " (is this the data the volume came from?)");
-  const double roundoff = coordinate_roundoff(pts);
-  const RegularField field(*regular, values, roundoff);
+  const CoordinatePrecision precision = coordinate_precision(pts);
+  const double roundoff = precision.roundoff;
+  // Per vertex: the field and its tolerance, where a cell table would put it, and (on a
+  // curvilinear or tetrahedral grid) its site on the grid.
   std::vector<double> f(pts.size()), ftol(pts.size());
-  for (std::size_t v = 0; v < pts.size(); ++v) std::tie(f[v], ftol[v]) = field.at(pts[v]);
+  std::vector<Vec3> table_pts;
+  std::vector<detail::GridSite> sites;
+  std::optional<detail::CellLocator> locator;
+  if (regular) {
+    const RegularField field(*regular, values, roundoff);
+    for (std::size_t v = 0; v < pts.size(); ++v) std::tie(f[v], ftol[v]) = field.at(pts[v]);
+    table_pts = table_positions(*regular, pts, roundoff > 0x1p-30);
+  } else {
+    locator.emplace(grid, values, roundoff);
+    sites.resize(pts.size());
+    table_pts.resize(pts.size());
+    for (std::size_t v = 0; v < pts.size(); ++v) {
+      const auto site = locator->locate(pts[v]);
+      if (!site)
+        throw InputError(source, "point " + point_text(pts[v]),
+                         "inside no cell of the data's " + grid_kind_name(grid_kind(grid)) +
+                             " grid (is this the data the volume came from?)");
+      sites[v] = *site;
+      std::tie(f[v], ftol[v]) = locator->value(sites[v], pts[v]);
+      table_pts[v] = locator->table_position(sites[v], pts[v]);
+    }
+  }
 
   // Orientation: exact orient3d (+1 for (0, e0, e1, e2)). Interpolation
   // can invert a tetrahedron that the cell table made positive (a crossing near one end of its
@@ -169,7 +233,6 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
     ConsistencyCheck c;
     c.name = "orientations";
     c.worst_kind = "tet";
-    const std::vector<Vec3> table_pts = table_positions(*regular, pts, roundoff > 0x1p-30);
     auto orient = [&](const std::vector<Vec3>& at, const std::array<std::uint32_t, 4>& t) {
       auto P = [&](int j) { return std::array<double, 3>{at[t[j]][0], at[t[j]][1], at[t[j]][2]}; };
       return orient3d(P(0), P(1), P(2), P(3));
@@ -179,7 +242,7 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
       const int o = orient(pts, tets[t]);
       if (o > 0) continue;
       if (o == 0) {
-        ++zero;
+        ++zero;  // collapsed ones among them
         continue;
       }
       if (orient(table_pts, tets[t]) >= 0) {
@@ -197,7 +260,8 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
                std::to_string(tets.size() - c.failures - zero - by_interpolation) + " positive, " +
                std::to_string(c.failures) + " inverted, " + std::to_string(by_interpolation) +
                " inverted by interpolation only, " + std::to_string(zero) +
-               " zero-volume (the last two counted, not failed)";
+               " zero-volume (" + std::to_string(collapsed_count) +
+               " of them collapsed: a repeated vertex); the last two counted, not failed";
     r.checks.push_back(std::move(c));
   }
 
@@ -213,6 +277,7 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
     static const int faces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
     for (std::size_t t = 0; t < tets.size(); ++t)
       for (const auto& fc : faces) {
+        if (collapsed[t]) break;  // its boundary cancels (external_volume.hpp)
         std::array<std::uint32_t, 3> v{tets[t][fc[0]], tets[t][fc[1]], tets[t][fc[2]]};
         const int sign = sort3(v);
         tris.push_back({v, static_cast<std::uint32_t>(t), static_cast<std::int8_t>(sign)});
@@ -236,6 +301,7 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
       return true;
     };
     auto on_box = [&](const Triangle& tr) {
+      if (locator) return locator->on_boundary({&sites[tr.v[0]], &sites[tr.v[1]], &sites[tr.v[2]]});
       for (int side = 0; side < 2; ++side)
         for (int axis = 0; axis < 3; ++axis)
           if (pts[tr.v[0]][axis] == box[side][axis] && pts[tr.v[1]][axis] == box[side][axis] &&
@@ -272,7 +338,8 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
     c.passed = c.failures == 0;
     std::ostringstream d;
     d << distinct << " triangles: " << interior << " interior, boundary alpha " << on_alpha
-      << ", beta " << on_beta << ", grid " << on_grid << "; " << c.failures << " offending";
+      << ", beta " << on_beta << ", grid " << on_grid << "; " << c.failures << " offending; "
+      << collapsed_count << " collapsed tetrahedra left out";
     c.detail = d.str();
     r.checks.push_back(std::move(c));
   }
@@ -295,8 +362,7 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
     c.checked = pts.size();
     c.passed = c.failures == 0;
     c.detail = std::to_string(pts.size()) + " vertices (merged by exact coordinates from " +
-               std::to_string(in.points.size()) + " points; coordinates " +
-               (roundoff > 0x1p-30 ? "Float32" : "Float64") + "): " +
+               std::to_string(in.points.size()) + " points; coordinates " + precision.what + "): " +
                std::to_string(c.failures) + " outside [alpha, beta]";
     r.checks.push_back(std::move(c));
   }
@@ -310,7 +376,8 @@ ConsistencyReport validate_external_volume3(const TetrahedralGrid& in, const Gri
       abs_sum += std::abs(v);
     }
     std::unique_ptr<IntervalTable> made;
-    if (!options.table) made = make_interval_table(make_cube(3));
+    if (!options.table)
+      made = make_interval_table(cell_kind(grid) == CellKind::Hexahedron ? make_cube(3) : make_simplex(3));
     const TetMesh3 ref =
         extract_interval_volume_3d(grid, values, alpha, beta, options.table ? *options.table : *made);
     double ref_total = 0, ref_abs = 0;

@@ -26,8 +26,17 @@
 //
 // 3D (a tetrahedral .vtu / .vtk: the interval volume alpha <= f <= beta of one time step, as
 // VTK's clip filters or ParaView's Iso Volume + Tetrahedralize write it). No keys: vertices are
-// merged by exact coordinates. The data's grid must be regular (point location by cell index;
-// other grids are an InputError); vertices outside the grid's bounds are an InputError.
+// merged by exact coordinates. A tetrahedron left with a repeated vertex by that merge
+// ("collapsed": VTK's clip writes a crossing at a node whose value is exactly the isovalue as a
+// point of its own at the node's coordinates) has zero volume and a boundary that cancels (its
+// two faces on the same three vertices have opposite orientations, the others are not
+// triangles): it is counted and left out of the facet check. On a regular data grid a vertex is
+// located by cell index and the grid's boundary is its six planes (exact comparisons); on a
+// curvilinear or tetrahedral grid each vertex is recognised as a node, a point of a grid edge or
+// a point inside a cell (validate/src/external_volume_cells.hpp states the rounding bounds of
+// that recognition) and a triangle is on the grid's boundary when the nodes of its vertices'
+// sites belong to one boundary face (combinatorial). Vertices outside the grid (its bounds, or
+// every cell of a curvilinear or tetrahedral grid) are an InputError.
 //   orientations  every tetrahedron positive (det(p1 - p0, p2 - p0, p3 - p0) > 0, CGAL's exact
 //                 orient3d). An inverted one is tested again with every vertex on a grid edge
 //                 moved to the edge's middle (where the cell table put it): inverted there too
@@ -35,14 +44,15 @@
 //                 interpolation" (a fold the data makes), counted like zero-volume ones.
 //   facets        every triangle used once or twice, twice with opposite orientation; once
 //                 only on f = alpha or f = beta (all three vertices' interpolated values within
-//                 their value tolerance of the isovalue) or on one of the grid's six bounding
-//                 planes (all three vertices on it, exact comparison).
-//   values        the data, trilinearly interpolated at each vertex, within
+//                 their value tolerance of the isovalue) or on the grid's boundary (above).
+//   values        the data, interpolated at each vertex (trilinear in a hexahedron, linear on
+//                 an edge or in a tetrahedron), within
 //                 [alpha - tol, beta + tol] (tol: value_tolerance()).
 //   volume        total signed volume against extract_interval_volume_3d of the data at that
-//                 step (3-cube table), within volume_tolerance3().
-// Tolerances follow from the precision the points were stored in: Float32 (VTK's default for
-// float data) when every coordinate is exactly a float, else Float64.
+//                 step (3-cube table, or the tetrahedron's on a tetrahedral grid), within the
+//                 rounding of the coordinates times the boundary's area plus both sums'
+//                 rounding (and options.volume_relative_tolerance, for another cell table).
+// Tolerances follow from the precision the points were stored in (coordinate_precision below).
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -108,14 +118,22 @@ ConsistencyCheck check_volume_against(const std::string& name, double total, dou
 // ---- 3D (.vtu / .vtk) ----
 
 // The tetrahedra as read (TetrahedralGrid: points and cells, VTK's vertex order) checked against
-// one step's values on `grid`. Throws InputError (naming options.source) for a grid other than
-// regular, a vertex outside the grid's bounds, or alpha > beta.
+// one step's values on `grid`. Throws InputError (naming options.source) for a vertex outside
+// the grid, or alpha > beta.
 ConsistencyReport validate_external_volume3(const TetrahedralGrid& mesh, const Grid& grid,
                                             std::span<const double> values, double alpha,
                                             double beta, const ExternalVolumeOptions& options = {});
 
-// Coordinates' unit roundoff: 2^-24 when every coordinate of `points` is exactly a float, else
-// 2^-53.
+// The precision the coordinates were stored in: Float32 (roundoff 2^-24) when every coordinate
+// is exactly a float; decimal text of d <= 15 significant digits (roundoff 5 * 10^-d, a half unit
+// in the last digit relative to the number) when every coordinate reads back from its shortest
+// decimal of at most d digits (a legacy ASCII .vtk prints its floats with 6); else Float64
+// (2^-53).
+struct CoordinatePrecision {
+  double roundoff = 0x1p-53;
+  std::string what = "Float64";
+};
+CoordinatePrecision coordinate_precision(std::span<const Vec3> points);
 double coordinate_roundoff(std::span<const Vec3> points);
 
 }  // namespace tviv
