@@ -70,9 +70,11 @@ int run_validate_volume(const ExtractArgs& a, const std::string& volume, double 
   if (ext != ".tv4" && ext != ".vtu" && ext != ".vtk")
     throw InputError(volume, "--volume", "expected a .tv4, .vtu or .vtk volume file");
   // The volume is read first: a broken volume file is named before the data is opened.
-  std::optional<SimplexMesh4> mesh4;
+  // A .tv4 is checked as it is read, pair by pair (validate_external_volume4_file); opening it
+  // checks the file as a whole (sizes, checksum) without holding it.
+  std::optional<SimplexMeshFileReader> file4;
   std::optional<TetrahedralGrid> mesh3;
-  if (ext == ".tv4") mesh4 = read_simplex_mesh(volume);
+  if (ext == ".tv4") file4.emplace(volume);
   else mesh3 = read_tetrahedra(volume);
   const TimeSeries series = open_series_arg(extraction_series_args(a));
   ExternalVolumeOptions options;
@@ -82,8 +84,8 @@ int run_validate_volume(const ExtractArgs& a, const std::string& volume, double 
   options.volume_relative_tolerance = volume_tolerance;
   ConsistencyReport r;
   std::string what;
-  if (mesh4) {
-    const SimplexMesh4& mesh = *mesh4;
+  std::string note;
+  if (file4) {
     if (series.step_count() < 2)
       throw InputError(volume, "--steps", "a .tv4 spans time steps; the data has only " +
                                               std::to_string(series.step_count()) + " step");
@@ -91,9 +93,13 @@ int run_validate_volume(const ExtractArgs& a, const std::string& volume, double 
       options.expected_volume = e->first;
       options.expected_volume_what = e->second;
     }
-    r = validate_external_volume4(mesh, series, alpha, beta, options);
+    ExternalVolumeFileReport f = validate_external_volume4_file(*file4, volume, series, alpha, beta, options);
+    r = std::move(f.report);
     what = std::to_string(r.simplices) + " 4-simplices over " +
            std::to_string(series.step_count()) + " steps";
+    note = f.streamed ? "checked pair by pair (" + std::to_string(f.pairs) + " step pairs, at most " +
+                            std::to_string(f.largest_pair_simplices) + " simplices held)"
+                      : "read whole: not in pair order (" + f.why_not + ")";
   } else {
     const TetrahedralGrid& mesh = *mesh3;
     if (series.step_count() != 1)
@@ -111,9 +117,11 @@ int run_validate_volume(const ExtractArgs& a, const std::string& volume, double 
                                    {"beta", beta},
                                    {"simplices", r.simplices},
                                    {"vertices", r.vertices},
+                                   {"reading", note},
                                    {"validation", report_json(r)}};
     std::cout << report.dump(2) << "\n";
   } else {
+    if (!note.empty()) std::cout << "note  " << note << "\n";
     std::cout << r.summary() << (r.passed() ? "PASS" : "FAIL") << ": " << volume << ": " << what
               << "\n";
   }

@@ -8,6 +8,7 @@
 #include <random>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "tviv/core/error.hpp"
@@ -322,6 +323,91 @@ SimplexMesh4 read_simplex_mesh(const std::filesystem::path& path, SimplexMeshFil
                          "vertex index " + std::to_string(v) + " out of range");
   if (info) *info = SimplexMeshFileInfo{version, sum, static_cast<std::uint64_t>(data.size())};
   return m;
+}
+
+SimplexMeshFileReader::SimplexMeshFileReader(const std::filesystem::path& path) : file_(path.string()) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(file_, "", "file not found");
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(file_, "", "is a folder, expected a file");
+  in_ = std::fopen(path.c_str(), "rb");
+  if (!in_) throw InputError(file_, "", "cannot open for reading");
+  const std::uint64_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw InputError(file_, "", "cannot read its size");
+  // The header: magic, version, reserved, counts (32 bytes), as read_simplex_mesh reads it.
+  char header[32] = {};
+  if (size < 8) throw InputError(file_, at_byte(0), "file ends inside the magic (truncated .tv4)");
+  read_at(0, header, static_cast<std::size_t>(std::min<std::uint64_t>(size, 32)));
+  if (std::memcmp(header, kMagic, 8) != 0)
+    throw InputError(file_, at_byte(0), "not a .tv4 file (expected magic \"TVIV4SX\")");
+  if (size < 32) throw InputError(file_, at_byte(size), "file ends inside the header (truncated .tv4)");
+  std::uint32_t version = 0;
+  std::memcpy(&version, header + 8, 4);
+  if (version != kVersion && version != 1)
+    throw InputError(file_, at_byte(8),
+                     "unsupported .tv4 version " + std::to_string(version) + " (reads 1 and 2)");
+  std::memcpy(&points_, header + 16, 8);
+  std::memcpy(&simplices_, header + 24, 8);
+  // 40 + 64 P + 28 S bytes, without overflow.
+  const std::uint64_t room = size - 32;
+  if (points_ > room / 64 || simplices_ > (room - 64 * points_) / 28 ||
+      room - 64 * points_ - 28 * simplices_ < 8)
+    throw InputError(file_, at_byte(size), "file ends inside the mesh (truncated .tv4)");
+  const std::uint64_t checksum_at = 32 + 64 * points_ + 28 * simplices_;
+  if (size != checksum_at + 8)
+    throw InputError(file_, at_byte(checksum_at + 8), "unexpected bytes after the checksum");
+  Fnv fnv{version == 1 ? kVersion1Basis : kFnvOffsetBasis};
+  std::vector<char> buffer(1 << 20);
+  for (std::uint64_t at = 0; at < checksum_at;) {
+    const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(buffer.size(), checksum_at - at));
+    read_at(at, buffer.data(), n);
+    fnv.add(buffer.data(), n);
+    at += n;
+  }
+  std::uint64_t sum = 0;
+  read_at(checksum_at, &sum, 8);
+  if (sum != fnv.h) throw InputError(file_, at_byte(checksum_at), "checksum mismatch (corrupt .tv4)");
+  info_ = SimplexMeshFileInfo{version, sum, size};
+}
+
+SimplexMeshFileReader::~SimplexMeshFileReader() {
+  if (in_) std::fclose(in_);
+}
+
+void SimplexMeshFileReader::read_at(std::uint64_t offset, void* data, std::size_t bytes) {
+  if (bytes == 0) return;
+  if (::fseeko(in_, static_cast<off_t>(offset), SEEK_SET) != 0 || std::fread(data, 1, bytes, in_) != bytes)
+    throw InputError(file_, at_byte(offset), "read failed");
+}
+
+void SimplexMeshFileReader::read_points(std::uint64_t first, std::uint64_t count, SimplexMesh4& out) {
+  if (first > points_ || count > points_ - first)
+    throw std::out_of_range("SimplexMeshFileReader::read_points: range beyond the file's points");
+  const auto n = static_cast<std::size_t>(count);
+  out.points.resize(n);
+  out.values.resize(n);
+  out.keys.resize(n);
+  read_at(32 + 32 * first, out.points.data(), n * 32);
+  read_at(32 + 32 * points_ + 8 * first, out.values.data(), n * 8);
+  std::vector<std::uint64_t> keys(3 * n);
+  read_at(32 + 40 * points_ + 24 * first, keys.data(), n * 24);
+  for (std::size_t i = 0; i < n; ++i)
+    out.keys[i] = VertexKey{keys[3 * i], keys[3 * i + 1], static_cast<std::uint8_t>(keys[3 * i + 2])};
+}
+
+void SimplexMeshFileReader::read_simplices(std::uint64_t first, std::uint64_t count, SimplexMesh4& out) {
+  if (first > simplices_ || count > simplices_ - first)
+    throw std::out_of_range("SimplexMeshFileReader::read_simplices: range beyond the file's simplices");
+  const auto n = static_cast<std::size_t>(count);
+  out.simplices.resize(n);
+  out.simplex_cell.resize(n);
+  read_at(32 + 64 * points_ + 20 * first, out.simplices.data(), n * 20);
+  read_at(32 + 64 * points_ + 20 * simplices_ + 8 * first, out.simplex_cell.data(), n * 8);
+  for (std::size_t s = 0; s < n; ++s)
+    for (std::uint32_t v : out.simplices[s])
+      if (v >= points_)
+        throw InputError(file_, "simplex " + std::to_string(first + s),
+                         "vertex index " + std::to_string(v) + " out of range");
 }
 
 void write_vtu(const std::filesystem::path& file, const TetMesh3& mesh) {

@@ -189,6 +189,75 @@ TEST(ExternalVolume4, KeysOutsideTheDataAreBadInput) {
   }
 }
 
+// ---- 4D, streamed from the file pair by pair
+
+// The streamed report of `m` written to a file, beside the whole-volume one: every check the same.
+void expect_streamed_equals_whole(const SimplexMesh4& m, bool expect_streamed = true,
+                                  bool expect_pass = true) {
+  const Volume4& v = volume4();
+  test::TempDir dir;
+  write_simplex_mesh(dir / "v.tv4", m);
+  const ExternalVolumeOptions opt{"test.tv4", {}, "", true, &test::cube4_table()};
+  SimplexMeshFileReader in(dir / "v.tv4");
+  const ExternalVolumeFileReport f =
+      validate_external_volume4_file(in, (dir / "v.tv4").string(), v.series, v.alpha, v.beta, opt);
+  EXPECT_EQ(f.streamed, expect_streamed) << f.why_not;
+  EXPECT_EQ(f.report.passed(), expect_pass) << f.report.summary();
+  const ConsistencyReport whole = check4(m);
+  ASSERT_EQ(f.report.checks.size(), whole.checks.size()) << f.report.summary() << whole.summary();
+  for (std::size_t i = 0; i < whole.checks.size(); ++i) {
+    const ConsistencyCheck &a = f.report.checks[i], &b = whole.checks[i];
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.passed, b.passed) << a.name;
+    EXPECT_EQ(a.failures, b.failures) << a.name;
+    EXPECT_EQ(a.checked, b.checked) << a.name;
+    EXPECT_EQ(a.worst, b.worst) << a.name;
+    EXPECT_EQ(a.worst_index, b.worst_index) << a.name;
+    EXPECT_EQ(a.detail, b.detail) << a.name;
+  }
+  EXPECT_EQ(f.report.simplices, whole.simplices);
+  EXPECT_EQ(f.report.vertices, whole.vertices);
+}
+
+TEST(ExternalVolume4Stream, AFileReadPairByPairGivesTheWholeVolumesReport) {
+  ASSERT_GE(volume4().series.step_count(), 3u);  // two pairs: facets held across the shared step
+  expect_streamed_equals_whole(volume4().mesh);
+}
+
+TEST(ExternalVolume4Stream, BrokenFilesFailPairByPairAsTheyDoWhole) {
+  const SimplexMesh4& good = volume4().mesh;
+  {
+    SimplexMesh4 m = good;  // a simplex of the second pair dropped: a crack on the shared step or inside
+    const std::size_t s = m.simplices.size() * 3 / 4;
+    m.simplices.erase(m.simplices.begin() + static_cast<std::ptrdiff_t>(s));
+    m.simplex_cell.erase(m.simplex_cell.begin() + static_cast<std::ptrdiff_t>(s));
+    expect_streamed_equals_whole(m, true, false);
+  }
+  {
+    SimplexMesh4 m = good;  // flipped
+    std::swap(m.simplices[m.simplices.size() - 1][0], m.simplices[m.simplices.size() - 1][1]);
+    expect_streamed_equals_whole(m, true, false);
+  }
+  {
+    SimplexMesh4 m = good;  // a vertex of the second pair moved
+    m.points[m.points.size() - 3][1] += 1e-6;
+    expect_streamed_equals_whole(m, true, false);
+  }
+  {
+    SimplexMesh4 m = good;  // a duplicated simplex of the first pair, placed in the first pair
+    m.simplices.insert(m.simplices.begin() + 1, m.simplices[0]);
+    m.simplex_cell.insert(m.simplex_cell.begin() + 1, m.simplex_cell[0]);
+    expect_streamed_equals_whole(m, true, false);
+  }
+}
+
+TEST(ExternalVolume4Stream, AFileNotInPairOrderIsReadWholeAndSaysWhy) {
+  SimplexMesh4 m = volume4().mesh;
+  std::reverse(m.simplices.begin(), m.simplices.end());
+  std::reverse(m.simplex_cell.begin(), m.simplex_cell.end());
+  expect_streamed_equals_whole(m, false);
+}
+
 // ---------------------------------------------------------------------------------------- 3D
 
 using test::HandMesh;

@@ -9,6 +9,8 @@
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/polytope.hpp"
 #include "tviv/geometry/table_entry.hpp"
+#include "tviv/geometry/extract_io.hpp"
+#include "tviv/validate/consistency_stream.hpp"
 #include "tviv/validate/external_volume.hpp"
 
 namespace tviv {
@@ -29,15 +31,20 @@ std::string key_text(const VertexKey& k) {
   return "edge " + std::to_string(k.a) + "-" + std::to_string(k.b) + (k.level ? " beta" : " alpha");
 }
 
-// The series' steps, loaded once each as the keys ask for them.
+// The series' steps as the keys ask for them; at most kHeld at once (a pair's keys name two
+// steps, so a volume read pair by pair loads each step about once and holds three).
 class StepValues {
  public:
   explicit StepValues(const TimeSeries& s) : series_(s) {}
   double at(std::size_t k, std::int64_t n) {
     auto it = steps_.find(k);
-    if (it == steps_.end()) it = steps_.emplace(k, series_.values(k)).first;
+    if (it == steps_.end()) {
+      if (steps_.size() >= kHeld) steps_.erase(k < steps_.begin()->first ? std::prev(steps_.end()) : steps_.begin());
+      it = steps_.emplace(k, series_.values(k)).first;
+    }
     return it->second[static_cast<std::size_t>(n)];
   }
+  static constexpr std::size_t kHeld = 3;
 
  private:
   const TimeSeries& series_;
@@ -101,48 +108,71 @@ ConsistencyCheck check_volume_against(const std::string& name, double total, dou
   return c;
 }
 
-KeyChecks check_vertex_keys4(const SimplexMesh4& mesh, const TimeSeries& series, double alpha,
-                             double beta, const std::string& source) {
+struct VertexKeyChecker::Impl {
+  const TimeSeries& series;
+  double alpha, beta;
+  std::string source;
+  SpaceTimeNode nodes;
+  std::size_t steps;
+  StepValues values;
+  SpatialEdges spatial_edges;
   KeyChecks out;
-  out.keys.name = "values";
-  out.positions.name = "positions";
-  const Grid& grid = series.grid();
-  const auto nodes = static_cast<SpaceTimeNode>(node_count(grid));
-  const std::size_t steps = series.step_count();
+  std::uint64_t points = 0, within_tolerance = 0;
+  Impl(const TimeSeries& s, double a, double b, std::string src)
+      : series(s), alpha(a), beta(b), source(std::move(src)),
+        nodes(static_cast<SpaceTimeNode>(node_count(s.grid()))), steps(s.step_count()),
+        values(s), spatial_edges(s.grid()) {
+    out.keys.name = "values";
+    out.positions.name = "positions";
+  }
+};
+
+VertexKeyChecker::VertexKeyChecker(const TimeSeries& series, double alpha, double beta,
+                                   const std::string& source)
+    : impl_(std::make_unique<Impl>(series, alpha, beta, source)) {}
+VertexKeyChecker::~VertexKeyChecker() = default;
+
+std::vector<double> VertexKeyChecker::add(const SimplexMesh4& mesh, std::uint64_t first_point,
+                                          std::uint64_t first_simplex) {
+  Impl& im = *impl_;
+  KeyChecks& out = im.out;
+  const Grid& grid = im.series.grid();
+  const SpaceTimeNode nodes = im.nodes;
+  const std::string& source = im.source;
+  const double alpha = im.alpha, beta = im.beta;
   if (mesh.keys.size() != mesh.points.size() || mesh.values.size() != mesh.points.size())
     throw InputError(source, "", "the volume has " + std::to_string(mesh.points.size()) +
                                      " points but " + std::to_string(mesh.keys.size()) +
                                      " keys and " + std::to_string(mesh.values.size()) + " values");
-  // A simplex using each vertex, to name one with it.
+  // The first simplex using each vertex (of this piece's), to name one with it.
   std::vector<std::int64_t> user(mesh.points.size(), -1);
   for (std::size_t s = mesh.simplices.size(); s-- > 0;)
-    for (std::uint32_t v : mesh.simplices[s]) user[v] = static_cast<std::int64_t>(s);
-  StepValues values(series);
-  const SpatialEdges spatial_edges(grid);
+    for (std::uint32_t g : mesh.simplices[s])
+      if (g >= first_point && g - first_point < mesh.points.size()) user[g - first_point] = static_cast<std::int64_t>(s);
   auto locate = [&](std::size_t v, SpaceTimeNode id, std::array<double, 4>& p, double& f) {
     const std::size_t k = static_cast<std::size_t>(id / nodes);
-    if (k >= steps)
-      throw InputError(source, "vertex " + std::to_string(v),
+    if (k >= im.steps)
+      throw InputError(source, "vertex " + std::to_string(first_point + v),
                        "its key names space-time node " + std::to_string(id) + ", step " +
-                           std::to_string(k + 1) + ", but the data has " + std::to_string(steps) +
+                           std::to_string(k + 1) + ", but the data has " + std::to_string(im.steps) +
                            " steps of " + std::to_string(nodes) +
                            " nodes (is this the data the volume came from?)");
     const auto n = static_cast<std::int64_t>(id % nodes);
     const Vec3 x = node_position(grid, n);
-    p = {x[0], x[1], x[2], series.time(k)};
-    f = values.at(k, n);
+    p = {x[0], x[1], x[2], im.series.time(k)};
+    f = im.values.at(k, n);
   };
   auto fail = [&](ConsistencyCheck& c, std::size_t v, const std::string& what) {
     if (c.failures++ == 0) {
-      c.worst = "vertex " + std::to_string(v) + " " + point_text(mesh.points[v]) + " (" +
+      c.worst = "vertex " + std::to_string(first_point + v) + " " + point_text(mesh.points[v]) + " (" +
                 key_text(mesh.keys[v]) + "): " + what;
-      c.worst_index = user[v];
+      c.worst_index = user[v] >= 0 ? static_cast<std::int64_t>(first_simplex) + user[v] : -1;
       c.worst_cell = user[v] >= 0 && static_cast<std::size_t>(user[v]) < mesh.simplex_cell.size()
                          ? static_cast<std::int64_t>(mesh.simplex_cell[static_cast<std::size_t>(user[v])])
                          : -1;
     }
   };
-  std::uint64_t within_tolerance = 0;
+  std::vector<double> deviations(mesh.points.size(), 0.0);
   for (std::size_t v = 0; v < mesh.points.size(); ++v) {
     const VertexKey& key = mesh.keys[v];
     std::array<double, 4> pa, pb, expected;
@@ -162,7 +192,7 @@ KeyChecks check_vertex_keys4(const SimplexMesh4& mesh, const TimeSeries& series,
       const std::size_t ka = static_cast<std::size_t>(key.a / nodes), kb = static_cast<std::size_t>(key.b / nodes);
       const auto na = static_cast<std::int64_t>(key.a % nodes), nb = static_cast<std::int64_t>(key.b % nodes);
       const bool edge = key.a < key.b && key.level <= 1 &&
-                        ((ka == kb && spatial_edges.contains(na, nb)) || (na == nb && kb == ka + 1));
+                        ((ka == kb && im.spatial_edges.contains(na, nb)) || (na == nb && kb == ka + 1));
       if (!edge)
         fail(out.keys, v, "not a space-time grid edge");
       else if ((fa < iso) == (fb < iso))
@@ -188,27 +218,42 @@ KeyChecks check_vertex_keys4(const SimplexMesh4& mesh, const TimeSeries& series,
       within = within && d <= kPositionUlps * kUnitRoundoff * tolerance_scale[c];
     }
     if (within) {
-      ++within_tolerance;
+      ++im.within_tolerance;
       out.max_position_deviation = std::max(out.max_position_deviation, deviation);
+      deviations[v] = deviation;
     } else {
       fail(out.positions, v, "its key puts it at " + point_text(expected) + " (" +
                                  std::to_string(deviation) + " away)");
     }
   }
+  im.points += mesh.points.size();
+  return deviations;
+}
+
+KeyChecks VertexKeyChecker::finish() {
+  Impl& im = *impl_;
+  KeyChecks out = std::move(im.out);
   for (ConsistencyCheck* c : {&out.keys, &out.positions}) {
-    c->checked = mesh.points.size();
+    c->checked = im.points;
     c->passed = c->failures == 0;
   }
   std::ostringstream dk, dp;
-  dk << mesh.points.size() << " vertices' keys and values against the data: " << out.keys.failures
+  dk << im.points << " vertices' keys and values against the data: " << out.keys.failures
      << " not a node inside [alpha, beta] or a crossing at alpha or beta of a grid edge";
-  dp << mesh.points.size() << " positions recomputed from their keys: "
-     << mesh.points.size() - within_tolerance - out.positions.failures << " bitwise, "
-     << within_tolerance << " within " << kPositionUlps << " roundings, " << out.positions.failures
+  dp << im.points << " positions recomputed from their keys: "
+     << im.points - im.within_tolerance - out.positions.failures << " bitwise, "
+     << im.within_tolerance << " within " << kPositionUlps << " roundings, " << out.positions.failures
      << " moved";
   out.keys.detail = dk.str();
   out.positions.detail = dp.str();
   return out;
+}
+
+KeyChecks check_vertex_keys4(const SimplexMesh4& mesh, const TimeSeries& series, double alpha,
+                             double beta, const std::string& source) {
+  VertexKeyChecker checker(series, alpha, beta, source);
+  checker.add(mesh, 0, 0);
+  return checker.finish();
 }
 
 namespace {
@@ -265,12 +310,81 @@ double boundary_volume(const SimplexMesh4& m) {
 
 }  // namespace
 
+namespace {
+
+// tviv's own extraction of the series, summed piece by piece (the pieces are not kept): the
+// reference of volume_vs_extraction.
+struct ReferenceSums {
+  VolumeSums sums;
+  std::uint64_t simplices = 0;
+};
+
+ReferenceSums extraction_sums(const TimeSeries& series, double alpha, double beta,
+                              const IntervalTable* table) {
+  const bool hex = cell_kind(series.grid()) == CellKind::Hexahedron;
+  std::unique_ptr<IntervalTable> made;
+  if (!table) made = make_interval_table(hex ? make_cube(4) : make_prism(make_simplex(3)));
+  ExtractTables tables;
+  (hex ? tables.cube4 : tables.prism) = table ? table : made.get();
+  ExtractOptions eo;
+  eo.alpha = alpha;
+  eo.beta = beta;
+  ReferenceSums out;
+  // The previous piece's points, which a piece's simplices may name.
+  std::vector<std::array<double, 4>> previous;
+  std::uint64_t previous_first = 0;
+  extract_interval_volume_streaming(series, tables, eo, [&](const ExtractedPiece& piece) {
+    const SimplexMesh4& m = piece.mesh;
+    auto at = [&](std::uint32_t g) -> const std::array<double, 4>& {
+      return g >= piece.first_point ? m.points[g - piece.first_point] : previous[g - previous_first];
+    };
+    for (const auto& s : m.simplices) {
+      const double v = simplex_volume4(at(s[0]), at(s[1]), at(s[2]), at(s[3]), at(s[4]));
+      out.sums.total += v;
+      out.sums.abs_sum += std::abs(v);
+    }
+    out.simplices += m.simplices.size();
+    previous = m.points;
+    previous_first = piece.first_point;
+  });
+  return out;
+}
+
+// The volume checks on a volume's total (summed in simplex order), given how far its vertices
+// may be from extraction's positions (`moved`: the bound on the total's change).
+void add_volume_checks(ConsistencyReport& r, const VolumeSums& own, std::uint64_t simplices,
+                       double moved, const TimeSeries& series, double alpha, double beta,
+                       const ExternalVolumeOptions& options) {
+  if (options.expected_volume) {
+    const double tol = summation_tolerance(simplices, own.abs_sum) + moved +
+                       summation_tolerance(0, std::abs(*options.expected_volume)) +
+                       options.volume_relative_tolerance * std::abs(*options.expected_volume);
+    r.checks.push_back(check_volume_against("volume", own.total, *options.expected_volume, tol,
+                                            options.expected_volume_what));
+  }
+  if (options.compare_with_extraction) {
+    const ReferenceSums ref = extraction_sums(series, alpha, beta, options.table);
+    const double tol = summation_tolerance(simplices, own.abs_sum) +
+                       summation_tolerance(ref.simplices, ref.sums.abs_sum) + moved +
+                       options.volume_relative_tolerance * std::abs(ref.sums.total);
+    r.checks.push_back(check_volume_against(
+        "volume_vs_extraction", own.total, ref.sums.total, tol,
+        "tviv's extraction (" + std::to_string(ref.simplices) + " simplices)"));
+  }
+}
+
+void check_arguments(const TimeSeries& series, double alpha, double beta, const std::string& source) {
+  if (!(alpha <= beta)) throw InputError("", "--alpha/--beta", "alpha must not exceed beta");
+  if (series.step_count() < 2)
+    throw InputError(source, "", "a 4D volume needs data of at least two time steps");
+}
+
+}  // namespace
+
 ConsistencyReport validate_external_volume4(const SimplexMesh4& mesh, const TimeSeries& series,
                                             double alpha, double beta,
                                             const ExternalVolumeOptions& options) {
-  if (!(alpha <= beta)) throw InputError("", "--alpha/--beta", "alpha must not exceed beta");
-  if (series.step_count() < 2)
-    throw InputError(options.source, "", "a 4D volume needs data of at least two time steps");
+  check_arguments(series, alpha, beta, options.source);
   ConsistencyReport r;
   r.simplices = mesh.simplices.size();
   r.vertices = mesh.points.size();
@@ -282,38 +396,174 @@ ConsistencyReport validate_external_volume4(const SimplexMesh4& mesh, const Time
   r.checks.push_back(check_simplex_orientations(mesh, ctx, &r.volumes));
   r.checks.push_back(std::move(keys.keys));
   r.checks.push_back(std::move(keys.positions));
-  const VolumeSums own = volume_sums(mesh);
   // Vertices off extraction's positions by up to d move the total by at most d times the
   // boundary's 3-volume (interior facets cancel).
   const double moved = keys.max_position_deviation > 0
                            ? 2.0 * keys.max_position_deviation * boundary_volume(mesh)
                            : 0.0;
-  if (options.expected_volume) {
-    const double tol = summation_tolerance(mesh.simplices.size(), own.abs_sum) + moved +
-                       summation_tolerance(0, std::abs(*options.expected_volume)) +
-                       options.volume_relative_tolerance * std::abs(*options.expected_volume);
-    r.checks.push_back(check_volume_against("volume", own.total, *options.expected_volume, tol,
-                                            options.expected_volume_what));
-  }
-  if (options.compare_with_extraction) {
-    const bool hex = cell_kind(series.grid()) == CellKind::Hexahedron;
-    std::unique_ptr<IntervalTable> made;
-    if (!options.table) made = make_interval_table(hex ? make_cube(4) : make_prism(make_simplex(3)));
-    ExtractTables tables;
-    (hex ? tables.cube4 : tables.prism) = options.table ? options.table : made.get();
-    ExtractOptions eo;
-    eo.alpha = alpha;
-    eo.beta = beta;
-    const SimplexMesh4 ref = extract_interval_volume(series, tables, eo);
-    const VolumeSums theirs = volume_sums(ref);
-    const double tol = summation_tolerance(mesh.simplices.size(), own.abs_sum) +
-                       summation_tolerance(ref.simplices.size(), theirs.abs_sum) + moved +
-                       options.volume_relative_tolerance * std::abs(theirs.total);
-    r.checks.push_back(check_volume_against(
-        "volume_vs_extraction", own.total, theirs.total, tol,
-        "tviv's extraction (" + std::to_string(ref.simplices.size()) + " simplices)"));
-  }
+  add_volume_checks(r, volume_sums(mesh), mesh.simplices.size(), moved, series, alpha, beta, options);
   return r;
+}
+
+namespace {
+
+// One step pair of a .tv4: its simplices [begin, end) and its own points [first_point, next).
+struct PairRange {
+  std::uint64_t begin = 0, end = 0, first_point = 0, points_end = 0;
+};
+
+constexpr std::uint64_t kBlock = 1 << 16;  // simplices read at a time in the first pass
+
+// The pairs of a file in tviv's order, or why it is not in that order.
+std::vector<PairRange> pair_ranges(SimplexMeshFileReader& in, std::uint64_t cells_per_step,
+                                   std::size_t pairs, std::string& why_not) {
+  std::vector<PairRange> out(pairs);
+  std::vector<std::uint64_t> max_point(pairs, 0);
+  std::vector<bool> any(pairs, false);
+  SimplexMesh4 block;
+  std::uint64_t pair = 0;
+  for (std::uint64_t first = 0; first < in.simplices(); first += kBlock) {
+    const std::uint64_t n = std::min(kBlock, in.simplices() - first);
+    in.read_simplices(first, n, block);
+    for (std::uint64_t i = 0; i < n; ++i) {
+      const std::uint64_t k = block.simplex_cell[i] / cells_per_step;
+      if (k >= pairs || k < pair) {
+        why_not = "simplex " + std::to_string(first + i) + "'s cell " +
+                  std::to_string(block.simplex_cell[i]) +
+                  (k >= pairs ? " names no step pair of the data" : " is of an earlier step pair than the simplex before it");
+        return {};
+      }
+      pair = k;
+      if (!any[k]) out[k].begin = first + i, any[k] = true;
+      out[k].end = first + i + 1;
+      for (std::uint32_t v : block.simplices[i]) max_point[k] = std::max<std::uint64_t>(max_point[k], v + 1ull);
+    }
+  }
+  std::uint64_t points = 0, simplices = 0;
+  for (std::size_t k = 0; k < pairs; ++k) {
+    if (!any[k]) out[k].begin = out[k].end = simplices;
+    simplices = out[k].end;
+    out[k].first_point = points;
+    points = std::max(points, max_point[k]);
+    out[k].points_end = points;
+  }
+  out.back().points_end = in.points();  // points no simplex names go with the last pair
+  return out;
+}
+
+// Whether pair k's simplices name only its own points or the previous pair's on step k, and
+// have every vertex key on steps k, k + 1 (so that pairs share facets only on their common step,
+// which StreamingConsistency assumes).
+bool pair_is_streamable(const SimplexMesh4& own, const SimplexMesh4& previous, const PairRange& r,
+                        const PairRange* before, std::size_t k, SpaceTimeNode nodes,
+                        std::string& why_not) {
+  const SpaceTimeNode lo = static_cast<SpaceTimeNode>(k) * nodes, hi = lo + 2 * nodes;
+  for (std::size_t s = 0; s < own.simplices.size(); ++s)
+    for (std::uint32_t g : own.simplices[s]) {
+      const VertexKey* key = nullptr;
+      if (g >= r.first_point) {
+        key = &own.keys[g - r.first_point];
+      } else if (before && g >= before->first_point) {
+        key = &previous.keys[g - before->first_point];
+        if (key->a < lo) key = nullptr;  // not on the shared step
+      }
+      if (!key || key->a < lo || key->b >= hi) {
+        why_not = "simplex " + std::to_string(r.begin + s) + " (step pair " + std::to_string(k + 1) +
+                  ") names point " + std::to_string(g) +
+                  (key ? ", whose key is off the pair's steps" : " of an earlier pair");
+        return false;
+      }
+    }
+  return true;
+}
+
+}  // namespace
+
+ExternalVolumeFileReport validate_external_volume4_file(SimplexMeshFileReader& in,
+                                                        const std::string& file,
+                                                        const TimeSeries& series, double alpha,
+                                                        double beta,
+                                                        const ExternalVolumeOptions& options) {
+  check_arguments(series, alpha, beta, options.source);
+  ExternalVolumeFileReport out;
+  const std::size_t pairs = series.step_count() - 1;
+  const auto nodes = static_cast<SpaceTimeNode>(node_count(series.grid()));
+  const auto cells_per_step = static_cast<std::uint64_t>(cell_count(series.grid()));
+  const std::vector<PairRange> ranges = pair_ranges(in, cells_per_step, pairs, out.why_not);
+  auto whole = [&] {
+    out.streamed = false;
+    out.report = validate_external_volume4(read_simplex_mesh(file), series, alpha, beta, options);
+    return out;
+  };
+  if (ranges.empty()) return whole();
+
+  const VolumeContext ctx = volume_context(series, 0, series.step_count() - 1, alpha, beta);
+  ValidateOptions vo;
+  vo.tetgen = false;
+  StreamingConsistency stream(ctx, vo);  // no table: the exhaustive (check_facets) form
+  VertexKeyChecker keys(series, alpha, beta, options.source);
+  SimplexMesh4 previous, own;
+  std::vector<double> previous_deviation;
+  VolumeSums sums;
+  double moved = 0;
+  for (std::size_t k = 0; k < pairs; ++k) {
+    const PairRange& r = ranges[k];
+    in.read_points(r.first_point, r.points_end - r.first_point, own);
+    in.read_simplices(r.begin, r.end - r.begin, own);
+    if (!pair_is_streamable(own, previous, r, k ? &ranges[k - 1] : nullptr, k, nodes, out.why_not))
+      return whole();
+    // Keys first, as in the whole-volume check: they throw when the volume does not fit the data.
+    std::vector<double> deviation = keys.add(own, r.first_point, r.begin);
+    ExtractedPiece piece;
+    piece.step = k;
+    piece.first_point = r.first_point;
+    piece.mesh = std::move(own);
+    stream.add(piece);
+    // The pair's volume (global simplex order, as volume_sums) and its share of the rounding bound.
+    auto at = [&](std::uint32_t g) -> const std::array<double, 4>& {
+      return g >= r.first_point ? piece.mesh.points[g - r.first_point]
+                                : previous.points[g - ranges[k - 1].first_point];
+    };
+    double pair_deviation = 0;
+    for (const auto& s : piece.mesh.simplices) {
+      const double v = simplex_volume4(at(s[0]), at(s[1]), at(s[2]), at(s[3]), at(s[4]));
+      sums.total += v;
+      sums.abs_sum += std::abs(v);
+      for (std::uint32_t g : s)
+        pair_deviation = std::max(pair_deviation, g >= r.first_point ? deviation[g - r.first_point]
+                                                                     : previous_deviation[g - ranges[k - 1].first_point]);
+    }
+    if (pair_deviation > 0) {
+      // The pair as a mesh of its own: its boundary bounds how far its volume moves.
+      SimplexMesh4 local;
+      local.points = previous.points;
+      local.points.insert(local.points.end(), piece.mesh.points.begin(), piece.mesh.points.end());
+      const std::uint64_t base = k ? ranges[k - 1].first_point : r.first_point;
+      for (const auto& s : piece.mesh.simplices)
+        local.simplices.push_back({static_cast<std::uint32_t>(s[0] - base), static_cast<std::uint32_t>(s[1] - base),
+                                   static_cast<std::uint32_t>(s[2] - base), static_cast<std::uint32_t>(s[3] - base),
+                                   static_cast<std::uint32_t>(s[4] - base)});
+      moved += 2.0 * pair_deviation * boundary_volume(local);
+    }
+    out.largest_pair_simplices = std::max<std::uint64_t>(out.largest_pair_simplices, piece.mesh.simplices.size());
+    previous = std::move(piece.mesh);
+    previous_deviation = std::move(deviation);
+  }
+  ConsistencyReport stream_report = stream.finish();
+  KeyChecks key_checks = keys.finish();
+  ConsistencyReport& rep = out.report;
+  rep.simplices = in.simplices();
+  rep.vertices = in.points();
+  rep.facets = stream_report.facets;
+  rep.volumes = stream_report.volumes;
+  for (const char* name : {"facets", "orientations"})
+    if (const ConsistencyCheck* c = stream_report.find(name)) rep.checks.push_back(*c);
+  rep.checks.push_back(std::move(key_checks.keys));
+  rep.checks.push_back(std::move(key_checks.positions));
+  add_volume_checks(rep, sums, in.simplices(), moved, series, alpha, beta, options);
+  out.streamed = true;
+  out.pairs = pairs;
+  return out;
 }
 
 }  // namespace tviv

@@ -20,6 +20,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <string>
 
 #include "tviv/core/meshes.hpp"
 
@@ -61,6 +62,32 @@ struct SimplexMeshFileInfo {
 // checksum, or on simplex indices out of range.
 SimplexMesh4 read_simplex_mesh(const std::filesystem::path& file,
                                SimplexMeshFileInfo* info = nullptr);
+
+// A .tv4 read a range at a time, without holding it (for checks that go pair by pair). The
+// constructor checks what read_simplex_mesh checks of the file as a whole (magic, version, the
+// sizes its counts imply, the checksum: one pass through a fixed buffer) with the same
+// InputErrors; the ranges are read on demand. read_simplices also checks the indices' range.
+class SimplexMeshFileReader {
+ public:
+  explicit SimplexMeshFileReader(const std::filesystem::path& file);
+  ~SimplexMeshFileReader();
+  SimplexMeshFileReader(const SimplexMeshFileReader&) = delete;
+  SimplexMeshFileReader& operator=(const SimplexMeshFileReader&) = delete;
+  std::uint64_t points() const { return points_; }
+  std::uint64_t simplices() const { return simplices_; }
+  const SimplexMeshFileInfo& info() const { return info_; }
+  // Points [first, first + count): out.points, out.values and out.keys are replaced.
+  void read_points(std::uint64_t first, std::uint64_t count, SimplexMesh4& out);
+  // Simplices [first, first + count): out.simplices and out.simplex_cell are replaced.
+  void read_simplices(std::uint64_t first, std::uint64_t count, SimplexMesh4& out);
+
+ private:
+  void read_at(std::uint64_t offset, void* data, std::size_t bytes);
+  std::string file_;
+  std::FILE* in_ = nullptr;
+  std::uint64_t points_ = 0, simplices_ = 0;
+  SimplexMeshFileInfo info_;
+};
 
 void write_vtu(const std::filesystem::path& file, const TetMesh3& mesh);
 void write_vtu(const std::filesystem::path& file, const TriMesh3& mesh);

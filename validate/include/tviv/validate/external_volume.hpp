@@ -55,6 +55,7 @@
 // Tolerances follow from the precision the points were stored in (coordinate_precision below).
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -63,6 +64,7 @@
 #include "tviv/core/grid.hpp"
 #include "tviv/core/meshes.hpp"
 #include "tviv/core/time_series.hpp"
+#include "tviv/geometry/extract_io.hpp"
 #include "tviv/validate/consistency.hpp"
 
 namespace tviv {
@@ -105,6 +107,52 @@ struct KeyChecks {
 };
 KeyChecks check_vertex_keys4(const SimplexMesh4& mesh, const TimeSeries& series, double alpha,
                              double beta, const std::string& source);
+
+// The same, a piece of the volume at a time: add() takes points [first_point, first_point + n)
+// (mesh.points, keys, values) and simplices in global indices starting at first_simplex (to name
+// a simplex with an offending vertex), and returns each point's distance from extraction's
+// position (0 where bitwise or moved beyond tolerance). Pieces in order give check_vertex_keys4's
+// result. The steps' values are loaded as the keys ask for them, at most three held.
+class VertexKeyChecker {
+ public:
+  VertexKeyChecker(const TimeSeries& series, double alpha, double beta, const std::string& source);
+  ~VertexKeyChecker();
+  std::vector<double> add(const SimplexMesh4& piece, std::uint64_t first_point,
+                          std::uint64_t first_simplex);
+  KeyChecks finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// A .tv4 file checked pair by pair (streamed): memory holds one step pair of the volume, the
+// previous pair's points and three steps of the data, whatever the number of steps. The report
+// is validate_external_volume4's on the whole file (same checks, counts, worst offenders; the
+// facet and orientation checks are StreamingConsistency's exhaustive form, whose report is
+// check_facets' and check_simplex_orientations'). The volume tolerance for positions within
+// rounding is bounded pair by pair: the sum over pairs of 2 x (the pair's largest position
+// deviation) x (the 3-volume of the pair's own boundary, its faces on the shared steps included),
+// at least the whole volume's bound.
+//
+// Streaming needs the order tviv writes: simplices grouped by step pair in ascending order (the
+// pair from simplex_cell / cell_count), each pair's vertex keys on its two steps, and each pair's
+// simplices naming its own points (those after every point the earlier pairs name) or the
+// previous pair's points on their shared step. A file in another order is read whole and
+// checked by validate_external_volume4; `streamed` says which, `why_not` why.
+struct ExternalVolumeFileReport {
+  ConsistencyReport report;
+  bool streamed = false;
+  std::string why_not;
+  std::uint64_t pairs = 0;
+  std::uint64_t largest_pair_simplices = 0;  // the most simplices held at once
+};
+// `in` is `file` opened (its constructor has checked the file as a whole).
+ExternalVolumeFileReport validate_external_volume4_file(SimplexMeshFileReader& in,
+                                                        const std::string& file,
+                                                        const TimeSeries& series, double alpha,
+                                                        double beta,
+                                                        const ExternalVolumeOptions& options = {});
 
 // Rounding of a sum of n terms of absolute sum `abs_sum`, with its terms each computed to a few
 // roundings: (n + 8) * 2^-53 * abs_sum (Higham's bound for recursive summation, plus the
