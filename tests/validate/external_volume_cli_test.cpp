@@ -69,7 +69,8 @@ TEST(ExternalVolumeCli, ATv4PassesWithTheClosedFormAndTheReextraction) {
   const auto r = run_tviv("validate --volume " + q(linear_tv4(dir)) + " " + kLinear);
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   for (const char* line : {"pass  facets", "pass  orientations", "pass  values", "pass  positions",
-                           "pass  volume:", "pass  volume_vs_extraction", "PASS: "})
+                           "pass  volume:", "pass  volume_vs_extraction", "PASS: ",
+                           "note  checked pair by pair (1 step pairs"})
     EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
   const auto j = run_tviv("validate --json --volume " + q(dir / "v.tv4") + " " + kLinear);
   ASSERT_EQ(j.exit_code, 0) << j.err;
@@ -119,6 +120,25 @@ TEST(ExternalVolumeCli, ABrokenTv4FailsNamingTheOffender) {
     EXPECT_NE(r.out.find("FAIL: "), std::string::npos) << r.out;
     if (std::string(c.name) == "duplicated") EXPECT_NE(r.out.find("of simplex 0 ("), std::string::npos) << r.out;
   }
+}
+
+// Simplices in another order than tviv writes (reversed): the file is read whole, says so, and
+// passes the same checks.
+TEST(ExternalVolumeCli, ATv4NotInPairOrderIsReadWholeAndPasses) {
+  test::TempDir dir;
+  const std::string three = "--data blobs --synth-dims 12 12 12 --synth-steps 3 --alpha 20 --beta 40";
+  const auto x = run_tviv("extract " + three + " --no-validate --quiet -o " + q(dir / "v.tv4"));
+  ASSERT_EQ(x.exit_code, 0) << x.err;
+  SimplexMesh4 m = read_simplex_mesh(dir / "v.tv4");
+  std::reverse(m.simplices.begin(), m.simplices.end());
+  std::reverse(m.simplex_cell.begin(), m.simplex_cell.end());
+  write_simplex_mesh(dir / "reversed.tv4", m);
+  const auto r = run_tviv("validate --volume " + q(dir / "reversed.tv4") + " " + three);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("note  read whole: not in pair order (simplex "), std::string::npos) << r.out;
+  const auto ok = run_tviv("validate --volume " + q(dir / "v.tv4") + " " + three);
+  EXPECT_EQ(ok.exit_code, 0) << ok.out << ok.err;
+  EXPECT_NE(ok.out.find("note  checked pair by pair (2 step pairs"), std::string::npos) << ok.out;
 }
 
 TEST(ExternalVolumeCli, AVersion1Tv4IsStillRead) {
@@ -309,6 +329,23 @@ TEST(ExternalVolumeCli, ViscousFingersVolumesPassAndAFlippedTetrahedronFails) {
   const auto bad = run_tviv("validate --volume " + q(dir / "flipped.vtu") + " --steps 1 " + data);
   EXPECT_EQ(bad.exit_code, 1) << bad.out << bad.err;
   EXPECT_NE(bad.out.find("inverted tetrahedron 1000 "), std::string::npos) << bad.out;
+}
+
+// Volumes VTK's filters wrote (tests/data/volumes/README.md), on tetrahedral and curvilinear data.
+TEST(ExternalVolumeCli, VtkMadeVolumesOnTetrahedralAndCurvilinearData) {
+  const std::string v = std::string(TVIV_TEST_SOURCE_DIR) + "/tests/data/volumes/";
+  const std::string interval = " --array f --alpha 0.55 --beta 1.25";
+  const auto tets = run_tviv("validate --volume " + q(v + "vtk_tets_linear.vtu") + " --data " +
+                             q(v + "vtk_tets_data.vtu") + interval);
+  EXPECT_EQ(tets.exit_code, 0) << tets.out << tets.err;
+  // Another cell table on sheared hexahedra: accepted only with a stated relative tolerance.
+  const auto curvi = run_tviv("validate --volume " + q(v + "vtk_curvilinear_linear.vtu") + " --data " +
+                              q(v + "vtk_curvilinear_data.vts") + interval + " --volume-tolerance 1e-3");
+  EXPECT_EQ(curvi.exit_code, 0) << curvi.out << curvi.err;
+  const auto dropped = run_tviv("validate --volume " + q(v + "vtk_regular_linear_dropped.vtu") +
+                                " --data " + q(v + "vtk_regular_data.vti") + interval);
+  EXPECT_EQ(dropped.exit_code, 1) << dropped.out << dropped.err;
+  EXPECT_NE(dropped.out.find("a crack"), std::string::npos) << dropped.out;
 }
 
 }  // namespace
