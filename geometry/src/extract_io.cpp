@@ -340,29 +340,45 @@ SimplexMeshFileReader::SimplexMeshFileReader(const std::filesystem::path& path) 
   read_at(0, header, static_cast<std::size_t>(std::min<std::uint64_t>(size, 32)));
   if (std::memcmp(header, kMagic, 8) != 0)
     throw InputError(file_, at_byte(0), "not a .tv4 file (expected magic \"TVIV4SX\")");
-  if (size < 32) throw InputError(file_, at_byte(size), "file ends inside the header (truncated .tv4)");
+  auto need = [&](std::uint64_t at, std::uint64_t bytes, const char* what) {
+    if (size < at + bytes)
+      throw InputError(file_, at_byte(at), std::string("file ends inside ") + what + " (truncated .tv4)");
+  };
+  need(8, 4, "the version");
   std::uint32_t version = 0;
   std::memcpy(&version, header + 8, 4);
   if (version != kVersion && version != 1)
     throw InputError(file_, at_byte(8),
                      "unsupported .tv4 version " + std::to_string(version) + " (reads 1 and 2)");
+  need(12, 4, "the header");
+  need(16, 8, "the point count");
+  need(24, 8, "the simplex count");
   std::memcpy(&points_, header + 16, 8);
   std::memcpy(&simplices_, header + 24, 8);
-  // 40 + 64 P + 28 S bytes, without overflow.
-  const std::uint64_t room = size - 32;
-  if (points_ > room / 64 || simplices_ > (room - 64 * points_) / 28 ||
-      room - 64 * points_ - 28 * simplices_ < 8)
-    throw InputError(file_, at_byte(size), "file ends inside the mesh (truncated .tv4)");
-  const std::uint64_t checksum_at = 32 + 64 * points_ + 28 * simplices_;
+  // The sections in order, each named (and placed) as read_simplex_mesh names a truncation.
+  struct Section {
+    const char* what;
+    std::uint64_t count, bytes_each;
+  };
+  const Section sections[] = {{"the points", points_, 32}, {"the values", points_, 8},
+                              {"the keys", points_, 24},   {"the simplices", simplices_, 20},
+                              {"the simplex cells", simplices_, 8}, {"the checksum", 1, 8}};
+  std::uint64_t at = 32;
+  for (const Section& sec : sections) {
+    if (sec.count > (size - at) / sec.bytes_each)
+      throw InputError(file_, at_byte(at), std::string("file ends inside ") + sec.what + " (truncated .tv4)");
+    at += sec.count * sec.bytes_each;
+  }
+  const std::uint64_t checksum_at = at - 8;
   if (size != checksum_at + 8)
     throw InputError(file_, at_byte(checksum_at + 8), "unexpected bytes after the checksum");
   Fnv fnv{version == 1 ? kVersion1Basis : kFnvOffsetBasis};
   std::vector<char> buffer(1 << 20);
-  for (std::uint64_t at = 0; at < checksum_at;) {
-    const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(buffer.size(), checksum_at - at));
-    read_at(at, buffer.data(), n);
+  for (std::uint64_t pos = 0; pos < checksum_at;) {
+    const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(buffer.size(), checksum_at - pos));
+    read_at(pos, buffer.data(), n);
     fnv.add(buffer.data(), n);
-    at += n;
+    pos += n;
   }
   std::uint64_t sum = 0;
   read_at(checksum_at, &sum, 8);
