@@ -1,7 +1,9 @@
 // tviv validate --volume FILE: the checks of validate/external_volume.hpp on a volume another
 // program may have made, against the data (--data, --steps, --alpha, --beta) it claims to come
-// from. A .tv4 is checked against the series (all of it after --steps); a tetrahedral .vtu/.vtk
-// is a 3D interval volume of one time step, the one step the series has after --steps.
+// from. A .tv4 is checked against the series (all of it after --steps), read pair by pair
+// (validate_external_volume4_file; a note line says so, or why it was read whole); a
+// tetrahedral .vtu/.vtk is a 3D interval volume of one time step, the one step the series has
+// after --steps, on a regular, curvilinear or tetrahedral grid.
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
