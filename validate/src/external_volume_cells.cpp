@@ -2,6 +2,7 @@
 #include "external_volume_cells.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <map>
 
@@ -28,6 +29,15 @@ std::vector<std::pair<int, int>> cell_edges(int corners) {
   return e;
 }
 
+// A hexahedron's face diagonals: corners differing in exactly two offset bits.
+std::vector<std::pair<int, int>> face_diagonals() {
+  std::vector<std::pair<int, int>> e;
+  for (int v = 0; v < 8; ++v)
+    for (int w = v + 1; w < 8; ++w)
+      if (std::popcount(static_cast<unsigned>(v ^ w)) == 2) e.emplace_back(v, w);
+  return e;
+}
+
 Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 double det3(const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -49,6 +59,15 @@ std::array<double, 8> trilinear_weights(const Vec3& u) {
 
 double CellLocator::snap_bound(double a, double b) const {
   return kPositionUlps * roundoff_ * (std::abs(a) + std::abs(b)) + 4 * kUnitRoundoff * (std::abs(a) + std::abs(b));
+}
+
+namespace {
+double norm_inf(const Vec3& x) { return std::max({std::abs(x[0]), std::abs(x[1]), std::abs(x[2])}); }
+double norm2(const Vec3& x) { return std::sqrt(dot(x, x)); }
+}  // namespace
+
+double CellLocator::rounding_distance(double scale) const {
+  return std::sqrt(3.0) * snap_bound(scale, 0.0);
 }
 
 CellLocator::CellLocator(const Grid& grid, std::span<const double> values, double roundoff)
@@ -141,8 +160,10 @@ std::size_t CellLocator::bin_of(const Vec3& p) const {
 
 std::optional<GridSite> CellLocator::locate(const Vec3& p) const {
   const std::vector<std::uint32_t>& candidates = bin_cells_[bin_of(p)];
-  static const std::vector<std::pair<int, int>> hex_edges = cell_edges(8), tet_edges = cell_edges(4);
+  static const std::vector<std::pair<int, int>> hex_edges = cell_edges(8), tet_edges = cell_edges(4),
+                                                hex_diagonals = face_diagonals(), none;
   const auto& edges = corners_ == 8 ? hex_edges : tet_edges;
+  const auto& diagonals = corners_ == 8 ? hex_diagonals : none;
   auto near_box = [&](std::uint32_t c) {
     const auto& box = cell_box_[c];
     for (int a = 0; a < 3; ++a) {
@@ -157,9 +178,8 @@ std::optional<GridSite> CellLocator::locate(const Vec3& p) const {
     const std::int64_t* n = nodes_of(c);
     for (int i = 0; i < corners_; ++i) {
       const Vec3& x = pos_[static_cast<std::size_t>(n[i])];
-      bool near = true;
-      for (int a = 0; a < 3 && near; ++a) near = std::abs(p[a] - x[a]) <= snap_bound(x[a], x[a]);
-      if (near) return GridSite{GridSite::Kind::Node, n[i], -1, 0.0, c, {}};
+      if (norm2(sub(p, x)) <= rounding_distance(2 * norm_inf(x)))
+        return GridSite{GridSite::Kind::Node, n[i], -1, 0.0, c, {}};
     }
     for (const auto& [i, j] : edges) {
       const std::int64_t a = std::min(n[i], n[j]), b = std::max(n[i], n[j]);
@@ -168,15 +188,31 @@ std::optional<GridSite> CellLocator::locate(const Vec3& p) const {
       const double dd = dot(d, d);
       if (!(dd > 0)) continue;
       const double s = std::clamp(dot(sub(p, pa), d) / dd, 0.0, 1.0);
-      bool near = true;
-      for (int k = 0; k < 3 && near; ++k)
-        near = std::abs(p[k] - (pa[k] + s * d[k])) <= snap_bound(pa[k], pb[k]);
-      if (near) return GridSite{GridSite::Kind::Edge, a, b, s, c, {}};
+      const Vec3 q{pa[0] + s * d[0], pa[1] + s * d[1], pa[2] + s * d[2]};
+      if (norm2(sub(p, q)) <= rounding_distance(norm_inf(pa) + norm_inf(pb)))
+        return GridSite{GridSite::Kind::Edge, a, b, s, c, {}};
+    }
+  }
+  // Then a face diagonal of any candidate (where a clip of already-cut or tetrahedralised cells
+  // puts its crossings: VTK's second clip, on the first one's wedges and pyramids).
+  for (std::uint32_t c : candidates) {
+    if (!near_box(c)) continue;
+    const std::int64_t* n = nodes_of(c);
+    for (const auto& [i, j] : diagonals) {
+      const std::int64_t a = std::min(n[i], n[j]), b = std::max(n[i], n[j]);
+      const Vec3 &pa = pos_[static_cast<std::size_t>(a)], &pb = pos_[static_cast<std::size_t>(b)];
+      const Vec3 d = sub(pb, pa);
+      const double dd = dot(d, d);
+      if (!(dd > 0)) continue;
+      const double s = std::clamp(dot(sub(p, pa), d) / dd, 0.0, 1.0);
+      const Vec3 q{pa[0] + s * d[0], pa[1] + s * d[1], pa[2] + s * d[2]};
+      if (norm2(sub(p, q)) <= rounding_distance(norm_inf(pa) + norm_inf(pb)))
+        return GridSite{GridSite::Kind::Diagonal, a, b, s, c, {}};
     }
   }
   // Inside: the candidate the point is least outside of.
   std::optional<GridSite> best;
-  double best_outside = INFINITY;
+  double best_outside = INFINITY, best_slack = 0;
   for (std::uint32_t c : candidates) {
     if (!near_box(c)) continue;
     const std::int64_t* n = nodes_of(c);
@@ -230,9 +266,10 @@ std::optional<GridSite> CellLocator::locate(const Vec3& p) const {
     if (outside < best_outside) {
       best_outside = outside;
       best = site;
+      best_slack = kOutsideSlack + rounding_distance(2 * norm_inf(p)) / shortest_edge(c);
     }
   }
-  if (!best || best_outside > kOutsideSlack) return std::nullopt;
+  if (!best || best_outside > best_slack) return std::nullopt;
   if (corners_ == 4)
     for (int i = 0; i < 4; ++i) best->w[static_cast<std::size_t>(i)] = std::max(best->w[static_cast<std::size_t>(i)], 0.0);
   return best;
@@ -241,13 +278,9 @@ std::optional<GridSite> CellLocator::locate(const Vec3& p) const {
 std::pair<double, double> CellLocator::value(const GridSite& site, const Vec3& p) const {
   auto f = [&](std::int64_t n) { return f_[static_cast<std::size_t>(n)]; };
   // The stored point's distance from the exact one, bounded per coordinate as in locate().
-  auto moved = [&](const Vec3& a, const Vec3& b) {
-    double e = 0;
-    for (int c = 0; c < 3; ++c) e += snap_bound(a[c], b[c]) * snap_bound(a[c], b[c]);
-    return std::sqrt(e);
-  };
+  auto moved = [&](const Vec3& a, const Vec3& b) { return rounding_distance(norm_inf(a) + norm_inf(b)); };
   if (site.kind == GridSite::Kind::Node) return {f(site.a), 16.0 * kUnitRoundoff * std::abs(f(site.a))};
-  if (site.kind == GridSite::Kind::Edge) {
+  if (site.kind == GridSite::Kind::Edge || site.kind == GridSite::Kind::Diagonal) {
     const double fa = f(site.a), fb = f(site.b);
     const Vec3 &pa = pos_[static_cast<std::size_t>(site.a)], &pb = pos_[static_cast<std::size_t>(site.b)];
     const double length = std::sqrt(dot(sub(pb, pa), sub(pb, pa)));
@@ -263,16 +296,22 @@ std::pair<double, double> CellLocator::value(const GridSite& site, const Vec3& p
     hi = std::max(hi, fi);
     mag = std::max(mag, std::abs(fi));
   }
-  for (const auto& [i, j] : cell_edges(corners_)) {
-    const Vec3 d = sub(pos_[static_cast<std::size_t>(n[i])], pos_[static_cast<std::size_t>(n[j])]);
-    shortest = std::min(shortest, std::sqrt(dot(d, d)));
-  }
+  shortest = shortest_edge(site.cell);
   return {v, 2.0 * (hi - lo) * moved(p, p) / shortest + 16.0 * kUnitRoundoff * mag};
+}
+
+double CellLocator::shortest_edge(std::int64_t cell) const {
+  static const std::vector<std::pair<int, int>> hex_edges = cell_edges(8), tet_edges = cell_edges(4);
+  const std::int64_t* n = nodes_of(cell);
+  double shortest = INFINITY;
+  for (const auto& [i, j] : corners_ == 8 ? hex_edges : tet_edges)
+    shortest = std::min(shortest, norm2(sub(pos_[static_cast<std::size_t>(n[i])], pos_[static_cast<std::size_t>(n[j])])));
+  return shortest;
 }
 
 Vec3 CellLocator::table_position(const GridSite& site, const Vec3& p) const {
   if (site.kind == GridSite::Kind::Node) return pos_[static_cast<std::size_t>(site.a)];
-  if (site.kind == GridSite::Kind::Edge) {
+  if (site.kind == GridSite::Kind::Edge || site.kind == GridSite::Kind::Diagonal) {
     const Vec3 &a = pos_[static_cast<std::size_t>(site.a)], &b = pos_[static_cast<std::size_t>(site.b)];
     return {0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])};
   }
@@ -285,7 +324,7 @@ bool CellLocator::on_boundary(const std::array<const GridSite*, 3>& sites) const
   for (const GridSite* s : sites) {
     if (s->kind == GridSite::Kind::Cell) return false;
     nodes[count++] = s->a;
-    if (s->kind == GridSite::Kind::Edge) nodes[count++] = s->b;
+    if (s->kind != GridSite::Kind::Node) nodes[count++] = s->b;
   }
   const auto it = node_faces_.find(nodes[0]);
   if (it == node_faces_.end()) return false;

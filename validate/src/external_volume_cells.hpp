@@ -2,16 +2,24 @@
 // Point location on a curvilinear or tetrahedral data grid, for the 3D checks of volumes another
 // program wrote (external_volume.hpp). A vertex of such a volume carries no key, so where it is
 // on the grid is recovered from its coordinates:
-//   Node  within rounding of a grid node (bitwise equal, or each coordinate within
-//         kPositionUlps * roundoff * 2 |x_c| of it),
-//   Edge  within rounding of a grid edge (each coordinate within kPositionUlps * roundoff *
-//         (|a_c| + |b_c|) of its projection on the segment ab: how far a lerp stored in the file's
-//         precision can be from the segment), with its parameter s from the lower node,
+//   Node  within rounding of a grid node: at most sqrt(3) * kPositionUlps * roundoff * 2 |x|inf
+//         from it (Euclidean),
+//   Edge  within rounding of a grid edge: at most sqrt(3) * kPositionUlps * roundoff *
+//         (|a|inf + |b|inf) from the segment ab (how far a lerp stored in the file's precision can
+//         be from it; bounded with the largest coordinate, because rounding of the large
+//         coordinates moves the projection along the edge, and so the small ones too: the
+//         combustor's crossings near y = 0 are off by 1.6e-6 of their y), with its parameter s,
+//   Diagonal  (hexahedral grids) within the same rounding of a face diagonal, after no edge or
+//         node matched: where a clip of already-cut or tetrahedralised cells puts crossings (VTK's
+//         second vtkTableBasedClipDataSet cuts the first one's wedges and pyramids along their
+//         edges, which include face diagonals), valued linearly along the diagonal as that clip
+//         did (the trilinear field differs there unless f00 + f11 = f10 + f01 on the face),
 //   Cell  inside a cell (a tetrahedron: barycentric coordinates; a curvilinear hexahedron: the
 //         trilinear map inverted by Newton's method), taking the cell it is least outside of
 //         (a point on a face shared by two cells is rounded into one or the other; the field is
 //         continuous across the face, so either gives the same value to rounding), refused when
-//         it is outside every cell by more than kOutsideSlack of a cell's parameter range.
+//         it is outside every cell by more than kOutsideSlack plus the rounding distance over
+//         the cell's shortest edge, in the cell's parameters.
 // These recognitions are numerical (the file's coordinates are rounded), each with the bound
 // above; what follows from them is decided exactly: a triangle is on the grid's boundary when the
 // grid nodes its three sites name all belong to one boundary face of the grid (a combinatorial
@@ -34,9 +42,9 @@ namespace tviv::detail {
 inline constexpr double kOutsideSlack = 1e-6;
 
 struct GridSite {
-  enum class Kind { Node, Edge, Cell } kind = Kind::Cell;
-  std::int64_t a = -1, b = -1;  // Node: a; Edge: its ends, a < b
-  double s = 0;                 // Edge: parameter from a
+  enum class Kind { Node, Edge, Diagonal, Cell } kind = Kind::Cell;
+  std::int64_t a = -1, b = -1;  // Node: a; Edge, Diagonal: its ends, a < b
+  double s = 0;                 // Edge, Diagonal: parameter from a
   std::int64_t cell = -1;       // a cell containing the point
   std::array<double, 8> w{};    // Cell: interpolation weights of the cell's corners
 };
@@ -77,6 +85,10 @@ class CellLocator {
   }
   std::size_t bin_of(const Vec3& p) const;
   double snap_bound(double a, double b) const;
+  // How far a point stored at this precision can be from the exact one, for coordinates of
+  // magnitude up to `scale` (the sum of the infinity norms of the points a lerp combines).
+  double rounding_distance(double scale) const;
+  double shortest_edge(std::int64_t cell) const;
 };
 
 }  // namespace tviv::detail
