@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "test_support.hpp"
@@ -114,6 +115,67 @@ TEST(ExternalVolumeVtk, ACellFlippedThroughVtkCellArrayFailsNamingIt) {
   EXPECT_NE(o->worst.find("inverted tetrahedron 11 "), std::string::npos) << o->worst;
   EXPECT_FALSE(r.find("facets")->passed);
   EXPECT_NEAR(total_of(r) - total_of(check(good, d)), -2 * tet_volume(good, 11), 1e-12);
+}
+
+// A field not linear inside the cells (h = 2 x y + z + 0.3 x z, make_volumes.py): VTK's second
+// clip cuts the first clip's wedges and pyramids along their own edges and values each crossing
+// linearly along them, so some of its vertices are off the grid's edges, where the data's
+// trilinear field is not VTK's. What is true: the orientations pass; every vertex on a grid edge
+// or node has its data value in [alpha, beta] (computed here along the edge); the values and
+// facet checks fail, each naming a vertex off the grid's edges; the volume differs beyond
+// rounding.
+TEST(ExternalVolumeVtk, ANonlinearFieldsClipClipDiffersOffTheGridEdgesOnly) {
+  const Data d = data("vtk_regular_data.vti", "h");
+  const TetrahedralGrid v = volume("vtk_regular_bilinear.vtu");
+  const double alpha = 0.5, beta = 1.1, h = 0.25;
+  auto field = [](const Vec3& p) { return 2 * p[0] * p[1] + p[2] + 0.3 * p[0] * p[2]; };
+  auto on_plane = [&](double x) { return std::fmod(x, h) == 0.0; };
+  auto on_grid_edge = [&](const Vec3& p) {
+    return int(on_plane(p[0])) + int(on_plane(p[1])) + int(on_plane(p[2])) >= 2;
+  };
+  std::size_t off = 0;
+  for (const Vec3& p : v.points) {
+    if (!on_grid_edge(p)) {
+      ++off;
+      continue;
+    }
+    // On a grid edge the trilinear interpolant is linear between the edge's nodes.
+    int free = 0;
+    while (free < 2 && on_plane(p[free])) ++free;
+    Vec3 a = p, b = p;
+    a[free] = std::floor(p[free] / h) * h;
+    b[free] = a[free] + h;
+    const double s = (p[free] - a[free]) / h;
+    const double f = (1 - s) * field(a) + s * field(b);
+    EXPECT_GE(f, alpha - 1e-6) << p[0] << " " << p[1] << " " << p[2];
+    EXPECT_LE(f, beta + 1e-6) << p[0] << " " << p[1] << " " << p[2];
+  }
+  EXPECT_GT(off, 0u);
+  const ConsistencyReport r = check(v, d, alpha, beta);
+  EXPECT_TRUE(r.find("orientations")->passed) << r.find("orientations")->worst;
+  // The named offenders: "vertex N (x, y, z)" and "triangle (x, y, z) (..) (..)".
+  auto points_in = [](const std::string& text, std::size_t count) {
+    std::vector<Vec3> out;
+    std::size_t at = 0;
+    while (out.size() < count && (at = text.find('(', at)) != std::string::npos) {
+      Vec3 p;
+      if (std::sscanf(text.c_str() + at, "(%lf, %lf, %lf)", &p[0], &p[1], &p[2]) == 3) out.push_back(p);
+      ++at;
+    }
+    return out;
+  };
+  const ConsistencyCheck* values = r.find("values");
+  ASSERT_FALSE(values->passed);
+  const auto named = points_in(values->worst, 1);
+  ASSERT_EQ(named.size(), 1u) << values->worst;
+  EXPECT_FALSE(on_grid_edge(named[0])) << values->worst;
+  const ConsistencyCheck* facets = r.find("facets");
+  ASSERT_FALSE(facets->passed);
+  const auto triangle = points_in(facets->worst, 3);
+  ASSERT_EQ(triangle.size(), 3u) << facets->worst;
+  EXPECT_TRUE(!on_grid_edge(triangle[0]) || !on_grid_edge(triangle[1]) || !on_grid_edge(triangle[2]))
+      << facets->worst;
+  EXPECT_GT(std::abs(r.find("volume_vs_extraction")->worst_value), 1e-4);
 }
 
 // ---- tetrahedral grid

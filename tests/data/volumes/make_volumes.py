@@ -16,11 +16,18 @@ tetrahedra). The data each was cut from is written beside it by VTK's XML writer
 
   linear field  f = x + 0.7 y + 0.4 z,        alpha 0.55, beta 1.25
   curved field  f = x^2 + y^2 + z^2,          alpha 0.30, beta 0.80  (regular grid only)
+  bilinear      h = 2 x y + z + 0.3 x z,       alpha 0.50, beta 1.10  (regular grid only)
 
-Files (points as VTK's clip filters write them, Float32 for float data, Float64 here since the
-fields are double):
+The linear and the curved field are linear inside each cell (the trilinear interpolant of a sum
+g(x) + h(y) + k(z) is), so any piecewise-linear reading of them agrees with the data's; the
+bilinear field is not, and there VTK's second clip, which cuts the first clip's cells along their
+own edges (not only grid edges) and values each crossing linearly along them, puts vertices where
+the data's trilinear field is off the isovalue.
+
+Files (points as VTK's clip filters write them: Float32 from the image data, Float64 from the
+curvilinear grid's double points):
   vtk_regular_data.vti, vtk_regular_linear.vtu, vtk_regular_linear.vtk (legacy ASCII),
-  vtk_regular_curved.vtu (same data file, array 'g'),
+  vtk_regular_curved.vtu (same data file, array 'g'), vtk_regular_bilinear.vtu (array 'h'),
   vtk_curvilinear_data.vts, vtk_curvilinear_linear.vtu,
   vtk_tets_data.vtu, vtk_tets_linear.vtu,
   broken, made with VTK's API from vtk_regular_linear:
@@ -47,6 +54,10 @@ def linear(p):
 
 def curved(p):
     return p[0] * p[0] + p[1] * p[1] + p[2] * p[2]
+
+
+def bilinear(p):
+    return 2 * p[0] * p[1] + p[2] + 0.3 * p[0] * p[2]
 
 
 def add_field(data, name, fn):
@@ -143,6 +154,7 @@ def main():
     r = regular()
     add_field(r, "f", linear)
     add_field(r, "g", curved)
+    add_field(r, "h", bilinear)
     write(vtk.vtkXMLImageDataWriter, r, "vtk_regular_data.vti")
     lin = interval_volume(r, "f", ALPHA, BETA)
     write(vtk.vtkXMLUnstructuredGridWriter, lin, "vtk_regular_linear.vtu")
@@ -152,6 +164,8 @@ def main():
     assert legacy.Write() == 1
     write(vtk.vtkXMLUnstructuredGridWriter, interval_volume(r, "g", CURVED_ALPHA, CURVED_BETA),
           "vtk_regular_curved.vtu")
+    write(vtk.vtkXMLUnstructuredGridWriter, interval_volume(r, "h", 0.5, 1.1),
+          "vtk_regular_bilinear.vtu")
     write(vtk.vtkXMLUnstructuredGridWriter, dropped(lin, 7), "vtk_regular_linear_dropped.vtu")
     write(vtk.vtkXMLUnstructuredGridWriter, flipped(lin, 11), "vtk_regular_linear_flipped.vtu")
 
