@@ -14,6 +14,7 @@
 #include "tviv/core/synthetic.hpp"
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/extract_io.hpp"
+#include "tviv/geometry/polytope.hpp"
 #include "tviv/validate/external_volume.hpp"
 #include "hand_vtu.hpp"
 #include "volume_fixtures.hpp"
@@ -345,6 +346,41 @@ TEST(ExternalVolume3, TvivsOwnThreeDVolumeThroughItsWriterPasses) {
   TetrahedralGrid cut = tets;
   cut.tets.erase(cut.tets.begin() + 40);
   EXPECT_FALSE(validate_external_volume3(cut, g, f, 0.2, 1.1, {"iv.vtu", {}, "", true, &test::cube3_table()}).passed());
+}
+
+// tviv's own 3D interval volumes of a curved field on a curvilinear grid (a warped box) and on a
+// tetrahedral one (TetGen's box), through tviv's writer: the located sites, boundary faces and
+// values accept them, and one tetrahedron left out fails.
+TEST(ExternalVolume3, TvivsOwnVolumesOnCurvilinearAndTetrahedralGridsPass) {
+  CurvilinearGrid curvi;
+  curvi.dims = {7, 7, 7};
+  const RegularGrid box = test::box(7);
+  for (std::int64_t n = 0; n < node_count(box); ++n) {
+    const Vec3 p = node_position(box, n);
+    curvi.points.push_back({p[0] + 0.05 * p[1] * p[2], p[1] + 0.04 * p[0], p[2] + 0.03 * p[0] * p[1]});
+  }
+  const std::unique_ptr<IntervalTable> simplex3 = make_interval_table(make_simplex(3));
+  for (const Grid& grid : {Grid(curvi), Grid(tetgen_mesh("box", 0.01))}) {
+    const bool hex = cell_kind(grid) == CellKind::Hexahedron;
+    const IntervalTable& table = hex ? test::cube3_table() : *simplex3;
+    std::vector<double> f;
+    for (std::int64_t i = 0; i < node_count(grid); ++i) f.push_back(wave(node_position(grid, i), 0.3));
+    const TetMesh3 vol = extract_interval_volume_3d(grid, f, 0.2, 1.1, table, 0.3);
+    ASSERT_GT(vol.tets.size(), 50u);
+    test::TempDir dir;
+    write_vtu(dir / "iv.vtu", vol);
+    const Dataset read = read_dataset((dir / "iv.vtu").string());
+    const auto& tets = std::get<TetrahedralGrid>(read.grid);
+    const ExternalVolumeOptions opt{"iv.vtu", {}, "", true, &table};
+    const ConsistencyReport r = validate_external_volume3(tets, grid, f, 0.2, 1.1, opt);
+    EXPECT_TRUE(r.passed()) << grid_kind_name(grid_kind(grid)) << "\n" << r.summary();
+    EXPECT_EQ(r.find("facets")->detail.find("grid 0;"), std::string::npos) << r.find("facets")->detail;
+    TetrahedralGrid cut = tets;
+    cut.tets.erase(cut.tets.begin() + static_cast<std::ptrdiff_t>(cut.tets.size() / 2));
+    const ConsistencyReport c = validate_external_volume3(cut, grid, f, 0.2, 1.1, opt);
+    EXPECT_FALSE(c.find("facets")->passed) << grid_kind_name(grid_kind(grid));
+    EXPECT_FALSE(c.find("volume_vs_extraction")->passed) << grid_kind_name(grid_kind(grid));
+  }
 }
 
 }  // namespace
