@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "test_support.hpp"
 #include "tviv/core/error.hpp"
@@ -110,6 +112,52 @@ TEST(Tv4Format, WhatTvivWritesCarriesTheDocumentedChecksum) {
   const std::string bytes = test::read_text(dir / "w.tv4");
   // Byte for byte what the documentation describes.
   EXPECT_EQ(bytes, documented_tv4(2, kSpecBasis));
+}
+
+// SimplexMeshFileReader (a .tv4 a range at a time): the documented file read in ranges is the
+// same mesh; the same files are refused, with the same message as read_simplex_mesh's.
+TEST(Tv4Format, TheRangeReaderReadsTheDocumentedFileAndRefusesWhatTheReaderRefuses) {
+  test::TempDir dir;
+  for (std::uint32_t version : {1u, 2u}) {
+    test::write_text(dir / "ok.tv4", documented_tv4(version, version == 1 ? kVersion1Basis : kSpecBasis));
+    SimplexMeshFileReader in(dir / "ok.tv4");
+    EXPECT_EQ(in.info().version, version);
+    SimplexMesh4 m, tail;
+    in.read_points(0, in.points(), m);
+    in.read_simplices(0, in.simplices(), m);
+    expect_documented_mesh(m);
+    in.read_points(3, 2, tail);  // a range in the middle of each section
+    ASSERT_EQ(tail.points.size(), 2u);
+    EXPECT_EQ(tail.keys[0].a, 13u);
+    EXPECT_EQ(tail.values[1], 4.5);
+  }
+  const std::string good = documented_tv4(2, kSpecBasis);
+  std::string corrupt = good;
+  corrupt[corrupt.size() - 3] ^= 0x10;
+  std::string bad_index = good;
+  bad_index[good.size() - 8 - 8 - 4] = 9;  // simplex vertex 4 -> 9, checksum redone
+  bad_index.resize(bad_index.size() - 8);
+  put<std::uint64_t>(bad_index, fnv1a(bad_index, kSpecBasis));
+  for (const auto& [name, bytes] : std::vector<std::pair<std::string, std::string>>{
+           {"corrupt.tv4", corrupt}, {"short.tv4", good.substr(0, 100)},
+           {"header.tv4", good.substr(0, 20)}, {"long.tv4", good + "x"}, {"index.tv4", bad_index}}) {
+    test::write_text(dir / name, bytes);
+    std::string whole, ranged;
+    try {
+      read_simplex_mesh(dir / name);
+    } catch (const InputError& e) {
+      whole = e.what();
+    }
+    try {
+      SimplexMeshFileReader in(dir / name);
+      SimplexMesh4 m;
+      in.read_simplices(0, in.simplices(), m);
+    } catch (const InputError& e) {
+      ranged = e.what();
+    }
+    EXPECT_FALSE(whole.empty()) << name;
+    EXPECT_EQ(ranged, whole) << name;
+  }
 }
 
 }  // namespace
