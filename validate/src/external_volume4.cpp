@@ -489,7 +489,9 @@ ExternalVolumeFileReport validate_external_volume4_file(SimplexMeshFileReader& i
   const std::size_t pairs = series.step_count() - 1;
   const auto nodes = static_cast<SpaceTimeNode>(node_count(series.grid()));
   const auto cells_per_step = static_cast<std::uint64_t>(cell_count(series.grid()));
-  const std::vector<PairRange> ranges = pair_ranges(in, cells_per_step, pairs, out.why_not);
+  std::vector<PairRange> ranges;
+  if (cells_per_step == 0) out.why_not = "the data's grid has no cells";
+  else ranges = pair_ranges(in, cells_per_step, pairs, out.why_not);
   auto whole = [&] {
     out.streamed = false;
     out.report = validate_external_volume4(read_simplex_mesh(file), series, alpha, beta, options);
