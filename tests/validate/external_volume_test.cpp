@@ -14,6 +14,7 @@
 #include "tviv/core/synthetic.hpp"
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/extract_io.hpp"
+#include "tviv/geometry/polytope.hpp"
 #include "tviv/validate/external_volume.hpp"
 #include "hand_vtu.hpp"
 #include "volume_fixtures.hpp"
@@ -189,6 +190,75 @@ TEST(ExternalVolume4, KeysOutsideTheDataAreBadInput) {
   }
 }
 
+// ---- 4D, streamed from the file pair by pair
+
+// The streamed report of `m` written to a file, beside the whole-volume one: every check the same.
+void expect_streamed_equals_whole(const SimplexMesh4& m, bool expect_streamed = true,
+                                  bool expect_pass = true) {
+  const Volume4& v = volume4();
+  test::TempDir dir;
+  write_simplex_mesh(dir / "v.tv4", m);
+  const ExternalVolumeOptions opt{"test.tv4", {}, "", true, &test::cube4_table()};
+  SimplexMeshFileReader in(dir / "v.tv4");
+  const ExternalVolumeFileReport f =
+      validate_external_volume4_file(in, (dir / "v.tv4").string(), v.series, v.alpha, v.beta, opt);
+  EXPECT_EQ(f.streamed, expect_streamed) << f.why_not;
+  EXPECT_EQ(f.report.passed(), expect_pass) << f.report.summary();
+  const ConsistencyReport whole = check4(m);
+  ASSERT_EQ(f.report.checks.size(), whole.checks.size()) << f.report.summary() << whole.summary();
+  for (std::size_t i = 0; i < whole.checks.size(); ++i) {
+    const ConsistencyCheck &a = f.report.checks[i], &b = whole.checks[i];
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.passed, b.passed) << a.name;
+    EXPECT_EQ(a.failures, b.failures) << a.name;
+    EXPECT_EQ(a.checked, b.checked) << a.name;
+    EXPECT_EQ(a.worst, b.worst) << a.name;
+    EXPECT_EQ(a.worst_index, b.worst_index) << a.name;
+    EXPECT_EQ(a.detail, b.detail) << a.name;
+  }
+  EXPECT_EQ(f.report.simplices, whole.simplices);
+  EXPECT_EQ(f.report.vertices, whole.vertices);
+}
+
+TEST(ExternalVolume4Stream, AFileReadPairByPairGivesTheWholeVolumesReport) {
+  ASSERT_GE(volume4().series.step_count(), 3u);  // two pairs: facets held across the shared step
+  expect_streamed_equals_whole(volume4().mesh);
+}
+
+TEST(ExternalVolume4Stream, BrokenFilesFailPairByPairAsTheyDoWhole) {
+  const SimplexMesh4& good = volume4().mesh;
+  {
+    SimplexMesh4 m = good;  // a simplex of the second pair dropped: a crack on the shared step or inside
+    const std::size_t s = m.simplices.size() * 3 / 4;
+    m.simplices.erase(m.simplices.begin() + static_cast<std::ptrdiff_t>(s));
+    m.simplex_cell.erase(m.simplex_cell.begin() + static_cast<std::ptrdiff_t>(s));
+    expect_streamed_equals_whole(m, true, false);
+  }
+  {
+    SimplexMesh4 m = good;  // flipped
+    std::swap(m.simplices[m.simplices.size() - 1][0], m.simplices[m.simplices.size() - 1][1]);
+    expect_streamed_equals_whole(m, true, false);
+  }
+  {
+    SimplexMesh4 m = good;  // a vertex of the second pair moved
+    m.points[m.points.size() - 3][1] += 1e-6;
+    expect_streamed_equals_whole(m, true, false);
+  }
+  {
+    SimplexMesh4 m = good;  // a duplicated simplex of the first pair, placed in the first pair
+    m.simplices.insert(m.simplices.begin() + 1, m.simplices[0]);
+    m.simplex_cell.insert(m.simplex_cell.begin() + 1, m.simplex_cell[0]);
+    expect_streamed_equals_whole(m, true, false);
+  }
+}
+
+TEST(ExternalVolume4Stream, AFileNotInPairOrderIsReadWholeAndSaysWhy) {
+  SimplexMesh4 m = volume4().mesh;
+  std::reverse(m.simplices.begin(), m.simplices.end());
+  std::reverse(m.simplex_cell.begin(), m.simplex_cell.end());
+  expect_streamed_equals_whole(m, false);
+}
+
 // ---------------------------------------------------------------------------------------- 3D
 
 using test::HandMesh;
@@ -276,6 +346,41 @@ TEST(ExternalVolume3, TvivsOwnThreeDVolumeThroughItsWriterPasses) {
   TetrahedralGrid cut = tets;
   cut.tets.erase(cut.tets.begin() + 40);
   EXPECT_FALSE(validate_external_volume3(cut, g, f, 0.2, 1.1, {"iv.vtu", {}, "", true, &test::cube3_table()}).passed());
+}
+
+// tviv's own 3D interval volumes of a curved field on a curvilinear grid (a warped box) and on a
+// tetrahedral one (TetGen's box), through tviv's writer: the located sites, boundary faces and
+// values accept them, and one tetrahedron left out fails.
+TEST(ExternalVolume3, TvivsOwnVolumesOnCurvilinearAndTetrahedralGridsPass) {
+  CurvilinearGrid curvi;
+  curvi.dims = {7, 7, 7};
+  const RegularGrid box = test::box(7);
+  for (std::int64_t n = 0; n < node_count(box); ++n) {
+    const Vec3 p = node_position(box, n);
+    curvi.points.push_back({p[0] + 0.05 * p[1] * p[2], p[1] + 0.04 * p[0], p[2] + 0.03 * p[0] * p[1]});
+  }
+  const std::unique_ptr<IntervalTable> simplex3 = make_interval_table(make_simplex(3));
+  for (const Grid& grid : {Grid(curvi), Grid(tetgen_mesh("box", 0.01))}) {
+    const bool hex = cell_kind(grid) == CellKind::Hexahedron;
+    const IntervalTable& table = hex ? test::cube3_table() : *simplex3;
+    std::vector<double> f;
+    for (std::int64_t i = 0; i < node_count(grid); ++i) f.push_back(wave(node_position(grid, i), 0.3));
+    const TetMesh3 vol = extract_interval_volume_3d(grid, f, 0.2, 1.1, table, 0.3);
+    ASSERT_GT(vol.tets.size(), 50u);
+    test::TempDir dir;
+    write_vtu(dir / "iv.vtu", vol);
+    const Dataset read = read_dataset((dir / "iv.vtu").string());
+    const auto& tets = std::get<TetrahedralGrid>(read.grid);
+    const ExternalVolumeOptions opt{"iv.vtu", {}, "", true, &table};
+    const ConsistencyReport r = validate_external_volume3(tets, grid, f, 0.2, 1.1, opt);
+    EXPECT_TRUE(r.passed()) << grid_kind_name(grid_kind(grid)) << "\n" << r.summary();
+    EXPECT_EQ(r.find("facets")->detail.find("grid 0;"), std::string::npos) << r.find("facets")->detail;
+    TetrahedralGrid cut = tets;
+    cut.tets.erase(cut.tets.begin() + static_cast<std::ptrdiff_t>(cut.tets.size() / 2));
+    const ConsistencyReport c = validate_external_volume3(cut, grid, f, 0.2, 1.1, opt);
+    EXPECT_FALSE(c.find("facets")->passed) << grid_kind_name(grid_kind(grid));
+    EXPECT_FALSE(c.find("volume_vs_extraction")->passed) << grid_kind_name(grid_kind(grid));
+  }
 }
 
 }  // namespace

@@ -26,8 +26,17 @@
 //
 // 3D (a tetrahedral .vtu / .vtk: the interval volume alpha <= f <= beta of one time step, as
 // VTK's clip filters or ParaView's Iso Volume + Tetrahedralize write it). No keys: vertices are
-// merged by exact coordinates. The data's grid must be regular (point location by cell index;
-// other grids are an InputError); vertices outside the grid's bounds are an InputError.
+// merged by exact coordinates. A tetrahedron left with a repeated vertex by that merge
+// ("collapsed": VTK's clip writes a crossing at a node whose value is exactly the isovalue as a
+// point of its own at the node's coordinates) has zero volume and a boundary that cancels (its
+// two faces on the same three vertices have opposite orientations, the others are not
+// triangles): it is counted and left out of the facet check. On a regular data grid a vertex is
+// located by cell index and the grid's boundary is its six planes (exact comparisons); on a
+// curvilinear or tetrahedral grid each vertex is recognised as a node, a point of a grid edge or
+// a point inside a cell (validate/src/external_volume_cells.hpp states the rounding bounds of
+// that recognition) and a triangle is on the grid's boundary when the nodes of its vertices'
+// sites belong to one boundary face (combinatorial). Vertices outside the grid (its bounds, or
+// every cell of a curvilinear or tetrahedral grid) are an InputError.
 //   orientations  every tetrahedron positive (det(p1 - p0, p2 - p0, p3 - p0) > 0, CGAL's exact
 //                 orient3d). An inverted one is tested again with every vertex on a grid edge
 //                 moved to the edge's middle (where the cell table put it): inverted there too
@@ -35,16 +44,18 @@
 //                 interpolation" (a fold the data makes), counted like zero-volume ones.
 //   facets        every triangle used once or twice, twice with opposite orientation; once
 //                 only on f = alpha or f = beta (all three vertices' interpolated values within
-//                 their value tolerance of the isovalue) or on one of the grid's six bounding
-//                 planes (all three vertices on it, exact comparison).
-//   values        the data, trilinearly interpolated at each vertex, within
+//                 their value tolerance of the isovalue) or on the grid's boundary (above).
+//   values        the data, interpolated at each vertex (trilinear in a hexahedron, linear on
+//                 an edge or in a tetrahedron), within
 //                 [alpha - tol, beta + tol] (tol: value_tolerance()).
 //   volume        total signed volume against extract_interval_volume_3d of the data at that
-//                 step (3-cube table), within volume_tolerance3().
-// Tolerances follow from the precision the points were stored in: Float32 (VTK's default for
-// float data) when every coordinate is exactly a float, else Float64.
+//                 step (3-cube table, or the tetrahedron's on a tetrahedral grid), within the
+//                 rounding of the coordinates times the boundary's area plus both sums'
+//                 rounding (and options.volume_relative_tolerance, for another cell table).
+// Tolerances follow from the precision the points were stored in (coordinate_precision below).
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -53,6 +64,7 @@
 #include "tviv/core/grid.hpp"
 #include "tviv/core/meshes.hpp"
 #include "tviv/core/time_series.hpp"
+#include "tviv/geometry/extract_io.hpp"
 #include "tviv/validate/consistency.hpp"
 
 namespace tviv {
@@ -96,6 +108,52 @@ struct KeyChecks {
 KeyChecks check_vertex_keys4(const SimplexMesh4& mesh, const TimeSeries& series, double alpha,
                              double beta, const std::string& source);
 
+// The same, a piece of the volume at a time: add() takes points [first_point, first_point + n)
+// (mesh.points, keys, values) and simplices in global indices starting at first_simplex (to name
+// a simplex with an offending vertex), and returns each point's distance from extraction's
+// position (0 where bitwise or moved beyond tolerance). Pieces in order give check_vertex_keys4's
+// result. The steps' values are loaded as the keys ask for them, at most three held.
+class VertexKeyChecker {
+ public:
+  VertexKeyChecker(const TimeSeries& series, double alpha, double beta, const std::string& source);
+  ~VertexKeyChecker();
+  std::vector<double> add(const SimplexMesh4& piece, std::uint64_t first_point,
+                          std::uint64_t first_simplex);
+  KeyChecks finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// A .tv4 file checked pair by pair (streamed): memory holds one step pair of the volume, the
+// previous pair's points and three steps of the data, whatever the number of steps. The report
+// is validate_external_volume4's on the whole file (same checks, counts, worst offenders; the
+// facet and orientation checks are StreamingConsistency's exhaustive form, whose report is
+// check_facets' and check_simplex_orientations'). The volume tolerance for positions within
+// rounding is bounded pair by pair: the sum over pairs of 2 x (the pair's largest position
+// deviation) x (the 3-volume of the pair's own boundary, its faces on the shared steps included),
+// at least the whole volume's bound.
+//
+// Streaming needs the order tviv writes: simplices grouped by step pair in ascending order (the
+// pair from simplex_cell / cell_count), each pair's vertex keys on its two steps, and each pair's
+// simplices naming its own points (those after every point the earlier pairs name) or the
+// previous pair's points on their shared step. A file in another order is read whole and
+// checked by validate_external_volume4; `streamed` says which, `why_not` why.
+struct ExternalVolumeFileReport {
+  ConsistencyReport report;
+  bool streamed = false;
+  std::string why_not;
+  std::uint64_t pairs = 0;
+  std::uint64_t largest_pair_simplices = 0;  // the most simplices held at once
+};
+// `in` is `file` opened (its constructor has checked the file as a whole).
+ExternalVolumeFileReport validate_external_volume4_file(SimplexMeshFileReader& in,
+                                                        const std::string& file,
+                                                        const TimeSeries& series, double alpha,
+                                                        double beta,
+                                                        const ExternalVolumeOptions& options = {});
+
 // Rounding of a sum of n terms of absolute sum `abs_sum`, with its terms each computed to a few
 // roundings: (n + 8) * 2^-53 * abs_sum (Higham's bound for recursive summation, plus the
 // determinant's own roundings).
@@ -108,14 +166,22 @@ ConsistencyCheck check_volume_against(const std::string& name, double total, dou
 // ---- 3D (.vtu / .vtk) ----
 
 // The tetrahedra as read (TetrahedralGrid: points and cells, VTK's vertex order) checked against
-// one step's values on `grid`. Throws InputError (naming options.source) for a grid other than
-// regular, a vertex outside the grid's bounds, or alpha > beta.
+// one step's values on `grid`. Throws InputError (naming options.source) for a vertex outside
+// the grid, or alpha > beta.
 ConsistencyReport validate_external_volume3(const TetrahedralGrid& mesh, const Grid& grid,
                                             std::span<const double> values, double alpha,
                                             double beta, const ExternalVolumeOptions& options = {});
 
-// Coordinates' unit roundoff: 2^-24 when every coordinate of `points` is exactly a float, else
-// 2^-53.
+// The precision the coordinates were stored in: Float32 (roundoff 2^-24) when every coordinate
+// is exactly a float; decimal text of d <= 15 significant digits (roundoff 5 * 10^-d, a half unit
+// in the last digit relative to the number) when every coordinate reads back from its shortest
+// decimal of at most d digits (a legacy ASCII .vtk prints its floats with 6); else Float64
+// (2^-53).
+struct CoordinatePrecision {
+  double roundoff = 0x1p-53;
+  std::string what = "Float64";
+};
+CoordinatePrecision coordinate_precision(std::span<const Vec3> points);
 double coordinate_roundoff(std::span<const Vec3> points);
 
 }  // namespace tviv
