@@ -458,7 +458,8 @@ int run_extract(const ExtractArgs& a, Context& ctx, const std::string& out,
     const ConsistencyReport r =
         x.streamed_report ? *x.streamed_report
                           : validate_interval_volume(x.mesh, x.context,
-                                                     extract_validate_options(a, x.series));
+                                                     extract_validate_options(a, x.series),
+                                                     facet_check_form(a, x));
     report["validation"] = report_json(r);
     report["stats"]["seconds"]["validate"] =
         x.streamed_report ? x.streamed_validate_seconds : since(t_val);

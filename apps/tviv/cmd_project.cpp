@@ -90,6 +90,7 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
   std::size_t constant_cells = 0;
   if (!a.no_validate) {
     reports.push_back(check_finite(tets));
+    reports.push_back(check_point_times(mesh, tets));
     reports.push_back(check_simplex_volumes(mesh, tets, frame));
     reports.push_back(check_fibre_identity(mesh, tets, frame, a.fibre_samples));
     reports.push_back(check_thick_vertices(mesh, tets, frame));

@@ -1,5 +1,6 @@
 // Running every consistency check on one extracted volume (consistency.hpp).
 #include <sstream>
+#include <stdexcept>
 
 #include "tviv/geometry/boundary.hpp"
 #include "tviv/validate/consistency.hpp"
@@ -32,12 +33,20 @@ std::string ConsistencyReport::summary() const {
 }
 
 ConsistencyReport validate_interval_volume(const SimplexMesh4& mesh, const VolumeContext& ctx,
-                                           const ValidateOptions& options) {
+                                           const ValidateOptions& options, const FacetCheckForm& form) {
   ConsistencyReport r;
   r.simplices = mesh.simplices.size();
   r.vertices = mesh.points.size();
   const BoundaryClassifier classifier(ctx.grid, ctx.first_step, ctx.last_step, ctx.alpha, ctx.beta);
-  if (options.facets) r.checks.push_back(check_facets(mesh, classifier, &r.facets));
+  if (options.facets) {
+    if (form.table && !form.exhaustive) {
+      const TimeSeries* series = form.series ? form.series : options.series;
+      if (!series) throw std::logic_error("validate_interval_volume: the certificate needs the step values");
+      r.checks.push_back(check_facets_certified(mesh, ctx, classifier, *form.table, *series, &r.facets));
+    } else {
+      r.checks.push_back(check_facets(mesh, classifier, &r.facets));
+    }
+  }
   if (options.orientations) r.checks.push_back(check_simplex_orientations(mesh, ctx, &r.volumes));
   if (options.expected_volume) {
     const auto box = grid_bounds(*ctx.grid);
@@ -50,14 +59,23 @@ ConsistencyReport validate_interval_volume(const SimplexMesh4& mesh, const Volum
     r.checks.push_back(check_slice_at_step(mesh, *options.series, ctx.first_step, ctx, *options.table3));
     r.checks.push_back(check_slice_at_step(mesh, *options.series, ctx.last_step, ctx, *options.table3));
   }
-  if (options.tetgen) {
-    const BoundaryPieces pieces = extract_boundary_pieces(mesh, classifier);
-    r.checks.push_back(check_surface_self_intersections(pieces.surface_alpha_start, "alpha@t1"));
-    r.checks.push_back(check_surface_self_intersections(pieces.surface_beta_start, "beta@t1"));
-    r.checks.push_back(check_surface_self_intersections(pieces.surface_alpha_end, "alpha@t2"));
-    r.checks.push_back(check_surface_self_intersections(pieces.surface_beta_end, "beta@t2"));
-  }
+  add_end_step_checks(r, mesh, mesh, ctx, classifier, options);
   return r;
+}
+
+void add_end_step_checks(ConsistencyReport& r, const SimplexMesh4& first, const SimplexMesh4& last,
+                         const VolumeContext& ctx, const BoundaryClassifier& classifier,
+                         const ValidateOptions& options) {
+  if (!options.tetgen) return;
+  const BoundaryPieces start = extract_boundary_pieces(first, classifier);
+  const BoundaryPieces end = &last == &first ? BoundaryPieces{} : extract_boundary_pieces(last, classifier);
+  const BoundaryPieces& at_end = &last == &first ? start : end;
+  r.checks.push_back(check_surface_self_intersections(start.surface_alpha_start, "alpha@t1"));
+  r.checks.push_back(check_surface_self_intersections(start.surface_beta_start, "beta@t1"));
+  r.checks.push_back(check_surface_self_intersections(at_end.surface_alpha_end, "alpha@t2"));
+  r.checks.push_back(check_surface_self_intersections(at_end.surface_beta_end, "beta@t2"));
+  if (options.surfaces)
+    r.checks.push_back(check_boundary_surfaces(start, at_end, *ctx.grid, ctx.alpha, ctx.beta));
 }
 
 }  // namespace tviv

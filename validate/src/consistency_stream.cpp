@@ -373,14 +373,7 @@ struct StreamingConsistency::Impl {
       r.checks.push_back(check_slice_at_step(first_pair, *options.series, ctx.first_step, ctx, *options.table3));
       r.checks.push_back(check_slice_at_step(last_pair, *options.series, ctx.last_step, ctx, *options.table3));
     }
-    if (options.tetgen) {
-      const BoundaryPieces start = extract_boundary_pieces(first_pair, classifier);
-      const BoundaryPieces end = extract_boundary_pieces(last_pair, classifier);
-      r.checks.push_back(check_surface_self_intersections(start.surface_alpha_start, "alpha@t1"));
-      r.checks.push_back(check_surface_self_intersections(start.surface_beta_start, "beta@t1"));
-      r.checks.push_back(check_surface_self_intersections(end.surface_alpha_end, "alpha@t2"));
-      r.checks.push_back(check_surface_self_intersections(end.surface_beta_end, "beta@t2"));
-    }
+    add_end_step_checks(r, first_pair, last_pair, ctx, classifier, options);
     return r;
   }
 };

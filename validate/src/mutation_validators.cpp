@@ -2,7 +2,6 @@
 // comparisons of render/, each wrapped as "subject -> pass / fail / not applicable". A new check
 // is one entry of the list in mutation_validators().
 #include <cmath>
-#include <map>
 #include <sstream>
 
 #include "tviv/core/grid.hpp"
@@ -28,94 +27,6 @@ BoundaryClassifier classifier_of(const MutationSubject& s) {
 
 BoundaryPieces pieces_of(const MutationSubject& s) {
   return s.pieces ? *s.pieces : extract_boundary_pieces(s.mesh, classifier_of(s));
-}
-
-// --- Two checks that exist only here (no other validator reads what they read) -------------
-
-// Boundary surfaces of the time slices against the slices themselves: at t1 and t2 every
-// boundary triangle of the interval volume (a face used by one of its tetrahedra) is on the
-// alpha surface, the beta surface or the grid's boundary; every triangle of the alpha (beta)
-// surface is such a boundary triangle, lies on no other surface, and has f = alpha (beta) at its
-// three points. Triangles are compared by exact point coordinates (the pieces copy the volume's
-// points). Box grids only (the grid boundary is read off the bounding box).
-ValidatorVerdict check_surfaces(const BoundaryPieces& p, const MutationVolumeInput& in) {
-  using Tri = std::array<std::array<double, 3>, 3>;
-  auto sorted_tri = [](std::array<std::array<double, 3>, 3> t) {
-    std::sort(t.begin(), t.end());
-    return t;
-  };
-  const auto box = grid_bounds(in.series.grid());
-  auto on_grid = [&](const Tri& t) {
-    for (int a = 0; a < 3; ++a)
-      for (int side = 0; side < 2; ++side) {
-        bool all = true;
-        for (const auto& q : t) all = all && q[a] == box[side][a];
-        if (all) return true;
-      }
-    return false;
-  };
-  int failures = 0;
-  std::string worst;
-  auto fail = [&](const std::string& what) {
-    if (failures++ == 0) worst = what;
-  };
-  auto one_time = [&](const TetMesh3& vol, const TriMesh3& alpha, const TriMesh3& beta,
-                      const std::string& when) {
-    std::map<Tri, int> faces;  // boundary triangles of the volume: used once
-    for (const auto& t : vol.tets)
-      for (int o = 0; o < 4; ++o) {
-        Tri f;
-        for (int i = 0, n = 0; i < 4; ++i)
-          if (i != o) f[n++] = vol.points[t[i]];
-        ++faces[sorted_tri(f)];
-      }
-    std::map<Tri, int> covered;  // how many surface triangles name each triangle
-    auto add = [&](const TriMesh3& s, double level, const char* name) {
-      for (std::size_t k = 0; k < s.triangles.size(); ++k) {
-        Tri f;
-        bool level_ok = true;
-        for (int i = 0; i < 3; ++i) {
-          f[i] = s.points[s.triangles[k][i]];
-          if (!s.f.empty()) level_ok = level_ok && s.f[s.triangles[k][i]] == level;
-        }
-        f = sorted_tri(f);
-        const auto it = faces.find(f);
-        if (it == faces.end() || it->second != 1)
-          fail(std::string(name) + " triangle " + std::to_string(k) + " at " + when +
-               " is not a boundary triangle of the interval volume");
-        if (!level_ok)
-          fail(std::string(name) + " triangle " + std::to_string(k) + " at " + when +
-               " has a point whose value is not " + name);
-        if (covered[f]++) fail(std::string(name) + " triangle " + std::to_string(k) + " at " + when + " is on two surfaces");
-      }
-    };
-    add(alpha, in.alpha, "alpha");
-    add(beta, in.beta, "beta");
-    for (const auto& [f, uses] : faces)
-      if (uses == 1 && !covered.count(f) && !on_grid(f))
-        fail("a boundary triangle of the interval volume at " + when +
-             " is on no surface and not on the grid boundary");
-  };
-  one_time(p.volume_start, p.surface_alpha_start, p.surface_beta_start, "t1");
-  one_time(p.volume_end, p.surface_alpha_end, p.surface_beta_end, "t2");
-  return {failures == 0, failures ? std::to_string(failures) + " failures; first: " + worst
-                                  : "surfaces at t1 and t2 bound the slices"};
-}
-
-// The time coordinate carried by the projected input points: t at point i (i below the 4D
-// point count; decompose_simplices puts them first) equals the 4D point's time coordinate, bit
-// for bit (it is copied). The Radon points' t is the mean of their fibre ends, not checked here.
-ValidatorVerdict check_point_times(const SimplexMesh4& mesh, const ThickTetMesh& tets) {
-  if (tets.t.size() < mesh.points.size()) return {false, "fewer projected points than 4D points"};
-  std::uint64_t bad = 0, first = 0;
-  for (std::size_t i = 0; i < mesh.points.size(); ++i)
-    if (!(tets.t[i] == mesh.points[i][3]) && bad++ == 0) first = i;
-  if (!bad) return {true, std::to_string(mesh.points.size()) + " projected points carry their t"};
-  std::ostringstream os;
-  os.precision(17);
-  os << bad << " projected points with a wrong t; first: point " << first << ", t " << tets.t[first]
-     << " instead of " << mesh.points[first][3];
-  return {false, os.str()};
 }
 
 // --- Images --------------------------------------------------------------------------------
@@ -193,8 +104,12 @@ const std::vector<MutationValidator>& mutation_validators() {
                    }
                    return bytes;
                  };
-    v.push_back({"volume.surfaces", I::volume, "the alpha and beta surfaces at t1, t2 bound the slices there", "",
-                 [](S s) -> Verdict { return check_surfaces(pieces_of(s), volume_of(s)); }});
+    v.push_back({"volume.surfaces", I::volume, "check_boundary_surfaces: the alpha and beta surfaces at t1, t2 bound the slices there", "",
+                 [](S s) -> Verdict {
+                   const auto& in = volume_of(s);
+                   const BoundaryPieces p = pieces_of(s);
+                   return of(check_boundary_surfaces(p, p, in.series.grid(), in.alpha, in.beta));
+                 }});
     // Thickness checks (thickness.hpp) on the projection along t.
     v.push_back({"projection.finite", I::projection, "check_finite: coordinates, t, dt finite, indices in range", "",
                  [](S s) -> Verdict { return of(check_finite(s.tets)); }});
@@ -215,8 +130,8 @@ const std::vector<MutationValidator>& mutation_validators() {
                  [](S s) -> Verdict {
                    return of(check_linear_thickness(s.mesh, s.tets, s.fixtures->linear_field, 16, 1));
                  }});
-    v.push_back({"projection.point-times", I::projection, "projected input points carry their 4D time", "",
-                 [](S s) -> Verdict { return check_point_times(s.mesh, s.tets); }});
+    v.push_back({"projection.point-times", I::projection, "check_point_times: projected input points carry their 4D time", "",
+                 [](S s) -> Verdict { return of(check_point_times(s.mesh, s.tets)); }});
     // Images (render/): the PT depth image against the CPU reference and against a re-render.
     v.push_back({"image.vs-reference", I::image, "PT display image vs the CPU reference integrator (max abs <= 1e-3)", "",
                  [](S s) -> Verdict {

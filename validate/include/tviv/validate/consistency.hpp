@@ -4,7 +4,10 @@
 //
 //  facets     every 3-face is used by one or two 4-simplices; two with opposite induced
 //             orientation; one only on f = alpha, f = beta, the grid boundary or a time boundary
-//             (decided from the vertices' keys, combinatorially).
+//             (decided from the vertices' keys, combinatorially). Two forms (FacetCheckForm):
+//             the facet certificate against the table the volume claims to come from (the
+//             default where that table and the step values are given; consistency_stream.hpp
+//             says what it proves), or every facet sorted and counted (check_facets).
 //  volumes    exact 4D orientation of every simplex (CGAL Epick_d predicate), at its real points
 //             and at the table's own vertex positions (every node at its node, every crossing at
 //             the midpoint of its space-time edge: an affine image of the table's integer
@@ -26,6 +29,10 @@
 //             tetrahedra, exactly (sets of key tuples with orientation) and at the same points.
 //  tetgen     the surface boundaries at t1 and t2 checked for self-intersections with TetGen's
 //             -d detection, run in a child process (TetGen can kill its process on bad input).
+//  surfaces   the alpha and beta surfaces at t1 and t2 against the interval volume there (the
+//             boundary pieces): every surface triangle is a boundary triangle of the slice, on one
+//             surface only, with f = its isovalue at its points; every other boundary triangle
+//             of the slice lies on the grid's boundary.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -83,6 +90,31 @@ struct VolumeContext {
 ConsistencyCheck check_facets(const SimplexMesh4& mesh, const BoundaryClassifier& classifier,
                               FacetCounts* counts = nullptr);
 
+// How the facet check is run, here and in StreamingConsistency (consistency_stream.hpp).
+struct FacetCheckForm {
+  // The interval table of the extraction (4-cube for hexahedral grids, tetrahedron x time
+  // prism for tetrahedral ones): the facet certificate against it. Without it the check is
+  // exhaustive (check_facets).
+  const IntervalTable* table = nullptr;
+  bool exhaustive = false;  // check_facets even where a table is given (--exhaustive-checks)
+  // The step values the certificate recomputes the case codes from (streamed pieces that carry
+  // them, ExtractedPiece::values0/1, do not need it).
+  const TimeSeries* series = nullptr;
+};
+
+// The facet certificate on a whole volume: the volume cut into its step pairs (by
+// simplex_cell; a pair also holds the previous pair's points on its first step, so that a
+// point duplicated across the step two pairs share is caught) and each pair certified as the
+// streamed check certifies it. On a volume that passes, check_facets' report (name, counts,
+// detail); on one that fails, the first cell that differs from its table entry. A volume whose
+// simplices are not listed pair by pair in step order, or that lacks keys, values or
+// simplex_cell, is checked by check_facets instead (its detail says so): the certificate's
+// simplex indices are run offsets within a pair.
+ConsistencyCheck check_facets_certified(const SimplexMesh4& mesh, const VolumeContext& context,
+                                        const BoundaryClassifier& classifier,
+                                        const IntervalTable& table, const TimeSeries& series,
+                                        FacetCounts* counts = nullptr);
+
 ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const VolumeContext& context,
                                             VolumeCounts* counts = nullptr);
 // The orientation check's detail line (shared with the streamed check, which sums the counts).
@@ -115,10 +147,25 @@ ConsistencyCheck check_slice_at_step(const SimplexMesh4& mesh, const TimeSeries&
 // and counted in `detail` (TetGen aborts on them).
 ConsistencyCheck check_surface_self_intersections(const TriMesh3& surface, const std::string& name);
 
+// The "surfaces" check: `start`'s pieces at t1 and `end`'s at t2 (the same pieces for a whole
+// volume; a streamed check passes its first and last pair's). Triangles are compared by exact
+// point coordinates (the pieces copy the volume's points), values exactly (a crossing carries its
+// isovalue). Whether a boundary triangle on no surface lies on the grid's boundary is decided
+// on regular grids (the bounding box's planes, exact comparison); on other grids it is not
+// decidable from coordinates alone, and such triangles are counted in skipped_items. worst:
+// the first offence found (t1 before t2, alpha surface before beta, then triangle order);
+// worst_index its surface triangle (worst_kind "triangle"; -1 for an uncovered one).
+ConsistencyCheck check_boundary_surfaces(const BoundaryPieces& start, const BoundaryPieces& end,
+                                         const Grid& grid, double alpha, double beta);
+
 struct ValidateOptions {
   bool facets = true;
   bool orientations = true;
+  // The checks that read the boundary pieces at the first and last step: TetGen on the four
+  // surfaces (a child process per surface) and, unless `surfaces` is off, check_boundary_surfaces.
+  // Off, neither runs (a streamed extraction then need not keep its first and last pair).
   bool tetgen = true;
+  bool surfaces = true;
   const IntervalTable* table3 = nullptr;  // slices at t1 and t2 against it, when set
   const TimeSeries* series = nullptr;     // needed for the slice checks
   std::optional<double> expected_volume;  // the closed form, when the field has one
@@ -135,8 +182,18 @@ struct ConsistencyReport {
   std::string summary() const;  // one line per check
 };
 
+// Every check `options` asks for. The facet check's form is `form`'s (certificate by default
+// when a table is given; the series is form.series, else options.series).
 ConsistencyReport validate_interval_volume(const SimplexMesh4& mesh, const VolumeContext& context,
-                                           const ValidateOptions& options);
+                                           const ValidateOptions& options,
+                                           const FacetCheckForm& form = {});
+
+// The checks that read the boundary pieces at the first and last step (options.tetgen and
+// options.surfaces), appended to `report`: `first` and `last` are meshes that reach the first and
+// the last step (the whole volume twice, or a streamed check's first and last pair).
+void add_end_step_checks(ConsistencyReport& report, const SimplexMesh4& first,
+                         const SimplexMesh4& last, const VolumeContext& context,
+                         const BoundaryClassifier& classifier, const ValidateOptions& options);
 
 VolumeContext volume_context(const TimeSeries& series, std::size_t first_step,
                              std::size_t last_step, double alpha, double beta);

@@ -31,15 +31,7 @@
 
 namespace tviv {
 
-// How the facet check is run (see above).
-struct FacetCheckForm {
-  // The interval table of the extraction (4-cube for hexahedral grids, tetrahedron x time
-  // prism for tetrahedral ones). Without it the check is exhaustive.
-  const IntervalTable* table = nullptr;
-  bool exhaustive = false;
-  // The step values, for pieces that do not carry them (ExtractedPiece::values0/1 empty).
-  const TimeSeries* series = nullptr;
-};
+// How the facet check is run: FacetCheckForm (consistency.hpp).
 
 class StreamingConsistency {
  public:

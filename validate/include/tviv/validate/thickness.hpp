@@ -18,10 +18,10 @@
 namespace tviv {
 
 // A thickness check's report (check_report.hpp). name: "simplex-volume", "fibre",
-// "thick-vertex", "constant-thickness", "linear-thickness", "finite". checked counts simplices,
-// sample points or cells; failures those whose error exceeds their bound; skipped_items those
-// that could not be checked (reason in the .cpp); worst_value is the worst item's |error| and
-// worst_index its simplex, sample or cell (worst_kind says which).
+// "thick-vertex", "constant-thickness", "linear-thickness", "finite", "point-times". checked
+// counts simplices, sample points, cells or points; failures those whose error exceeds their
+// bound; skipped_items those that could not be checked (reason in the .cpp); worst_value is the
+// worst item's |error| and worst_index its simplex, sample, cell or point (worst_kind says which).
 using ThicknessReport = CheckReport;
 
 // Per 4-simplex: sum over its tetrahedra (tet_source) of signed volume x mean vertex dt equals
@@ -94,5 +94,11 @@ ThicknessReport check_linear_thickness(const SimplexMesh4& mesh, const ThickTetM
 
 // Every coordinate, t and dt finite; every tet index in range.
 ThicknessReport check_finite(const ThickTetMesh& tets);
+
+// The time carried by the projected input points: t at point i (i below the 4D point count;
+// decompose_simplices puts them first) equals the 4D point's time coordinate, bit for bit (it
+// is copied, whatever the direction). A projection with fewer points than the 4D volume fails.
+// worst: the point with the largest |difference| (worst_kind "point").
+ThicknessReport check_point_times(const SimplexMesh4& mesh, const ThickTetMesh& tets);
 
 }  // namespace tviv
