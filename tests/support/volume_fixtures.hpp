@@ -1,6 +1,7 @@
 #pragma once
 // Fixtures shared by the extraction and validation tests: the interval tables (generated once
 // per test program), a unit box grid and a time series sampled from a formula.
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -35,6 +36,41 @@ inline RegularGrid box(std::int64_t n, double size = 1.0) {
   const double h = size / double(n - 1);
   g.spacing = {h, h, h};
   return g;
+}
+
+// The n^3 box of box(n, size), smoothly warped (cells are not parallelepipeds) and multiplied
+// by `mirror` in x (-1: a left-handed grid).
+inline CurvilinearGrid warped_box(std::int64_t n, double size, double mirror = 1.0) {
+  const RegularGrid r = box(n, size);
+  CurvilinearGrid c;
+  c.dims = r.dims;
+  for (std::int64_t i = 0; i < node_count(r); ++i) {
+    const Vec3 p = node_position(r, i);
+    c.points.push_back({mirror * (p[0] + 0.05 * std::sin(3 * p[1])), p[1] + 0.04 * p[0] * p[2],
+                        p[2] + 0.03 * std::cos(4 * p[0])});
+  }
+  return c;
+}
+
+// The cubes of box(n, size), each split into 6 tetrahedra along its main diagonal (Kuhn).
+inline TetrahedralGrid kuhn_box(std::int64_t n, double size) {
+  const RegularGrid r = box(n, size);
+  TetrahedralGrid tg;
+  for (std::int64_t i = 0; i < node_count(r); ++i) tg.points.push_back(node_position(r, i));
+  const Index3 d = r.dims;
+  const int perms[6][3] = {{1, 2, 4}, {1, 4, 2}, {2, 1, 4}, {2, 4, 1}, {4, 1, 2}, {4, 2, 1}};
+  for (std::int64_t k = 0; k + 1 < d[2]; ++k)
+    for (std::int64_t j = 0; j + 1 < d[1]; ++j)
+      for (std::int64_t i = 0; i + 1 < d[0]; ++i) {
+        auto node = [&](int bits) {
+          return structured_node(d, i + (bits & 1), j + (bits >> 1 & 1), k + (bits >> 2 & 1));
+        };
+        for (const auto& p : perms) {
+          const int a = p[0], b = a | p[1], c = b | p[2];
+          tg.tets.push_back({node(0), node(a), node(b), node(c)});
+        }
+      }
+  return tg;
 }
 
 // The series whose step k at `times[k]` samples f(position, time) at every node.

@@ -33,36 +33,12 @@ TimeSeries regular_series() {
 
 // A smoothly warped grid (cells are not parallelepipeds), optionally mirrored in x.
 TimeSeries curvilinear_series(double mirror) {
-  const RegularGrid r = test::box(8, 0.9);
-  CurvilinearGrid c;
-  c.dims = r.dims;
-  for (std::int64_t i = 0; i < node_count(r); ++i) {
-    const Vec3 p = node_position(r, i);
-    c.points.push_back({mirror * (p[0] + 0.05 * std::sin(3 * p[1])), p[1] + 0.04 * p[0] * p[2],
-                        p[2] + 0.03 * std::cos(4 * p[0])});
-  }
-  return test::series_of(c, {0.0, 0.3, 0.6, 0.9}, wavy);
+  return test::series_of(test::warped_box(8, 0.9, mirror), {0.0, 0.3, 0.6, 0.9}, wavy);
 }
 
 // Cubes of a 7^3 box, each split into 6 tetrahedra along its main diagonal (Kuhn).
 TimeSeries tetrahedral_series() {
-  const RegularGrid r = test::box(7, 0.9);
-  TetrahedralGrid tg;
-  for (std::int64_t i = 0; i < node_count(r); ++i) tg.points.push_back(node_position(r, i));
-  const Index3 d = r.dims;
-  const int perms[6][3] = {{1, 2, 4}, {1, 4, 2}, {2, 1, 4}, {2, 4, 1}, {4, 1, 2}, {4, 2, 1}};
-  for (std::int64_t k = 0; k + 1 < d[2]; ++k)
-    for (std::int64_t j = 0; j + 1 < d[1]; ++j)
-      for (std::int64_t i = 0; i + 1 < d[0]; ++i) {
-        auto node = [&](int bits) {
-          return structured_node(d, i + (bits & 1), j + (bits >> 1 & 1), k + (bits >> 2 & 1));
-        };
-        for (const auto& p : perms) {
-          const int a = p[0], b = a | p[1], c = b | p[2];
-          tg.tets.push_back({node(0), node(a), node(b), node(c)});
-        }
-      }
-  return test::series_of(tg, {0.0, 0.25, 0.5}, wavy);
+  return test::series_of(test::kuhn_box(7, 0.9), {0.0, 0.25, 0.5}, wavy);
 }
 
 ExtractOptions options() {
