@@ -542,5 +542,124 @@ TEST(ConsistencyChecks, AllInsideFieldFillsTheDomain) {
   EXPECT_EQ(r.volumes.inverted, 0u);
 }
 
+
+// --- The surfaces check (check_boundary_surfaces) ---
+
+BoundaryPieces pieces_of(const Fixture& f) {
+  return extract_boundary_pieces(f.mesh, BoundaryClassifier(f.ctx.grid, 0, 1, f.alpha, f.beta));
+}
+
+ConsistencyCheck surfaces_of(const Fixture& f, const BoundaryPieces& p) {
+  return check_boundary_surfaces(p, p, f.series.grid(), f.alpha, f.beta);
+}
+
+TEST(ConsistencyChecks, SurfacesBoundTheSlicesOfAnExtractedVolume) {
+  const Fixture f = smooth_volume();
+  const BoundaryPieces p = pieces_of(f);
+  ASSERT_GT(p.surface_alpha_start.triangles.size(), 0u);
+  ASSERT_GT(p.surface_beta_end.triangles.size(), 0u);
+  const ConsistencyCheck c = surfaces_of(f, p);
+  EXPECT_TRUE(c.passed) << c.summary();
+  EXPECT_GT(c.counts.at("on_grid"), 0u) << c.summary();
+  EXPECT_EQ(c.skipped_items, 0u);
+  // validate_interval_volume runs it with the TetGen checks (as `tviv validate` does).
+  const ConsistencyReport r = validate_interval_volume(f.mesh, f.ctx, ValidateOptions{});
+  ASSERT_NE(r.find("surfaces"), nullptr) << r.summary();
+  EXPECT_EQ(r.find("surfaces")->detail, c.detail);
+  ValidateOptions off;
+  off.surfaces = false;
+  EXPECT_EQ(validate_interval_volume(f.mesh, f.ctx, off).find("surfaces"), nullptr);
+}
+
+TEST(ConsistencyChecks, SurfacesFailEachBrokenBoundaryPiece) {
+  const Fixture f = smooth_volume();
+  const BoundaryPieces good = pieces_of(f);
+  auto expect_fail = [&](const BoundaryPieces& p, const char* count, const std::string& says,
+                         std::int64_t index) {
+    const ConsistencyCheck c = surfaces_of(f, p);
+    EXPECT_FALSE(c.passed) << count;
+    EXPECT_GT(c.counts.at(count), 0u) << c.summary();
+    EXPECT_NE(c.worst.find(says), std::string::npos) << c.summary();
+    EXPECT_EQ(c.worst_index, index) << c.summary();
+  };
+  {  // an alpha triangle at t1 dropped: its boundary triangle of the slice is on no surface
+    BoundaryPieces p = good;
+    p.surface_alpha_start.triangles.erase(p.surface_alpha_start.triangles.begin() + 3);
+    expect_fail(p, "uncovered", "is on no surface and not on the grid's boundary", -1);
+  }
+  {  // a point of a beta triangle at t2 carrying another value: the first triangle using it
+    BoundaryPieces p = good;
+    const std::uint32_t v = p.surface_beta_end.triangles[5][1];
+    p.surface_beta_end.f[v] = f.alpha;
+    std::int64_t first = 0;
+    while (std::find(p.surface_beta_end.triangles[first].begin(), p.surface_beta_end.triangles[first].end(), v) ==
+           p.surface_beta_end.triangles[first].end())
+      ++first;
+    expect_fail(p, "wrong_value", "beta triangle " + std::to_string(first) + " at t2", first);
+  }
+  {  // an alpha triangle at t1 with its orientation flipped
+    BoundaryPieces p = good;
+    std::swap(p.surface_alpha_start.triangles[4][0], p.surface_alpha_start.triangles[4][1]);
+    expect_fail(p, "not_boundary", "alpha triangle 4 at t1 is not a boundary triangle", 4);
+  }
+  {  // an alpha triangle at t1 moved to the beta surface (its points' values are alpha)
+    BoundaryPieces p = good;
+    const auto tri = p.surface_alpha_start.triangles[2];
+    p.surface_alpha_start.triangles.erase(p.surface_alpha_start.triangles.begin() + 2);
+    TriMesh3& b = p.surface_beta_start;
+    const std::uint32_t base = static_cast<std::uint32_t>(b.points.size());
+    for (const std::uint32_t v : tri) {
+      b.points.push_back(p.surface_alpha_start.points[v]);
+      b.f.push_back(p.surface_alpha_start.f[v]);
+    }
+    b.triangles.push_back({base, base + 1, base + 2});
+    expect_fail(p, "wrong_value", "has a point with f = ", static_cast<std::int64_t>(b.triangles.size() - 1));
+  }
+  {  // a beta triangle at t1 listed twice
+    BoundaryPieces p = good;
+    p.surface_beta_start.triangles.push_back(p.surface_beta_start.triangles[0]);
+    expect_fail(p, "not_boundary", "beta triangle 0 at t1 is not a boundary triangle", 0);
+  }
+  {  // an alpha triangle at t1 also listed on the beta surface (its values then fail too)
+    BoundaryPieces p = good;
+    TriMesh3& b = p.surface_beta_start;
+    const std::uint32_t base = static_cast<std::uint32_t>(b.points.size());
+    for (const std::uint32_t v : p.surface_alpha_start.triangles[1]) {
+      b.points.push_back(p.surface_alpha_start.points[v]);
+      b.f.push_back(f.beta);
+    }
+    b.triangles.push_back({base, base + 1, base + 2});
+    expect_fail(p, "on_two_surfaces", "is also alpha triangle 1",
+                static_cast<std::int64_t>(b.triangles.size() - 1));
+  }
+  {  // a point of an alpha triangle at t2 moved by one unit of rounding: no boundary triangle
+    BoundaryPieces p = good;
+    auto& q = p.surface_alpha_end.points[p.surface_alpha_end.triangles[0][0]];
+    q[0] = std::nextafter(q[0], 10.0);
+    expect_fail(p, "not_boundary", "is not a boundary triangle", 0);
+  }
+}
+
+TEST(ConsistencyChecks, SurfacesOnACurvilinearGridLeaveTheGridBoundaryUnjudged) {
+  Fixture f;
+  f.series = series_of(test::warped_box(6, 1.0), {0.0, 0.5}, [](const Vec3& p, double t) {
+    return std::sin(5 * p[0] + 2 * t) + std::cos(4 * p[1]) * p[2];
+  });
+  f.alpha = 0.1;
+  f.beta = 0.9;
+  ExtractOptions o;
+  o.alpha = f.alpha;
+  o.beta = f.beta;
+  f.mesh = extract_interval_volume(f.series, ExtractTables{&test::cube4_table(), nullptr}, o);
+  f.ctx = volume_context(f.series, 0, 1, f.alpha, f.beta);
+  BoundaryPieces p = pieces_of(f);
+  const ConsistencyCheck c = surfaces_of(f, p);
+  EXPECT_TRUE(c.passed) << c.summary();
+  EXPECT_GT(c.skipped_items, 0u) << c.summary();
+  // The rest is still judged: a beta triangle with an alpha value fails.
+  p.surface_beta_start.f[p.surface_beta_start.triangles[0][0]] = f.alpha;
+  EXPECT_FALSE(surfaces_of(f, p).passed);
+}
+
 }  // namespace
 }  // namespace tviv
