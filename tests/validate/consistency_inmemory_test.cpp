@@ -128,7 +128,7 @@ void expect_both_fail(const TimeSeries& s, const Edit& edit, const std::string& 
 }
 
 TEST(ConsistencyInMemory, BothFormsFailADroppedSimplex) {
-  for (const TimeSeries& s : {regular_series(), tetrahedral_series()})
+  for (const TimeSeries& s : {regular_series(), curvilinear_series()})
     expect_both_fail(s, [](const TimeSeries& s, SimplexMesh4& m) {
       const std::size_t i = interior_simplex_of_second_pair(s, m);
       m.simplices.erase(m.simplices.begin() + static_cast<std::ptrdiff_t>(i));
