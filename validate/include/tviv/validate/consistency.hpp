@@ -30,9 +30,9 @@
 //  tetgen     the surface boundaries at t1 and t2 checked for self-intersections with TetGen's
 //             -d detection, run in a child process (TetGen can kill its process on bad input).
 //  surfaces   the alpha and beta surfaces at t1 and t2 against the interval volume there (the
-//             boundary pieces): every surface triangle is a boundary triangle of the slice, on one
-//             surface only, with f = its isovalue at its points; every other boundary triangle
-//             of the slice lies on the grid's boundary.
+//             boundary pieces): the slice's boundary is the two surfaces plus triangles on the
+//             grid's boundary (as oriented chains, by coordinates), and every surface point
+//             has f = its isovalue.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -148,13 +148,19 @@ ConsistencyCheck check_slice_at_step(const SimplexMesh4& mesh, const TimeSeries&
 ConsistencyCheck check_surface_self_intersections(const TriMesh3& surface, const std::string& name);
 
 // The "surfaces" check: `start`'s pieces at t1 and `end`'s at t2 (the same pieces for a whole
-// volume; a streamed check passes its first and last pair's). Triangles are compared by exact
-// point coordinates (the pieces copy the volume's points), values exactly (a crossing carries its
-// isovalue). Whether a boundary triangle on no surface lies on the grid's boundary is decided
-// on regular grids (the bounding box's planes, exact comparison); on other grids it is not
-// decidable from coordinates alone, and such triangles are counted in skipped_items. worst:
-// the first offence found (t1 before t2, alpha surface before beta, then triangle order);
-// worst_index its surface triangle (worst_kind "triangle"; -1 for an uncovered one).
+// volume; a streamed check passes its first and last pair's). As oriented chains, by exact point
+// coordinates (the pieces copy the volume's points): the slice's boundary (its tets' faces,
+// opposite ones cancelling) minus the alpha and the beta surface must leave only triangles on
+// the grid's boundary. A triangle with two coincident points is a zero chain (counted as
+// "degenerate"; a crossing at a node makes them, and flat tets there cancel so). A surface
+// triangle left over is not a boundary triangle of the slice with its orientation, or is named
+// twice ("not_boundary"), or on both surfaces ("on_two_surfaces"); a slice triangle left over
+// off the grid's boundary is "uncovered"; a surface point whose f is not the surface's isovalue
+// (exact: a crossing carries it) is "wrong_value". The grid's boundary is decided on regular
+// grids (its box's planes, exact comparison); on other grids it is not decidable from
+// coordinates alone and leftover slice triangles are counted in skipped_items. worst: the first
+// offence in (t1 before t2, alpha before beta, triangle) order; worst_index its surface
+// triangle (worst_kind "triangle"; -1 for an uncovered one).
 ConsistencyCheck check_boundary_surfaces(const BoundaryPieces& start, const BoundaryPieces& end,
                                          const Grid& grid, double alpha, double beta);
 
