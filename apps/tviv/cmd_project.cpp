@@ -134,14 +134,15 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
           const auto t_validate = Clock::now();
           const auto offset = static_cast<std::int64_t>(simplex_base);
           merge(0, check_finite(p.tets), 0);
-          merge(1, check_simplex_volumes(mesh, p.tets, frame), offset);
+          merge(1, check_point_times(mesh, p.tets), 0);  // worst_index: the pair's own point
+          merge(2, check_simplex_volumes(mesh, p.tets, frame), offset);
           // Samples per pair: the requested total spread over the pairs (at least one each).
           const int samples = a.fibre_samples > 0
                                   ? std::max<int>(1, int((a.fibre_samples + p.volume->pair_count - 1) /
                                                          p.volume->pair_count))
                                   : 0;
-          merge(2, check_fibre_identity(mesh, p.tets, frame, samples, 1 + p.volume->step), 0);
-          merge(3, check_thick_vertices(mesh, p.tets, frame), offset);
+          merge(3, check_fibre_identity(mesh, p.tets, frame, samples, 1 + p.volume->step), 0);
+          merge(4, check_thick_vertices(mesh, p.tets, frame), offset);
           if (frame.along_t()) {
             cells.clear();
             append_fully_inside_cells(series.grid(), p.volume->values0, p.volume->values1,
@@ -150,7 +151,7 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
                                       a.alpha, a.beta, cells);
             constant_cells += cells.size();
             if (!cells.empty())
-              merge(4, check_constant_thickness(mesh, p.tets, cells, a.samples_per_cell,
+              merge(5, check_constant_thickness(mesh, p.tets, cells, a.samples_per_cell,
                                                 1 + p.volume->step),
                     0);
           }
