@@ -246,16 +246,24 @@ void BM_Reference(benchmark::State& state) {
 }
 
 // The "auto" tau rule's cost (a 96 x 96 reference estimate), paid only when a scene asks for it.
-void BM_AutoTau(benchmark::State& state) {
+// The auto-tau estimate by rule (auto_tau.hpp), on the render benchmark's tetrahedra. Compare
+// with the exact render of the same tetrahedra (gs_exact_additive_ortho) in the same run: the
+// issue's bound for the rule is 5 % of the render. Counters: tets/s and tau (both rules'
+// values, for the within-10 % comparison).
+void BM_AutoTau(benchmark::State& state, AutoTauRule rule) {
   const int size = int(state.range(0));
   const DrawList list = volume(PtVariant::exact, Compositing::additive);
   const Camera cam = camera(list, size, Projection::orthographic);
+  AutoTauOptions o;
+  o.rule = rule;
   double tau = 0;
   for (auto _ : state) {
-    tau = auto_tau(block(), cam);
+    tau = auto_tau(block(), cam, o);
     benchmark::DoNotOptimize(tau);
   }
   state.counters["tau"] = tau;
+  state.counters["tets/s"] = benchmark::Counter(double(block().tets.size()) * double(state.iterations()),
+                                                benchmark::Counter::kIsRate);
 }
 
 #define TVIV_VOLUME_BENCH(name, w, v, c, p)                                                  \
@@ -285,7 +293,8 @@ BENCHMARK_CAPTURE(BM_Layers, priority_sort_ray, true, PtVariant::ray)->Arg(512)-
 BENCHMARK_CAPTURE(BM_Layers, priority_sort_plain, true, PtVariant::plain)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Layers, additive_one_pass_ray, false, PtVariant::ray)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Reference)->Arg(512)->Arg(1024)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_AutoTau)->Arg(512)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_AutoTau, splat, AutoTauRule::splat)->Arg(1024)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_AutoTau, reference, AutoTauRule::reference)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -144,7 +144,8 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
   const Camera camera = scene_camera(scene, lo, hi);
   const double diagonal = std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
   const double span = times.back() - times.front();
-  // "auto": the median covered pixel of a small reference estimate reaches opacity 0.85, or 0.5
+  // "auto": the median covered pixel of a small estimate (render/auto_tau.hpp: tetrahedron masses
+  // splatted, or the CPU reference with "auto-reference") reaches opacity 0.85, or 0.5
   // when boundary surfaces are drawn with the volume (so that they show through it; see
   // auto_tau.hpp); the box rule 50 / (diagonal x span) only when nothing is covered.
   double tau = scene.tau;
@@ -153,9 +154,11 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
     if (scene.volume) {
       StageTimer auto_t(res.stages, "auto_tau");
       AutoTauOptions o;
+      o.rule = scene.tau_reference ? AutoTauRule::reference : AutoTauRule::splat;
       o.target_opacity = scene.boundary_surfaces.empty() ? 0.85 : 0.5;
       tau = auto_tau(thick, camera, o);
-      auto_t.done("median covered pixel of a reference estimate at opacity " +
+      auto_t.done(std::string("median covered pixel of a ") +
+                  (scene.tau_reference ? "reference" : "mass-splat") + " estimate at opacity " +
                   std::string(scene.boundary_surfaces.empty() ? "0.85" : "0.5"));
     }
     if (!(tau > 0)) tau = 50.0 / (diagonal * (span > 0 ? span : 1.0));
@@ -205,6 +208,7 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
   if (!(scene.tau > 0) && !layers.empty()) {
     StageTimer auto_t(res.stages, "auto_tau_boundaries");
     AutoTauOptions o;
+    o.rule = scene.tau_reference ? AutoTauRule::reference : AutoTauRule::splat;
     o.ignore_dt = true;
     for (const ThickTetMesh& m : layer_meshes) {
       const double t = auto_tau(m, camera, o);

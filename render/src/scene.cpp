@@ -206,8 +206,10 @@ Scene parse_scene(const json& j, const std::string& source) {
     const json& tr = j["transfer"];
     r.only_keys(tr, "transfer", {"tau", "colours", "surface_opacity", "surface_colours",
                                  "boundary_colours"});
-    if (tr.contains("tau"))
-      s.tau = tr["tau"] == "auto" ? 0.0 : r.positive(tr["tau"], "transfer.tau");
+    if (tr.contains("tau")) {
+      s.tau_reference = tr["tau"] == "auto-reference";
+      s.tau = tr["tau"] == "auto" || s.tau_reference ? 0.0 : r.positive(tr["tau"], "transfer.tau");
+    }
     if (tr.contains("colours")) {
       const json& cs = tr["colours"];
       if (cs.is_string()) {
@@ -359,7 +361,7 @@ json scene_to_json(const Scene& s) {
   j["image"] = {{"width", s.width}, {"height", s.height}, {"bits", s.bits}};
   json tr;
   if (s.tau > 0) tr["tau"] = s.tau;
-  else tr["tau"] = "auto";
+  else tr["tau"] = s.tau_reference ? "auto-reference" : "auto";
   if (s.colours.empty()) tr["colours"] = "paper";
   else tr["colours"] = s.colours;
   tr["surface_opacity"] = s.surface_opacity;

@@ -11,7 +11,7 @@
 //                "frame": "grid",           // grid | volume (the box of what is drawn)
 //                "fovy": 30, "eye": [..], "target": [..], "up": [..], "half_height": 1},
 //     "image": {"width": 512, "height": 512, "bits": 8},
-//     "transfer": {"tau": "auto", "colours": "paper", "surface_opacity": 0.5,
+//     "transfer": {"tau": "auto",           // "auto" | "auto-reference" | a number "colours": "paper", "surface_opacity": 0.5,
 //                  "boundary_colours": {"volume_start": [1, 1, 0], ...}},
 //     "variant": "ray",                     // ray (default) | exact | cheap | plain
 //     "classification": "geometry_shader",  // where PT classification runs: geometry_shader | cpu
@@ -67,6 +67,9 @@ struct Scene {
   // Extinction per unit length per unit time; 0 = auto: 50 / (diagonal of the data's box x the
   // time span), so that a ray across the whole box through the whole span has depth about 50 (interval volumes fill a small part of it).
   double tau = 0.0;
+  // "tau": "auto-reference": the auto rule with the CPU reference integrator's estimate instead
+  // of the default mass splat (render/auto_tau.hpp): exact per-pixel depths, far slower.
+  bool tau_reference = false;
   std::vector<std::array<float, 3>> colours;  // empty: the paper's scheme for the step count
   double surface_opacity = 0.3;
   std::array<std::array<float, 3>, 4> surface_colours{{{1, 1, 1}, {1, 0.8f, 0.2f},
