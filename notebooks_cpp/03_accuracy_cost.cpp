@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   const std::size_t target = options.quick ? 4000 : 40000;
   const std::size_t k = std::max<std::size_t>(1, (full_mesh.simplices.size() + target - 1) / target);
   SimplexMesh4 mesh;
+  mesh.origin = full_mesh.origin;
   mesh.points = full_mesh.points;
   mesh.keys = full_mesh.keys;
   mesh.values = full_mesh.values;

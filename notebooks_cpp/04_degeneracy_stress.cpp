@@ -34,6 +34,7 @@ void draw_hard_case(Report& report, const StressCase& c) {
   const auto exact = classify_simplices<FilteredExactKernel>(c.mesh, po);
   const auto naive = classify_simplices<NaiveDoubleKernel>(c.mesh, po);
   SimplexMesh4 wrong;
+  wrong.origin = c.mesh.origin;
   wrong.points = c.mesh.points;
   wrong.keys = c.mesh.keys;
   wrong.values = c.mesh.values;

@@ -81,6 +81,7 @@ nlohmann::json describe_volume(const std::string& spec) {
       (m.keys[i].level ? beta : alpha) = m.values[i];
     }
   }
+  for (int c = 0; c < 3; ++c) lo[c] += m.origin[c], hi[c] += m.origin[c];  // world bounds
   char checksum[17];
   std::snprintf(checksum, sizeof checksum, "%016llx", static_cast<unsigned long long>(file.checksum));
   nlohmann::json j = {{"file", spec},

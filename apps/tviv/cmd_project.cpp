@@ -112,7 +112,7 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
   const auto t_write = Clock::now();
   Dataset out;
   TetrahedralGrid tg;
-  tg.points = tets.points;
+  tg.points = world_points(tets);  // the file carries world coordinates (meshes.hpp)
   tg.tets.reserve(tets.tets.size());
   for (const auto& t : tets.tets) tg.tets.push_back({t[0], t[1], t[2], t[3]});
   out.grid = std::move(tg);

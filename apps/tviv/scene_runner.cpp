@@ -40,6 +40,7 @@ class StageTimer {
 // A 3-manifold in 4D (time-varying isosurface) projected along the scene's direction.
 TetMesh3 project_tets4(const TetMesh4& mesh, const ProjectionFrame& frame) {
   TetMesh3 out;
+  out.origin = frame.project({mesh.origin[0], mesh.origin[1], mesh.origin[2], 0.0});
   out.points.reserve(mesh.points.size());
   for (const auto& p : mesh.points) {
     out.points.push_back(frame.project(p));
@@ -140,15 +141,15 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
       for (const auto& p : points)
         for (int k = 0; k < 3; ++k) dlo[k] = std::min(dlo[k], p[k]), dhi[k] = std::max(dhi[k], p[k]);
     };
-    if (scene.volume) add(thick.points);
+    if (scene.volume) add(world_points(thick));  // world coordinates, as the camera's
     const TriMesh3* drawn_surfaces[4] = {&pieces.surface_alpha_start, &pieces.surface_beta_start,
                                          &pieces.surface_alpha_end, &pieces.surface_beta_end};
-    for (SurfaceBoundary b : scene.boundary_surfaces) add(drawn_surfaces[int(b)]->points);
+    for (SurfaceBoundary b : scene.boundary_surfaces) add(world_points(*drawn_surfaces[int(b)]));
     for (VolumeBoundary b : scene.volumetric_boundaries)
-      add(b == VolumeBoundary::iso_alpha   ? projected_iso[0].points
-          : b == VolumeBoundary::iso_beta  ? projected_iso[1].points
-          : b == VolumeBoundary::volume_start ? pieces.volume_start.points
-                                              : pieces.volume_end.points);
+      add(world_points(b == VolumeBoundary::iso_alpha   ? projected_iso[0]
+                       : b == VolumeBoundary::iso_beta  ? projected_iso[1]
+                       : b == VolumeBoundary::volume_start ? pieces.volume_start
+                                                           : pieces.volume_end));
     if (dlo[0] <= dhi[0]) lo = dlo, hi = dhi;
   }
   const Camera camera = scene_camera(scene, lo, hi);

@@ -80,6 +80,39 @@ Vec3 node_position(const Grid& grid, std::int64_t node) {
                     grid);
 }
 
+Vec3 position_origin(const Grid& grid) {
+  if (const auto* g = std::get_if<RegularGrid>(&grid)) return g->origin;
+  Vec3 origin{0, 0, 0};
+  if (node_count(grid) == 0) return origin;
+  const auto box = grid_bounds(grid);
+  for (int a = 0; a < 3; ++a) {
+    const double lo = box[0][a], hi = box[1][a];
+    if (lo > 0 && hi <= 2 * lo) origin[a] = lo;
+    else if (hi < 0 && lo >= 2 * hi) origin[a] = hi;
+  }
+  return origin;
+}
+
+Vec3 relative_node_position(const Grid& grid, std::int64_t node, const Vec3& origin) {
+  if (const auto* g = std::get_if<RegularGrid>(&grid); g && origin == g->origin) {
+    const std::int64_t i = node % g->dims[0];
+    const std::int64_t j = (node / g->dims[0]) % g->dims[1];
+    const std::int64_t k = node / (g->dims[0] * g->dims[1]);
+    return Vec3{g->spacing[0] * double(i), g->spacing[1] * double(j), g->spacing[2] * double(k)};
+  }
+  const Vec3 p = node_position(grid, node);
+  return Vec3{p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]};
+}
+
+std::array<Vec3, 2> relative_grid_bounds(const Grid& grid, const Vec3& origin) {
+  if (const auto* g = std::get_if<RegularGrid>(&grid); g && origin == g->origin && node_count(grid) > 0)
+    return {relative_node_position(grid, 0, origin), relative_node_position(grid, node_count(grid) - 1, origin)};
+  auto b = grid_bounds(grid);
+  for (auto& corner : b)
+    for (int a = 0; a < 3; ++a) corner[a] -= origin[a];
+  return b;
+}
+
 void cell_nodes(const Grid& grid, std::int64_t cell, std::span<std::int64_t> out) {
   std::visit(overloaded{[&](const RegularGrid& g) { structured_cell_nodes(g.dims, cell, out); },
                         [&](const CurvilinearGrid& g) { structured_cell_nodes(g.dims, cell, out); },

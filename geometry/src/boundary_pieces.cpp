@@ -250,6 +250,11 @@ void surfaces_of(const SimplexMesh4& mesh, const BoundaryClassifier& cls,
 BoundaryPieces extract_boundary_pieces(const SimplexMesh4& mesh,
                                        const BoundaryClassifier& classifier) {
   BoundaryPieces out;
+  for (auto* piece : {&out.iso_alpha, &out.iso_beta}) piece->origin = mesh.origin;
+  for (auto* piece : {&out.volume_start, &out.volume_end}) piece->origin = mesh.origin;
+  for (auto* piece : {&out.surface_alpha_start, &out.surface_beta_start, &out.surface_alpha_end,
+                      &out.surface_beta_end})
+    piece->origin = mesh.origin;
   const auto facets = sorted_facets(mesh);
   std::vector<std::pair<std::uint32_t, std::int8_t>> once;  // (simplex, opposite)
   for (std::size_t i = 0; i < facets.size();) {

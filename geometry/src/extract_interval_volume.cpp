@@ -367,9 +367,13 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
   sp.polytope = &table->polytope();
   sp.alpha = options.alpha;
   sp.beta = options.beta;
+  // Positions relative to the grid's origin (meshes.hpp); an exact translation of the nodes on
+  // curvilinear and tetrahedral grids (grid.hpp), so the orientation decisions below are those
+  // of the absolute positions.
+  const Vec3 origin = position_origin(grid);
   sp.node_points.resize(static_cast<std::size_t>(sp.node_count));
   for (std::int64_t i = 0; i < sp.node_count; ++i)
-    sp.node_points[static_cast<std::size_t>(i)] = node_position(grid, i);
+    sp.node_points[static_cast<std::size_t>(i)] = relative_node_position(grid, i, origin);
   sp.curvilinear = std::holds_alternative<CurvilinearGrid>(grid);
   sp.handedness = grid_handedness(grid);
 
@@ -421,6 +425,7 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
     }
     index.reserve(index.size() + local_keys);  // no rehashing while merging
     SimplexMesh4& m = piece.mesh;
+    m.origin = origin;
     // Cleared, not replaced: the buffers keep the largest pair's capacity, so a long series does
     // not free and re-allocate them every pair (which fragments the heap; see extract.hpp).
     m.points.clear();
@@ -493,6 +498,7 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
 
 void append_piece(SimplexMesh4& mesh, const ExtractedPiece& piece) {
   const SimplexMesh4& m = piece.mesh;
+  if (mesh.points.empty()) mesh.origin = m.origin;
   mesh.points.insert(mesh.points.end(), m.points.begin(), m.points.end());
   mesh.keys.insert(mesh.keys.end(), m.keys.begin(), m.keys.end());
   mesh.values.insert(mesh.values.end(), m.values.begin(), m.values.end());

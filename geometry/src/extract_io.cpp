@@ -8,6 +8,7 @@
 #include <random>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "tviv/core/error.hpp"
@@ -22,9 +23,11 @@ static_assert(std::endian::native == std::endian::little, "the .tv4 writer assum
 namespace {
 
 constexpr char kMagic[8] = {'T', 'V', 'I', 'V', '4', 'S', 'X', '\n'};
-// Version 2: the checksum is FNV-1a 64 as documented. Version 1 started it from 1469598103934665603
-// (FNV's offset basis with its last digit dropped); such files are still read with that basis.
-constexpr std::uint32_t kVersion = 2;
+// Version 3: the mesh's origin after the counts (points relative to it). Version 2: the checksum
+// is FNV-1a 64 as documented, no origin (points absolute). Version 1 started the checksum from
+// 1469598103934665603 (FNV's offset basis with its last digit dropped); such files are still read
+// with that basis.
+constexpr std::uint32_t kVersion = 3;
 constexpr std::uint64_t kFnvOffsetBasis = 14695981039346656037ull;
 constexpr std::uint64_t kVersion1Basis = 1469598103934665603ull;
 
@@ -156,6 +159,7 @@ void write_simplex_mesh(const std::filesystem::path& file, const SimplexMesh4& m
     w.value(std::uint32_t{0});
     w.value(static_cast<std::uint64_t>(mesh.points.size()));
     w.value(static_cast<std::uint64_t>(mesh.simplices.size()));
+    w.value(mesh.origin);
     w.array(mesh.points);
     std::vector<double> values = mesh.values;
     values.resize(mesh.points.size(), 0.0);
@@ -216,6 +220,10 @@ void SimplexMeshStreamWriter::append(const SimplexMesh4& m) {
   constexpr std::size_t kBlock = 4096;
   std::array<std::uint64_t, 3 * kBlock> block;
   const std::size_t np = m.points.size(), ns = m.simplices.size();
+  // One origin per file: the pieces of one extraction share it.
+  if (points_ == 0 && simplices_ == 0) origin_ = m.origin;
+  else if (m.origin != origin_ && (np || ns))
+    throw std::logic_error("SimplexMeshStreamWriter: pieces with different origins");
   put(sections_[0], m.points.data(), np * sizeof(m.points[0]));
   for (std::size_t i = 0; i < np; i += kBlock) {
     const std::size_t n = std::min(kBlock, np - i);
@@ -255,6 +263,7 @@ void SimplexMeshStreamWriter::finish() {
     w.value(std::uint32_t{0});
     w.value(points_);
     w.value(simplices_);
+    w.value(origin_);
     std::vector<char> buffer(1 << 20);
     for (std::FILE* f : sections_) {
       std::rewind(f);
@@ -288,9 +297,9 @@ SimplexMesh4 read_simplex_mesh(const std::filesystem::path& path, SimplexMeshFil
   // The magic's bytes are hashed with the basis of the version that follows; version 1 files
   // restart the hash from their own basis.
   const auto version = r.value<std::uint32_t>("the version");
-  if (version != kVersion && version != 1)
+  if (version < 1 || version > kVersion)
     throw InputError(file, at_byte(8),
-                     "unsupported .tv4 version " + std::to_string(version) + " (reads 1 and 2)");
+                     "unsupported .tv4 version " + std::to_string(version) + " (reads 1 to 3)");
   if (version == 1) {
     r.fnv = Fnv{kVersion1Basis};
     r.fnv.add(data.data(), 12);
@@ -299,6 +308,7 @@ SimplexMesh4 read_simplex_mesh(const std::filesystem::path& path, SimplexMeshFil
   const auto np = r.value<std::uint64_t>("the point count");
   const auto ns = r.value<std::uint64_t>("the simplex count");
   SimplexMesh4 m;
+  if (version >= 3) m.origin = r.value<MeshOrigin>("the origin");  // else absolute: origin 0
   r.array(m.points, np, "the points");
   r.array(m.values, np, "the values");
   std::vector<std::uint64_t> keys;
@@ -324,22 +334,20 @@ SimplexMesh4 read_simplex_mesh(const std::filesystem::path& path, SimplexMeshFil
   return m;
 }
 
+// World coordinates (origin + p, meshes.hpp): other programs know nothing of the origin.
 void write_vtu(const std::filesystem::path& file, const TetMesh3& mesh) {
-  write_cells<4>(file, mesh.points, mesh.t, mesh.f, mesh.tets, 10);
+  write_cells<4>(file, world_points(mesh), mesh.t, mesh.f, mesh.tets, 10);
 }
 
 void write_vtu(const std::filesystem::path& file, const TriMesh3& mesh) {
-  write_cells<3>(file, mesh.points, mesh.t, mesh.f, mesh.triangles, 5);
+  write_cells<3>(file, world_points(mesh), mesh.t, mesh.f, mesh.triangles, 5);
 }
 
 void write_vtu(const std::filesystem::path& file, const TetMesh4& mesh) {
-  std::vector<std::array<double, 3>> pts;
   std::vector<double> t;
-  for (const auto& p : mesh.points) {
-    pts.push_back({p[0], p[1], p[2]});
-    t.push_back(p[3]);
-  }
-  write_cells<4>(file, pts, t, mesh.f, mesh.tets, 10);
+  t.reserve(mesh.points.size());
+  for (const auto& p : mesh.points) t.push_back(p[3]);
+  write_cells<4>(file, world_points(mesh), t, mesh.f, mesh.tets, 10);
 }
 
 bool identical(const SimplexMesh4& a, const SimplexMesh4& b) {
@@ -348,7 +356,7 @@ bool identical(const SimplexMesh4& a, const SimplexMesh4& b) {
     return x.size() == y.size() &&
            (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(T)) == 0);
   };
-  return same(a.points, b.points) && same(a.values, b.values) && a.keys == b.keys &&
+  return a.origin == b.origin && same(a.points, b.points) && same(a.values, b.values) && a.keys == b.keys &&
          same(a.simplices, b.simplices) && same(a.simplex_cell, b.simplex_cell);
 }
 

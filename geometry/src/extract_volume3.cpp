@@ -28,6 +28,7 @@ TetMesh3 extract_interval_volume_3d(const Grid& grid, std::span<const double> va
     throw InputError("", "tables", "the 3D interval table's polytope does not match the cells");
   const int handedness = kind == CellKind::Hexahedron ? grid_handedness(grid) : 1;
   TetMesh3 out;
+  out.origin = position_origin(grid);  // as the 4D extraction (meshes.hpp)
   if (keys) keys->clear();
   std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> index;
   std::array<std::int64_t, 8> n{};
@@ -55,13 +56,13 @@ TetMesh3 extract_interval_volume_3d(const Grid& grid, std::span<const double> va
         auto [it, inserted] = index.try_emplace(key, static_cast<std::uint32_t>(out.points.size()));
         if (inserted) {
           if (keys) keys->push_back(key);
-          const Vec3 a = node_position(grid, static_cast<std::int64_t>(key.a));
+          const Vec3 a = relative_node_position(grid, static_cast<std::int64_t>(key.a), out.origin);
           const double fa = values[key.a];
           if (key.is_node()) {
             out.points.push_back(a);
             out.f.push_back(fa);
           } else {
-            const Vec3 b = node_position(grid, static_cast<std::int64_t>(key.b));
+            const Vec3 b = relative_node_position(grid, static_cast<std::int64_t>(key.b), out.origin);
             const double iso = key.level ? beta : alpha;
             const double t = edge_parameter(fa, values[key.b], iso);
             Vec3 p;

@@ -54,7 +54,9 @@ struct CutRule {
 class Slicer {
  public:
   Slicer(const SimplexMesh4& mesh, double c, bool zero_above, SliceStats& stats, CutRule rule = {})
-      : mesh_(mesh), c_(c), zero_above_(zero_above), stats_(stats), rule_(rule) {}
+      : mesh_(mesh), c_(c), zero_above_(zero_above), stats_(stats), rule_(rule) {
+    out_.origin = mesh.origin;
+  }
 
   TetMesh3 run() {
     for (const auto& s : mesh_.simplices) cut(s);

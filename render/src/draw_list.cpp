@@ -67,6 +67,7 @@ const char* to_string(PtClassification c) {
 
 ThickTetMesh unit_thickness(const TetMesh3& mesh) {
   ThickTetMesh out;
+  out.origin = mesh.origin;
   out.points = mesh.points;
   out.t = mesh.t.size() == mesh.points.size() ? mesh.t : std::vector<double>(mesh.points.size(), 0.0);
   out.dt.assign(mesh.points.size(), 1.0);
@@ -88,10 +89,10 @@ void bounds(const DrawList& list, std::array<double, 3>& lo, std::array<double, 
   };
   for (const auto& v : list.volumes)
     for (const auto& tet : v.mesh->tets)
-      for (auto i : tet) add(v.mesh->points[i]);
+      for (auto i : tet) add(world_position(v.mesh->origin, v.mesh->points[i]));
   for (const auto& s : list.surfaces)
     for (const auto& tri : s.mesh->triangles)
-      for (auto i : tri) add(s.mesh->points[i]);
+      for (auto i : tri) add(world_position(s.mesh->origin, s.mesh->points[i]));
   if (lo[0] > hi[0]) {
     lo = {0, 0, 0};
     hi = {1, 1, 1};

@@ -604,9 +604,17 @@ std::string with_header(int variant, bool gs, const char* body, int moments = 0)
          (gs ? "1" : "0") + "\n#define MOMENTS " + std::to_string(moments) + "\n" + kColourMap + body;
 }
 
-// A point relative to the frame's centre, in double: only such differences are converted to float.
-glm::dvec3 relative_to(const std::array<double, 3>& q, const glm::dvec3& centre) {
-  return glm::dvec3(q[0] - centre.x, q[1] - centre.y, q[2] - centre.z);
+// A mesh point relative to the frame's centre, in double: only such differences are converted to
+// float. Mesh points are relative to the mesh's origin (meshes.hpp); `shift` = origin - centre is
+// formed first (mesh_shift), so a mesh far from (0, 0, 0) keeps its points' precision. With origin
+// 0 this is q - centre, bit for bit.
+glm::dvec3 relative_to(const std::array<double, 3>& q, const glm::dvec3& shift) {
+  return glm::dvec3(q[0] + shift.x, q[1] + shift.y, q[2] + shift.z);
+}
+
+template <class Mesh>
+glm::dvec3 mesh_shift(const Mesh& mesh, const glm::dvec3& centre) {
+  return glm::dvec3(mesh.origin[0] - centre.x, mesh.origin[1] - centre.y, mesh.origin[2] - centre.z);
 }
 
 double orient2(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
@@ -623,9 +631,9 @@ void put(PtVertex& v, const glm::dvec3& p, double dz, double tf, double tb, doub
 // vertex) and 12 indices (unused triangles degenerate). Returns the number of real triangles.
 // `local` is the tetrahedron's index within its mesh (the ray variant's storage buffer range is
 // bound per mesh), `global` its index in the frame's buffers (for the vertex indices).
-// Positions are taken relative to `centre` (in double) and `vp` is the camera's view-projection
-// in those coordinates (see render()).
-int classify_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dvec3& centre,
+// Positions are taken relative to the frame's centre (in double; shift = mesh_shift) and `vp` is
+// the camera's view-projection in those coordinates (see render()).
+int classify_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dvec3& shift,
                  const glm::dmat4& vp, std::uint32_t local, std::uint32_t global, PtVertex* verts,
                  std::uint32_t* idx) {
   const auto& tet = mesh.tets[tet_index];
@@ -633,7 +641,7 @@ int classify_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dve
   glm::dvec2 s[4];
   double w[4], t[4], dt[4];
   for (int i = 0; i < 4; ++i) {
-    p[i] = relative_to(mesh.points[tet[i]], centre);
+    p[i] = relative_to(mesh.points[tet[i]], shift);
     const glm::dvec4 c = vp * glm::dvec4(p[i], 1.0);
     w[i] = c.w;
     s[i] = glm::dvec2(c.x, c.y) / c.w;
@@ -711,13 +719,13 @@ int classify_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dve
 }
 
 // Barycentric rows of one tetrahedron (double, then float) for the ray variant, as functions of
-// the position relative to `centre`.
-void ray_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dvec3& centre,
+// the position relative to the frame's centre (shift = mesh_shift).
+void ray_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dvec3& shift,
              RayTet& out) {
   const auto& tet = mesh.tets[tet_index];
   glm::dvec3 v[4];
   for (int i = 0; i < 4; ++i) {
-    v[i] = relative_to(mesh.points[tet[i]], centre);
+    v[i] = relative_to(mesh.points[tet[i]], shift);
     out.t[i] = float(mesh.t[tet[i]]);
     out.dt[i] = float(mesh.dt[tet[i]]);
   }
@@ -1093,6 +1101,7 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
                                  GLsizeiptr(std::max<std::size_t>(1, mesh.tets.size()) * sizeof(RayTet)));
     }
     const std::size_t n = mesh.tets.size();
+    const glm::dvec3 shift = mesh_shift(mesh, centre);
     st.tets += n;
     if (gs) {
       glBindVertexArray(g.gs_vao);
@@ -1101,7 +1110,7 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.points.size(), 16384),
                         [&](const tbb::blocked_range<std::size_t>& r) {
                           for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                            const glm::dvec3 q = relative_to(mesh.points[i], centre);
+                            const glm::dvec3 q = relative_to(mesh.points[i], shift);
                             pts[i] = GsPoint{float(q.x), float(q.y), float(q.z),
                                              float(mesh.t[i]), float(mesh.dt[i])};
                           }
@@ -1139,10 +1148,10 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
                             std::size_t local = 0;
                             for (std::size_t i = r.begin(); i != r.end(); ++i) {
                               local += std::size_t(classify_tet(
-                                  mesh, i, centre, vp, std::uint32_t(i),
+                                  mesh, i, shift, vp, std::uint32_t(i),
                                   std::uint32_t(tet_offset + i), verts + i * kVerticesPerTet,
                                   idx + i * kIndicesPerTet));
-                              if (rays) ray_tet(mesh, i, centre, rays[i]);
+                              if (rays) ray_tet(mesh, i, shift, rays[i]);
                             }
                             triangles += local;
                           });
@@ -1164,10 +1173,11 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
   for (const SurfaceItem& item : list.surfaces) {
     const TriMesh3& mesh = *item.mesh;
     std::vector<float> buf(mesh.triangles.size() * 12);
+    const glm::dvec3 shift = mesh_shift(mesh, centre);
     tbb::parallel_for(std::size_t(0), mesh.triangles.size(), [&](std::size_t i) {
       const auto& tri = mesh.triangles[i];
       glm::dvec3 p[3];
-      for (int k = 0; k < 3; ++k) p[k] = relative_to(mesh.points[tri[k]], centre);
+      for (int k = 0; k < 3; ++k) p[k] = relative_to(mesh.points[tri[k]], shift);
       const glm::dvec3 nrm = glm::cross(p[1] - p[0], p[2] - p[0]);
       const double len = glm::length(nrm);
       const double shade = len > 0 ? 0.3 + 0.7 * std::abs(glm::dot(nrm / len, fwd)) : 0.0;

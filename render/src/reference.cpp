@@ -20,13 +20,21 @@ struct TetRows {
   bool flat = false;
 };
 
+// World position of mesh point i, origin + p in double (meshes.hpp). The reference works in world
+// coordinates throughout (its rays start at the camera's eye), so a mesh far from (0, 0, 0) is
+// rounded here to the world's precision, as it was before meshes had an origin.
+template <class Mesh>
+glm::dvec3 world_point(const Mesh& mesh, std::uint32_t i) {
+  const auto w = world_position(mesh.origin, mesh.points[i]);
+  return glm::dvec3(w[0], w[1], w[2]);
+}
+
 TetRows tet_rows(const ThickTetMesh& mesh, std::size_t k) {
   TetRows r;
   const auto& tet = mesh.tets[k];
   glm::dvec3 v[4];
   for (int i = 0; i < 4; ++i) {
-    const auto& q = mesh.points[tet[i]];
-    v[i] = glm::dvec3(q[0], q[1], q[2]);
+    v[i] = world_point(mesh, tet[i]);
     r.t[i] = mesh.t[tet[i]];
     r.dt[i] = mesh.dt[tet[i]];
   }
@@ -118,6 +126,7 @@ struct PixelLine {
 using CgalPoint = CGAL::Epick::Point_3;
 
 CgalPoint cgal_point(const std::array<double, 3>& p) { return {p[0], p[1], p[2]}; }
+CgalPoint cgal_point(const glm::dvec3& p) { return {p.x, p.y, p.z}; }
 
 int perturbation_sign(const PixelLine& l, const CgalPoint& w, const CgalPoint& p,
                       const CgalPoint& q) {
@@ -193,10 +202,7 @@ ImageF render_reference(const DrawList& list, const Camera& cam) {
     std::vector<Prim> local(mesh.tets.size());
     tbb::parallel_for(std::size_t(0), mesh.tets.size(), [&](std::size_t k) {
       glm::dvec3 p[4];
-      for (int i = 0; i < 4; ++i) {
-        const auto& q = mesh.points[mesh.tets[k][i]];
-        p[i] = glm::dvec3(q[0], q[1], q[2]);
-      }
+      for (int i = 0; i < 4; ++i) p[i] = world_point(mesh, mesh.tets[k][i]);
       Prim pr{0, std::uint32_t(v), std::uint32_t(k), 0, 0, -1, -1};
       if (!pixel_bounds(vp, cam, p, 4, pr.x0, pr.y0, pr.x1, pr.y1)) pr.x1 = -1;
       local[k] = pr;
@@ -212,10 +218,7 @@ ImageF render_reference(const DrawList& list, const Camera& cam) {
     const TriMesh3& mesh = *list.surfaces[s].mesh;
     for (std::size_t k = 0; k < mesh.triangles.size(); ++k) {
       glm::dvec3 p[3];
-      for (int i = 0; i < 3; ++i) {
-        const auto& q = mesh.points[mesh.triangles[k][i]];
-        p[i] = glm::dvec3(q[0], q[1], q[2]);
-      }
+      for (int i = 0; i < 3; ++i) p[i] = world_point(mesh, mesh.triangles[k][i]);
       Prim pr{1, std::uint32_t(s), std::uint32_t(k), 0, 0, -1, -1};
       if (pixel_bounds(vp, cam, p, 3, pr.x0, pr.y0, pr.x1, pr.y1)) prims.push_back(pr);
     }
@@ -256,7 +259,8 @@ ImageF render_reference(const DrawList& list, const Camera& cam) {
             if (r.flat) continue;  // no ray has length inside a flat tetrahedron
             const ThickTetMesh& mesh = *list.volumes[pr.item].mesh;
             CgalPoint corners[4];
-            for (int i = 0; i < 4; ++i) corners[i] = cgal_point(mesh.points[mesh.tets[pr.index][i]]);
+            for (int i = 0; i < 4; ++i)
+              corners[i] = cgal_point(world_point(mesh, mesh.tets[pr.index][i]));
             if (!crosses_tet(line, corners)) continue;  // the exact decision, with the tie rule
             double a[4], bb[4], s0 = -std::numeric_limits<double>::infinity(),
                               s1 = std::numeric_limits<double>::infinity();
@@ -285,14 +289,11 @@ ImageF render_reference(const DrawList& list, const Camera& cam) {
             const SurfaceItem& item = list.surfaces[pr.item];
             const auto& tri = item.mesh->triangles[pr.index];
             glm::dvec3 p[3];
-            for (int i = 0; i < 3; ++i) {
-              const auto& q = item.mesh->points[tri[i]];
-              p[i] = glm::dvec3(q[0], q[1], q[2]);
-            }
+            for (int i = 0; i < 3; ++i) p[i] = world_point(*item.mesh, tri[i]);
             // Does the ray cross the triangle? Exactly, with the same tie rule as tetrahedra (a
             // ray through an edge shared by two triangles of a surface crosses one of them).
             CgalPoint c[3];
-            for (int i = 0; i < 3; ++i) c[i] = cgal_point(item.mesh->points[tri[i]]);
+            for (int i = 0; i < 3; ++i) c[i] = cgal_point(p[i]);
             if (!crosses_triangle(line_side(line, c[0], c[1]), line_side(line, c[1], c[2]),
                                   line_side(line, c[2], c[0])))
               continue;

@@ -28,6 +28,7 @@ bool zero_area(const P3& a, const P3& b, const P3& c) {
 
 ThickTetMesh project_along_t(const SimplexMesh4& in) {
   ThickTetMesh out;
+  out.origin = in.origin;
   for (std::size_t s = 0; s < in.simplices.size(); ++s) {
     P3 p[5];
     double t[5];
@@ -231,6 +232,7 @@ TriMesh3 boundary_triangles(const TetMesh3& mesh) {
       e.second = f;
     }
   TriMesh3 out;
+  out.origin = mesh.origin;
   out.points = mesh.points;
   out.t = mesh.t.size() == mesh.points.size() ? mesh.t : std::vector<double>(mesh.points.size());
   for (const auto& [key, e] : faces)

@@ -1,9 +1,11 @@
 // The .tv4 format as extract_io.hpp documents it, checked against bytes built here from that
 // documentation (not from extract_io.cpp): a reader written from the documentation must accept
-// what tviv writes, and tviv must accept what such a writer writes (version 2), and still read
-// version 1 files, whose checksum started from FNV's offset basis with its last digit dropped.
+// what tviv writes, and tviv must accept what such a writer writes (version 3, with the mesh's
+// origin), and still read version 2 files (no origin: absolute points) and version 1 files,
+// whose checksum started from FNV's offset basis with its last digit dropped.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -33,13 +35,17 @@ void put(std::string& s, T v) {
   s.append(b, sizeof v);
 }
 
-// One 4-simplex over the unit simplex of (x, y, z, t), following the documented layout.
-std::string documented_tv4(std::uint32_t version, std::uint64_t basis) {
+// One 4-simplex over the unit simplex of (x, y, z, t), following the documented layout
+// (version 3 stores `origin` after the counts; earlier versions have none).
+std::string documented_tv4(std::uint32_t version, std::uint64_t basis,
+                           std::array<double, 3> origin = {0, 0, 0}) {
   std::string s = "TVIV4SX\n";
   put<std::uint32_t>(s, version);
   put<std::uint32_t>(s, 0);
   put<std::uint64_t>(s, 5);  // points
   put<std::uint64_t>(s, 1);  // simplices
+  if (version >= 3)
+    for (double c : origin) put<double>(s, c);
   const double pts[5][4] = {{0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
   for (const auto& p : pts)
     for (double c : p) put<double>(s, c);
@@ -65,11 +71,23 @@ void expect_documented_mesh(const SimplexMesh4& m) {
   EXPECT_EQ(m.simplex_cell[0], 7u);
 }
 
+TEST(Tv4Format, ReadsAVersion3FileWrittenFromTheDocumentation) {
+  test::TempDir dir;
+  test::write_text(dir / "doc.tv4", documented_tv4(3, kSpecBasis, {0x1p30, -2.5, 0}));
+  SimplexMeshFileInfo info;
+  const SimplexMesh4 m = read_simplex_mesh(dir / "doc.tv4", &info);
+  expect_documented_mesh(m);
+  EXPECT_EQ(m.origin, (MeshOrigin{0x1p30, -2.5, 0}));
+  EXPECT_EQ(info.version, 3u);
+}
+
 TEST(Tv4Format, ReadsAVersion2FileWrittenFromTheDocumentation) {
   test::TempDir dir;
   test::write_text(dir / "doc.tv4", documented_tv4(2, kSpecBasis));
   SimplexMeshFileInfo info;
-  expect_documented_mesh(read_simplex_mesh(dir / "doc.tv4", &info));
+  const SimplexMesh4 m = read_simplex_mesh(dir / "doc.tv4", &info);
+  expect_documented_mesh(m);
+  EXPECT_EQ(m.origin, (MeshOrigin{0, 0, 0}));  // absolute points
   EXPECT_EQ(info.version, 2u);
 }
 
@@ -106,10 +124,11 @@ TEST(Tv4Format, WhatTvivWritesCarriesTheDocumentedChecksum) {
   for (std::uint64_t i = 0; i < 5; ++i) m.keys.push_back(VertexKey{10 + i, 10 + i, 0});
   m.simplices = {{0, 1, 2, 3, 4}};
   m.simplex_cell = {7};
+  m.origin = {3.0, 0x1p30, -1.0};
   write_simplex_mesh(dir / "w.tv4", m);
   const std::string bytes = test::read_text(dir / "w.tv4");
   // Byte for byte what the documentation describes.
-  EXPECT_EQ(bytes, documented_tv4(2, kSpecBasis));
+  EXPECT_EQ(bytes, documented_tv4(3, kSpecBasis, {3.0, 0x1p30, -1.0}));
 }
 
 }  // namespace

@@ -124,7 +124,10 @@ TEST(ExternalVolumeCli, ABrokenTv4FailsNamingTheOffender) {
 TEST(ExternalVolumeCli, AVersion1Tv4IsStillRead) {
   test::TempDir dir;
   std::string bytes = test::read_text(linear_tv4(dir));
-  // Rewrite as version 1: version field 1, checksum from version 1's basis over the same bytes.
+  // Rewrite as version 1: version field 1, no origin (version 3's, 0 here, after the counts),
+  // checksum from version 1's basis over the same bytes.
+  ASSERT_EQ(bytes.substr(32, 24), std::string(24, '\0'));
+  bytes.erase(32, 24);
   const std::uint32_t one = 1;
   std::memcpy(bytes.data() + 8, &one, 4);
   std::uint64_t h = 1469598103934665603ull;
@@ -173,7 +176,7 @@ TEST(ExternalVolumeCli, InfoDescribesATv4) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["simplices"].get<std::size_t>(), m.simplices.size());
   EXPECT_EQ(j["points"].get<std::size_t>(), m.points.size());
-  EXPECT_EQ(j["version"].get<int>(), 2);
+  EXPECT_EQ(j["version"].get<int>(), 3);
   EXPECT_TRUE(j["checksum_ok"].get<bool>());
   EXPECT_EQ(j["alpha"].get<double>(), 0.8);  // the interval of kLinear, carried by the crossings
   EXPECT_EQ(j["beta"].get<double>(), 1.6);
@@ -181,7 +184,7 @@ TEST(ExternalVolumeCli, InfoDescribesATv4) {
   // Two determinant formulas: equal to rounding (85,400 terms of ~1e-16 relative error each).
   EXPECT_NEAR(j["total_4_volume"].get<double>(), total_volume4_of(m), 1e-12);
   const auto text = run_tviv("info " + q(file));
-  EXPECT_NE(text.out.find("version 2"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("version 3"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find(std::to_string(m.simplices.size()) + " 4-simplices"), std::string::npos)
       << text.out;
 }

@@ -217,7 +217,8 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
   const TableFrame frame(mesh, ctx);
   const std::int64_t nodes = ctx.grid ? node_count(*ctx.grid) : 0;
   auto node_point = [&](SpaceTimeNode id) {
-    const Vec3 x = node_position(*ctx.grid, static_cast<std::int64_t>(id % static_cast<SpaceTimeNode>(nodes)));
+    const Vec3 x = relative_node_position(
+        *ctx.grid, static_cast<std::int64_t>(id % static_cast<SpaceTimeNode>(nodes)), mesh.origin);
     return Point4{x[0], x[1], x[2],
                   ctx.times.at(static_cast<std::size_t>(id / static_cast<SpaceTimeNode>(nodes)))};
   };

@@ -172,6 +172,7 @@ struct StreamingConsistency::Impl {
     // ascending global order, so local order = global order: facets sort and orient as in the
     // whole volume.
     SimplexMesh4 local;
+    local.origin = m.origin;
     local.points = carry.points;
     local.keys = carry.keys;
     local.values = carry.values;

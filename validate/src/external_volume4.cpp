@@ -128,7 +128,7 @@ KeyChecks check_vertex_keys4(const SimplexMesh4& mesh, const TimeSeries& series,
                            " steps of " + std::to_string(nodes) +
                            " nodes (is this the data the volume came from?)");
     const auto n = static_cast<std::int64_t>(id % nodes);
-    const Vec3 x = node_position(grid, n);
+    const Vec3 x = relative_node_position(grid, n, mesh.origin);  // as the mesh stores them
     p = {x[0], x[1], x[2], series.time(k)};
     f = values.at(k, n);
   };

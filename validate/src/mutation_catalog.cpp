@@ -391,8 +391,8 @@ std::vector<Mutation> volume_mutations() {
       [](Subject& s, std::uint64_t seed) {
         const std::uint32_t v = pick(alpha_crossings_at(s, 1), seed, 22, "a crossing at t2");
         const VertexKey k = s.mesh.keys[v];
-        const Vec3 a = node_position(*s.volume->context.grid, spatial_of(s, k.a));
-        const Vec3 b = node_position(*s.volume->context.grid, spatial_of(s, k.b));
+        const Vec3 a = relative_node_position(*s.volume->context.grid, spatial_of(s, k.a), s.mesh.origin);
+        const Vec3 b = relative_node_position(*s.volume->context.grid, spatial_of(s, k.b), s.mesh.origin);
         auto& p = s.mesh.points[v];
         // Towards the farther end, so that it stays on the edge.
         double da = 0, db = 0;

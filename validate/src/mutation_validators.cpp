@@ -44,7 +44,7 @@ ValidatorVerdict check_surfaces(const BoundaryPieces& p, const MutationVolumeInp
     std::sort(t.begin(), t.end());
     return t;
   };
-  const auto box = grid_bounds(in.series.grid());
+  const auto box = relative_grid_bounds(in.series.grid(), p.volume_start.origin);  // as the pieces' points
   auto on_grid = [&](const Tri& t) {
     for (int a = 0; a < 3; ++a)
       for (int side = 0; side < 2; ++side) {

@@ -752,14 +752,15 @@ ThicknessReport check_linear_thickness(const SimplexMesh4& mesh, const ThickTetM
     const std::size_t step = static_cast<std::size_t>(ids[c] / field.cell_count);
     if (step + 1 >= field.times.size()) return Expectation{NAN, 0.0};
     const double t0 = field.times[step], t1 = field.times[step + 1];
-    const double mag = std::max({std::abs(q[0]), std::abs(q[1]), std::abs(q[2]), std::abs(t0),
+    const P3 x = world_position(tets.origin, q);  // the field is given in world coordinates
+    const double mag = std::max({std::abs(x[0]), std::abs(x[1]), std::abs(x[2]), std::abs(t0),
                                  std::abs(t1)});
     // The node values are the field rounded (eps |f|) and the crossings are placed by rounded
     // interpolation (eps (|x| + extent) in position): the fibre's ends along t move by those
     // over the field's rate along t, |f| / |f_t| and (|grad_x f| / |f_t|) (|x| + extent).
     const double fmag = std::abs(field.alpha) + std::abs(field.beta) + gs * mag + std::abs(field.offset);
     const double ends = bt > 0 ? (fmag + gs * mag) / bt + mag : 0.0;
-    return Expectation{linear_fibre_length(field, q, t0, t1),
+    return Expectation{linear_fibre_length(field, x, t0, t1),
                        1e-12 * (t1 - t0) + kSafety * kEps * ends};
   });
   finish(r);

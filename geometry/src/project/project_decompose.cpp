@@ -84,6 +84,9 @@ ThickTetMesh decompose_simplices(const SimplexMesh4& mesh, const ProjectionFrame
     r_offset[s + 1] = r_offset[s] + (!table1 && c != ProjectionClass::flat ? 1 : 0);
   }
   ThickTetMesh out;
+  // The projection is linear: relative positions project to positions relative to the
+  // projected origin (the same origin for the projections along t).
+  out.origin = frame.project({mesh.origin[0], mesh.origin[1], mesh.origin[2], 0.0});
   const std::size_t total_points = np + r_offset[ns];
   out.points.resize(total_points);
   out.t.resize(total_points);

@@ -61,8 +61,24 @@ inline std::int64_t structured_node(const Index3& dims, std::int64_t i, std::int
   return i + dims[0] * (j + dims[1] * k);
 }
 
+// Positions relative to an origin (the meshes' `origin`, meshes.hpp). Extraction stores
+// p - origin so that a grid far from (0, 0, 0) keeps the precision of its cell size: at
+// x = 2^30 a double's unit of rounding is 2^-22, against cells of size ~1.
+// position_origin: a regular grid's own origin; on curvilinear and tetrahedral grids, per axis,
+// the box's minimum when every node lies in [min, 2 min] (min > 0), its maximum when every node
+// lies in [2 max, max] (max < 0), else 0. Either way node - origin is exact (Sterbenz), so the
+// grid is translated exactly and every exact decision on node positions (orient3d) is the
+// same on relative positions; where the box comes close to 0 nothing is gained and 0 is kept.
+Vec3 position_origin(const Grid& grid);
+// node_position(grid, node) - origin. For origin == position_origin(grid) this is computed
+// without rounding the absolute position first: index * spacing on a regular grid, the exact
+// difference on the others; for any other origin, the rounded difference.
+Vec3 relative_node_position(const Grid& grid, std::int64_t node, const Vec3& origin);
+
 // Axis-aligned bounds of all nodes: {min, max}.
 std::array<Vec3, 2> grid_bounds(const Grid& grid);
+// The same bounds in positions relative to `origin`, as relative_node_position gives them.
+std::array<Vec3, 2> relative_grid_bounds(const Grid& grid, const Vec3& origin);
 
 // Structured dims, or {node_count, 1, 1} for a tetrahedral grid (for reports).
 Index3 grid_dims(const Grid& grid);

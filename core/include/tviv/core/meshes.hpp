@@ -23,8 +23,19 @@ struct VertexKey {
   friend auto operator<=>(const VertexKey&, const VertexKey&) = default;
 };
 
+// Positions: every mesh below stores its spatial coordinates RELATIVE to its `origin`; the
+// world position of point i is origin + points[i] (time is absolute). Extraction sets origin =
+// position_origin(grid) (grid.hpp), so a grid far from (0, 0, 0) keeps the precision of its
+// cell size; meshes derived from another (slices, boundary pieces, the projection) keep its
+// origin. Everything translation-invariant (volumes, orientations, dt) works on the relative
+// positions directly; writers and renderers add the origin in double, and anything that
+// compares positions with grid coordinates or a field given in world coordinates must account
+// for it. The default origin (0, 0, 0) makes relative and world positions the same.
+using MeshOrigin = std::array<double, 3>;
+
 // The 4D interval volume: 4-simplices over points (x, y, z, t), positively oriented.
 struct SimplexMesh4 {
+  MeshOrigin origin{0, 0, 0};
   std::vector<std::array<double, 4>> points;
   std::vector<VertexKey> keys;                         // one per point
   std::vector<double> values;                          // f at each point (alpha/beta/node value)
@@ -34,6 +45,7 @@ struct SimplexMesh4 {
 
 // A 3D tetrahedral mesh (slices, boundary interval volumes).
 struct TetMesh3 {
+  MeshOrigin origin{0, 0, 0};
   std::vector<std::array<double, 3>> points;
   std::vector<double> t;  // time at each point
   std::vector<double> f;  // field value at each point
@@ -43,6 +55,7 @@ struct TetMesh3 {
 // A triangle mesh in 3D (surface boundaries) or a tetrahedral 3-manifold in 4D (time-varying
 // isosurfaces) share this form with dimension-sized cells.
 struct TriMesh3 {
+  MeshOrigin origin{0, 0, 0};
   std::vector<std::array<double, 3>> points;
   std::vector<double> t;
   std::vector<std::array<std::uint32_t, 3>> triangles;
@@ -50,6 +63,7 @@ struct TriMesh3 {
 };
 
 struct TetMesh4 {  // 3-simplices embedded in (x, y, z, t): the time-varying isosurfaces
+  MeshOrigin origin{0, 0, 0};
   std::vector<std::array<double, 4>> points;
   std::vector<std::array<std::uint32_t, 4>> tets;
   std::vector<double> f;  // field value at each point (added by extraction; may be empty)
@@ -62,6 +76,7 @@ struct TetMesh4 {  // 3-simplices embedded in (x, y, z, t): the time-varying iso
 // tetrahedra are positively oriented in 3D. tet_class is the ProjectionClass code
 // (0 flat, 1 = class 1, 2 = class 2, 3 = 3(a), 4 = 3(b), 5 = class 4, 6 = class 5).
 struct ThickTetMesh {
+  MeshOrigin origin{0, 0, 0};
   std::vector<std::array<double, 3>> points;
   std::vector<double> t;
   std::vector<double> dt;
@@ -69,5 +84,21 @@ struct ThickTetMesh {
   std::vector<std::uint8_t> tet_class;   // projection class code of the source 4-simplex
   std::vector<std::uint32_t> tet_source;  // index of the source 4-simplex
 };
+
+// origin + p in double: a point's world position (spatial part).
+template <std::size_t N>
+std::array<double, 3> world_position(const MeshOrigin& origin, const std::array<double, N>& p) {
+  static_assert(N >= 3);
+  return {origin[0] + p[0], origin[1] + p[1], origin[2] + p[2]};
+}
+
+// Every point's world position (for writers; the time coordinate of 4D points is dropped).
+template <class Mesh>
+std::vector<std::array<double, 3>> world_points(const Mesh& mesh) {
+  std::vector<std::array<double, 3>> out;
+  out.reserve(mesh.points.size());
+  for (const auto& p : mesh.points) out.push_back(world_position(mesh.origin, p));
+  return out;
+}
 
 }  // namespace tviv

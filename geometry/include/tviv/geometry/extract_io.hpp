@@ -3,19 +3,21 @@
 //
 // 4-simplices: the ".tv4" binary form (little-endian), read back identically:
 //   bytes 0..7    magic "TVIV4SX\n"
-//   u32 version (2), u32 reserved (0)
+//   u32 version (3), u32 reserved (0)
 //   u64 P (points), u64 S (simplices)
-//   P x 4 f64     points (x, y, z, t)
+//   3 f64         origin (x, y, z): the points are relative to it (meshes.hpp)
+//   P x 4 f64     points (x, y, z, t): x, y, z relative to the origin, t absolute
 //   P x f64       values (f at each point)
 //   P x 3 u64     keys (a, b, level) as in meshes.hpp VertexKey
 //   S x 5 u32     simplices (point indices, positively oriented)
 //   S x u64       space-time cell of each simplex (cell + step * cell_count)
 //   u64           FNV-1a 64 checksum of every byte before it (offset basis 14695981039346656037,
 //                 prime 1099511628211, one byte at a time)
-// Version 1 files (written before 2026-12) have the same layout, but their checksum starts from
-// 1469598103934665603 (the basis with its last digit dropped); they are still read.
+// Version 2 files have no origin (their points are absolute; read with origin 0). Version 1
+// files (written before 2026-12) are version 2's layout, but their checksum starts from
+// 1469598103934665603 (the basis with its last digit dropped); both are still read.
 // Slices and boundary pieces: VTK XML UnstructuredGrid (.vtu), inline base64 binary, UInt64
-// headers, Float64 points, point arrays "t" and "f" (ParaView opens them). A TetMesh4 (3-simplices
+// headers, Float64 points in world coordinates (origin + p), point arrays "t" and "f" (ParaView opens them). A TetMesh4 (3-simplices
 // in 4D) is written with (x, y, z) as points and t as a point array.
 #include <array>
 #include <cstdio>
@@ -48,6 +50,7 @@ class SimplexMeshStreamWriter {
   std::filesystem::path file_;
   std::array<std::FILE*, 5> sections_{};  // points, values, keys, simplices, cells
   std::uint64_t points_ = 0, simplices_ = 0;
+  MeshOrigin origin_{0, 0, 0};  // the first piece's (every piece must share it)
 };
 
 // What a .tv4 says about itself besides the mesh (for `tviv info`).
