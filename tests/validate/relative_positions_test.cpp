@@ -34,15 +34,15 @@ TimeSeries series_at(const Vec3& origin) {
   });
 }
 
-struct Run {
+struct Pipeline {
   TimeSeries series;
   SimplexMesh4 mesh;
   ThickTetMesh tets;
   ThicknessReport volumes, constant;
 };
 
-Run run_at(const Vec3& origin) {
-  Run r{series_at(origin), {}, {}, {}, {}};
+Pipeline run_at(const Vec3& origin) {
+  Pipeline r{series_at(origin), {}, {}, {}, {}};
   ExtractOptions eo;
   eo.alpha = kAlpha;
   eo.beta = kBeta;
@@ -65,11 +65,11 @@ Run run_at(const Vec3& origin) {
 constexpr double kRoundingLevel = 1e-13;
 
 TEST(RelativePositions, ValidatorErrorsStayAtRoundingLevelFarFromTheOrigin) {
-  const Run near = run_at({0, 0, 0});
-  const Run far = run_at({kFar, kFar, 0});
+  const Pipeline near = run_at({0, 0, 0});
+  const Pipeline far = run_at({kFar, kFar, 0});
   ASSERT_GT(near.mesh.simplices.size(), 1000u);
   ASSERT_EQ(far.mesh.simplices.size(), near.mesh.simplices.size());
-  for (const Run* r : {&near, &far}) {
+  for (const Pipeline* r : {&near, &far}) {
     SCOPED_TRACE(r == &near ? "at (0, 0, 0)" : "at (2^30, 2^30, 0)");
     EXPECT_TRUE(r->volumes.passed) << r->volumes.worst;
     EXPECT_TRUE(r->constant.passed) << r->constant.worst;
@@ -87,7 +87,7 @@ TEST(RelativePositions, ValidatorErrorsStayAtRoundingLevelFarFromTheOrigin) {
 }
 
 TEST(RelativePositions, MeshesCarryTheGridsOriginThroughSlicesAndProjection) {
-  const Run far = run_at({kFar, kFar, 0});
+  const Pipeline far = run_at({kFar, kFar, 0});
   EXPECT_EQ(far.mesh.origin, (MeshOrigin{kFar, kFar, 0}));
   EXPECT_EQ(far.tets.origin, far.mesh.origin);  // along t the projection keeps (x, y, z)
   EXPECT_EQ(slice_at_time(far.mesh, 0.25, 0.0, 1.0).origin, far.mesh.origin);
@@ -108,7 +108,7 @@ TEST(RelativePositions, MeshesCarryTheGridsOriginThroughSlicesAndProjection) {
 
 TEST(RelativePositions, WrittenFilesCarryWorldCoordinates) {
   test::TempDir dir;
-  const Run far = run_at({kFar, kFar, 0});
+  const Pipeline far = run_at({kFar, kFar, 0});
   const TetMesh3 slice = slice_at_time(far.mesh, 0.25, 0.0, 1.0);
   ASSERT_GT(slice.points.size(), 100u);
   write_vtu(dir / "slice.vtu", slice);
