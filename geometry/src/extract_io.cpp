@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <random>
@@ -308,7 +309,12 @@ SimplexMesh4 read_simplex_mesh(const std::filesystem::path& path, SimplexMeshFil
   const auto np = r.value<std::uint64_t>("the point count");
   const auto ns = r.value<std::uint64_t>("the simplex count");
   SimplexMesh4 m;
-  if (version >= 3) m.origin = r.value<MeshOrigin>("the origin");  // else absolute: origin 0
+  if (version >= 3) {  // else absolute points: origin 0
+    const std::size_t at = r.pos;
+    m.origin = r.value<MeshOrigin>("the origin");
+    for (double c : m.origin)
+      if (!std::isfinite(c)) throw InputError(file, at_byte(at), "the origin is NaN or infinite");
+  }
   r.array(m.points, np, "the points");
   r.array(m.values, np, "the values");
   std::vector<std::uint64_t> keys;

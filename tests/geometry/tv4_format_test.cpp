@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -79,6 +80,18 @@ TEST(Tv4Format, ReadsAVersion3FileWrittenFromTheDocumentation) {
   expect_documented_mesh(m);
   EXPECT_EQ(m.origin, (MeshOrigin{0x1p30, -2.5, 0}));
   EXPECT_EQ(info.version, 3u);
+}
+
+TEST(Tv4Format, RefusesANonFiniteOrigin) {
+  test::TempDir dir;
+  test::write_text(dir / "nan.tv4", documented_tv4(3, kSpecBasis, {0, NAN, 0}));
+  try {
+    read_simplex_mesh(dir / "nan.tv4");
+    FAIL() << "a NaN origin was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("origin"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("nan.tv4"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Tv4Format, ReadsAVersion2FileWrittenFromTheDocumentation) {
