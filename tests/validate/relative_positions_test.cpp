@@ -12,6 +12,7 @@
 #include "tviv/geometry/extract_io.hpp"
 #include "tviv/geometry/project.hpp"
 #include "tviv/geometry/slice.hpp"
+#include "tviv/validate/external_volume.hpp"
 #include "tviv/validate/thickness.hpp"
 #include "volume_fixtures.hpp"
 
@@ -138,6 +139,40 @@ TEST(RelativePositions, WrittenFilesCarryWorldCoordinates) {
     writer.finish();
   }
   EXPECT_TRUE(identical(read_simplex_mesh(dir / "streamed.tv4"), far.mesh));
+}
+
+// What a version 1 or 2 .tv4 of the far grid holds: absolute points (origin 0), each computed
+// as extraction computed it before meshes had an origin (a + s (b - a) at world coordinates).
+SimplexMesh4 absolute_as_before(const SimplexMesh4& m, const TimeSeries& series) {
+  SimplexMesh4 out = m;
+  out.origin = {0, 0, 0};
+  const auto nodes = static_cast<std::uint64_t>(node_count(series.grid()));
+  auto at = [&](std::uint64_t id, double& f) {
+    const auto n = static_cast<std::int64_t>(id % nodes);
+    const std::size_t k = id / nodes;
+    f = series.values(k)[static_cast<std::size_t>(n)];
+    const Vec3 x = node_position(series.grid(), n);
+    return std::array<double, 4>{x[0], x[1], x[2], series.time(k)};
+  };
+  for (std::size_t v = 0; v < m.points.size(); ++v) {
+    const VertexKey& key = m.keys[v];
+    double fa = 0, fb = 0;
+    const auto a = at(key.a, fa), b = at(key.b, fb);
+    const double s = key.is_node() ? 0.0 : edge_parameter(fa, fb, key.level ? kBeta : kAlpha);
+    for (int c = 0; c < 4; ++c) out.points[v][c] = a[c] == b[c] ? a[c] : a[c] + s * (b[c] - a[c]);
+  }
+  return out;
+}
+
+TEST(RelativePositions, AnOlderAbsoluteVolumeOfTheFarGridStillPasses) {
+  const Pipeline far = run_at({kFar, kFar, 0});
+  const SimplexMesh4 old = absolute_as_before(far.mesh, far.series);
+  ExternalVolumeOptions o;
+  o.source = "old.tv4";
+  o.table = &test::cube4_table();
+  const ConsistencyReport r = validate_external_volume4(old, far.series, kAlpha, kBeta, o);
+  for (const auto& c : r.checks) EXPECT_TRUE(c.passed) << c.name << ": " << c.worst;
+  EXPECT_TRUE(r.passed());
 }
 
 TEST(RelativePositions, CurvilinearGridsAreTranslatedExactly) {

@@ -306,8 +306,16 @@ ConsistencyReport validate_external_volume4(const SimplexMesh4& mesh, const Time
     eo.beta = beta;
     const SimplexMesh4 ref = extract_interval_volume(series, tables, eo);
     const VolumeSums theirs = volume_sums(ref);
+    // Points stored relative to another origin than extraction's (a version 1 or 2 .tv4 of a grid
+    // away from (0, 0, 0) holds absolute points) are rounded at their own coordinates' scale:
+    // each up to a rounding of its largest world coordinate from extraction's (meshes.hpp).
+    double world = 0;
+    if (mesh.origin != ref.origin)
+      for (const auto& p : mesh.points)
+        for (int c = 0; c < 3; ++c) world = std::max(world, std::abs(mesh.origin[c] + p[c]));
+    const double rebased = 2.0 * kUnitRoundoff * world * (world > 0 ? boundary_volume(mesh) : 0.0);
     const double tol = summation_tolerance(mesh.simplices.size(), own.abs_sum) +
-                       summation_tolerance(ref.simplices.size(), theirs.abs_sum) + moved +
+                       summation_tolerance(ref.simplices.size(), theirs.abs_sum) + moved + rebased +
                        options.volume_relative_tolerance * std::abs(theirs.total);
     r.checks.push_back(check_volume_against(
         "volume_vs_extraction", own.total, theirs.total, tol,
