@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <random>
@@ -23,9 +24,11 @@ static_assert(std::endian::native == std::endian::little, "the .tv4 writer assum
 namespace {
 
 constexpr char kMagic[8] = {'T', 'V', 'I', 'V', '4', 'S', 'X', '\n'};
-// Version 2: the checksum is FNV-1a 64 as documented. Version 1 started it from 1469598103934665603
-// (FNV's offset basis with its last digit dropped); such files are still read with that basis.
-constexpr std::uint32_t kVersion = 2;
+// Version 3: the mesh's origin after the counts (points relative to it). Version 2: the checksum
+// is FNV-1a 64 as documented, no origin (points absolute). Version 1 started the checksum from
+// 1469598103934665603 (FNV's offset basis with its last digit dropped); such files are still read
+// with that basis.
+constexpr std::uint32_t kVersion = 3;
 constexpr std::uint64_t kFnvOffsetBasis = 14695981039346656037ull;
 constexpr std::uint64_t kVersion1Basis = 1469598103934665603ull;
 
@@ -157,6 +160,7 @@ void write_simplex_mesh(const std::filesystem::path& file, const SimplexMesh4& m
     w.value(std::uint32_t{0});
     w.value(static_cast<std::uint64_t>(mesh.points.size()));
     w.value(static_cast<std::uint64_t>(mesh.simplices.size()));
+    w.value(mesh.origin);
     w.array(mesh.points);
     std::vector<double> values = mesh.values;
     values.resize(mesh.points.size(), 0.0);
@@ -217,6 +221,10 @@ void SimplexMeshStreamWriter::append(const SimplexMesh4& m) {
   constexpr std::size_t kBlock = 4096;
   std::array<std::uint64_t, 3 * kBlock> block;
   const std::size_t np = m.points.size(), ns = m.simplices.size();
+  // One origin per file: the pieces of one extraction share it.
+  if (points_ == 0 && simplices_ == 0) origin_ = m.origin;
+  else if (m.origin != origin_ && (np || ns))
+    throw std::logic_error("SimplexMeshStreamWriter: pieces with different origins");
   put(sections_[0], m.points.data(), np * sizeof(m.points[0]));
   for (std::size_t i = 0; i < np; i += kBlock) {
     const std::size_t n = std::min(kBlock, np - i);
@@ -256,6 +264,7 @@ void SimplexMeshStreamWriter::finish() {
     w.value(std::uint32_t{0});
     w.value(points_);
     w.value(simplices_);
+    w.value(origin_);
     std::vector<char> buffer(1 << 20);
     for (std::FILE* f : sections_) {
       std::rewind(f);
@@ -289,9 +298,9 @@ SimplexMesh4 read_simplex_mesh(const std::filesystem::path& path, SimplexMeshFil
   // The magic's bytes are hashed with the basis of the version that follows; version 1 files
   // restart the hash from their own basis.
   const auto version = r.value<std::uint32_t>("the version");
-  if (version != kVersion && version != 1)
+  if (version < 1 || version > kVersion)
     throw InputError(file, at_byte(8),
-                     "unsupported .tv4 version " + std::to_string(version) + " (reads 1 and 2)");
+                     "unsupported .tv4 version " + std::to_string(version) + " (reads 1 to 3)");
   if (version == 1) {
     r.fnv = Fnv{kVersion1Basis};
     r.fnv.add(data.data(), 12);
@@ -300,6 +309,12 @@ SimplexMesh4 read_simplex_mesh(const std::filesystem::path& path, SimplexMeshFil
   const auto np = r.value<std::uint64_t>("the point count");
   const auto ns = r.value<std::uint64_t>("the simplex count");
   SimplexMesh4 m;
+  if (version >= 3) {  // else absolute points: origin 0
+    const std::size_t at = r.pos;
+    m.origin = r.value<MeshOrigin>("the origin");
+    for (double c : m.origin)
+      if (!std::isfinite(c)) throw InputError(file, at_byte(at), "the origin is NaN or infinite");
+  }
   r.array(m.points, np, "the points");
   r.array(m.values, np, "the values");
   std::vector<std::uint64_t> keys;
@@ -347,14 +362,22 @@ SimplexMeshFileReader::SimplexMeshFileReader(const std::filesystem::path& path) 
   need(8, 4, "the version");
   std::uint32_t version = 0;
   std::memcpy(&version, header + 8, 4);
-  if (version != kVersion && version != 1)
+  if (version < 1 || version > kVersion)
     throw InputError(file_, at_byte(8),
-                     "unsupported .tv4 version " + std::to_string(version) + " (reads 1 and 2)");
+                     "unsupported .tv4 version " + std::to_string(version) + " (reads 1 to " +
+                         std::to_string(kVersion) + ")");
   need(12, 4, "the header");
   need(16, 8, "the point count");
   need(24, 8, "the simplex count");
   std::memcpy(&points_, header + 16, 8);
   std::memcpy(&simplices_, header + 24, 8);
+  if (version >= 3) {  // the origin after the counts; earlier versions: absolute points
+    need(32, 24, "the origin");
+    read_at(32, origin_.data(), 24);
+    for (double c : origin_)
+      if (!std::isfinite(c)) throw InputError(file_, at_byte(32), "the origin is NaN or infinite");
+    base_ = 56;
+  }
   // The sections in order, each named (and placed) as read_simplex_mesh names a truncation.
   struct Section {
     const char* what;
@@ -363,7 +386,7 @@ SimplexMeshFileReader::SimplexMeshFileReader(const std::filesystem::path& path) 
   const Section sections[] = {{"the points", points_, 32}, {"the values", points_, 8},
                               {"the keys", points_, 24},   {"the simplices", simplices_, 20},
                               {"the simplex cells", simplices_, 8}, {"the checksum", 1, 8}};
-  std::uint64_t at = 32;
+  std::uint64_t at = base_;
   for (const Section& sec : sections) {
     if (sec.count > (size - at) / sec.bytes_each)
       throw InputError(file_, at_byte(at), std::string("file ends inside ") + sec.what + " (truncated .tv4)");
@@ -403,10 +426,11 @@ void SimplexMeshFileReader::read_points(std::uint64_t first, std::uint64_t count
   out.points.resize(n);
   out.values.resize(n);
   out.keys.resize(n);
-  read_at(32 + 32 * first, out.points.data(), n * 32);
-  read_at(32 + 32 * points_ + 8 * first, out.values.data(), n * 8);
+  out.origin = origin_;
+  read_at(base_ + 32 * first, out.points.data(), n * 32);
+  read_at(base_ + 32 * points_ + 8 * first, out.values.data(), n * 8);
   std::vector<std::uint64_t> keys(3 * n);
-  read_at(32 + 40 * points_ + 24 * first, keys.data(), n * 24);
+  read_at(base_ + 40 * points_ + 24 * first, keys.data(), n * 24);
   for (std::size_t i = 0; i < n; ++i)
     out.keys[i] = VertexKey{keys[3 * i], keys[3 * i + 1], static_cast<std::uint8_t>(keys[3 * i + 2])};
 }
@@ -417,8 +441,9 @@ void SimplexMeshFileReader::read_simplices(std::uint64_t first, std::uint64_t co
   const auto n = static_cast<std::size_t>(count);
   out.simplices.resize(n);
   out.simplex_cell.resize(n);
-  read_at(32 + 64 * points_ + 20 * first, out.simplices.data(), n * 20);
-  read_at(32 + 64 * points_ + 20 * simplices_ + 8 * first, out.simplex_cell.data(), n * 8);
+  out.origin = origin_;
+  read_at(base_ + 64 * points_ + 20 * first, out.simplices.data(), n * 20);
+  read_at(base_ + 64 * points_ + 20 * simplices_ + 8 * first, out.simplex_cell.data(), n * 8);
   for (std::size_t s = 0; s < n; ++s)
     for (std::uint32_t v : out.simplices[s])
       if (v >= points_)
@@ -426,22 +451,20 @@ void SimplexMeshFileReader::read_simplices(std::uint64_t first, std::uint64_t co
                          "vertex index " + std::to_string(v) + " out of range");
 }
 
+// World coordinates (origin + p, meshes.hpp): other programs know nothing of the origin.
 void write_vtu(const std::filesystem::path& file, const TetMesh3& mesh) {
-  write_cells<4>(file, mesh.points, mesh.t, mesh.f, mesh.tets, 10);
+  write_cells<4>(file, world_points(mesh), mesh.t, mesh.f, mesh.tets, 10);
 }
 
 void write_vtu(const std::filesystem::path& file, const TriMesh3& mesh) {
-  write_cells<3>(file, mesh.points, mesh.t, mesh.f, mesh.triangles, 5);
+  write_cells<3>(file, world_points(mesh), mesh.t, mesh.f, mesh.triangles, 5);
 }
 
 void write_vtu(const std::filesystem::path& file, const TetMesh4& mesh) {
-  std::vector<std::array<double, 3>> pts;
   std::vector<double> t;
-  for (const auto& p : mesh.points) {
-    pts.push_back({p[0], p[1], p[2]});
-    t.push_back(p[3]);
-  }
-  write_cells<4>(file, pts, t, mesh.f, mesh.tets, 10);
+  t.reserve(mesh.points.size());
+  for (const auto& p : mesh.points) t.push_back(p[3]);
+  write_cells<4>(file, world_points(mesh), t, mesh.f, mesh.tets, 10);
 }
 
 bool identical(const SimplexMesh4& a, const SimplexMesh4& b) {
@@ -450,7 +473,7 @@ bool identical(const SimplexMesh4& a, const SimplexMesh4& b) {
     return x.size() == y.size() &&
            (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(T)) == 0);
   };
-  return same(a.points, b.points) && same(a.values, b.values) && a.keys == b.keys &&
+  return a.origin == b.origin && same(a.points, b.points) && same(a.values, b.values) && a.keys == b.keys &&
          same(a.simplices, b.simplices) && same(a.simplex_cell, b.simplex_cell);
 }
 

@@ -64,7 +64,7 @@ ConsistencyCheck check_boundary_surfaces(const BoundaryPieces& start, const Boun
                 degenerate = 0;
   // The grid's boundary is decidable from coordinates on a regular grid only (its box).
   const bool regular = std::holds_alternative<RegularGrid>(grid);
-  const auto box = grid_bounds(grid);
+  const auto box = relative_grid_bounds(grid, start.volume_start.origin);  // as the pieces' points
   auto on_grid = [&](const TriBits& t) {
     for (int a = 0; a < 3; ++a)
       for (int side = 0; side < 2; ++side) {

@@ -158,7 +158,7 @@ std::vector<double> VertexKeyChecker::add(const SimplexMesh4& mesh, std::uint64_
                            " steps of " + std::to_string(nodes) +
                            " nodes (is this the data the volume came from?)");
     const auto n = static_cast<std::int64_t>(id % nodes);
-    const Vec3 x = node_position(grid, n);
+    const Vec3 x = relative_node_position(grid, n, mesh.origin);  // as the mesh stores them
     p = {x[0], x[1], x[2], im.series.time(k)};
     f = im.values.at(k, n);
   };
@@ -352,6 +352,19 @@ ReferenceSums extraction_sums(const TimeSeries& series, double alpha, double bet
 
 // The volume checks on a volume's total (summed in simplex order), given how far its vertices
 // may be from extraction's positions (`moved`: the bound on the total's change).
+// Points stored relative to another origin than extraction's (a version 1 or 2 .tv4 of a grid
+// away from (0, 0, 0) holds absolute points) are rounded at their own coordinates' scale: each
+// up to a rounding of its largest world coordinate from extraction's (meshes.hpp). The bound on
+// how far that moves the volume: twice that rounding times the boundary 3-volume.
+double rebased_bound(const SimplexMesh4& mesh, const TimeSeries& series) {
+  const Vec3 o = position_origin(series.grid());
+  if (mesh.origin == MeshOrigin{o[0], o[1], o[2]}) return 0.0;
+  double world = 0;
+  for (const auto& p : mesh.points)
+    for (int c = 0; c < 3; ++c) world = std::max(world, std::abs(mesh.origin[c] + p[c]));
+  return world > 0 ? 2.0 * kUnitRoundoff * world * boundary_volume(mesh) : 0.0;
+}
+
 void add_volume_checks(ConsistencyReport& r, const VolumeSums& own, std::uint64_t simplices,
                        double moved, const TimeSeries& series, double alpha, double beta,
                        const ExternalVolumeOptions& options) {
@@ -401,7 +414,8 @@ ConsistencyReport validate_external_volume4(const SimplexMesh4& mesh, const Time
   const double moved = keys.max_position_deviation > 0
                            ? 2.0 * keys.max_position_deviation * boundary_volume(mesh)
                            : 0.0;
-  add_volume_checks(r, volume_sums(mesh), mesh.simplices.size(), moved, series, alpha, beta, options);
+  add_volume_checks(r, volume_sums(mesh), mesh.simplices.size(), moved + rebased_bound(mesh, series),
+                    series, alpha, beta, options);
   return r;
 }
 
@@ -535,9 +549,12 @@ ExternalVolumeFileReport validate_external_volume4_file(SimplexMeshFileReader& i
         pair_deviation = std::max(pair_deviation, g >= r.first_point ? deviation[g - r.first_point]
                                                                      : previous_deviation[g - ranges[k - 1].first_point]);
     }
-    if (pair_deviation > 0) {
+    const Vec3 grid_origin = position_origin(series.grid());
+    const bool rebased = piece.mesh.origin != MeshOrigin{grid_origin[0], grid_origin[1], grid_origin[2]};
+    if (pair_deviation > 0 || rebased) {
       // The pair as a mesh of its own: its boundary bounds how far its volume moves.
       SimplexMesh4 local;
+      local.origin = piece.mesh.origin;
       local.points = previous.points;
       local.points.insert(local.points.end(), piece.mesh.points.begin(), piece.mesh.points.end());
       const std::uint64_t base = k ? ranges[k - 1].first_point : r.first_point;
@@ -546,6 +563,7 @@ ExternalVolumeFileReport validate_external_volume4_file(SimplexMeshFileReader& i
                                    static_cast<std::uint32_t>(s[2] - base), static_cast<std::uint32_t>(s[3] - base),
                                    static_cast<std::uint32_t>(s[4] - base)});
       moved += 2.0 * pair_deviation * boundary_volume(local);
+      if (rebased) moved += rebased_bound(local, series);  // each pair's boundary: an upper bound
     }
     out.largest_pair_simplices = std::max<std::uint64_t>(out.largest_pair_simplices, piece.mesh.simplices.size());
     previous = std::move(piece.mesh);
