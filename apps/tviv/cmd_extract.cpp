@@ -17,6 +17,7 @@
 #include "extraction.hpp"
 #include "series_arg.hpp"
 #include "tviv/core/error.hpp"
+#include "tviv/core/progress.hpp"
 #include "tviv/core/synthetic.hpp"
 #include "tviv/geometry/boundary.hpp"
 #include "tviv/geometry/extract.hpp"
@@ -156,6 +157,7 @@ Extraction run_extraction_streaming(const ExtractArgs& a, const std::filesystem:
   keep_large_blocks_out_of_the_heap();
   Extraction x = prepare_extraction(a);
   SimplexMeshStreamWriter writer(out);  // checks the output folder before any work
+  Progress progress("extract", x.series.step_count() - 1, a.progress);
   std::unique_ptr<StreamingConsistency> checks;
   if (validate)
     checks = std::make_unique<StreamingConsistency>(x.context, extract_validate_options(a, x.series),
@@ -163,6 +165,7 @@ Extraction run_extraction_streaming(const ExtractArgs& a, const std::filesystem:
   extract_interval_volume_streaming(
       x.series, extract_tables(x), extract_options(a),
       [&](const ExtractedPiece& piece) {
+        progress.advance();
         writer.append(piece.mesh);
         if (checks) {
           const auto t = Clock::now();
@@ -194,9 +197,14 @@ std::shared_ptr<Extraction> run_validation_streaming(const ExtractArgs& a, Consi
   vo.series = &x.series;
   {
     StreamingConsistency checks(x.context, vo, facet_check_form(a, x));
+    Progress progress("validate", x.series.step_count() - 1, a.progress);
     extract_interval_volume_streaming(
         x.series, extract_tables(x), extract_options(a),
-        [&](const ExtractedPiece& piece) { checks.add(piece); }, &x.stats);
+        [&](const ExtractedPiece& piece) {
+          checks.add(piece);
+          progress.advance();
+        },
+        &x.stats);
     report = checks.finish();
   }
   save_table_cache(a, x);
@@ -459,6 +467,7 @@ void register_extract(CLI::App& app, Context& ctx) {
   sub->add_flag("--json", *json, "print the report as JSON on standard output");
   sub->add_flag("--no-validate", *no_validate, "skip the facet and orientation checks");
   ctx.add(sub, [=, &ctx] {
+    a->progress = !ctx.common.quiet;
     return run_extract(*a, ctx, *out, *boundaries, *slices, *stats, *json, !*no_validate);
   });
 }

@@ -63,6 +63,7 @@ Dataset tets_dataset(const ThickTetMesh& tets, std::uint64_t source_offset) {
 
 // Appends a pair's tetrahedra to the whole projection (indices shifted).
 void append_tets(ThickTetMesh& all, const ThickTetMesh& part, std::uint32_t source_offset) {
+  all.origin = part.origin;  // one origin for every pair of an extraction
   const auto base = static_cast<std::uint32_t>(all.points.size());
   all.points.insert(all.points.end(), part.points.begin(), part.points.end());
   all.t.insert(all.t.end(), part.t.begin(), part.t.end());

@@ -77,6 +77,7 @@ void register_validate(CLI::App& app, Context& ctx) {
   ctx.add(sub, [=, &ctx] {
     if (mutations()) return run_validate_mutations(*json);
     if (!volume->empty()) return run_validate_volume(*a, *volume, *volume_tolerance, *json);
+    a->progress = !ctx.common.quiet;
     return run_validate(*a, ctx, *json, *stats);
   });
 }

@@ -30,6 +30,7 @@ struct ExtractArgs {
   std::string table_policy = "clock";
   std::int64_t chunk_cells = 2048;
   bool exhaustive_checks = false;  // the per-facet facet check instead of the certificate
+  bool progress = false;  // a progress line per step pair on a terminal (set from !--quiet)
 };
 
 struct Extraction {

@@ -9,6 +9,7 @@
 #include "tviv/core/grid.hpp"
 #include "tviv/geometry/boundary.hpp"
 #include "tviv/geometry/pipeline.hpp"
+#include "tviv/geometry/preview.hpp"
 #include "tviv/render/auto_tau.hpp"
 #include "tviv/render/reference.hpp"
 
@@ -73,20 +74,34 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
   open_t.done(std::to_string(series.step_count()) + " steps, " +
               std::to_string(node_count(series.grid())) + " nodes");
 
-  StageTimer table_t(res.stages, "table");
-  const GridTables tables = make_grid_tables(series.grid());
-  table_t.done(tables.kind == CellKind::Tetrahedron ? "prism (tet x time)" : "4-cube (lazy)");
-
-  StageTimer extract_t(res.stages, "extract");
-  ExtractStats es;
-  const SimplexMesh4 simplices =
-      extract_interval_volume(series, tables.view(), interval_options(scene.alpha, scene.beta), &es);
-  res.counts["simplices"] = simplices.simplices.size();
-  extract_t.done(std::to_string(simplices.simplices.size()) + " 4-simplices");
+  GridTables tables;
+  if (!scene.preview) {
+    StageTimer table_t(res.stages, "table");
+    tables = make_grid_tables(series.grid());
+    table_t.done(tables.kind == CellKind::Tetrahedron ? "prism (tet x time)" : "4-cube (lazy)");
+  }
 
   const ProjectionFrame frame = make_projection_frame(scene.projection_direction);
   ThickTetMesh thick;
-  if (scene.volume) {
+  SimplexMesh4 simplices;
+  if (scene.preview) {
+    // Approximate by construction (geometry/preview.hpp): no extraction, no projection.
+    if (!frame.along_t())
+      throw InputError("", "effects", "preview is the projection along t: drop projection_direction");
+    StageTimer preview_t(res.stages, "preview");
+    thick = preview_volume(series.grid(), time_in_interval(series, scene.alpha, scene.beta));
+    res.counts["tets"] = thick.tets.size();
+    res.counts["approximate"] = "preview: each node's time in [alpha, beta] as dt, linear over cells";
+    preview_t.done("APPROXIMATE: node time-in-interval emission volume, " +
+                   std::to_string(thick.tets.size()) + " tetrahedra");
+  } else {
+    StageTimer extract_t(res.stages, "extract");
+    ExtractStats es;
+    simplices = extract_interval_volume(series, tables.view(), interval_options(scene.alpha, scene.beta), &es);
+    res.counts["simplices"] = simplices.simplices.size();
+    extract_t.done(std::to_string(simplices.simplices.size()) + " 4-simplices");
+  }
+  if (scene.volume && !scene.preview) {
     StageTimer project_t(res.stages, "project");
     ProjectStats ps;
     thick = project_simplices(simplices, projection_options(series.grid(), scene.projection_direction),

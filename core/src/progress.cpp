@@ -28,10 +28,19 @@ void Progress::advance(std::uint64_t n) {
 }
 
 void Progress::draw(std::uint64_t done) {
-  const double fraction = total_ ? double(std::min(done, total_)) / double(total_) : 1.0;
+  const std::uint64_t shown = std::min(done, total_);
+  const double fraction = total_ ? double(shown) / double(total_) : 1.0;
   const int width = 30, filled = static_cast<int>(fraction * width);
-  std::fprintf(stderr, "\r%s [%.*s%*s] %3d%%", label_.c_str(), filled,
-               "==============================", width - filled, "", int(fraction * 100));
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  // The estimate assumes the remaining items cost what the done ones did on average.
+  char left[48] = "";
+  if (shown > 0 && shown < total_)
+    std::snprintf(left, sizeof left, ", about %.0f s left", elapsed / double(shown) * double(total_ - shown));
+  std::fprintf(stderr, "\r%s [%.*s%*s] %3d%% %llu/%llu, %.1f s%s   ", label_.c_str(), filled,
+               "==============================", width - filled, "", int(fraction * 100),
+               static_cast<unsigned long long>(shown), static_cast<unsigned long long>(total_),
+               elapsed, left);
   std::fflush(stderr);
 }
 

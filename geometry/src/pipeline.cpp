@@ -113,6 +113,7 @@ const PairVolume& PairAssembler::add(const ExtractedPiece& piece) {
   out.values.clear();
   out.simplices.clear();
   out.simplex_cell = in.simplex_cell;
+  out.origin = in.origin;
   pair_.global_point.clear();
   const bool with_keys = in.keys.size() == in.points.size() && prev_keys_.size() == prev_points_.size();
   const bool with_values = in.values.size() == in.points.size() && prev_values_.size() == prev_points_.size();

@@ -57,9 +57,10 @@ std::vector<double> splat_depths(const ThickTetMesh& mesh, const Camera& small,
   const double tan_half = std::tan(glm::radians(small.fovy_degrees) / 2);
   const bool ortho = small.projection == Projection::orthographic;
   const double ortho_pixel = 2.0 * small.ortho_half_height / double(h);
+  const glm::dvec3 origin(mesh.origin[0], mesh.origin[1], mesh.origin[2]);
   auto see = [&](const std::array<double, 3>& p) {
     SeenPoint s;
-    const glm::dvec4 q(p[0], p[1], p[2], 1.0);
+    const glm::dvec4 q(origin + glm::dvec3(p[0], p[1], p[2]), 1.0);  // world, as the camera
     const glm::dvec4 clip = vp * q;
     const double depth = -(view * q).z;
     if (!(clip.w > 0) || (!ortho && !(depth > 0))) return s;

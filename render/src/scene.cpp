@@ -284,19 +284,24 @@ Scene parse_scene(const json& j, const std::string& source) {
               : std::vector<VolumeBoundary>{VolumeBoundary::iso_alpha, VolumeBoundary::iso_beta,
                                             VolumeBoundary::volume_start,
                                             VolumeBoundary::volume_end};
-    } else if (name == "maximum_intensity" || name == "priority_sort" || name == "reference") {
+    } else if (name == "maximum_intensity" || name == "priority_sort" || name == "reference" ||
+               name == "preview") {
       if (arg) r.fail(apath, "this effect takes no argument");
       (name == "maximum_intensity" ? s.maximum_intensity
        : name == "priority_sort"   ? s.priority_sort
+       : name == "preview"         ? s.preview
                                    : s.reference) = true;
     } else {
       r.fail(path, "unknown effect '" + name +
                        "' (known: volume, boundary_surfaces, volumetric_boundaries, "
-                       "maximum_intensity, priority_sort, reference)");
+                       "maximum_intensity, priority_sort, reference, preview)");
     }
   }
   if (!s.volume && s.volumetric_boundaries.empty() && s.boundary_surfaces.empty())
     r.fail("effects", "nothing to draw: name volume, boundary_surfaces or volumetric_boundaries");
+  if (s.preview && (!s.volume || s.needs_boundaries() || s.maximum_intensity))
+    r.fail("effects", "preview draws the volume alone, additively: name volume and no boundaries "
+                      "or maximum_intensity");
   if (s.maximum_intensity && !s.volume)
     r.fail("effects", "maximum_intensity applies to the volume: name volume too");
   if (s.priority_sort && s.volumetric_boundaries.empty())
@@ -385,6 +390,7 @@ json scene_to_json(const Scene& s) {
   if (s.maximum_intensity) ef.push_back("maximum_intensity");
   if (s.priority_sort) ef.push_back("priority_sort");
   if (s.reference) ef.push_back("reference");
+  if (s.preview) ef.push_back("preview");
   j["effects"] = ef;
   return j;
 }

@@ -50,7 +50,9 @@ const std::vector<Case>& cases() {
 // The whole volume rebuilt from the pairs through global_point.
 SimplexMesh4 join(const std::vector<PairVolume>& pairs) {
   SimplexMesh4 m;
+  if (!pairs.empty()) m.origin = pairs.front().mesh.origin;
   for (const auto& p : pairs) {
+    EXPECT_EQ(p.mesh.origin, m.origin);  // one origin for every pair
     for (std::size_t i = 0; i < p.mesh.points.size(); ++i) {
       const std::uint64_t g = p.global_point[i];
       if (g < m.points.size()) {

@@ -56,6 +56,31 @@ TEST(RenderCli, VolumeOnlyRunsNoBoundaryOrReferenceStage) {
   EXPECT_GT(sum, 96 * 96 * 0.5) << "image is nearly black";
 }
 
+// Issue 14's whole-run preview: the volume as the nodes' time in the interval, without a table,
+// an extraction or a projection, and named approximate in the report.
+TEST(RenderCli, PreviewRunsNoExtractionAndSaysItIsApproximate) {
+  TempDir dir;
+  const auto report = render_json(dir, "--effects volume,preview");
+  const auto s = stages(report);
+  EXPECT_TRUE(s.count("preview") && s.count("render_volume"));
+  for (const char* absent : {"table", "extract", "project", "boundaries"})
+    EXPECT_FALSE(s.count(absent)) << absent << " ran for a preview";
+  bool named = false;
+  for (const auto& st : report["stages"])
+    if (st["name"] == "preview") named = st["detail"].get<std::string>().find("APPROXIMATE") == 0;
+  EXPECT_TRUE(named) << report["stages"].dump();
+  EXPECT_TRUE(report["counts"].contains("approximate"));
+  const auto img = tviv::render::read_png(dir / "out.png");
+  double sum = 0;
+  for (float v : img.data) sum += v;
+  EXPECT_GT(sum, 96 * 96 * 0.5) << "image is nearly black";
+  // The preview draws the volume alone.
+  const auto bad = run_tviv("render --data synthetic:ramp --interval 8 12 --size 96 96 -o '" +
+                            (dir / "bad.png").string() + "' --quiet --effects volume,preview,boundary_surfaces");
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("preview"), std::string::npos) << bad.err;
+}
+
 TEST(RenderCli, BoundaryEffectsRunTheirStagesOnly) {
   TempDir dir;
   auto s = stages(render_json(dir, "--effects volume,boundary_surfaces"));

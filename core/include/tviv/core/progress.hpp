@@ -1,5 +1,7 @@
 #pragma once
-// A progress bar on standard error, drawn only when it is a terminal and not --quiet.
+// A progress bar on standard error, drawn only when it is a terminal and not --quiet: done/total,
+// elapsed seconds and an estimate of the time left. Streamed commands advance it once per step
+// pair. Not drawn to files or pipes, so logs and scripts see only results, warnings and errors.
 // Thread-safe: workers call advance() concurrently.
 #include <atomic>
 #include <chrono>
@@ -26,6 +28,7 @@ class Progress {
   std::atomic<std::uint64_t> done_{0};
   std::mutex draw_mutex_;
   std::chrono::steady_clock::time_point last_draw_{};
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
 // True when standard error is a terminal (progress bars are drawn only then).

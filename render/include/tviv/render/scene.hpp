@@ -18,7 +18,8 @@
 //     "effects": ["volume",
 //                 {"boundary_surfaces": ["alpha_start", "beta_end"]},
 //                 {"volumetric_boundaries": ["volume_start", "volume_end"]},
-//                 "maximum_intensity", "priority_sort", "reference"]
+//                 "maximum_intensity", "priority_sort", "reference",
+//                 "preview"]                 // the approximate whole-run preview of the volume
 //   }
 //
 // Only "data", "interval" and "effects" are required. An effect given as a bare string
@@ -87,6 +88,9 @@ struct Scene {
   bool maximum_intensity = false;
   bool priority_sort = false;
   bool reference = false;
+  // The volume as the whole-run preview (geometry/preview.hpp): the nodes' time in the
+  // interval as an emission volume, no extraction or projection; approximate, and reported so.
+  bool preview = false;
 
   bool needs_boundaries() const {
     return !boundary_surfaces.empty() || !volumetric_boundaries.empty();
