@@ -125,6 +125,8 @@ BENCHMARK(BM_ExtractAndCheck)
     ->Args({32, 10, 4})
     ->Args({64, 99, 1})
     ->Args({64, 99, 2})
+    ->Args({64, 99, 3})
+    ->Args({64, 99, 4})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

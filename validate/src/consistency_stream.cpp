@@ -57,6 +57,11 @@ struct StreamingConsistency::Impl {
   // The previous pair's points on its later step (the only ones the next pair refers to).
   std::vector<std::uint64_t> carry_ids;
   SimplexMesh4 carry;
+  // The current pair as one mesh, and its simplices' 4-volumes (members so that their buffers
+  // are reused from pair to pair).
+  SimplexMesh4 local;
+  std::vector<std::uint32_t> carry_local;
+  std::vector<double> volumes;
   // The previous pair's facets in its later step, when that step is inside the volume.
   std::vector<Occurrence> pending;
   std::uint64_t simplices = 0, points = 0;
@@ -171,20 +176,17 @@ struct StreamingConsistency::Impl {
     // The pair as one mesh: the carried points first, then the pair's own. Both runs are in
     // ascending global order, so local order = global order: facets sort and orient as in the
     // whole volume.
-    SimplexMesh4 local;
-    local.points = carry.points;
-    local.keys = carry.keys;
-    local.values = carry.values;
-    local.points.insert(local.points.end(), m.points.begin(), m.points.end());
-    local.keys.insert(local.keys.end(), m.keys.begin(), m.keys.end());
-    local.values.insert(local.values.end(), m.values.begin(), m.values.end());
-    local.simplex_cell = m.simplex_cell;
-    std::vector<std::uint64_t> global(local.points.size());
-    std::copy(carry_ids.begin(), carry_ids.end(), global.begin());
-    for (std::size_t i = 0; i < m.points.size(); ++i) global[carry_ids.size() + i] = piece.first_point + i;
+    auto join = [](auto& out, const auto& a, const auto& b) {
+      out.assign(a.begin(), a.end());
+      out.insert(out.end(), b.begin(), b.end());
+    };
+    join(local.points, carry.points, m.points);
+    join(local.keys, carry.keys, m.keys);
+    join(local.values, carry.values, m.values);
+    local.simplex_cell.assign(m.simplex_cell.begin(), m.simplex_cell.end());
     // Carried points by global index (they are all points of the previous pair: a dense map).
     const std::uint64_t carry_base = carry_ids.empty() ? piece.first_point : carry_ids.front();
-    std::vector<std::uint32_t> carry_local(piece.first_point - carry_base, ~std::uint32_t{0});
+    carry_local.assign(piece.first_point - carry_base, ~std::uint32_t{0});
     for (std::size_t i = 0; i < carry_ids.size(); ++i)
       carry_local[carry_ids[i] - carry_base] = static_cast<std::uint32_t>(i);
     auto to_local = [&](std::uint32_t g) -> std::uint32_t {
@@ -194,10 +196,11 @@ struct StreamingConsistency::Impl {
         throw std::logic_error("StreamingConsistency: a simplex refers to a point of an older pair");
       return carry_local[g - carry_base];
     };
-    local.simplices.reserve(m.simplices.size());
-    for (const auto& s : m.simplices)
-      local.simplices.push_back({to_local(s[0]), to_local(s[1]), to_local(s[2]), to_local(s[3]),
-                                 to_local(s[4])});
+    local.simplices.resize(m.simplices.size());
+    for (std::size_t i = 0; i < m.simplices.size(); ++i) {
+      const auto& s = m.simplices[i];
+      local.simplices[i] = {to_local(s[0]), to_local(s[1]), to_local(s[2]), to_local(s[3]), to_local(s[4])};
+    }
 
     if (options.facets && certificate) {
       std::vector<double> v0, v1;
@@ -214,6 +217,9 @@ struct StreamingConsistency::Impl {
       // Facets in a time step this pair shares with a neighbour are held (as occurrences with
       // global indices); all others are counted straight from the sorted local records.
       const bool start_inside = k > ctx.first_step, end_inside = k + 1 < ctx.last_step;
+      std::vector<std::uint64_t> global(local.points.size());
+      std::copy(carry_ids.begin(), carry_ids.end(), global.begin());
+      for (std::size_t i = 0; i < m.points.size(); ++i) global[carry_ids.size() + i] = piece.first_point + i;
       std::vector<Occurrence> at_start, at_end;
       const std::vector<FacetRecord> records = sorted_facets(local);
       auto global_of = [&](const FacetRecord& f) {
@@ -288,12 +294,21 @@ struct StreamingConsistency::Impl {
     }
     if (keep_ends && k == ctx.first_step) first_pair = local;
     if (keep_ends && k + 1 == ctx.last_step) last_pair = local;
-    for (const auto& s : local.simplices)
-      total += simplex_volume4(local.points[s[0]], local.points[s[1]], local.points[s[2]],
-                               local.points[s[3]], local.points[s[4]]);
+    // The volumes in parallel, their sum in global simplex order (bit-identical to the serial sum).
+    volumes.resize(local.simplices.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, volumes.size(), 4096), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i) {
+        const auto& s = local.simplices[i];
+        volumes[i] = simplex_volume4(local.points[s[0]], local.points[s[1]], local.points[s[2]],
+                                     local.points[s[3]], local.points[s[4]]);
+      }
+    });
+    for (const double v : volumes) total += v;
 
     // Carry this pair's points on its later step.
-    carry = SimplexMesh4{};
+    carry.points.clear();
+    carry.keys.clear();
+    carry.values.clear();
     carry_ids.clear();
     const SpaceTimeNode later = static_cast<SpaceTimeNode>(k + 1) * nodes;
     for (std::size_t i = 0; i < m.points.size(); ++i)

@@ -168,15 +168,36 @@ struct FacetCertificate::Impl {
   std::vector<Adjacency> adjacency;   // spatial, a < b
   std::vector<std::uint32_t> incident_begin, incident;  // per cell, its adjacencies (CSR)
   std::vector<std::uint16_t> open_faces;  // per cell: spatial facets without a neighbour
+  // Structured hexahedral grids: cell c = i + cx (j + cy k) has table vertex v at node
+  // i + nx (j + ny k) + node_offset[v] (checked for every cell at construction), so a cell's
+  // nodes are computed, not stored. Otherwise (tetrahedral grids) table_nodes holds them.
+  bool uniform = false;
+  std::int64_t cx = 0, cy = 0, cz = 0, nx = 0, ny = 0;
+  std::array<std::int64_t, 8> node_offset{};
   std::vector<std::int64_t> table_nodes;  // per cell: its nodes in table vertex order
 
   std::unordered_map<std::uint64_t, std::unique_ptr<const EntryInfo>> entries;
   std::unordered_map<std::uint64_t, FaceResult> faces;
-  // The previous pair's case codes and cell signs (for the faces in the step two pairs share).
-  std::vector<std::uint64_t> prev_codes;
-  std::vector<std::int8_t> prev_signs;
-  std::vector<std::uint32_t> prev_busy;  // its non-empty cells
+  // One pair's cells. Every cell has a class (all digits 0, all 2, or crossed); only crossed
+  // cells have their code stored, and only cells that were checked (crossed, or named by a
+  // simplex) a sign and a busy flag other than the defaults 1 and 0: the per-pair work is in
+  // proportion to those, not to the grid.
+  enum Class : std::uint8_t { kAllBelow = 0, kAllAbove = 1, kCrossed = 2 };
+  struct PairCells {
+    std::vector<std::uint8_t> cls;
+    std::vector<std::uint64_t> code;
+    std::vector<std::int8_t> sign;    // +1 / -1: the entry's orientation or the opposite; 0: differs
+    std::vector<std::uint8_t> busy;   // its entry has simplices
+    std::vector<std::uint32_t> checked;    // cells whose sign or busy flag was set, ascending
+    std::vector<std::uint32_t> busy_list;  // its busy cells, ascending
+  };
+  PairCells now, prev;  // this pair's cells and the previous pair's (for the faces in step k)
   bool have_prev = false;
+  // The interval digits of step digits_step at every node (the next pair's earlier step), and
+  // buffers reused from pair to pair.
+  std::vector<std::uint8_t> digits, digits_next;
+  std::size_t digits_step = ~std::size_t{0};
+  std::vector<std::uint16_t> node_bit;
   Tally total;
 
   Impl(const VolumeContext& c, const BoundaryClassifier& cls, const IntervalTable& t)
@@ -226,6 +247,38 @@ struct FacetCertificate::Impl {
         incident[fill[static_cast<std::size_t>(adjacency[i].b)]++] = static_cast<std::uint32_t>(i);
       }
     }
+    set_up_nodes();
+    for (PairCells* p : {&now, &prev}) {
+      p->cls.assign(static_cast<std::size_t>(cells), kAllBelow);
+      p->code.assign(static_cast<std::size_t>(cells), 0);
+      p->sign.assign(static_cast<std::size_t>(cells), 1);
+      p->busy.assign(static_cast<std::size_t>(cells), 0);
+    }
+  }
+
+  // Either the uniform node pattern of a structured grid (checked on every cell) or the table.
+  void set_up_nodes() {
+    if (kind == CellKind::Hexahedron && cells > 0) {
+      const Index3 d = grid_dims(grid);
+      nx = d[0];
+      ny = d[1];
+      cx = d[0] - 1;
+      cy = d[1] - 1;
+      cz = d[2] - 1;
+      node_offset = cell_table_nodes(0);
+      std::atomic<bool> holds{cx * cy * cz == cells};
+      tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, cells, 4096), [&](const auto& r) {
+        for (std::int64_t c = r.begin(); c < r.end() && holds.load(std::memory_order_relaxed); ++c) {
+          const auto nd = cell_table_nodes(c);
+          const std::int64_t b = base_node(c);
+          for (int v = 0; v < nv; ++v)
+            if (nd[static_cast<std::size_t>(v)] != b + node_offset[static_cast<std::size_t>(v)])
+              holds.store(false, std::memory_order_relaxed);
+        }
+      });
+      uniform = holds.load();
+      if (uniform) return;
+    }
     table_nodes.resize(static_cast<std::size_t>(cells) * static_cast<std::size_t>(nv));
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, cells, 4096), [&](const auto& r) {
       for (std::int64_t c = r.begin(); c < r.end(); ++c) {
@@ -233,6 +286,24 @@ struct FacetCertificate::Impl {
         std::copy(nd.begin(), nd.begin() + nv, table_nodes.begin() + c * nv);
       }
     });
+  }
+
+  // Structured grids: the node at the cell's lowest corner.
+  std::int64_t base_node(std::int64_t c) const {
+    const std::int64_t i = c % cx, j = c / cx % cy, k = c / (cx * cy);
+    return i + nx * (j + ny * k);
+  }
+
+  // A cell's nodes in table vertex order.
+  std::array<std::int64_t, 8> nodes_of(std::int64_t c) const {
+    std::array<std::int64_t, 8> nd{};
+    if (uniform) {
+      const std::int64_t b = base_node(c);
+      for (int v = 0; v < nv; ++v) nd[static_cast<std::size_t>(v)] = b + node_offset[static_cast<std::size_t>(v)];
+    } else {
+      std::copy_n(table_nodes.begin() + c * nv, nv, nd.begin());
+    }
+    return nd;
   }
 
   std::array<std::int64_t, 8> cell_table_nodes(std::int64_t c) const {
@@ -470,83 +541,132 @@ struct FacetCertificate::Impl {
     return res;
   }
 
-  // Case codes of every cell (interval_digit, vertex 0 least significant, as extraction). The
-  // half of a code on the later step is kept for the next pair, whose earlier half it is.
-  std::vector<std::uint32_t> later_half;
-  std::size_t later_step = ~std::size_t{0};
-  std::vector<std::uint64_t> case_codes(std::size_t k, std::span<const double> v0, std::span<const double> v1) {
-    std::array<std::uint64_t, 16> pow3{};
-    pow3[0] = 1;
-    for (std::size_t i = 1; i < pow3.size(); ++i) pow3[i] = pow3[i - 1] * 3;
-    const bool carried = later_step == k;
-    std::vector<std::uint8_t> d0(carried ? 0 : v0.size()), d1(v1.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, v1.size(), 16384), [&](const auto& r) {
-      for (std::size_t i = r.begin(); i < r.end(); ++i) {
-        if (!carried) d0[i] = static_cast<std::uint8_t>(interval_digit(v0[i], ctx.alpha, ctx.beta));
-        d1[i] = static_cast<std::uint8_t>(interval_digit(v1[i], ctx.alpha, ctx.beta));
-      }
+  // Interval digits of one step at every node (interval_digit, as extraction).
+  void step_digits(std::span<const double> v, std::vector<std::uint8_t>& d) const {
+    d.resize(v.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, v.size(), 16384), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i)
+        d[i] = static_cast<std::uint8_t>(interval_digit(v[i], ctx.alpha, ctx.beta));
     });
-    std::vector<std::uint64_t> codes(static_cast<std::size_t>(cells));
-    std::vector<std::uint32_t> later(static_cast<std::size_t>(cells));
-    const std::size_t w = static_cast<std::size_t>(nv);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, codes.size(), 4096), [&](const auto& r) {
-      for (std::size_t c = r.begin(); c < r.end(); ++c) {
-        const std::int64_t* nd = &table_nodes[c * w];
-        std::uint64_t lo = 0, hi = 0;
-        for (std::size_t v = 0; v < w; ++v) {
-          if (!carried) lo += d0[static_cast<std::size_t>(nd[v])] * pow3[v];
-          hi += d1[static_cast<std::size_t>(nd[v])] * pow3[v];
-        }
-        if (carried) lo = later_half[c];
-        codes[c] = lo + hi * pow3[w];
-        later[c] = static_cast<std::uint32_t>(hi);
-      }
-    });
-    later_half = std::move(later);
-    later_step = k + 1;
-    return codes;
   }
 
-  // The entries of all cases of a pair, analysed (in parallel) where not yet cached.
-  // Returns every cell's entry (null for trivial cases).
-  std::vector<const EntryInfo*> fill_entries(const std::vector<std::uint64_t>& codes) {
-    const std::int64_t chunks = (cells + kChunk - 1) / kChunk;
-    std::vector<const EntryInfo*> per_cell(codes.size(), nullptr);
-    std::vector<std::vector<std::uint64_t>> missing(static_cast<std::size_t>(chunks));
-    tbb::parallel_for(std::int64_t{0}, chunks, [&](std::int64_t ch) {
-      auto& out = missing[static_cast<std::size_t>(ch)];
-      // A direct-mapped memo in front of the map: a chunk meets few distinct cases.
-      std::array<std::pair<std::uint64_t, const EntryInfo*>, 256> memo;
-      memo.fill({~std::uint64_t{0}, nullptr});
-      for (std::int64_t c = ch * kChunk; c < std::min(cells, (ch + 1) * kChunk); ++c) {
-        const std::uint64_t code = codes[static_cast<std::size_t>(c)];
-        if (is_trivial_case(code, tv)) continue;
-        auto& slot = memo[(code * 0x9E3779B97F4A7C15ull) >> 56];
-        if (slot.first != code) {
-          const auto it = entries.find(code);
-          slot = {code, it == entries.end() ? nullptr : it->second.get()};
-          if (!slot.second) out.push_back(code);
-        }
-        per_cell[static_cast<std::size_t>(c)] = slot.second;
+  std::uint64_t all_above_code() const {
+    std::uint64_t p = 1;
+    for (int v = 0; v < tv; ++v) p *= 3;
+    return p - 1;  // all digits 2 (is_trivial_case)
+  }
+
+  std::uint64_t code_of(const PairCells& p, std::size_t c) const {
+    return p.cls[c] == kCrossed ? p.code[c] : p.cls[c] == kAllAbove ? all_above_code() : 0;
+  }
+
+  // Every cell's class into now.cls, and the case code of each crossed cell (interval_digit,
+  // vertex 0 least significant, as extraction) into now.code; returns the crossed cells,
+  // ascending. The later step's digits are kept: they are the next pair's earlier step.
+  std::vector<std::uint32_t> classify_cells(std::size_t k, std::span<const double> v0,
+                                            std::span<const double> v1) {
+    if (v0.size() != static_cast<std::size_t>(nodes) || v1.size() != static_cast<std::size_t>(nodes))
+      throw std::logic_error("FacetCertificate: step values do not match the grid");
+    if (digits_step != k) step_digits(v0, digits);
+    const std::vector<std::uint8_t>& d0 = digits;
+    std::vector<std::uint8_t>& d1 = digits_next;
+    // One bit per node for its two digits: a cell is all below (all above) exactly when its
+    // nodes' bits OR to bit 0 (bit 8); is_trivial_case's two codes.
+    std::vector<std::uint16_t>& bit = node_bit;
+    d1.resize(v1.size());
+    bit.resize(v1.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bit.size(), 16384), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i) {
+        d1[i] = static_cast<std::uint8_t>(interval_digit(v1[i], ctx.alpha, ctx.beta));
+        bit[i] = static_cast<std::uint16_t>(1u << (d0[i] + 3 * d1[i]));
       }
-      std::sort(out.begin(), out.end());
-      out.erase(std::unique(out.begin(), out.end()), out.end());
     });
-    std::vector<std::uint64_t> all;
-    for (auto& m : missing) all.insert(all.end(), m.begin(), m.end());
-    std::sort(all.begin(), all.end());
-    all.erase(std::unique(all.begin(), all.end()), all.end());
-    std::vector<std::unique_ptr<EntryInfo>> made(all.size());
-    tbb::parallel_for(std::size_t{0}, all.size(), [&](std::size_t i) { made[i] = analyse(all[i]); });
-    for (std::size_t i = 0; i < all.size(); ++i) entries.emplace(all[i], std::move(made[i]));
-    if (!all.empty())
-      tbb::parallel_for(std::int64_t{0}, chunks, [&](std::int64_t ch) {
-        for (std::int64_t c = ch * kChunk; c < std::min(cells, (ch + 1) * kChunk); ++c) {
-          const std::size_t ci = static_cast<std::size_t>(c);
-          if (!per_cell[ci] && !is_trivial_case(codes[ci], tv)) per_cell[ci] = entries.at(codes[ci]).get();
+    std::array<std::uint64_t, 9> pow3{};
+    pow3[0] = 1;
+    for (std::size_t i = 1; i < pow3.size(); ++i) pow3[i] = pow3[i - 1] * 3;
+    const std::uint64_t later = pow3[static_cast<std::size_t>(nv)];
+    auto settle = [&](std::int64_t c, std::uint32_t bits, const auto& node_at, std::vector<std::uint32_t>& out) {
+      const std::size_t ci = static_cast<std::size_t>(c);
+      if (bits == 1u || bits == 1u << 8) {
+        now.cls[ci] = bits == 1u ? kAllBelow : kAllAbove;
+        return;
+      }
+      std::uint64_t lo = 0, hi = 0;
+      for (int v = 0; v < nv; ++v) {
+        const std::size_t n = static_cast<std::size_t>(node_at(v));
+        lo += d0[n] * pow3[static_cast<std::size_t>(v)];
+        hi += d1[n] * pow3[static_cast<std::size_t>(v)];
+      }
+      now.cls[ci] = kCrossed;
+      now.code[ci] = lo + hi * later;
+      out.push_back(static_cast<std::uint32_t>(c));
+    };
+    // Structured grids row by row (a row's cells read contiguous runs of each corner's bits).
+    const std::int64_t rows = uniform ? cy * cz : 0;
+    const std::int64_t rows_per_chunk = uniform ? std::max<std::int64_t>(1, kChunk / cx) : 0;
+    const std::int64_t chunks =
+        uniform ? (rows + rows_per_chunk - 1) / rows_per_chunk : (cells + kChunk - 1) / kChunk;
+    std::vector<std::vector<std::uint32_t>> crossed(static_cast<std::size_t>(chunks));
+    tbb::parallel_for(std::int64_t{0}, chunks, [&](std::int64_t ch) {
+      auto& out = crossed[static_cast<std::size_t>(ch)];
+      if (uniform) {
+        std::array<std::int64_t, 8> o = node_offset;
+        for (std::int64_t r = ch * rows_per_chunk; r < std::min(rows, (ch + 1) * rows_per_chunk); ++r) {
+          const std::int64_t nb = nx * (r % cy + ny * (r / cy)), cb = r * cx;
+          const std::uint16_t* b = bit.data() + nb;
+          for (std::int64_t i = 0; i < cx; ++i) {
+            const std::uint16_t* p = b + i;
+            const std::uint32_t bits =
+                p[o[0]] | p[o[1]] | p[o[2]] | p[o[3]] | p[o[4]] | p[o[5]] | p[o[6]] | p[o[7]];
+            settle(cb + i, bits, [&](int v) { return nb + i + o[static_cast<std::size_t>(v)]; }, out);
+          }
         }
-      });
-    return per_cell;
+      } else {
+        for (std::int64_t c = ch * kChunk; c < std::min(cells, (ch + 1) * kChunk); ++c) {
+          const std::int64_t* nd = &table_nodes[static_cast<std::size_t>(c * nv)];
+          std::uint32_t bits = 0;
+          for (int v = 0; v < nv; ++v) bits |= bit[static_cast<std::size_t>(nd[v])];
+          settle(c, bits, [&](int v) { return nd[v]; }, out);
+        }
+      }
+    });
+    std::swap(digits, digits_next);
+    digits_step = k + 1;
+    std::vector<std::uint32_t> all;
+    for (const auto& c : crossed) all.insert(all.end(), c.begin(), c.end());
+    return all;
+  }
+
+  // The entries of the crossed cells' cases, analysed (in parallel) where not yet cached.
+  std::vector<const EntryInfo*> crossed_entries(const std::vector<std::uint32_t>& crossed) {
+    std::vector<const EntryInfo*> out(crossed.size(), nullptr);
+    std::vector<std::uint64_t> missing;
+    // A direct-mapped memo in front of the map: a pair meets few distinct cases.
+    std::array<std::pair<std::uint64_t, const EntryInfo*>, 1024> memo;
+    memo.fill({~std::uint64_t{0}, nullptr});
+    auto look = [&](std::uint64_t code) {
+      auto& slot = memo[(code * 0x9E3779B97F4A7C15ull) >> 54];
+      if (slot.first != code) {
+        const auto it = entries.find(code);
+        if (it == entries.end()) return static_cast<const EntryInfo*>(nullptr);
+        slot = {code, it->second.get()};
+      }
+      return slot.second;
+    };
+    for (std::size_t i = 0; i < crossed.size(); ++i) {
+      const std::uint64_t code = now.code[crossed[i]];
+      out[i] = look(code);
+      if (!out[i]) missing.push_back(code);
+    }
+    if (missing.empty()) return out;
+    std::sort(missing.begin(), missing.end());
+    missing.erase(std::unique(missing.begin(), missing.end()), missing.end());
+    std::vector<std::unique_ptr<EntryInfo>> made(missing.size());
+    tbb::parallel_for(std::size_t{0}, missing.size(), [&](std::size_t i) { made[i] = analyse(missing[i]); });
+    for (std::size_t i = 0; i < missing.size(); ++i) entries.emplace(missing[i], std::move(made[i]));
+    for (std::size_t i = 0; i < crossed.size(); ++i)
+      if (!out[i]) out[i] = entries.at(now.code[crossed[i]]).get();
+    return out;
   }
 
   const EntryInfo* info(std::uint64_t code) const {
@@ -615,7 +735,7 @@ struct FacetCertificate::Impl {
       return 0;
     }
     if (!e || expected == 0) return 1;
-    const std::int64_t* nd = &table_nodes[static_cast<std::size_t>(c) * static_cast<std::size_t>(nv)];
+    const std::array<std::int64_t, 8> nd = nodes_of(c);
     std::array<SpaceTimeNode, 16> st{};
     for (int v = 0; v < tv; ++v)
       st[static_cast<std::size_t>(v)] =
@@ -822,6 +942,51 @@ struct FacetCertificate::Impl {
       for (const FaceJob& j : m) tally_face(t, faces.at(j.key), j.a, j.b);
   }
 
+  // A checked cell: crossed, or named by simplices (local indices order[begin, end)).
+  struct Candidate {
+    std::uint32_t cell, begin, end;
+    const EntryInfo* entry;  // null for a cell whose case is trivial
+  };
+
+  // The pair's simplices by cell, in output order within a cell: local simplex indices in
+  // `order`, one run per cell, ascending by cell. Simplices naming no cell of the pair are left
+  // out; the first of them is returned (-1 if none).
+  std::int64_t group_by_cell(const SimplexMesh4& local, std::uint64_t base, std::vector<std::uint32_t>& order,
+                             std::vector<Candidate>& runs) const {
+    const std::size_t n = local.simplices.size();
+    order.clear();
+    order.reserve(n);
+    std::int64_t stray = -1;
+    bool ascending = true;
+    std::uint64_t last = 0;
+    for (std::size_t s = 0; s < n; ++s) {
+      const std::uint64_t cell = s < local.simplex_cell.size() ? local.simplex_cell[s] : ~std::uint64_t{0};
+      if (cell < base || cell - base >= static_cast<std::uint64_t>(cells)) {
+        if (stray < 0) stray = static_cast<std::int64_t>(s);
+        continue;
+      }
+      ascending = ascending && cell >= last;
+      last = cell;
+      order.push_back(static_cast<std::uint32_t>(s));
+    }
+    // Extraction writes cells in order; anything else is grouped (stably, so each cell keeps
+    // its output order).
+    if (!ascending)
+      std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return local.simplex_cell[a] < local.simplex_cell[b];
+      });
+    runs.clear();
+    for (std::size_t i = 0; i < order.size();) {
+      const std::uint64_t cell = local.simplex_cell[order[i]];
+      std::size_t j = i + 1;
+      while (j < order.size() && local.simplex_cell[order[j]] == cell) ++j;
+      runs.push_back({static_cast<std::uint32_t>(cell - base), static_cast<std::uint32_t>(i),
+                      static_cast<std::uint32_t>(j), nullptr});
+      i = j;
+    }
+    return stray;
+  }
+
   void add(std::size_t k, const SimplexMesh4& local, std::uint64_t first_simplex,
            std::span<const double> v0, std::span<const double> v1) {
     Tally pair_tally;
@@ -834,63 +999,69 @@ struct FacetCertificate::Impl {
         pair_tally.offend(kNotTheEntry, static_cast<std::int64_t>(k) * cells, -1,
                           [&] { return "two points share the vertex key " + key_text(*dup); });
     }
-    const std::vector<std::uint64_t> codes = case_codes(k, v0, v1);
-    const std::vector<const EntryInfo*> cell_entries = fill_entries(codes);
-    // The pair's simplices by cell (in output order within a cell).
-    std::vector<std::uint32_t> begin(static_cast<std::size_t>(cells) + 1, 0);
-    const std::uint64_t base = static_cast<std::uint64_t>(k) * static_cast<std::uint64_t>(cells);
-    std::int64_t stray = -1;
-    for (std::size_t s = 0; s < local.simplices.size(); ++s) {
-      const std::uint64_t cell = s < local.simplex_cell.size() ? local.simplex_cell[s] : ~std::uint64_t{0};
-      if (cell < base || cell - base >= static_cast<std::uint64_t>(cells)) {
-        if (stray < 0) stray = static_cast<std::int64_t>(s);
-        continue;
-      }
-      ++begin[cell - base + 1];
+    // This pair's cells start from the defaults (they hold the pair before last).
+    for (const std::uint32_t c : now.checked) {
+      now.sign[c] = 1;
+      now.busy[c] = 0;
     }
+    now.checked.clear();
+    now.busy_list.clear();
+    const std::vector<std::uint32_t> crossed = classify_cells(k, v0, v1);
+    const std::vector<const EntryInfo*> crossed_entry = crossed_entries(crossed);
+    const std::uint64_t base = static_cast<std::uint64_t>(k) * static_cast<std::uint64_t>(cells);
+    std::vector<std::uint32_t> order;
+    std::vector<Candidate> runs;
+    const std::int64_t stray = group_by_cell(local, base, order, runs);
     if (stray >= 0)
       pair_tally.offend(kNotTheEntry, static_cast<std::int64_t>(base), static_cast<std::int64_t>(first_simplex) + stray, [&] {
         return "simplex " + std::to_string(first_simplex + static_cast<std::uint64_t>(stray)) +
                " names no cell of its step pair";
       });
-    for (std::size_t c = 0; c < static_cast<std::size_t>(cells); ++c) begin[c + 1] += begin[c];
-    std::vector<std::uint32_t> by_cell(begin.back());
-    {
-      std::vector<std::uint32_t> fill(begin.begin(), begin.end() - 1);
-      for (std::size_t s = 0; s < local.simplices.size(); ++s) {
-        const std::uint64_t cell = s < local.simplex_cell.size() ? local.simplex_cell[s] : ~std::uint64_t{0};
-        if (cell < base || cell - base >= static_cast<std::uint64_t>(cells)) continue;
-        by_cell[fill[cell - base]++] = static_cast<std::uint32_t>(s);
+    // Every cell that is crossed or has simplices (both lists ascending); the others are
+    // trivial and empty, as they should be.
+    std::vector<Candidate> todo;
+    todo.reserve(std::max(crossed.size(), runs.size()));
+    for (std::size_t i = 0, j = 0; i < crossed.size() || j < runs.size();) {
+      if (j == runs.size() || (i < crossed.size() && crossed[i] < runs[j].cell)) {
+        todo.push_back({crossed[i], 0, 0, crossed_entry[i]});
+        ++i;
+      } else if (i == crossed.size() || runs[j].cell < crossed[i]) {
+        todo.push_back(runs[j]);
+        ++j;
+      } else {
+        todo.push_back({crossed[i], runs[j].begin, runs[j].end, crossed_entry[i]});
+        ++i;
+        ++j;
       }
     }
     const bool first_pair = k == ctx.first_step, last_pair = k + 1 == ctx.last_step;
-    std::vector<std::int8_t> signs(static_cast<std::size_t>(cells), 1);
-    std::vector<std::uint8_t> empty_cell(static_cast<std::size_t>(cells), 1);  // no simplex in its entry
-    const std::int64_t chunks = (cells + kChunk - 1) / kChunk;
-    std::vector<Tally> parts(static_cast<std::size_t>(chunks));
-    tbb::parallel_for(std::int64_t{0}, chunks, [&](std::int64_t ch) {
-      Tally& t = parts[static_cast<std::size_t>(ch)];
-      for (std::int64_t c = ch * kChunk; c < std::min(cells, (ch + 1) * kChunk); ++c) {
-        const std::size_t ci = static_cast<std::size_t>(c);
-        const std::uint64_t code = codes[ci];
-        const EntryInfo* e = cell_entries[ci];
-        empty_cell[ci] = !e || e->empty();
-        if (!e && begin[ci] == begin[ci + 1]) continue;  // trivial and empty, as it should be
-        signs[ci] = static_cast<std::int8_t>(
-            verify_cell(t, k, c, code, e, std::span<const std::uint32_t>(by_cell).subspan(begin[ci], begin[ci + 1] - begin[ci]),
-                        local, first_simplex, first_pair, last_pair));
+    constexpr std::size_t kCellChunk = 128;  // checked cells per task (fixed: output ignores threads)
+    const std::size_t chunks = (todo.size() + kCellChunk - 1) / kCellChunk;
+    std::vector<Tally> parts(chunks);
+    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t ch) {
+      Tally& t = parts[ch];
+      for (std::size_t i = ch * kCellChunk; i < std::min(todo.size(), (ch + 1) * kCellChunk); ++i) {
+        const Candidate& d = todo[i];
+        const std::size_t ci = d.cell;
+        now.busy[ci] = d.entry && !d.entry->empty();
+        now.sign[ci] = static_cast<std::int8_t>(
+            verify_cell(t, k, d.cell, code_of(now, ci), d.entry,
+                        std::span<const std::uint32_t>(order).subspan(d.begin, d.end - d.begin), local,
+                        first_simplex, first_pair, last_pair));
       }
     });
     for (const Tally& p : parts) pair_tally.merge(p);
+    for (const Candidate& d : todo) {
+      now.checked.push_back(d.cell);
+      if (now.busy[d.cell]) now.busy_list.push_back(d.cell);
+    }
     // Spatial faces, then the faces in step k shared with the previous pair.
-    // Only faces with a non-empty cell on one side: each visited from its first non-empty cell.
-    std::vector<std::uint32_t> busy;  // non-empty cells, ascending
-    for (std::size_t c = 0; c < empty_cell.size(); ++c)
-      if (!empty_cell[c]) busy.push_back(static_cast<std::uint32_t>(c));
-    std::vector<std::uint32_t> time_cells = busy;  // cells non-empty in this pair or the previous
+    // Only faces with a busy cell on one side: each visited from its first busy cell.
+    const std::vector<std::uint32_t>& busy = now.busy_list;
+    std::vector<std::uint32_t> time_cells = busy;  // cells busy in this pair or the previous
     if (have_prev)
-      for (const std::uint32_t c : prev_busy)
-        if (empty_cell[c]) time_cells.push_back(c);
+      for (const std::uint32_t c : prev.busy_list)
+        if (!now.busy[c]) time_cells.push_back(c);
     const std::int64_t fchunks = (static_cast<std::int64_t>(busy.size()) + kChunk - 1) / kChunk;
     const std::int64_t tchunks =
         have_prev ? (static_cast<std::int64_t>(time_cells.size()) + kChunk - 1) / kChunk : 0;
@@ -909,10 +1080,11 @@ struct FacetCertificate::Impl {
             for (std::uint32_t q = incident_begin[c]; q < incident_begin[c + 1]; ++q) {
               const Adjacency& a = adjacency[incident[q]];
               const std::size_t ia = static_cast<std::size_t>(a.a), ib = static_cast<std::size_t>(a.b);
-              if (ia != c && !empty_cell[ia]) continue;  // visited from a
-              const int sa = signs[ia], sb = signs[ib];
+              if (ia != c && now.busy[ia]) continue;  // visited from a
+              const int sa = now.sign[ia], sb = now.sign[ib];
               if (sa == 0 || sb == 0) continue;
-              visit(FaceJob{face_key(codes[ia], codes[ib], a.corr, sa * sb), a.a + sbase, a.b + sbase});
+              visit(FaceJob{face_key(code_of(now, ia), code_of(now, ib), a.corr, sa * sb), a.a + sbase,
+                            a.b + sbase});
             }
           }
         });
@@ -923,9 +1095,9 @@ struct FacetCertificate::Impl {
           for (std::size_t n = static_cast<std::size_t>(cc * kChunk); n < hi; ++n) {
             const std::size_t ci = time_cells[n];
             const std::int64_t c = static_cast<std::int64_t>(ci);
-            const int sa = prev_signs[ci], sb = signs[ci];
+            const int sa = prev.sign[ci], sb = now.sign[ci];
             if (sa == 0 || sb == 0) continue;
-            visit(FaceJob{face_key(prev_codes[ci], codes[ci], 0, sa * sb), c + sbase - cells, c + sbase});
+            visit(FaceJob{face_key(code_of(prev, ci), code_of(now, ci), 0, sa * sb), c + sbase - cells, c + sbase});
           }
         });
       }
@@ -934,9 +1106,7 @@ struct FacetCertificate::Impl {
     run_misses(misses, pair_tally);
     total.merge(pair_tally);
     if (!last_pair) {
-      prev_codes = codes;
-      prev_signs = std::move(signs);
-      prev_busy = std::move(busy);
+      std::swap(now, prev);
       have_prev = true;
     }
   }
