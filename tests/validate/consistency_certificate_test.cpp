@@ -2,11 +2,12 @@
 // same counts on correct volumes (regular, curvilinear, mirrored curvilinear and tetrahedral
 // grids), the same verdict on each broken volume the consistency tests use (a dropped,
 // duplicated or flipped simplex, a cell re-triangulated with another vertex order, a crack in
-// the step two pairs share, a whole pair flipped, a point duplicated), and a report that is
-// bit-identical at one and two threads.
+// the step two pairs share, a whole pair flipped, a point duplicated), the same report on
+// simplices out of cell order, and a report that is bit-identical at one and two threads.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -336,6 +337,43 @@ TEST(ConsistencyCertificate, ATableWhoseEntriesDisagreeOnASharedFaceFailsInBothF
     EXPECT_FALSE(r.find("facets")->passed) << (exhaustive ? "exhaustive " : "certificate ") << r.summary();
     EXPECT_GT(r.facets.unmatched, 0u) << r.summary();
     if (!exhaustive) EXPECT_NE(r.find("facets")->worst.find("common face"), std::string::npos) << r.summary();
+  }
+}
+
+TEST(ConsistencyCertificate, SimplicesOutOfCellOrderGiveTheSameReport) {
+  // Extraction writes a pair's simplices cell by cell; another writer need not, and the
+  // certificate groups them by cell itself. Reversed, or with one simplex of a cell moved to
+  // the end (the cell in two runs), the volume and its facet report are the same.
+  const Edit reversed = [](ExtractedPiece& p) {
+    std::reverse(p.mesh.simplices.begin(), p.mesh.simplices.end());
+    std::reverse(p.mesh.simplex_cell.begin(), p.mesh.simplex_cell.end());
+  };
+  const Edit split = [](ExtractedPiece& p) {
+    auto& m = p.mesh;
+    std::size_t i = 0;
+    while (i + 1 < m.simplices.size() && m.simplex_cell[i] != m.simplex_cell[i + 1]) ++i;
+    ASSERT_LT(i + 1, m.simplices.size()) << "no cell with two simplices";
+    std::rotate(m.simplices.begin() + static_cast<std::ptrdiff_t>(i),
+                m.simplices.begin() + static_cast<std::ptrdiff_t>(i) + 1, m.simplices.end());
+    std::rotate(m.simplex_cell.begin() + static_cast<std::ptrdiff_t>(i),
+                m.simplex_cell.begin() + static_cast<std::ptrdiff_t>(i) + 1, m.simplex_cell.end());
+  };
+  {
+    const TimeSeries s = regular_series();  // the grouping does not depend on the grid kind
+    const ConsistencyReport reference = run(s, true);
+    ASSERT_TRUE(reference.find("facets")->passed) << reference.summary();
+    for (const Edit& e : {reversed, split}) {
+      const ConsistencyReport r = run(s, false, e);
+      EXPECT_TRUE(r.find("facets")->passed) << r.summary();
+      EXPECT_EQ(r.find("facets")->detail, reference.find("facets")->detail);
+    }
+    // Out of order and one simplex flipped: still one cell with two orientations.
+    const ConsistencyReport flipped = run(s, false, on_pair(1, [&](ExtractedPiece& p) {
+      reversed(p);
+      auto& x = p.mesh.simplices[interior_simplex(p)];
+      std::swap(x[0], x[1]);
+    }));
+    EXPECT_FALSE(flipped.find("facets")->passed) << flipped.summary();
   }
 }
 

@@ -804,7 +804,7 @@ struct FacetCertificate::Impl {
     std::vector<std::array<std::uint8_t, 5>> e_sorted(e->listed);
     std::vector<std::int8_t> e_parity(expected);
     for (std::size_t j = 0; j < expected; ++j) e_parity[j] = static_cast<std::int8_t>(sort_with_parity(e_sorted[j]));
-    const int sign = got_parity[0] * e_parity[0];
+    int sign = got_parity[0] * e_parity[0];
     bool in_order = true;
     for (std::size_t j = 0; j < expected && in_order; ++j)
       in_order = got[j] == e_sorted[j] && got_parity[j] == sign * e_parity[j];
@@ -826,6 +826,10 @@ struct FacetCertificate::Impl {
       };
       std::stable_sort(entry_order.begin(), entry_order.end(), by_codes(e_sorted));
       std::stable_sort(got_order.begin(), got_order.end(), by_codes(got));
+      // The cell's sign: its first simplex against the entry simplex with the same vertices
+      // (not entry simplex 0: the cell may list its simplices in another order).
+      for (std::size_t i = 0; i < expected; ++i)
+        if (got_order[i] == 0 && got[0] == e_sorted[entry_order[i]]) sign = got_parity[0] * e_parity[entry_order[i]];
       for (std::size_t i = 0; i < expected; ++i) {
         const std::uint32_t ej = entry_order[i], gj = got_order[i];
         if (got[gj] != e_sorted[ej]) {
