@@ -152,13 +152,15 @@ std::size_t interior_simplex(const ExtractedPiece& p) {
   return m.simplices.size() / 2;
 }
 
-// Both forms fail on the broken volume; the exhaustive one is the reference.
-void expect_both_fail(const TimeSeries& s, const Edit& edit, const char* what) {
+// Both forms fail on the broken volume; the exhaustive one is the reference. Returns the
+// certificate's report.
+ConsistencyReport expect_both_fail(const TimeSeries& s, const Edit& edit, const char* what) {
   SCOPED_TRACE(what);
   const ConsistencyReport fast = run(s, false, edit), full = run(s, true, edit);
   EXPECT_FALSE(full.find("facets")->passed) << full.summary();
   EXPECT_FALSE(fast.find("facets")->passed) << fast.summary();
   EXPECT_GE(fast.find("facets")->worst_cell, 0) << fast.summary();
+  return fast;
 }
 
 Edit on_pair(std::size_t step, std::function<void(ExtractedPiece&)> f) {
@@ -217,7 +219,7 @@ TEST(ConsistencyCertificate, BrokenVolumesFailInBothForms) {
                        ADD_FAILURE() << "no simplex with a facet in the shared step";
                      }),
                      "crack in the step two pairs share");
-    expect_both_fail(s, on_pair(s.step_count() - 2, [](ExtractedPiece& p) {
+    const ConsistencyReport dup = expect_both_fail(s, on_pair(s.step_count() - 2, [](ExtractedPiece& p) {
                        // A point given twice, the copy used by one simplex (in the last pair:
                        // a point added earlier would renumber the later pairs).
                        auto& m = p.mesh;
@@ -236,6 +238,8 @@ TEST(ConsistencyCertificate, BrokenVolumesFailInBothForms) {
                            static_cast<std::uint32_t>(p.first_point + m.points.size() - 1);
                      }),
                      "duplicated point");
+    EXPECT_NE(dup.find("facets")->worst.find("two points share the vertex key"), std::string::npos)
+        << dup.summary();
   }
 }
 

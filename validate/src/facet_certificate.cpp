@@ -946,6 +946,29 @@ struct FacetCertificate::Impl {
       for (const FaceJob& j : m) tally_face(t, faces.at(j.key), j.a, j.b);
   }
 
+  // The smallest key two points share, if any. Keys whose nodes fit in 31 bits and whose level
+  // is 0 or 1 are sorted as one number each, (a, b, level) in the order of VertexKey's.
+  std::vector<std::uint64_t> packed_keys;
+  std::optional<VertexKey> duplicate_key(const std::vector<VertexKey>& keys) {
+    constexpr SpaceTimeNode kFits = SpaceTimeNode{1} << 31;
+    const bool fit = std::all_of(keys.begin(), keys.end(), [](const VertexKey& x) {
+      return x.a < kFits && x.b < kFits && x.level <= 1;
+    });
+    if (!fit) {
+      std::vector<VertexKey> sorted = keys;
+      tbb::parallel_sort(sorted.begin(), sorted.end());
+      const auto dup = std::adjacent_find(sorted.begin(), sorted.end());
+      return dup == sorted.end() ? std::nullopt : std::optional<VertexKey>(*dup);
+    }
+    packed_keys.resize(keys.size());
+    for (std::size_t i = 0; i < keys.size(); ++i)
+      packed_keys[i] = std::uint64_t{keys[i].a} << 32 | std::uint64_t{keys[i].b} << 1 | keys[i].level;
+    tbb::parallel_sort(packed_keys.begin(), packed_keys.end());
+    const auto dup = std::adjacent_find(packed_keys.begin(), packed_keys.end());
+    if (dup == packed_keys.end()) return std::nullopt;
+    return VertexKey{*dup >> 32, (*dup >> 1) & (kFits - 1), static_cast<std::uint8_t>(*dup & 1)};
+  }
+
   // A checked cell: crossed, or named by simplices (local indices order[begin, end)).
   struct Candidate {
     std::uint32_t cell, begin, end;
@@ -995,14 +1018,9 @@ struct FacetCertificate::Impl {
            std::span<const double> v0, std::span<const double> v1) {
     Tally pair_tally;
     // No two points share a key (cells then share points exactly when they share keys).
-    {
-      std::vector<VertexKey> keys = local.keys;
-      tbb::parallel_sort(keys.begin(), keys.end());
-      const auto dup = std::adjacent_find(keys.begin(), keys.end());
-      if (dup != keys.end())
-        pair_tally.offend(kNotTheEntry, static_cast<std::int64_t>(k) * cells, -1,
-                          [&] { return "two points share the vertex key " + key_text(*dup); });
-    }
+    if (const auto dup = duplicate_key(local.keys))
+      pair_tally.offend(kNotTheEntry, static_cast<std::int64_t>(k) * cells, -1,
+                        [&] { return "two points share the vertex key " + key_text(*dup); });
     // This pair's cells start from the defaults (they hold the pair before last).
     for (const std::uint32_t c : now.checked) {
       now.sign[c] = 1;
