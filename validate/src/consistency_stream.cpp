@@ -57,11 +57,6 @@ struct StreamingConsistency::Impl {
   // The previous pair's points on its later step (the only ones the next pair refers to).
   std::vector<std::uint64_t> carry_ids;
   SimplexMesh4 carry;
-  // The current pair as one mesh, and its simplices' 4-volumes (members so that their buffers
-  // are reused from pair to pair).
-  SimplexMesh4 local;
-  std::vector<std::uint32_t> carry_local;
-  std::vector<double> volumes;
   // The previous pair's facets in its later step, when that step is inside the volume.
   std::vector<Occurrence> pending;
   std::uint64_t simplices = 0, points = 0;
@@ -176,7 +171,10 @@ struct StreamingConsistency::Impl {
     // The pair as one mesh: the carried points first, then the pair's own. Both runs are in
     // ascending global order, so local order = global order: facets sort and orient as in the
     // whole volume.
+    // (Made anew for each pair: held between pairs it would add a pair to the streamed peak.)
+    SimplexMesh4 local;
     auto join = [](auto& out, const auto& a, const auto& b) {
+      out.reserve(a.size() + b.size());
       out.assign(a.begin(), a.end());
       out.insert(out.end(), b.begin(), b.end());
     };
@@ -186,7 +184,7 @@ struct StreamingConsistency::Impl {
     local.simplex_cell.assign(m.simplex_cell.begin(), m.simplex_cell.end());
     // Carried points by global index (they are all points of the previous pair: a dense map).
     const std::uint64_t carry_base = carry_ids.empty() ? piece.first_point : carry_ids.front();
-    carry_local.assign(piece.first_point - carry_base, ~std::uint32_t{0});
+    std::vector<std::uint32_t> carry_local(piece.first_point - carry_base, ~std::uint32_t{0});
     for (std::size_t i = 0; i < carry_ids.size(); ++i)
       carry_local[carry_ids[i] - carry_base] = static_cast<std::uint32_t>(i);
     auto to_local = [&](std::uint32_t g) -> std::uint32_t {
@@ -295,7 +293,7 @@ struct StreamingConsistency::Impl {
     if (keep_ends && k == ctx.first_step) first_pair = local;
     if (keep_ends && k + 1 == ctx.last_step) last_pair = local;
     // The volumes in parallel, their sum in global simplex order (bit-identical to the serial sum).
-    volumes.resize(local.simplices.size());
+    std::vector<double> volumes(local.simplices.size());
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, volumes.size(), 4096), [&](const auto& r) {
       for (std::size_t i = r.begin(); i < r.end(); ++i) {
         const auto& s = local.simplices[i];
