@@ -171,18 +171,18 @@ struct StreamingConsistency::Impl {
     // The pair as one mesh: the carried points first, then the pair's own. Both runs are in
     // ascending global order, so local order = global order: facets sort and orient as in the
     // whole volume.
+    // (Made anew for each pair: held between pairs it would add a pair to the streamed peak.)
     SimplexMesh4 local;
     local.origin = m.origin;
-    local.points = carry.points;
-    local.keys = carry.keys;
-    local.values = carry.values;
-    local.points.insert(local.points.end(), m.points.begin(), m.points.end());
-    local.keys.insert(local.keys.end(), m.keys.begin(), m.keys.end());
-    local.values.insert(local.values.end(), m.values.begin(), m.values.end());
-    local.simplex_cell = m.simplex_cell;
-    std::vector<std::uint64_t> global(local.points.size());
-    std::copy(carry_ids.begin(), carry_ids.end(), global.begin());
-    for (std::size_t i = 0; i < m.points.size(); ++i) global[carry_ids.size() + i] = piece.first_point + i;
+    auto join = [](auto& out, const auto& a, const auto& b) {
+      out.reserve(a.size() + b.size());
+      out.assign(a.begin(), a.end());
+      out.insert(out.end(), b.begin(), b.end());
+    };
+    join(local.points, carry.points, m.points);
+    join(local.keys, carry.keys, m.keys);
+    join(local.values, carry.values, m.values);
+    local.simplex_cell.assign(m.simplex_cell.begin(), m.simplex_cell.end());
     // Carried points by global index (they are all points of the previous pair: a dense map).
     const std::uint64_t carry_base = carry_ids.empty() ? piece.first_point : carry_ids.front();
     std::vector<std::uint32_t> carry_local(piece.first_point - carry_base, ~std::uint32_t{0});
@@ -195,10 +195,11 @@ struct StreamingConsistency::Impl {
         throw std::logic_error("StreamingConsistency: a simplex refers to a point of an older pair");
       return carry_local[g - carry_base];
     };
-    local.simplices.reserve(m.simplices.size());
-    for (const auto& s : m.simplices)
-      local.simplices.push_back({to_local(s[0]), to_local(s[1]), to_local(s[2]), to_local(s[3]),
-                                 to_local(s[4])});
+    local.simplices.resize(m.simplices.size());
+    for (std::size_t i = 0; i < m.simplices.size(); ++i) {
+      const auto& s = m.simplices[i];
+      local.simplices[i] = {to_local(s[0]), to_local(s[1]), to_local(s[2]), to_local(s[3]), to_local(s[4])};
+    }
 
     if (options.facets && certificate) {
       std::vector<double> v0, v1;
@@ -215,6 +216,9 @@ struct StreamingConsistency::Impl {
       // Facets in a time step this pair shares with a neighbour are held (as occurrences with
       // global indices); all others are counted straight from the sorted local records.
       const bool start_inside = k > ctx.first_step, end_inside = k + 1 < ctx.last_step;
+      std::vector<std::uint64_t> global(local.points.size());
+      std::copy(carry_ids.begin(), carry_ids.end(), global.begin());
+      for (std::size_t i = 0; i < m.points.size(); ++i) global[carry_ids.size() + i] = piece.first_point + i;
       std::vector<Occurrence> at_start, at_end;
       const std::vector<FacetRecord> records = sorted_facets(local);
       auto global_of = [&](const FacetRecord& f) {
@@ -290,12 +294,21 @@ struct StreamingConsistency::Impl {
     }
     if (keep_ends && k == ctx.first_step) first_pair = local;
     if (keep_ends && k + 1 == ctx.last_step) last_pair = local;
-    for (const auto& s : local.simplices)
-      total += simplex_volume4(local.points[s[0]], local.points[s[1]], local.points[s[2]],
-                               local.points[s[3]], local.points[s[4]]);
+    // The volumes in parallel, their sum in global simplex order (bit-identical to the serial sum).
+    std::vector<double> volumes(local.simplices.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, volumes.size(), 4096), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i) {
+        const auto& s = local.simplices[i];
+        volumes[i] = simplex_volume4(local.points[s[0]], local.points[s[1]], local.points[s[2]],
+                                     local.points[s[3]], local.points[s[4]]);
+      }
+    });
+    for (const double v : volumes) total += v;
 
     // Carry this pair's points on its later step.
-    carry = SimplexMesh4{};
+    carry.points.clear();
+    carry.keys.clear();
+    carry.values.clear();
     carry_ids.clear();
     const SpaceTimeNode later = static_cast<SpaceTimeNode>(k + 1) * nodes;
     for (std::size_t i = 0; i < m.points.size(); ++i)
