@@ -57,8 +57,7 @@ int main(int argc, char** argv) {
     mesh.simplices.push_back(full_mesh.simplices[i]);
     mesh.simplex_cell.push_back(full_mesh.simplex_cell[i]);
   }
-  ProjectOptions base;
-  base.spatial_node_count = std::uint64_t(node_count(series.grid()));
+  ProjectOptions base = projection_options(series.grid());
   base.parallel = false;
   ProjectOptions no_shortcut = base;
   no_shortcut.structural_shortcut = false;
@@ -176,9 +175,8 @@ int main(int argc, char** argv) {
   if (gl) {
     const TimeSeries ramp = make_synthetic_series("ramp");
     const SimplexMesh4 rm = extract(ramp, 8, 12);
-    ProjectOptions po;
-    po.spatial_node_count = std::uint64_t(node_count(ramp.grid()));
-    const ThickTetMesh tets = project_simplices(rm, po);
+    const ThickTetMesh tets =
+        project_simplices(rm, projection_options(ramp.grid()), ProjectionKernel::filtered);
     const auto b = grid_bounds(ramp.grid());
     std::vector<std::vector<std::string>> rows;
     for (render::Projection proj : {render::Projection::orthographic, render::Projection::perspective}) {
@@ -231,9 +229,8 @@ int main(int argc, char** argv) {
   std::vector<std::vector<std::string>> t_rows;
   std::vector<Report::Point> t_points;  // (ms, max relative thickness error)
   for (Decomposition d : {Decomposition::table2, Decomposition::table1}) {
-    ProjectOptions po;
+    ProjectOptions po = projection_options(plate.grid());
     po.decomposition = d;
-    po.spatial_node_count = std::uint64_t(node_count(plate.grid()));
     ThickTetMesh tets;
     const double s = time_best([&] { tets = project_simplices(pm, po); });
     const ThicknessReport r = check_constant_thickness(pm, tets, cells);

@@ -118,7 +118,8 @@ int main(int argc, char** argv) {
   report.text("Each row breaks the ramp's extracted volume in one way and runs the same "
               "validator. A validator that never fails is not trusted.");
   const TimeSeries ramp = make_synthetic_series("ramp");
-  const SimplexMesh4 good = extract_series(ramp, 8, 12);
+  const GridTables tables4 = make_grid_tables(ramp.grid());
+  const SimplexMesh4 good = extract_interval_volume(ramp, tables4.view(), interval_options(8, 12));
   const VolumeContext ctx = volume_context(ramp, 0, 1, 8, 12);
   ValidateOptions vo;
   vo.tetgen = false;
@@ -140,7 +141,7 @@ int main(int argc, char** argv) {
   run("one simplex with a vertex replaced by another", moved);
   // A cell triangulated with another vertex order: its x-mirrored table entry mapped back (what
   // a table built without lexicographic insertion would give a neighbour).
-  if (const auto r = retriangulate_cell_mirrored(good, ramp, 8, 12, *table4))
+  if (const auto r = retriangulate_cell_mirrored(good, ramp, 8, 12, *tables4.interval))
     run("one cell triangulated with another vertex order (cell " + std::to_string(r->cell) + ")",
         r->mesh);
   else

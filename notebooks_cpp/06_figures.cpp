@@ -53,9 +53,8 @@ void figure_by_command(Report& report, const std::string& png, const std::string
 double volume_tau(render::GlRenderer& gl, const TimeSeries& series, double alpha, double beta,
                   int size) {
   const SimplexMesh4 mesh = extract(series, alpha, beta);
-  ProjectOptions po;
-  po.spatial_node_count = std::uint64_t(node_count(series.grid()));
-  const ThickTetMesh tets = project_simplices(mesh, po);
+  const ThickTetMesh tets = project_simplices(mesh, projection_options(series.grid()),
+                                              ProjectionKernel::filtered);
   std::vector<double> times;
   for (std::size_t k = 0; k < series.step_count(); ++k) times.push_back(series.time(k));
   render::DrawList list;
@@ -148,9 +147,8 @@ int main(int argc, char** argv) {
     const render::Camera cam = render::fit_camera(b[0], b[1], {0.0, 0.0, -1.0},
                                                   render::Projection::orthographic, size, size);
     for (Decomposition d : {Decomposition::table1, Decomposition::table2}) {
-      ProjectOptions po;
+      ProjectOptions po = projection_options(plate.grid());
       po.decomposition = d;
-      po.spatial_node_count = std::uint64_t(node_count(plate.grid()));
       const ThickTetMesh tets = project_simplices(mesh, po);
       render::DrawList list;
       list.volumes.push_back({&tets, 0.4, render::ColorMap::constant({0.3f, 0.9f, 0.4f})});

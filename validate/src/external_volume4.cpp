@@ -10,6 +10,7 @@
 #include "tviv/geometry/polytope.hpp"
 #include "tviv/geometry/table_entry.hpp"
 #include "tviv/geometry/extract_io.hpp"
+#include "tviv/geometry/pipeline.hpp"
 #include "tviv/validate/consistency_stream.hpp"
 #include "tviv/validate/external_volume.hpp"
 
@@ -321,14 +322,11 @@ struct ReferenceSums {
 
 ReferenceSums extraction_sums(const TimeSeries& series, double alpha, double beta,
                               const IntervalTable* table) {
-  const bool hex = cell_kind(series.grid()) == CellKind::Hexahedron;
-  std::unique_ptr<IntervalTable> made;
-  if (!table) made = make_interval_table(hex ? make_cube(4) : make_prism(make_simplex(3)));
-  ExtractTables tables;
-  (hex ? tables.cube4 : tables.prism) = table ? table : made.get();
-  ExtractOptions eo;
-  eo.alpha = alpha;
-  eo.beta = beta;
+  GridTables made;
+  if (!table) made = make_grid_tables(series.grid());
+  ExtractTables tables = made.view();
+  if (table) (cell_kind(series.grid()) == CellKind::Hexahedron ? tables.cube4 : tables.prism) = table;
+  const ExtractOptions eo = interval_options(alpha, beta);
   ReferenceSums out;
   // The previous piece's points, which a piece's simplices may name.
   std::vector<std::array<double, 4>> previous;

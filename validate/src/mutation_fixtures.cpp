@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "tviv/core/grid.hpp"
+#include "tviv/geometry/pipeline.hpp"
 #include "tviv/render/draw_list.hpp"
 #include "tviv/render/gl_renderer.hpp"
 #include "tviv/render/reference.hpp"
@@ -95,8 +96,7 @@ std::shared_ptr<const MutationFixtures> make_mutation_fixtures() {
   fx->plateau.expected_volume = halfspace_box_volume(lo, hi, kGradient, pb);
   fx->plateau.expected_volume_what = "closed-form half-space volume";
 
-  ProjectOptions po;
-  po.spatial_node_count = static_cast<std::uint64_t>(node_count(grid));
+  ProjectOptions po = projection_options(grid);
   po.parallel = false;
   fx->frame = make_projection_frame(po.direction);
   // The projection input: the linear volume's simplices in the 3 x 3 x 3 block of interior cells
