@@ -107,14 +107,17 @@ std::vector<double> splat_depths(const ThickTetMesh& mesh, const Camera& small,
       for (int k = 1; k < 4; ++k)
         x0 = std::min(x0, v[k]->x), x1 = std::max(x1, v[k]->x), y0 = std::min(y0, v[k]->y),
         y1 = std::max(y1, v[k]->y);
-      const int n = int(std::clamp(std::ceil((x1 - x0 + 1.0) * (y1 - y0 + 1.0)), 1.0, 64.0));
+      // One point per estimate pixel the screen box touches (most tetrahedra: one, the centroid).
+      const double touched = (std::floor(x1) - std::floor(x0) + 1.0) * (std::floor(y1) - std::floor(y0) + 1.0);
+      const int n = int(std::clamp(touched, 1.0, 64.0));
       for (int s = 0; s < n; ++s) {
         // Barycentric points of a fixed sequence (the centroid first), each 1/n of the mass.
         double l[4] = {0.25, 0.25, 0.25, 0.25};
         if (s > 0) {
-          const double u = std::fmod(0.5 + s * 0.6180339887498949, 1.0);
-          const double r = std::fmod(0.5 + s * 0.7548776662466927, 1.0);
-          const double q = std::fmod(0.5 + s * 0.5698402909980532, 1.0);
+          auto frac = [](double x) { return x - std::floor(x); };
+          const double u = frac(0.5 + s * 0.6180339887498949);
+          const double r = frac(0.5 + s * 0.7548776662466927);
+          const double q = frac(0.5 + s * 0.5698402909980532);
           // Fold the unit cube into the simplex (sorted coordinates give barycentric weights).
           double c[3] = {u, r, q};
           std::sort(c, c + 3);
