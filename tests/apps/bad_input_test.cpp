@@ -6,6 +6,8 @@
 // actually printed: TVIV_BAD_INPUT_TABLE=docs/bad-input-rows.md ctest -R BadInput (then paste
 // the rows). Rows of a command that this build does not have are skipped with a message.
 #include <gtest/gtest.h>
+
+#include <regex>
 #include <unistd.h>
 
 #include <algorithm>
@@ -268,7 +270,7 @@ const std::vector<Row>& rows() {
       {"extract", "output folder is a file",
        "extract --data {in}/series.csv --alpha 1 --beta 2 -o {in}/regular-file/x.tv4", "x.tv4"},
       {"extract", "disk full (ulimit -f 16)",
-       "extract --data synthetic:blobs --alpha 0.2 --beta 0.6 -o {out}/x.tv4", "x.tv4", 16},
+       "extract --data synthetic:blobs --synth-dims 20 20 20 --alpha 0.2 --beta 0.6 -o {out}/x.tv4", "x.tv4", 16},
       // validate
       {"validate", "missing file", "validate --data {in}/none.vti --alpha 1 --beta 2", "none.vti"},
       {"validate", "alpha > beta", "validate --data {in}/series.csv --alpha 5 --beta 1", "alpha"},
@@ -330,7 +332,7 @@ const std::vector<Row>& rows() {
       {"extract", "output folder read-only",
        "extract --data {in}/series.csv --alpha 1 --beta 2 -o {in}/read-only/x.tv4", "x.tv4", 0, true},
       {"extract", "disk full, streamed (ulimit -f 16)",
-       "extract --data synthetic:blobs --alpha 0.2 --beta 0.6 --no-validate -o {out}/x.tv4", "x.tv4", 16},
+       "extract --data synthetic:blobs --synth-dims 20 20 20 --alpha 0.2 --beta 0.6 --no-validate -o {out}/x.tv4", "x.tv4", 16},
       warning_row("extract", "empty interval (warning, exit 0)",
                   "extract --data {in}/series.csv --alpha 100 --beta 200 -o {out}/x.tv4", "[100, 200]"),
       // validate
@@ -416,7 +418,7 @@ const std::vector<Row>& rows() {
       {"project", "output folder read-only",
        "project --data {in}/series.csv --alpha 1 --beta 2 -o {in}/read-only/x.vtu", "x.vtu", 0, true},
       {"project", "disk full (ulimit -f 16)",
-       "project --data synthetic:blobs --alpha 20 --beta 40 --no-validate -o {out}/x.vtu", "x.vtu", 16},
+       "project --data synthetic:blobs --synth-dims 20 20 20 --alpha 20 --beta 40 --no-validate -o {out}/x.vtu", "x.vtu", 16},
       warning_row("project", "empty interval (warning, exit 0)",
                   "project --data {in}/series.csv --alpha 100 --beta 200 -o {out}/x.vtu", "[100, 200]"),
       // render
@@ -562,8 +564,10 @@ TEST_P(BadInput, ExitsTwoWithOneLineAndWritesNothing) {
                     "binary not reachable): permission bits do not stop root";
   const fs::path in = Inputs::get().dir();
   if (row.command == "table") Inputs::get().ensure_tables();
-  if (row.args.find(".tv4") != std::string::npos || row.args.find("--volume") != std::string::npos)
-    Inputs::get().ensure_volumes();
+  // The volume inputs (made by running tviv extract, ~6 s under ASan) only for the rows that
+  // read one: an input .tv4 or --volume, not a .tv4 output.
+  static const std::regex reads_volume(R"(\{in\}/[^ ]*\.tv4|--volume)");
+  if (std::regex_search(row.args, reads_volume)) Inputs::get().ensure_volumes();
   const test::TempDir out;
   const std::string args = replace_all(replace_all(row.args, "{in}", in.string()), "{out}",
                                        out.path().string());
