@@ -4,7 +4,10 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <cmath>
+#include <map>
 #include <memory>
+
+#include <nlohmann/json.hpp>
 
 #include "exposure.hpp"
 #include "notebook.hpp"
@@ -36,6 +39,72 @@ bool has_volume(const ThickTetMesh& m, const std::array<std::uint32_t, 4>& t) {
     return K::Point_3(q[0], q[1], q[2]);
   };
   return CGAL::orientation(p(0), p(1), p(2), p(3)) != CGAL::COPLANAR;
+}
+
+const std::string kTviv = std::string(TVIV_BINARY_DIR) + "/apps/tviv";
+
+// Whole runs through the command a user types: `tviv render` of every step (streamed pair by
+// pair), its stage report (--json) and the process's peak memory.
+void whole_runs(Report& report, const Options& options) {
+  struct Run {
+    std::string name, data, interval;
+  };
+  std::vector<Run> runs;
+  const int dims = options.quick ? 24 : 64, steps = options.quick ? 6 : 99;
+  const fs::path series_dir = report.dir() / "whole_run_series";
+  fs::create_directories(series_dir);
+  const std::string synth = "'" + kTviv + "' synth marschner-lobb --dims " + std::to_string(dims) +
+                            " " + std::to_string(dims) + " " + std::to_string(dims) + " --steps " +
+                            std::to_string(steps) + " -o '" + (series_dir / "ml.pvd").string() +
+                            "' --quiet";
+  if (run_measured(synth).exit_code != 0) {
+    report.skipped("whole runs (`tviv synth` failed: " + synth + ")");
+    return;
+  }
+  runs.push_back({"Marschner-Lobb, " + std::to_string(steps) + " steps of " + std::to_string(dims) +
+                      "^3 (`tviv synth marschner-lobb`)",
+                  (series_dir / "ml.pvd").string(), "0.4 0.6"});
+  if (report.has_data("viscous-fingers/data.csv"))
+    runs.push_back({"Viscous fingers, all 8 steps", report.data("viscous-fingers/data.csv").string(),
+                    "20 40"});
+  const int size = options.quick ? 256 : 1024;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::pair<std::string, std::string>> images;  // file, caption
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string png = "whole_run_" + std::to_string(i) + ".png";
+    const std::string args = "render --data '" + runs[i].data + "' --interval " + runs[i].interval +
+                             " --effects volume --size " + std::to_string(size) + " " +
+                             std::to_string(size);
+    const fs::path json_file = report.dir() / (png + ".json");
+    const CommandRun r = run_measured("'" + kTviv + "' " + args + " -o '" +
+                                      (report.dir() / png).string() + "' --json --quiet > '" +
+                                      json_file.string() + "'");
+    if (r.exit_code != 0) {
+      rows.push_back({runs[i].name, "failed (exit " + std::to_string(r.exit_code) + ")", "", "", "",
+                      "", "", ""});
+      continue;
+    }
+    std::ifstream in(json_file);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    std::map<std::string, double> stage;
+    for (const auto& s : j.at("stages")) stage[s.at("name").get<std::string>()] += s.at("seconds").get<double>();
+    const double render_s = stage["render_volume"];
+    const double tets = j.at("counts").value("tets", 0.0);
+    rows.push_back({runs[i].name, fmt(r.seconds, 1) + " s", fmt(stage["extract"], 1) + " s",
+                    fmt(stage["project"], 1) + " s", fmt(render_s, 1) + " s",
+                    fmt_int((long long)tets), render_s > 0 ? fmt(tets / render_s / 1e6, 2) : "-",
+                    fmt(r.peak_rss_mb, 0) + " MB"});
+    images.push_back({png, runs[i].name + " (`tviv " + args + " -o " + png + "`)"});
+  }
+  fs::remove_all(series_dir);
+  report.heading("Whole runs: every step, streamed (`tviv render`, " + std::to_string(size) + "^2)");
+  report.text("Each step pair is extracted, projected, drawn and dropped; the pairs' depth images "
+              "are summed in pair order. Stage times from the command's `--json` report (a stage "
+              "that interleaves with others is the sum of its parts), peak memory of the process "
+              "from wait4. Issue 14's target for 99 steps of 64^3 at 1024^2: under 120 s and 1 GB.");
+  report.table({"run", "wall", "extract", "project", "render", "tetrahedra", "M tets/s", "peak RSS"},
+               rows);
+  for (const auto& [file, caption] : images) report.image(file, caption);
 }
 
 }  // namespace
@@ -195,6 +264,7 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < sets.size() && renderer; ++i)
     report.image("table3_" + std::to_string(i) + ".png",
                  sets[i].name + " (`" + commands[i] + "`)");
+  if (renderer) whole_runs(report, options);
   report.write();
   return 0;
 }

@@ -10,7 +10,9 @@
 #include "tviv/core/io.hpp"
 #include "tviv/core/synthetic.hpp"
 #include "tviv/geometry/extract.hpp"
+#include "tviv/geometry/pipeline.hpp"
 #include "tviv/geometry/polytope.hpp"
+#include "tviv/geometry/preview.hpp"
 #include "tviv/geometry/project.hpp"
 #include "tviv/geometry/table_generation.hpp"
 #include "tviv/render/camera.hpp"
@@ -246,6 +248,76 @@ int main(int argc, char** argv) {
   report.scatter("table1_vs_table2", "Table 1 against Table 2: thickness error against time",
                  "ms to project the plate", "max relative thickness error (log; 0 drawn at 1e-17)",
                  t_points, false, true);
+  // ---- 5. The whole-run preview against the exact render ----------------------------------
+  report.heading("The whole-run preview against the exact render");
+  if (gl) {
+    // Moving blobs (the field whose interval volume changes most between steps: the preview's
+    // worst case among the synthetic fields) and Marschner-Lobb, over growing step counts.
+    const int size = 256;
+    gl->resize(size, size);
+    std::vector<std::vector<std::string>> rows;
+    std::vector<Report::Point> points;
+    struct Case {
+      std::string field;
+      double alpha, beta;
+    };
+    const std::vector<Case> cases = {{"blobs", 20, 40}, {"marschner-lobb", 0.4, 0.6}};
+    const std::vector<int> step_counts = options.quick ? std::vector<int>{2, 4}
+                                                       : std::vector<int>{2, 4, 8, 16};
+    for (const Case& c : cases)
+      for (int steps : step_counts) {
+        SyntheticOptions so;
+        so.dims = options.quick ? Index3{16, 16, 16} : Index3{40, 40, 40};
+        so.steps = steps;
+        const TimeSeries s = make_synthetic_series(c.field, so);
+        std::vector<double> times;
+        for (std::size_t k = 0; k < s.step_count(); ++k) times.push_back(s.time(k));
+        const auto b = grid_bounds(s.grid());
+        const render::Camera cam =
+            render::fit_camera(b[0], b[1], {0.35, -0.55, -1.0}, render::Projection::orthographic, size, size);
+        const double tau = 4.0 / (std::hypot(b[1][0] - b[0][0], b[1][1] - b[0][1], b[1][2] - b[0][2]) *
+                                  (times.back() - times.front()));
+        ThickTetMesh exact_tets, preview_tets;
+        const auto t_exact = std::chrono::steady_clock::now();
+        exact_tets = project_simplices(extract(s, c.alpha, c.beta), projection_options(s.grid()),
+                                       ProjectionKernel::filtered);
+        render::DrawList exact;
+        exact.variant = render::PtVariant::ray;
+        exact.volumes.push_back({&exact_tets, tau, render::ColorMap::paper(times)});
+        const render::ImageF exact_image = render::tone_map(gl->render(exact, cam));
+        const double exact_s = seconds_since(t_exact);
+        const auto t_preview = std::chrono::steady_clock::now();
+        preview_tets = preview_volume(s.grid(), time_in_interval(s, c.alpha, c.beta));
+        render::DrawList preview = exact;
+        preview.volumes[0].mesh = &preview_tets;
+        const render::ImageF preview_image = render::tone_map(gl->render(preview, cam));
+        const double preview_s = seconds_since(t_preview);
+        const render::ImageMetrics m = render::compare_images(preview_image, exact_image);
+        const std::string name = c.field + ", " + std::to_string(steps) + " steps";
+        rows.push_back({name, fmt(1000 * exact_s, 0), fmt(1000 * preview_s, 0), fmt_sci(m.max_abs),
+                        fmt_sci(m.rmse), std::isfinite(m.psnr_db) ? fmt(m.psnr_db, 1) : "inf"});
+        points.push_back({c.field, exact_s / preview_s, m.rmse});
+        if (steps == step_counts.back()) {
+          render::write_png(report.dir() / ("preview_" + c.field + "_exact.png"), exact_image);
+          render::write_png(report.dir() / ("preview_" + c.field + "_preview.png"), preview_image);
+        }
+      }
+    report.text(std::string("Grids of ") + (options.quick ? "16^3" : "40^3") + " nodes, " +
+                std::to_string(size) + "^2, additive, the paper's colours, the same tau and camera. "
+                "Exact = extraction + projection + the ray variant; preview = one scan per step "
+                "(time in [alpha, beta] per node) + one frame of the emission volume "
+                "(geometry/preview.hpp). Errors in display values (1 - exp(-depth)) against the "
+                "exact image. The preview is exact where a node's stay is linear over each "
+                "tetrahedron; it misses features smaller than a cell and the exact colour of stays "
+                "that split in time.");
+    report.table({"series", "exact ms", "preview ms", "max abs error", "RMSE", "PSNR dB"}, rows);
+    report.scatter("preview_error_vs_speedup", "The preview: RMSE against its speed-up over the exact render",
+                   "exact time / preview time", "RMSE vs the exact image (log)", points, false, true);
+    for (const Case& c : cases) {
+      report.image("preview_" + c.field + "_exact.png", c.field + ", exact, " + std::to_string(step_counts.back()) + " steps");
+      report.image("preview_" + c.field + "_preview.png", c.field + ", preview");
+    }
+  }
   report.write();
   return 0;
 }

@@ -18,6 +18,10 @@
 #include <thread>
 #include <vector>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 namespace tviv::notebook {
 
 namespace fs = std::filesystem;
@@ -63,6 +67,33 @@ inline std::string shell_line(const std::string& command) {
   }
   while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
   return out;
+}
+
+// A shell command run as a child process: exit code, wall seconds and the child's peak resident
+// memory (wait4's rusage: this child alone, unlike getrusage(RUSAGE_CHILDREN), which keeps the
+// largest child so far).
+struct CommandRun {
+  int exit_code = -1;
+  double seconds = 0, peak_rss_mb = 0;
+};
+
+inline CommandRun run_measured(const std::string& command) {
+  CommandRun r;
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  if (pid < 0) return r;
+  int status = 0;
+  rusage usage{};
+  if (::wait4(pid, &status, 0, &usage) == pid) {
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.peak_rss_mb = double(usage.ru_maxrss) / 1024.0;  // kilobytes on Linux
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
 }
 
 inline std::string cpu_model() {
