@@ -8,8 +8,10 @@
 // Series: a 64^3 synthetic field of 99 steps (`tviv synth NAME --dims 64 64 64 --steps 99`, NAME
 // from TVIV_LONG_RUN_FIELD, default marschner-lobb, whose interval volume does not thin out over
 // the run as the blobs' does) and the 8 shared viscous-fingers steps (skipped with a message where
-// the data are absent). Marschner-Lobb is taken over [0.45, 0.55]: about 1.1 M 4-simplices per
-// pair, the density of the 99-step run (111 M); its suggested [0.4, 0.6] gives 2.1 M. One iteration each: a 99-step run takes minutes. Peak RSS is the
+// the data are absent). Marschner-Lobb is taken over [0.45, 0.55]: 1.66 M 4-simplices per pair of
+// 64^3 (steps 1-3: 3.32 M), 1.5x the density of the 99-step run (111 M); its suggested
+// [0.4, 0.6] gives 2.1 M, and [0.47, 0.53] still 1.48 M (the field is mostly thin shells: a
+// narrower interval crosses almost as many cells). One iteration each: a 99-step run takes minutes. Peak RSS is the
 // process's high-water mark (getrusage): run one case per process (--benchmark_filter) to read it
 // for that case alone.
 //
