@@ -1,5 +1,6 @@
 #pragma once
-// The projected-tetrahedra renderer on OSMesa (Mesa llvmpipe, OpenGL 4.5 core).
+// The projected-tetrahedra renderer on OSMesa (Mesa llvmpipe), OpenGL core profile of the version
+// kRequiredGlVersion below.
 //
 // Per tetrahedron, the Shirley-Tuchman classification runs either in a geometry shader (the
 // default: one lines_adjacency primitive per tetrahedron, float) or on the CPU (oneTBB, double,
@@ -33,6 +34,14 @@
 
 namespace tviv::render {
 
+// The OpenGL version the renderer needs, core profile: 4.4, for shader storage buffers (4.3: the ray
+// variant with CPU classification) and persistently mapped buffer storage (4.4: every frame's
+// geometry). The shaders are GLSL of the same version; the constructor checks it.
+struct GlVersion {
+  int major, minor;
+};
+inline constexpr GlVersion kRequiredGlVersion{4, 4};
+
 struct GlInfo {
   std::string version, renderer, glsl;
 };
@@ -45,14 +54,14 @@ struct PtStats {
   // shader; upload_draw_s: draw calls and the final glFinish (vertex work, setup, rasterisation).
   double classify_s = 0, upload_draw_s = 0, readback_s = 0;
   // Pieces of the colour map accumulated as moments (0: colour formed in the shader); see
-  // moment_pieces in gl_renderer.cpp.
+  // render/src/gl/moments.hpp.
   int moment_pieces = 0;
 };
 
 class GlRenderer {
  public:
   // Creates an OSMesa core-profile context and an RGBA32F framebuffer of the given size.
-  // Throws std::runtime_error if OpenGL 3.3 core is not available.
+  // Throws std::runtime_error if OpenGL kRequiredGlVersion core is not available.
   GlRenderer(int width, int height);
   ~GlRenderer();
   GlRenderer(const GlRenderer&) = delete;
