@@ -39,6 +39,7 @@ flat out vec3 v_ca;
 flat out vec3 v_cb;
 #elif MOMENTS == 2
 flat out float v_piece;
+uniform float u_piece_split;  // the knot between the pass's two pieces of the map
 #endif
 float piece;
 vec3 colour_a, colour_b;
@@ -52,7 +53,9 @@ void colour_of(vec4 t4) {
   colour_b = t_hi > t_lo ? (c_hi - c_lo) / (t_hi - t_lo) : vec3(0.0);
   colour_a = c_lo - colour_b * t_lo;
 #elif MOMENTS == 2
-  piece = 0.5 * (t_lo + t_hi) < u_knot_t[1] ? 0.0 : 1.0;
+  // The renderer sends only tetrahedra within one of the two pieces (gl/moments.hpp), so mid t
+  // tells which.
+  piece = 0.5 * (t_lo + t_hi) < u_piece_split ? 0.0 : 1.0;
 #endif
 }
 #endif

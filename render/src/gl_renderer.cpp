@@ -38,7 +38,7 @@ double seconds_since(Clock::time_point t0) {
 // Tetrahedra per draw call: llvmpipe rasterises one batch (after glFlush) while the next is
 // classified and set up, and a batch's buffer ranges are never rewritten within a frame.
 constexpr std::size_t kBatchTets = std::size_t(1) << 16;
-constexpr int kMaxKnots = 16;  // the colour map's uniform arrays (colour_map.glsl)
+constexpr int kMaxKnots = kMaxShaderKnots;
 
 }  // namespace
 
@@ -110,12 +110,13 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
   // of intersecting per fragment: orthographic, the ray parameters at the four face planes;
   // perspective, the barycentric rates along the ray (the eye's barycentrics are flat).
   const bool ray_gs = use_ray && gs, ortho_ray = ray_gs && !perspective;
-  const int pieces = ray_gs ? moment_pieces(list) : 0;
-  const GLuint program =
-      g.programs.pt(program_key(list.variant, list.classification, camera.projection, pieces));
-  st.moment_pieces = pieces;
+  // The accumulation passes: moments of the colour map's pieces where they apply (gl/moments.hpp),
+  // else one pass with the colour in the shader.
+  MomentPlan plan = ray_gs ? plan_moments(list) : MomentPlan{};
+  if (plan.passes.empty()) plan.passes.push_back(MomentPass{});
+  const bool grouped = !plan.order.empty();  // tetrahedra drawn in pass order, not mesh order
+  st.moment_pieces = plan.moment_pieces();
 
-  glBindFramebuffer(GL_FRAMEBUFFER, g.framebuffers.fbo(pieces == 1 ? Framebuffers::rg32f : Framebuffers::rgba32f));
   glViewport(0, 0, g.width, g.height);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
@@ -123,7 +124,6 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
   glBlendFunc(GL_ONE, GL_ONE);
   glBlendEquation(list.compositing == Compositing::maximum ? GL_MAX : GL_FUNC_ADD);
   glClearColor(0, 0, 0, 0);
-  glClear(GL_COLOR_BUFFER_BIT);
 
   // Camera frame for the ray variant.
   const glm::dvec3 fwd = local_camera.forward();
@@ -139,10 +139,13 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
   // Every volume of the frame gets its own range of the persistent buffers, so no range is
   // rewritten while a draw that reads it may still be queued.
   std::size_t total_tets = 0, total_points = 0;
+  std::vector<std::size_t> tet_offsets, point_offsets;
   for (const VolumeItem& item : list.volumes) {
     const ThickTetMesh& mesh = *item.mesh;
     if (mesh.t.size() != mesh.points.size() || mesh.dt.size() != mesh.points.size())
       throw std::invalid_argument("ThickTetMesh: t and dt need one value per point");
+    tet_offsets.push_back(total_tets);
+    point_offsets.push_back(total_points);
     total_tets += mesh.tets.size();
     total_points += mesh.points.size();
   }
@@ -157,9 +160,8 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
   }
 
   Clock::time_point t0;
-  std::size_t tet_offset = 0, point_offset = 0;
-  for (const VolumeItem& item : list.volumes) {
-    const ThickTetMesh& mesh = *item.mesh;
+  auto set_uniforms = [&](GLuint program, const VolumeItem& item, const MomentPass& pass,
+                          std::size_t tet_offset) {
     glUseProgram(program);
     glUniformMatrix4fv(glGetUniformLocation(program, "u_vp"), 1, GL_FALSE, glm::value_ptr(vpf));
     glUniform1f(glGetUniformLocation(program, "u_tau"), float(item.tau));
@@ -178,6 +180,7 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
     glUniform1i(glGetUniformLocation(program, "u_knots"), std::max(1, knots));
     glUniform1fv(glGetUniformLocation(program, "u_knot_t"), kMaxKnots, kt.data());
     glUniform3fv(glGetUniformLocation(program, "u_knot_c"), kMaxKnots, kc.data());
+    glUniform1f(glGetUniformLocation(program, "u_piece_split"), pass.piece_split);
     if (ortho_ray) {
       // NDC depth per world unit along the view direction (row 2 of the view-projection).
       const double depth_rate = vp[0][2] * fwd.x + vp[1][2] * fwd.y + vp[2][2] * fwd.z;
@@ -193,128 +196,167 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
       glUniform1i(glGetUniformLocation(program, "u_ortho"), perspective ? 0 : 1);
       if (!gs) glBindBufferRange(GL_SHADER_STORAGE_BUFFER, 0, g.buffers.ssbo.id,
                                  GLintptr(tet_offset * sizeof(RayTet)),
-                                 GLsizeiptr(std::max<std::size_t>(1, mesh.tets.size()) * sizeof(RayTet)));
+                                 GLsizeiptr(std::max<std::size_t>(1, item.mesh->tets.size()) * sizeof(RayTet)));
     }
-    const std::size_t n = mesh.tets.size();
+  };
+  auto write_points = [&](std::size_t v) {
+    const ThickTetMesh& mesh = *list.volumes[v].mesh;
     const glm::dvec3 shift = mesh_shift(mesh, centre);
-    st.tets += n;
-    if (gs) {
-      glBindVertexArray(g.buffers.gs_vao);
+    t0 = Clock::now();
+    GsPoint* pts = g.buffers.gs_vbo.as<GsPoint>() + point_offsets[v];
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.points.size(), 16384),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                          const glm::dvec3 q = relative_to(mesh.points[i], shift);
+                          pts[i] = GsPoint{float(q.x), float(q.y), float(q.z),
+                                           float(mesh.t[i]), float(mesh.dt[i])};
+                        }
+                      });
+    st.classify_s += seconds_since(t0);
+  };
+  // Geometry shader: four indices per tetrahedron, positions [begin, end) of the volume's draw
+  // order (plan.order, or the mesh's), in batches that llvmpipe rasterises while the next is
+  // written.
+  auto draw_gs = [&](std::size_t v, std::size_t begin, std::size_t end) {
+    const ThickTetMesh& mesh = *list.volumes[v].mesh;
+    const std::size_t tet_offset = tet_offsets[v];
+    const std::uint32_t point_offset = std::uint32_t(point_offsets[v]);
+    const std::uint32_t* order = grouped ? plan.order[v].data() : nullptr;
+    std::uint32_t* idx = g.buffers.gs_ebo.as<std::uint32_t>() + tet_offset * 4;
+    for (std::size_t first = begin; first < end; first += kBatchTets) {
+      const std::size_t count = std::min(kBatchTets, end - first);
       t0 = Clock::now();
-      GsPoint* pts = g.buffers.gs_vbo.as<GsPoint>() + point_offset;
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.points.size(), 16384),
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(first, first + count, 16384),
                         [&](const tbb::blocked_range<std::size_t>& r) {
                           for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                            const glm::dvec3 q = relative_to(mesh.points[i], shift);
-                            pts[i] = GsPoint{float(q.x), float(q.y), float(q.z),
-                                             float(mesh.t[i]), float(mesh.dt[i])};
+                            const auto& tet = mesh.tets[order ? order[i] : i];
+                            for (int k = 0; k < 4; ++k)
+                              idx[i * 4 + k] = std::uint32_t(tet[k] + point_offset);
                           }
                         });
       st.classify_s += seconds_since(t0);
-      std::uint32_t* idx = g.buffers.gs_ebo.as<std::uint32_t>() + tet_offset * 4;
-      for (std::size_t first = 0; first < n; first += kBatchTets) {
-        const std::size_t count = std::min(kBatchTets, n - first);
-        t0 = Clock::now();
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(first, first + count, 16384),
-                          [&](const tbb::blocked_range<std::size_t>& r) {
-                            for (std::size_t i = r.begin(); i != r.end(); ++i)
-                              for (int k = 0; k < 4; ++k)
-                                idx[i * 4 + k] = std::uint32_t(mesh.tets[i][k] + point_offset);
-                          });
-        st.classify_s += seconds_since(t0);
-        t0 = Clock::now();
-        glDrawElements(GL_LINES_ADJACENCY, GLsizei(count * 4), GL_UNSIGNED_INT,
-                       reinterpret_cast<const void*>((tet_offset + first) * 4 * sizeof(std::uint32_t)));
-        glFlush();
-        st.upload_draw_s += seconds_since(t0);
+      t0 = Clock::now();
+      glDrawElements(GL_LINES_ADJACENCY, GLsizei(count * 4), GL_UNSIGNED_INT,
+                     reinterpret_cast<const void*>((tet_offset + first) * 4 * sizeof(std::uint32_t)));
+      glFlush();
+      st.upload_draw_s += seconds_since(t0);
+    }
+    // The triangle count is decided in the shader; it is not read back (a query would stall).
+  };
+  auto draw_cpu = [&](std::size_t v) {
+    const ThickTetMesh& mesh = *list.volumes[v].mesh;
+    const std::size_t tet_offset = tet_offsets[v], n = mesh.tets.size();
+    const glm::dvec3 shift = mesh_shift(mesh, centre);
+    glBindVertexArray(g.buffers.vao);
+    PtVertex* verts = g.buffers.vbo.as<PtVertex>() + tet_offset * kVerticesPerTet;
+    std::uint32_t* idx = g.buffers.ebo.as<std::uint32_t>() + tet_offset * kIndicesPerTet;
+    RayTet* rays = use_ray ? g.buffers.ssbo.as<RayTet>() + tet_offset : nullptr;
+    for (std::size_t first = 0; first < n; first += kBatchTets) {
+      const std::size_t count = std::min(kBatchTets, n - first);
+      t0 = Clock::now();
+      std::atomic<std::size_t> triangles{0};
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(first, first + count, 4096),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          std::size_t local = 0;
+                          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                            local += std::size_t(classify_tet(
+                                mesh, i, shift, vp, std::uint32_t(i),
+                                std::uint32_t(tet_offset + i), verts + i * kVerticesPerTet,
+                                idx + i * kIndicesPerTet));
+                            if (rays) ray_tet(mesh, i, shift, rays[i]);
+                          }
+                          triangles += local;
+                        });
+      st.triangles += triangles.load();
+      st.classify_s += seconds_since(t0);
+      t0 = Clock::now();
+      glDrawElements(GL_TRIANGLES, GLsizei(count * kIndicesPerTet), GL_UNSIGNED_INT,
+                     reinterpret_cast<const void*>((tet_offset + first) * kIndicesPerTet *
+                                                   sizeof(std::uint32_t)));
+      glFlush();
+      st.upload_draw_s += seconds_since(t0);
+    }
+  };
+
+  for (const VolumeItem& item : list.volumes) st.tets += item.mesh->tets.size();
+  if (grouped)  // every pass may draw from every volume: all points first
+    for (std::size_t v = 0; v < list.volumes.size(); ++v) write_points(v);
+  if (image.width != g.width || image.height != g.height) image = ImageF(g.width, g.height);
+  bool first_pass = true;
+  for (std::size_t p = 0; p < plan.passes.size(); ++p) {
+    const MomentPass& pass = plan.passes[p];
+    if (grouped && plan.pass_tets(p) == 0) continue;
+    const GLuint program = g.programs.pt(
+        program_key(list.variant, list.classification, camera.projection, pass.pieces));
+    glBindFramebuffer(GL_FRAMEBUFFER, g.framebuffers.fbo(pass.pieces == 1 ? Framebuffers::rg32f
+                                                                          : Framebuffers::rgba32f));
+    glClear(GL_COLOR_BUFFER_BIT);
+    for (std::size_t v = 0; v < list.volumes.size(); ++v) {
+      const VolumeItem& item = list.volumes[v];
+      set_uniforms(program, item, pass, tet_offsets[v]);
+      if (!gs) {
+        draw_cpu(v);
+        continue;
       }
-      // The triangle count is decided in the shader; it is not read back (a query would stall).
-    } else {
-      glBindVertexArray(g.buffers.vao);
-      PtVertex* verts = g.buffers.vbo.as<PtVertex>() + tet_offset * kVerticesPerTet;
-      std::uint32_t* idx = g.buffers.ebo.as<std::uint32_t>() + tet_offset * kIndicesPerTet;
-      RayTet* rays = use_ray ? g.buffers.ssbo.as<RayTet>() + tet_offset : nullptr;
-      for (std::size_t first = 0; first < n; first += kBatchTets) {
-        const std::size_t count = std::min(kBatchTets, n - first);
-        t0 = Clock::now();
-        std::atomic<std::size_t> triangles{0};
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(first, first + count, 4096),
-                          [&](const tbb::blocked_range<std::size_t>& r) {
-                            std::size_t local = 0;
-                            for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                              local += std::size_t(classify_tet(
-                                  mesh, i, shift, vp, std::uint32_t(i),
-                                  std::uint32_t(tet_offset + i), verts + i * kVerticesPerTet,
-                                  idx + i * kIndicesPerTet));
-                              if (rays) ray_tet(mesh, i, shift, rays[i]);
-                            }
-                            triangles += local;
-                          });
-        st.triangles += triangles.load();
-        st.classify_s += seconds_since(t0);
-        t0 = Clock::now();
-        glDrawElements(GL_TRIANGLES, GLsizei(count * kIndicesPerTet), GL_UNSIGNED_INT,
-                       reinterpret_cast<const void*>((tet_offset + first) * kIndicesPerTet *
-                                                     sizeof(std::uint32_t)));
-        glFlush();
-        st.upload_draw_s += seconds_since(t0);
+      glBindVertexArray(g.buffers.gs_vao);
+      if (grouped) {
+        draw_gs(v, plan.pass_begin[v][p], plan.pass_begin[v][p + 1]);
+        if (pass.pieces == 0) st.shader_colour_tets += plan.pass_begin[v][p + 1] - plan.pass_begin[v][p];
+      } else {
+        write_points(v);
+        draw_gs(v, 0, item.mesh->tets.size());
       }
     }
-    tet_offset += n;
-    point_offset += mesh.points.size();
-  }
 
-  // Boundary surfaces: each crossing adds opacity_depth x shade to the optical depth.
-  for (const SurfaceItem& item : list.surfaces) {
-    const TriMesh3& mesh = *item.mesh;
-    std::vector<float> buf(mesh.triangles.size() * 12);
-    const glm::dvec3 shift = mesh_shift(mesh, centre);
-    tbb::parallel_for(std::size_t(0), mesh.triangles.size(), [&](std::size_t i) {
-      const auto& tri = mesh.triangles[i];
-      glm::dvec3 p[3];
-      for (int k = 0; k < 3; ++k) p[k] = relative_to(mesh.points[tri[k]], shift);
-      const glm::dvec3 nrm = glm::cross(p[1] - p[0], p[2] - p[0]);
-      const double len = glm::length(nrm);
-      const double shade = len > 0 ? 0.3 + 0.7 * std::abs(glm::dot(nrm / len, fwd)) : 0.0;
-      for (int k = 0; k < 3; ++k) {
-        float* v = &buf[i * 12 + k * 4];
-        v[0] = float(p[k].x), v[1] = float(p[k].y), v[2] = float(p[k].z);
-        v[3] = float(shade * item.opacity_depth);
-      }
-    });
+    // Boundary surfaces (never with moments): each crossing adds opacity_depth x shade to the
+    // optical depth.
+    for (const SurfaceItem& item : list.surfaces) {
+      const TriMesh3& mesh = *item.mesh;
+      std::vector<float> buf(mesh.triangles.size() * 12);
+      const glm::dvec3 shift = mesh_shift(mesh, centre);
+      tbb::parallel_for(std::size_t(0), mesh.triangles.size(), [&](std::size_t i) {
+        const auto& tri = mesh.triangles[i];
+        glm::dvec3 q[3];
+        for (int k = 0; k < 3; ++k) q[k] = relative_to(mesh.points[tri[k]], shift);
+        const glm::dvec3 nrm = glm::cross(q[1] - q[0], q[2] - q[0]);
+        const double len = glm::length(nrm);
+        const double shade = len > 0 ? 0.3 + 0.7 * std::abs(glm::dot(nrm / len, fwd)) : 0.0;
+        for (int k = 0; k < 3; ++k) {
+          float* vtx = &buf[i * 12 + k * 4];
+          vtx[0] = float(q[k].x), vtx[1] = float(q[k].y), vtx[2] = float(q[k].z);
+          vtx[3] = float(shade * item.opacity_depth);
+        }
+      });
+      t0 = Clock::now();
+      glUseProgram(g.programs.surface());
+      glUniformMatrix4fv(glGetUniformLocation(g.programs.surface(), "u_vp"), 1, GL_FALSE,
+                         glm::value_ptr(vpf));
+      glUniform3f(glGetUniformLocation(g.programs.surface(), "u_colour"), item.colour[0],
+                  item.colour[1], item.colour[2]);
+      glBindVertexArray(g.buffers.surface_vao);
+      glBindBuffer(GL_ARRAY_BUFFER, g.buffers.surface_vbo);
+      glBufferData(GL_ARRAY_BUFFER, buf.size() * sizeof(float), buf.data(), GL_STREAM_DRAW);
+      glDrawArrays(GL_TRIANGLES, 0, GLsizei(mesh.triangles.size() * 3));
+      st.surface_triangles += mesh.triangles.size();
+      st.upload_draw_s += seconds_since(t0);
+    }
+
     t0 = Clock::now();
-    glUseProgram(g.programs.surface());
-    glUniformMatrix4fv(glGetUniformLocation(g.programs.surface(), "u_vp"), 1, GL_FALSE,
-                       glm::value_ptr(vpf));
-    glUniform3f(glGetUniformLocation(g.programs.surface(), "u_colour"), item.colour[0],
-                item.colour[1], item.colour[2]);
-    glBindVertexArray(g.buffers.surface_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, g.buffers.surface_vbo);
-    glBufferData(GL_ARRAY_BUFFER, buf.size() * sizeof(float), buf.data(), GL_STREAM_DRAW);
-    glDrawArrays(GL_TRIANGLES, 0, GLsizei(mesh.triangles.size() * 3));
-    st.surface_triangles += mesh.triangles.size();
+    glFinish();
     st.upload_draw_s += seconds_since(t0);
+    t0 = Clock::now();
+    const int channels = pass.pieces == 1 ? 2 : 4;
+    g.readback.resize(std::size_t(g.width) * g.height * channels);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, g.width, g.height, channels == 2 ? GL_RG : GL_RGBA, GL_FLOAT,
+                 g.readback.data());
+    resolve_pass(g.readback, g.width, g.height, list.volumes.empty() ? ColorMap{} : list.volumes.front().colours,
+                 pass, first_pass, image);
+    st.readback_s += seconds_since(t0);
+    ++st.passes;
+    first_pass = false;
   }
-
-  t0 = Clock::now();
-  glFinish();
-  st.upload_draw_s += seconds_since(t0);
-  t0 = Clock::now();
-  const int channels = pieces == 1 ? 2 : 4;
-  g.readback.resize(std::size_t(g.width) * g.height * channels);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, g.width, g.height, channels == 2 ? GL_RG : GL_RGBA, GL_FLOAT,
-               g.readback.data());
-  if (image.width != g.width || image.height != g.height) image = ImageF(g.width, g.height);
-  if (pieces == 0) {
-    const std::size_t row = std::size_t(g.width) * 4;
-    for (int y = 0; y < g.height; ++y)  // OpenGL's row 0 is the bottom
-      std::memcpy(&image.data[std::size_t(g.height - 1 - y) * row],
-                  &g.readback[std::size_t(y) * row], row * sizeof(float));
-  } else {
-    resolve_moments(g.readback, g.width, g.height, pieces, list.volumes.front().colours, image);
-  }
-  st.readback_s = seconds_since(t0);
+  if (first_pass) std::fill(image.data.begin(), image.data.end(), 0.0f);  // (no pass drew)
   glBindVertexArray(0);
   if (const GLenum err = glGetError(); err != GL_NO_ERROR)
     throw std::runtime_error("OpenGL error " + std::to_string(err) + " while rendering");

@@ -184,9 +184,8 @@ TEST_P(ExactVsReference, MaxAbsErrorAtMost1e3) {
 }
 
 // The orthographic ray path accumulates moments (D, Dt) per linear piece of the colour map and
-// forms the colour after readback (moment_pieces in gl_renderer.cpp). The same function of t
-// written with more knots (collinear, so the map is unchanged) has too many knots for that,
-// so it takes the colour-in-the-shader path: the images must agree with each other and with the
+// forms the colour after readback (render/src/gl/moments.hpp). DrawList::colour_moments = false
+// forms the colour in the shader instead: the images must agree with each other and with the
 // reference, and the stats must say which path ran.
 TEST(OrthoRay, MomentsEqualColourInTheShader) {
   // Two step pairs: t in [0, 1] and in [1, 2], so that each tetrahedron lies in one piece of the
@@ -195,21 +194,12 @@ TEST(OrthoRay, MomentsEqualColourInTheShader) {
   const ThickTetMesh late = synthetic::random_thick_tets(300, 12, 0.3, 1.0, 2.0);
   const ColorMap two_steps = ColorMap::paper({0.0, 2.0});
   const ColorMap three_steps = ColorMap::paper({0.0, 1.0, 2.0});
-  auto with_extra_knots = [](ColorMap m) {  // collinear knots in the first piece, to 4 knots
-    while (m.colours.size() < 4) {
-      std::array<float, 3> mid;
-      for (int c = 0; c < 3; ++c) mid[c] = 0.5f * (m.colours[0][c] + m.colours[1][c]);
-      m.times.insert(m.times.begin() + 1, 0.5 * (m.times[0] + m.times[1]));
-      m.colours.insert(m.colours.begin() + 1, mid);
-    }
-    return m;
-  };
   for (const ColorMap* map : {&two_steps, &three_steps}) {
     DrawList list;
     list.variant = PtVariant::ray;
     list.volumes = {{&early, 0.8, *map}, {&late, 0.8, *map}};
     DrawList shader_colour = list;
-    for (VolumeItem& v : shader_colour.volumes) v.colours = with_extra_knots(*map);
+    shader_colour.colour_moments = false;
     const Camera cam = camera_for(list, Projection::orthographic, 160);
     PtStats moments_stats, shader_stats;
     const ImageF moments = renderer(160).render(list, cam, &moments_stats);
@@ -229,8 +219,8 @@ TEST(OrthoRay, MomentsEqualColourInTheShader) {
     EXPECT_LE(vs_ref.max_abs, 1e-3);
     EXPECT_GT(compare_images(moments, ImageF(160, 160), 3).max_abs, 0.1) << "nothing drawn";
   }
-  // Where moments do not apply: maximum compositing, and t outside the map's knots (clamped; all
-  // of t beyond the last knot, so that the map is still linear over every tetrahedron).
+  // Where moments do not apply: maximum compositing, different maps. And t outside the map's
+  // knots: the clamped end is a constant piece, one piece of moments.
   DrawList maximum;
   maximum.variant = PtVariant::ray;
   maximum.compositing = Compositing::maximum;
@@ -252,9 +242,98 @@ TEST(OrthoRay, MomentsEqualColourInTheShader) {
   outside.volumes = {{&late, 0.8, ColorMap::paper({0.0, 0.5})}};
   const Camera cam = camera_for(outside, Projection::orthographic, 160);
   const ImageF clamped = renderer(160).render(outside, cam, &stats);
-  EXPECT_EQ(stats.moment_pieces, 0);
+  EXPECT_EQ(stats.moment_pieces, 1);
   EXPECT_LE(compare_images(tone_map(clamped), tone_map(render_reference(outside, cam)), -1).max_abs,
             1e-3);
+}
+
+// Moments for any number of knots: the paper's map over K steps (knots at t = 0, 1, ..., K - 1) and
+// one volume per step pair [i, i + 1] for i = -1 .. K - 1, the first and the last beyond the knots
+// (the clamped ends, constant pieces). Every tetrahedron lies within one piece, so the whole list
+// (K + 1 pieces, drawn in passes of two) must give the image of the colour in the shader and of
+// the reference, and so must each pair alone (a streamed render: one piece, one pass).
+TEST(Moments, AnyKnotCountEqualsColourInTheShader) {
+  constexpr int kSize = 128;
+  for (Projection projection : {Projection::orthographic, Projection::perspective})
+    for (int knots : {1, 2, 3, 5, 12}) {
+      const char* camera_name = projection == Projection::orthographic ? "ortho" : "persp";
+      SCOPED_TRACE(std::to_string(knots) + " knots " + camera_name);
+      std::vector<double> times;
+      for (int k = 0; k < knots; ++k) times.push_back(k);
+      const ColorMap map = ColorMap::paper(times);
+      std::vector<ThickTetMesh> pairs;
+      for (int i = -1; i < knots; ++i)
+        pairs.push_back(synthetic::random_thick_tets(120, std::uint64_t(100 + i), 0.3, i, i + 1));
+      DrawList list;
+      list.variant = PtVariant::ray;
+      for (const ThickTetMesh& m : pairs) list.volumes.push_back({&m, 2.4 / double(pairs.size()), map});
+      const Camera cam = camera_for(list, projection, kSize);
+      auto check = [&](const DrawList& moments_list, int pieces, const char* what) {
+        DrawList shader_list = moments_list;
+        shader_list.colour_moments = false;
+        PtStats ms, ss;
+        const ImageF moments = renderer(kSize).render(moments_list, cam, &ms);
+        const ImageF shader = renderer(kSize).render(shader_list, cam, &ss);
+        EXPECT_EQ(ms.moment_pieces, pieces) << what;
+        EXPECT_EQ(ms.passes, (pieces + 1) / 2) << what;
+        EXPECT_EQ(ms.shader_colour_tets, 0u) << what;
+        EXPECT_EQ(ss.moment_pieces, 0) << what;
+        // Same optical model and the same D, Dt per fragment; the colours differ by float rounding
+        // only: per pixel, A D + B Dt summed over fragments (shader) or formed from the summed
+        // moments (here), with |A|, |B| t <= 13 on the 12-knot map's end pieces (doubled end
+        // colours, slope 1.2 at t = 11) cancelling to a colour <= 2 and depths D <= 2.5: some
+        // 100 fragments x 6e-8 x 13 x 2.5 ~ 2e-4 in the worst case (1e-7 is typical). Each
+        // piece's coefficients taken from the next piece give 0.004 to 0.17 here (0 only for the
+        // one-colour map, whose one piece is its own neighbour).
+        const ImageMetrics between = compare_images(moments, shader, -1);
+        std::printf("%2d knots %s %-6s: moments vs shader colour max %.3g\n", knots, camera_name,
+                    what, between.max_abs);
+        EXPECT_LE(between.max_abs, 2e-4) << what;
+        EXPECT_GT(compare_images(moments, ImageF(kSize, kSize), 3).max_abs, 0.01) << "nothing drawn";
+        return moments;
+      };
+      const ImageF whole = check(list, knots == 1 ? 1 : knots + 1, "whole");
+      const ImageMetrics vs_ref =
+          compare_images(tone_map(whole), tone_map(render_reference(list, cam)), -1);
+      std::printf("%2d knots %s whole : vs reference (display) max %.3g\n", knots, camera_name,
+                  vs_ref.max_abs);
+      EXPECT_LE(vs_ref.max_abs, 1e-3);
+      for (std::size_t i : {std::size_t(0), pairs.size() / 2, pairs.size() - 1}) {
+        DrawList one = list;
+        one.volumes = {list.volumes[i]};
+        check(one, 1, "pair");
+      }
+    }
+}
+
+// Tetrahedra whose t range spans knots (the map is not linear over them) go through the colour in
+// the shader, in their own pass; the others still accumulate moments. Nothing is left out or drawn
+// twice: the image equals that of the colour in the shader for the whole list.
+TEST(Moments, TetrahedraSpanningKnotsTakeTheShaderPass) {
+  const ColorMap map = ColorMap::paper({0.0, 1.0, 2.0, 3.0, 4.0});
+  const ThickTetMesh within = synthetic::random_thick_tets(200, 21, 0.3, 1.0, 2.0);
+  const ThickTetMesh spanning = synthetic::random_thick_tets(200, 22, 0.3, 0.5, 3.5);
+  for (bool two_pieces : {true, false}) {
+    DrawList list;
+    list.variant = PtVariant::ray;
+    // Two pieces touched ([1, 2] and a volume within [0.5, 1.5] spanning 1) or five.
+    const ThickTetMesh narrow = synthetic::random_thick_tets(200, 23, 0.3, 0.5, 1.5);
+    list.volumes = {{&within, 0.6, map}, {two_pieces ? &narrow : &spanning, 0.6, map}};
+    DrawList shader_list = list;
+    shader_list.colour_moments = false;
+    const Camera cam = camera_for(list, Projection::orthographic, 128);
+    PtStats ms;
+    const ImageF moments = renderer(128).render(list, cam, &ms);
+    const ImageF shader = renderer(128).render(shader_list, cam);
+    EXPECT_GT(ms.shader_colour_tets, 0u);
+    EXPECT_LT(ms.shader_colour_tets, 400u);
+    EXPECT_GE(ms.moment_pieces, 1);
+    const ImageMetrics between = compare_images(moments, shader, -1);
+    std::printf("spanning (%s): %zu tets in the shader pass, %d passes, max %.3g\n",
+                two_pieces ? "2 pieces" : "5 pieces", ms.shader_colour_tets, ms.passes,
+                between.max_abs);
+    EXPECT_LE(between.max_abs, 2e-4);  // as in AnyKnotCountEqualsColourInTheShader
+  }
 }
 
 // render(list, camera, image) reuses the image's storage: every pixel must be rewritten, in the

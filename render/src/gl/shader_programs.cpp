@@ -68,6 +68,7 @@ std::string with_header(const ProgramKey& key, const char* body) {
   s += define("COVER_ORTHO", cover && key.camera == Projection::orthographic);
   s += define("COVER_PERSP", cover && key.camera == Projection::perspective);
   s += "#define MOMENTS " + std::to_string(key.moment_pieces) + "\n";
+  s += "#define MAX_KNOTS " + std::to_string(kMaxShaderKnots) + "\n";
   return s + shaders::colour_map + body;
 }
 

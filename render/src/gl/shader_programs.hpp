@@ -12,6 +12,10 @@
 
 namespace tviv::render::gl {
 
+// Knots of a colour map formed in the shader (the uniform arrays of colour_map.glsl); a map with
+// more is cut to its first kMaxShaderKnots there. The moments path has no such limit.
+constexpr int kMaxShaderKnots = 64;
+
 // How a tetrahedron reaches the fragment shader.
 enum class PtPath {
   cpu_triangles,          // classified on the CPU, its 3 or 4 triangles drawn

@@ -66,6 +66,11 @@ struct DrawList {
   // The geometry shader is the default: same fragment cost, and the non-fragment part of a frame
   // (1 x 1 viewport) about 1.6x faster than CPU classification (bench/RESULTS.md, Rendering).
   PtClassification classification = PtClassification::geometry_shader;
+  // With additive compositing, the ray variant on the geometry shader and one colour map for
+  // every volume, the renderer accumulates the map's moments per linear piece and forms the
+  // colour after readback (exact for every tetrahedron within one piece of the map; see
+  // render/src/gl/moments.hpp). false forms the colour in the shader instead (for comparisons).
+  bool colour_moments = true;
 };
 
 const char* to_string(PtVariant v);

@@ -53,9 +53,15 @@ struct PtStats {
   // classify_s: CPU classification, or filling the point / index buffers for the geometry
   // shader; upload_draw_s: draw calls and the final glFinish (vertex work, setup, rasterisation).
   double classify_s = 0, upload_draw_s = 0, readback_s = 0;
-  // Pieces of the colour map accumulated as moments (0: colour formed in the shader); see
-  // render/src/gl/moments.hpp.
+  // Pieces of the colour map accumulated as moments (0: colour formed in the shader), counting
+  // the clamped ends as constant pieces; see render/src/gl/moments.hpp.
   int moment_pieces = 0;
+  // Accumulation passes (each a clear, draws and a readback): 1, or with moments over more than
+  // two pieces one per two pieces, plus one for tetrahedra that span a knot of the map.
+  int passes = 0;
+  // Tetrahedra of a moments frame drawn with the colour in the shader (their t range spans a knot,
+  // so the map is not linear over them).
+  std::size_t shader_colour_tets = 0;
 };
 
 class GlRenderer {
