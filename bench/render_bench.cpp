@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "tviv/core/io.hpp"
+#include "tviv/core/synthetic.hpp"
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/interval_table.hpp"
 #include "tviv/geometry/polytope.hpp"
@@ -193,6 +194,50 @@ void BM_ThreeSteps(benchmark::State& state, PtVariant variant) {
   run(state, list, Projection::orthographic);
 }
 
+// The paper's map over many steps (knots at the step times, blue -> green -> red): the "blobs"
+// synthetic series (24^3 nodes) over `steps` steps, extracted and projected along t through the
+// pipeline API, drawn whole with the ray variant. Moments: each tetrahedron of one step pair lies
+// in one piece of the map, so the pieces are accumulated as moments, two per pass (one readback
+// each); shader: the colour is formed in the shader (DrawList::colour_moments = false).
+struct PaperSteps {
+  ThickTetMesh mesh;
+  std::vector<double> times;
+};
+
+// steps > 0: the whole series; steps < 0: only its middle pair (steps -steps / 2 - 1 and
+// -steps / 2, 0-based) with the whole series' times, as a streamed render draws it.
+const PaperSteps& paper_steps(int steps) {
+  static auto* cache = new std::map<int, PaperSteps>;
+  auto it = cache->find(steps);
+  if (it != cache->end()) return it->second;
+  SyntheticOptions options;
+  options.dims = {24, 24, 24};
+  options.steps = std::abs(steps);
+  const TimeSeries series = make_synthetic_series("blobs", options);
+  const std::size_t middle = std::size_t(std::abs(steps) / 2);
+  const TimeSeries drawn = steps > 0 ? series : series.slice(middle - 1, middle);
+  PaperSteps data;
+  data.mesh = project_simplices(extract_series(drawn, 20, 40), projection_options(drawn.grid()),
+                                ProjectionKernel::filtered);
+  for (std::size_t k = 0; k < series.step_count(); ++k) data.times.push_back(series.time(k));
+  return cache->emplace(steps, std::move(data)).first->second;
+}
+
+// Arguments: image size, steps (negative: the middle pair of that many steps, see paper_steps).
+void BM_PaperMapSteps(benchmark::State& state, bool colour_moments) {
+  const PaperSteps& data = paper_steps(int(state.range(1)));
+  DrawList list;
+  list.volumes.push_back({&data.mesh, 0.05, ColorMap::paper(data.times)});
+  list.variant = PtVariant::ray;
+  list.colour_moments = colour_moments;
+  run(state, list, Projection::orthographic);
+  const int size = int(state.range(0));
+  PtStats stats;
+  renderer(size).render(list, camera(list, size, Projection::orthographic), &stats);
+  state.counters["passes"] = stats.passes;
+  state.counters["shader_tets"] = double(stats.shader_colour_tets);
+}
+
 void BM_VolumeWithSurfaces(benchmark::State& state, PtVariant variant) {
   DrawList list = volume(variant, Compositing::additive);
   list.surfaces.push_back({&block_surface(), {1, 1, 1}, 0.5});
@@ -292,6 +337,18 @@ BENCHMARK_CAPTURE(BM_VolumeWithSurfaces, ray, PtVariant::ray)->Arg(512)->Arg(102
 BENCHMARK_CAPTURE(BM_Layers, priority_sort_ray, true, PtVariant::ray)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Layers, priority_sort_plain, true, PtVariant::plain)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Layers, additive_one_pass_ray, false, PtVariant::ray)->Arg(512)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Moments and colour in the shader alternate per step count, so each ratio is from one stretch
+// of the run.
+BENCHMARK_CAPTURE(BM_PaperMapSteps, moments, true)->ArgsProduct({{512}, {2}})->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PaperMapSteps, shader, false)->ArgsProduct({{512}, {2}})->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PaperMapSteps, moments, true)->ArgsProduct({{512}, {3}})->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PaperMapSteps, shader, false)->ArgsProduct({{512}, {3}})->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PaperMapSteps, moments, true)->ArgsProduct({{512}, {10}})->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PaperMapSteps, shader, false)->ArgsProduct({{512}, {10}})->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PaperMapSteps, moments, true)->ArgsProduct({{512}, {20}})->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PaperMapSteps, shader, false)->ArgsProduct({{512}, {20}})->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PaperMapSteps, moments, true)->ArgsProduct({{512}, {-20}})->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PaperMapSteps, shader, false)->ArgsProduct({{512}, {-20}})->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Reference)->Arg(512)->Arg(1024)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_AutoTau, splat, AutoTauRule::splat)->Arg(1024)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_AutoTau, reference, AutoTauRule::reference)->Arg(1024)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -23,6 +23,10 @@ bool applicable_map(const ColorMap& map) {
 // thread count; it is stable anyway).
 constexpr std::size_t kSortChunk = std::size_t(1) << 15;
 
+// Pieces accumulated per pass: 2 (RGBA32F), or 1 (RG32F: about 25 % less CPU time per frame
+// but, one readback per piece, more wall time on this machine; bench/RESULTS.md, session 6).
+constexpr int kPiecesPerPass = 2;
+
 }  // namespace
 
 int MapPieces::count() const {
@@ -112,7 +116,7 @@ MomentPlan plan_moments(const DrawList& list) {
     return pass;
   };
 
-  if (last - first <= 1) {
+  if (last - first < kPiecesPerPass) {
     // One pass, unless a tetrahedron spans the knot between the two pieces.
     bool spans = false;
     if (last > first)
@@ -137,7 +141,8 @@ MomentPlan plan_moments(const DrawList& list) {
   }
 
   // Passes of two pieces from the first touched one, then the colour-in-the-shader pass.
-  for (int j = first; j <= last; j += 2) plan.passes.push_back(pass_for(j, std::min(2, last - j + 1)));
+  for (int j = first; j <= last; j += kPiecesPerPass)
+    plan.passes.push_back(pass_for(j, std::min(kPiecesPerPass, last - j + 1)));
   const std::size_t shader_pass = plan.passes.size();
   plan.passes.push_back(MomentPass{});
   const std::size_t n_passes = plan.passes.size();
@@ -153,7 +158,7 @@ MomentPlan plan_moments(const DrawList& list) {
       std::size_t* histogram = &count[c * n_passes];
       for (std::size_t i = c * kSortChunk; i < std::min(n, (c + 1) * kSortChunk); ++i) {
         const int p = tet_piece(mesh, i);
-        key[i] = p < 0 ? std::uint32_t(shader_pass) : std::uint32_t((p - first) / 2);
+        key[i] = p < 0 ? std::uint32_t(shader_pass) : std::uint32_t((p - first) / kPiecesPerPass);
         ++histogram[key[i]];
       }
     });

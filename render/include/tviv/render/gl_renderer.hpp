@@ -18,10 +18,11 @@
 // tetrahedron covering its silhouette (pixels outside it get an empty segment) and interpolates
 // what is affine in the pixel: orthographic, the ray parameters at the four face planes (entry =
 // max over the faces the ray enters by, exit = min over the others) with t and dt at parameter
-// 0; perspective, the barycentric rates along the ray, with the eye's barycentrics flat. When the colour map is linear over each
-// tetrahedron and the same for every volume, additive frames accumulate the moments
-// (D, integral of t dt) of each piece of the map in an RG32F (one piece) or RGBA32F (two) target
-// and the colour is formed after readback. Positions reach OpenGL in float relative to the camera's target
+// 0; perspective, the barycentric rates along the ray, with the eye's barycentrics flat. When the
+// colour map is the same for every volume, additive frames accumulate the moments (D, integral of
+// t dt) of each piece of the map that a tetrahedron lies within in an RG32F (one piece) or RGBA32F
+// (two) target, in passes of two pieces for lists over more, and the colour is formed after
+// readback (render/src/gl/moments.hpp). Positions reach OpenGL in float relative to the camera's target
 // (subtracted in double, the camera likewise), so a grid far from the origin renders as it does
 // at the origin. bench/RESULTS.md (Rendering) has the measurements
 // behind these choices and where a frame's time goes (llvmpipe's rasteriser threads).
