@@ -1,5 +1,6 @@
 #pragma once
-// The projected-tetrahedra renderer on OSMesa (Mesa llvmpipe, OpenGL 4.5 core).
+// The projected-tetrahedra renderer on OSMesa (Mesa llvmpipe), OpenGL core profile of the version
+// kRequiredGlVersion below.
 //
 // Per tetrahedron, the Shirley-Tuchman classification runs either in a geometry shader (the
 // default: one lines_adjacency primitive per tetrahedron, float) or on the CPU (oneTBB, double,
@@ -17,10 +18,11 @@
 // tetrahedron covering its silhouette (pixels outside it get an empty segment) and interpolates
 // what is affine in the pixel: orthographic, the ray parameters at the four face planes (entry =
 // max over the faces the ray enters by, exit = min over the others) with t and dt at parameter
-// 0; perspective, the barycentric rates along the ray, with the eye's barycentrics flat. When the colour map is linear over each
-// tetrahedron and the same for every volume, additive frames accumulate the moments
-// (D, integral of t dt) of each piece of the map in an RG32F (one piece) or RGBA32F (two) target
-// and the colour is formed after readback. Positions reach OpenGL in float relative to the camera's target
+// 0; perspective, the barycentric rates along the ray, with the eye's barycentrics flat. When the
+// colour map is the same for every volume, additive frames accumulate the moments (D, integral of
+// t dt) of each piece of the map that a tetrahedron lies within in an RG32F (one piece) or RGBA32F
+// (two) target, in passes of two pieces for lists over more, and the colour is formed after
+// readback (render/src/gl/moments.hpp). Positions reach OpenGL in float relative to the camera's target
 // (subtracted in double, the camera likewise), so a grid far from the origin renders as it does
 // at the origin. bench/RESULTS.md (Rendering) has the measurements
 // behind these choices and where a frame's time goes (llvmpipe's rasteriser threads).
@@ -33,6 +35,14 @@
 
 namespace tviv::render {
 
+// The OpenGL version the renderer needs, core profile: 4.4, for shader storage buffers (4.3: the ray
+// variant with CPU classification) and persistently mapped buffer storage (4.4: every frame's
+// geometry). The shaders are GLSL of the same version; the constructor checks it.
+struct GlVersion {
+  int major, minor;
+};
+inline constexpr GlVersion kRequiredGlVersion{4, 4};
+
 struct GlInfo {
   std::string version, renderer, glsl;
 };
@@ -44,15 +54,21 @@ struct PtStats {
   // classify_s: CPU classification, or filling the point / index buffers for the geometry
   // shader; upload_draw_s: draw calls and the final glFinish (vertex work, setup, rasterisation).
   double classify_s = 0, upload_draw_s = 0, readback_s = 0;
-  // Pieces of the colour map accumulated as moments (0: colour formed in the shader); see
-  // moment_pieces in gl_renderer.cpp.
+  // Pieces of the colour map accumulated as moments (0: colour formed in the shader), counting
+  // the clamped ends as constant pieces; see render/src/gl/moments.hpp.
   int moment_pieces = 0;
+  // Accumulation passes (each a clear, draws and a readback): 1, or with moments over more than
+  // two pieces one per two pieces, plus one for tetrahedra that span a knot of the map.
+  int passes = 0;
+  // Tetrahedra of a moments frame drawn with the colour in the shader (their t range spans a knot,
+  // so the map is not linear over them).
+  std::size_t shader_colour_tets = 0;
 };
 
 class GlRenderer {
  public:
   // Creates an OSMesa core-profile context and an RGBA32F framebuffer of the given size.
-  // Throws std::runtime_error if OpenGL 3.3 core is not available.
+  // Throws std::runtime_error if OpenGL kRequiredGlVersion core is not available.
   GlRenderer(int width, int height);
   ~GlRenderer();
   GlRenderer(const GlRenderer&) = delete;
