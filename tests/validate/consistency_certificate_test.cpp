@@ -383,5 +383,134 @@ TEST(ConsistencyCertificate, ReportIsBitIdenticalAtOneAndTwoThreads) {
   }
 }
 
+// The streamed checks with the certificate (which hands the orientation check what it proved
+// about each simplex of a cell that matches its entry, orientation_certified.hpp) against
+// check_simplex_orientations on the whole volume (every simplex judged on its own): the same
+// verdict, counts, worst offender and total. `table` is both the extraction's and the
+// certificate's. Returns the streamed report.
+ConsistencyReport expect_orientations_as_whole(const TimeSeries& s, const Edit& edit,
+                                               const IntervalTable& table, const char* what) {
+  SCOPED_TRACE(what);
+  const VolumeContext ctx = volume_context(s, 0, s.step_count() - 1, options().alpha, options().beta);
+  ValidateOptions vo;
+  vo.tetgen = false;
+  StreamingConsistency checks(ctx, vo, FacetCheckForm{&table, false, &s});
+  ExtractTables tables;
+  (cell_kind(s.grid()) == CellKind::Hexahedron ? tables.cube4 : tables.prism) = &table;
+  SimplexMesh4 whole;
+  extract_interval_volume_streaming(s, tables, options(), [&](const ExtractedPiece& p) {
+    ExtractedPiece q = p;
+    if (edit) edit(q);
+    checks.add(q);
+    append_piece(whole, q);
+  });
+  const ConsistencyReport r = checks.finish();
+  VolumeCounts n;
+  const ConsistencyCheck alone = check_simplex_orientations(whole, ctx, &n);
+  const ConsistencyCheck* streamed = r.find("orientations");
+  EXPECT_GT(whole.simplices.size(), 1000u);
+  if (!streamed) {
+    ADD_FAILURE() << "no orientation check: " << r.summary();
+    return r;
+  }
+  EXPECT_EQ(streamed->passed, alone.passed) << r.summary();
+  EXPECT_EQ(streamed->failures, alone.failures);
+  EXPECT_EQ(streamed->detail, alone.detail);
+  EXPECT_EQ(streamed->worst, alone.worst);
+  EXPECT_EQ(streamed->worst_index, alone.worst_index);
+  EXPECT_EQ(streamed->worst_cell, alone.worst_cell);
+  EXPECT_EQ(r.volumes.wrong, n.wrong);
+  EXPECT_EQ(r.volumes.vertical, n.vertical);
+  EXPECT_EQ(r.volumes.total, n.total);  // one determinant per simplex, summed in order
+  return r;
+}
+
+// The 4-cube table with the simplices of one case's entry reversed (its last two vertices
+// swapped): all of them, or only the first. A volume extracted with it is that table applied
+// to the data, cell for cell, but those simplices are negative at the table's vertex positions.
+class OneCaseFlipped : public IntervalTable {
+ public:
+  OneCaseFlipped(const IntervalTable& base, std::uint64_t code, bool all) : base_(base), code_(code) {
+    auto entry = std::make_shared<TableEntry>(*base.entry(code));
+    for (std::size_t s = 0; s + 5 <= entry->vertices.size() && (all || s == 0); s += 5)
+      std::swap(entry->vertices[s + 3], entry->vertices[s + 4]);
+    entry_ = entry;
+  }
+  const Polytope& polytope() const override { return base_.polytope(); }
+  std::shared_ptr<const TableEntry> entry(std::uint64_t c) const override {
+    return c == code_ ? entry_ : base_.entry(c);
+  }
+  TableStats stats() const override { return base_.stats(); }
+
+ private:
+  const IntervalTable& base_;
+  std::uint64_t code_;
+  std::shared_ptr<const TableEntry> entry_;
+};
+
+// The space-time cell of pair `step` with the most simplices.
+std::uint64_t busiest_cell(const TimeSeries& s, std::size_t step) {
+  std::map<std::uint64_t, int> count;
+  extract_interval_volume_streaming(s, ExtractTables{&test::cube4_table(), nullptr}, options(),
+                                    [&](const ExtractedPiece& p) {
+                                      if (p.step == step)
+                                        for (const std::uint64_t c : p.mesh.simplex_cell) ++count[c];
+                                    });
+  std::uint64_t best = 0;
+  int most = 0;
+  for (const auto& [c, n] : count)
+    if (n > most) best = c, most = n;
+  EXPECT_GE(most, 4);
+  return best;
+}
+
+TEST(ConsistencyCertificate, OrientationsTakenFromTheCertificateAreThoseOfEachSimplex) {
+  for (const TimeSeries& s : {regular_series(), curvilinear_series(-1.0), tetrahedral_series()}) {
+    SCOPED_TRACE(grid_kind_name(grid_kind(s.grid())));
+    const IntervalTable& table = table_for(s);
+    EXPECT_TRUE(expect_orientations_as_whole(s, {}, table, "correct").find("orientations")->passed);
+    // One simplex flipped: its cell's keys match the entry, but not with one sign, so the
+    // certificate proves nothing there and the simplex is judged on its own.
+    const ConsistencyReport one = expect_orientations_as_whole(s, on_pair(1, [](ExtractedPiece& p) {
+      auto& x = p.mesh.simplices[interior_simplex(p)];
+      std::swap(x[3], x[4]);
+    }), table, "one simplex of a cell flipped");
+    EXPECT_FALSE(one.find("orientations")->passed) << one.summary();
+    EXPECT_EQ(one.volumes.wrong, 1u) << one.summary();
+    // A whole cell flipped: it matches its entry with the opposite sign, so every simplex of it
+    // is certified negative at the table's positions (but the entry's vertical ones).
+    std::uint64_t flipped = 0;
+    const ConsistencyReport cell = expect_orientations_as_whole(s, on_pair(1, [&](ExtractedPiece& p) {
+      const std::uint64_t c = p.mesh.simplex_cell[interior_simplex(p)];
+      flipped = 0;
+      for (std::size_t i = 0; i < p.mesh.simplices.size(); ++i)
+        if (p.mesh.simplex_cell[i] == c) std::swap(p.mesh.simplices[i][3], p.mesh.simplices[i][4]), ++flipped;
+    }), table, "one whole cell flipped");
+    EXPECT_FALSE(cell.find("orientations")->passed) << cell.summary();
+    EXPECT_GE(cell.volumes.wrong, 1u);
+    EXPECT_LE(cell.volumes.wrong, flipped);
+  }
+}
+
+TEST(ConsistencyCertificate, AWronglyOrientedTableEntryFailsTheOrientationsOfMatchingCells) {
+  // The volume is the (wrong) table applied to the data, so every cell matches its entry; the
+  // orientation check must still see the entry's simplices negative at the table's positions,
+  // with all of the entry reversed (the entry's own facets still pair up: the certificate's
+  // sign-per-entry path) and with only its first simplex reversed.
+  const TimeSeries s = regular_series();
+  const std::uint64_t st_cell = busiest_cell(s, 1);
+  const std::int64_t cells = cell_count(s.grid());
+  const std::vector<std::uint64_t> codes =
+      scan_case_codes(s.grid(), s.values(1), s.values(2), options().alpha, options().beta);
+  const std::uint64_t code = codes.at(static_cast<std::size_t>(st_cell - static_cast<std::uint64_t>(cells)));
+  for (bool all : {true, false}) {
+    const OneCaseFlipped table(test::cube4_table(), code, all);
+    const ConsistencyReport r =
+        expect_orientations_as_whole(s, {}, table, all ? "entry reversed" : "entry's first simplex reversed");
+    EXPECT_FALSE(r.find("orientations")->passed) << r.summary();
+    EXPECT_GT(r.volumes.wrong, 0u) << r.summary();
+  }
+}
+
 }  // namespace
 }  // namespace tviv

@@ -8,11 +8,13 @@
 #include <optional>
 #include <span>
 #include <sstream>
+#include <stdexcept>
 #include <variant>
 
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/orientation_predicates.hpp"
 #include "tviv/validate/consistency.hpp"
+#include "orientation_certified.hpp"
 
 namespace tviv {
 
@@ -31,20 +33,15 @@ int orientation_sign(const std::array<Point4, 5>& p) {
 // predicate would pay the multiprecision fallback for each. Differences beyond 2^20 (vertices
 // far apart: not one cell's) go to the predicate, where 128-bit products could overflow.
 int integer_orientation_sign(const std::array<Point4, 5>& p) {
-  __int128 m[4][4];
-  for (int i = 0; i < 4; ++i)
+  std::array<std::array<std::int64_t, 4>, 5> q;
+  for (int i = 0; i < 5; ++i)
     for (int c = 0; c < 4; ++c) {
-      const double d = p[static_cast<std::size_t>(i + 1)][static_cast<std::size_t>(c)] -
+      const double d = p[static_cast<std::size_t>(i)][static_cast<std::size_t>(c)] -
                        p[0][static_cast<std::size_t>(c)];  // exact: integers below 2^53
       if (!(std::abs(d) <= 0x1p20)) return orientation_sign(p);
-      m[i][c] = static_cast<std::int64_t>(d);
+      q[static_cast<std::size_t>(i)][static_cast<std::size_t>(c)] = static_cast<std::int64_t>(d);
     }
-  auto minor2 = [&](int r, int a, int b) { return m[r][a] * m[r + 1][b] - m[r][b] * m[r + 1][a]; };
-  // Laplace expansion along rows 0-1 against rows 2-3 (complementary 2x2 minors).
-  const __int128 det = minor2(0, 0, 1) * minor2(2, 2, 3) - minor2(0, 0, 2) * minor2(2, 1, 3) +
-                       minor2(0, 0, 3) * minor2(2, 1, 2) + minor2(0, 1, 2) * minor2(2, 0, 3) -
-                       minor2(0, 1, 3) * minor2(2, 0, 2) + minor2(0, 2, 3) * minor2(2, 0, 1);
-  return (det > 0) - (det < 0);
+  return detail::small_integer_orientation(q);
 }
 
 // Whether four points of R^4 are affinely dependent with rank at most 2 (on one plane): every
@@ -75,7 +72,10 @@ int tet_sign(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
 // vertex not on its cell).
 class TableFrame {
  public:
-  TableFrame(const SimplexMesh4& mesh, const VolumeContext& ctx) : mesh_(mesh), ctx_(ctx) {
+  // `decode_every_point`: decode every point's edge ends up front (worth it when most
+  // simplices are judged here; not when the certificate has judged most of them).
+  TableFrame(const SimplexMesh4& mesh, const VolumeContext& ctx, bool decode_every_point)
+      : mesh_(mesh), ctx_(ctx) {
     if (!ctx.grid) return;
     nodes_ = static_cast<std::uint64_t>(node_count(*ctx.grid));
     cells_ = static_cast<std::uint64_t>(cell_count(*ctx.grid));
@@ -83,6 +83,7 @@ class TableFrame {
     if (!tetrahedral_) {
       dims_ = grid_dims(*ctx.grid);
       handedness_ = ctx.handedness != 0 ? ctx.handedness : grid_handedness(*ctx.grid);
+      if (!decode_every_point) return;
       // Index-space coordinates of both ends of every point's edge, once per point (a point is
       // shared by many simplices; the divisions that decode a node id dominate otherwise).
       ends_.resize(mesh.points.size());
@@ -111,7 +112,7 @@ class TableFrame {
         return true;
       };
       for (int i = 0; i < 5; ++i) {
-        const auto& e = ends_[mesh_.simplices[s][i]];
+        const auto e = ends_of(mesh_.simplices[s][i]);
         if (!inside(e[0]) || !inside(e[1])) return i;
       }
       return -1;
@@ -212,7 +213,7 @@ class TableFrame {
     frame = handedness_;
     if (!tetrahedral_) {
       for (int i = 0; i < 5; ++i) {
-        const auto& e = ends_[mesh_.simplices[s][i]];
+        const auto e = ends_of(mesh_.simplices[s][i]);
         end_a[i] = e[0];
         end_b[i] = e[1];
       }
@@ -236,6 +237,12 @@ class TableFrame {
     frame = tet_sign(node_position(g, local[0]), node_position(g, local[1]),
                      node_position(g, local[2]), node_position(g, local[3]));
     return true;
+  }
+
+  // Structured grids: both ends of point v's edge in index space.
+  std::array<Point4, 2> ends_of(std::uint32_t v) const {
+    if (!ends_.empty()) return ends_[v];
+    return {structured_point(mesh_.keys[v].a), structured_point(mesh_.keys[v].b)};
   }
 
   // Index-space coordinates (i, j, k, step) of a space-time node.
@@ -281,11 +288,23 @@ std::string orientation_detail(std::uint64_t simplices, const VolumeCounts& n) {
 
 ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const VolumeContext& ctx,
                                             VolumeCounts* counts_out) {
+  return detail::check_simplex_orientations_certified(mesh, ctx, counts_out, {}, {});
+}
+
+ConsistencyCheck detail::check_simplex_orientations_certified(const SimplexMesh4& mesh,
+                                                              const VolumeContext& ctx,
+                                                              VolumeCounts* counts_out,
+                                                              std::span<const std::int8_t> table_sign,
+                                                              std::span<double> volumes) {
+  if (!table_sign.empty() && table_sign.size() != mesh.simplices.size())
+    throw std::logic_error("check_simplex_orientations: one certified sign per simplex");
+  if (!volumes.empty() && volumes.size() != mesh.simplices.size())
+    throw std::logic_error("check_simplex_orientations: one volume per simplex");
   ConsistencyCheck c;
   c.name = "orientations";
   c.worst_kind = "simplex";
   VolumeCounts n;
-  const TableFrame frame(mesh, ctx);
+  const TableFrame frame(mesh, ctx, table_sign.empty());
   const std::int64_t nodes = ctx.grid ? node_count(*ctx.grid) : 0;
   auto node_point = [&](SpaceTimeNode id) {
     const Vec3 x = relative_node_position(
@@ -354,22 +373,30 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
   struct Item {
     Verdict verdict = positive;
     bool vertical = false, undecided = false, zero = false;
-    double volume = 0.0;
   };
+  // The volumes in the caller's buffer when it wants them (the streamed check sums them).
+  std::vector<double> own_volumes;
+  if (volumes.empty()) {
+    own_volumes.resize(mesh.simplices.size());
+    volumes = own_volumes;
+  }
   std::vector<Item> items(mesh.simplices.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, items.size(), 2048), [&](const auto& r) {
     for (std::size_t s = r.begin(); s < r.end(); ++s) {
       std::array<Point4, 5> p;
       for (int i = 0; i < 5; ++i) p[i] = mesh.points[mesh.simplices[s][i]];
       Item& it = items[s];
-      if (frame.off_cell_vertex(s) >= 0) {
+      // One double determinant gives the volume (simplex_volume4's expression, so the same
+      // value) and, where the static filter certifies it, the sign; exact otherwise.
+      const FilteredDeterminant det = orient4d_filtered(p[0], p[1], p[2], p[3], p[4]);
+      volumes[s] = det.value / 24.0;
+      const int certified = table_sign.empty() ? 0 : table_sign[s];
+      if (certified == 0 && frame.off_cell_vertex(s) >= 0) {
         it.verdict = off_cell;
-        it.volume = simplex_volume4(p[0], p[1], p[2], p[3], p[4]);
         continue;
       }
-      const int real = orientation_sign(p);
-      std::optional<int> table = frame.sign(s);
-      it.volume = simplex_volume4(p[0], p[1], p[2], p[3], p[4]);
+      const int real = det.certain ? (det.value > 0) - (det.value < 0) : orient4d_exact(p[0], p[1], p[2], p[3], p[4]);
+      std::optional<int> table = certified != 0 ? std::optional<int>(certified) : frame.sign(s);
       it.zero = real == 0;
       // Flat at the table's positions: judged a step towards the interpolated positions (the
       // table's lifted-isosurface orientation); where that cannot decide, at its real points.
@@ -402,7 +429,8 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
   };
   for (std::size_t s = 0; s < items.size(); ++s) {
     const Item& it = items[s];
-    n.total += it.volume;
+    const double volume = volumes[s];
+    n.total += volume;
     n.zero += it.zero;
     n.vertical += it.vertical;
     n.vertical_undecided += it.undecided;
@@ -410,20 +438,20 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
       case positive: ++n.positive; break;
       case wrong:
         ++n.wrong;
-        fail(s, "simplex negative at the table's vertex positions (wrong orientation)", it.volume);
+        fail(s, "simplex negative at the table's vertex positions (wrong orientation)", volume);
         break;
       case no_frame:  // no frame to tell interpolation from a wrong orientation: not excused
         ++n.inverted;
-        fail(s, "inverted simplex with no table frame to excuse it", it.volume);
+        fail(s, "inverted simplex with no table frame to excuse it", volume);
         break;
       case inverted:
         ++n.inverted;
-        if (c.failures == 0 && (c.worst_index < 0 || it.volume < c.worst_value)) {
+        if (c.failures == 0 && (c.worst_index < 0 || volume < c.worst_value)) {
           c.worst = "most inverted simplex " + std::to_string(s) + " (signed 4-volume " +
-                    std::to_string(it.volume) + ")";
+                    std::to_string(volume) + ")";
           c.worst_index = static_cast<std::int64_t>(s);
           c.worst_cell = cell_of(s);
-          c.worst_value = it.volume;
+          c.worst_value = volume;
         }
         break;
       case zero_forced: ++n.zero_forced; break;
@@ -432,7 +460,7 @@ ConsistencyCheck check_simplex_orientations(const SimplexMesh4& mesh, const Volu
         ++n.wrong;
         fail(s, "vertex " + std::to_string(frame.off_cell_vertex(s)) +
                     " is not on the simplex's space-time cell",
-             it.volume);
+             volume);
         break;
     }
   }

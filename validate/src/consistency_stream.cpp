@@ -14,6 +14,7 @@
 
 #include "tviv/core/error.hpp"
 #include "facet_certificate.hpp"
+#include "orientation_certified.hpp"
 #include "tviv/geometry/boundary.hpp"
 
 namespace tviv {
@@ -201,6 +202,10 @@ struct StreamingConsistency::Impl {
       local.simplices[i] = {to_local(s[0]), to_local(s[1]), to_local(s[2]), to_local(s[3]), to_local(s[4])};
     }
 
+    // What the certificate proves about each simplex's orientation at the table's positions
+    // (orientation_certified.hpp); left empty when nobody asks, or nobody proves it.
+    std::vector<std::int8_t> table_sign;
+    if (options.facets && certificate && options.orientations) table_sign.resize(local.simplices.size());
     if (options.facets && certificate) {
       std::vector<double> v0, v1;
       std::span<const double> s0 = piece.values0, s1 = piece.values1;
@@ -211,7 +216,7 @@ struct StreamingConsistency::Impl {
         s0 = v0;
         s1 = v1;
       }
-      certificate->add(k, local, simplices, s0, s1);
+      certificate->add(k, local, simplices, s0, s1, table_sign);
     } else if (options.facets) {
       // Facets in a time step this pair shares with a neighbour are held (as occurrences with
       // global indices); all others are counted straight from the sorted local records.
@@ -261,10 +266,13 @@ struct StreamingConsistency::Impl {
       pending = std::move(at_end);
     }
 
+    // Each simplex's 4-volume, computed once: by the orientation check when it runs.
+    std::vector<double> volumes(local.simplices.size());
     if (options.orientations) {
-      // Per simplex, as the whole-volume check (its predicates filter first, in parallel).
+      // Per simplex, as the whole-volume check (its predicates filter first, in parallel), but
+      // for what the certificate has proved.
       VolumeCounts n;
-      ConsistencyCheck c = check_simplex_orientations(local, ctx, &n);
+      ConsistencyCheck c = detail::check_simplex_orientations_certified(local, ctx, &n, table_sign, volumes);
       volume_counts.positive += n.positive;
       volume_counts.inverted += n.inverted;
       volume_counts.zero += n.zero;
@@ -295,14 +303,15 @@ struct StreamingConsistency::Impl {
     if (keep_ends && k == ctx.first_step) first_pair = local;
     if (keep_ends && k + 1 == ctx.last_step) last_pair = local;
     // The volumes in parallel, their sum in global simplex order (bit-identical to the serial sum).
-    std::vector<double> volumes(local.simplices.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, volumes.size(), 4096), [&](const auto& r) {
-      for (std::size_t i = r.begin(); i < r.end(); ++i) {
-        const auto& s = local.simplices[i];
-        volumes[i] = simplex_volume4(local.points[s[0]], local.points[s[1]], local.points[s[2]],
-                                     local.points[s[3]], local.points[s[4]]);
-      }
-    });
+    if (!options.orientations) {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, volumes.size(), 4096), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+          const auto& s = local.simplices[i];
+          volumes[i] = simplex_volume4(local.points[s[0]], local.points[s[1]], local.points[s[2]],
+                                       local.points[s[3]], local.points[s[4]]);
+        }
+      });
+    }
     for (const double v : volumes) total += v;
 
     // Carry this pair's points on its later step.

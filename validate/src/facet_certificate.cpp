@@ -34,6 +34,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "orientation_certified.hpp"
 #include "tviv/geometry/extract.hpp"
 
 namespace tviv::detail {
@@ -122,6 +123,10 @@ struct EntryInfo {
   std::vector<EntryFacet> loose;                    // used once, on no 3-face of the cell
   std::vector<std::vector<EntryFacet>> on_facet;    // per polytope facet, by codes
   std::string fault;                                // the entry's own facets are inconsistent
+  // Structured grids: per simplex as listed, its orientation at the table's vertex positions
+  // (index space, doubled; the same in every cell), before the grid's handedness: what the
+  // orientation check would compute for each simplex of a cell that matches this entry.
+  std::vector<std::int8_t> table_sign;
   // The BoundaryClassifier's kinds of each facet used once without a node vertex (loose ones
   // first, then by polytope facet from facet_offset), filled on first use: for these they
   // depend only on the entry (a loose facet lies on no time step or grid face, a facet on an
@@ -175,6 +180,7 @@ struct FacetCertificate::Impl {
   std::int64_t cx = 0, cy = 0, cz = 0, nx = 0, ny = 0;
   std::array<std::int64_t, 8> node_offset{};
   std::vector<std::int64_t> table_nodes;  // per cell: its nodes in table vertex order
+  int handedness = 1;  // structured grids: the orientation check's frame (grid_handedness)
 
   std::unordered_map<std::uint64_t, std::unique_ptr<const EntryInfo>> entries;
   std::unordered_map<std::uint64_t, FaceResult> faces;
@@ -248,6 +254,7 @@ struct FacetCertificate::Impl {
       }
     }
     set_up_nodes();
+    if (uniform) handedness = ctx.handedness != 0 ? ctx.handedness : grid_handedness(grid);
     for (PairCells* p : {&now, &prev}) {
       p->cls.assign(static_cast<std::size_t>(cells), kAllBelow);
       p->code.assign(static_cast<std::size_t>(cells), 0);
@@ -468,6 +475,7 @@ struct FacetCertificate::Impl {
     }
     for (int x = 0; x < code_count; ++x)
       if (used[static_cast<std::size_t>(x)]) info->codes.push_back(static_cast<std::uint8_t>(x));
+    if (uniform) info->table_sign = table_signs(info->listed);
     std::sort(facets.begin(), facets.end(), [](const EntryFacet& a, const EntryFacet& b) {
       const std::uint32_t pa = a.packed(), pb = b.packed();
       return pa != pb ? pa < pb : a.simplex < b.simplex;
@@ -503,6 +511,37 @@ struct FacetCertificate::Impl {
     info->kinds = std::make_unique<std::atomic<std::uint32_t>[]>(n_once);
     for (std::size_t i = 0; i < n_once; ++i) info->kinds[i].store(EntryInfo::kUnknown, std::memory_order_relaxed);
     return info;
+  }
+
+  // The orientation of each listed simplex at the table's vertex positions in index space,
+  // relative to the cell's lowest node (a node at twice its offset, a crossing at the sum of its
+  // edge's two ends: the orientation check's doubled coordinates, shifted by twice the cell's
+  // corner, which leaves every orientation as it is).
+  std::vector<std::int8_t> table_signs(const std::vector<std::array<std::uint8_t, 5>>& listed) const {
+    auto at = [&](int v) {
+      const std::int64_t off = node_offset[static_cast<std::size_t>(v % nv)];
+      return std::array<std::int64_t, 4>{off % nx, off / nx % ny, off / (nx * ny), v / nv};
+    };
+    std::vector<std::array<std::int64_t, 4>> position(static_cast<std::size_t>(code_count));
+    for (int code = 0; code < code_count; ++code) {
+      std::array<std::int64_t, 4> a, b;
+      if (code >= two_e) {
+        a = b = at(code - two_e);
+      } else {
+        const auto e = poly.edges[static_cast<std::size_t>(code / 2)];
+        a = at(e[0]);
+        b = at(e[1]);
+      }
+      for (std::size_t c = 0; c < 4; ++c) position[static_cast<std::size_t>(code)][c] = a[c] + b[c];
+    }
+    std::vector<std::int8_t> sign;
+    sign.reserve(listed.size());
+    for (const auto& l : listed) {
+      std::array<std::array<std::int64_t, 4>, 5> p;
+      for (std::size_t q = 0; q < 5; ++q) p[q] = position[l[q]];
+      sign.push_back(static_cast<std::int8_t>(small_integer_orientation(p)));
+    }
+    return sign;
   }
 
   std::uint8_t map_code(std::uint8_t c, const Correspondence& corr) const {
@@ -715,9 +754,17 @@ struct FacetCertificate::Impl {
 
   // One cell: its output simplices (local indices `mine`) against its entry. Returns the
   // cell's sign (+1: the entry's orientation, -1: the opposite one), 0 if they differ.
+  // A cell that matches writes each simplex's certified table sign into `table_sign` (local
+  // simplex index; orientation_certified.hpp), when that is not empty.
   int verify_cell(Tally& t, std::size_t k, std::int64_t c, std::uint64_t code, const EntryInfo* e,
                   std::span<const std::uint32_t> mine, const SimplexMesh4& local,
-                  std::uint64_t first_simplex, bool first_pair, bool last_pair) const {
+                  std::uint64_t first_simplex, bool first_pair, bool last_pair,
+                  std::span<std::int8_t> table_sign) const {
+    // Entry simplex j appears as cell simplex `at` with the cell's sign.
+    auto certify = [&](std::size_t j, std::uint32_t at, int sign) {
+      if (!table_sign.empty() && !e->table_sign.empty())
+        table_sign[at] = static_cast<std::int8_t>(handedness * sign * e->table_sign[j]);
+    };
     const std::int64_t st_cell = c + static_cast<std::int64_t>(k) * cells;
     const std::size_t expected = e ? e->listed.size() : 0;
     auto global = [&](std::size_t i) { return static_cast<std::int64_t>(first_simplex + mine[i]); };
@@ -768,6 +815,7 @@ struct FacetCertificate::Impl {
       if (all) {
         count_cell_facets(t, *e, index_of, local, st_cell, c, first_pair, last_pair,
                           [&](std::size_t j) { return global(j); });
+        for (std::size_t j = 0; j < expected; ++j) certify(j, mine[j], sign);
         return sign;
       }
       index_of.fill(~std::uint32_t{0});
@@ -852,6 +900,7 @@ struct FacetCertificate::Impl {
     }
     count_cell_facets(t, *e, index_of, local, st_cell, c, first_pair, last_pair,
                       [&](std::size_t j) { return global(out_of[j]); });
+    for (std::size_t j = 0; j < expected; ++j) certify(j, mine[out_of[j]], sign);
     return sign;
   }
 
@@ -1015,7 +1064,10 @@ struct FacetCertificate::Impl {
   }
 
   void add(std::size_t k, const SimplexMesh4& local, std::uint64_t first_simplex,
-           std::span<const double> v0, std::span<const double> v1) {
+           std::span<const double> v0, std::span<const double> v1, std::span<std::int8_t> table_sign) {
+    if (!table_sign.empty() && table_sign.size() != local.simplices.size())
+      throw std::logic_error("FacetCertificate: one table sign per simplex");
+    std::fill(table_sign.begin(), table_sign.end(), std::int8_t{0});
     Tally pair_tally;
     // No two points share a key (cells then share points exactly when they share keys).
     if (const auto dup = duplicate_key(local.keys))
@@ -1069,7 +1121,7 @@ struct FacetCertificate::Impl {
         now.sign[ci] = static_cast<std::int8_t>(
             verify_cell(t, k, d.cell, code_of(now, ci), d.entry,
                         std::span<const std::uint32_t>(order).subspan(d.begin, d.end - d.begin), local,
-                        first_simplex, first_pair, last_pair));
+                        first_simplex, first_pair, last_pair, table_sign));
       }
     });
     for (const Tally& p : parts) pair_tally.merge(p);
@@ -1162,8 +1214,9 @@ FacetCertificate::FacetCertificate(const VolumeContext& ctx, const BoundaryClass
 FacetCertificate::~FacetCertificate() = default;
 
 void FacetCertificate::add(std::size_t k, const SimplexMesh4& local, std::uint64_t first_simplex,
-                           std::span<const double> v0, std::span<const double> v1) {
-  impl_->add(k, local, first_simplex, v0, v1);
+                           std::span<const double> v0, std::span<const double> v1,
+                           std::span<std::int8_t> table_sign) {
+  impl_->add(k, local, first_simplex, v0, v1, table_sign);
 }
 
 ConsistencyCheck FacetCertificate::finish(FacetCounts& counts) const { return impl_->finish(counts); }

@@ -24,8 +24,11 @@ class FacetCertificate {
   // Step pair k as one mesh: `local` holds the carried points first, local order = global
   // order; `first_simplex` is the global index of its first simplex; v0 and v1 are the values
   // of steps k and k + 1 at every grid node. Pairs come in order.
+  // `table_sign`, when not empty (one per simplex of `local`), receives what the orientation
+  // check may take as proved for each simplex (orientation_certified.hpp).
   void add(std::size_t k, const SimplexMesh4& local, std::uint64_t first_simplex,
-           std::span<const double> v0, std::span<const double> v1);
+           std::span<const double> v0, std::span<const double> v1,
+           std::span<std::int8_t> table_sign = {});
 
   // The "facets" check and its counts: on a volume that passes, the very check check_facets
   // gives (name, counts, detail); on one that fails, the first offending cell.
