@@ -78,6 +78,15 @@ struct StreamingConsistency::Impl {
   double orientation_worst_value = 0.0;
   double total = 0.0;  // summed in global simplex order, as total_volume4 does
 
+  // Per-pair buffers, kept from pair to pair: made anew, each pair's vectors (above glibc's
+  // mmap threshold) were mapped and faulted in again every pair, which cost the checks about
+  // 0.04 of the extraction's CPU time on 64^3 x 99; kept, they add about one pair to the
+  // streamed peak (test_apps_memory, 32^3: +2-3 MB of 75-86 MB; bench/RESULTS.md, session 6).
+  SimplexMesh4 pair_buffer;
+  std::vector<std::uint32_t> carry_buffer;
+  std::vector<std::int8_t> sign_buffer;
+  std::vector<double> volume_buffer;
+
   // The facet certificate, unless the check is exhaustive.
   std::unique_ptr<detail::FacetCertificate> certificate;
   const TimeSeries* series = nullptr;
@@ -172,8 +181,8 @@ struct StreamingConsistency::Impl {
     // The pair as one mesh: the carried points first, then the pair's own. Both runs are in
     // ascending global order, so local order = global order: facets sort and orient as in the
     // whole volume.
-    // (Made anew for each pair: held between pairs it would add a pair to the streamed peak.)
-    SimplexMesh4 local;
+    // Built in a buffer kept from pair to pair (see pair_buffer).
+    SimplexMesh4& local = pair_buffer;
     local.origin = m.origin;
     auto join = [](auto& out, const auto& a, const auto& b) {
       out.reserve(a.size() + b.size());
@@ -186,7 +195,8 @@ struct StreamingConsistency::Impl {
     local.simplex_cell.assign(m.simplex_cell.begin(), m.simplex_cell.end());
     // Carried points by global index (they are all points of the previous pair: a dense map).
     const std::uint64_t carry_base = carry_ids.empty() ? piece.first_point : carry_ids.front();
-    std::vector<std::uint32_t> carry_local(piece.first_point - carry_base, ~std::uint32_t{0});
+    std::vector<std::uint32_t>& carry_local = carry_buffer;
+    carry_local.assign(piece.first_point - carry_base, ~std::uint32_t{0});
     for (std::size_t i = 0; i < carry_ids.size(); ++i)
       carry_local[carry_ids[i] - carry_base] = static_cast<std::uint32_t>(i);
     auto to_local = [&](std::uint32_t g) -> std::uint32_t {
@@ -204,7 +214,8 @@ struct StreamingConsistency::Impl {
 
     // What the certificate proves about each simplex's orientation at the table's positions
     // (orientation_certified.hpp); left empty when nobody asks, or nobody proves it.
-    std::vector<std::int8_t> table_sign;
+    std::vector<std::int8_t>& table_sign = sign_buffer;
+    table_sign.clear();
     if (options.facets && certificate && options.orientations) table_sign.resize(local.simplices.size());
     if (options.facets && certificate) {
       std::vector<double> v0, v1;
@@ -267,7 +278,8 @@ struct StreamingConsistency::Impl {
     }
 
     // Each simplex's 4-volume, computed once: by the orientation check when it runs.
-    std::vector<double> volumes(local.simplices.size());
+    std::vector<double>& volumes = volume_buffer;
+    volumes.resize(local.simplices.size());
     if (options.orientations) {
       // Per simplex, as the whole-volume check (its predicates filter first, in parallel), but
       // for what the certificate has proved.
