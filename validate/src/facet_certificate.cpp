@@ -650,15 +650,20 @@ struct FacetCertificate::Impl {
       auto& out = crossed[static_cast<std::size_t>(ch)];
       if (uniform) {
         std::array<std::int64_t, 8> o = node_offset;
+        // A row's bits in a pass of its own over eight contiguous runs (vectorizable), then the
+        // few crossed cells settled.
+        std::vector<std::uint16_t> row(static_cast<std::size_t>(cx));
         for (std::int64_t r = ch * rows_per_chunk; r < std::min(rows, (ch + 1) * rows_per_chunk); ++r) {
           const std::int64_t nb = nx * (r % cy + ny * (r / cy)), cb = r * cx;
           const std::uint16_t* b = bit.data() + nb;
-          for (std::int64_t i = 0; i < cx; ++i) {
-            const std::uint16_t* p = b + i;
-            const std::uint32_t bits =
-                p[o[0]] | p[o[1]] | p[o[2]] | p[o[3]] | p[o[4]] | p[o[5]] | p[o[6]] | p[o[7]];
-            settle(cb + i, bits, [&](int v) { return nb + i + o[static_cast<std::size_t>(v)]; }, out);
-          }
+          const std::uint16_t *p0 = b + o[0], *p1 = b + o[1], *p2 = b + o[2], *p3 = b + o[3],
+                              *p4 = b + o[4], *p5 = b + o[5], *p6 = b + o[6], *p7 = b + o[7];
+          for (std::int64_t i = 0; i < cx; ++i)
+            row[static_cast<std::size_t>(i)] =
+                static_cast<std::uint16_t>(p0[i] | p1[i] | p2[i] | p3[i] | p4[i] | p5[i] | p6[i] | p7[i]);
+          for (std::int64_t i = 0; i < cx; ++i)
+            settle(cb + i, row[static_cast<std::size_t>(i)],
+                   [&](int v) { return nb + i + o[static_cast<std::size_t>(v)]; }, out);
         }
       } else {
         for (std::int64_t c = ch * kChunk; c < std::min(cells, (ch + 1) * kChunk); ++c) {
