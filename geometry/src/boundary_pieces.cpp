@@ -177,20 +177,35 @@ struct Compactor {
   }
 };
 
-void fill_points(const SimplexMesh4& mesh, const Compactor& c, TetMesh3& out) {
+// A vertex of the mesh or of the extra vertices after it (BoundaryVertices).
+struct VertexSource {
+  const BoundaryVertices& v;
+  std::size_t base;
+  explicit VertexSource(const BoundaryVertices& vertices)
+      : v(vertices), base(vertices.mesh.points.size()) {}
+  const SimplexMesh4& owner(std::uint32_t i) const { return i < base ? v.mesh : *v.extra; }
+  std::size_t local(std::uint32_t i) const { return i < base ? i : i - base; }
+  const std::array<double, 4>& point(std::uint32_t i) const { return owner(i).points[local(i)]; }
+  const VertexKey& key(std::uint32_t i) const { return owner(i).keys[local(i)]; }
+  double value(std::uint32_t i) const { return owner(i).values[local(i)]; }
+};
+
+template <class Mesh>
+void fill_points3(const VertexSource& src, const Compactor& c, Mesh& out) {
   for (std::uint32_t v : c.order) {
-    const auto& p = mesh.points[v];
+    const auto& p = src.point(v);
     out.points.push_back({p[0], p[1], p[2]});
     out.t.push_back(p[3]);
-    out.f.push_back(mesh.values[v]);
+    out.f.push_back(src.value(v));
   }
 }
 
 // Surface boundaries at one time: the faces used by one tetrahedron of that time's interval
 // volume, on alpha or on beta. `tets4` are the tetrahedra in 4D vertex indices.
-void surfaces_of(const SimplexMesh4& mesh, const BoundaryClassifier& cls,
+void surfaces_of(const VertexSource& src, const BoundaryClassifier& cls,
                  const std::vector<std::array<std::uint32_t, 4>>& tets4, TriMesh3& alpha_out,
-                 TriMesh3& beta_out) {
+                 TriMesh3& beta_out, std::vector<std::uint32_t>* alpha_sources,
+                 std::vector<std::uint32_t>* beta_sources) {
   struct Face {
     std::array<std::uint32_t, 3> sorted;
     std::uint32_t tet;
@@ -229,51 +244,38 @@ void surfaces_of(const SimplexMesh4& mesh, const BoundaryClassifier& cls,
       if (i != o) tri[n++] = tets4[t][i];
     if (o & 1) std::swap(tri[1], tri[2]);  // induced (outward) orientation
     std::uint32_t all = ~0u;
-    for (std::uint32_t v : tri) all &= cls.vertex_mask(mesh.keys[v]);
+    for (std::uint32_t v : tri) all &= cls.vertex_mask(src.key(v));
     if (all & kOnAlpha) alpha_out.triangles.push_back({ca(tri[0]), ca(tri[1]), ca(tri[2])});
     if (all & kOnBeta) beta_out.triangles.push_back({cb(tri[0]), cb(tri[1]), cb(tri[2])});
   }
-  auto fill = [&](const Compactor& c, TriMesh3& out) {
-    for (std::uint32_t v : c.order) {
-      const auto& p = mesh.points[v];
-      out.points.push_back({p[0], p[1], p[2]});
-      out.t.push_back(p[3]);
-      out.f.push_back(mesh.values[v]);
-    }
-  };
-  fill(ca, alpha_out);
-  fill(cb, beta_out);
+  fill_points3(src, ca, alpha_out);
+  fill_points3(src, cb, beta_out);
+  if (alpha_sources) *alpha_sources = ca.order;
+  if (beta_sources) *beta_sources = cb.order;
 }
 
 }  // namespace
 
-BoundaryPieces extract_boundary_pieces(const SimplexMesh4& mesh,
-                                       const BoundaryClassifier& classifier) {
+BoundaryPieces boundary_pieces_of_faces(const BoundaryVertices& vertices,
+                                        std::span<const BoundaryFace> faces,
+                                        const BoundaryClassifier& classifier,
+                                        BoundaryPointSources* sources) {
+  const VertexSource src(vertices);
+  const MeshOrigin origin = vertices.mesh.origin;
   BoundaryPieces out;
-  for (auto* piece : {&out.iso_alpha, &out.iso_beta}) piece->origin = mesh.origin;
-  for (auto* piece : {&out.volume_start, &out.volume_end}) piece->origin = mesh.origin;
+  for (auto* piece : {&out.iso_alpha, &out.iso_beta}) piece->origin = origin;
+  for (auto* piece : {&out.volume_start, &out.volume_end}) piece->origin = origin;
   for (auto* piece : {&out.surface_alpha_start, &out.surface_beta_start, &out.surface_alpha_end,
                       &out.surface_beta_end})
-    piece->origin = mesh.origin;
-  const auto facets = sorted_facets(mesh);
-  std::vector<std::pair<std::uint32_t, std::int8_t>> once;  // (simplex, opposite)
-  for (std::size_t i = 0; i < facets.size();) {
-    std::size_t j = i + 1;
-    while (j < facets.size() && facets[j].v == facets[i].v) ++j;
-    if (j - i == 1) once.emplace_back(facets[i].simplex, facets[i].opposite);
-    i = j;
-  }
-  std::sort(once.begin(), once.end());  // simplex order: deterministic and local
-  out.boundary_facets = once.size();
+    piece->origin = origin;
+  out.boundary_facets = faces.size();
   Compactor c_alpha, c_beta, c_start, c_end;
   std::vector<std::array<std::uint32_t, 4>> start4, end4;
-  for (const auto& [s, o] : once) {
-    std::array<std::uint32_t, 4> face;
-    int n = 0;
-    for (int i = 0; i < 5; ++i)
-      if (i != o) face[n++] = mesh.simplices[s][i];
+  for (const BoundaryFace& bf : faces) {
+    const auto& face = bf.v;
+    const int o = bf.opposite;
     std::array<VertexKey, 4> keys;
-    for (int i = 0; i < 4; ++i) keys[i] = mesh.keys[face[i]];
+    for (int i = 0; i < 4; ++i) keys[i] = src.key(face[i]);
     const std::uint32_t kinds = classifier.facet_kinds(keys);
     if (kinds & kOnGrid) ++out.grid_facets;
     if (!kinds) ++out.unclassified_facets;
@@ -301,17 +303,45 @@ BoundaryPieces extract_boundary_pieces(const SimplexMesh4& mesh,
   }
   auto fill4 = [&](const Compactor& c, TetMesh4& piece) {
     for (std::uint32_t v : c.order) {
-      piece.points.push_back(mesh.points[v]);
-      piece.f.push_back(mesh.values[v]);
+      piece.points.push_back(src.point(v));
+      piece.f.push_back(src.value(v));
     }
   };
   fill4(c_alpha, out.iso_alpha);
   fill4(c_beta, out.iso_beta);
-  fill_points(mesh, c_start, out.volume_start);
-  fill_points(mesh, c_end, out.volume_end);
-  surfaces_of(mesh, classifier, start4, out.surface_alpha_start, out.surface_beta_start);
-  surfaces_of(mesh, classifier, end4, out.surface_alpha_end, out.surface_beta_end);
+  fill_points3(src, c_start, out.volume_start);
+  fill_points3(src, c_end, out.volume_end);
+  surfaces_of(src, classifier, start4, out.surface_alpha_start, out.surface_beta_start,
+              sources ? &sources->surface_alpha_start : nullptr,
+              sources ? &sources->surface_beta_start : nullptr);
+  surfaces_of(src, classifier, end4, out.surface_alpha_end, out.surface_beta_end,
+              sources ? &sources->surface_alpha_end : nullptr,
+              sources ? &sources->surface_beta_end : nullptr);
+  if (sources) {
+    sources->iso_alpha = std::move(c_alpha.order);
+    sources->iso_beta = std::move(c_beta.order);
+    sources->volume_start = std::move(c_start.order);
+    sources->volume_end = std::move(c_end.order);
+  }
   return out;
+}
+
+BoundaryPieces extract_boundary_pieces(const SimplexMesh4& mesh,
+                                       const BoundaryClassifier& classifier,
+                                       BoundaryPointSources* sources) {
+  const auto facets = sorted_facets(mesh);
+  std::vector<std::pair<std::uint32_t, std::int8_t>> once;  // (simplex, opposite)
+  for (std::size_t i = 0; i < facets.size();) {
+    std::size_t j = i + 1;
+    while (j < facets.size() && facets[j].v == facets[i].v) ++j;
+    if (j - i == 1) once.emplace_back(facets[i].simplex, facets[i].opposite);
+    i = j;
+  }
+  std::sort(once.begin(), once.end());  // simplex order: deterministic and local
+  std::vector<BoundaryFace> faces;
+  faces.reserve(once.size());
+  for (const auto& [s, o] : once) faces.push_back(boundary_face(mesh.simplices[s], o));
+  return boundary_pieces_of_faces(BoundaryVertices{mesh}, faces, classifier, sources);
 }
 
 }  // namespace tviv

@@ -1,8 +1,12 @@
 #include "tviv/geometry/pipeline.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #include "tviv/core/error.hpp"
 #include "tviv/geometry/polytope.hpp"
@@ -195,6 +199,190 @@ void stream_projection(const TimeSeries& series, const GridTables& tables,
         sink(out);
       },
       extract_stats);
+}
+
+// --- Boundary pieces of a stream ---
+
+namespace {
+// A 3-face of a pair on the step it shares with the next pair, held until that pair arrives.
+struct CarriedFace {
+  std::array<std::uint64_t, 4> global;  // sorted global point indices
+  std::uint32_t count = 0;              // simplices of the pair using it
+  std::uint32_t simplex = 0;            // the one using it, when count == 1 (pair-local)
+  BoundaryFace face{};                  // its face in carried-vertex indices, when count == 1
+};
+}  // namespace
+
+struct PairBoundaryExtractor::Impl {
+  BoundaryClassifier classifier;
+  SpaceTimeNode nodes;
+  std::size_t first, last;
+  std::size_t carried_step = std::numeric_limits<std::size_t>::max();  // the step they lie on
+  std::vector<CarriedFace> carried;       // sorted by global
+  SimplexMesh4 carried_vertices;          // points, keys, values of the count == 1 faces
+  std::vector<std::uint64_t> carried_global;
+  PairBoundary out;
+  Impl(std::shared_ptr<const Grid> grid, std::size_t first_step, std::size_t last_step,
+       double alpha, double beta)
+      : classifier(grid, first_step, last_step, alpha, beta),
+        nodes(static_cast<SpaceTimeNode>(node_count(*grid))),
+        first(first_step),
+        last(last_step) {}
+};
+
+PairBoundaryExtractor::PairBoundaryExtractor(std::shared_ptr<const Grid> grid,
+                                             std::size_t first_step, std::size_t last_step,
+                                             double alpha, double beta)
+    : impl_(std::make_unique<Impl>(std::move(grid), first_step, last_step, alpha, beta)) {}
+PairBoundaryExtractor::~PairBoundaryExtractor() = default;
+const BoundaryClassifier& PairBoundaryExtractor::classifier() const { return impl_->classifier; }
+
+const PairBoundary& PairBoundaryExtractor::add(const PairVolume& pair) {
+  Impl& m = *impl_;
+  const SimplexMesh4& mesh = pair.mesh;
+  if (mesh.keys.size() != mesh.points.size())
+    throw std::logic_error("PairBoundaryExtractor: the pair at step " + std::to_string(pair.step) +
+                           " has no vertex keys");
+  const std::size_t k = pair.step;
+  const bool lower_shared = k > m.first && m.carried_step == k;
+  const bool upper_shared = k + 1 < m.last;
+  auto on_step = [&](const FacetRecord& f, std::size_t step) {
+    for (std::uint32_t v : f.v) {
+      const VertexKey& key = mesh.keys[v];
+      if (key.a / m.nodes != step || key.b / m.nodes != step) return false;
+    }
+    return true;
+  };
+  auto global_of = [&](const FacetRecord& f) {
+    std::array<std::uint64_t, 4> g;
+    for (int i = 0; i < 4; ++i) g[i] = pair.global_point[f.v[i]];
+    std::sort(g.begin(), g.end());
+    return g;
+  };
+
+  const std::vector<FacetRecord> facets = sorted_facets(mesh);
+  std::vector<std::pair<std::uint32_t, std::int8_t>> once;  // (simplex, opposite) of this pair
+  std::vector<char> matched(m.carried.size(), 0);
+  std::vector<CarriedFace> next;
+  SimplexMesh4 next_vertices;
+  std::vector<std::uint64_t> next_global;
+  std::unordered_map<std::uint32_t, std::uint32_t> next_index;  // pair-local -> carried vertex
+  for (std::size_t i = 0; i < facets.size();) {
+    std::size_t j = i + 1;
+    while (j < facets.size() && facets[j].v == facets[i].v) ++j;
+    const FacetRecord& f = facets[i];
+    const auto count = static_cast<std::uint32_t>(j - i);
+    if (lower_shared && on_step(f, k)) {
+      // Counted with the previous pair's uses of the same face, as the whole volume does.
+      const auto g = global_of(f);
+      const auto it = std::lower_bound(
+          m.carried.begin(), m.carried.end(), g,
+          [](const CarriedFace& c, const std::array<std::uint64_t, 4>& x) { return c.global < x; });
+      std::uint32_t before = 0;
+      if (it != m.carried.end() && it->global == g) {
+        before = it->count;
+        matched[static_cast<std::size_t>(it - m.carried.begin())] = 1;
+      }
+      if (count + before == 1) once.emplace_back(f.simplex, f.opposite);
+    } else if (upper_shared && on_step(f, k + 1)) {
+      CarriedFace c;
+      c.global = global_of(f);
+      c.count = count;
+      if (count == 1) {
+        c.simplex = f.simplex;
+        c.face = boundary_face(mesh.simplices[f.simplex], f.opposite);
+        for (std::uint32_t& v : c.face.v) {
+          auto [at, inserted] =
+              next_index.try_emplace(v, static_cast<std::uint32_t>(next_vertices.points.size()));
+          if (inserted) {
+            next_vertices.points.push_back(mesh.points[v]);
+            next_vertices.keys.push_back(mesh.keys[v]);
+            next_vertices.values.push_back(mesh.values.empty() ? 0.0 : mesh.values[v]);
+            next_global.push_back(pair.global_point[v]);
+          }
+          v = at->second;
+        }
+      }
+      next.push_back(c);
+    } else if (count == 1) {
+      once.emplace_back(f.simplex, f.opposite);
+    }
+    i = j;
+  }
+  std::sort(once.begin(), once.end());  // simplex order, as extract_boundary_pieces
+
+  // The previous pair's faces on t_k used once there and not at all here come first (their
+  // simplices come first in the whole volume), in that pair's simplex order.
+  std::vector<const CarriedFace*> held;
+  for (std::size_t c = 0; c < m.carried.size(); ++c)
+    if (!matched[c] && m.carried[c].count == 1) held.push_back(&m.carried[c]);
+  std::sort(held.begin(), held.end(), [](const CarriedFace* a, const CarriedFace* b) {
+    return a->simplex != b->simplex ? a->simplex < b->simplex : a->face.opposite < b->face.opposite;
+  });
+  const auto base = static_cast<std::uint32_t>(mesh.points.size());
+  std::vector<BoundaryFace> faces;
+  faces.reserve(held.size() + once.size());
+  for (const CarriedFace* c : held) {
+    BoundaryFace f = c->face;
+    for (std::uint32_t& v : f.v) v += base;
+    faces.push_back(f);
+  }
+  for (const auto& [s, o] : once) faces.push_back(boundary_face(mesh.simplices[s], o));
+
+  BoundaryPointSources sources;
+  PairBoundary& out = m.out;
+  out.volume = &pair;
+  out.pieces = boundary_pieces_of_faces(BoundaryVertices{mesh, &m.carried_vertices}, faces,
+                                        m.classifier, &sources);
+  auto to_global = [&](const std::vector<std::uint32_t>& from, std::vector<std::uint64_t>& to) {
+    to.clear();
+    to.reserve(from.size());
+    for (std::uint32_t v : from) to.push_back(v < base ? pair.global_point[v] : m.carried_global[v - base]);
+  };
+  BoundaryGlobalPoints& g = out.global_point;
+  to_global(sources.iso_alpha, g.iso_alpha);
+  to_global(sources.iso_beta, g.iso_beta);
+  to_global(sources.volume_start, g.volume_start);
+  to_global(sources.volume_end, g.volume_end);
+  to_global(sources.surface_alpha_start, g.surface_alpha_start);
+  to_global(sources.surface_beta_start, g.surface_beta_start);
+  to_global(sources.surface_alpha_end, g.surface_alpha_end);
+  to_global(sources.surface_beta_end, g.surface_beta_end);
+
+  std::sort(next.begin(), next.end(),
+            [](const CarriedFace& a, const CarriedFace& b) { return a.global < b.global; });
+  m.carried = std::move(next);
+  m.carried_vertices = std::move(next_vertices);
+  m.carried_global = std::move(next_global);
+  m.carried_step = k + 1;
+  return out;
+}
+
+void stream_boundary_pieces(const TimeSeries& series, const GridTables& tables,
+                            const ExtractOptions& options, const PairBoundarySink& sink,
+                            ExtractStats* stats) {
+  check_extract_options(series, options);
+  const std::size_t last = std::min(options.last_step, series.step_count() - 1);
+  PairBoundaryExtractor boundaries(series.grid_ptr(), options.first_step, last, options.alpha,
+                                   options.beta);
+  stream_pair_volumes(
+      series, tables, options, [&](const PairVolume& pair) { sink(boundaries.add(pair)); }, stats);
+}
+
+std::size_t slice_pair_step(const TimeSeries& series, const ExtractOptions& options, double c) {
+  check_extract_options(series, options);
+  const std::size_t first = options.first_step;
+  const std::size_t last = std::min(options.last_step, series.step_count() - 1);
+  const double t1 = series.time(first), t2 = series.time(last);
+  if (!(c >= t1 && c <= t2)) {  // NaN too
+    std::ostringstream os;
+    os.precision(10);
+    os << "time " << c << " outside the volume's time range [" << t1 << ", " << t2 << "]";
+    throw InputError("", "--slice", os.str());
+  }
+  std::size_t k = first;
+  while (k + 1 < last && series.time(k + 1) <= c) ++k;
+  return k;
 }
 
 }  // namespace tviv

@@ -4,6 +4,7 @@
 // that keeps the structural shortcut on.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -11,6 +12,7 @@
 #include "tviv/core/synthetic.hpp"
 #include "tviv/geometry/extract_io.hpp"
 #include "tviv/geometry/pipeline.hpp"
+#include "tviv/geometry/slice.hpp"
 #include "volume_fixtures.hpp"
 
 namespace tviv {
@@ -189,6 +191,240 @@ TEST(Pipeline, KernelsDispatchAtRunTime) {
       EXPECT_EQ(runtime[i].cls, templ[i].cls);
       EXPECT_EQ(runtime[i].dt, templ[i].dt);  // bit-identical: the same template ran
     }
+  }
+}
+
+// --- Boundary pieces and slices per pair ---
+
+// A piece's cells as oriented tuples of global points: each cell's vertices sorted, with the
+// parity of the sort (so a flipped cell differs), the list sorted.
+template <std::size_t N>
+std::vector<std::pair<std::array<std::uint64_t, N>, int>> oriented_cells(
+    const std::vector<std::array<std::uint32_t, N>>& cells, const std::vector<std::uint64_t>& global) {
+  std::vector<std::pair<std::array<std::uint64_t, N>, int>> out;
+  for (const auto& c : cells) {
+    std::array<std::uint64_t, N> g{};
+    for (std::size_t i = 0; i < N; ++i) g[i] = global.at(c[i]);
+    int parity = 0;
+    for (std::size_t a = 0; a < N; ++a)
+      for (std::size_t b = 0; b + 1 < N - a; ++b)
+        if (g[b] > g[b + 1]) {
+          std::swap(g[b], g[b + 1]);
+          parity ^= 1;
+        }
+    out.emplace_back(g, parity);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Pieces gathered over the pairs: every cell in global points, and each piece point checked to
+// be its global point's (same bits for x, y, z, t and f).
+struct MergedPieces {
+  std::vector<std::pair<std::array<std::uint64_t, 4>, int>> iso_alpha, iso_beta, volume_start,
+      volume_end;
+  std::vector<std::pair<std::array<std::uint64_t, 3>, int>> surface_alpha_start,
+      surface_beta_start, surface_alpha_end, surface_beta_end;
+  std::uint64_t boundary_facets = 0, grid_facets = 0, unclassified_facets = 0;
+};
+
+template <class T>
+void append(std::vector<T>& a, const std::vector<T>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+}
+
+void check_points(const TetMesh4& piece, const std::vector<std::uint64_t>& global,
+                  const SimplexMesh4& whole) {
+  ASSERT_EQ(piece.points.size(), global.size());
+  for (std::size_t i = 0; i < global.size(); ++i) {
+    EXPECT_EQ(piece.points[i], whole.points.at(global[i]));
+    EXPECT_EQ(piece.f[i], whole.values.at(global[i]));
+  }
+}
+template <class Mesh3>
+void check_points(const Mesh3& piece, const std::vector<std::uint64_t>& global,
+                  const SimplexMesh4& whole) {
+  ASSERT_EQ(piece.points.size(), global.size());
+  for (std::size_t i = 0; i < global.size(); ++i) {
+    const auto& p = whole.points.at(global[i]);
+    EXPECT_EQ(piece.points[i], (std::array<double, 3>{p[0], p[1], p[2]}));
+    EXPECT_EQ(piece.t[i], p[3]);
+    EXPECT_EQ(piece.f[i], whole.values.at(global[i]));
+  }
+}
+
+void merge(MergedPieces& m, const BoundaryPieces& p, const BoundaryGlobalPoints& g,
+           const SimplexMesh4& whole) {
+  check_points(p.iso_alpha, g.iso_alpha, whole);
+  check_points(p.iso_beta, g.iso_beta, whole);
+  check_points(p.volume_start, g.volume_start, whole);
+  check_points(p.volume_end, g.volume_end, whole);
+  check_points(p.surface_alpha_start, g.surface_alpha_start, whole);
+  check_points(p.surface_beta_start, g.surface_beta_start, whole);
+  check_points(p.surface_alpha_end, g.surface_alpha_end, whole);
+  check_points(p.surface_beta_end, g.surface_beta_end, whole);
+  append(m.iso_alpha, oriented_cells(p.iso_alpha.tets, g.iso_alpha));
+  append(m.iso_beta, oriented_cells(p.iso_beta.tets, g.iso_beta));
+  append(m.volume_start, oriented_cells(p.volume_start.tets, g.volume_start));
+  append(m.volume_end, oriented_cells(p.volume_end.tets, g.volume_end));
+  append(m.surface_alpha_start, oriented_cells(p.surface_alpha_start.triangles, g.surface_alpha_start));
+  append(m.surface_beta_start, oriented_cells(p.surface_beta_start.triangles, g.surface_beta_start));
+  append(m.surface_alpha_end, oriented_cells(p.surface_alpha_end.triangles, g.surface_alpha_end));
+  append(m.surface_beta_end, oriented_cells(p.surface_beta_end.triangles, g.surface_beta_end));
+  m.boundary_facets += p.boundary_facets;
+  m.grid_facets += p.grid_facets;
+  m.unclassified_facets += p.unclassified_facets;
+}
+
+void sort_all(MergedPieces& m) {
+  for (auto* v : {&m.iso_alpha, &m.iso_beta, &m.volume_start, &m.volume_end})
+    std::sort(v->begin(), v->end());
+  for (auto* v : {&m.surface_alpha_start, &m.surface_beta_start, &m.surface_alpha_end,
+                  &m.surface_beta_end})
+    std::sort(v->begin(), v->end());
+}
+
+// The whole volume's pieces in the same form (their points are the mesh's vertices).
+MergedPieces whole_pieces(const SimplexMesh4& whole, const BoundaryClassifier& cls) {
+  BoundaryPointSources src;
+  const BoundaryPieces p = extract_boundary_pieces(whole, cls, &src);
+  auto widen = [](const std::vector<std::uint32_t>& v) {
+    return std::vector<std::uint64_t>(v.begin(), v.end());
+  };
+  const BoundaryGlobalPoints g{widen(src.iso_alpha),           widen(src.iso_beta),
+                               widen(src.volume_start),        widen(src.volume_end),
+                               widen(src.surface_alpha_start), widen(src.surface_beta_start),
+                               widen(src.surface_alpha_end),   widen(src.surface_beta_end)};
+  MergedPieces m;
+  merge(m, p, g, whole);
+  sort_all(m);
+  return m;
+}
+
+void expect_same(const MergedPieces& a, const MergedPieces& b, const std::string& what) {
+  EXPECT_EQ(a.iso_alpha, b.iso_alpha) << what;
+  EXPECT_EQ(a.iso_beta, b.iso_beta) << what;
+  EXPECT_EQ(a.volume_start, b.volume_start) << what;
+  EXPECT_EQ(a.volume_end, b.volume_end) << what;
+  EXPECT_EQ(a.surface_alpha_start, b.surface_alpha_start) << what;
+  EXPECT_EQ(a.surface_beta_start, b.surface_beta_start) << what;
+  EXPECT_EQ(a.surface_alpha_end, b.surface_alpha_end) << what;
+  EXPECT_EQ(a.surface_beta_end, b.surface_beta_end) << what;
+  EXPECT_EQ(a.boundary_facets, b.boundary_facets) << what;
+  EXPECT_EQ(a.grid_facets, b.grid_facets) << what;
+  EXPECT_EQ(a.unclassified_facets, b.unclassified_facets) << what;
+}
+
+TEST(Pipeline, PairBoundaryPiecesJoinToTheWholeVolumePieces) {
+  for (const auto& c : cases()) {
+    const GridTables tables = make_grid_tables(c.series.grid());
+    const ExtractOptions eo = interval_options(c.alpha, c.beta);
+    const SimplexMesh4 whole = extract_interval_volume(c.series, tables.view(), eo);
+    const std::size_t last = c.series.step_count() - 1;
+    const BoundaryClassifier cls(c.series.grid_ptr(), 0, last, c.alpha, c.beta);
+    const MergedPieces expected = whole_pieces(whole, cls);
+    ASSERT_GT(expected.iso_alpha.size(), 10u) << c.name;  // (the cylinder has no beta part)
+    ASSERT_GT(expected.volume_start.size() + expected.volume_end.size(), 10u) << c.name;
+    ASSERT_GT(expected.surface_alpha_start.size() + expected.surface_beta_end.size(), 10u) << c.name;
+    EXPECT_EQ(expected.unclassified_facets, 0u) << c.name;
+
+    MergedPieces merged;
+    std::uint64_t each_pair_alone = 0;  // boundary facets of every pair taken as a volume alone
+    std::size_t pairs = 0;
+    stream_boundary_pieces(c.series, tables, eo, [&](const PairBoundary& b) {
+      const PairVolume& pair = *b.volume;
+      if (pair.step != 0) {
+        EXPECT_TRUE(b.pieces.volume_start.tets.empty()) << c.name << " pair " << pair.step;
+        EXPECT_TRUE(b.pieces.surface_alpha_start.triangles.empty()) << c.name;
+      }
+      if (pair.step + 1 != last) {
+        EXPECT_TRUE(b.pieces.volume_end.tets.empty()) << c.name << " pair " << pair.step;
+        EXPECT_TRUE(b.pieces.surface_beta_end.triangles.empty()) << c.name;
+      }
+      merge(merged, b.pieces, b.global_point, whole);
+      each_pair_alone += extract_boundary_pieces(pair.mesh, cls).boundary_facets;
+      ++pairs;
+    });
+    sort_all(merged);
+    EXPECT_EQ(pairs, last) << c.name;
+    expect_same(merged, expected, c.name);
+    // The faces on interior steps matter: a pair alone has them as boundary.
+    EXPECT_GT(each_pair_alone, expected.boundary_facets) << c.name;
+  }
+}
+
+// A crack on an interior step: a simplex of the second pair on t_1 taken out. Its neighbour in
+// the first pair now has a face used once in all, which only the next pair can tell (it is
+// held, then given as a boundary face of the second pair's pieces), and the crack shows as
+// unclassified facets, as on the whole volume.
+TEST(Pipeline, PairBoundaryPiecesSeeACrackOnAnInteriorStep) {
+  const Case& c = cases().front();
+  const GridTables tables = make_grid_tables(c.series.grid());
+  const ExtractOptions eo = interval_options(c.alpha, c.beta);
+  std::vector<PairVolume> pairs;
+  stream_pair_volumes(c.series, tables, eo, [&](const PairVolume& p) { pairs.push_back(p); });
+  ASSERT_GE(pairs.size(), 3u);
+  const auto nodes = static_cast<SpaceTimeNode>(node_count(c.series.grid()));
+  auto on_step = [&](const SimplexMesh4& m, std::uint32_t v, std::size_t step) {
+    return m.keys[v].a / nodes == step && m.keys[v].b / nodes == step;
+  };
+  // The first simplex of pair 1 with four vertices on step 1.
+  SimplexMesh4& m1 = pairs[1].mesh;
+  std::size_t cut = m1.simplices.size();
+  for (std::size_t s = 0; s < m1.simplices.size() && cut == m1.simplices.size(); ++s) {
+    int on = 0;
+    for (std::uint32_t v : m1.simplices[s]) on += on_step(m1, v, 1);
+    if (on >= 4) cut = s;
+  }
+  ASSERT_LT(cut, m1.simplices.size());
+  m1.simplices.erase(m1.simplices.begin() + static_cast<std::ptrdiff_t>(cut));
+  m1.simplex_cell.erase(m1.simplex_cell.begin() + static_cast<std::ptrdiff_t>(cut));
+  for (auto& p : pairs) p.piece = nullptr;  // the copies' raw pieces are gone
+
+  const SimplexMesh4 whole = join(pairs);
+  const BoundaryClassifier cls(c.series.grid_ptr(), 0, pairs.size(), c.alpha, c.beta);
+  const MergedPieces expected = whole_pieces(whole, cls);
+  EXPECT_GT(expected.unclassified_facets, 0u);
+  PairBoundaryExtractor extractor(c.series.grid_ptr(), 0, pairs.size(), c.alpha, c.beta);
+  MergedPieces merged;
+  for (const auto& p : pairs) {
+    const PairBoundary& b = extractor.add(p);
+    merge(merged, b.pieces, b.global_point, whole);
+  }
+  sort_all(merged);
+  expect_same(merged, expected, "cracked");
+}
+
+// The slice at c from the pair slice_pair_step names is the whole volume's, bit for bit: at a
+// time inside a pair, at an interior step (the later pair), at the first and at the last time.
+TEST(Pipeline, SliceOfThePairEqualsTheWholeVolumeSlice) {
+  for (const auto& c : cases()) {
+    const GridTables tables = make_grid_tables(c.series.grid());
+    const ExtractOptions eo = interval_options(c.alpha, c.beta);
+    const SimplexMesh4 whole = extract_interval_volume(c.series, tables.view(), eo);
+    const std::size_t last = c.series.step_count() - 1;
+    const double t1 = c.series.time(0), t2 = c.series.time(last);
+    std::vector<PairVolume> pairs;
+    stream_pair_volumes(c.series, tables, eo, [&](const PairVolume& p) { pairs.push_back(p); });
+    const double mid = 0.5 * (c.series.time(0) + c.series.time(1));
+    const std::vector<std::pair<double, std::size_t>> times = {
+        {t1, 0}, {mid, 0}, {c.series.time(1), 1}, {c.series.time(last - 1), last - 1}, {t2, last - 1}};
+    for (const auto& [time, step] : times) {
+      SCOPED_TRACE(std::string(c.name) + " at " + std::to_string(time));
+      ASSERT_EQ(slice_pair_step(c.series, eo, time), step);
+      SliceStats ws, ps;
+      const TetMesh3 w = slice_at_time(whole, time, t1, t2, &ws);
+      const TetMesh3 p = slice_at_time(pairs[step].mesh, time, t1, t2, &ps);
+      EXPECT_GT(w.tets.size(), 10u);
+      EXPECT_EQ(p.points, w.points);
+      EXPECT_EQ(p.t, w.t);
+      EXPECT_EQ(p.f, w.f);
+      EXPECT_EQ(p.tets, w.tets);
+      EXPECT_EQ(ps.simplices_cut, ws.simplices_cut);
+      EXPECT_EQ(ps.degenerate_dropped, ws.degenerate_dropped);
+    }
+    EXPECT_THROW(slice_pair_step(c.series, eo, t2 + 1), InputError);
+    EXPECT_THROW(slice_pair_step(c.series, eo, std::nan("")), InputError);
   }
 }
 

@@ -79,7 +79,54 @@ struct BoundaryPieces {
   std::uint64_t unclassified_facets = 0;  // on no boundary (a crack; the validator reports it)
 };
 
+struct BoundaryPointSources;
+
+// `sources` (optional) gets, for each piece, the mesh vertex each of its points is.
 BoundaryPieces extract_boundary_pieces(const SimplexMesh4& mesh,
-                                       const BoundaryClassifier& classifier);
+                                       const BoundaryClassifier& classifier,
+                                       BoundaryPointSources* sources = nullptr);
+
+// --- The pieces read off given boundary faces (what extract_boundary_pieces does once it has
+// found the 3-faces used by one simplex; a stream of step pairs, pipeline.hpp, finds them pair by
+// pair and calls this). ---
+
+// A 3-face used by one simplex, as that simplex lists it: its vertices without the opposite one,
+// in the simplex's order, and the opposite vertex's place (its parity gives the orientation).
+struct BoundaryFace {
+  std::array<std::uint32_t, 4> v;
+  std::int8_t opposite;
+};
+
+// The face of `simplex` opposite its vertex `opposite`, as a BoundaryFace.
+inline BoundaryFace boundary_face(const std::array<std::uint32_t, 5>& simplex, int opposite) {
+  BoundaryFace f{{}, static_cast<std::int8_t>(opposite)};
+  int n = 0;
+  for (int i = 0; i < 5; ++i)
+    if (i != opposite) f.v[n++] = simplex[i];
+  return f;
+}
+
+// Where the faces' vertex indices point: indices below mesh.points.size() into `mesh`, the rest
+// into `extra` (points, keys and values only; vertices of faces carried over from another mesh).
+struct BoundaryVertices {
+  const SimplexMesh4& mesh;
+  const SimplexMesh4* extra = nullptr;
+};
+
+// For each piece, the vertex index (as in BoundaryVertices) of each of its points.
+struct BoundaryPointSources {
+  std::vector<std::uint32_t> iso_alpha, iso_beta, volume_start, volume_end;
+  std::vector<std::uint32_t> surface_alpha_start, surface_beta_start, surface_alpha_end,
+      surface_beta_end;
+};
+
+// The pieces of the boundary faces `faces` (in the order given; boundary_facets = faces.size()),
+// each piece's points compacted in order of first use. The surfaces at t1 and t2 are the faces
+// used once among the volume's tetrahedra at t1 and at t2, so `faces` must hold all the faces on
+// the first (last) step, or none, for those to be right.
+BoundaryPieces boundary_pieces_of_faces(const BoundaryVertices& vertices,
+                                        std::span<const BoundaryFace> faces,
+                                        const BoundaryClassifier& classifier,
+                                        BoundaryPointSources* sources = nullptr);
 
 }  // namespace tviv

@@ -26,6 +26,7 @@
 #include "tviv/core/grid.hpp"
 #include "tviv/core/meshes.hpp"
 #include "tviv/core/time_series.hpp"
+#include "tviv/geometry/boundary.hpp"
 #include "tviv/geometry/extract.hpp"
 #include "tviv/geometry/interval_table.hpp"
 #include "tviv/geometry/project.hpp"
@@ -137,5 +138,66 @@ void stream_projection(const TimeSeries& series, const GridTables& tables,
                        const ExtractOptions& extract, const ProjectOptions& project,
                        ProjectionKernel kernel, const ProjectedPairSink& sink,
                        ExtractStats* extract_stats = nullptr, ProjectStats* total = nullptr);
+
+// --- Boundary pieces and slices of a stream ---
+
+// For each boundary piece (BoundaryPieces), the global point index (in the whole volume, as
+// PairVolume::global_point) of each of its points.
+struct BoundaryGlobalPoints {
+  std::vector<std::uint64_t> iso_alpha, iso_beta, volume_start, volume_end;
+  std::vector<std::uint64_t> surface_alpha_start, surface_beta_start, surface_alpha_end,
+      surface_beta_end;
+};
+
+// The boundary pieces of one step pair. `pieces` has the pair's own points (the PairVolume's, in
+// order of first use per piece, as extract_boundary_pieces compacts them) and the pair's share
+// of the facet counts; global_point says which point of the whole volume each one is.
+struct PairBoundary {
+  const PairVolume* volume = nullptr;
+  BoundaryPieces pieces;
+  BoundaryGlobalPoints global_point;
+};
+
+// Boundary pieces pair by pair: over a whole stream, the pairs' pieces together are
+// extract_boundary_pieces of the whole volume (the same oriented facets by global vertex, the
+// same facet counts summed). Two pairs share only 3-faces on their common step t_k (all four
+// vertices on step k: nodes of step k, crossings on its spatial edges), so a pair's faces on
+// the step after it are held (a step's worth of faces, with the vertices of those used once)
+// until the next pair arrives, then counted with that pair's faces on t_k as the whole volume
+// counts them: a 3-face used once by each of the two is interior; one used once in all (a
+// crack there) is a boundary face of the later pair's pieces. The iso-alpha and iso-beta pieces
+// come from every pair; the volumes and surfaces at t1 (t2) only from the pair at the first
+// (last) step, since no other pair reaches it.
+class PairBoundaryExtractor {
+ public:
+  // For the stream of steps first_step..last_step of a series on `grid` (as BoundaryClassifier).
+  PairBoundaryExtractor(std::shared_ptr<const Grid> grid, std::size_t first_step,
+                        std::size_t last_step, double alpha, double beta);
+  ~PairBoundaryExtractor();
+  PairBoundaryExtractor(const PairBoundaryExtractor&) = delete;
+  PairBoundaryExtractor& operator=(const PairBoundaryExtractor&) = delete;
+  // The pairs in stream order (the PairVolumes of stream_pair_volumes; their meshes need keys).
+  // The result is valid until the next call.
+  const PairBoundary& add(const PairVolume& pair);
+  const BoundaryClassifier& classifier() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+using PairBoundarySink = std::function<void(const PairBoundary&)>;
+
+// stream_pair_volumes with each pair's boundary pieces (the pair is PairBoundary::volume).
+void stream_boundary_pieces(const TimeSeries& series, const GridTables& tables,
+                            const ExtractOptions& options, const PairBoundarySink& sink,
+                            ExtractStats* stats = nullptr);
+
+// The step k of the pair a slice at time c is taken from, as slice_at_time (slice.hpp) decides
+// on the whole volume of steps first..last: vertices at t == c count as below the plane, so c
+// in [t_k, t_{k+1}) is cut from pair k only (at an interior step, the later pair), and c at the
+// last time from the last pair. slice_at_time(pair.mesh, c, t_first, t_last) is then the whole
+// volume's slice. Throws InputError (parameter "--slice") if c is NaN or outside [t_first, t_last].
+std::size_t slice_pair_step(const TimeSeries& series, const ExtractOptions& options, double c);
 
 }  // namespace tviv
