@@ -17,6 +17,7 @@
 #include "extraction.hpp"
 #include "series_arg.hpp"
 #include "tviv/core/error.hpp"
+#include "tviv/core/io_vtk.hpp"
 #include "tviv/core/progress.hpp"
 #include "tviv/core/synthetic.hpp"
 #include "tviv/geometry/boundary.hpp"
@@ -149,36 +150,50 @@ FacetCheckForm facet_check_form(const ExtractArgs& a, const Extraction& x) {
   return FacetCheckForm{x.tables.interval.get(), a.exhaustive_checks, &x.series};
 }
 
-// The extraction written to `out` pair by pair, and validated pair by pair when `validate`
+// The extraction written to `writer` pair by pair, and validated pair by pair when `validate`
 // (StreamingConsistency: the same report as on the whole volume): memory does not grow with the
-// number of steps (x.mesh stays empty).
-Extraction run_extraction_streaming(const ExtractArgs& a, const std::filesystem::path& out,
-                                    bool validate) {
-  keep_large_blocks_out_of_the_heap();
-  Extraction x = prepare_extraction(a);
-  SimplexMeshStreamWriter writer(out);  // checks the output folder before any work
+// number of steps (x.mesh stays empty). `per_pair`, when given, gets every step pair as a
+// self-contained mesh (boundary pieces, slices) after it is written and checked.
+void stream_extraction(const ExtractArgs& a, Extraction& x, SimplexMeshStreamWriter& writer,
+                       bool validate, const PairVolumeSink& per_pair = {}) {
   Progress progress("extract", x.series.step_count() - 1, a.progress);
   std::unique_ptr<StreamingConsistency> checks;
   if (validate)
     checks = std::make_unique<StreamingConsistency>(x.context, extract_validate_options(a, x.series),
                                                     facet_check_form(a, x));
-  extract_interval_volume_streaming(
-      x.series, extract_tables(x), extract_options(a),
-      [&](const ExtractedPiece& piece) {
-        progress.advance();
-        writer.append(piece.mesh);
-        if (checks) {
-          const auto t = Clock::now();
-          checks->add(piece);
-          x.streamed_validate_seconds += since(t);
-        }
-      },
-      &x.stats);
+  auto on_piece = [&](const ExtractedPiece& piece) {
+    progress.advance();
+    writer.append(piece.mesh);
+    if (checks) {
+      const auto t = Clock::now();
+      checks->add(piece);
+      x.streamed_validate_seconds += since(t);
+    }
+  };
+  if (per_pair)
+    stream_pair_volumes(
+        x.series, x.tables, extract_options(a),
+        [&](const PairVolume& pair) {
+          on_piece(*pair.piece);
+          per_pair(pair);
+        },
+        &x.stats);
+  else
+    extract_interval_volume_streaming(x.series, extract_tables(x), extract_options(a), on_piece,
+                                      &x.stats);
   if (checks) {
     const auto t = Clock::now();
     x.streamed_report = checks->finish();
     x.streamed_validate_seconds += since(t);
   }
+}
+
+Extraction run_extraction_streaming(const ExtractArgs& a, const std::filesystem::path& out,
+                                    bool validate) {
+  keep_large_blocks_out_of_the_heap();
+  Extraction x = prepare_extraction(a);
+  SimplexMeshStreamWriter writer(out);  // checks the output folder before any work
+  stream_extraction(a, x, writer, validate);
   writer.finish();
   save_table_cache(a, x);
   return x;
@@ -338,92 +353,266 @@ std::string slice_label(double c) {
   return os.str();
 }
 
-int run_extract(const ExtractArgs& a, Context& ctx, const std::string& out,
-                bool boundaries, const std::vector<double>& slices, bool stats, bool json,
-                bool validate) {
-  namespace fs = std::filesystem;
-  const fs::path out_path(out);
-  if (out_path.extension() != ".tv4")
-    throw InputError(out, "-o", "the 4-simplices are written as .tv4 (see extract_io.hpp)");
-  // Without pieces or slices (which need the whole volume at once) the volume is streamed to
-  // the file, and checked, one step pair at a time: flat memory over long series.
-  const bool streaming = !boundaries && slices.empty();
-  Extraction x = streaming ? run_extraction_streaming(a, out_path, validate) : run_extraction(a);
-  warn_if_empty_volume("extract", x.stats.simplices, a.alpha, a.beta);
-  const double t1 = x.series.time(0), t2 = x.series.time(x.series.step_count() - 1);
+// What run_extract writes besides the .tv4, for the report.
+struct ExtractOutputs {
+  nlohmann::json files = nlohmann::json::array();
+  nlohmann::json pieces;                             // the boundary pieces' counts
+  nlohmann::json slices = nlohmann::json::array();   // one entry per --slice
+  double write_seconds = 0;
+};
+
+void check_slice_times(const TimeSeries& series, const std::vector<double>& slices) {
+  const double t1 = series.time(0), t2 = series.time(series.step_count() - 1);
   for (double c : slices)
     if (!std::isfinite(c) || c < t1 || c > t2)
       throw InputError("", "--slice " + slice_label(c),
                        "outside the volume's time range [" + slice_label(t1) + ", " +
                            slice_label(t2) + "]");
-  nlohmann::json files = nlohmann::json::array();
+}
+
+// The file names beside the .tv4 (X.tv4 -> X_iso_alpha.pvd, X_volume_t1.vtu, ...).
+struct OutputNames {
+  std::filesystem::path stem;
+  std::filesystem::path operator()(const std::string& suffix) const {
+    return std::filesystem::path(stem.string() + suffix);
+  }
+};
+
+// The pieces at t1 and t2 and the slices: one step's worth each, written at the end.
+void write_step_outputs(const OutputNames& beside, const BoundaryPieces* start,
+                        const BoundaryPieces* end, const std::vector<double>& slices,
+                        const std::vector<TetMesh3>& slice_meshes, ExtractOutputs& o,
+                        std::vector<std::filesystem::path>& written) {
+  auto put = [&](const std::filesystem::path& file, const auto& mesh) {
+    write_vtu(file, mesh);
+    written.push_back(file);
+    o.files.push_back(file.string());
+  };
+  if (start && end) {
+    put(beside("_volume_t1.vtu"), start->volume_start);
+    put(beside("_volume_t2.vtu"), end->volume_end);
+    put(beside("_surface_alpha_t1.vtu"), start->surface_alpha_start);
+    put(beside("_surface_beta_t1.vtu"), start->surface_beta_start);
+    put(beside("_surface_alpha_t2.vtu"), end->surface_alpha_end);
+    put(beside("_surface_beta_t2.vtu"), end->surface_beta_end);
+  }
+  for (std::size_t i = 0; i < slices.size(); ++i)
+    put(beside("_slice_" + slice_label(slices[i]) + ".vtu"), slice_meshes[i]);
+}
+
+nlohmann::json pieces_json(std::uint64_t iso_alpha_tets, std::uint64_t iso_beta_tets,
+                           const BoundaryPieces& start, const BoundaryPieces& end,
+                           std::uint64_t boundary_facets, std::uint64_t grid_facets,
+                           std::uint64_t unclassified_facets) {
+  return {{"iso_alpha_tets", iso_alpha_tets},
+          {"iso_beta_tets", iso_beta_tets},
+          {"volume_t1_tets", start.volume_start.tets.size()},
+          {"volume_t2_tets", end.volume_end.tets.size()},
+          {"surface_alpha_t1_triangles", start.surface_alpha_start.triangles.size()},
+          {"surface_beta_t1_triangles", start.surface_beta_start.triangles.size()},
+          {"surface_alpha_t2_triangles", end.surface_alpha_end.triangles.size()},
+          {"surface_beta_t2_triangles", end.surface_beta_end.triangles.size()},
+          {"boundary_facets", boundary_facets},
+          {"grid_facets", grid_facets},
+          {"unclassified_facets", unclassified_facets}};
+}
+
+nlohmann::json slice_json(double c, const std::filesystem::path& file, const TetMesh3& s,
+                          const SliceStats& st) {
+  return {{"time", c},
+          {"file", file.string()},
+          {"tets", s.tets.size()},
+          {"volume", total_volume3(s)},
+          {"degenerate_dropped", st.degenerate_dropped}};
+}
+
+// A 3-manifold in 4D as a piece of a collection: (x, y, z) world points, t and f per point.
+Dataset iso_piece_dataset(const TetMesh4& m) {
+  Dataset out;
+  TetrahedralGrid tg;
+  tg.points = world_points(m);
+  tg.tets.reserve(m.tets.size());
+  for (const auto& t : m.tets) tg.tets.push_back({t[0], t[1], t[2], t[3]});
+  out.grid = std::move(tg);
+  std::vector<double> t;
+  t.reserve(m.points.size());
+  for (const auto& p : m.points) t.push_back(p[3]);
+  out.point_arrays.push_back({"t", 1, std::move(t)});
+  out.point_arrays.push_back({"f", 1, m.f});
+  return out;
+}
+
+// Removes what the run wrote when it fails before the end (nothing partial is left).
+struct RemoveUnlessKept {
+  std::vector<std::filesystem::path> files;
+  bool keep = false;
+  ~RemoveUnlessKept() {
+    if (keep) return;
+    std::error_code ec;
+    for (const auto& f : files) std::filesystem::remove_all(f, ec);
+  }
+};
+
+// Streamed (the default): every step pair is written to the .tv4, checked, cut into its
+// boundary pieces (iso-alpha and iso-beta: one .vtu per pair in X_iso_alpha/, X_iso_beta/,
+// indexed by a .pvd) and sliced where a slice falls in it, then dropped. What belongs to one
+// step (the volumes and surfaces at t1 and t2, the slices) is held and written at the end.
+Extraction extract_streamed(const ExtractArgs& a, const std::filesystem::path& out_path,
+                            bool boundaries, const std::vector<double>& slices, bool validate,
+                            ExtractOutputs& o) {
+  keep_large_blocks_out_of_the_heap();
+  Extraction x = prepare_extraction(a);
+  check_slice_times(x.series, slices);
+  const OutputNames beside{out_path.parent_path() / out_path.stem()};
+  SimplexMeshStreamWriter writer(out_path);  // checks the output folder before any work
+  std::unique_ptr<PieceCollectionWriter> iso_alpha, iso_beta;
+  std::unique_ptr<PairBoundaryExtractor> extractor;
+  const std::size_t last = x.series.step_count() - 1;
+  if (boundaries) {
+    iso_alpha = std::make_unique<PieceCollectionWriter>(beside("_iso_alpha.pvd"));
+    iso_beta = std::make_unique<PieceCollectionWriter>(beside("_iso_beta.pvd"));
+    extractor = std::make_unique<PairBoundaryExtractor>(x.context.grid, 0, last, a.alpha, a.beta);
+  }
+  const ExtractOptions eo = extract_options(a);
+  std::vector<std::size_t> slice_step;
+  for (double c : slices) slice_step.push_back(slice_pair_step(x.series, eo, c));
+  std::vector<TetMesh3> slice_meshes(slices.size());
+  std::vector<SliceStats> slice_stats(slices.size());
+  BoundaryPieces start, end;  // the first pair's pieces at t1, the last pair's at t2
+  std::uint64_t iso_alpha_tets = 0, iso_beta_tets = 0, boundary_facets = 0, grid_facets = 0,
+                unclassified_facets = 0;
+  const double t1 = x.series.time(0), t2 = x.series.time(last);
+  double write_seconds = 0;
+  PairVolumeSink per_pair;
+  if (boundaries || !slices.empty())
+    per_pair = [&](const PairVolume& pair) {
+      if (extractor) {
+        const PairBoundary& b = extractor->add(pair);
+        const auto t_write = Clock::now();
+        iso_alpha->add(iso_piece_dataset(b.pieces.iso_alpha));
+        iso_beta->add(iso_piece_dataset(b.pieces.iso_beta));
+        write_seconds += since(t_write);
+        iso_alpha_tets += b.pieces.iso_alpha.tets.size();
+        iso_beta_tets += b.pieces.iso_beta.tets.size();
+        boundary_facets += b.pieces.boundary_facets;
+        grid_facets += b.pieces.grid_facets;
+        unclassified_facets += b.pieces.unclassified_facets;
+        if (pair.step == 0) {
+          start.volume_start = b.pieces.volume_start;
+          start.surface_alpha_start = b.pieces.surface_alpha_start;
+          start.surface_beta_start = b.pieces.surface_beta_start;
+        }
+        if (pair.step + 1 == last) {
+          end.volume_end = b.pieces.volume_end;
+          end.surface_alpha_end = b.pieces.surface_alpha_end;
+          end.surface_beta_end = b.pieces.surface_beta_end;
+        }
+      }
+      for (std::size_t i = 0; i < slices.size(); ++i)
+        if (slice_step[i] == pair.step)
+          slice_meshes[i] = slice_at_time(pair.mesh, slices[i], t1, t2, &slice_stats[i]);
+    };
+  stream_extraction(a, x, writer, validate, per_pair);
+
+  // Everything is computed: now the files appear (each atomically; all removed if one fails).
   const auto t_write = Clock::now();
-  if (!streaming) write_simplex_mesh(out_path, x.mesh);
-  files.push_back(out_path.string());
-  const fs::path stem = out_path.parent_path() / out_path.stem();
-  auto beside = [&](const std::string& suffix) { return fs::path(stem.string() + suffix); };
-  nlohmann::json pieces;
+  RemoveUnlessKept written;
+  writer.finish();
+  written.files.push_back(out_path);
+  o.files.push_back(out_path.string());
+  if (boundaries) {
+    for (auto* w : {iso_alpha.get(), iso_beta.get()}) {
+      w->finish();
+      written.files.push_back(w->folder());
+      written.files.push_back(w->folder().string() + ".pvd");
+    }
+    o.files.push_back(beside("_iso_alpha.pvd").string());
+    o.files.push_back(beside("_iso_beta.pvd").string());
+  }
+  write_step_outputs(beside, boundaries ? &start : nullptr, boundaries ? &end : nullptr, slices,
+                     slice_meshes, o, written.files);
+  written.keep = true;
+  o.write_seconds = write_seconds + since(t_write);
+  if (boundaries)
+    o.pieces = pieces_json(iso_alpha_tets, iso_beta_tets, start, end, boundary_facets,
+                           grid_facets, unclassified_facets);
+  for (std::size_t i = 0; i < slices.size(); ++i)
+    o.slices.push_back(slice_json(slices[i], beside("_slice_" + slice_label(slices[i]) + ".vtu"),
+                                  slice_meshes[i], slice_stats[i]));
+  save_table_cache(a, x);
+  return x;
+}
+
+// --in-memory: the whole volume held, its pieces and slices taken from it and written as one
+// .vtu each (the reference the streamed run is tested against; its memory grows with the steps).
+Extraction extract_in_memory(const ExtractArgs& a, const std::filesystem::path& out_path,
+                             bool boundaries, const std::vector<double>& slices,
+                             ExtractOutputs& o) {
+  Extraction x = run_extraction(a);
+  check_slice_times(x.series, slices);
+  const auto t_write = Clock::now();
+  write_simplex_mesh(out_path, x.mesh);
+  o.files.push_back(out_path.string());
+  const OutputNames beside{out_path.parent_path() / out_path.stem()};
+  std::vector<std::filesystem::path> written;
+  BoundaryPieces b;
   if (boundaries) {
     const BoundaryClassifier cls(x.context.grid, 0, x.series.step_count() - 1, a.alpha, a.beta);
-    const BoundaryPieces b = extract_boundary_pieces(x.mesh, cls);
-    const std::pair<const char*, const TetMesh4*> iso[] = {{"_iso_alpha.vtu", &b.iso_alpha},
-                                                           {"_iso_beta.vtu", &b.iso_beta}};
-    for (const auto& [suffix, m] : iso) {
+    b = extract_boundary_pieces(x.mesh, cls);
+    for (const auto& [suffix, m] : {std::pair{"_iso_alpha.vtu", &b.iso_alpha},
+                                    std::pair{"_iso_beta.vtu", &b.iso_beta}}) {
       write_vtu(beside(suffix), *m);
-      files.push_back(beside(suffix).string());
+      o.files.push_back(beside(suffix).string());
     }
-    const std::pair<const char*, const TetMesh3*> vol[] = {{"_volume_t1.vtu", &b.volume_start},
-                                                           {"_volume_t2.vtu", &b.volume_end}};
-    for (const auto& [suffix, m] : vol) {
-      write_vtu(beside(suffix), *m);
-      files.push_back(beside(suffix).string());
-    }
-    const std::pair<const char*, const TriMesh3*> surf[] = {
-        {"_surface_alpha_t1.vtu", &b.surface_alpha_start},
-        {"_surface_beta_t1.vtu", &b.surface_beta_start},
-        {"_surface_alpha_t2.vtu", &b.surface_alpha_end},
-        {"_surface_beta_t2.vtu", &b.surface_beta_end}};
-    for (const auto& [suffix, m] : surf) {
-      write_vtu(beside(suffix), *m);
-      files.push_back(beside(suffix).string());
-    }
-    pieces = {{"iso_alpha_tets", b.iso_alpha.tets.size()},
-              {"iso_beta_tets", b.iso_beta.tets.size()},
-              {"volume_t1_tets", b.volume_start.tets.size()},
-              {"volume_t2_tets", b.volume_end.tets.size()},
-              {"surface_alpha_t1_triangles", b.surface_alpha_start.triangles.size()},
-              {"surface_beta_t1_triangles", b.surface_beta_start.triangles.size()},
-              {"surface_alpha_t2_triangles", b.surface_alpha_end.triangles.size()},
-              {"surface_beta_t2_triangles", b.surface_beta_end.triangles.size()},
-              {"boundary_facets", b.boundary_facets},
-              {"grid_facets", b.grid_facets},
-              {"unclassified_facets", b.unclassified_facets}};
+    o.pieces = pieces_json(b.iso_alpha.tets.size(), b.iso_beta.tets.size(), b, b,
+                           b.boundary_facets, b.grid_facets, b.unclassified_facets);
   }
-  nlohmann::json slice_info = nlohmann::json::array();
+  const double t1 = x.series.time(0), t2 = x.series.time(x.series.step_count() - 1);
+  std::vector<TetMesh3> slice_meshes;
   for (double c : slices) {
     SliceStats st;
-    const TetMesh3 s = slice_at_time(x.mesh, c, t1, t2, &st);
-    const fs::path file = beside("_slice_" + slice_label(c) + ".vtu");
-    write_vtu(file, s);
-    files.push_back(file.string());
-    slice_info.push_back({{"time", c},
-                          {"file", file.string()},
-                          {"tets", s.tets.size()},
-                          {"volume", total_volume3(s)},
-                          {"degenerate_dropped", st.degenerate_dropped}});
+    slice_meshes.push_back(slice_at_time(x.mesh, c, t1, t2, &st));
+    o.slices.push_back(slice_json(c, beside("_slice_" + slice_label(c) + ".vtu"),
+                                  slice_meshes.back(), st));
   }
-  // Streaming writes while extracting: its write time is inside the extraction's wall time.
-  const double write_seconds = streaming ? 0.0 : since(t_write);
+  write_step_outputs(beside, boundaries ? &b : nullptr, boundaries ? &b : nullptr, slices,
+                     slice_meshes, o, written);
+  o.write_seconds = since(t_write);
+  return x;
+}
+
+int run_extract(const ExtractArgs& a, Context& ctx, const std::string& out, bool boundaries,
+                const std::vector<double>& slices, bool in_memory, bool stats, bool json,
+                bool validate) {
+  namespace fs = std::filesystem;
+  const fs::path out_path(out);
+  if (out_path.extension() != ".tv4")
+    throw InputError(out, "-o", "the 4-simplices are written as .tv4 (see extract_io.hpp)");
+  // Streamed one step pair at a time (and checked so): flat memory over long series.
+  ExtractOutputs o;
+  Extraction x;
+  if (in_memory) {
+    x = extract_in_memory(a, out_path, boundaries, slices, o);
+  } else if (boundaries || !slices.empty()) {
+    x = extract_streamed(a, out_path, boundaries, slices, validate, o);
+  } else {
+    x = run_extraction_streaming(a, out_path, validate);
+    o.files.push_back(out_path.string());
+  }
+  warn_if_empty_volume("extract", x.stats.simplices, a.alpha, a.beta);
+  const double t1 = x.series.time(0), t2 = x.series.time(x.series.step_count() - 1);
+  // Streaming writes the .tv4 while extracting (inside the extraction's wall time); the pieces'
+  // and slices' write time is counted.
   nlohmann::json report = {{"command", "extract"},
                            {"alpha", a.alpha},
                            {"beta", a.beta},
                            {"times", {t1, t2}},
                            {"stats", stats_json(x)},
-                           {"files", files},
-                           {"write_seconds", write_seconds},
-                           {"streamed", streaming}};
-  if (boundaries) report["boundaries"] = pieces;
-  if (!slices.empty()) report["slices"] = slice_info;
+                           {"files", o.files},
+                           {"write_seconds", o.write_seconds},
+                           {"streamed", !in_memory}};
+  if (boundaries) report["boundaries"] = o.pieces;
+  if (!slices.empty()) report["slices"] = o.slices;
   bool passed = true;
   if (validate) {
     const auto t_val = Clock::now();
@@ -457,18 +646,25 @@ void register_extract(CLI::App& app, Context& ctx) {
   auto stats = std::make_shared<bool>(false);
   auto json = std::make_shared<bool>(false);
   auto no_validate = std::make_shared<bool>(false);
+  auto in_memory = std::make_shared<bool>(false);
   add_extract_options(sub, *a);
   sub->add_option("-o,--output", *out, "output .tv4 file (pieces and slices are written beside it)")
       ->required();
   sub->add_flag("--boundaries", *boundaries,
-                "also write the isosurfaces in time, the volumes at t1/t2 and the surface boundaries");
+                "also write the isosurfaces in time (X_iso_alpha.pvd, X_iso_beta.pvd: one piece per "
+                "step pair), the volumes at t1/t2 and the surface boundaries (X_*.vtu)");
   sub->add_option("--slice", *slices, "also write the slice at time c (any c in [t1, t2]; repeatable)");
   sub->add_flag("--stats", *stats, "print counts, cache figures and time per phase");
   sub->add_flag("--json", *json, "print the report as JSON on standard output");
   sub->add_flag("--no-validate", *no_validate, "skip the facet and orientation checks");
+  // Hidden: the whole-volume reference the streamed pieces and slices are tested against.
+  sub->add_flag("--in-memory", *in_memory,
+                "hold the whole volume; pieces as one .vtu each (memory grows with the steps)")
+      ->group("");
   ctx.add(sub, [=, &ctx] {
     a->progress = !ctx.common.quiet;
-    return run_extract(*a, ctx, *out, *boundaries, *slices, *stats, *json, !*no_validate);
+    return run_extract(*a, ctx, *out, *boundaries, *slices, *in_memory, *stats, *json,
+                       !*no_validate);
   });
 }
 

@@ -2,8 +2,7 @@
 //
 // Each stage is run through the tviv program at 1, 2 and 8 worker threads (--threads, a
 // tbb::global_control in main.cpp) and the output files are compared byte for byte: the .tv4
-// of `tviv extract` (both the streamed path and the in-memory path with its boundary pieces
-// and a slice), the .vtu tetrahedra of `tviv project`, and the PNG of
+// of `tviv extract` (streamed, and with its boundary pieces and a slice, streamed and in memory), the .vtu tetrahedra of `tviv project`, and the PNG of
 // `tviv render` (projected tetrahedra and the CPU reference). The llvmpipe rasteriser's own
 // thread count (LP_NUM_THREADS) is varied along with --threads.
 //
@@ -21,6 +20,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -87,12 +87,16 @@ TEST(Determinism, ExtractTv4IsIdenticalAtOneTwoEightThreads) {
   expect_identical("extract " + kData + " --chunk-cells 64 -o {out}/x.tv4", {"x.tv4"}, 100000);
 }
 
-TEST(Determinism, ExtractInMemoryWithPiecesIsIdenticalAtOneTwoEightThreads) {
+TEST(Determinism, ExtractWithPiecesIsIdenticalAtOneTwoEightThreads) {
+  // Streamed: the iso pieces one .vtu per pair, the pieces at t1/t2 and the slice from the
+  // first and last pair (the --in-memory reference writes the same bytes for those and the .tv4:
+  // StreamedAndInMemoryExtractionAgree).
   expect_identical("extract " + kData +
                        " --chunk-cells 64 --boundaries --slice 0.5 --no-validate -o {out}/x.tv4",
-                   {"x.tv4", "x_iso_alpha.vtu", "x_volume_t2.vtu", "x_surface_beta_t1.vtu",
+                   {"x.tv4", "x_iso_alpha.pvd", "x_iso_alpha/piece_00000.vtu",
+                    "x_iso_beta/piece_00001.vtu", "x_volume_t2.vtu", "x_surface_beta_t1.vtu",
                     "x_slice_0.5.vtu"},
-                   1000);
+                   250);  // the .pvd of two pieces: 294 bytes
 }
 
 TEST(Determinism, ExtractOnTetrahedraAndCurvilinearIsIdentical) {
@@ -106,20 +110,29 @@ TEST(Determinism, ExtractOnTetrahedraAndCurvilinearIsIdentical) {
 }
 
 // The two paths of `tviv extract`: streamed pair by pair (checked pair by pair,
-// StreamingConsistency) unless --boundaries or --slice ask for the whole volume in memory. Same
-// .tv4 bytes and the same validation report, on each grid kind.
+// StreamingConsistency; boundary pieces and slices per pair, PairBoundaryExtractor and
+// slice_pair_step) and the whole volume in memory (--in-memory). Same .tv4 bytes, the same
+// validation report, the same boundary and slice counts, and the same bytes for what belongs to
+// one step (the volumes and surfaces at t1 and t2, the slices: inside a pair, at an interior
+// step and at the last time), on each grid kind. The iso pieces are one .vtu per pair against
+// one file: the same number of tetrahedra in all.
 TEST(Determinism, StreamedAndInMemoryExtractionAgree) {
-  for (const std::string data :
-       {"synthetic:blobs --synth-steps 4 --alpha 20 --beta 40",
-        "synthetic:linear --synth-steps 3 --alpha 0.2 --beta 0.6",  // with the closed-form volume
-        "synthetic:tet-box --alpha 20 --beta 40",
-        "synthetic:tapered-cylinder --alpha 0.7 --beta 0.9"}) {
-    SCOPED_TRACE(data);
+  struct Run {
+    std::string data, slices;
+  };
+  for (const Run run :
+       // Steps at times 0, 1, 2, ...: slices inside a pair, at interior steps, at the ends.
+       {Run{"synthetic:blobs --synth-steps 4 --alpha 20 --beta 40", "--slice 0.5 --slice 1 --slice 3"},
+        Run{"synthetic:linear --synth-steps 3 --alpha 0.2 --beta 0.6", "--slice 1 --slice 0.25"},
+        Run{"synthetic:tet-box --alpha 20 --beta 40", "--slice 0.5 --slice 1"},
+        Run{"synthetic:tapered-cylinder --alpha 0.7 --beta 0.9", "--slice 0 --slice 0.5"}}) {
+    SCOPED_TRACE(run.data);
     test::TempDir dir;
-    const auto streamed = test::run_tviv("extract --data " + data + " --json --quiet -o '" +
+    const auto streamed = test::run_tviv("extract --data " + run.data + " --boundaries " +
+                                         run.slices + " --json --quiet -o '" +
                                          (dir / "a.tv4").string() + "'");
-    const auto in_memory = test::run_tviv("extract --data " + data +
-                                          " --boundaries --json --quiet -o '" +
+    const auto in_memory = test::run_tviv("extract --data " + run.data + " --boundaries " +
+                                          run.slices + " --in-memory --json --quiet -o '" +
                                           (dir / "b.tv4").string() + "'");
     ASSERT_EQ(streamed.exit_code, 0) << streamed.err;
     ASSERT_EQ(in_memory.exit_code, 0) << in_memory.err;
@@ -128,8 +141,35 @@ TEST(Determinism, StreamedAndInMemoryExtractionAgree) {
     EXPECT_FALSE(b["streamed"].get<bool>());
     EXPECT_EQ(a["validation"], b["validation"]);
     EXPECT_TRUE(a["validation"]["passed"].get<bool>()) << a["validation"].dump(1);
+    EXPECT_EQ(a["boundaries"], b["boundaries"]);
+    EXPECT_GT(a["boundaries"]["iso_alpha_tets"].get<std::uint64_t>() +
+                  a["boundaries"]["iso_beta_tets"].get<std::uint64_t>(), 100u);
     EXPECT_GT(a["stats"]["simplices"].get<std::uint64_t>(), 1000u);
     EXPECT_EQ(first_difference(test::read_text(dir / "a.tv4"), test::read_text(dir / "b.tv4")), -1);
+    std::vector<std::string> one_step = {"_volume_t1.vtu", "_volume_t2.vtu", "_surface_alpha_t1.vtu",
+                                         "_surface_beta_t1.vtu", "_surface_alpha_t2.vtu",
+                                         "_surface_beta_t2.vtu"};
+    ASSERT_EQ(a["slices"].size(), b["slices"].size());
+    for (std::size_t i = 0; i < a["slices"].size(); ++i) {
+      for (const char* key : {"time", "tets", "volume", "degenerate_dropped"})
+        EXPECT_EQ(a["slices"][i][key], b["slices"][i][key]) << key;
+      one_step.push_back(fs::path(a["slices"][i]["file"].get<std::string>()).filename().string().substr(1));
+    }
+    for (const std::string& suffix : one_step) {
+      const std::string x = test::read_text(dir / ("a" + suffix));
+      EXPECT_GT(x.size(), 200u) << suffix;
+      EXPECT_EQ(first_difference(x, test::read_text(dir / ("b" + suffix))), -1) << suffix;
+    }
+    // The iso pieces: a .pvd naming one piece per step pair, all there.
+    const std::string pvd = test::read_text(dir / "a_iso_alpha.pvd");
+    const std::size_t pairs = a["stats"]["steps"].get<std::size_t>() - 1;
+    for (std::size_t k = 0; k < pairs; ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "piece_%05zu.vtu", k);
+      EXPECT_NE(pvd.find(std::string("a_iso_alpha/") + name), std::string::npos) << name;
+      EXPECT_TRUE(fs::exists(dir / "a_iso_alpha" / name)) << name;
+      EXPECT_TRUE(fs::exists(dir / "a_iso_beta" / name)) << name;
+    }
   }
 }
 

@@ -123,12 +123,12 @@ TEST(Memory, StreamedValidatedExtractionPeakIsFlatFromThreeToThirtySteps) {
   EXPECT_LE(double(thirty.peak_kib - base), kValidatedFlatFactor * double(three.peak_kib - base));
 }
 
-// The measurement can tell: the in-memory path (--boundaries needs the whole volume) grows with
-// the series, well beyond the factor above.
+// The measurement can tell: the in-memory path (--in-memory --boundaries: the whole volume held)
+// grows with the series, well beyond the factor above.
 TEST(Memory, InMemoryExtractionPeakGrowsWithTheSeries) {
   test::TempDir dir;
   const long base = program_peak_kib();
-  const std::string extra = "--no-validate --boundaries";
+  const std::string extra = "--no-validate --in-memory --boundaries";
   const MeasuredRun three = run_measured(extract_args(32, 3, dir / "three.tv4", extra));
   const MeasuredRun ten = run_measured(extract_args(32, 10, dir / "ten.tv4", extra));
   ASSERT_EQ(three.exit_code, 0);
@@ -136,6 +136,38 @@ TEST(Memory, InMemoryExtractionPeakGrowsWithTheSeries) {
   std::cout << "peak RSS in memory: program " << base << " KiB; 3 steps " << three.peak_kib
             << " KiB, 10 steps " << ten.peak_kib << " KiB\n";
   EXPECT_GT(double(ten.peak_kib - base), 2 * kFlatFactor * double(three.peak_kib - base));
+}
+
+// Issue 14: `tviv extract --boundaries --slice c` streams too: each pair is cut into its
+// boundary pieces (its five facets per simplex sorted, the faces on the step it shares with the
+// next pair held until that pair comes), its iso pieces written (one .vtu per pair) and sliced
+// where c falls, then dropped; kept to the end is one step's worth (the volumes and surfaces at
+// t1 and t2, the slice). None of that depends on the number of steps. Measured on 24^3 blobs,
+// without the checks (the row above holds their memory): +12.3 MB over the program for 3 steps,
+// +15.4 MB for 10 (x1.25; x1.25 on 32^3 too: +25.8 and +32.3 MB), the remaining growth being
+// the table entries met so far and the largest pair of the longer series (as above). 1.5 leaves
+// room for allocator and thread-count noise; the whole volume held (--in-memory --boundaries)
+// grows x3.6 from 3 to 10 steps on 32^3 (InMemoryExtractionPeakGrowsWithTheSeries), far outside.
+// With the checks on, 24^3 measured +16.8 and +24.4 MB (x1.45): the streamed checks alone grow
+// x1.7 there (+9.7 and +16.5 MB), the pieces add the same ~7-8 MB at both lengths.
+constexpr double kPiecesFlatFactor = 1.5;
+
+TEST(Memory, StreamedPiecesAndSlicesPeakIsFlatFromThreeToTenSteps) {
+  test::TempDir dir;
+  const long base = program_peak_kib();
+  const std::string extra = "--no-validate --boundaries --slice 1.5";  // in the second pair
+  const MeasuredRun three = run_measured(extract_args(24, 3, dir / "three.tv4", extra));
+  const MeasuredRun ten = run_measured(extract_args(24, 10, dir / "ten.tv4", extra));
+  ASSERT_EQ(three.exit_code, 0);
+  ASSERT_EQ(ten.exit_code, 0);
+  // The pieces are really streamed: ten steps give more pieces than three.
+  EXPECT_TRUE(fs::exists(dir / "ten_iso_alpha" / "piece_00008.vtu"));
+  EXPECT_FALSE(fs::exists(dir / "three_iso_alpha" / "piece_00002.vtu"));
+  std::cout << "peak RSS pieces and slices: program " << base << " KiB; 3 steps " << three.peak_kib
+            << " KiB, 10 steps " << ten.peak_kib << " KiB\n";
+  ASSERT_GT(three.peak_kib, base);
+  EXPECT_LE(double(ten.peak_kib - base), kPiecesFlatFactor * double(three.peak_kib - base))
+      << "peak memory of extract --boundaries --slice grows with the number of steps";
 }
 
 // Issue 14: `tviv project -o X.pvd` projects, validates and writes each step pair as it comes,

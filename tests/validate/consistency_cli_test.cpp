@@ -55,7 +55,8 @@ TEST(ConsistencyCli, ExtractWritesTheVolumePiecesAndSlices) {
     ASSERT_NE(d.find_point_array("f"), nullptr);
     for (double t : d.find_point_array("t")->values) EXPECT_EQ(t, s["time"].get<double>());
   }
-  for (const char* piece : {"_iso_alpha.vtu", "_volume_t1.vtu", "_surface_alpha_t2.vtu"})
+  for (const char* piece : {"_iso_alpha.pvd", "_iso_alpha/piece_00000.vtu", "_volume_t1.vtu",
+                            "_surface_alpha_t2.vtu"})
     EXPECT_TRUE(fs::exists(dir / (std::string("v") + piece))) << piece;
   const Dataset v1 = read_dataset((dir / "v_volume_t1.vtu").string());
   EXPECT_EQ(std::get<TetrahedralGrid>(v1.grid).tets.size(),
@@ -71,8 +72,8 @@ TEST(ConsistencyCli, OutputIsByteIdenticalAtOneAndTwoThreads) {
                             std::to_string(threads) + " -o " + q(out));
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
-  for (const char* suffix : {".tv4", "_iso_beta.vtu", "_volume_t2.vtu", "_surface_beta_t1.vtu",
-                             "_slice_0.7.vtu"}) {
+  for (const char* suffix : {".tv4", "_iso_beta/piece_00000.vtu", "_volume_t2.vtu",
+                             "_surface_beta_t1.vtu", "_slice_0.7.vtu"}) {
     const auto a = test::read_text(dir / (std::string("t1") + suffix));
     const auto b = test::read_text(dir / (std::string("t2") + suffix));
     EXPECT_FALSE(a.empty()) << suffix;
@@ -132,6 +133,25 @@ TEST(ConsistencyCli, BadInputIsOneLineAndExitTwoWithoutOutput) {
   const auto no_folder = run_tviv("extract --data linear --alpha 0 --beta 1 -o " + q(dir / "no" / "v.tv4"));
   EXPECT_EQ(no_folder.exit_code, 2) << no_folder.err;
   EXPECT_TRUE(fs::is_empty(dir.path()));
+}
+
+// Streamed pieces and slices: a step in the middle that cannot be read (found after the first
+// pair's pieces were written to the temporary piece folders) gives exit 2 naming that step, and
+// leaves nothing: no .tv4, no .pvd, no piece folder, no slice.
+TEST(ConsistencyCli, ExtractWithPiecesLeavesNothingWhenAMiddleStepFails) {
+  test::TempDir in, out;
+  const auto synth = run_tviv("synth blobs --dims 16 16 16 --steps 3 --quiet -o " + q(in / "s.pvd"));
+  ASSERT_EQ(synth.exit_code, 0) << synth.err;
+  const fs::path last = in / "s_0002.vti";
+  ASSERT_TRUE(fs::exists(last));
+  fs::resize_file(last, fs::file_size(last) / 2);  // the header stays, the data is cut
+  const auto r = run_tviv("extract --data " + q(in / "s.pvd") +
+                          " --alpha 20 --beta 40 --boundaries --slice 0.5 --slice 2 --quiet -o " +
+                          q(out / "v.tv4"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(test::count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("s_0002.vti"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(out.path()));
 }
 
 // The acceptance runs on real data.
