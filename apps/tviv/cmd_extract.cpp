@@ -1,6 +1,7 @@
 // tviv extract: the 4D interval volume alpha <= f <= beta of a time series as 4-simplices (.tv4),
-// with its boundary pieces and time slices (.vtu), a stats/JSON report and the consistency
-// verdicts. The extraction pieces shared with `tviv validate` are defined here too.
+// with its boundary pieces (.pvd of one .vtu per step pair for the isosurfaces in time, .vtu at
+// t1 and t2) and time slices (.vtu), a stats/JSON report and the consistency verdicts, all
+// streamed one step pair at a time. The extraction pieces shared with `tviv validate` are defined here too.
 #include <nlohmann/json.hpp>
 
 #include <chrono>
