@@ -514,6 +514,7 @@ Extraction extract_streamed(const ExtractArgs& a, const std::filesystem::path& o
           slice_meshes[i] = slice_at_time(pair.mesh, slices[i], t1, t2, &slice_stats[i]);
     };
   stream_extraction(a, x, writer, validate, per_pair);
+  extractor.reset();  // what it holds (the last pair's pieces) is not needed for the writes
 
   // Everything is computed: now the files appear (each atomically; all removed if one fails).
   const auto t_write = Clock::now();

@@ -333,7 +333,7 @@ BoundaryPieces extract_boundary_pieces(const SimplexMesh4& mesh,
   std::vector<std::pair<std::uint32_t, std::int8_t>> once;  // (simplex, opposite)
   for (std::size_t i = 0; i < facets.size();) {
     std::size_t j = i + 1;
-    while (j < facets.size() && facets[j].v == facets[i].v) ++j;
+    while (j < facets.size() && facets[j].same_face(facets[i])) ++j;
     if (j - i == 1) once.emplace_back(facets[i].simplex, facets[i].opposite);
     i = j;
   }

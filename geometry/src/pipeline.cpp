@@ -260,6 +260,8 @@ const PairBoundary& PairBoundaryExtractor::add(const PairVolume& pair) {
     return g;
   };
 
+  // Made and freed per pair: a buffer kept across pairs would be live during the next pair's
+  // extraction and raise the peak (measured: +27 MB at 48^3).
   const std::vector<FacetRecord> facets = sorted_facets(mesh);
   std::vector<std::pair<std::uint32_t, std::int8_t>> once;  // (simplex, opposite) of this pair
   std::vector<char> matched(m.carried.size(), 0);
@@ -269,7 +271,7 @@ const PairBoundary& PairBoundaryExtractor::add(const PairVolume& pair) {
   std::unordered_map<std::uint32_t, std::uint32_t> next_index;  // pair-local -> carried vertex
   for (std::size_t i = 0; i < facets.size();) {
     std::size_t j = i + 1;
-    while (j < facets.size() && facets[j].v == facets[i].v) ++j;
+    while (j < facets.size() && facets[j].same_face(facets[i])) ++j;
     const FacetRecord& f = facets[i];
     const auto count = static_cast<std::uint32_t>(j - i);
     if (lower_shared && on_step(f, k)) {

@@ -61,8 +61,15 @@ struct FacetRecord {
   std::uint32_t simplex;
   std::int8_t opposite;
   std::int8_t sign;
+  // Vertex tuple, then simplex. Element by element: std::array's == and != go through
+  // memcmp, which was 13 % of a streamed `extract --boundaries` profile.
   friend bool operator<(const FacetRecord& a, const FacetRecord& b) {
-    return a.v != b.v ? a.v < b.v : a.simplex < b.simplex;
+    for (int i = 0; i < 4; ++i)
+      if (a.v[i] != b.v[i]) return a.v[i] < b.v[i];
+    return a.simplex < b.simplex;
+  }
+  bool same_face(const FacetRecord& o) const {
+    return v[0] == o.v[0] && v[1] == o.v[1] && v[2] == o.v[2] && v[3] == o.v[3];
   }
 };
 
