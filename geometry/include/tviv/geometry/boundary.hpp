@@ -61,8 +61,15 @@ struct FacetRecord {
   std::uint32_t simplex;
   std::int8_t opposite;
   std::int8_t sign;
+  // Vertex tuple, then simplex. Element by element: std::array's == and != go through
+  // memcmp, which was 13 % of a streamed `extract --boundaries` profile.
   friend bool operator<(const FacetRecord& a, const FacetRecord& b) {
-    return a.v != b.v ? a.v < b.v : a.simplex < b.simplex;
+    for (int i = 0; i < 4; ++i)
+      if (a.v[i] != b.v[i]) return a.v[i] < b.v[i];
+    return a.simplex < b.simplex;
+  }
+  bool same_face(const FacetRecord& o) const {
+    return v[0] == o.v[0] && v[1] == o.v[1] && v[2] == o.v[2] && v[3] == o.v[3];
   }
 };
 
@@ -79,7 +86,54 @@ struct BoundaryPieces {
   std::uint64_t unclassified_facets = 0;  // on no boundary (a crack; the validator reports it)
 };
 
+struct BoundaryPointSources;
+
+// `sources` (optional) gets, for each piece, the mesh vertex each of its points is.
 BoundaryPieces extract_boundary_pieces(const SimplexMesh4& mesh,
-                                       const BoundaryClassifier& classifier);
+                                       const BoundaryClassifier& classifier,
+                                       BoundaryPointSources* sources = nullptr);
+
+// --- The pieces read off given boundary faces (what extract_boundary_pieces does once it has
+// found the 3-faces used by one simplex; a stream of step pairs, pipeline.hpp, finds them pair by
+// pair and calls this). ---
+
+// A 3-face used by one simplex, as that simplex lists it: its vertices without the opposite one,
+// in the simplex's order, and the opposite vertex's place (its parity gives the orientation).
+struct BoundaryFace {
+  std::array<std::uint32_t, 4> v;
+  std::int8_t opposite;
+};
+
+// The face of `simplex` opposite its vertex `opposite`, as a BoundaryFace.
+inline BoundaryFace boundary_face(const std::array<std::uint32_t, 5>& simplex, int opposite) {
+  BoundaryFace f{{}, static_cast<std::int8_t>(opposite)};
+  int n = 0;
+  for (int i = 0; i < 5; ++i)
+    if (i != opposite) f.v[n++] = simplex[i];
+  return f;
+}
+
+// Where the faces' vertex indices point: indices below mesh.points.size() into `mesh`, the rest
+// into `extra` (points, keys and values only; vertices of faces carried over from another mesh).
+struct BoundaryVertices {
+  const SimplexMesh4& mesh;
+  const SimplexMesh4* extra = nullptr;
+};
+
+// For each piece, the vertex index (as in BoundaryVertices) of each of its points.
+struct BoundaryPointSources {
+  std::vector<std::uint32_t> iso_alpha, iso_beta, volume_start, volume_end;
+  std::vector<std::uint32_t> surface_alpha_start, surface_beta_start, surface_alpha_end,
+      surface_beta_end;
+};
+
+// The pieces of the boundary faces `faces` (in the order given; boundary_facets = faces.size()),
+// each piece's points compacted in order of first use. The surfaces at t1 and t2 are the faces
+// used once among the volume's tetrahedra at t1 and at t2, so `faces` must hold all the faces on
+// the first (last) step, or none, for those to be right.
+BoundaryPieces boundary_pieces_of_faces(const BoundaryVertices& vertices,
+                                        std::span<const BoundaryFace> faces,
+                                        const BoundaryClassifier& classifier,
+                                        BoundaryPointSources* sources = nullptr);
 
 }  // namespace tviv
