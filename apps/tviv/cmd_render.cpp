@@ -96,7 +96,7 @@ void register_render(CLI::App& app, Context& ctx) {
   sub->add_option("--data", a->data, "time series (file(s), .pvd, .csv, or synthetic:NAME)");
   sub->add_option("--array", a->array, "scalar array");
   sub->add_option("--interval", a->interval, "alpha beta")->expected(2);
-  sub->add_option("--steps", a->steps, "first:last (1-based, inclusive)");
+  sub->add_option("--steps", a->steps, "first:last (1-based, inclusive; default: every step)");
   sub->add_option("--effects", a->effects,
                   "volume, boundary_surfaces, volumetric_boundaries, maximum_intensity, "
                   "priority_sort, reference")
@@ -128,6 +128,7 @@ void register_render(CLI::App& app, Context& ctx) {
     SceneRunOptions opt;
     opt.reference_only = a->reference;
     opt.compare = a->compare;
+    opt.progress = !ctx.common.quiet;
     if (opt.reference_only && (opt.compare || scene.reference))
       throw InputError("", "--reference", "cannot be combined with --compare / the reference effect");
     const SceneRunResult res = [&] {
@@ -139,6 +140,9 @@ void register_render(CLI::App& app, Context& ctx) {
         if (!a->scene_file.empty() && a->steps.empty() && e.file().empty() &&
             e.where().rfind("--steps", 0) == 0)
           throw InputError(a->scene_file, "steps", e.detail());
+        // The colours are checked against the step count once the series is open.
+        if (!a->scene_file.empty() && e.file().empty() && e.where() == "transfer.colours")
+          throw InputError(a->scene_file, e.where(), e.detail());
         throw;
       }
     }();

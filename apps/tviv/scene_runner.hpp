@@ -1,29 +1,28 @@
 #pragma once
-// Runs a render scene through the whole pipeline: open the series, make the table, extract the
-// 4D interval volume, project it, extract boundaries (only when an effect needs them), render
-// with the projected-tetrahedra renderer and/or the CPU reference, composite, compare. Every
-// stage that runs is timed and listed in the report; stages the scene does not need do not run.
+// Runs a render scene through the whole pipeline as one stream: open the series, frame the
+// camera (scene_framing.hpp), then per step pair extract the 4D interval volume, project it,
+// draw it (scene_canvas.hpp) and add it to the automatic tau's estimate (scene_tau.hpp), and
+// drop it; finally scale by tau, add the boundaries, tone map, composite (scene_layers.hpp) and
+// compare. Memory holds two steps, one pair and the images, whatever the number of steps
+// (tests/apps/memory_test.cpp). Every stage that runs is timed (summed over the pairs) and
+// listed in the report; stages the scene does not need do not run.
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "scene_stages.hpp"
 #include "tviv/render/gl_renderer.hpp"
 #include "tviv/render/image.hpp"
 #include "tviv/render/scene.hpp"
 
 namespace tviv::cli {
 
-struct StageTime {
-  std::string name;
-  double seconds = 0;
-  std::string detail;
-};
-
 struct SceneRunOptions {
   bool reference_only = false;  // draw with the CPU reference instead of the PT renderer
   bool compare = false;         // draw both and compare (also set by the scene's "reference")
+  bool progress = false;        // a progress line per step pair on a terminal's standard error
 };
 
 struct SceneRunResult {

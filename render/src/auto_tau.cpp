@@ -24,17 +24,14 @@ Camera estimate_camera(const Camera& camera, const AutoTauOptions& options) {
   return small;
 }
 
-// The depths of the covered pixels of the reference integrator's image (tau = 1).
-std::vector<double> reference_depths(const ThickTetMesh& mesh, const Camera& small,
-                                     const AutoTauOptions& options) {
+// Adds the reference integrator's per-pixel depths (tau = 1) to `total`.
+void add_reference_depths(const ThickTetMesh& mesh, const Camera& small,
+                          const AutoTauOptions& options, std::vector<double>& total) {
   DrawList list;
   list.volumes.push_back({&mesh, 1.0, ColorMap::constant({1, 1, 1})});
   list.variant = options.ignore_dt ? PtVariant::plain : PtVariant::exact;
   const ImageF depth = render_reference(list, small);
-  std::vector<double> covered;
-  for (std::size_t p = 0; p < depth.pixel_count(); ++p)
-    if (depth.data[p * 4 + 3] > 0.0f) covered.push_back(depth.data[p * 4 + 3]);
-  return covered;
+  for (std::size_t p = 0; p < depth.pixel_count(); ++p) total[p] += depth.data[p * 4 + 3];
 }
 
 // A point seen by the estimate: its pixel (column, row from the top, fractional) and the world
@@ -49,9 +46,9 @@ struct SeenPoint {
 // linear on it), and a pixel's integral of (ray depth) dA over its footprint is that mass, so
 // the pixel's mean depth is its mass over its footprint area. Each tetrahedron's mass is spread
 // over sample points inside it, one per pixel its screen box spans (at most 64), each point's
-// share divided by the footprint area at its own depth.
-std::vector<double> splat_depths(const ThickTetMesh& mesh, const Camera& small,
-                                 const AutoTauOptions& options) {
+// share divided by the footprint area at its own depth. Adds them to `total`.
+void add_splat_depths(const ThickTetMesh& mesh, const Camera& small, const AutoTauOptions& options,
+                      std::vector<double>& total) {
   const glm::dmat4 view = small.view(), vp = small.view_proj();
   const int w = small.width, h = small.height;
   const double tan_half = std::tan(glm::radians(small.fovy_degrees) / 2);
@@ -131,28 +128,39 @@ std::vector<double> splat_depths(const ThickTetMesh& mesh, const Camera& small,
       }
     }
   });
-  std::vector<double> total(pixels, 0.0);
   for (const auto& part : parts)
     for (std::size_t p = 0; p < pixels; ++p) total[p] += part[p];
-  std::vector<double> covered;
-  for (double d : total)
-    if (d > 0) covered.push_back(d);
-  return covered;
 }
 
 }  // namespace
 
-double auto_tau(const ThickTetMesh& mesh, const Camera& camera, const AutoTauOptions& options) {
-  const Camera small = estimate_camera(camera, options);
-  std::vector<double> covered = options.rule == AutoTauRule::reference
-                                    ? reference_depths(mesh, small, options)
-                                    : splat_depths(mesh, small, options);
+AutoTauEstimate::AutoTauEstimate(const Camera& camera, const AutoTauOptions& options)
+    : options_(options), small_(estimate_camera(camera, options)),
+      depth_(std::size_t(small_.width) * std::size_t(small_.height), 0.0) {}
+
+void AutoTauEstimate::add(const ThickTetMesh& piece) {
+  if (piece.tets.empty()) return;
+  if (options_.rule == AutoTauRule::reference) add_reference_depths(piece, small_, options_, depth_);
+  else add_splat_depths(piece, small_, options_, depth_);
+}
+
+double AutoTauEstimate::finish() const {
+  const AutoTauOptions& options = options_;
+  std::vector<double> covered;
+  for (double d : depth_)
+    if (d > 0) covered.push_back(d);
   if (covered.empty()) return 0.0;
   const double q = std::clamp(options.percentile, 0.0, 1.0);
   const auto k = std::size_t(std::lround(q * double(covered.size() - 1)));
   std::nth_element(covered.begin(), covered.begin() + std::ptrdiff_t(k), covered.end());
   const double target = std::clamp(options.target_opacity, 1e-6, 1.0 - 1e-6);
   return -std::log(1.0 - target) / covered[k];
+}
+
+double auto_tau(const ThickTetMesh& mesh, const Camera& camera, const AutoTauOptions& options) {
+  AutoTauEstimate estimate(camera, options);
+  estimate.add(mesh);
+  return estimate.finish();
 }
 
 }  // namespace tviv::render

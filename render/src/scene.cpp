@@ -306,9 +306,17 @@ Scene parse_scene(const json& j, const std::string& source) {
     r.fail("effects", "maximum_intensity applies to the volume: name volume too");
   if (s.priority_sort && s.volumetric_boundaries.empty())
     r.fail("effects", "priority_sort orders volumetric boundaries: name volumetric_boundaries too");
-  if (!s.colours.empty() && s.colours.size() != s.last_step - s.first_step + 1)
-    r.fail("transfer.colours", "need one colour per step (" +
-                                   std::to_string(s.last_step - s.first_step + 1) + ")");
+  // Every step by default: the count is known once the series is open (check_scene_colours);
+  // fewer than two colours are wrong whatever it is.
+  if (!s.colours.empty() && s.colours.size() < 2)
+    r.fail("transfer.colours", "need one colour per step (at least two)");
+  if (!s.all_steps()) {
+    try {
+      check_scene_colours(s, s.last_step - s.first_step + 1);
+    } catch (const InputError& e) {
+      r.fail(e.where(), e.detail());
+    }
+  }
   return s;
 }
 
@@ -349,7 +357,7 @@ json scene_to_json(const Scene& s) {
   j["data"] = s.data;
   j["array"] = s.array;
   j["interval"] = {s.alpha, s.beta};
-  j["steps"] = {s.first_step, s.last_step};
+  if (!s.all_steps()) j["steps"] = {s.first_step, s.last_step};  // absent: every step
   j["projection_direction"] = s.projection_direction;
   json c;
   c["projection"] = s.camera.projection == Projection::orthographic ? "orthographic" : "perspective";
@@ -419,6 +427,12 @@ Camera scene_camera(const Scene& s, const std::array<double, 3>& lo,
     cam.near_plane = dist - 1.1 * radius;  // orthographic allows planes behind the eye
   }
   return cam;
+}
+
+void check_scene_colours(const Scene& s, std::size_t step_count) {
+  if (!s.colours.empty() && s.colours.size() != step_count)
+    throw InputError("", "transfer.colours",
+                     "need one colour per step (" + std::to_string(step_count) + ")");
 }
 
 ColorMap scene_colour_map(const Scene& s, const std::vector<double>& times) {

@@ -146,5 +146,21 @@ TEST(Determinism, RenderedPngIsIdenticalAtOneTwoEightThreads) {
                    {"x.png"}, 500);  // two blobs on black: ~800 bytes compressed
 }
 
+// Issue 14: a render streamed over several step pairs (every step by default: blobs has 3, so
+// two pairs drawn one after the other and their depth images summed in pair order, the auto
+// tau's estimate accumulated over the same pass) is byte-identical at any thread count; also
+// under maximum compositing and with the CPU reference, which stream the same way.
+TEST(Determinism, StreamedRenderIsIdenticalAtOneTwoEightThreads) {
+  expect_identical("render --effects volume --data synthetic:blobs --interval 20 40 --size 160 120 "
+                   "--bits 16 -o {out}/x.png",
+                   {"x.png"}, 1000);
+  expect_identical("render --effects volume,maximum_intensity --data synthetic:blobs --interval 20 40 "
+                   "--size 96 72 --bits 16 -o {out}/x.png",
+                   {"x.png"}, 1000);
+  expect_identical("render --reference --effects volume --data synthetic:blobs --interval 20 40 "
+                   "--size 48 36 --bits 16 -o {out}/x.png",
+                   {"x.png"}, 500);
+}
+
 }  // namespace
 }  // namespace tviv

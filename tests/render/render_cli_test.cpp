@@ -181,6 +181,56 @@ TEST(RenderCli, FrameVolumeFillsMoreOfTheImageThanFrameGrid) {
   EXPECT_GT(double(volume), 1.3 * double(grid));
 }
 
+// Issue 14: every step of the series by default, as tviv extract (blobs has 3 steps: two pairs,
+// streamed one after the other); --steps takes fewer.
+TEST(RenderCli, TakesEveryStepUnlessToldOtherwise) {
+  TempDir dir;
+  auto report = [&](const std::string& flags) {
+    const auto r = run_tviv("render --data synthetic:blobs --interval 20 40 --effects volume --size 48 48 -o '" +
+                            (dir / "b.png").string() + "' --json --quiet " + flags);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json();
+  };
+  const auto all = report(""), two = report("--steps 1:2");
+  ASSERT_FALSE(all.is_null() || two.is_null());
+  EXPECT_EQ(all["counts"]["pairs"], 2);
+  EXPECT_EQ(two["counts"]["pairs"], 1);
+  EXPECT_GT(all["counts"]["simplices"].get<double>(), two["counts"]["simplices"].get<double>());
+  EXPECT_FALSE(all["scene"].contains("steps")) << "the saved scene should mean every step";
+}
+
+// A step in the middle that cannot be read: exit 2, one line naming that step's file, no image,
+// whether it is met while streaming (frame grid: the first pair is drawn before it) or by the
+// volume framing's scan (frame volume).
+TEST(RenderCli, UnreadableMiddleStepIsExitTwoNamingItAndNoImage) {
+  TempDir dir;
+  const std::string head = "# vtk DataFile Version 3.0\nstep\nASCII\nDATASET STRUCTURED_POINTS\n"
+                           "DIMENSIONS 3 3 3\nORIGIN 0 0 0\nSPACING 1 1 1\nPOINT_DATA 27\n"
+                           "SCALARS f float 1\nLOOKUP_TABLE default\n";
+  std::string values, half;
+  for (int i = 0; i < 27; ++i) values += std::to_string(i % 9) + " ";
+  for (int i = 0; i < 13; ++i) half += std::to_string(i % 9) + " ";
+  for (const char* name : {"s0.vtk", "s1.vtk", "s3.vtk"}) tviv::test::write_text(dir / name, head + values + "\n");
+  tviv::test::write_text(dir / "s2-truncated.vtk", head + half + "\n");
+  tviv::test::write_text(dir / "series.csv", "Time,FILE\n0,s0.vtk\n1,s1.vtk\n2,s2-truncated.vtk\n3,s3.vtk\n");
+  // The same series with the bad step replaced renders (the row fails for the step alone).
+  tviv::test::write_text(dir / "good.csv", "Time,FILE\n0,s0.vtk\n1,s1.vtk\n2,s3.vtk\n3,s0.vtk\n");
+  const auto good = run_tviv("render --data '" + (dir / "good.csv").string() +
+                             "' --interval 2 5 --effects volume --size 32 32 --quiet -o '" +
+                             (dir / "good.png").string() + "'");
+  ASSERT_EQ(good.exit_code, 0) << good.err;
+  for (const char* frame : {"grid", "volume"}) {
+    SCOPED_TRACE(frame);
+    const auto r = run_tviv("render --data '" + (dir / "series.csv").string() +
+                            "' --interval 2 5 --effects volume --size 32 32 --quiet --frame " + frame +
+                            " -o '" + (dir / "x.png").string() + "'");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(tviv::test::count_lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("s2-truncated.vtk"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+  }
+}
+
 TEST(RenderCli, BadSceneIsOneLineNamingThePathAndWritesNothing) {
   TempDir dir;
   tviv::test::write_text(dir / "bad.json",

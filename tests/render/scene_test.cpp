@@ -36,6 +36,21 @@ TEST(Scene, MinimalSceneTakesDefaults) {
   EXPECT_EQ(s.classification, PtClassification::geometry_shader);
   EXPECT_EQ(s.camera.frame, Framing::grid);
   EXPECT_EQ(s.width, 512);
+  // Every step of the series unless the scene names its steps (as tviv extract), also after a
+  // round trip through JSON.
+  EXPECT_TRUE(s.all_steps());
+  EXPECT_FALSE(scene_to_json(s).contains("steps"));
+  EXPECT_TRUE(parse_scene(scene_to_json(s), "again").all_steps());
+}
+
+TEST(Scene, ColoursAreCheckedAgainstTheStepsDrawn) {
+  json j = minimal();
+  j["transfer"] = json::parse(R"({"colours": [[0,0,1],[0,1,0],[1,0,0]]})");
+  const Scene all = parse_scene(j, "s.json");  // every step: counted when the series is open
+  EXPECT_NO_THROW(check_scene_colours(all, 3));
+  EXPECT_THROW(check_scene_colours(all, 2), InputError);
+  j["steps"] = {1, 2};
+  EXPECT_THROW(parse_scene(j, "s.json"), InputError);  // named steps: checked when parsed
 }
 
 TEST(Scene, FrameIsSelectableAndRoundTrips) {

@@ -16,6 +16,12 @@
 //  - reference: the CPU reference integrator's image (exact per-pixel-centre depths). Its cost
 //    grows with tetrahedra x covered pixels and exceeded the render itself at 20 steps.
 // Both are deterministic (same value at any thread count).
+//
+// Both estimates are sums over tetrahedra (masses, or the reference's additive depths), so a
+// stream accumulates them piece by piece (AutoTauEstimate::add per step pair, in pair order) and
+// chooses tau once at the end (finish): one pass over the volume, which need not be held.
+#include <vector>
+
 #include "tviv/core/meshes.hpp"
 #include "tviv/render/camera.hpp"
 
@@ -31,7 +37,23 @@ struct AutoTauOptions {
   bool ignore_dt = false;        // volumetric boundaries: depth is tau x length (dt = 1)
 };
 
-// Returns 0 when no pixel is covered (the caller then needs another rule).
+// The estimate accumulated over pieces of a volume (the step pairs of a stream).
+class AutoTauEstimate {
+ public:
+  AutoTauEstimate(const Camera& camera, const AutoTauOptions& options = {});
+  // Adds a piece's per-pixel depths (at tau = 1) to the estimate.
+  void add(const ThickTetMesh& piece);
+  // The tau that brings the chosen percentile of the covered pixels to the target opacity; 0
+  // when no pixel is covered (the caller then needs another rule).
+  double finish() const;
+
+ private:
+  AutoTauOptions options_;
+  Camera small_;               // the estimate's camera (same view, about estimate_pixels wide)
+  std::vector<double> depth_;  // per estimate pixel, the depth summed over the pieces
+};
+
+// The estimate of one whole mesh: AutoTauEstimate(camera, options), add(mesh), finish().
 double auto_tau(const ThickTetMesh& mesh, const Camera& camera, const AutoTauOptions& options = {});
 
 }  // namespace tviv::render

@@ -6,6 +6,7 @@
 //     "array": "",                          // scalar array ("" = the first)
 //     "interval": [20, 40],                 // [alpha, beta]
 //     "steps": [1, 2],                      // first and last step, 1-based, inclusive
+//                                           // (default: every step of the series, as extract)
 //     "projection_direction": [0, 0, 0, 1], // 4D direction the 4-simplices are projected along
 //     "camera": {"projection": "orthographic", "view_direction": [0.3, -0.5, -1],
 //                "frame": "grid",           // grid | volume (the box of what is drawn)
@@ -61,7 +62,10 @@ struct Scene {
   std::vector<std::string> data;
   std::string array;
   double alpha = 0, beta = 0;
-  std::size_t first_step = 1, last_step = 2;  // 1-based inclusive
+  // 1-based inclusive; last_step 0 = the series' last step. The default is every step of the
+  // series (as `tviv extract`); a long series is streamed pair by pair (apps/tviv/scene_runner).
+  std::size_t first_step = 1, last_step = 0;
+  bool all_steps() const { return last_step == 0; }
   std::array<double, 4> projection_direction{0, 0, 0, 1};
   SceneCamera camera;
   int width = 512, height = 512, bits = 8;
@@ -71,7 +75,9 @@ struct Scene {
   // "tau": "auto-reference": the auto rule with the CPU reference integrator's estimate instead
   // of the default mass splat (render/auto_tau.hpp): exact per-pixel depths, far slower.
   bool tau_reference = false;
-  std::vector<std::array<float, 3>> colours;  // empty: the paper's scheme for the step count
+  // Empty: the paper's scheme for the step count. Otherwise one per step (checked when parsed
+  // if the scene names its steps, else when the series is opened: check_scene_colours).
+  std::vector<std::array<float, 3>> colours;
   double surface_opacity = 0.3;
   std::array<std::array<float, 3>, 4> surface_colours{{{1, 1, 1}, {1, 0.8f, 0.2f},
                                                        {0.6f, 0.8f, 1}, {1, 0.4f, 0.8f}}};
@@ -110,6 +116,10 @@ nlohmann::json scene_to_json(const Scene& scene);
 // The camera for a scene over the box [lo, hi].
 Camera scene_camera(const Scene& scene, const std::array<double, 3>& lo,
                     const std::array<double, 3>& hi);
+
+// InputError ("transfer.colours") unless the scene's colours are the paper's or one per step of
+// the `step_count` steps drawn.
+void check_scene_colours(const Scene& scene, std::size_t step_count);
 
 // Colour map of the scene over the given step times.
 ColorMap scene_colour_map(const Scene& scene, const std::vector<double>& step_times);

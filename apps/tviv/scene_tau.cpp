@@ -1,0 +1,61 @@
+#include "scene_tau.hpp"
+
+#include <algorithm>
+
+namespace tviv::cli {
+
+using namespace tviv::render;
+
+VolumeTau::VolumeTau(const Scene& scene, const Camera& camera, double diagonal, double span)
+    : boundary_surfaces_(!scene.boundary_surfaces.empty()), reference_rule_(scene.tau_reference) {
+  fallback_ = 50.0 / (diagonal * (span > 0 ? span : 1.0));
+  if (scene.tau > 0) {
+    draw_tau_ = tau_ = scene.tau;
+    return;
+  }
+  AutoTauOptions o;
+  o.rule = scene.tau_reference ? AutoTauRule::reference : AutoTauRule::splat;
+  o.target_opacity = boundary_surfaces_ ? 0.5 : 0.85;
+  if (scene.volume) estimate_.emplace(camera, o);
+}
+
+void VolumeTau::add(const ThickTetMesh& piece) {
+  if (estimate_) estimate_->add(piece);
+}
+
+double VolumeTau::finish() {
+  if (estimate_) tau_ = estimate_->finish();
+  if (!(tau_ > 0)) tau_ = fallback_;
+  return tau_;
+}
+
+std::string VolumeTau::detail() const {
+  return std::string("median covered pixel of a ") + (reference_rule_ ? "reference" : "mass-splat") +
+         " estimate at opacity " + (boundary_surfaces_ ? "0.5" : "0.85") +
+         ", accumulated over the step pairs";
+}
+
+LayerTau::LayerTau(const Scene& scene, const Camera& camera, double diagonal, std::size_t layer_count)
+    : fallback_(4.0 / diagonal) {
+  if (scene.tau > 0) return;
+  AutoTauOptions o;
+  o.rule = scene.tau_reference ? AutoTauRule::reference : AutoTauRule::splat;
+  o.ignore_dt = true;
+  for (std::size_t i = 0; i < layer_count; ++i) estimates_.emplace_back(camera, o);
+}
+
+void LayerTau::add(std::size_t layer, const ThickTetMesh& piece) {
+  if (layer < estimates_.size()) estimates_[layer].add(piece);
+}
+
+double LayerTau::finish() {
+  tau_ = 0;
+  for (const AutoTauEstimate& e : estimates_) {
+    const double t = e.finish();
+    if (t > 0) tau_ = tau_ > 0 ? std::min(tau_, t) : t;
+  }
+  if (!(tau_ > 0)) tau_ = fallback_;
+  return tau_;
+}
+
+}  // namespace tviv::cli

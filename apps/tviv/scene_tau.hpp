@@ -1,0 +1,55 @@
+#pragma once
+// The extinction of a scene, chosen in the same pass that draws it. A depth image is linear in
+// tau (render/accumulate.hpp), so with "auto" every piece is drawn at tau = 1 while its masses
+// are added to the estimate (render/auto_tau.hpp), and the accumulated image is scaled by the
+// estimate's tau at the end; an explicit tau is drawn as it is (scale 1).
+//  - The volume: the median covered pixel of the estimate reaches opacity 0.85, or 0.5 when
+//    boundary surfaces are drawn with it (so that they show through); the box rule
+//    50 / (diagonal x span) when nothing is covered.
+//  - The volumetric boundaries (dt = 1, a constant colour each): the same percentile rule per
+//    layer at 0.85, the smallest over the layers so that none saturates; with an explicit scene
+//    tau, or when nothing is covered, the box rule 4 / diagonal.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tviv/core/meshes.hpp"
+#include "tviv/render/auto_tau.hpp"
+#include "tviv/render/scene.hpp"
+
+namespace tviv::cli {
+
+class VolumeTau {
+ public:
+  VolumeTau(const render::Scene& scene, const render::Camera& camera, double diagonal, double span);
+  // The tau pieces are drawn with: the scene's, or 1 under "auto".
+  double draw_tau() const { return draw_tau_; }
+  bool estimating() const { return estimate_.has_value(); }
+  void add(const ThickTetMesh& piece);
+  // The tau, and the factor the image drawn at draw_tau() is scaled by.
+  double finish();
+  double scale() const { return tau_ / draw_tau_; }
+  std::string detail() const;
+
+ private:
+  double draw_tau_ = 1, tau_ = 0, fallback_ = 0;
+  bool boundary_surfaces_ = false, reference_rule_ = false;
+  std::optional<render::AutoTauEstimate> estimate_;
+};
+
+class LayerTau {
+ public:
+  // One estimate per layer (layer_count of them) unless the scene's tau is explicit.
+  LayerTau(const render::Scene& scene, const render::Camera& camera, double diagonal,
+           std::size_t layer_count);
+  bool estimating() const { return !estimates_.empty(); }
+  void add(std::size_t layer, const ThickTetMesh& piece);
+  double finish();  // layers are drawn at tau 1: this is also their scale
+  double tau() const { return tau_; }
+
+ private:
+  double tau_ = 0, fallback_ = 0;
+  std::vector<render::AutoTauEstimate> estimates_;
+};
+
+}  // namespace tviv::cli
