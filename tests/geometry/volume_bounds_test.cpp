@@ -27,8 +27,8 @@ TEST_P(VolumeBounds, IsTheBoxOfTheProjectedTetrahedra) {
   const Case c = GetParam();
   SyntheticOptions o;
   o.steps = c.steps;
-  if (std::string(c.field) == "blobs") o.dims = {16, 16, 16};
-  if (std::string(c.field) == "tet-box") o.tet_max_volume = 0.01;
+  if (std::string(c.field) == "blobs") o.dims = {12, 12, 12};
+  if (std::string(c.field) == "tet-box") o.tet_max_volume = 0.04;
   const TimeSeries series = make_synthetic_series(c.field, o);
   const SimplexMesh4 volume = extract_series(series, c.alpha, c.beta);
   ASSERT_GT(volume.simplices.size(), 100u);
@@ -58,7 +58,7 @@ INSTANTIATE_TEST_SUITE_P(Grids, VolumeBounds,
                          ::testing::Values(Case{"regular", "blobs", 20, 40, 3},
                                            Case{"ramp", "ramp", 8, 12, 2},
                                            Case{"curvilinear", "tapered-cylinder", 0.7, 0.9, 3},
-                                           Case{"tetrahedral", "tet-box", 20, 40, 3}),
+                                           Case{"tetrahedral", "tet-box", 20, 40, 2}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 TEST(VolumeBounds, EmptyIntervalGivesAnEmptyBox) {

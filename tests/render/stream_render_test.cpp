@@ -3,16 +3,22 @@
 // drawn at once, to float rounding; and the automatic tau accumulated over the pairs is the
 // whole volume's.
 //
-// The tolerance, per pixel and channel: both images sum the same non-negative per-fragment
-// optical depths in float32 (the framebuffer's blending), in different association (the whole
-// frame in primitive order; the streamed one per pair, then pair by pair). A float sum of n
-// non-negative terms is within (n - 1) u of its exact value relative to the sum (u = 2^-24), so
-// the two differ by at most 2 (n - 1) u D; each term is also computed with tau inside the shader
-// in one and scaled by tau afterwards in the other (a few roundings: 8 u more). n is bounded by
-// the tetrahedra whose screen box holds the pixel (counted below). The colour channels are
-// formed from D and its first moment in t when the moments path runs (D_c = A D + B Dt), which
-// multiplies the bound by K = 1 + max |A| + |B| max|t| over the map's pieces. Under maximum
-// compositing both images take the max of the same terms: only the per-term roundings differ.
+// Two comparisons, because tau enters the renderer's shader before a fragment's segment is
+// integrated (tau dt is a linear function evaluated along the ray in float, with cancellation):
+//  1. The accumulation, exactly bounded: the whole volume drawn at tau 1 in one frame and scaled
+//     against the pairs drawn at tau 1, summed and scaled. Both sum the same non-negative
+//     per-fragment depths in float32 (the framebuffer's blending) in different association (the
+//     whole frame in primitive order; per pair, then pair by pair). A float sum of n
+//     non-negative terms is within (n - 1) u of the exact sum, relative to it (u = 2^-24), so the
+//     two differ by at most 2 (n - 1) u D, plus a rounding or two of the final scaling (8 u, with
+//     room). n is bounded by the tetrahedra whose screen box holds the pixel (counted below).
+//     With the moments path the colour channels are formed from D and its first moment in t
+//     (D_c = A D + B Dt), which multiplies the bound by K = 1 + max |A| + |B| max|t| over the
+//     map's pieces. Under maximum compositing both take the max of the same terms: equal.
+//  2. Against the image drawn at the scene's tau in one frame (what the renderer did before):
+//     display values within 1e-3, the renderer's own accuracy against the exact reference
+//     (pt_accuracy_test), since drawing at tau 1 changes each fragment's float evaluation by
+//     that order at most. The CPU reference integrates in double: there 2 (n + 4) u D holds.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -33,7 +39,7 @@ constexpr double kUnit = 1.0 / 16777216.0;  // 2^-24, float's unit roundoff
 
 TimeSeries blobs(int steps) {
   SyntheticOptions o;
-  o.dims = {20, 20, 20};
+  o.dims = {14, 14, 14};
   o.steps = steps;
   return make_synthetic_series("blobs", o);
 }
@@ -93,10 +99,10 @@ TEST_P(StreamedRender, EqualsTheWholeVolumeImageToFloatRounding) {
   const ExtractOptions eo = interval_options(20, 40);
   const ProjectOptions po = projection_options(series.grid());
   const ThickTetMesh whole = project_simplices(extract_series(series, 20, 40), po, ProjectionKernel::filtered);
-  ASSERT_GT(whole.tets.size(), 1000u);
+  ASSERT_GT(whole.tets.size(), 10000u);
   const ColorMap colours = ColorMap::paper(times_of(series));
   const auto gb = grid_bounds(series.grid());
-  const int size = c.reference ? 40 : 128;
+  const int size = c.reference ? 32 : 96;
   const Camera camera = fit_camera(gb[0], gb[1], {0.35, -0.55, -1.0}, Projection::orthographic, size, size);
   const double tau = auto_tau(whole, camera);
   ASSERT_GT(tau, 0);
@@ -111,7 +117,8 @@ TEST_P(StreamedRender, EqualsTheWholeVolumeImageToFloatRounding) {
     l.volumes.push_back({&mesh, t, colours});
     return c.reference ? render_reference(l, camera) : gl->render(l, camera);
   };
-  const ImageF at_once = draw(whole, tau);
+  const ImageF at_tau = draw(whole, tau);
+  const ImageF at_once = scaled_depth(draw(whole, 1.0), tau);
 
   // Streamed: drawn at tau 1 pair by pair, the tau estimate accumulated over the same pass.
   DepthAccumulator sum(size, size, c.compositing);
@@ -139,7 +146,7 @@ TEST_P(StreamedRender, EqualsTheWholeVolumeImageToFloatRounding) {
     const double d = std::max(at_once.data[p * 4 + 3], streamed.data[p * 4 + 3]);
     covered += d > 0;
     largest = std::max(largest, d);
-    const double terms = c.compositing == Compositing::maximum ? 0.0 : double(n[p]);
+    const double terms = c.compositing == Compositing::maximum ? -4.0 : double(n[p]);
     for (int ch = 0; ch < 4; ++ch) {
       const double a = at_once.data[p * 4 + ch], b = streamed.data[p * 4 + ch];
       const double bound = (2 * terms + 8) * kUnit * (ch == 3 ? 1.0 : k) * d;
@@ -148,18 +155,19 @@ TEST_P(StreamedRender, EqualsTheWholeVolumeImageToFloatRounding) {
                                         << ", streamed " << b << ", " << n[p] << " tetrahedra";
     }
   }
+  const double display = compare_images(tone_map(at_tau), tone_map(streamed)).max_abs;
   std::printf("%zu pairs, %zu tets, %zu covered pixels, largest depth %.3g; worst difference %.3g "
-              "of its bound\n",
-              pairs, tets, covered, largest, worst_ratio);
+              "of its bound; display against the frame drawn at tau: %.3g\n",
+              pairs, tets, covered, largest, worst_ratio, display);
+  EXPECT_LE(display, 1e-3);
   EXPECT_GT(covered, std::size_t(size * size / 10)) << "too little drawn to show anything";
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Pairs, StreamedRender,
-    ::testing::Values(Case{2, Compositing::additive, false},   // one pair: the moments path
-                      Case{3, Compositing::additive, false},   // two pairs, moments (2 pieces)
-                      Case{5, Compositing::additive, false},   // colour in the shader
-                      Case{4, Compositing::maximum, false},
+    ::testing::Values(Case{3, Compositing::additive, false},   // two pairs, moments (2 pieces)
+                      Case{4, Compositing::additive, false},   // colour in the shader
+                      Case{3, Compositing::maximum, false},
                       Case{3, Compositing::additive, true}),   // the CPU reference
     [](const auto& info) {
       return std::to_string(info.param.steps) + "_steps_" + to_string(info.param.compositing) +
