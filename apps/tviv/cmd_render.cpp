@@ -9,6 +9,7 @@
 
 #include "cli.hpp"
 #include "scene_runner.hpp"
+#include "series_arg.hpp"
 #include "tviv/core/error.hpp"
 #include "tviv/core/io.hpp"
 
@@ -19,9 +20,11 @@ namespace {
 struct RenderArgs {
   std::string scene_file, output, save_scene;
   bool reference = false, compare = false, json = false;
+  // The series options (declared once, series_arg.hpp): --data, --array and --steps override the
+  // scene's keys; the others (--synth-steps, --synth-dims, --times, ...) say how to open it.
+  SeriesArgs series;
   // Scene-building flags (override the file's keys).
-  std::vector<std::string> data;
-  std::string array, steps, variant, classification, projection, frame, colours;
+  std::string variant, classification, projection, frame, colours;
   std::vector<double> interval, view, direction, size;
   std::vector<std::string> effects;
   double tau = 0;
@@ -47,20 +50,20 @@ nlohmann::json build_scene_json(const RenderArgs& a) {
     }
     if (!j.is_object()) throw InputError(a.scene_file, "scene", "expected a JSON object");
   }
-  if (!a.data.empty()) j["data"] = a.data;
-  if (!a.array.empty()) j["array"] = a.array;
+  if (!a.series.data.empty()) j["data"] = a.series.data;
+  if (!a.series.array.empty()) j["array"] = a.series.array;
   if (!a.interval.empty()) j["interval"] = a.interval;
-  if (!a.steps.empty()) {
-    const auto colon = a.steps.find(':');
+  if (const std::string& steps = a.series.steps; !steps.empty()) {
+    const auto colon = steps.find(':');
     try {
       if (colon == std::string::npos) throw std::invalid_argument("");
       std::size_t u1 = 0, u2 = 0;
-      const std::string head = a.steps.substr(0, colon), tail = a.steps.substr(colon + 1);
+      const std::string head = steps.substr(0, colon), tail = steps.substr(colon + 1);
       const long first = std::stol(head, &u1), last = std::stol(tail, &u2);
       if (u1 != head.size() || u2 != tail.size()) throw std::invalid_argument("");
       j["steps"] = {first, last};
     } catch (const std::logic_error&) {
-      throw InputError("", "--steps " + a.steps, "expected i:j with whole numbers");
+      throw InputError("", "--steps " + steps, "expected i:j with whole numbers");
     }
   }
   if (!a.effects.empty()) j["effects"] = a.effects;
@@ -93,10 +96,8 @@ void register_render(CLI::App& app, Context& ctx) {
                 "(|PT - reference| x 10)");
   sub->add_flag("--json", a->json, "print the stage report as JSON on standard output");
   sub->add_option("--save-scene", a->save_scene, "also write the effective scene as JSON");
-  sub->add_option("--data", a->data, "time series (file(s), .pvd, .csv, or synthetic:NAME)");
-  sub->add_option("--array", a->array, "scalar array");
+  add_series_options(sub, a->series, false);
   sub->add_option("--interval", a->interval, "alpha beta")->expected(2);
-  sub->add_option("--steps", a->steps, "first:last (1-based, inclusive; default: every step)");
   sub->add_option("--effects", a->effects,
                   "volume, boundary_surfaces, volumetric_boundaries, maximum_intensity, "
                   "priority_sort, reference")
@@ -119,7 +120,7 @@ void register_render(CLI::App& app, Context& ctx) {
     if (!a->scene_file.empty()) {
       const std::filesystem::path f(a->scene_file);
       // Paths from the file are relative to it; paths from --data to the working directory.
-      if (a->data.empty())
+      if (a->series.data.empty())
         render::resolve_scene_paths(scene, f.has_parent_path() ? f.parent_path() : ".");
     }
     const std::filesystem::path out(a->output);
@@ -129,6 +130,7 @@ void register_render(CLI::App& app, Context& ctx) {
     opt.reference_only = a->reference;
     opt.compare = a->compare;
     opt.progress = !ctx.common.quiet;
+    opt.series = a->series;
     if (opt.reference_only && (opt.compare || scene.reference))
       throw InputError("", "--reference", "cannot be combined with --compare / the reference effect");
     const SceneRunResult res = [&] {
@@ -137,7 +139,7 @@ void register_render(CLI::App& app, Context& ctx) {
       } catch (const InputError& e) {
         // The scene's steps go through the --steps parser; when they came from the scene file,
         // name the file and its key instead of an option the user did not type.
-        if (!a->scene_file.empty() && a->steps.empty() && e.file().empty() &&
+        if (!a->scene_file.empty() && a->series.steps.empty() && e.file().empty() &&
             e.where().rfind("--steps", 0) == 0)
           throw InputError(a->scene_file, "steps", e.detail());
         // The colours are checked against the step count once the series is open.

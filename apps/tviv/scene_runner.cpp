@@ -26,11 +26,12 @@ namespace {
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // The scene's series and steps (every step unless the scene names them).
-TimeSeries open_scene_series(const Scene& scene, StageLog& log) {
+TimeSeries open_scene_series(const Scene& scene, const SeriesArgs& options, StageLog& log) {
   auto t = log.time("open");
-  SeriesArgs args;
+  SeriesArgs args = options;
   args.data = scene.data;
   args.array = scene.array;
+  args.steps.clear();
   if (!scene.all_steps())
     args.steps = std::to_string(scene.first_step) + ":" + std::to_string(scene.last_step);
   TimeSeries series = open_series_arg(args);
@@ -144,7 +145,7 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
   const bool draw_pt = !options.reference_only;
   const bool draw_ref = options.reference_only || compare;
 
-  const TimeSeries series = open_scene_series(scene, log);
+  const TimeSeries series = open_scene_series(scene, options.series, log);
   check_scene_colours(scene, series.step_count());
   const ColorMap colours = scene_colour_map(scene, step_times(series));
   const ProjectionFrame frame = make_projection_frame(scene.projection_direction);

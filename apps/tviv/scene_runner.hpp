@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scene_stages.hpp"
+#include "series_arg.hpp"
 #include "tviv/render/gl_renderer.hpp"
 #include "tviv/render/image.hpp"
 #include "tviv/render/scene.hpp"
@@ -23,6 +24,9 @@ struct SceneRunOptions {
   bool reference_only = false;  // draw with the CPU reference instead of the PT renderer
   bool compare = false;         // draw both and compare (also set by the scene's "reference")
   bool progress = false;        // a progress line per step pair on a terminal's standard error
+  // How to open the scene's data besides its data, array and steps (which the scene gives):
+  // --synth-steps, --synth-dims, --times, ... (series_arg.hpp).
+  SeriesArgs series;
 };
 
 struct SceneRunResult {

@@ -146,19 +146,16 @@ TEST(Determinism, RenderedPngIsIdenticalAtOneTwoEightThreads) {
                    {"x.png"}, 500);  // two blobs on black: ~800 bytes compressed
 }
 
-// Issue 14: a render streamed over several step pairs (every step by default: blobs has 3, so
-// two pairs drawn one after the other and their depth images summed in pair order, the auto
-// tau's estimate accumulated over the same pass) is byte-identical at any thread count; also
-// under maximum compositing and with the CPU reference, which stream the same way.
+// Issue 14: a render streamed over several step pairs (every step by default: 4 here, so three
+// pairs drawn one after the other and their depth images summed in pair order, the auto tau's
+// estimate accumulated over the same pass) is byte-identical at any thread count; also with the
+// CPU reference, which streams the same way. (Maximum compositing takes a maximum, exact in any
+// order: tests/render/stream_render_test.cpp shows it equal to the whole frame.)
 TEST(Determinism, StreamedRenderIsIdenticalAtOneTwoEightThreads) {
-  expect_identical("render --effects volume --data synthetic:blobs --interval 20 40 --size 160 120 "
-                   "--bits 16 -o {out}/x.png",
+  const std::string data = "--data synthetic:blobs --synth-dims 16 16 16 --synth-steps 4 --interval 20 40";
+  expect_identical("render --effects volume " + data + " --size 160 120 --bits 16 -o {out}/x.png",
                    {"x.png"}, 1000);
-  expect_identical("render --effects volume,maximum_intensity --data synthetic:blobs --interval 20 40 "
-                   "--size 96 72 --bits 16 -o {out}/x.png",
-                   {"x.png"}, 1000);
-  expect_identical("render --reference --effects volume --data synthetic:blobs --interval 20 40 "
-                   "--size 48 36 --bits 16 -o {out}/x.png",
+  expect_identical("render --reference --effects volume " + data + " --size 48 36 --bits 16 -o {out}/x.png",
                    {"x.png"}, 500);
 }
 

@@ -169,11 +169,10 @@ TEST(Memory, StreamedProjectionPeakIsFlatAndOneFileGrows) {
 
 // Issue 14: `tviv render` streams too: each step pair is extracted, projected, drawn into the
 // accumulated depth image and dropped, with the auto tau's estimate summed in the same pass, so
-// its peak does not grow with the steps. Blobs of 24^3 written by `tviv synth` (read back from
-// files, as a user's run), 3 against 10 steps, 128^2 images.
-std::string render_args(const fs::path& data, const fs::path& out) {
-  return "render --data " + data.string() + " --interval 20 40 --effects volume --size 128 128 --quiet -o " +
-         out.string();
+// its peak does not grow with the steps. Blobs of 24^3, 3 against 10 steps, 128^2 images.
+std::string render_args(int steps, const fs::path& out) {
+  return "render --data synthetic:blobs --synth-dims 24 24 24 --synth-steps " + std::to_string(steps) +
+         " --interval 20 40 --effects volume --size 128 128 --quiet -o " + out.string();
 }
 
 // The factor: what the streamed render holds beyond the program is the OpenGL context and its
@@ -181,18 +180,16 @@ std::string render_args(const fs::path& data, const fs::path& out) {
 // steps' values, one pair's volume and tetrahedra and the GL buffers sized to the largest pair
 // so far (which differs between the two series: the blobs merge in the middle of the motion,
 // which the 10-step series samples and the 3-step one does not), and the table entries met so
-// far. Measured: FIGURES_RENDER. The validated-extraction factor covers it; holding the volume
-// (the render before issue 14) added ~19 MB per extra step pair here (x4.1 from 3 to 10 steps).
+// far. Measured (2026-12-22, the same blobs written by `tviv synth` and read back): +85 MB over
+// the program for 3 steps, +102 MB for 10 (x1.20), so the validated-extraction factor covers it
+// with room for another allocator or thread count. The render before issue 14, which held the
+// whole volume and its tetrahedra, took +96 MB and +196 MB on the same input (x2.05): far
+// outside the factor, so this test fails on it.
 TEST(Memory, StreamedRenderPeakIsFlatFromThreeToTenSteps) {
   test::TempDir dir;
   const long base = program_peak_kib();
-  for (int steps : {3, 10}) {
-    const auto r = run_measured("synth blobs --dims 24 24 24 --steps " + std::to_string(steps) +
-                                " --quiet -o " + (dir / ("b" + std::to_string(steps) + ".pvd")).string());
-    ASSERT_EQ(r.exit_code, 0);
-  }
-  const MeasuredRun three = run_measured(render_args(dir / "b3.pvd", dir / "three.png"));
-  const MeasuredRun ten = run_measured(render_args(dir / "b10.pvd", dir / "ten.png"));
+  const MeasuredRun three = run_measured(render_args(3, dir / "three.png"));
+  const MeasuredRun ten = run_measured(render_args(10, dir / "ten.png"));
   ASSERT_EQ(three.exit_code, 0);
   ASSERT_EQ(ten.exit_code, 0);
   std::cout << "peak RSS render: program " << base << " KiB; 3 steps " << three.peak_kib

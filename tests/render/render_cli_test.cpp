@@ -181,19 +181,40 @@ TEST(RenderCli, FrameVolumeFillsMoreOfTheImageThanFrameGrid) {
   EXPECT_GT(double(volume), 1.3 * double(grid));
 }
 
-// Issue 14: every step of the series by default, as tviv extract (blobs has 3 steps: two pairs,
+// A small series as legacy VTK files in `dir`: `steps` steps of 5^3 nodes, f = x + y + z - k at
+// step k (and `bad_step`, if given, truncated). Returns the .csv that lists them.
+std::filesystem::path small_series(const TempDir& dir, int steps, int bad_step = -1) {
+  const std::string head = "# vtk DataFile Version 3.0\nstep\nASCII\nDATASET STRUCTURED_POINTS\n"
+                           "DIMENSIONS 5 5 5\nORIGIN 0 0 0\nSPACING 1 1 1\nPOINT_DATA 125\n"
+                           "SCALARS f float 1\nLOOKUP_TABLE default\n";
+  std::string csv = "Time,FILE\n";
+  for (int k = 0; k < steps; ++k) {
+    std::string values;
+    const int count = k == bad_step ? 60 : 125;
+    for (int n = 0; n < count; ++n) values += std::to_string(n % 5 + n / 5 % 5 + n / 25 - k) + " ";
+    const std::string name = "s" + std::to_string(k) + (k == bad_step ? "-truncated" : "") + ".vtk";
+    tviv::test::write_text(dir / name, head + values + "\n");
+    csv += std::to_string(k) + "," + name + "\n";
+  }
+  const auto file = dir / (bad_step >= 0 ? "bad.csv" : "series.csv");
+  tviv::test::write_text(file, csv);
+  return file;
+}
+
+// Issue 14: every step of the series by default, as tviv extract (4 steps: three pairs,
 // streamed one after the other); --steps takes fewer.
 TEST(RenderCli, TakesEveryStepUnlessToldOtherwise) {
   TempDir dir;
+  const auto data = small_series(dir, 4);
   auto report = [&](const std::string& flags) {
-    const auto r = run_tviv("render --data synthetic:blobs --interval 20 40 --effects volume --size 48 48 -o '" +
+    const auto r = run_tviv("render --data '" + data.string() + "' --interval 3 6 --effects volume --size 32 32 -o '" +
                             (dir / "b.png").string() + "' --json --quiet " + flags);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json();
   };
   const auto all = report(""), two = report("--steps 1:2");
   ASSERT_FALSE(all.is_null() || two.is_null());
-  EXPECT_EQ(all["counts"]["pairs"], 2);
+  EXPECT_EQ(all["counts"]["pairs"], 3);
   EXPECT_EQ(two["counts"]["pairs"], 1);
   EXPECT_GT(all["counts"]["simplices"].get<double>(), two["counts"]["simplices"].get<double>());
   EXPECT_FALSE(all["scene"].contains("steps")) << "the saved scene should mean every step";
@@ -204,30 +225,22 @@ TEST(RenderCli, TakesEveryStepUnlessToldOtherwise) {
 // volume framing's scan (frame volume).
 TEST(RenderCli, UnreadableMiddleStepIsExitTwoNamingItAndNoImage) {
   TempDir dir;
-  const std::string head = "# vtk DataFile Version 3.0\nstep\nASCII\nDATASET STRUCTURED_POINTS\n"
-                           "DIMENSIONS 3 3 3\nORIGIN 0 0 0\nSPACING 1 1 1\nPOINT_DATA 27\n"
-                           "SCALARS f float 1\nLOOKUP_TABLE default\n";
-  std::string values, half;
-  for (int i = 0; i < 27; ++i) values += std::to_string(i % 9) + " ";
-  for (int i = 0; i < 13; ++i) half += std::to_string(i % 9) + " ";
-  for (const char* name : {"s0.vtk", "s1.vtk", "s3.vtk"}) tviv::test::write_text(dir / name, head + values + "\n");
-  tviv::test::write_text(dir / "s2-truncated.vtk", head + half + "\n");
-  tviv::test::write_text(dir / "series.csv", "Time,FILE\n0,s0.vtk\n1,s1.vtk\n2,s2-truncated.vtk\n3,s3.vtk\n");
-  // The same series with the bad step replaced renders (the row fails for the step alone).
-  tviv::test::write_text(dir / "good.csv", "Time,FILE\n0,s0.vtk\n1,s1.vtk\n2,s3.vtk\n3,s0.vtk\n");
-  const auto good = run_tviv("render --data '" + (dir / "good.csv").string() +
-                             "' --interval 2 5 --effects volume --size 32 32 --quiet -o '" +
+  // The same series without the bad step renders (the run fails for that step alone).
+  const auto good = run_tviv("render --data '" + small_series(dir, 4).string() +
+                             "' --interval 3 6 --effects volume --size 32 32 --quiet -o '" +
                              (dir / "good.png").string() + "'");
   ASSERT_EQ(good.exit_code, 0) << good.err;
+  const auto bad = small_series(dir, 4, 2);
   for (const char* frame : {"grid", "volume"}) {
     SCOPED_TRACE(frame);
-    const auto r = run_tviv("render --data '" + (dir / "series.csv").string() +
-                            "' --interval 2 5 --effects volume --size 32 32 --quiet --frame " + frame +
+    const auto r = run_tviv("render --data '" + bad.string() +
+                            "' --interval 3 6 --effects volume --size 32 32 --quiet --frame " + frame +
                             " -o '" + (dir / "x.png").string() + "'");
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_EQ(tviv::test::count_lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("s2-truncated.vtk"), std::string::npos) << r.err;
-    EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+    for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+      EXPECT_EQ(e.path().filename().string().rfind("x.png", 0), std::string::npos) << e.path();
   }
 }
 
