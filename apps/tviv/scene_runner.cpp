@@ -106,8 +106,10 @@ class SceneBoundaries {
     }
   }
 
-  void finish(nlohmann::json& counts) {
+  void finish(nlohmann::json& counts, StageLog& log) {
+    if (!scene_.needs_boundaries()) return;
     counts["boundary_facets"] = facets_;
+    log.detail("boundaries", std::to_string(facets_) + " boundary facets, pair by pair");
     const double depth = -std::log(1.0 - scene_.surface_opacity);
     std::vector<SurfaceItem> items;
     std::size_t triangles = 0;
@@ -195,18 +197,23 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
       const GridTables tables = make_grid_tables(series.grid());
       t.done(tables.kind == CellKind::Tetrahedron ? "prism (tet x time)" : "4-cube (lazy)");
       keep_large_blocks_out_of_the_heap();  // freed per-pair buffers go back to the system
-      // Until the pipeline hands on per-pair boundary pieces, the boundary effects gather the
-      // 4-simplices (the volume itself is still drawn pair by pair).
-      SimplexMesh4 whole;
-      const bool gather = scene.needs_boundaries();
       const ExtractOptions eo = interval_options(scene.alpha, scene.beta);
       ExtractStats es;
       std::uint64_t simplices = 0, tets = 0;
       double sink_seconds = 0, project_seconds = 0;
       Progress progress("render", series.step_count() - 1, options.progress);
+      // The boundary effects take each pair's boundary pieces as it comes (pipeline.hpp).
+      std::unique_ptr<PairBoundaryExtractor> boundary_pieces;
+      if (scene.needs_boundaries())
+        boundary_pieces = std::make_unique<PairBoundaryExtractor>(
+            series.grid_ptr(), 0, series.step_count() - 1, scene.alpha, scene.beta);
       auto take_pair = [&](const PairVolume& pair) {
         simplices += pair.mesh.simplices.size();
-        if (gather) append_piece(whole, *pair.piece);
+        if (!boundary_pieces) return;
+        auto b = log.time("boundaries");
+        const PairBoundary& pb = boundary_pieces->add(pair);
+        b.done();
+        boundaries.add(pb.pieces);
       };
       if (scene.volume) {
         stream_projection(
@@ -215,9 +222,9 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
             [&](const ProjectedPair& p) {
               const auto t0 = Clock::now();
               project_seconds += p.stats.classify_seconds + p.stats.emit_seconds;
-              take_pair(*p.volume);
               tets += p.tets.tets.size();
               draw_volume(p.tets);
+              take_pair(*p.volume);
               progress.advance();
               sink_seconds += since(t0);
             },
@@ -243,18 +250,9 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
         log.detail("project", std::to_string(tets) + " tetrahedra");
         res.counts["tets"] = tets;
       }
-      if (gather) {
-        auto b = log.time("boundaries");
-        BoundaryClassifier classifier(series.grid_ptr(), 0, series.step_count() - 1, scene.alpha,
-                                      scene.beta);
-        const BoundaryPieces pieces = extract_boundary_pieces(whole, classifier);
-        whole = SimplexMesh4{};
-        b.done(std::to_string(pieces.boundary_facets) + " boundary facets");
-        boundaries.add(pieces);
-      }
     }
   }
-  boundaries.finish(res.counts);
+  boundaries.finish(res.counts, log);
 
   res.counts["tau"] = tau.finish();
   res.counts["boundary_tau"] = layer_tau.finish();
