@@ -41,16 +41,15 @@ TEST(Scene, MinimalSceneTakesDefaults) {
   EXPECT_TRUE(s.all_steps());
   EXPECT_FALSE(scene_to_json(s).contains("steps"));
   EXPECT_TRUE(parse_scene(scene_to_json(s), "again").all_steps());
-}
-
-TEST(Scene, ColoursAreCheckedAgainstTheStepsDrawn) {
+  // Colours per step: with every step they are counted once the series is open; with named
+  // steps when parsed. (Asserted here, not in a test of its own: this program runs under ASan.)
   json j = minimal();
   j["transfer"] = json::parse(R"({"colours": [[0,0,1],[0,1,0],[1,0,0]]})");
-  const Scene all = parse_scene(j, "s.json");  // every step: counted when the series is open
+  const Scene all = parse_scene(j, "s.json");
   EXPECT_NO_THROW(check_scene_colours(all, 3));
   EXPECT_THROW(check_scene_colours(all, 2), InputError);
   j["steps"] = {1, 2};
-  EXPECT_THROW(parse_scene(j, "s.json"), InputError);  // named steps: checked when parsed
+  EXPECT_THROW(parse_scene(j, "s.json"), InputError);
 }
 
 TEST(Scene, FrameIsSelectableAndRoundTrips) {
