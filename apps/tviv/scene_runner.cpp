@@ -1,6 +1,7 @@
 #include "scene_runner.hpp"
 
 #include <cmath>
+#include <functional>
 #include <memory>
 
 #include "extraction.hpp"
@@ -138,6 +139,70 @@ class SceneBoundaries {
   std::vector<std::size_t> layer_tets_;
 };
 
+// The stream: per step pair, extract; project and draw (when the scene draws the volume); its
+// boundary pieces (when an effect needs them); then drop it. Stage times summed over the pairs.
+void stream_scene(const Scene& scene, const TimeSeries& series, bool show_progress,
+                  const std::function<void(const ThickTetMesh&)>& draw_volume,
+                  SceneBoundaries& boundaries, StageLog& log, nlohmann::json& counts) {
+  auto t = log.time("table");
+  const GridTables tables = make_grid_tables(series.grid());
+  t.done(tables.kind == CellKind::Tetrahedron ? "prism (tet x time)" : "4-cube (lazy)");
+  keep_large_blocks_out_of_the_heap();  // freed per-pair buffers go back to the system
+  const ExtractOptions eo = interval_options(scene.alpha, scene.beta);
+  ExtractStats es;
+  std::uint64_t simplices = 0, tets = 0;
+  double sink_seconds = 0, project_seconds = 0;
+  Progress progress("render", series.step_count() - 1, show_progress);
+  // The boundary effects take each pair's boundary pieces as it comes (pipeline.hpp).
+  std::unique_ptr<PairBoundaryExtractor> boundary_pieces;
+  if (scene.needs_boundaries())
+    boundary_pieces = std::make_unique<PairBoundaryExtractor>(
+        series.grid_ptr(), 0, series.step_count() - 1, scene.alpha, scene.beta);
+  auto take_pair = [&](const PairVolume& pair) {
+    simplices += pair.mesh.simplices.size();
+    if (!boundary_pieces) return;
+    auto b = log.time("boundaries");
+    const PairBoundary& pb = boundary_pieces->add(pair);
+    b.done();
+    boundaries.add(pb.pieces);
+  };
+  if (scene.volume) {
+    stream_projection(
+        series, tables, eo, projection_options(series.grid(), scene.projection_direction),
+        ProjectionKernel::filtered,
+        [&](const ProjectedPair& p) {
+          const auto t0 = Clock::now();
+          project_seconds += p.stats.classify_seconds + p.stats.emit_seconds;
+          tets += p.tets.tets.size();
+          draw_volume(p.tets);
+          take_pair(*p.volume);
+          progress.advance();
+          sink_seconds += since(t0);
+        },
+        &es);
+  } else {
+    stream_pair_volumes(
+        series, tables, eo,
+        [&](const PairVolume& pair) {
+          const auto t0 = Clock::now();
+          take_pair(pair);
+          progress.advance();
+          sink_seconds += since(t0);
+        },
+        &es);
+  }
+  log.add("extract", es.total_seconds - sink_seconds - project_seconds);
+  log.detail("extract", std::to_string(simplices) + " 4-simplices, " +
+                            std::to_string(series.step_count() - 1) + " step pairs");
+  counts["simplices"] = simplices;
+  counts["pairs"] = series.step_count() - 1;
+  if (scene.volume) {
+    log.add("project", project_seconds);
+    log.detail("project", std::to_string(tets) + " tetrahedra");
+    counts["tets"] = tets;
+  }
+}
+
 }  // namespace
 
 SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
@@ -189,69 +254,8 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
     for (auto& c : canvases) c->draw_volume(piece, colours, tau.draw_tau());
   };
 
-  if (scene.preview) {
-    draw_volume(preview);
-  } else {
-    {
-      auto t = log.time("table");
-      const GridTables tables = make_grid_tables(series.grid());
-      t.done(tables.kind == CellKind::Tetrahedron ? "prism (tet x time)" : "4-cube (lazy)");
-      keep_large_blocks_out_of_the_heap();  // freed per-pair buffers go back to the system
-      const ExtractOptions eo = interval_options(scene.alpha, scene.beta);
-      ExtractStats es;
-      std::uint64_t simplices = 0, tets = 0;
-      double sink_seconds = 0, project_seconds = 0;
-      Progress progress("render", series.step_count() - 1, options.progress);
-      // The boundary effects take each pair's boundary pieces as it comes (pipeline.hpp).
-      std::unique_ptr<PairBoundaryExtractor> boundary_pieces;
-      if (scene.needs_boundaries())
-        boundary_pieces = std::make_unique<PairBoundaryExtractor>(
-            series.grid_ptr(), 0, series.step_count() - 1, scene.alpha, scene.beta);
-      auto take_pair = [&](const PairVolume& pair) {
-        simplices += pair.mesh.simplices.size();
-        if (!boundary_pieces) return;
-        auto b = log.time("boundaries");
-        const PairBoundary& pb = boundary_pieces->add(pair);
-        b.done();
-        boundaries.add(pb.pieces);
-      };
-      if (scene.volume) {
-        stream_projection(
-            series, tables, eo, projection_options(series.grid(), scene.projection_direction),
-            ProjectionKernel::filtered,
-            [&](const ProjectedPair& p) {
-              const auto t0 = Clock::now();
-              project_seconds += p.stats.classify_seconds + p.stats.emit_seconds;
-              tets += p.tets.tets.size();
-              draw_volume(p.tets);
-              take_pair(*p.volume);
-              progress.advance();
-              sink_seconds += since(t0);
-            },
-            &es);
-      } else {
-        stream_pair_volumes(
-            series, tables, eo,
-            [&](const PairVolume& pair) {
-              const auto t0 = Clock::now();
-              take_pair(pair);
-              progress.advance();
-              sink_seconds += since(t0);
-            },
-            &es);
-      }
-      log.add("extract", es.total_seconds - sink_seconds - project_seconds);
-      log.detail("extract", std::to_string(simplices) + " 4-simplices, " +
-                                std::to_string(series.step_count() - 1) + " step pairs");
-      res.counts["simplices"] = simplices;
-      res.counts["pairs"] = series.step_count() - 1;
-      if (scene.volume) {
-        log.add("project", project_seconds);
-        log.detail("project", std::to_string(tets) + " tetrahedra");
-        res.counts["tets"] = tets;
-      }
-    }
-  }
+  if (scene.preview) draw_volume(preview);
+  else stream_scene(scene, series, options.progress, draw_volume, boundaries, log, res.counts);
   boundaries.finish(res.counts, log);
 
   res.counts["tau"] = tau.finish();
