@@ -107,7 +107,8 @@ void register_render(CLI::App& app, Context& ctx) {
                   "where PT classification runs: geometry_shader (default) or cpu");
   sub->add_option("--projection", a->projection, "orthographic (default) or perspective");
   sub->add_option("--frame", a->frame,
-                  "what the camera frames: grid (default, the grid's box) or volume (what is drawn)");
+                  "what the camera frames: grid (default, the grid's box) or volume (the interval volume's "
+                "box, from the node values before the stream)");
   sub->add_option("--view", a->view, "view direction x y z")->expected(3);
   sub->add_option("--direction", a->direction, "4D projection direction x y z t")->expected(4);
   sub->add_option("--size", a->size, "image width height")->expected(2);
