@@ -199,5 +199,37 @@ TEST(Memory, StreamedProjectionPeakIsFlatAndOneFileGrows) {
       << "the one-file control should grow: the measurement cannot tell";
 }
 
+// Issue 14: `tviv render` streams too: each step pair is extracted, projected, drawn into the
+// accumulated depth image and dropped, with the auto tau's estimate summed in the same pass, so
+// its peak does not grow with the steps. Blobs of 24^3, 3 against 10 steps, 128^2 images.
+std::string render_args(int steps, const fs::path& out) {
+  return "render --data synthetic:blobs --synth-dims 24 24 24 --synth-steps " + std::to_string(steps) +
+         " --interval 20 40 --effects volume --size 128 128 --quiet -o " + out.string();
+}
+
+// The factor: what the streamed render holds beyond the program is the OpenGL context and its
+// framebuffers, the images and the tau estimate (none of which depends on the steps), two
+// steps' values, one pair's volume and tetrahedra and the GL buffers sized to the largest pair
+// so far (which differs between the two series: the blobs merge in the middle of the motion,
+// which the 10-step series samples and the 3-step one does not), and the table entries met so
+// far. Measured (2026-12-22, the same blobs written by `tviv synth` and read back): +85 MB over
+// the program for 3 steps, +102 MB for 10 (x1.20), so the validated-extraction factor covers it
+// with room for another allocator or thread count. The render before issue 14, which held the
+// whole volume and its tetrahedra, took +96 MB and +196 MB on the same input (x2.05): far
+// outside the factor, so this test fails on it.
+TEST(Memory, StreamedRenderPeakIsFlatFromThreeToTenSteps) {
+  test::TempDir dir;
+  const long base = program_peak_kib();
+  const MeasuredRun three = run_measured(render_args(3, dir / "three.png"));
+  const MeasuredRun ten = run_measured(render_args(10, dir / "ten.png"));
+  ASSERT_EQ(three.exit_code, 0);
+  ASSERT_EQ(ten.exit_code, 0);
+  std::cout << "peak RSS render: program " << base << " KiB; 3 steps " << three.peak_kib
+            << " KiB, 10 steps " << ten.peak_kib << " KiB\n";
+  ASSERT_GT(three.peak_kib, base);
+  EXPECT_LE(double(ten.peak_kib - base), kValidatedFlatFactor * double(three.peak_kib - base))
+      << "streamed render's peak grows with the number of steps";
+}
+
 }  // namespace
 }  // namespace tviv

@@ -181,6 +181,69 @@ TEST(RenderCli, FrameVolumeFillsMoreOfTheImageThanFrameGrid) {
   EXPECT_GT(double(volume), 1.3 * double(grid));
 }
 
+// A small series as legacy VTK files in `dir`: `steps` steps of 5^3 nodes, f = x + y + z - k at
+// step k (and `bad_step`, if given, truncated). Returns the .csv that lists them.
+std::filesystem::path small_series(const TempDir& dir, int steps, int bad_step = -1) {
+  const std::string head = "# vtk DataFile Version 3.0\nstep\nASCII\nDATASET STRUCTURED_POINTS\n"
+                           "DIMENSIONS 5 5 5\nORIGIN 0 0 0\nSPACING 1 1 1\nPOINT_DATA 125\n"
+                           "SCALARS f float 1\nLOOKUP_TABLE default\n";
+  std::string csv = "Time,FILE\n";
+  for (int k = 0; k < steps; ++k) {
+    std::string values;
+    const int count = k == bad_step ? 60 : 125;
+    for (int n = 0; n < count; ++n) values += std::to_string(n % 5 + n / 5 % 5 + n / 25 - k) + " ";
+    const std::string name = "s" + std::to_string(k) + (k == bad_step ? "-truncated" : "") + ".vtk";
+    tviv::test::write_text(dir / name, head + values + "\n");
+    csv += std::to_string(k) + "," + name + "\n";
+  }
+  const auto file = dir / (bad_step >= 0 ? "bad.csv" : "series.csv");
+  tviv::test::write_text(file, csv);
+  return file;
+}
+
+// Issue 14: every step of the series by default, as tviv extract (4 steps: three pairs,
+// streamed one after the other); --steps takes fewer.
+TEST(RenderCli, TakesEveryStepUnlessToldOtherwise) {
+  TempDir dir;
+  const auto data = small_series(dir, 4);
+  auto report = [&](const std::string& flags) {
+    const auto r = run_tviv("render --data '" + data.string() + "' --interval 3 6 --effects volume --size 32 32 -o '" +
+                            (dir / "b.png").string() + "' --json --quiet " + flags);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json();
+  };
+  const auto all = report(""), two = report("--steps 1:2");
+  ASSERT_FALSE(all.is_null() || two.is_null());
+  EXPECT_EQ(all["counts"]["pairs"], 3);
+  EXPECT_EQ(two["counts"]["pairs"], 1);
+  EXPECT_GT(all["counts"]["simplices"].get<double>(), two["counts"]["simplices"].get<double>());
+  EXPECT_FALSE(all["scene"].contains("steps")) << "the saved scene should mean every step";
+}
+
+// A step in the middle that cannot be read: exit 2, one line naming that step's file, no image,
+// whether it is met while streaming (frame grid: the first pair is drawn before it) or by the
+// volume framing's scan (frame volume).
+TEST(RenderCli, UnreadableMiddleStepIsExitTwoNamingItAndNoImage) {
+  TempDir dir;
+  // The same series without the bad step renders (the run fails for that step alone).
+  const auto good = run_tviv("render --data '" + small_series(dir, 4).string() +
+                             "' --interval 3 6 --effects volume --size 32 32 --quiet -o '" +
+                             (dir / "good.png").string() + "'");
+  ASSERT_EQ(good.exit_code, 0) << good.err;
+  const auto bad = small_series(dir, 4, 2);
+  for (const char* frame : {"grid", "volume"}) {
+    SCOPED_TRACE(frame);
+    const auto r = run_tviv("render --data '" + bad.string() +
+                            "' --interval 3 6 --effects volume --size 32 32 --quiet --frame " + frame +
+                            " -o '" + (dir / "x.png").string() + "'");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(tviv::test::count_lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("s2-truncated.vtk"), std::string::npos) << r.err;
+    for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+      EXPECT_EQ(e.path().filename().string().rfind("x.png", 0), std::string::npos) << e.path();
+  }
+}
+
 TEST(RenderCli, BadSceneIsOneLineNamingThePathAndWritesNothing) {
   TempDir dir;
   tviv::test::write_text(dir / "bad.json",
