@@ -48,6 +48,7 @@ add_subdirectory(geometry)
 add_subdirectory(validate)
 add_subdirectory(render)
 add_subdirectory(apps)
+include(TvivPackage)  # install rules and the CMake package (after the targets it installs)
 
 if(TVIV_BUILD_TESTS)
   enable_testing()

@@ -17,16 +17,12 @@ find_package(Eigen3 3.1.0 QUIET)
 tviv_require(Eigen3_FOUND libeigen3-dev "Eigen3 (CGAL's dD triangulation)")
 include(CGAL_Eigen3_support)
 
-find_path(TETGEN_INCLUDE_DIR tetgen.h)
-find_library(TETGEN_LIBRARY NAMES tet)
-if(TETGEN_INCLUDE_DIR AND TETGEN_LIBRARY)
-  set(TETGEN_FOUND TRUE)
-endif()
-tviv_require(TETGEN_FOUND libtet1.5-dev "TetGen")
+find_package(TetGen QUIET)  # cmake/FindTetGen.cmake (installed with the package too)
+tviv_require(TetGen_FOUND libtet1.5-dev "TetGen")
+# The libraries link TetGen::TetGen (an imported target, so the installed package can find it
+# again); tviv_tetgen is the name the tests link.
 add_library(tviv_tetgen INTERFACE)
-target_include_directories(tviv_tetgen SYSTEM INTERFACE ${TETGEN_INCLUDE_DIR})
-target_link_libraries(tviv_tetgen INTERFACE ${TETGEN_LIBRARY})
-target_compile_definitions(tviv_tetgen INTERFACE TETLIBRARY)
+target_link_libraries(tviv_tetgen INTERFACE TetGen::TetGen)
 
 find_package(glm CONFIG QUIET)
 tviv_require(glm_FOUND libglm-dev "GLM")

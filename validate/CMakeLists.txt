@@ -2,4 +2,4 @@
 # reference; render depends on core only, so there is no cycle.
 tviv_library(tviv_validate
   PUBLIC tviv_core tviv_geometry tviv_render nlohmann_json::nlohmann_json  # check_report.hpp
-  PRIVATE CGAL::CGAL CGAL::Eigen3_support tviv_tetgen)
+  PRIVATE CGAL::CGAL CGAL::Eigen3_support TetGen::TetGen)

@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# The install and the CMake package, as a user of the library meets them: installs the existing
+# Release build (./build, or TVIV_BUILD_DIR; nothing is configured or built in it) to a
+# temporary prefix, builds examples/consumer against that prefix alone (with every installed
+# header compiled, TVIV_CONSUMER_CHECK_HEADERS), runs the consumer and the installed tviv on the
+# same synthetic series and compares: 4-simplices (`tviv extract --json`), tetrahedra after
+# projection (`tviv project --json`), the checks run and the verdict (extract's exit status).
+# Also checks that every header under */include is installed and that bad input exits 2 with
+# one line. Removes the temporary folder. Exit 0 when all agree, 1 otherwise.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${TVIV_BUILD_DIR:-build}
+if [ ! -f "$build/CMakeCache.txt" ] || [ ! -x "$build/apps/tviv" ]; then
+  echo "test-install: no built tree in $build (run scripts/build.sh first)" >&2
+  exit 2
+fi
+work=$(mktemp -d "${TMPDIR:-/tmp}/tviv-test-install.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+prefix=$work/prefix
+fail() { echo "test-install: FAIL: $*" >&2; exit 1; }
+step() {  # step LOG COMMAND...: runs it, shows the log's tail if it fails
+  local log=$1; shift
+  "$@" >"$log" 2>&1 || { tail -n 30 "$log" >&2; fail "$* (log above)"; }
+}
+
+step "$work/install.log" cmake --install "$build" --prefix "$prefix"
+
+# Every public header of the source tree is installed (a header nothing includes yet would go
+# unnoticed by the compile check below).
+(cd core/include && find tviv -name '*.hpp'; cd ../../geometry/include && find tviv -name '*.hpp'
+ cd ../../validate/include && find tviv -name '*.hpp'; cd ../../render/include && find tviv -name '*.hpp') |
+  sort >"$work/headers-source"
+(cd "$prefix/include" && find tviv -name '*.hpp' | sort) >"$work/headers-installed"
+if ! diff "$work/headers-source" "$work/headers-installed" >"$work/headers.diff"; then
+  sed 's/^/  /' "$work/headers.diff" >&2
+  fail "installed headers differ from core|geometry|validate|render/include (< missing, > extra)"
+fi
+
+# The consumer sees the temporary prefix only (no package registry), with the main build's
+# compilers (the libraries are static: the same compiler and standard library).
+compiler=$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt")
+step "$work/consumer-configure.log" cmake -S examples/consumer -B "$work/consumer" \
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$compiler" \
+  -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF \
+  -DTVIV_CONSUMER_CHECK_HEADERS=ON
+found=$(sed -n 's/^tviv_DIR:[A-Z]*=//p' "$work/consumer/CMakeCache.txt")
+[ "$found" = "$prefix/lib/cmake/tviv" ] || fail "the consumer found tviv in '$found', not in $prefix"
+step "$work/consumer-build.log" cmake --build "$work/consumer" -j "$(nproc 2>/dev/null || echo 2)"
+
+# The same synthetic series through the consumer and through the installed program.
+series=(blobs 20 40); dims=10; steps=3
+tviv=("$prefix/bin/tviv")
+data=(--data "${series[0]}" --synth-dims "$dims" "$dims" "$dims" --synth-steps "$steps"
+      --alpha "${series[1]}" --beta "${series[2]}" --quiet)
+consumer_status=0
+"$work/consumer/tviv_consumer" "${series[@]}" --dims "$dims" --steps "$steps" >"$work/consumer.out" ||
+  consumer_status=$?
+extract_status=0
+"${tviv[@]}" extract "${data[@]}" -o "$work/volume.tv4" --json >"$work/extract.json" ||
+  extract_status=$?
+"${tviv[@]}" project "${data[@]}" -o "$work/projected.vtu" --json --no-validate >"$work/project.json"
+
+value() { sed -n "s/^$1 //p" "$work/consumer.out"; }
+json_number() { grep -oE "\"$1\": [0-9]+" "$2" | grep -oE '[0-9]+$'; }
+simplices=$(json_number simplices "$work/extract.json")
+tets=$(json_number tets_out "$work/project.json")
+[ -n "$simplices" ] && [ -n "$tets" ] || fail "no counts in tviv's JSON ($work/*.json)"
+[ "$(value simplices)" = "$simplices" ] ||
+  fail "consumer: $(value simplices) 4-simplices, tviv extract: $simplices"
+[ "$(value tetrahedra)" = "$tets" ] || fail "consumer: $(value tetrahedra) tetrahedra, tviv project: $tets"
+checks_consumer=$(sed -n 's/^check \([^ ]*\) .*/\1/p' "$work/consumer.out" | paste -sd' ')
+checks_tviv=$(grep -oE '"name": "[^"]+"' "$work/extract.json" | sed 's/.*: "//; s/"$//' | paste -sd' ')
+[ "$checks_consumer" = "$checks_tviv" ] ||
+  fail "consumer ran checks '$checks_consumer', tviv extract '$checks_tviv'"
+[ "$consumer_status" = "$extract_status" ] ||
+  fail "consumer exit $consumer_status ($(value verdict)), tviv extract exit $extract_status"
+[ "$(value verdict)" = PASS ] && [ "$consumer_status" = 0 ] ||
+  fail "the checks fail on ${series[0]} [${series[1]}, ${series[2]}]: $(cat "$work/consumer.out")"
+
+# Bad input: exit 2, one line on standard error, nothing on standard output.
+bad_status=0
+"$work/consumer/tviv_consumer" "$work/missing.pvd" 0 1 >"$work/bad.out" 2>"$work/bad.err" ||
+  bad_status=$?
+[ "$bad_status" = 2 ] && [ ! -s "$work/bad.out" ] && [ "$(wc -l <"$work/bad.err")" = 1 ] &&
+  grep -q missing.pvd "$work/bad.err" ||
+  fail "bad input: exit $bad_status, stdout '$(cat "$work/bad.out")', stderr '$(cat "$work/bad.err")'"
+
+echo "test-install: installed $(wc -l <"$work/headers-installed") headers, 4 libraries and tviv;" \
+     "the consumer built against them agrees with tviv on ${series[0]} ${dims}^3 x $steps steps" \
+     "[${series[1]}, ${series[2]}]: $simplices 4-simplices, $tets tetrahedra, checks $checks_consumer: PASS"
