@@ -22,6 +22,10 @@ jobs=$(nproc 2>/dev/null || echo 2)
 start=$SECONDS
 ctest --test-dir build --output-on-failure -j "$jobs" --timeout 900
 echo "tviv: tests took $((SECONDS - start)) s" >&2
+# The installed package: examples/consumer built against ./build installed to a temporary prefix.
+start=$SECONDS
+scripts/test-install.sh
+echo "tviv: install test took $((SECONDS - start)) s" >&2
 if [ -n "${TVIV_SKIP_SANITIZERS:-}" ]; then
   echo "tviv: TVIV_SKIP_SANITIZERS set: sanitizer and fuzz passes skipped" >&2
   exit 0

@@ -4,7 +4,8 @@
 # temporary prefix, builds examples/consumer against that prefix alone (with every installed
 # header compiled, TVIV_CONSUMER_CHECK_HEADERS), runs the consumer and the installed tviv on the
 # same synthetic series and compares: 4-simplices (`tviv extract --json`), tetrahedra after
-# projection (`tviv project --json`), the checks run and the verdict (extract's exit status).
+# projection (`tviv project --json`), the checks run and the verdict (extract's exit status);
+# the consumer again on the series written as a .pvd (`tviv synth`) must print the same.
 # Also checks that every header under */include is installed and that bad input exits 2 with
 # one line. Removes the temporary folder. Exit 0 when all agree, 1 otherwise.
 set -euo pipefail
@@ -24,11 +25,12 @@ step() {  # step LOG COMMAND...: runs it, shows the log's tail if it fails
 }
 
 step "$work/install.log" cmake --install "$build" --prefix "$prefix"
+libdir=$(sed -n 's/^CMAKE_INSTALL_LIBDIR:[A-Z]*=//p' "$build/CMakeCache.txt")
+libdir=${libdir:-lib}
 
 # Every public header of the source tree is installed (a header nothing includes yet would go
 # unnoticed by the compile check below).
-(cd core/include && find tviv -name '*.hpp'; cd ../../geometry/include && find tviv -name '*.hpp'
- cd ../../validate/include && find tviv -name '*.hpp'; cd ../../render/include && find tviv -name '*.hpp') |
+for library in core geometry validate render; do (cd $library/include && find tviv -name '*.hpp'); done |
   sort >"$work/headers-source"
 (cd "$prefix/include" && find tviv -name '*.hpp' | sort) >"$work/headers-installed"
 if ! diff "$work/headers-source" "$work/headers-installed" >"$work/headers.diff"; then
@@ -44,7 +46,7 @@ step "$work/consumer-configure.log" cmake -S examples/consumer -B "$work/consume
   -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF \
   -DTVIV_CONSUMER_CHECK_HEADERS=ON
 found=$(sed -n 's/^tviv_DIR:[A-Z]*=//p' "$work/consumer/CMakeCache.txt")
-[ "$found" = "$prefix/lib/cmake/tviv" ] || fail "the consumer found tviv in '$found', not in $prefix"
+[ "$found" = "$prefix/$libdir/cmake/tviv" ] || fail "the consumer found tviv in '$found', not in $prefix"
 step "$work/consumer-build.log" cmake --build "$work/consumer" -j "$(nproc 2>/dev/null || echo 2)"
 
 # The same synthetic series through the consumer and through the installed program.
@@ -58,7 +60,8 @@ consumer_status=0
 extract_status=0
 "${tviv[@]}" extract "${data[@]}" -o "$work/volume.tv4" --json >"$work/extract.json" ||
   extract_status=$?
-"${tviv[@]}" project "${data[@]}" -o "$work/projected.vtu" --json --no-validate >"$work/project.json"
+"${tviv[@]}" project "${data[@]}" -o "$work/projected.vtu" --json --no-validate \
+  >"$work/project.json" || fail "the installed tviv project: exit $?"
 
 value() { sed -n "s/^$1 //p" "$work/consumer.out"; }
 json_number() { grep -oE "\"$1\": [0-9]+" "$2" | grep -oE '[0-9]+$'; }
@@ -77,6 +80,16 @@ checks_tviv=$(grep -oE '"name": "[^"]+"' "$work/extract.json" | sed 's/.*: "//; 
 [ "$(value verdict)" = PASS ] && [ "$consumer_status" = 0 ] ||
   fail "the checks fail on ${series[0]} [${series[1]}, ${series[2]}]: $(cat "$work/consumer.out")"
 
+# The same series written as a .pvd by the installed tviv and read back by the consumer (the file
+# readers, with their private pugixml and zlib, linked from the package): the same output.
+mkdir "$work/series"
+step "$work/synth.log" "${tviv[@]}" synth "${series[0]}" --dims "$dims" "$dims" "$dims" \
+  --steps "$steps" -o "$work/series/${series[0]}.pvd" --quiet
+"$work/consumer/tviv_consumer" "$work/series/${series[0]}.pvd" "${series[1]}" "${series[2]}" \
+  >"$work/consumer-file.out" || fail "the consumer on the .pvd: exit $? ($(cat "$work/consumer-file.out"))"
+diff "$work/consumer.out" "$work/consumer-file.out" >&2 ||
+  fail "the consumer's output on the synthetic name and on its .pvd differ (diff above)"
+
 # Bad input: exit 2, one line on standard error, nothing on standard output.
 bad_status=0
 "$work/consumer/tviv_consumer" "$work/missing.pvd" 0 1 >"$work/bad.out" 2>"$work/bad.err" ||
@@ -85,6 +98,8 @@ bad_status=0
   grep -q missing.pvd "$work/bad.err" ||
   fail "bad input: exit $bad_status, stdout '$(cat "$work/bad.out")', stderr '$(cat "$work/bad.err")'"
 
-echo "test-install: installed $(wc -l <"$work/headers-installed") headers, 4 libraries and tviv;" \
+libraries=$(find "$prefix/$libdir" -name 'libtviv_*' | wc -l)
+echo "test-install: installed $(wc -l <"$work/headers-installed") headers, $libraries libraries and tviv;" \
      "the consumer built against them agrees with tviv on ${series[0]} ${dims}^3 x $steps steps" \
-     "[${series[1]}, ${series[2]}]: $simplices 4-simplices, $tets tetrahedra, checks $checks_consumer: PASS"
+     "[${series[1]}, ${series[2]}] (and on it as a .pvd): $simplices 4-simplices, $tets tetrahedra," \
+     "checks $checks_consumer: PASS"
