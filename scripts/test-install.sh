@@ -55,8 +55,8 @@ tviv=("$prefix/bin/tviv")
 data=(--data "${series[0]}" --synth-dims "$dims" "$dims" "$dims" --synth-steps "$steps"
       --alpha "${series[1]}" --beta "${series[2]}" --quiet)
 consumer_status=0
-"$work/consumer/tviv_consumer" "${series[@]}" --dims "$dims" --steps "$steps" >"$work/consumer.out" ||
-  consumer_status=$?
+"$work/consumer/tviv_consumer" "synthetic:${series[0]}" "${series[@]:1}" --dims "$dims" \
+  --steps "$steps" >"$work/consumer.out" || consumer_status=$?
 extract_status=0
 "${tviv[@]}" extract "${data[@]}" -o "$work/volume.tv4" --json >"$work/extract.json" ||
   extract_status=$?

@@ -5,7 +5,8 @@
 //   tviv_consumer SERIES ALPHA BETA [--dims N] [--steps S]
 //
 // SERIES is a file (.pvd, .csv, .vti, ... as `tviv extract --data` reads one) or the name of a
-// synthetic field (`tviv synth --list`; --dims and --steps size it). Prints one "key value" line
+// synthetic field (`tviv synth --list`, optionally as synthetic:NAME; --dims and --steps size
+// it). Prints one "key value" line
 // per count and a verdict; exit 0 if every check passes, 1 if one fails, 2 on bad input (one
 // error line on standard error, nothing on standard output).
 #include <charconv>
@@ -69,8 +70,10 @@ Arguments parse_arguments(int argc, char** argv) {
 }
 
 tviv::TimeSeries open(const Arguments& a) {
-  tviv::TimeSeries series = tviv::is_synthetic_name(a.series)
-                                ? tviv::make_synthetic_series(a.series, a.synthetic)
+  std::string name = a.series;  // "synthetic:NAME" as `tviv --data` takes it, or NAME
+  if (name.starts_with("synthetic:")) name.erase(0, std::string_view("synthetic:").size());
+  tviv::TimeSeries series = tviv::is_synthetic_name(name)
+                                ? tviv::make_synthetic_series(name, a.synthetic)
                                 : tviv::open_series({a.series});
   if (series.step_count() < 2)
     throw tviv::InputError(a.series, "", "an interval volume needs at least two time steps");
