@@ -113,5 +113,51 @@ TEST(Plot3dRealData, CombustorIs57x33x25WithItsQVariables) {
   EXPECT_EQ(d.time, 0.0);  // the header floats are zero in this file
 }
 
+// A copy of `file` in `dir` with `extra` zero bytes appended.
+std::filesystem::path padded_copy(const std::filesystem::path& file, const TempDir& dir,
+                                  std::size_t extra) {
+  const auto copy = dir / ("padded-" + file.filename().string());
+  write_text(copy, read_text(file) + std::string(extra, '\0'));
+  return copy;
+}
+
+// Issue 16: trailing bytes after a Q or function file's last variable do not change what its
+// header says; the file is read (with a warning), not refused as a multi-block file.
+TEST(Plot3dRead, QAndFunctionFilesWithTrailingBytesAreDecidedByTheHeader) {
+  const TempDir dir;
+  for (const auto& [stem, iblank] : {std::pair{"p3d_le_markers", false},
+                                     std::pair{"p3d_be_markers_f64_iblank", true},
+                                     std::pair{"p3d_le_stream_multiblock", false}}) {
+    SCOPED_TRACE(stem);
+    const auto xyz = fixture(std::string(stem) + ".xyz").string();
+    const Dataset d =
+        read_dataset(xyz + "+" + padded_copy(fixture(std::string(stem) + ".q"), dir, 484).string());
+    expect_plot3d_fixture(d, iblank);
+    ASSERT_EQ(d.warnings.size(), 1u);
+    EXPECT_NE(d.warnings[0].find("484 bytes after the last variable"), std::string::npos)
+        << d.warnings[0];
+    const Dataset f =
+        read_dataset(xyz + "+" + padded_copy(fixture(std::string(stem) + ".f"), dir, 7).string());
+    ASSERT_NE(f.find_point_array("function_1"), nullptr);
+    EXPECT_EQ(f.find_point_array("function_1")->values[23], 0.5);
+  }
+}
+
+TEST(Plot3dRealData, CombustorQWithTrailingBytesReadsAsTheOriginal) {
+  TVIV_REQUIRE_DATA("plot3d-combustor/combxyz.bin");
+  TVIV_REQUIRE_DATA("plot3d-combustor/combq.bin");
+  const std::string xyz = data_file("plot3d-combustor/combxyz.bin").string();
+  const auto q = data_file("plot3d-combustor/combq.bin");
+  const TempDir dir;
+  const Dataset original = read_dataset(xyz + "+" + q.string());
+  const Dataset padded = read_dataset(xyz + "+" + padded_copy(q, dir, 484).string());
+  ASSERT_EQ(padded.point_arrays.size(), original.point_arrays.size());
+  for (std::size_t a = 0; a < original.point_arrays.size(); ++a) {
+    EXPECT_EQ(padded.point_arrays[a].name, original.point_arrays[a].name);
+    EXPECT_EQ(padded.point_arrays[a].values, original.point_arrays[a].values);
+  }
+  EXPECT_EQ(padded.warnings.size(), original.warnings.size() + 1);
+}
+
 }  // namespace
 }  // namespace tviv::test

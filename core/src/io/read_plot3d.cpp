@@ -5,7 +5,10 @@
 // and IBLANK are not stored in the file, so every combination is tried and the one whose
 // layout accounts for exactly the file's size (and whose record markers agree) is taken. Sizes
 // are computed from the header before anything is allocated, so a lying header is rejected, not
-// allocated.
+// allocated. A Q or function file that no layout accounts for exactly is still read when its
+// header decides it: the grid's byte order, record markers and precision, the grid's dimensions
+// in its header, and every record inside the file; the bytes after the last variable are
+// ignored with a warning (other writers pad or append; VTK's reader reads such files too).
 #include <algorithm>
 #include <cstring>
 #include <limits>
@@ -123,6 +126,7 @@ std::string first_ints(const std::string& bytes) {
 struct GridRead {
   CurvilinearGrid grid;
   Layout layout;
+  int precision = 4;  // bytes per coordinate
   std::vector<double> iblank;
 };
 
@@ -159,6 +163,7 @@ GridRead read_grid_file(const std::filesystem::path& file, const ReadOptions& op
         if (!start || pos != bytes.size()) continue;
         GridRead out;
         out.layout = layout;
+        out.precision = precision;
         out.grid.dims = dims;
         const ScalarType type = precision == 4 ? ScalarType::Float32 : ScalarType::Float64;
         const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + *start);
@@ -208,7 +213,16 @@ void read_solution(const std::filesystem::path& file, const GridRead& grid,
                    std::to_string(dims[1]) + " x " + std::to_string(dims[2]);
     return false;
   };
-  for (const Layout& layout : layouts) {
+  // exact: the layout accounts for every byte of the file; otherwise the header decides (the
+  // grid's layout and precision, every record inside the file) and trailing bytes are ignored.
+  auto read_with = [&](const Layout& layout, bool exact) {
+    auto accepted = [&](int precision, std::size_t end) {
+      if (exact) return end == bytes.size();
+      if (precision != grid.precision || end > bytes.size()) return false;
+      data.warnings.push_back(source + ": " + std::to_string(bytes.size() - end) +
+                              " bytes after the last variable ignored");
+      return true;
+    };
     // Q file: dims, then (mach, alpha, re, time), then 5 variables.
     if (const auto h = read_header(bytes, layout, 3, &block_error); h && check_dims(*h)) {
       for (int precision : {4, 8}) {
@@ -216,7 +230,7 @@ void read_solution(const std::filesystem::path& file, const GridRead& grid,
         const auto head = record(bytes, layout, pos, 4 * precision);
         if (!head) continue;
         const auto body = record(bytes, layout, pos, 5 * n * precision);
-        if (!body || pos != bytes.size()) continue;
+        if (!body || !accepted(precision, pos)) continue;
         const ScalarType type = precision == 4 ? ScalarType::Float32 : ScalarType::Float64;
         const auto* base = reinterpret_cast<const unsigned char*>(bytes.data());
         const std::vector<double> params = convert_to_double(base + *head, 4, type, layout.big_endian);
@@ -242,17 +256,17 @@ void read_solution(const std::filesystem::path& file, const GridRead& grid,
           }
           data.point_arrays.push_back(std::move(m));
         }
-        return;
+        return true;
       }
     }
     // Function file: dims and the number of variables, then the variables.
     if (const auto h = read_header(bytes, layout, 4, &block_error); h && check_dims(*h)) {
       const std::int64_t nvars = h->ints[3];
-      if (nvars < 1 || nvars > 4096) continue;
+      if (nvars < 1 || nvars > 4096) return false;
       for (int precision : {4, 8}) {
         std::size_t pos = h->data_start;
         const auto body = record(bytes, layout, pos, static_cast<std::uint64_t>(nvars) * n * precision);
-        if (!body || pos != bytes.size()) continue;
+        if (!body || !accepted(precision, pos)) continue;
         const ScalarType type = precision == 4 ? ScalarType::Float32 : ScalarType::Float64;
         const auto* base = reinterpret_cast<const unsigned char*>(bytes.data());
         std::vector<std::pair<std::string, int>> available;
@@ -263,10 +277,17 @@ void read_solution(const std::filesystem::path& file, const GridRead& grid,
             data.point_arrays.push_back(
                 {available[v].first, 1,
                  convert_to_double(base + *body + v * n * precision, n, type, layout.big_endian)});
-        return;
+        return true;
       }
     }
-  }
+    return false;
+  };
+  for (const Layout& layout : layouts)
+    if (read_with(layout, true)) return;
+  for (const Layout& layout : layouts)
+    if (layout.big_endian == grid.layout.big_endian && layout.markers == grid.layout.markers &&
+        read_with(layout, false))
+      return;
   if (!dims_error.empty()) throw InputError(source, at_byte(0), dims_error);
   if (!block_error.empty()) throw InputError(source, at_byte(0), block_error);
   throw InputError(source, at_byte(0),
