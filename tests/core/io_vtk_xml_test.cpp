@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <tuple>
 
 #include "io_fixtures.hpp"
 #include "test_support.hpp"
@@ -268,6 +269,34 @@ TEST(VtuRealData, TetraVtuQuadraticTetIsSplitIntoEight) {
   for (int v = 0; v < 22; ++v) EXPECT_EQ(used[v] > 0, v < 10) << "node " << v;
   for (int corner = 0; corner < 4; ++corner) EXPECT_EQ(used[corner], 1) << "corner " << corner;
   EXPECT_EQ(d.point_arrays.at(0).name, "scalars");
+}
+
+// Issue 16: a WholeExtent larger than the file's one Piece (VTK reads the whole grid with the
+// rest unset) is refused naming the file, not read as the Piece. The files are VTK's fixtures
+// with only the WholeExtent attribute changed.
+TEST(VtkXmlRead, WholeExtentBeyondThePieceIsRefusedNamingTheFile) {
+  const TempDir dir;
+  for (const auto& [name, element, whole, larger] :
+       {std::tuple{"vti_ascii.vti", "ImageData", "0 3 0 2 0 1", "0 3 0 2 0 3"},
+        std::tuple{"vts_ascii.vts", "StructuredGrid", "0 2 0 2 0 1", "0 4 0 2 0 1"}}) {
+    SCOPED_TRACE(name);
+    std::string text = read_text(fixture(name));
+    const std::string attribute = std::string("WholeExtent=\"") + whole + "\"";
+    const auto at = text.find(attribute);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, attribute.size(), std::string("WholeExtent=\"") + larger + "\"");
+    const auto file = dir / (std::string("larger-whole-") + name);
+    write_text(file, text);
+    try {
+      (void)read_dataset(file.string());
+      ADD_FAILURE() << "read a file whose WholeExtent is larger than its Piece";
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+      EXPECT_NE(message.find(std::string(element) + " WholeExtent"), std::string::npos) << message;
+    }
+    EXPECT_NO_THROW((void)read_dataset(fixture(name).string()));  // the unchanged file reads
+  }
 }
 
 }  // namespace

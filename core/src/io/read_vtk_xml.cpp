@@ -380,6 +380,21 @@ Dataset read_vtk_xml(const std::filesystem::path& file, const ReadOptions& optio
   if (type == "ImageData" || type == "StructuredGrid") {
     const pugi::xml_node piece = single_piece(ctx, kind);
     const auto e = parse_extent(ctx, piece, "Extent");
+    // A WholeExtent beyond the one Piece means the file holds part of a grid (VTK reads the
+    // whole grid with the rest unset); reading the Piece alone would silently give another grid.
+    if (kind.attribute("WholeExtent")) {
+      const auto whole = parse_extent(ctx, kind, "WholeExtent");
+      if (whole != e) {
+        auto text = [](const std::array<std::int64_t, 6>& x) {
+          std::string t;
+          for (int i = 0; i < 6; ++i) t += (i ? " " : "") + std::to_string(x[i]);
+          return t;
+        };
+        throw InputError(ctx.source, type + " WholeExtent",
+                         "WholeExtent " + text(whole) + " differs from its one Piece's Extent " +
+                             text(e) + ": a file holding part of a grid is not read");
+      }
+    }
     const Index3 dims{e[1] - e[0] + 1, e[3] - e[2] + 1, e[5] - e[4] + 1};
     const std::int64_t nodes = checked_node_count(dims, ctx.source);
     if (type == "ImageData") {
