@@ -19,6 +19,11 @@ option(TVIV_BUILD_TESTS "Build the test suite" ON)
 option(TVIV_BUILD_BENCH "Build the benchmarks" ON)
 option(TVIV_BUILD_NOTEBOOKS "Build the C++ notebooks" ON)
 option(TVIV_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see fuzz/CMakeLists.txt)" OFF)
+# Compile options for the test programs and the tviv program's own sources (apps/tviv), not the
+# libraries: the ASan build (scripts/configure-asan.sh) gives -O0 here, where speed does not
+# matter and -O1 costs about twice the compile time under ASan (bench/RESULTS.md, CI time).
+set(TVIV_HARNESS_COMPILE_OPTIONS "" CACHE STRING
+    "extra compile options for the test programs and apps/tviv (not the libraries)")
 set(TVIV_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the real data sets (see its README); tests skip where absent")
 

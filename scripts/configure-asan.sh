@@ -4,7 +4,9 @@
 # the libraries, the expensive part (CGAL in tviv_geometry), are compiled once for both.
 # clang (libFuzzer needs it); -O1 -g1: the usual sanitizer level (line numbers in reports;
 # -O3 costs the same compile time here but hides nothing more); NDEBUG as in Release, so CGAL
-# runs without its debug checks as it does in the real build.
+# runs without its debug checks as it does in the real build. The test programs and tviv's own
+# sources (TVIV_HARNESS_COMPILE_OPTIONS) at -O0: they drive the libraries, whose code is what
+# the tests exercise, and -O1 doubles their compile time under ASan (bench/RESULTS.md, CI time).
 # Extra arguments go to cmake's configure step.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,4 +25,5 @@ CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$flags" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=$flags" \
   -DTVIV_SANITIZE=ON -DTVIV_FUZZ=ON -DTVIV_BUILD_TESTS=ON -DTVIV_BUILD_BENCH=OFF \
   -DTVIV_BUILD_NOTEBOOKS=OFF "-DTVIV_TEST_STAGES=core;geometry;render;apps" \
+  -DTVIV_HARNESS_COMPILE_OPTIONS=-O0 \
   ${TVIV_DATA_DIR:+-DTVIV_DATA_DIR="$TVIV_DATA_DIR"} "$@" >/dev/null

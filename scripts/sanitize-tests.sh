@@ -3,7 +3,8 @@
 # (scripts/run-tests.sh). Each is narrowed to the tests whose code the sanitizer can judge, so
 # that the whole CI stays under 30 minutes on a 2-core machine (times in bench/RESULTS.md, CI):
 #
-#  asan  AddressSanitizer + UndefinedBehaviorSanitizer (clang, -O1 -g1), in the build folder it
+#  asan  AddressSanitizer + UndefinedBehaviorSanitizer (clang, -O1 -g1; the test programs and
+#        tviv's own sources at -O0, TVIV_HARNESS_COMPILE_OPTIONS), in the build folder it
 #        shares with the fuzz targets (scripts/configure-asan.sh): the libraries are compiled
 #        once for both. Runs what handles untrusted bytes and memory:
 #          - every core test (all readers and writers, series, atomic writes, the committed fuzz
@@ -58,13 +59,23 @@ tsan_tests=(test_geometry_threads)
 # ctest runs only the executables that were built: the test folders of the narrowed stages
 # list the others as <name>_NOT_BUILT, which -E drops.
 
+# The suppression files are read through a world-readable copy: as root, the bad-input matrix's
+# permission rows run tviv as nobody, who may not be able to enter the clone's folder (a 0700
+# home or `mktemp -d` folder); the sanitizer runtime aborts when it cannot read the file
+# (issue 16). Where nobody cannot read even the copy, those rows skip with a message
+# (tests/apps/bad_input_test.cpp, can_run_as_nobody).
+supp_dir=$(mktemp -d /tmp/tviv-sanitizer-supp.XXXXXX)
+trap 'rm -rf "$supp_dir"' EXIT
+cp scripts/lsan.supp scripts/tsan.supp "$supp_dir/"
+chmod 0755 "$supp_dir"
+chmod 0644 "$supp_dir"/*.supp
 # print_suppressions=0: LSan's table of suppressed leaks (Mesa's, scripts/lsan.supp) would
 # otherwise be appended to the stderr of every tviv render/demo run and break the bad-input
 # matrix's one-line check.
 asan_env=(ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
-          LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp:print_suppressions=0
+          LSAN_OPTIONS=suppressions=$supp_dir/lsan.supp:print_suppressions=0
           UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:abort_on_error=1)
-tsan_env=(TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp)
+tsan_env=(TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:suppressions=$supp_dir/tsan.supp)
 
 # The run must fail on a finding: before each pass, a program with one known bug of each kind is
 # built with the pass's flags and run with its options; it must exit non-zero (a few seconds).

@@ -18,6 +18,7 @@ function(tviv_add_tests stage)
     set(target test_${stage}_${base})
     add_executable(${target} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_environment.cpp)
     target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+    target_compile_options(${target} PRIVATE ${TVIV_HARNESS_COMPILE_OPTIONS})
     target_compile_definitions(${target} PRIVATE
       TVIV_TEST_BIN="$<TARGET_FILE:tviv>" TVIV_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       TVIV_TEST_DATA_DIR="${TVIV_DATA_DIR}")

@@ -492,12 +492,27 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
 // after the shell has opened the redirections), so that they run in CI too.
 const char* kAsNobody = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
 
-// Whether tviv runs as nobody here (setpriv present, the binary reachable by nobody).
+// The suppressions file named in a sanitizer's options (e.g. LSAN_OPTIONS), or "".
+std::string suppressions_file(const char* options_variable) {
+  const char* options = std::getenv(options_variable);
+  if (!options) return "";
+  const std::string s = options, key = "suppressions=";
+  const auto at = s.find(key);
+  if (at == std::string::npos || (at > 0 && s[at - 1] != ':')) return "";
+  const auto begin = at + key.size();
+  return s.substr(begin, s.find(':', begin) - begin);
+}
+
+// Whether tviv runs as nobody here (setpriv present, the binary reachable by nobody, and the
+// sanitizer suppressions file, which LSan reads only when the run leaks, readable by nobody).
 bool can_run_as_nobody() {
   static const bool ok = [] {
     const char* bin = std::getenv("TVIV_BIN");
-    const std::string cmd = std::string(kAsNobody) + "'" + (bin ? bin : "tviv") +
-                            "' --version >/dev/null 2>&1 </dev/null";
+    std::string cmd = std::string(kAsNobody) + "'" + (bin ? bin : "tviv") +
+                      "' --version >/dev/null 2>&1 </dev/null";
+    const std::string suppressions = suppressions_file("LSAN_OPTIONS");
+    if (!suppressions.empty())
+      cmd += std::string(" && ") + kAsNobody + "test -r '" + suppressions + "'";
     return std::system(cmd.c_str()) == 0;
   }();
   return ok;
@@ -560,8 +575,9 @@ TEST_P(BadInput, ExitsTwoWithOneLineAndWritesNothing) {
   }
   const bool as_nobody = row.needs_non_root && running_as_root();
   if (as_nobody && !can_run_as_nobody())
-    GTEST_SKIP() << "running as root and tviv cannot run as nobody here (setpriv missing or the "
-                    "binary not reachable): permission bits do not stop root";
+    GTEST_SKIP() << "running as root and tviv cannot run as nobody here (setpriv missing, or the "
+                    "binary or the LSan suppressions file not reachable by nobody): permission "
+                    "bits do not stop root";
   const fs::path in = Inputs::get().dir();
   if (row.command == "table") Inputs::get().ensure_tables();
   // The volume inputs (made by running tviv extract, ~6 s under ASan) only for the rows that
