@@ -203,18 +203,12 @@ int main(int argc, char** argv) {
       ray_ms = fmt(1000 * time_best([&] { renderer->render(ray, cam); }, 2), 0);
       const std::string png = "table3_" + std::to_string(rows.size()) + ".png";
       render::write_png(report.dir() / png, render::tone_map(renderer->render(list, cam)));
-      // `tviv render` builds series from files and synthetic names only; the derived series
-      // (--scale-steps, --resample-tetgen) go through `tviv project`, which makes the same
-      // tetrahedra (the counts of this table).
-      const bool derived = d.command.find("--scale-steps") != std::string::npos ||
-                           d.command.find("--resample-tetgen") != std::string::npos;
+      // `tviv render` takes the series options of every command, the derived series
+      // (--scale-steps, --resample-tetgen) included.
       const std::string png_name = "table3_" + std::to_string(rows.size());
-      commands.push_back(
-          derived ? "tviv project " + d.command + " --alpha " + fmt(d.alpha, 2) + " --beta " +
-                        fmt(d.beta, 2) + " -o " + png_name + ".vtu"
-                  : "tviv render " + d.command + " --interval " + fmt(d.alpha, 2) + " " +
-                        fmt(d.beta, 2) + " --effects volume --size 512 512 --tau " +
-                        fmt_sci(list.volumes[0].tau, 3) + " -o " + png_name + ".png");
+      commands.push_back("tviv render " + d.command + " --interval " + fmt(d.alpha, 2) + " " +
+                         fmt(d.beta, 2) + " --effects volume --size 512 512 --tau " +
+                         fmt_sci(list.volumes[0].tau, 3) + " -o " + png_name + ".png");
     } else {
       commands.push_back("tviv project " + d.command + " --alpha " + fmt(d.alpha, 2) + " --beta " +
                          fmt(d.beta, 2) + " -o out.vtu");
@@ -258,9 +252,8 @@ int main(int argc, char** argv) {
               "Each image is framed on its tetrahedra, with tau chosen so that 95 % of the covered "
               "pixels have optical depth at most 2.5 (notebooks_cpp/exposure.hpp; the value is in "
               "the table above and in the command). A `tviv render` command draws the same "
-              "picture (framed on the grid's box instead); for the derived series (the scaled "
-              "combustor, the TetGen resampling) `tviv render` takes no such options, so the "
-              "command shown is the `tviv project` that makes the same tetrahedra.");
+              "picture (framed on the grid's box instead), the derived series (the scaled "
+              "combustor, the TetGen resampling) included.");
   for (std::size_t i = 0; i < sets.size() && renderer; ++i)
     report.image("table3_" + std::to_string(i) + ".png",
                  sets[i].name + " (`" + commands[i] + "`)");
