@@ -26,6 +26,27 @@ const char* to_string(TableType type) {
   return type == TableType::isosurface ? "isosurface" : "interval";
 }
 
+const char* to_string(TableOrientation orientation) {
+  switch (orientation) {
+    case TableOrientation::positive: return "positive";
+    case TableOrientation::negative: return "negative";
+    case TableOrientation::unoriented: return "unoriented";
+    case TableOrientation::undeclared: return "undeclared";
+  }
+  return "?";
+}
+
+void reverse_orientation(LookupTable& table) {
+  for (TableEntry& e : table.entries) {
+    const std::size_t k = static_cast<std::size_t>(e.simplex_dim) + 1;
+    if (k < 2) continue;  // points carry no orientation
+    for (std::size_t s = 0; s + k <= e.vertices.size(); s += k)
+      std::swap(e.vertices[s + k - 2], e.vertices[s + k - 1]);
+  }
+  if (table.orientation == TableOrientation::negative) table.orientation = TableOrientation::positive;
+  else if (table.orientation != TableOrientation::unoriented) table.orientation = TableOrientation::negative;
+}
+
 TableKernel table_kernel_from_string(const std::string& name) {
   if (name == "epick" || name == "filtered" || name == "filtered_exact")
     return TableKernel::filtered_exact;

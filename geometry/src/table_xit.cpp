@@ -3,11 +3,15 @@
 #include "tviv/geometry/table_xit.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <iterator>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <ostream>
 #include <sstream>
 
@@ -17,49 +21,248 @@
 
 namespace tviv {
 
+// ---------------------------------------------------------------- IJK's numbering
+
+namespace {
+
+// The polytope as IJK numbers it (same vertices; IJK's edge and facet orders), with IJK's
+// polyShape name and, for each of tviv's edges, its IJK index. IJK's orders, as its generators
+// build them (rafewenger/ijkPublic, src/ijkMCtable/ijkMCtable_poly.cpp):
+//   cube of dim d: the edges of the lower (d-1)-cube, then the edges along axis d-1, (i, i + 2^(d-1))
+//     by i, then the upper (d-1)-cube's: (0,1), (0,2), (1,3), (2,3), (0,4), ... in 3D; facets by
+//     axis, side 0 first (as tviv's);
+//   simplex: edges in lexicographic order (as tviv's); facet j holds vertices j, j+1, ..., j+d-1
+//     (mod d+1), i.e. it omits vertex j-1 (tviv's facet k omits vertex k);
+//   simplex prism: base edges, top edges, vertical edges (as tviv's); facets bottom, top, then
+//     each base facet x [0, 1] (tviv's: base facets first).
+// A prism over a cube has the vertices of the cube of one more dimension in the same order, and
+// is written as that cube. A polytope IJK does not generate keeps tviv's numbering.
+struct IjkNumbering {
+  std::string shape = "UndefinedShape";
+  std::vector<std::array<int, 2>> edges;
+  std::vector<std::vector<int>> facets;  // vertex lists, increasing
+  std::vector<int> edge_of;              // tviv edge -> IJK edge
+};
+
+std::vector<std::array<int, 2>> ijk_cube_edges(int dim) {
+  if (dim == 0) return {};
+  const int half = 1 << (dim - 1);
+  std::vector<std::array<int, 2>> lower = ijk_cube_edges(dim - 1), out = lower;
+  for (int i = 0; i < half; ++i) out.push_back({i, i + half});
+  for (const auto& e : lower) out.push_back({e[0] + half, e[1] + half});
+  return out;
+}
+
+std::vector<std::vector<int>> ijk_cube_facets(int dim) {
+  std::vector<std::vector<int>> out;
+  for (int axis = 0; axis < dim; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      std::vector<int> f;
+      for (int v = 0; v < (1 << dim); ++v)
+        if (((v >> axis) & 1) == side) f.push_back(v);
+      out.push_back(std::move(f));
+    }
+  return out;
+}
+
+std::vector<std::vector<int>> ijk_simplex_facets(int dim) {
+  std::vector<std::vector<int>> out;
+  for (int j = 0; j <= dim; ++j) {
+    std::vector<int> f;
+    for (int i = 0; i < dim; ++i) f.push_back((j + i) % (dim + 1));
+    std::sort(f.begin(), f.end());
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+std::vector<std::array<int, 2>> lexicographic_edges(int vertex_count) {
+  std::vector<std::array<int, 2>> out;
+  for (int a = 0; a < vertex_count; ++a)
+    for (int b = a + 1; b < vertex_count; ++b) out.push_back({a, b});
+  return out;
+}
+
+IjkNumbering ijk_numbering(const Polytope& p) {
+  const int D = p.dim, V = p.vertex_count();
+  IjkNumbering n;
+  const bool cube_vertices = V == (1 << D) && p.vertices == make_cube(D).vertices;
+  if ((p.name == "cube" || (p.name == "prism" && V != 2 * D)) && cube_vertices) {
+    n.shape = "Cube";
+    n.edges = ijk_cube_edges(D);
+    n.facets = ijk_cube_facets(D);
+  } else if (p.name == "simplex") {
+    n.shape = "Simplex";
+    n.edges = lexicographic_edges(V);
+    n.facets = ijk_simplex_facets(D);
+  } else if (p.name == "prism" && V == 2 * D && D >= 2) {  // (D-1)-simplex x [0, 1]
+    n.shape = "SimplexPrism";
+    const int base = D;  // base vertex count
+    const auto base_edges = lexicographic_edges(base);
+    n.edges = base_edges;
+    for (const auto& e : base_edges) n.edges.push_back({e[0] + base, e[1] + base});
+    for (int v = 0; v < base; ++v) n.edges.push_back({v, v + base});
+    std::vector<int> bottom(base), top(base);
+    std::iota(bottom.begin(), bottom.end(), 0);
+    std::iota(top.begin(), top.end(), base);
+    n.facets = {bottom, top};
+    for (const auto& f : ijk_simplex_facets(D - 1)) {
+      std::vector<int> g = f;
+      for (int v : f) g.push_back(v + base);
+      n.facets.push_back(std::move(g));
+    }
+  }
+  // Same edges and facets as tviv's, as sets; otherwise (an unknown polytope) tviv's numbering.
+  std::map<std::pair<int, int>, int> index;
+  for (int e = 0; e < static_cast<int>(n.edges.size()); ++e)
+    index[{n.edges[e][0], n.edges[e][1]}] = e;
+  bool same = n.edges.size() == p.edges.size() && n.facets.size() == p.facets.size();
+  for (const auto& e : p.edges) {
+    auto it = index.find({std::min(e[0], e[1]), std::max(e[0], e[1])});
+    if (it == index.end()) same = false;
+    else n.edge_of.push_back(it->second);
+  }
+  auto sorted_sets = [](std::vector<std::vector<int>> fs) {
+    for (auto& f : fs) std::sort(f.begin(), f.end());
+    std::sort(fs.begin(), fs.end());
+    return fs;
+  };
+  if (same && sorted_sets(n.facets) != sorted_sets(p.facets)) same = false;
+  if (!same) {
+    n.shape = "UndefinedShape";
+    n.edges = p.edges;
+    n.facets = p.facets;
+    for (auto& f : n.facets) std::sort(f.begin(), f.end());
+    n.edge_of.resize(p.edges.size());
+    std::iota(n.edge_of.begin(), n.edge_of.end(), 0);
+  }
+  return n;
+}
+
+// IJK's isoPolyOrientation value of a declared orientation ("" = write none).
+const char* ijk_orientation_name(TableOrientation o) {
+  switch (o) {
+    case TableOrientation::positive: return "PositiveOrient";
+    case TableOrientation::negative: return "NegativeOrient";
+    case TableOrientation::unoriented: return "NoOrient";
+    case TableOrientation::undeclared: return "";
+  }
+  return "";
+}
+
+// Character data with XML's three reserved characters escaped.
+std::string xml_escaped(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '&') out += "&amp;";
+    else if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else out += c;
+  }
+  return out;
+}
+
+std::string xml_unescaped(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '&') {
+      bool done = false;
+      for (const auto& [entity, c] : {std::pair{"&amp;", '&'}, std::pair{"&lt;", '<'},
+                                      std::pair{"&gt;", '>'}, std::pair{"&quot;", '"'},
+                                      std::pair{"&apos;", '\''}})
+        if (text.compare(i, std::strlen(entity), entity) == 0) {
+          out += c;
+          i += std::strlen(entity) - 1;
+          done = true;
+          break;
+        }
+      if (done) continue;
+    }
+    out += text[i];
+  }
+  return out;
+}
+
+// The file's creation date, YYYY-MM-DD in UTC: SOURCE_DATE_EPOCH when set (reproducible
+// output, the reproducible-builds convention), else today.
+std::string creation_date() {
+  std::time_t when = std::time(nullptr);
+  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH")) {
+    char* end = nullptr;
+    const long long x = std::strtoll(epoch, &end, 10);
+    if (end != epoch && *end == '\0' && x >= 0) when = static_cast<std::time_t>(x);
+  }
+  std::tm utc{};
+  gmtime_r(&when, &utc);
+  char buf[16];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", &utc);
+  return buf;
+}
+
+}  // namespace
+
 // ---------------------------------------------------------------- writing
 
 void write_xit(std::ostream& out, const LookupTable& t) {
   const Polytope& p = t.polytope;
   const bool ivol = t.type == TableType::interval;
   const int S = ivol ? p.dim : p.dim - 1;
+  const IjkNumbering ijk = ijk_numbering(p);
+  const int E = p.edge_count();
+  // tviv's iso-vertex code -> IJK's iso-vertex index (edges renumbered, vertices as they are).
+  const int n = iso_vertex_count(p, t.type);
+  std::vector<int> iso_index(n);
+  for (int c = 0; c < n; ++c) {
+    if (!ivol) iso_index[c] = ijk.edge_of[c];
+    else if (c < 2 * E) iso_index[c] = 2 * ijk.edge_of[c / 2] + c % 2;
+    else iso_index[c] = c;
+  }
+  // IJK's reader (read_xit_V2_data) takes these elements in this order and skips any other
+  // element, and any element inside <tableProperties> it does not know: tviv's own properties go
+  // there.
   out << "<?xml version=\"1.0\"?>\n<isotable>\n";
   out << "<!-- " << (ivol ? "Interval volume" : "Isosurface") << " lookup table of the " << p.dim
-      << "D " << p.name << ", written by tviv -->\n";
+      << "D " << p.name << ", written by tviv; IJK's edge and iso-vertex numbering -->\n";
   out << "<version> 2.0 </version>\n";
+  out << "<creationDate> " << creation_date() << " </creationDate>\n";
   out << "<tableType> " << (ivol ? "IVOL" : "ISOSURFACE") << " </tableType>\n";
-  out << "<dimension> " << p.dim << " </dimension>\n";
-  out << "<simplexDimension> " << S << " </simplexDimension>\n";
-  out << "<poly>\n<vertices>\n<numVertices> " << p.vertex_count() << " </numVertices>\n";
+  out << "<dimension> " << p.dim << ' ' << S << " </dimension>\n";
+  out << "<poly>\n<polyShape> " << ijk.shape << " </polyShape>\n";
+  out << "<vertices>\n<numVertices> " << p.vertex_count() << " </numVertices>\n";
   for (const auto& v : p.vertices) {
     out << "<c>";
     for (int x : v) out << ' ' << x;
     out << " </c>\n";
   }
-  out << "</vertices>\n<edges>\n<numEdges> " << p.edge_count() << " </numEdges>\n";
-  for (const auto& e : p.edges) out << "<v> " << e[0] << ' ' << e[1] << " </v>\n";
-  out << "</edges>\n<facets>\n<numFacets> " << p.facets.size() << " </numFacets>\n";
-  for (const auto& f : p.facets) {
+  out << "</vertices>\n<edges>\n<numEdges> " << ijk.edges.size() << " </numEdges>\n";
+  for (const auto& e : ijk.edges) out << "<v> " << e[0] << ' ' << e[1] << " </v>\n";
+  out << "</edges>\n<facets>\n<numFacets> " << ijk.facets.size() << " </numFacets>\n";
+  for (const auto& f : ijk.facets) {
     out << "<f> " << f.size();
     for (int v : f) out << ' ' << v;
     out << " </f>\n";
   }
   out << "</facets>\n</poly>\n";
-  const int n = iso_vertex_count(p, t.type);
   out << "<isoVertices>\n<numVertices> " << n << " </numVertices>\n";
-  const int E = p.edge_count();
-  for (int c = 0; c < n; ++c) {
-    if (!ivol) out << "<w> <inE> " << c << " </inE> </w>\n";
-    else if (c < 2 * E) out << "<w> <inE> " << c / 2 << " </inE> <L> " << c % 2 << " </L> </w>\n";
-    else out << "<w> <inV> " << c - 2 * E << " </inV> </w>\n";
+  for (int i = 0; i < n; ++i) {
+    if (!ivol) out << "<w> <inE> " << i << " </inE> </w>\n";
+    else if (i < 2 * E) out << "<w> <inE> " << i / 2 << " </inE> <L> " << i % 2 << " </L> </w>\n";
+    else out << "<w> <inV> " << i - 2 * E << " </inV> </w>\n";
   }
   out << "</isoVertices>\n";
-  out << "<tableProperties>\n<generator> " << (t.generator.empty() ? "tviv" : t.generator)
-      << " </generator>\n<orientation> "
-      << (ivol ? "positive (det(p1-p0,...,pD-p0) >= 0 at edge midpoints)"
-               : "positive side toward the + vertices")
-      << " </orientation>\n<isovalueTies> at-or-above </isovalueTies>\n</tableProperties>\n";
   out << "<table>\n<encoding> " << (ivol ? "BASE3" : "BINARY") << " </encoding>\n";
+  out << "<tableProperties>\n<polyVertexLabelType> " << (ivol ? "NegStarPos" : "NegPos")
+      << " </polyVertexLabelType>\n<triangulationType> ConvexHull </triangulationType>\n"
+      << "<separationType> SeparateNeg </separationType>\n";
+  if (const std::string o = ijk_orientation_name(t.orientation); !o.empty())
+    out << "<isoPolyOrientation> " << o << " </isoPolyOrientation>\n";
+  out << "<generator> " << xml_escaped(t.generator.empty() ? "tviv" : t.generator) << " </generator>\n";
+  if (t.orientation == TableOrientation::positive || t.orientation == TableOrientation::negative)
+    out << "<orientation> " << to_string(t.orientation) << " ("
+        << (ivol ? "det(p1-p0,...,pD-p0) " : "det(p1-p0,...,x-p0) for x on the + side ")
+        << (t.orientation == TableOrientation::positive ? "&gt;= 0" : "&lt;= 0")
+        << " at edge midpoints) </orientation>\n";
+  out << "<isovalueTies> at-or-above </isovalueTies>\n</tableProperties>\n";
   if (!t.complete()) out << "<sparse> 1 </sparse>\n";
   out << "<numEntries> " << t.entries.size() << " </numEntries>\n";
   for (std::size_t i = 0; i < t.entries.size(); ++i) {
@@ -67,7 +270,7 @@ void write_xit(std::ostream& out, const LookupTable& t) {
     if (t.complete()) out << "<s> ";
     else out << "<s case=\"" << t.case_codes[i] << "\"> ";
     out << e.simplex_count();
-    for (auto c : e.vertices) out << ' ' << int(c);
+    for (auto c : e.vertices) out << ' ' << (c < n ? iso_index[c] : int(c));
     out << " </s>\n";
   }
   out << "</table>\n</isotable>\n";
@@ -289,6 +492,11 @@ LookupTable read_xit_text(const std::string& text, const std::string& src) {
   if (V == D + 1) candidates.push_back(make_simplex(D));
   if (D >= 2 && V == 2 * D) candidates.push_back(make_prism(make_simplex(D - 1)));
   if (D >= 2 && V == (1 << D)) candidates.push_back(make_prism(make_cube(D - 1)));
+  // IJK's polyShape, where given, decides between polytopes of the same vertices (a square is a
+  // 2-cube and a segment prism).
+  if (const Element* shape = poly.child("polyShape"); shape && ctx.word(*shape) == "SimplexPrism")
+    std::stable_partition(candidates.begin(), candidates.end(),
+                          [](const Polytope& c) { return c.name == "prism"; });
   Polytope ours;
   std::vector<int> vmap;  // their vertex -> ours
   for (const Polytope& cand : candidates) {
@@ -369,8 +577,32 @@ LookupTable read_xit_text(const std::string& text, const std::string& src) {
   out.type = type;
   out.polytope = ours;
   out.generator = "read from " + src;
-  if (const Element* props = root->child("tableProperties"))
-    if (const Element* g = props->child("generator")) { std::string w = g->text; w.erase(0, w.find_first_not_of(" \t\n")); w.erase(w.find_last_not_of(" \t\n") + 1); if (!w.empty()) out.generator = w; }
+  // Properties: IJK's v2 place (inside <table>), then where tviv wrote them before (at the top).
+  std::vector<const Element*> props;
+  for (const Element* parent : {&table, root})
+    if (const Element* tp = parent->child("tableProperties")) props.push_back(tp);
+  auto property = [&](const std::string& name) -> const Element* {
+    for (const Element* tp : props)
+      if (const Element* e = tp->child(name)) return e;
+    return nullptr;
+  };
+  if (const Element* g = property("generator")) {
+    std::string w = xml_unescaped(g->text);
+    w.erase(0, w.find_first_not_of(" \t\r\n"));
+    w.erase(w.find_last_not_of(" \t\r\n") + 1);
+    if (!w.empty()) out.generator = w;
+  }
+  out.orientation = TableOrientation::undeclared;
+  if (const Element* o = property("isoPolyOrientation")) {
+    const std::string w = ctx.word(*o);
+    if (w == "PositiveOrient") out.orientation = TableOrientation::positive;
+    else if (w == "NegativeOrient") out.orientation = TableOrientation::negative;
+    else if (w == "NoOrient") out.orientation = TableOrientation::unoriented;
+    else if (w != "Undefined")
+      ctx.fail(o, "isoPolyOrientation '" + w + "' (expected PositiveOrient, NegativeOrient or NoOrient)");
+  } else if (const Element* old_tviv = property("orientation"); old_tviv && ctx.word(*old_tviv) == "positive") {
+    out.orientation = TableOrientation::positive;  // written by tviv before it wrote IJK's element
+  }
   const std::uint64_t cases = case_count(ours, type);
   if (!sparse && ss.size() != cases)
     ctx.fail(&table, "table has " + std::to_string(ss.size()) + " entries, expected " + std::to_string(cases));

@@ -100,10 +100,20 @@ class EntryGenerator {
 template <class KernelTag>
 TableEntry generate_entry(const Polytope& polytope, TableType type, std::uint64_t case_code);
 
+// How a table's simplices are oriented, as its file declares it (IJK's isoPolyOrientation):
+//   positive: tviv's convention (see "Orientation" above); IJK's PositiveOrient (isosurface
+//     normals toward the + side; interval simplices of positive determinant);
+//   negative: every simplex the other way (IJK's NegativeOrient, as IJK's published tables);
+//   unoriented: the file says its simplices carry no orientation (IJK's NoOrient);
+//   undeclared: the file does not say; read as positive (tviv's convention).
+enum class TableOrientation : std::uint8_t { positive, negative, unoriented, undeclared };
+const char* to_string(TableOrientation orientation);  // "positive", ...
+
 // A lookup table: complete (case_codes empty; entries[i] is case i) or sparse (entries[i] is
 // case case_codes[i], codes increasing), e.g. the entries a lazy cache holds.
 struct LookupTable {
   TableType type = TableType::interval;
+  TableOrientation orientation = TableOrientation::positive;  // tviv generates positive tables
   Polytope polytope;
   std::string generator;  // who made it (free text: "tviv Epick_d", "IJK ...")
   std::vector<std::uint64_t> case_codes;
@@ -111,6 +121,10 @@ struct LookupTable {
   bool complete() const { return case_codes.empty(); }
   std::uint64_t code_of(std::size_t i) const { return complete() ? i : case_codes[i]; }
 };
+
+// Reverses every simplex (its last two codes swapped) and the declared orientation: positive
+// (or undeclared) <-> negative; an unoriented table stays unoriented.
+void reverse_orientation(LookupTable& table);
 
 // Generates every entry in parallel with oneTBB; bit-identical at any thread count.
 LookupTable generate_table(const Polytope& polytope, TableType type,
