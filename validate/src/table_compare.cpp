@@ -95,9 +95,63 @@ Features features(const TableGeometry& g, const TableEntry& e, bool abs_mode) {
   }
   return f;
 }
+
+// Compares entry by entry as the tables are oriented (abs_mode: orientation-free).
+TableCheckReport compare_as_oriented(const LookupTable& a, const LookupTable& b, bool abs_mode);
+
+// Positive, negative or unoriented: an undeclared table follows tviv's convention (positive).
+TableOrientation effective(TableOrientation o) {
+  return o == TableOrientation::undeclared ? TableOrientation::positive : o;
+}
+
+std::string declared_as(TableOrientation o) {
+  return o == TableOrientation::undeclared ? "undeclared, read as positive"
+                                           : std::string("declared ") + to_string(o);
+}
 }  // namespace
 
 TableCheckReport compare_tables(const LookupTable& a, const LookupTable& b, bool orientation_free) {
+  if (orientation_free) {
+    TableCheckReport rep = compare_as_oriented(a, b, true);
+    rep.detail = "orientation-free: volumes and vector areas in absolute value";
+    return rep;
+  }
+  const std::string orientations = "A " + declared_as(a.orientation) + ", B " + declared_as(b.orientation);
+  const TableOrientation ea = effective(a.orientation), eb = effective(b.orientation);
+  if (ea == TableOrientation::unoriented || eb == TableOrientation::unoriented) {
+    TableCheckReport rep = compare_as_oriented(a, b, true);
+    rep.detail = orientations + ": a table without orientation, compared orientation-free";
+    return rep;
+  }
+  if (ea != eb) {  // the files say they orient opposite ways: B turned to A's way
+    LookupTable turned = b;
+    reverse_orientation(turned);
+    TableCheckReport rep = compare_as_oriented(a, turned, false);
+    rep.counts["orientation_reversed"] = 1;
+    rep.detail = "orientation opposite (" + orientations + "): B's simplices reversed before comparing" +
+                 (rep.passed ? ", entries agree" : "");
+    return rep;
+  }
+  TableCheckReport rep = compare_as_oriented(a, b, false);
+  // Undeclared on one side and every entry agreeing once B is turned: the two follow opposite
+  // conventions, which is no disagreement of the tables.
+  if (!rep.passed && rep.checked > 0 &&
+      (a.orientation == TableOrientation::undeclared || b.orientation == TableOrientation::undeclared)) {
+    LookupTable turned = b;
+    reverse_orientation(turned);
+    TableCheckReport other = compare_as_oriented(a, turned, false);
+    if (other.passed) {
+      other.counts["orientation_reversed"] = 1;
+      other.detail = "orientation opposite, found by comparing (" + orientations +
+                     "): B's simplices reversed before comparing, entries agree";
+      return other;
+    }
+  }
+  return rep;
+}
+
+namespace {
+TableCheckReport compare_as_oriented(const LookupTable& a, const LookupTable& b, bool orientation_free) {
   if (a.type != b.type)
     throw InputError("", "", std::string("cannot compare an ") + to_string(a.type) + " table with an " +
                                  to_string(b.type) + " table");
@@ -158,5 +212,6 @@ TableCheckReport compare_tables(const LookupTable& a, const LookupTable& b, bool
   if (common.empty()) rep.worst = "no case in common";
   return rep;
 }
+}  // namespace
 
 }  // namespace tviv::validate

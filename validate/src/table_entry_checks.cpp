@@ -27,6 +27,7 @@ constexpr int kProblemCounters[] = {kBadCode, kNonManifold, kBadOrientation, kSt
 
 struct EntryResult {
   std::array<std::uint64_t, kCounterCount> n{};
+  std::uint64_t upright = 0;  // simplices oriented as the convention wants (not vertical)
   std::string first_problem;
   std::uint64_t problems() const {
     std::uint64_t s = 0;
@@ -132,6 +133,7 @@ EntryResult check_one(const TableGeometry& g, std::uint64_t code, const TableEnt
     std::vector<IsoVertexCode> c(e.vertices.begin() + s * k, e.vertices.begin() + (s + 1) * k);
     if (g.type == TableType::interval) {
       const long long d = simplex_det(pts);
+      if (d > 0) ++r.upright;
       if (d < 0) {
         note(r, kInverted, "simplex " + codes_str(c) + " has negative determinant " + std::to_string(d));
       } else if (d == 0) {
@@ -171,6 +173,8 @@ EntryResult check_one(const TableGeometry& g, std::uint64_t code, const TableEnt
       }
       if (wrong || !strictly)
         note(r, kInverted, "isosurface simplex " + codes_str(c) + " does not face the + side");
+      else
+        ++r.upright;
     }
   }
   return r;
@@ -178,7 +182,9 @@ EntryResult check_one(const TableGeometry& g, std::uint64_t code, const TableEnt
 
 }  // namespace
 
-TableCheckReport check_entries(const LookupTable& table) {
+TableCheckReport check_entries(const LookupTable& declared) {
+  const detail::PositiveView view(declared);
+  const LookupTable& table = view.table();
   detail::TableGeometry g(table.polytope, table.type);
   std::vector<EntryResult> results(table.entries.size());
   tbb::parallel_for(std::size_t{0}, table.entries.size(), [&](std::size_t i) {
@@ -189,9 +195,10 @@ TableCheckReport check_entries(const LookupTable& table) {
   rep.worst_kind = "case";
   rep.checked = table.entries.size();
   for (int c = 0; c < kCounterCount; ++c) rep.counts[kCounterNames[c]] = 0;
-  std::uint64_t worst_problems = 0;
+  std::uint64_t worst_problems = 0, upright = 0;
   for (std::size_t i = 0; i < results.size(); ++i) {
     const auto& r = results[i];
+    upright += r.upright;
     for (int c = 0; c < kCounterCount; ++c) rep.counts[kCounterNames[c]] += r.n[c];
     const std::uint64_t pr = r.problems();
     if (pr) {
@@ -204,6 +211,19 @@ TableCheckReport check_entries(const LookupTable& table) {
     }
   }
   rep.passed = rep.failures == 0;
+  rep.detail = view.note;
+  // Inverted simplices as the only problem, and none the right way up: a table oriented the
+  // other way throughout, which is a convention, not damage. Said so (it still fails: the table
+  // does not orient as it declares).
+  std::uint64_t other_problems = 0;
+  for (int c : kProblemCounters)
+    if (c != kInverted) other_problems += rep.counts[kCounterNames[c]];
+  if (!rep.passed && upright == 0 && other_problems == 0 && rep.counts["inverted"] > 0)
+    rep.detail = std::string("every simplex is reversed: the table is consistently oriented the ") +
+                 "other way (negative), not broken; its file declares " +
+                 (declared.orientation == TableOrientation::undeclared
+                      ? "no orientation (declare isoPolyOrientation NegativeOrient to check it as such)"
+                      : std::string(to_string(declared.orientation)));
   return rep;
 }
 

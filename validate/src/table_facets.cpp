@@ -292,14 +292,18 @@ TableCheckReport check_facet_consistency(const Polytope& polytope, TableType typ
   return rep;
 }
 
-TableCheckReport check_facet_consistency(const LookupTable& table) {
-  if (!table.complete())
+TableCheckReport check_facet_consistency(const LookupTable& declared) {
+  if (!declared.complete())
     throw InputError("", "", "exhaustive facet consistency needs a complete table");
+  const detail::PositiveView view(declared);
+  const LookupTable& table = view.table();
   std::vector<std::shared_ptr<const TableEntry>> shared;
   shared.reserve(table.entries.size());
   for (const auto& e : table.entries) shared.push_back(std::make_shared<const TableEntry>(e));
-  return check_facet_consistency(table.polytope, table.type,
-                                 [&](std::uint64_t c) { return shared.at(c); });
+  TableCheckReport rep = check_facet_consistency(table.polytope, table.type,
+                                                 [&](std::uint64_t c) { return shared.at(c); });
+  if (!view.note.empty()) rep.detail = rep.detail.empty() ? view.note : rep.detail + "; " + view.note;
+  return rep;
 }
 
 }  // namespace tviv::validate

@@ -38,10 +38,13 @@ double det_double(std::vector<std::vector<double>> m) {
 constexpr double kFlat = 1e-12;
 }  // namespace
 
-TableCheckReport check_interpolated_quality(const LookupTable& table, int samples,
+TableCheckReport check_interpolated_quality(const LookupTable& declared, int samples,
                                             std::uint64_t seed, double max_fraction) {
+  const detail::PositiveView view(declared);
+  const LookupTable& table = view.table();
   TableCheckReport rep;
   rep.name = "quality";
+  rep.detail = view.note;
   rep.worst_kind = "case";
   rep.counts["simplices"] = 0;
   rep.counts["inverted"] = 0;

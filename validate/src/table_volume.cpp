@@ -51,9 +51,12 @@ std::vector<std::vector<int>> region_points(const Polytope& p, const std::vector
 }
 }  // namespace
 
-TableCheckReport check_volumes(const LookupTable& table) {
+TableCheckReport check_volumes(const LookupTable& declared) {
+  const detail::PositiveView view(declared);
+  const LookupTable& table = view.table();
   TableCheckReport rep;
   rep.name = "volume";
+  rep.detail = view.note;
   rep.worst_kind = "case";
   rep.counts["volume_mismatch"] = 0;
   if (table.type != TableType::interval) {

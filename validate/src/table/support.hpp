@@ -2,6 +2,8 @@
 // Private helpers of the table validators: exact integer determinants and ranks, oriented faces.
 #include <algorithm>
 #include <cstdint>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "tviv/geometry/table_generation.hpp"
@@ -109,6 +111,28 @@ inline std::vector<OrientedFace> faces_of(const TableEntry& e, std::size_t s) {
   }
   return out;
 }
+
+// A table in tviv's positive convention, which the validators check: the table itself, or, when
+// it declares the negative orientation (IJK's NegativeOrient), a copy with every simplex
+// reversed. `note` says which, for the report's detail ("" = the table as it is).
+class PositiveView {
+ public:
+  explicit PositiveView(const LookupTable& table) : original_(&table) {
+    if (table.orientation == TableOrientation::negative) {
+      reversed_ = std::make_unique<LookupTable>(table);
+      reverse_orientation(*reversed_);
+      note = "checked against the declared negative orientation (every simplex reversed first)";
+    } else if (table.orientation == TableOrientation::unoriented) {
+      note = "the table declares no orientation (NoOrient); checked as positive";
+    }
+  }
+  const LookupTable& table() const { return reversed_ ? *reversed_ : *original_; }
+  std::string note;
+
+ private:
+  const LookupTable* original_;
+  std::unique_ptr<LookupTable> reversed_;
+};
 
 // Geometry of a (polytope, type): iso-vertex midpoints, and which polytope vertices each
 // iso-vertex lies on (its edge's endpoints or its vertex).

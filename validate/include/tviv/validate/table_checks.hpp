@@ -16,6 +16,11 @@
 
 namespace tviv::validate {
 
+// Orientation: every check reads a table in tviv's positive convention. A table that declares
+// the negative orientation (LookupTable::orientation, from a file's isoPolyOrientation, as IJK's
+// tables do) is checked with every simplex reversed, and the report's detail says so; an
+// unoriented (NoOrient) one is checked as positive, saying so.
+//
 // A table check's report (check_report.hpp): checked counts entries (or entry pairs, or
 // simplices); worst_index is the case code of the worst offender (worst_kind "case"; the
 // smallest code on ties), worst what is wrong with it; fraction is set by the quality check.
@@ -71,7 +76,13 @@ TableCheckReport check_interpolated_quality(const LookupTable& table, int sample
 // isosurface entries by the vector area of their simplices and their iso-vertex sets. With
 // orientation_free (tables from generators that do not orient), volumes are compared in absolute
 // value and vector areas by componentwise absolute sums (triangulation-invariant on planar
-// pieces). counts: compared, measure_mismatch, boundary_mismatch, vertex_set_mismatch.
+// pieces). Without orientation_free the declared orientations decide: opposite ones (positive or
+// undeclared vs negative) and B's simplices are reversed before comparing; a table without
+// orientation (NoOrient) is compared orientation-free; when a side is undeclared and the tables
+// disagree as they are but agree on every entry once B is reversed, that is the result, the two
+// following opposite conventions. The detail says which (counts["orientation_reversed"] = 1 when
+// B was reversed).
+// counts: compared, measure_mismatch, boundary_mismatch, vertex_set_mismatch.
 TableCheckReport compare_tables(const LookupTable& a, const LookupTable& b,
                                 bool orientation_free = false);
 
