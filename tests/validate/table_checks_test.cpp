@@ -4,7 +4,9 @@
 
 #include <map>
 
+#include "test_support.hpp"
 #include "tviv/geometry/table_generation.hpp"
+#include "tviv/geometry/table_xit.hpp"
 #include "tviv/validate/table_checks.hpp"
 
 namespace tviv {
@@ -124,6 +126,84 @@ TEST(TableChecks, InconsistentFacetFailsButCompareAgrees) {
   EXPECT_GT(f.counts.at("mismatched_triangulation"), 0u);
   // compare: same measure and boundary, different triangulation -> agree.
   expect_pass(validate::compare_tables(cube3_interval(), t));
+}
+
+bool says(const TableCheckReport& r, const std::string& words) {
+  return r.detail.find(words) != std::string::npos;
+}
+
+TEST(TableChecks, DeclaredNegativeTableIsCheckedReversed) {
+  LookupTable t = cube3_interval();
+  reverse_orientation(t);  // every simplex the other way, and declared so (IJK's NegativeOrient)
+  ASSERT_EQ(t.orientation, TableOrientation::negative);
+  for (const auto& r : {validate::check_entries(t), validate::check_volumes(t),
+                        validate::check_facet_consistency(t)}) {
+    expect_pass(r);
+    EXPECT_TRUE(says(r, "declared negative orientation")) << r.summary();
+  }
+  EXPECT_LT(validate::check_interpolated_quality(t, 1, 7).fraction, 0.05);
+  // One simplex turned back: broken in its declared orientation, named.
+  LookupTable one = t;
+  const std::uint64_t code = all_inside_code(one.polytope);
+  std::swap(one.entries[code].vertices[0], one.entries[code].vertices[1]);
+  const auto broken = validate::check_entries(one);
+  expect_fail(broken);
+  EXPECT_EQ(broken.worst_index, static_cast<std::int64_t>(code));
+  // The reversed simplices without the declaration: fails, as a table reversed throughout.
+  t.orientation = TableOrientation::undeclared;
+  const auto r = validate::check_entries(t);
+  expect_fail(r);
+  EXPECT_TRUE(says(r, "every simplex is reversed")) << r.summary();
+  EXPECT_FALSE(says(broken, "every simplex is reversed")) << broken.summary();
+}
+
+TEST(TableChecks, CompareTurnsAnOppositeDeclaredOrientation) {
+  const LookupTable square = generate_table(make_cube(2), TableType::interval);  // small: fast
+  LookupTable negative = square;
+  reverse_orientation(negative);
+  auto r = validate::compare_tables(square, negative);
+  expect_pass(r);
+  EXPECT_EQ(r.counts.at("orientation_reversed"), 1u);
+  EXPECT_TRUE(says(r, "orientation opposite")) << r.summary();
+  // Negative control: one entry of the reversed copy altered (a simplex flipped) fails, named.
+  LookupTable altered = negative;
+  const std::uint64_t code = all_inside_code(altered.polytope);
+  ASSERT_GE(altered.entries[code].simplex_count(), 2u);
+  std::swap(altered.entries[code].vertices[0], altered.entries[code].vertices[1]);
+  r = validate::compare_tables(square, altered);
+  expect_fail(r);
+  EXPECT_EQ(r.failures, 1u);
+  EXPECT_EQ(r.worst_index, static_cast<std::int64_t>(code));
+  // A file that declares the orientation it does not have: no excuse.
+  LookupTable lying = negative;
+  lying.orientation = TableOrientation::positive;
+  expect_fail(validate::compare_tables(square, lying));
+  // Undeclared: the opposite convention found by comparing; with an altered entry it is not.
+  LookupTable undeclared = negative;
+  undeclared.orientation = TableOrientation::undeclared;
+  r = validate::compare_tables(square, undeclared);
+  expect_pass(r);
+  EXPECT_TRUE(says(r, "found by comparing")) << r.summary();
+  altered.orientation = TableOrientation::undeclared;
+  expect_fail(validate::compare_tables(square, altered));
+}
+
+TEST(TableChecks, IjksPublishedTablePassesInItsDeclaredOrientation) {
+  TVIV_REQUIRE_DATA("ijk/ivol.cube.3D.xit");
+  LookupTable ijk = read_xit(test::data_file("ijk/ivol.cube.3D.xit"));
+  ASSERT_EQ(ijk.orientation, TableOrientation::negative);
+  expect_pass(validate::check_entries(ijk));
+  expect_pass(validate::check_volumes(ijk));
+  auto r = validate::compare_tables(cube3_interval(), ijk);
+  expect_pass(r);
+  EXPECT_TRUE(says(r, "orientation opposite")) << r.summary();
+  // Negative control: a copy with one entry altered (its first simplex flipped) fails, named.
+  const std::uint64_t code = all_inside_code(ijk.polytope);
+  std::swap(ijk.entries[code].vertices[0], ijk.entries[code].vertices[1]);
+  r = validate::compare_tables(cube3_interval(), ijk);
+  expect_fail(r);
+  EXPECT_EQ(r.failures, 1u);
+  EXPECT_EQ(r.worst_index, static_cast<std::int64_t>(code));
 }
 
 TEST(TableChecks, Cube4IsosurfaceTablePasses) {
