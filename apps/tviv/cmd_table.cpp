@@ -57,6 +57,7 @@ nlohmann::json table_json(const LookupTable& t) {
           {"max_simplices_per_entry", max_simplices},
           {"bytes_per_entry", t.entries.empty() ? 0.0 : static_cast<double>(bytes) / t.entries.size()},
           {"checksum", sum},
+          {"orientation", to_string(t.orientation)},
           {"generator", t.generator}};
 }
 
@@ -156,7 +157,9 @@ void register_table(CLI::App& app, Context& ctx) {
                   << t.polytope.edge_count() << " edges)\n  entries: " << t.entries.size() << " of "
                   << j["cases"] << (t.complete() ? " (complete)" : " (sparse)") << ", " << j["simplices"]
                   << " simplices, at most " << j["max_simplices_per_entry"] << " per entry\n  checksum: "
-                  << j["checksum"].get<std::string>() << "\n  generator: " << t.generator << "\n";
+                  << j["checksum"].get<std::string>() << "\n  orientation: " << to_string(t.orientation)
+                  << (t.orientation == TableOrientation::undeclared ? " (read as positive)" : " (declared)")
+                  << "\n  generator: " << t.generator << "\n";
       }
       return kExitOk;
     });
@@ -204,7 +207,9 @@ void register_table(CLI::App& app, Context& ctx) {
     auto a = std::make_shared<Args>();
     sub->add_option("A", a->a, "first table")->required();
     sub->add_option("B", a->b, "second table")->required();
-    sub->add_flag("--orientation-free", a->orientation_free, "ignore orientation (tables from generators that do not orient)");
+    sub->add_flag("--orientation-free", a->orientation_free,
+                  "ignore orientation (tables from generators that do not orient); by default the files' "
+                  "declared orientations are followed (IJK's isoPolyOrientation: B reversed when opposite)");
     sub->add_flag("--json", a->json, "JSON output");
     ctx.add(sub, [a] {
       const LookupTable ta = read_table_file(a->a), tb = read_table_file(a->b);

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <sstream>
+
 #include "test_support.hpp"
 
 namespace {
@@ -58,6 +60,54 @@ TEST(TableCli, GenerateInfoCheckCompare) {
   r = run_tviv("table compare --json " + q(a) + " " + q(b));
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["pass"], false);
+}
+
+// IJK's published 3-cube interval table (../shared/data/ijk) is oriented the other way and says
+// so (isoPolyOrientation NegativeOrient): compare follows the declarations and says it did; one
+// altered entry of a copy still fails, named.
+TEST(TableCli, ComparesWithIjksTableInTheDeclaredOrientations) {
+  TVIV_REQUIRE_DATA("ijk/ivol.cube.3D.xit");
+  const auto ijk = tviv::test::data_file("ijk/ivol.cube.3D.xit");
+  TempDir dir;
+  const auto ours = dir / "c3i.xit";
+  auto r = run_tviv("table generate --cell cube --dim 3 --interval --quiet -o " + q(ours));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_tviv("table compare " + q(ours) + " " + q(ijk));
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("compare: PASS"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("orientation opposite"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("B declared negative"), std::string::npos) << r.out;
+  // Entry 3280 (every vertex inside the interval: the whole cube, several simplices): its first
+  // simplex's first two iso-vertices swapped.
+  std::string text = tviv::test::read_text(ijk);
+  std::size_t at = 0;
+  for (int i = 0; i <= 3280; ++i) at = text.find("<s>", at + 1);
+  std::istringstream is(text.substr(at + 3, text.find("</s>", at) - at - 3));
+  std::vector<int> xs;
+  for (int x; is >> x;) xs.push_back(x);
+  ASSERT_GE(xs.size(), 9u);
+  std::swap(xs[1], xs[2]);
+  std::string line = " ";
+  for (int x : xs) line += std::to_string(x) + " ";
+  text.replace(at + 3, text.find("</s>", at) - at - 3, line);
+  const auto altered = dir / "ijk-altered.xit";
+  tviv::test::write_text(altered, text);
+  r = run_tviv("table compare " + q(ours) + " " + q(altered));
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("compare: FAIL, 6561 checked, 1 failed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("worst: case 3280:"), std::string::npos) << r.out;
+}
+
+TEST(TableCli, ChecksIjksTableInItsDeclaredOrientation) {
+  TVIV_REQUIRE_DATA("ijk/ivol.cube.3D.xit");
+  const auto ijk = tviv::test::data_file("ijk/ivol.cube.3D.xit");
+  auto r = run_tviv("table check " + q(ijk));
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find(": PASS"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("declared negative orientation"), std::string::npos) << r.out;
+  r = run_tviv("table info --json " + q(ijk));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["orientation"], "negative");
 }
 
 TEST(TableCli, BinaryCacheFormatAndSample) {
