@@ -52,7 +52,9 @@ asan_tests=(
 # memory, not reading or writing bytes; the same reader, writer and eviction code runs in the
 # other TableXit and TableCache cases (sparse round trip, bad files, persist and reload,
 # eviction with held entries, capacity under concurrent lookups) and in the fuzz targets.
-asan_skip='^TableXit\.(ImportMapsAnotherNumbering|RoundTripsWholeTables)$|^AllPolicies/TableCachePolicyTest\.CapacityIsNeverExceeded/'
+# The IJK-layout cases of test_geometry_table_xit (issue 16) are kept out too: the CI budget takes
+# no new ASan rows, and the reader they exercise runs in BadFilesGiveOneClearError and fuzz_xit.
+asan_skip='^TableXit\.(ImportMapsAnotherNumbering|RoundTripsWholeTables|IjksReaderSequenceTakesWrittenTables|CubeEdgesAndFacetsInIjksOrder|PolytopeSectionEqualsIjksPublishedTable|ReadsIjksDeclaredOrientation|OrientationRoundTripsAndOldLayoutFilesStillRead|GeneratorTextSurvivesXmlCharacters|CreationDateFollowsSourceDateEpoch)$|^AllPolicies/TableCachePolicyTest\.CapacityIsNeverExceeded/'
 tsan_tests=(test_geometry_threads)
 
 # ctest runs only the executables that were built: the test folders of the narrowed stages
