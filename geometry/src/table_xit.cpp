@@ -86,7 +86,10 @@ std::vector<std::array<int, 2>> lexicographic_edges(int vertex_count) {
 IjkNumbering ijk_numbering(const Polytope& p) {
   const int D = p.dim, V = p.vertex_count();
   IjkNumbering n;
-  const bool cube_vertices = V == (1 << D) && p.vertices == make_cube(D).vertices;
+  bool cube_vertices = V == (1 << D);  // vertex i at 2 * bit j of i on axis j, as make_cube's
+  for (int i = 0; i < V && cube_vertices; ++i)
+    for (int j = 0; j < D && cube_vertices; ++j)
+      cube_vertices = static_cast<int>(p.vertices[i].size()) == D && p.vertices[i][j] == 2 * ((i >> j) & 1);
   if ((p.name == "cube" || (p.name == "prism" && V != 2 * D)) && cube_vertices) {
     n.shape = "Cube";
     n.edges = ijk_cube_edges(D);

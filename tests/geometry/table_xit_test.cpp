@@ -383,6 +383,11 @@ TEST(TableXit, CubeEdgesAndFacetsInIjksOrder) {
     EXPECT_EQ(w.edges[20 + i], (std::array<long, 2>{ijk_edges[i][0] + 8, ijk_edges[i][1] + 8}));
   }
   for (int i = 0; i < 8; ++i) EXPECT_EQ(w.edges[12 + i], (std::array<long, 2>{i, i + 8}));
+  // A 7D prism over the 6-cube (beyond make_cube's dimensions) is written as IJK's 7-cube.
+  LookupTable prism7;
+  prism7.type = TableType::isosurface;
+  prism7.polytope = make_prism(make_cube(6));
+  EXPECT_EQ(IjkStyleReader(to_xit(prism7)).read().shape, "Cube");
 }
 
 TEST(TableXit, PolytopeSectionEqualsIjksPublishedTable) {
