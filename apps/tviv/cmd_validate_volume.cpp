@@ -25,7 +25,6 @@ double extraction_alpha(const ExtractArgs& a);
 double extraction_beta(const ExtractArgs& a);
 std::optional<std::pair<double, std::string>> expected_volume(const ExtractArgs& a,
                                                               const TimeSeries& series);
-nlohmann::json report_json(const ConsistencyReport& r);
 
 namespace {
 

@@ -61,7 +61,6 @@ std::shared_ptr<Extraction> run_validation_streaming(const ExtractArgs& a, Consi
 std::optional<std::pair<double, std::string>> extraction_expected_volume(const ExtractArgs& a,
                                                                          const Extraction& x);
 nlohmann::json stats_json(const Extraction& x);
-nlohmann::json report_json(const ConsistencyReport& r);
 void print_stats(std::ostream& os, const Extraction& x);
 
 // Long streamed runs: keeps large blocks out of the main heap so freed per-pair buffers go back

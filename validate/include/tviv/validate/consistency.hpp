@@ -207,4 +207,8 @@ void add_end_step_checks(ConsistencyReport& report, const SimplexMesh4& first,
 VolumeContext volume_context(const TimeSeries& series, std::size_t first_step,
                              std::size_t last_step, double alpha, double beta);
 
+// The report as `tviv validate --json` prints it under "validation" (and the Python module's
+// validate() returns): passed, every check (to_json), the facet and simplex-volume counts.
+nlohmann::json report_json(const ConsistencyReport& r);
+
 }  // namespace tviv
