@@ -8,6 +8,7 @@ packages=(
   zlib1g-dev libpng-dev libpugixml-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
   clang libclang-rt-14-dev
+  pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,66 @@
+# The Python module `tviv` (pybind11): built into ${CMAKE_BINARY_DIR}/python, so that
+# PYTHONPATH=build/python imports it; its pytest suite runs under ctest (python_pytest).
+#
+# The interpreter is the one that has NumPy and pytest: a pyenv or venv python3 first on PATH
+# often has neither, while Debian's python3-numpy / python3-pytest are /usr/bin/python3's.
+# Python_EXECUTABLE on the command line overrides the search.
+# Not in the sanitizer builds: an instrumented extension needs the sanitizer runtime preloaded
+# into python3, and the passes cover the C++ code the module only wraps.
+if(TVIV_SANITIZE OR TVIV_TSAN)
+  message(STATUS "tviv: the Python module is off in sanitizer builds")
+  return()
+endif()
+if(NOT Python_EXECUTABLE)
+  find_program(tviv_python_on_path NAMES python3)
+  foreach(candidate ${tviv_python_on_path} /usr/bin/python3)
+    if(EXISTS "${candidate}")
+      execute_process(COMMAND "${candidate}" -c "import numpy, pytest"
+                      RESULT_VARIABLE has_numpy OUTPUT_QUIET ERROR_QUIET)
+      if(has_numpy EQUAL 0)
+        set(Python_EXECUTABLE "${candidate}" CACHE FILEPATH "Python for the tviv module")
+        break()
+      endif()
+    endif()
+  endforeach()
+endif()
+find_package(Python 3.8 COMPONENTS Interpreter Development.Module QUIET)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+if(NOT Python_FOUND OR NOT pybind11_FOUND)
+  message(STATUS "tviv: the Python module is off (needs the Debian packages pybind11-dev, "
+                 "python3-dev, python3-numpy, python3-pytest; scripts/install-deps.sh)")
+  return()
+endif()
+message(STATUS "tviv: Python module for ${Python_EXECUTABLE} (pybind11 ${pybind11_VERSION})")
+
+# The module is a shared object, so the static libraries it links are compiled as position-
+# independent code (CGAL's thread-local statics otherwise cannot be relocated into it). With
+# -fno-semantic-interposition GCC still inlines and calls the libraries' own functions directly,
+# as in the default PIE build, so the command's code is not slowed by the flag.
+foreach(lib tviv_core tviv_geometry tviv_validate tviv_render)
+  set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${lib} PRIVATE -fno-semantic-interposition)
+  endif()
+endforeach()
+
+# series_arg.cpp: the --data / --steps rules of the command line (synthetic names, "i:j"), so a
+# Python call opens a series exactly as `tviv ... --data` does, with the same error lines.
+pybind11_add_module(tviv_python MODULE
+  src/module.cpp src/render.cpp
+  ${CMAKE_SOURCE_DIR}/apps/tviv/series_arg.cpp)
+target_include_directories(tviv_python PRIVATE ${CMAKE_SOURCE_DIR}/apps/tviv)
+target_link_libraries(tviv_python PRIVATE tviv_render tviv_validate tviv_geometry tviv_core
+                      CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+set_target_properties(tviv_python PROPERTIES
+  OUTPUT_NAME tviv
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+
+if(TVIV_BUILD_TESTS)
+  add_test(NAME python_pytest
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TVIV_BIN=$<TARGET_FILE:tviv>;TVIV_DATA_DIR=${TVIV_DATA_DIR}"
+    TIMEOUT 120)
+endif()
