@@ -20,6 +20,9 @@
 #include "tviv/core/error.hpp"
 #include "tviv/core/synthetic.hpp"
 #include "tviv/geometry/extract.hpp"
+#include "tviv/geometry/polytope.hpp"
+#include "tviv/geometry/table_generation.hpp"
+#include "tviv/geometry/table_xit.hpp"
 #include "tviv/validate/consistency.hpp"
 
 namespace tviv::python {
@@ -185,6 +188,53 @@ py::array values(const TimeSeries& series, std::size_t k) {
   return adopt_vector(std::move(v), {n});
 }
 
+// `tviv table generate`: a whole lookup table of a cube, simplex or prism (the prism of
+// dimension D is the (D-1)-simplex x [0, 1], as --cell prism), optionally written as .xit.
+py::dict table(const std::string& cell, int dim, bool interval, const std::string& kernel_name,
+               const std::optional<std::string>& output) {
+  if (dim < 1 || dim > 6) throw InputError("", "--dim", "must be 1 to 6");
+  Polytope polytope;
+  if (cell == "cube") polytope = make_cube(dim);
+  else if (cell == "simplex") polytope = make_simplex(dim);
+  else if (cell == "prism" && dim >= 2) polytope = make_prism(make_simplex(dim - 1));
+  else if (cell == "prism")
+    throw InputError("", "", "a prism needs --dim >= 2 (the base simplex has dimension D - 1)");
+  else throw InputError("", "", "unknown --cell '" + cell + "' (cube, simplex or prism)");
+  const TableType type = interval ? TableType::interval : TableType::isosurface;
+  const TableKernel kernel = table_kernel_from_string(kernel_name);
+  const std::uint64_t cases = case_count(polytope, type);
+  if (cases > (std::uint64_t{1} << 24))
+    throw InputError("", "", "the " + std::to_string(dim) + "D " + cell + " " + to_string(type) +
+                                 " table has " + std::to_string(cases) +
+                                 " cases, too many to generate whole");
+  LookupTable t;
+  {
+    py::gil_scoped_release release;
+    t = generate_table(polytope, type, kernel);
+    if (output) write_xit(*output, t);
+  }
+  std::vector<std::uint32_t> counts;
+  std::uint64_t simplices = 0;
+  for (const auto& e : t.entries) {
+    counts.push_back(static_cast<std::uint32_t>(e.simplex_count()));
+    simplices += e.simplex_count();
+  }
+  char sum[17];
+  std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(table_checksum(t)));
+  py::dict d;
+  d["type"] = to_string(t.type);
+  d["cell"] = t.polytope.name;
+  d["dim"] = t.polytope.dim;
+  d["cases"] = cases;
+  d["entries"] = t.entries.size();
+  d["simplices"] = simplices;
+  d["checksum"] = std::string(sum);
+  d["kernel"] = to_string(kernel);
+  const auto n = static_cast<py::ssize_t>(counts.size());
+  d["simplex_counts"] = adopt_vector(std::move(counts), {n});
+  return d;
+}
+
 }  // namespace
 
 }  // namespace tviv::python
@@ -320,5 +370,9 @@ PYBIND11_MODULE(tviv, m) {
   m.def("project", &project, py::arg("volume"), py::arg("series") = py::none(),
         py::arg("kernel") = "filtered", py::arg("direction") = std::array<double, 4>{0, 0, 0, 1},
         "The volume projected along direction (default +t) to tetrahedra with t and dt.");
+  m.def("table", &table, py::arg("cell") = "cube", py::arg("dim") = 3, py::arg("interval") = true,
+        py::arg("kernel") = "epick", py::arg("output") = py::none(),
+        "Generates a whole lookup table (`tviv table generate`): its counts, checksum and "
+        "simplices per entry; written as .xit to output when given.");
   register_render(m);
 }

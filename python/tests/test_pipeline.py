@@ -112,3 +112,17 @@ def test_the_tutorial_runs(tmp_path):
     assert p.returncode == 0, p.stderr
     assert "validation passed: True" in p.stdout
     assert (tmp_path / "blobs_20_40.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_table_equals_the_commands(cli, tmp_path):
+    import json
+    xit = tmp_path / "py.xit"
+    ours = tviv.table("cube", 3, interval=True, output=str(xit))
+    code, out, err = cli("table", "generate", "--cell", "cube", "--dim", "3", "--interval",
+                         "--json", "-o", str(tmp_path / "cli.xit"))
+    assert code == 0, err
+    theirs = json.loads(out)
+    for key in ("cases", "entries", "simplices", "checksum", "type"):
+        assert ours[key] == theirs[key], key
+    assert int(ours["simplex_counts"].sum()) == ours["simplices"]
+    assert xit.read_bytes() == (tmp_path / "cli.xit").read_bytes()
