@@ -81,6 +81,39 @@ SeriesPtr synthetic(const std::string& name, const std::optional<std::array<std:
   return open(std::move(args));
 }
 
+// A series on a regular grid from an (S, nz, ny, nx) array: each step's values are copied once
+// into the series (NumPy's buffer may change or go away; a step then loads as a copy of its
+// vector, as every in-memory series does). Times default to 0, 1, ...
+SeriesPtr from_numpy(const py::array_t<double, py::array::c_style | py::array::forcecast>& values,
+                     const std::optional<std::vector<double>>& times_arg, const Vec3& origin,
+                     const Vec3& spacing, const std::string& name, bool allow_nonfinite) {
+  const std::string source = "numpy array '" + name + "'";
+  if (values.ndim() != 4)
+    throw InputError(source, "shape", "expected (steps, nz, ny, nx), got " +
+                                          std::to_string(values.ndim()) + " dimensions");
+  const auto steps = static_cast<std::size_t>(values.shape(0));
+  RegularGrid grid;
+  grid.dims = {values.shape(3), values.shape(2), values.shape(1)};
+  grid.origin = origin;
+  grid.spacing = spacing;
+  check_grid(Grid{grid}, source);
+  std::vector<double> times;
+  if (times_arg) times = *times_arg;
+  else for (std::size_t k = 0; k < steps; ++k) times.push_back(static_cast<double>(k));
+  if (times.size() != steps)
+    throw InputError(source, "times", std::to_string(times.size()) + " times for " +
+                                          std::to_string(steps) + " steps");
+  check_increasing_times(times, source);
+  const std::size_t nodes = static_cast<std::size_t>(values.size()) / std::max<std::size_t>(steps, 1);
+  std::vector<std::vector<double>> fields;
+  for (std::size_t k = 0; k < steps; ++k)
+    fields.emplace_back(values.data() + k * nodes, values.data() + (k + 1) * nodes);
+  auto series = std::make_shared<TimeSeries>(
+      make_in_memory_series(Grid{grid}, std::move(times), std::move(fields), name));
+  series->set_allow_nonfinite(allow_nonfinite);
+  return series;
+}
+
 // The extraction's own precondition, as `tviv extract` states it.
 void check_extractable(const TimeSeries& series) {
   if (series.step_count() < 2)
@@ -354,6 +387,11 @@ PYBIND11_MODULE(tviv, m) {
         py::arg("steps") = py::none(), py::arg("step_range") = py::none(),
         "A synthetic series (tviv.synthetic_names()); dims = nodes per axis, steps = number of "
         "steps (the field's defaults when None).");
+  m.def("from_numpy", &from_numpy, py::arg("values"), py::arg("times") = py::none(),
+        py::arg("origin") = Vec3{0, 0, 0}, py::arg("spacing") = Vec3{1, 1, 1},
+        py::arg("name") = "python", py::arg("allow_nonfinite") = false,
+        "A series on a regular grid from an (S, nz, ny, nx) float array (copied once into the "
+        "series), with step times (default 0, 1, ...), the grid's origin and spacing.");
   m.def("synthetic_names", [] {
     std::vector<std::string> names;
     for (const auto& f : synthetic_fields()) names.push_back(f.name);

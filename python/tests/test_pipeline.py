@@ -126,3 +126,26 @@ def test_table_equals_the_commands(cli, tmp_path):
         assert ours[key] == theirs[key], key
     assert int(ours["simplex_counts"].sum()) == ours["simplices"]
     assert xit.read_bytes() == (tmp_path / "cli.xit").read_bytes()
+
+
+def test_numpy_arrays_in(ramp):
+    nx, ny, nz = ramp.dims
+    lo, hi = (np.array(b) for b in ramp.bounds)
+    spacing = (hi - lo) / (np.array([nx, ny, nz]) - 1)
+    values = np.stack([ramp.values(k).reshape(nz, ny, nx) for k in range(len(ramp))])
+    series = tviv.from_numpy(values, times=ramp.times, origin=lo, spacing=spacing)
+    assert series.dims == ramp.dims and np.array_equal(series.times, ramp.times)
+    assert np.array_equal(series.values(1), ramp.values(1))
+    ours, theirs = tviv.extract(series, 8, 12), tviv.extract(ramp, 8, 12)
+    assert ours.simplex_count == theirs.simplex_count
+    assert np.array_equal(ours.simplices, theirs.simplices)
+
+
+def test_numpy_nan_is_refused_naming_the_step():
+    values = np.zeros((2, 3, 3, 3))
+    values[1, 2, 1, 0] = np.nan
+    series = tviv.from_numpy(values, name="field")
+    with pytest.raises(tviv.InputError, match="field"):
+        tviv.extract(series, -1, 1)
+    with pytest.raises(tviv.InputError, match="shape"):
+        tviv.from_numpy(np.zeros((3, 3, 3)))
