@@ -16,7 +16,7 @@ out = sys.argv[1] if len(sys.argv) > 1 else "."
 # 1. Read a series. A path (.pvd, .csv, .vti, a list of files), "GRID+Q" for PLOT3D, or a
 #    synthetic field name, as `tviv ... --data` takes; steps "i:j" are 1-based and inclusive.
 #    tviv.synthetic() also sets the grid size and step count (--synth-dims, --synth-steps).
-series = tviv.synthetic("blobs", dims=(24, 24, 24), steps=3)
+series = tviv.synthetic("blobs", dims=(16, 16, 16), steps=3)
 print(series, "times", series.times)
 f0 = series.values(0).reshape(series.dims[::-1])  # node values of step 0, as (z, y, x), no copy
 print("step 0: f in [%.2f, %.2f]" % (f0.min(), f0.max()))
@@ -41,7 +41,7 @@ print(tets, "largest dt %.3f" % float(tets.dt.max()))
 
 # 5. Render (`tviv render --effects volume`): an (H, W, 4) float32 image, RGB and opacity in
 #    [0, 1]. Given the series, extraction and projection are streamed pair by pair.
-image = tviv.render(series, 20, 40, width=256, height=256)
+image = tviv.render(series, 20, 40, width=200, height=200)
 print("image", image.shape, "covered pixels:", int((image[..., 3] > 0.01).sum()))
 
 # 6. Save it: the library's PNG writer, or matplotlib where installed.
