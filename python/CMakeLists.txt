@@ -61,6 +61,6 @@ if(TVIV_BUILD_TESTS)
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_pytest PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TVIV_BIN=$<TARGET_FILE:tviv>;TVIV_DATA_DIR=${TVIV_DATA_DIR}"
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;TVIV_BIN=$<TARGET_FILE:tviv>;TVIV_DATA_DIR=${TVIV_DATA_DIR}"
     TIMEOUT 120)
 endif()
