@@ -18,6 +18,7 @@ option(TVIV_PREDICATE_STATS "Count predicate calls and filter failures (costs ti
 option(TVIV_BUILD_TESTS "Build the test suite" ON)
 option(TVIV_BUILD_BENCH "Build the benchmarks" ON)
 option(TVIV_BUILD_NOTEBOOKS "Build the C++ notebooks" ON)
+option(TVIV_PYTHON "Build the Python module (python/; on where pybind11 and Python are found)" ON)
 option(TVIV_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see fuzz/CMakeLists.txt)" OFF)
 # Compile options for the test programs and the tviv program's own sources (apps/tviv), not the
 # libraries: the ASan build (scripts/configure-asan.sh) gives -O0 here, where speed does not
@@ -64,6 +65,9 @@ if(TVIV_BUILD_BENCH)
 endif()
 if(TVIV_BUILD_NOTEBOOKS)
   add_subdirectory(notebooks_cpp)
+endif()
+if(TVIV_PYTHON)
+  add_subdirectory(python)
 endif()
 if(TVIV_FUZZ)
   add_subdirectory(fuzz)
