@@ -30,6 +30,9 @@ class SceneCanvas {
   // The boundary surfaces (drawn once: they lie at the first and last steps).
   void draw_surfaces(const std::vector<render::SurfaceItem>& surfaces);
 
+  // The volume's depth image as drawn (the pieces accumulated, unscaled).
+  render::ImageF volume_depth() const { return volume_.result(); }
+
   // The display image: the volume's depth times volume_scale (plus the surfaces), the layers'
   // times layer_scale, composited as scene_layers.hpp says.
   render::ImageF finish(const std::vector<Layer>& layers, double volume_scale, double layer_scale);

@@ -258,7 +258,16 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
   else stream_scene(scene, series, options.progress, draw_volume, boundaries, log, res.counts);
   boundaries.finish(res.counts, log);
 
-  res.counts["tau"] = tau.finish();
+  if (tau.from_image() && !canvases.empty()) {
+    // The image rule: the frame just drawn at tau 1 is the estimate (PT's when drawn, so that a
+    // compared reference image gets the same tau).
+    auto t = log.time("auto_tau");
+    const ImageF drawn = canvases.front()->volume_depth();
+    res.counts["tau"] = tau.finish(&drawn);
+    t.done(tau.detail());
+  } else {
+    res.counts["tau"] = tau.finish();
+  }
   res.counts["boundary_tau"] = layer_tau.finish();
   std::vector<ImageF> displays;
   for (auto& c : canvases) displays.push_back(c->finish(layers, tau.scale(), layer_tau.tau()));

@@ -13,26 +13,32 @@ VolumeTau::VolumeTau(const Scene& scene, const Camera& camera, double diagonal, 
     draw_tau_ = tau_ = scene.tau;
     return;
   }
-  AutoTauOptions o;
-  o.rule = scene.tau_reference ? AutoTauRule::reference : AutoTauRule::splat;
+  AutoTauOptions& o = options_;
+  o.rule = scene.tau_reference       ? AutoTauRule::reference
+           : scene.maximum_intensity ? AutoTauRule::splat
+                                     : AutoTauRule::image;
   o.target_opacity = boundary_surfaces_ ? 0.5 : 0.85;
-  if (scene.volume) estimate_.emplace(camera, o);
+  if (!scene.volume) return;
+  if (o.rule == AutoTauRule::image) from_image_ = true;
+  else estimate_.emplace(camera, o);
 }
 
 void VolumeTau::add(const ThickTetMesh& piece) {
   if (estimate_) estimate_->add(piece);
 }
 
-double VolumeTau::finish() {
+double VolumeTau::finish(const ImageF* drawn) {
   if (estimate_) tau_ = estimate_->finish();
+  if (from_image_ && drawn) tau_ = tau_from_depth_image(*drawn, options_) * draw_tau_;
   if (!(tau_ > 0)) tau_ = fallback_;
   return tau_;
 }
 
 std::string VolumeTau::detail() const {
+  const std::string opacity = boundary_surfaces_ ? "0.5" : "0.85";
+  if (from_image_) return "median covered pixel of the frame drawn at tau 1, at opacity " + opacity;
   return std::string("median covered pixel of a ") + (reference_rule_ ? "reference" : "mass-splat") +
-         " estimate at opacity " + (boundary_surfaces_ ? "0.5" : "0.85") +
-         ", accumulated over the step pairs";
+         " estimate at opacity " + opacity + ", accumulated over the step pairs";
 }
 
 LayerTau::LayerTau(const Scene& scene, const Camera& camera, double diagonal, std::size_t layer_count)

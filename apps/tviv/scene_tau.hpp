@@ -1,11 +1,14 @@
 #pragma once
 // The extinction of a scene, chosen in the same pass that draws it. A depth image is linear in
-// tau (render/accumulate.hpp), so with "auto" every piece is drawn at tau = 1 while its masses
-// are added to the estimate (render/auto_tau.hpp), and the accumulated image is scaled by the
-// estimate's tau at the end; an explicit tau is drawn as it is (scale 1).
-//  - The volume: the median covered pixel of the estimate reaches opacity 0.85, or 0.5 when
-//    boundary surfaces are drawn with it (so that they show through); the box rule
-//    50 / (diagonal x span) when nothing is covered.
+// tau (render/accumulate.hpp), so with "auto" every piece is drawn at tau = 1 and the
+// accumulated image is scaled by the chosen tau at the end; an explicit tau is drawn as it is
+// (scale 1).
+//  - The volume: the median covered pixel reaches opacity 0.85, or 0.5 when boundary surfaces
+//    are drawn with it (so that they show through); the box rule 50 / (diagonal x span) when
+//    nothing is covered. Which pixels (render/auto_tau.hpp): with additive compositing those of
+//    the frame itself, drawn at tau = 1 (the image rule: no pass over the tetrahedra); with
+//    maximum intensity a mass-splat estimate accumulated over the pieces; with
+//    "auto-reference" the CPU reference's estimate.
 //  - The volumetric boundaries (dt = 1, a constant colour each): the same percentile rule per
 //    layer at 0.85, the smallest over the layers so that none saturates; with an explicit scene
 //    tau, or when nothing is covered, the box rule 4 / diagonal.
@@ -25,15 +28,19 @@ class VolumeTau {
   // The tau pieces are drawn with: the scene's, or 1 under "auto".
   double draw_tau() const { return draw_tau_; }
   bool estimating() const { return estimate_.has_value(); }
+  // Whether finish() needs the volume's depth image as drawn (the image rule).
+  bool from_image() const { return from_image_; }
   void add(const ThickTetMesh& piece);
-  // The tau, and the factor the image drawn at draw_tau() is scaled by.
-  double finish();
+  // The tau, and the factor the image drawn at draw_tau() is scaled by; `drawn` is the
+  // volume's accumulated depth image at draw_tau() (used by the image rule only).
+  double finish(const render::ImageF* drawn = nullptr);
   double scale() const { return tau_ / draw_tau_; }
   std::string detail() const;
 
  private:
   double draw_tau_ = 1, tau_ = 0, fallback_ = 0;
-  bool boundary_surfaces_ = false, reference_rule_ = false;
+  bool boundary_surfaces_ = false, reference_rule_ = false, from_image_ = false;
+  render::AutoTauOptions options_;
   std::optional<render::AutoTauEstimate> estimate_;
 };
 

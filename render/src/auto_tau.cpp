@@ -1,5 +1,7 @@
 #include "tviv/render/auto_tau.hpp"
 
+#include <stdexcept>
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -136,7 +138,10 @@ void add_splat_depths(const ThickTetMesh& mesh, const Camera& small, const AutoT
 
 AutoTauEstimate::AutoTauEstimate(const Camera& camera, const AutoTauOptions& options)
     : options_(options), small_(estimate_camera(camera, options)),
-      depth_(std::size_t(small_.width) * std::size_t(small_.height), 0.0) {}
+      depth_(std::size_t(small_.width) * std::size_t(small_.height), 0.0) {
+  if (options.rule == AutoTauRule::image)
+    throw std::invalid_argument("AutoTauEstimate: the image rule takes the drawn frame (tau_from_depth_image)");
+}
 
 void AutoTauEstimate::add(const ThickTetMesh& piece) {
   if (piece.tets.empty()) return;
@@ -145,10 +150,20 @@ void AutoTauEstimate::add(const ThickTetMesh& piece) {
 }
 
 double AutoTauEstimate::finish() const {
-  const AutoTauOptions& options = options_;
   std::vector<double> covered;
   for (double d : depth_)
     if (d > 0) covered.push_back(d);
+  return tau_from_covered_depths(std::move(covered), options_);
+}
+
+double tau_from_depth_image(const ImageF& depth, const AutoTauOptions& options) {
+  std::vector<double> covered;
+  for (std::size_t i = 3; i < depth.data.size(); i += 4)
+    if (depth.data[i] > 0) covered.push_back(depth.data[i]);
+  return tau_from_covered_depths(std::move(covered), options);
+}
+
+double tau_from_covered_depths(std::vector<double> covered, const AutoTauOptions& options) {
   if (covered.empty()) return 0.0;
   const double q = std::clamp(options.percentile, 0.0, 1.0);
   const auto k = std::size_t(std::lround(q * double(covered.size() - 1)));

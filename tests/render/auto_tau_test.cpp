@@ -92,5 +92,46 @@ TEST(AutoTau, SplatRuleIsWithinTenPercentOfTheReferenceRule) {
     }
 }
 
+// The image rule on a frame of known depths: covered pixels (D > 0) 1..5, the rest empty, so the
+// median covered depth is 3 and tau = -ln(1 - 0.85) / 3; the colour channels are ignored. An
+// image with nothing covered gives 0.
+TEST(AutoTau, ImageRuleTakesTheMedianCoveredPixelOfTheFrame) {
+  ImageF frame;
+  frame.width = 4, frame.height = 2;
+  frame.data.assign(4 * 8, 0.0f);
+  const float depths[8] = {0, 5, 0, 1, 4, 0, 2, 3};
+  for (int p = 0; p < 8; ++p) frame.data[p * 4 + 3] = depths[p], frame.data[p * 4] = 100.0f;
+  AutoTauOptions o;
+  o.rule = AutoTauRule::image;
+  EXPECT_DOUBLE_EQ(tau_from_depth_image(frame, o), -std::log(1.0 - 0.85) / 3.0);
+  o.target_opacity = 0.5;
+  EXPECT_DOUBLE_EQ(tau_from_depth_image(frame, o), std::log(2.0) / 3.0);
+  for (int p = 0; p < 8; ++p) frame.data[p * 4 + 3] = 0;
+  EXPECT_EQ(tau_from_depth_image(frame, o), 0.0);
+  EXPECT_THROW(AutoTauEstimate(Camera{}, o), std::invalid_argument);  // not an estimate
+}
+
+// Issue 14: the image rule (the frame drawn at tau 1 is its own estimate, at full resolution)
+// reaches the target on the full-size reference image and chooses within 10 % of the reference
+// rule's tau. The frame here is the reference integrator's; the PT renderer's frame is the same
+// image to the renderer's accuracy (pt_accuracy_test).
+TEST(AutoTau, ImageRuleIsWithinTenPercentOfTheReferenceRule) {
+  const ThickTetMesh block = test::moving_block();
+  for (Projection projection : {Projection::orthographic, Projection::perspective}) {
+    const Camera cam = test::camera_for(test::volume_list(block, 1.0, PtVariant::exact), projection, 256);
+    const ImageF frame = render_reference(test::volume_list(block, 1.0, PtVariant::exact), cam);
+    AutoTauOptions image, reference;
+    image.rule = AutoTauRule::image;
+    reference.rule = AutoTauRule::reference;
+    const double a = tau_from_depth_image(frame, image), b = auto_tau(block, cam, reference);
+    ASSERT_GT(b, 0);
+    EXPECT_NEAR(a / b, 1.0, 0.10) << "image " << a << ", reference " << b;
+    // Exact at full resolution: the median covered pixel of the frame drawn at that tau reaches
+    // 0.85 (the same middle pixel is chosen; 0.01 leaves room for the frame at tau being the
+    // frame at 1 times tau only to the integrator's rounding, about 1e-4 relative).
+    EXPECT_NEAR(median_covered_opacity(block, a, cam), 0.85, 0.01);
+  }
+}
+
 }  // namespace
 }  // namespace tviv::render

@@ -4,8 +4,14 @@
 // at about 96 x 96 pixels gives the distribution of depths over the covered pixels; tau makes
 // the chosen percentile of them reach the target opacity: 1 - exp(-tau q) = target.
 //
-// Two estimates (AutoTauRule):
-//  - splat (the default): each tetrahedron's mass, integral of dt dV = volume x mean vertex dt,
+// Three estimates (AutoTauRule):
+//  - image (what scenes use with additive compositing): the frame itself. A depth image is linear
+//    in tau, so a stream draws at tau = 1 and its accumulated image (channel D, the integral of
+//    dt along each pixel's ray) IS the estimate, at full resolution and exact at pixel centres,
+//    for the cost of one nth_element over the covered pixels: no pass over the tetrahedra at all
+//    (tau_from_depth_image). Maximum-intensity frames hold maxima, not the sums the rule is
+//    stated for, so they keep the splat.
+//  - splat: each tetrahedron's mass, integral of dt dV = volume x mean vertex dt,
 //    is added to the estimate pixels it projects to (points inside it, one per pixel its screen
 //    box spans), divided by the world area a pixel covers at that depth; a pixel's sum is then
 //    the mean of its ray depths. One pass over points and tetrahedra, no ray casting: a few
@@ -24,10 +30,11 @@
 
 #include "tviv/core/meshes.hpp"
 #include "tviv/render/camera.hpp"
+#include "tviv/render/image.hpp"
 
 namespace tviv::render {
 
-enum class AutoTauRule { splat, reference };
+enum class AutoTauRule { image, splat, reference };
 
 struct AutoTauOptions {
   AutoTauRule rule = AutoTauRule::splat;
@@ -52,6 +59,14 @@ class AutoTauEstimate {
   Camera small_;               // the estimate's camera (same view, about estimate_pixels wide)
   std::vector<double> depth_;  // per estimate pixel, the depth summed over the pieces
 };
+
+// The rule's percentile of the covered pixels' depths (> 0), brought to the target opacity; 0 when
+// nothing is covered. Shared by the estimates and the image rule.
+double tau_from_covered_depths(std::vector<double> covered, const AutoTauOptions& options);
+
+// The image rule: `depth` is a frame drawn at tau = 1 (channel D); its covered pixels are the
+// estimate.
+double tau_from_depth_image(const ImageF& depth, const AutoTauOptions& options = {});
 
 // The estimate of one whole mesh: AutoTauEstimate(camera, options), add(mesh), finish().
 double auto_tau(const ThickTetMesh& mesh, const Camera& camera, const AutoTauOptions& options = {});

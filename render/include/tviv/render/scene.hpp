@@ -73,7 +73,8 @@ struct Scene {
   // time span), so that a ray across the whole box through the whole span has depth about 50 (interval volumes fill a small part of it).
   double tau = 0.0;
   // "tau": "auto-reference": the auto rule with the CPU reference integrator's estimate instead
-  // of the default mass splat (render/auto_tau.hpp): exact per-pixel depths, far slower.
+  // of the frame drawn at tau 1 (additive) or the mass splat (maximum intensity;
+  // render/auto_tau.hpp): exact per-pixel depths at low resolution, far slower.
   bool tau_reference = false;
   // Empty: the paper's scheme for the step count. Otherwise one per step (checked when parsed
   // if the scene names its steps, else when the series is opened: check_scene_colours).
