@@ -247,7 +247,7 @@ void table_cache_seeds() {
   save("prism-isosurface.tvlc",
        generate_table(make_prism(make_simplex(2)), TableType::isosurface));
   LookupTable sparse = generate_table(make_simplex(3), TableType::interval);
-  LookupTable few{sparse.type, sparse.polytope, sparse.generator, {}, {}};
+  LookupTable few{sparse.type, sparse.orientation, sparse.polytope, sparse.generator, {}, {}};
   for (std::uint64_t code : {1u, 5u, 40u, 80u}) {
     few.case_codes.push_back(code);
     few.entries.push_back(sparse.entries[code]);
@@ -266,7 +266,7 @@ void xit_seeds() {
   save("cube3-isosurface.xit", generate_table(make_cube(3), TableType::isosurface));
   save("prism-isosurface.xit", generate_table(make_prism(make_simplex(2)), TableType::isosurface));
   LookupTable sparse = generate_table(make_simplex(3), TableType::interval);
-  LookupTable few{sparse.type, sparse.polytope, sparse.generator, {}, {}};
+  LookupTable few{sparse.type, sparse.orientation, sparse.polytope, sparse.generator, {}, {}};
   for (std::uint64_t code : {2u, 7u, 60u}) {
     few.case_codes.push_back(code);
     few.entries.push_back(sparse.entries[code]);
