@@ -272,9 +272,10 @@ TEST(VtuRealData, TetraVtuQuadraticTetIsSplitIntoEight) {
 }
 
 // Issue 16: a WholeExtent larger than the file's one Piece (VTK reads the whole grid with the
-// rest unset) is refused naming the file, not read as the Piece. The files are VTK's fixtures
-// with only the WholeExtent attribute changed.
-TEST(VtkXmlRead, WholeExtentBeyondThePieceIsRefusedNamingTheFile) {
+// rest unset) is read as the Piece with a warning naming both extents (the command prefixes the
+// file, as for every reader warning), not without a word. The files are VTK's fixtures with only the WholeExtent attribute changed: the grid read
+// must equal the unchanged file's, and the unchanged file gives no such warning.
+TEST(VtkXmlRead, WholeExtentBeyondThePieceIsReadAsThePieceWithAWarning) {
   const TempDir dir;
   for (const auto& [name, element, whole, larger] :
        {std::tuple{"vti_ascii.vti", "ImageData", "0 3 0 2 0 1", "0 3 0 2 0 3"},
@@ -287,15 +288,22 @@ TEST(VtkXmlRead, WholeExtentBeyondThePieceIsRefusedNamingTheFile) {
     text.replace(at, attribute.size(), std::string("WholeExtent=\"") + larger + "\"");
     const auto file = dir / (std::string("larger-whole-") + name);
     write_text(file, text);
-    try {
-      (void)read_dataset(file.string());
-      ADD_FAILURE() << "read a file whose WholeExtent is larger than its Piece";
-    } catch (const InputError& e) {
-      const std::string message = e.what();
-      EXPECT_NE(message.find(file.string()), std::string::npos) << message;
-      EXPECT_NE(message.find(std::string(element) + " WholeExtent"), std::string::npos) << message;
-    }
-    EXPECT_NO_THROW((void)read_dataset(fixture(name).string()));  // the unchanged file reads
+    const Dataset partial = read_dataset(file.string());
+    const Dataset original = read_dataset(fixture(name).string());
+    auto has_extent_warning = [](const Dataset& d) {
+      for (const std::string& w : d.warnings)
+        if (w.find("WholeExtent") != std::string::npos) return true;
+      return false;
+    };
+    ASSERT_TRUE(has_extent_warning(partial));
+    EXPECT_FALSE(has_extent_warning(original));
+    std::string warning;
+    for (const std::string& w : partial.warnings)
+      if (w.find("WholeExtent") != std::string::npos) warning = w;
+    EXPECT_NE(warning.find(std::string(element) + " WholeExtent " + larger), std::string::npos) << warning;
+    EXPECT_NE(warning.find(std::string("Extent ") + whole), std::string::npos) << warning;
+    ASSERT_EQ(partial.point_arrays.size(), original.point_arrays.size());
+    EXPECT_EQ(partial.point_arrays.at(0).values, original.point_arrays.at(0).values);
   }
 }
 

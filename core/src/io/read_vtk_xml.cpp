@@ -381,7 +381,8 @@ Dataset read_vtk_xml(const std::filesystem::path& file, const ReadOptions& optio
     const pugi::xml_node piece = single_piece(ctx, kind);
     const auto e = parse_extent(ctx, piece, "Extent");
     // A WholeExtent beyond the one Piece means the file holds part of a grid (VTK reads the
-    // whole grid with the rest unset); reading the Piece alone would silently give another grid.
+    // whole grid with the rest unset). tviv reads the Piece, the part that has values, and says
+    // so with both extents (issue 16), rather than giving another grid without a word.
     if (kind.attribute("WholeExtent")) {
       const auto whole = parse_extent(ctx, kind, "WholeExtent");
       if (whole != e) {
@@ -390,9 +391,9 @@ Dataset read_vtk_xml(const std::filesystem::path& file, const ReadOptions& optio
           for (int i = 0; i < 6; ++i) t += (i ? " " : "") + std::to_string(x[i]);
           return t;
         };
-        throw InputError(ctx.source, type + " WholeExtent",
-                         "WholeExtent " + text(whole) + " differs from its one Piece's Extent " +
-                             text(e) + ": a file holding part of a grid is not read");
+        data.warnings.push_back(type + " WholeExtent " + text(whole) +
+                                " differs from its one Piece's Extent " + text(e) +
+                                ": read as the Piece (VTK reads the whole extent, the rest unset)");
       }
     }
     const Index3 dims{e[1] - e[0] + 1, e[3] - e[2] + 1, e[5] - e[4] + 1};
