@@ -29,6 +29,7 @@
 #include "tviv/core/io.hpp"
 #include "tviv/core/synthetic.hpp"
 #include "tviv/geometry/pipeline.hpp"
+#include "tviv/render/accumulate.hpp"
 #include "tviv/render/camera.hpp"
 #include "tviv/render/gl_renderer.hpp"
 #include "tviv/render/image.hpp"
@@ -68,7 +69,8 @@ void run(benchmark::State& state, const TimeSeries& series, double alpha, double
   for (auto _ : state) {
     double pipeline_s = 0, render_s = 0, project_s = 0;
     std::uint64_t tets = 0, simplices = 0;
-    ImageF sum, pair_image;
+    DepthAccumulator sum(size, size);  // pairs summed in pair order, as scenes do
+    ImageF pair_image;
     ExtractStats es;
     auto t_pair = Clock::now();
     const auto t0 = Clock::now();
@@ -83,9 +85,7 @@ void run(benchmark::State& state, const TimeSeries& series, double alpha, double
           list.variant = PtVariant::ray;
           list.volumes.push_back({&p.tets, 1.0, ColorMap::paper(times)});
           gl.render(list, camera, pair_image);
-          if (sum.width == 0) sum = pair_image;
-          else
-            for (std::size_t i = 0; i < sum.data.size(); ++i) sum.data[i] += pair_image.data[i];
+          sum.add(pair_image);
           render_s += seconds_since(t_render);
           tets += p.tets.tets.size();
           simplices += p.volume->mesh.simplices.size();
@@ -103,7 +103,7 @@ void run(benchmark::State& state, const TimeSeries& series, double alpha, double
     state.counters["M_tets"] = double(tets) / 1e6;
     state.counters["render_Mtets/s"] = render_s > 0 ? double(tets) / 1e6 / render_s : 0;
     state.counters["peak_rss_MB"] = peak_rss_mb();
-    benchmark::DoNotOptimize(sum.data.data());
+    benchmark::DoNotOptimize(sum.pieces());
   }
 }
 
