@@ -3,3 +3,7 @@ add_executable(tviv ${srcs})
 target_link_libraries(tviv PRIVATE tviv_render tviv_validate tviv_geometry tviv_core
                       CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_options(tviv PRIVATE ${TVIV_HARNESS_COMPILE_OPTIONS})
+# A scene's relative data paths are also looked for in the data folder (TVIV_DATA_DIR at run
+# time, else this one): the bundled render/scenes name their data relative to it.
+get_filename_component(tviv_default_data_dir "${TVIV_DATA_DIR}" ABSOLUTE)
+target_compile_definitions(tviv PRIVATE TVIV_DEFAULT_DATA_DIR="${tviv_default_data_dir}")

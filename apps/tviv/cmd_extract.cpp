@@ -578,6 +578,7 @@ int run_extract(const ExtractArgs& a, Context& ctx, const std::string& out, bool
     o.files.push_back(out_path.string());
   }
   warn_if_empty_volume("extract", x.stats.simplices, a.alpha, a.beta);
+  print_series_warnings("extract", x.series, ctx.common.quiet);
   const double t1 = x.series.time(0), t2 = x.series.time(x.series.step_count() - 1);
   // Streaming writes the .tv4 while extracting (inside the extraction's wall time); the pieces'
   // and slices' write time is counted.
@@ -588,7 +589,8 @@ int run_extract(const ExtractArgs& a, Context& ctx, const std::string& out, bool
                            {"stats", stats_json(x)},
                            {"files", o.files},
                            {"write_seconds", o.write_seconds},
-                           {"streamed", !in_memory}};
+                           {"streamed", !in_memory},
+                           {"warnings", x.series.warnings()}};
   if (boundaries) report["boundaries"] = o.pieces;
   if (!slices.empty()) report["slices"] = o.slices;
   bool passed = true;

@@ -180,6 +180,7 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
                 reports.end());
   const double extract_seconds = es.total_seconds - sink_seconds;
   warn_if_empty_volume("project", ps.simplices, a.alpha, a.beta);
+  print_series_warnings("project", series, common.quiet);
 
   const auto t_write = Clock::now();
   if (pieces) pieces->finish();
@@ -220,7 +221,8 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
         {"validate", validate_seconds},
         {"write", write_seconds}}},
       {"validators", nlohmann::json::array()},
-      {"passed", passed}};
+      {"passed", passed},
+      {"warnings", series.warnings()}};
   for (const auto& r : reports) j["validators"].push_back(to_json(r));
 
   if (a.json) std::cout << j.dump(2) << "\n";

@@ -1,5 +1,6 @@
 // tviv render: draw a scene (JSON file, or built from flags) with the projected-tetrahedra
 // renderer, the CPU reference, or both compared.
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -82,6 +83,34 @@ nlohmann::json build_scene_json(const RenderArgs& a) {
   return j;
 }
 
+// The data folder: TVIV_DATA_DIR, else the folder the build was configured with (CMake's
+// TVIV_DATA_DIR); "" when neither is set.
+std::filesystem::path data_folder() {
+  if (const char* env = std::getenv("TVIV_DATA_DIR"); env && *env) return env;
+#ifdef TVIV_DEFAULT_DATA_DIR
+  return TVIV_DEFAULT_DATA_DIR;
+#else
+  return {};
+#endif
+}
+
+// A scene file's relative data paths: in the scene file's folder, then the working directory,
+// then the data folder; one found in none is an error saying where it was looked for.
+void resolve_scene_data(render::Scene& scene, const std::string& scene_file) {
+  const std::filesystem::path file(scene_file), data = data_folder();
+  std::vector<std::filesystem::path> folders = {file.parent_path(), {}};
+  if (!data.empty()) folders.push_back(data);
+  const std::vector<std::string> missing = render::resolve_scene_paths(scene, folders);
+  if (missing.empty()) return;
+  const std::string scene_folder = file.has_parent_path() ? file.parent_path().string() : ".";
+  throw InputError(scene_file, "data",
+                   "'" + missing.front() + "' not found in the scene's folder (" + scene_folder +
+                       "), the working directory" +
+                       (data.empty() ? std::string(" or a data folder (TVIV_DATA_DIR is not set)")
+                                     : " or the data folder (" + data.string() +
+                                           ", TVIV_DATA_DIR)"));
+}
+
 }  // namespace
 
 void register_render(CLI::App& app, Context& ctx) {
@@ -118,12 +147,10 @@ void register_render(CLI::App& app, Context& ctx) {
     const nlohmann::json j = build_scene_json(*a);
     const std::string source = a->scene_file.empty() ? "scene (from flags)" : a->scene_file;
     render::Scene scene = render::parse_scene(j, source);
-    if (!a->scene_file.empty()) {
-      const std::filesystem::path f(a->scene_file);
-      // Paths from the file are relative to it; paths from --data to the working directory.
-      if (a->series.data.empty())
-        render::resolve_scene_paths(scene, f.has_parent_path() ? f.parent_path() : ".");
-    }
+    // Paths from --data are the command line's (relative to the working directory); paths
+    // from the file are looked for beside it, then as the command line would, then in the
+    // data folder (so that a bundled scene copied elsewhere still finds its data).
+    if (!a->scene_file.empty() && a->series.data.empty()) resolve_scene_data(scene, a->scene_file);
     const std::filesystem::path out(a->output);
     if (out.extension() != ".png")
       throw InputError(a->output, "", "output must be a .png file");
@@ -170,6 +197,8 @@ void register_render(CLI::App& app, Context& ctx) {
       for (const auto& w : written) std::filesystem::remove(w, ignored);
       throw;
     }
+    if (!ctx.common.quiet)
+      for (const std::string& w : res.warnings) std::cerr << "tviv render: warning: " << w << "\n";
     nlohmann::json report = scene_report(scene, res);
     report["written"] = written;
     if (a->json) {

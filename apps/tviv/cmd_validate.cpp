@@ -20,7 +20,7 @@ namespace tviv::cli {
 
 // cmd_validate_volume.cpp: --volume FILE, a volume another program may have made.
 int run_validate_volume(const ExtractArgs& a, const std::string& volume, double volume_tolerance,
-                        bool json);
+                        bool json, bool quiet);
 // cmd_validate_mutations.cpp: --mutations, the mutation catalog's matrix on built-in inputs.
 std::function<bool()> add_mutations_option(CLI::App* sub);
 int run_validate_mutations(bool json);
@@ -36,6 +36,7 @@ int run_validate(const ExtractArgs& a, Context& ctx, bool json, bool stats) {
   const Extraction& x = *xp;
   const TimeSeries& series = extraction_series(x);
   warn_if_empty_volume("validate", r.simplices, extraction_alpha(a), extraction_beta(a));
+  print_series_warnings("validate", series, ctx.common.quiet);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (json) {
     nlohmann::json report = {{"command", "validate"},
@@ -43,7 +44,8 @@ int run_validate(const ExtractArgs& a, Context& ctx, bool json, bool stats) {
                              {"beta", extraction_beta(a)},
                              {"stats", stats_json(x)},
                              {"validation", report_json(r)},
-                             {"seconds", seconds}};
+                             {"seconds", seconds},
+                             {"warnings", series.warnings()}};
     std::cout << report.dump(2) << "\n";
   } else {
     std::cout << r.summary();
@@ -51,7 +53,6 @@ int run_validate(const ExtractArgs& a, Context& ctx, bool json, bool stats) {
     std::cout << (r.passed() ? "PASS" : "FAIL") << ": " << r.simplices
               << " 4-simplices over " << series.step_count() << " steps\n";
   }
-  (void)ctx;
   return r.passed() ? kExitOk : kExitCheckFailed;
 }
 
@@ -76,7 +77,8 @@ void register_validate(CLI::App& app, Context& ctx) {
   const auto mutations = add_mutations_option(sub);
   ctx.add(sub, [=, &ctx] {
     if (mutations()) return run_validate_mutations(*json);
-    if (!volume->empty()) return run_validate_volume(*a, *volume, *volume_tolerance, *json);
+    if (!volume->empty())
+      return run_validate_volume(*a, *volume, *volume_tolerance, *json, ctx.common.quiet);
     a->progress = !ctx.common.quiet;
     return run_validate(*a, ctx, *json, *stats);
   });

@@ -64,7 +64,7 @@ TetrahedralGrid read_tetrahedra(const std::string& file) {
 }  // namespace
 
 int run_validate_volume(const ExtractArgs& a, const std::string& volume, double volume_tolerance,
-                        bool json) {
+                        bool json, bool quiet) {
   const double alpha = extraction_alpha(a), beta = extraction_beta(a);
   check_interval(alpha, beta);
   const std::string ext = extension_of(volume);
@@ -111,6 +111,7 @@ int run_validate_volume(const ExtractArgs& a, const std::string& volume, double 
     r = validate_external_volume3(mesh, series.grid(), values, alpha, beta, options);
     what = std::to_string(r.simplices) + " tetrahedra at t = " + std::to_string(series.time(0));
   }
+  print_series_warnings("validate", series, quiet);
   if (json) {
     const nlohmann::json report = {{"command", "validate"},
                                    {"volume", volume},
@@ -119,7 +120,8 @@ int run_validate_volume(const ExtractArgs& a, const std::string& volume, double 
                                    {"simplices", r.simplices},
                                    {"vertices", r.vertices},
                                    {"reading", note},
-                                   {"validation", report_json(r)}};
+                                   {"validation", report_json(r)},
+                                   {"warnings", series.warnings()}};
     std::cout << report.dump(2) << "\n";
   } else {
     if (!note.empty()) std::cout << "note  " << note << "\n";

@@ -213,6 +213,7 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
   const bool draw_ref = options.reference_only || compare;
 
   const TimeSeries series = open_scene_series(scene, options.series, log);
+  res.warnings = series.warnings();
   check_scene_colours(scene, series.step_count());
   const ColorMap colours = scene_colour_map(scene, step_times(series));
   const ProjectionFrame frame = make_projection_frame(scene.projection_direction);
@@ -298,6 +299,7 @@ nlohmann::json scene_report(const Scene& scene, const SceneRunResult& result) {
   }
   j["total_seconds"] = total;
   j["counts"] = result.counts;
+  j["warnings"] = result.warnings;
   if (!result.metrics.empty()) j["metrics"] = result.metrics;
   if (!result.gl.version.empty())
     j["gl"] = {{"version", result.gl.version}, {"renderer", result.gl.renderer}};

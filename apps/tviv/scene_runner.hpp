@@ -37,6 +37,7 @@ struct SceneRunResult {
   render::GlInfo gl;
   nlohmann::json counts = nlohmann::json::object();
   nlohmann::json metrics = nlohmann::json::object();  // when compared
+  std::vector<std::string> warnings;  // the reader's, about the scene's series (TimeSeries)
   bool ran(const std::string& stage) const {
     for (const auto& s : stages)
       if (s.name == stage) return true;
@@ -46,7 +47,7 @@ struct SceneRunResult {
 
 SceneRunResult run_scene(const render::Scene& scene, const SceneRunOptions& options);
 
-// The report as JSON: scene, stages, counts, metrics, GL strings.
+// The report as JSON: scene, stages, counts, metrics, GL strings, warnings.
 nlohmann::json scene_report(const render::Scene& scene, const SceneRunResult& result);
 
 }  // namespace tviv::cli

@@ -50,10 +50,18 @@ TimeSeries open_series_arg(const SeriesArgs& args) {
     options.array = args.array;
     options.allow_nonfinite = args.allow_nonfinite;
     series = open_series(args.data, options, args.times);
-    if (args.scale_steps > 0) series = scaled_in_time(series, args.scale_steps, args.scale);
+    if (args.scale_steps > 0) {
+      TimeSeries scaled = scaled_in_time(series, args.scale_steps, args.scale);
+      for (const std::string& w : series.warnings()) scaled.add_warning(w);
+      series = std::move(scaled);
+    }
   }
+  // The derived series (scaled, resampled) are new series: they keep what the reader said.
+  const std::vector<std::string> reader_warnings = series.warnings();
   if (!args.resample_tetgen.empty())
     series = sample_on_tetgen_mesh(series, args.resample_tetgen, args.resample_max_volume);
+  if (series.warnings().empty())
+    for (const std::string& w : reader_warnings) series.add_warning(w);
   if (args.steps.empty()) return series;
   const auto colon = args.steps.find(':');
   try {
@@ -74,6 +82,13 @@ TimeSeries open_series_arg(const SeriesArgs& args) {
   } catch (const std::logic_error&) {
     throw InputError("", "--steps " + args.steps, "expected i:j with whole numbers");
   }
+}
+
+void print_series_warnings(const std::string& command, const TimeSeries& series, bool quiet) {
+  if (quiet) return;
+  std::string text;  // one write, so that lines of parallel runs do not interleave mid-line
+  for (const std::string& w : series.warnings()) text += "tviv " + command + ": warning: " + w + "\n";
+  std::cerr << text;
 }
 
 void check_interval(double alpha, double beta) {

@@ -35,6 +35,12 @@ void add_series_options(CLI::App* sub, SeriesArgs& args, bool data_required = tr
 // applies --steps. Throws InputError on bad input.
 TimeSeries open_series_arg(const SeriesArgs& args);
 
+// The reader's warnings about the series (TimeSeries::warnings: cells skipped or split, a
+// WholeExtent beyond the piece, PLOT3D trailing bytes, CSV paths found by file name), one line
+// each on standard error as "tviv COMMAND: warning: ...", once per series; none under --quiet
+// (the --json reports list them as "warnings" either way).
+void print_series_warnings(const std::string& command, const TimeSeries& series, bool quiet);
+
 // Checks alpha <= beta and both finite; InputError otherwise.
 void check_interval(double alpha, double beta);
 

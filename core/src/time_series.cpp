@@ -36,6 +36,7 @@ TimeSeries TimeSeries::slice(std::size_t first, std::size_t last) const {
   TimeSeries part(grid_, std::vector<TimeStep>(steps_.begin() + first, steps_.begin() + last + 1),
                   array_name_);
   part.allow_nonfinite_ = allow_nonfinite_;
+  part.warnings_ = warnings_;
   return part;
 }
 

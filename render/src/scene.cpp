@@ -2,12 +2,14 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "tviv/core/error.hpp"
+#include "tviv/core/synthetic.hpp"
 
 namespace tviv::render {
 
@@ -22,7 +24,44 @@ const char* to_string(VolumeBoundary b) {
   return names[int(b)];
 }
 
+const std::vector<std::string>& scene_keys() {
+  // The one list: parse_scene accepts exactly these (Reader::only_keys), and
+  // docs/scene-format.md documents exactly these (tests/render/scene_doc_test.cpp).
+  static const std::vector<std::string> keys = {
+      "comment", "data", "array", "interval", "steps", "projection_direction",
+      "camera", "camera.projection", "camera.frame", "camera.view_direction", "camera.fovy",
+      "camera.eye", "camera.target", "camera.up", "camera.half_height",
+      "image", "image.width", "image.height", "image.bits",
+      "transfer", "transfer.tau", "transfer.colours", "transfer.surface_opacity",
+      "transfer.surface_colours", "transfer.surface_colours.alpha_start",
+      "transfer.surface_colours.beta_start", "transfer.surface_colours.alpha_end",
+      "transfer.surface_colours.beta_end",
+      "transfer.boundary_colours", "transfer.boundary_colours.iso_alpha",
+      "transfer.boundary_colours.iso_beta", "transfer.boundary_colours.volume_start",
+      "transfer.boundary_colours.volume_end",
+      "variant", "classification", "effects"};
+  return keys;
+}
+
+const std::vector<std::string>& scene_effect_names() {
+  static const std::vector<std::string> names = {
+      "volume", "boundary_surfaces", "volumetric_boundaries", "maximum_intensity",
+      "priority_sort", "reference", "preview"};
+  return names;
+}
+
 namespace {
+
+// The keys directly inside the object at `path` ("" = the top level), from scene_keys().
+std::set<std::string> child_keys(const std::string& path) {
+  std::set<std::string> out;
+  const std::string prefix = path.empty() ? "" : path + ".";
+  for (const std::string& key : scene_keys())
+    if (key.size() > prefix.size() && key.compare(0, prefix.size(), prefix) == 0 &&
+        key.find('.', prefix.size()) == std::string::npos)
+      out.insert(key.substr(prefix.size()));
+  return out;
+}
 
 struct Reader {
   std::string source;
@@ -36,8 +75,9 @@ struct Reader {
   static std::string index(const std::string& path, std::size_t i) {
     return path + "[" + std::to_string(i) + "]";
   }
-  void only_keys(const json& j, const std::string& path, std::set<std::string> allowed) const {
+  void only_keys(const json& j, const std::string& path) const {
     if (!j.is_object()) fail(path, "expected an object");
+    const std::set<std::string> allowed = child_keys(path);
     for (const auto& [key, value] : j.items())
       if (!allowed.count(key)) {
         std::string known;
@@ -132,8 +172,7 @@ const std::initializer_list<std::pair<const char*, VolumeBoundary>> kVolumeNames
 Scene parse_scene(const json& j, const std::string& source) {
   Reader r{source};
   Scene s;
-  r.only_keys(j, "", {"data", "array", "interval", "steps", "projection_direction", "camera",
-                      "image", "transfer", "variant", "classification", "effects", "comment"});
+  r.only_keys(j, "");
   if (!j.contains("data")) r.fail("data", "missing (a file, a list of files, or synthetic:NAME)");
   if (j["data"].is_string()) {
     s.data = {j["data"].get<std::string>()};
@@ -165,8 +204,7 @@ Scene parse_scene(const json& j, const std::string& source) {
   }
   if (j.contains("camera")) {
     const json& c = j["camera"];
-    r.only_keys(c, "camera", {"projection", "frame", "view_direction", "fovy", "eye", "target",
-                              "up", "half_height"});
+    r.only_keys(c, "camera");
     if (c.contains("frame"))
       s.camera.frame = pick<Framing>(r, c["frame"], "camera.frame",
                                      {{"grid", Framing::grid}, {"volume", Framing::volume}});
@@ -194,7 +232,7 @@ Scene parse_scene(const json& j, const std::string& source) {
   }
   if (j.contains("image")) {
     const json& im = j["image"];
-    r.only_keys(im, "image", {"width", "height", "bits"});
+    r.only_keys(im, "image");
     if (im.contains("width")) s.width = r.integer(im["width"], "image.width", 1, 8192);
     if (im.contains("height")) s.height = r.integer(im["height"], "image.height", 1, 8192);
     if (im.contains("bits")) {
@@ -204,8 +242,7 @@ Scene parse_scene(const json& j, const std::string& source) {
   }
   if (j.contains("transfer")) {
     const json& tr = j["transfer"];
-    r.only_keys(tr, "transfer", {"tau", "colours", "surface_opacity", "surface_colours",
-                                 "boundary_colours"});
+    r.only_keys(tr, "transfer");
     if (tr.contains("tau")) {
       s.tau_reference = tr["tau"] == "auto-reference";
       s.tau = tr["tau"] == "auto" || s.tau_reference ? 0.0 : r.positive(tr["tau"], "transfer.tau");
@@ -229,16 +266,14 @@ Scene parse_scene(const json& j, const std::string& source) {
     }
     if (tr.contains("surface_colours")) {
       const json& bc = tr["surface_colours"];
-      r.only_keys(bc, "transfer.surface_colours",
-                  {"alpha_start", "beta_start", "alpha_end", "beta_end"});
+      r.only_keys(bc, "transfer.surface_colours");
       for (const auto& [name, e] : kSurfaceNames)
         if (bc.contains(name))
           s.surface_colours[int(e)] = r.colour(bc[name], "transfer.surface_colours." + std::string(name));
     }
     if (tr.contains("boundary_colours")) {
       const json& bc = tr["boundary_colours"];
-      r.only_keys(bc, "transfer.boundary_colours",
-                  {"iso_alpha", "iso_beta", "volume_start", "volume_end"});
+      r.only_keys(bc, "transfer.boundary_colours");
       for (const auto& [name, e] : kVolumeNames)
         if (bc.contains(name))
           s.boundary_colours[int(e)] = r.colour(bc[name], "transfer.boundary_colours." + std::string(name));
@@ -292,9 +327,9 @@ Scene parse_scene(const json& j, const std::string& source) {
        : name == "preview"         ? s.preview
                                    : s.reference) = true;
     } else {
-      r.fail(path, "unknown effect '" + name +
-                       "' (known: volume, boundary_surfaces, volumetric_boundaries, "
-                       "maximum_intensity, priority_sort, reference, preview)");
+      std::string known;
+      for (const std::string& e : scene_effect_names()) known += (known.empty() ? "" : ", ") + e;
+      r.fail(path, "unknown effect '" + name + "' (known: " + known + ")");
     }
   }
   if (!s.volume && s.volumetric_boundaries.empty() && s.boundary_surfaces.empty())
@@ -336,20 +371,69 @@ Scene read_scene_file(const std::filesystem::path& file) {
   return s;
 }
 
-void resolve_scene_paths(Scene& scene, const std::filesystem::path& folder) {
-  for (std::string& d : scene.data) {
-    if (d.rfind("synthetic:", 0) == 0) continue;
-    // "GRID+SOLUTION" pairs: resolve both halves.
-    std::string out;
-    std::stringstream parts(d);
-    std::string part;
-    while (std::getline(parts, part, '+')) {
-      std::filesystem::path p(part);
-      if (p.is_relative()) p = folder / p;
-      out += (out.empty() ? "" : "+") + p.string();
-    }
-    d = out;
+namespace {
+
+namespace fs = std::filesystem;
+
+// `relative` in the first of `folders` where it exists (an empty folder is the working
+// directory); nullopt where none has it.
+std::optional<std::string> find_in(const std::string& relative, const std::vector<fs::path>& folders) {
+  std::error_code ec;
+  for (const fs::path& folder : folders) {
+    const fs::path p = folder.empty() ? fs::path(relative) : folder / relative;
+    if (fs::exists(p, ec)) return p.string();
   }
+  return std::nullopt;
+}
+
+// Where a path is looked for when it is found nowhere: the first folder's (the scene's own).
+std::string first_choice(const std::string& relative, const std::vector<fs::path>& folders) {
+  return folders.empty() || folders.front().empty() ? relative : (folders.front() / relative).string();
+}
+
+}  // namespace
+
+std::vector<std::string> resolve_scene_paths(Scene& scene, const std::vector<fs::path>& folders) {
+  std::vector<std::string> missing;
+  // One entry naming a synthetic field is that field, as on the command line (--data ramp or
+  // --data synthetic:ramp): not a file to look for.
+  if (scene.data.size() == 1) {
+    const std::string& d = scene.data.front();
+    if (d.rfind("synthetic:", 0) == 0 || is_synthetic_name(d)) return missing;
+  }
+  for (std::string& d : scene.data) {
+    if (d.rfind("synthetic:", 0) == 0 || fs::path(d).is_absolute()) continue;
+    if (const auto found = find_in(d, folders)) {
+      d = *found;
+      continue;
+    }
+    // "GRID+SOLUTION" (PLOT3D): each half found on its own; the whole was tried first because
+    // a file name may hold '+'.
+    if (d.find('+') != std::string::npos) {
+      std::string out;
+      bool all = true;
+      std::stringstream parts(d);
+      for (std::string part; std::getline(parts, part, '+');) {
+        std::optional<std::string> p =
+            fs::path(part).is_absolute() ? std::optional<std::string>(part) : find_in(part, folders);
+        if (!p) {
+          all = false;
+          p = first_choice(part, folders);
+        }
+        out += (out.empty() ? "" : "+") + *p;
+      }
+      if (!all) missing.push_back(d);
+      d = out;
+      continue;
+    }
+    missing.push_back(d);
+    d = first_choice(d, folders);
+  }
+  return missing;
+}
+
+void resolve_scene_paths(Scene& scene, const fs::path& folder) {
+  resolve_scene_paths(scene, std::vector<fs::path>{folder});
 }
 
 json scene_to_json(const Scene& s) {

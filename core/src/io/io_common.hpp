@@ -86,6 +86,25 @@ std::string wanted_base_name(const ReadOptions& options);
 void require_wanted_array(const std::vector<std::pair<std::string, int>>& available,
                           const ReadOptions& options, const std::string& source);
 
+// True when every value is exactly a float (NaN and infinities included), so that writing the
+// array as float32 reads back bit-identical.
+bool exactly_floats(const std::vector<double>& values);
+
+// The bytes of a VTK legacy file (write_vtk_legacy.cpp); `target` names it in errors.
+std::string vtk_legacy_bytes(const Dataset& data, bool binary, const std::string& target);
+
+// A NRRD file's header and (encoded) data (write_nrrd.cpp). With `data_file` set the header
+// names it (a detached header); else the data follows the header in the same file.
+struct NrrdWriteOptions {
+  std::string encoding = "raw";  // raw | gzip
+  std::string data_file;
+};
+struct NrrdParts {
+  std::string header, data;
+};
+NrrdParts nrrd_parts(const Dataset& data, const NrrdWriteOptions& options,
+                     const std::string& target);
+
 std::string lower(std::string_view s);
 std::string trim(std::string_view s);
 

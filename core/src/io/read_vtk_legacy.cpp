@@ -2,7 +2,7 @@
 // BINARY (big-endian, as the format defines), with POINT_DATA / CELL_DATA attributes (SCALARS
 // with LOOKUP_TABLE, VECTORS, NORMALS, TENSORS, TEXTURE_COORDINATES, COLOR_SCALARS, FIELD) and
 // dataset FIELD data (TimeValue). CELLS in both the classic layout (n, ids per cell) and the
-// version 5.1 layout (OFFSETS and CONNECTIVITY arrays).
+// version 5.1 layout (OFFSETS and CONNECTIVITY arrays). Array names are %XX-decoded as VTK's.
 #include <cmath>
 #include <algorithm>
 #include <cstdlib>
@@ -186,6 +186,28 @@ std::vector<std::int64_t> to_indices(LegacyParser& p, const std::vector<double>&
   return out;
 }
 
+// Array names as VTK's writer encodes them: a byte that would break the token (whitespace,
+// '"', '%', non-ASCII) as %XX. Decoded as vtkDataReader does; a '%' not followed by two hex
+// digits is kept as it is.
+std::string decoded_name(const std::string& name) {
+  auto hex = [](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+  };
+  std::string out;
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    if (name[i] == '%' && i + 2 < name.size() && hex(name[i + 1]) >= 0 && hex(name[i + 2]) >= 0) {
+      out += static_cast<char>(hex(name[i + 1]) * 16 + hex(name[i + 2]));
+      i += 2;
+    } else {
+      out += name[i];
+    }
+  }
+  return out;
+}
+
 std::vector<Vec3> to_points(const std::vector<double>& v) {
   std::vector<Vec3> pts(v.size() / 3);
   for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = {v[3 * i], v[3 * i + 1], v[3 * i + 2]};
@@ -246,6 +268,7 @@ Dataset read_vtk_legacy(const std::filesystem::path& file, const ReadOptions& op
     return cell_count(data.grid);
   };
   auto store = [&](DataArray array) {
+    array.name = decoded_name(array.name);
     if (section == 1) {
       available.emplace_back(array.name, array.components);
       if (wants_array(options, array.name)) data.point_arrays.push_back(std::move(array));

@@ -6,9 +6,11 @@
 // long series holds only the steps in use.
 #include <pugixml.hpp>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include <unistd.h>  // access(): is the output folder writable
@@ -26,22 +28,74 @@ struct Entry {
   double time = 0;
   std::string spec;
   std::string where;  // location in the collection file
+  std::string listed;     // the path as the collection lists it
+  bool by_name = false;   // found by its file name beside the collection, not where listed
 };
 
 // A FILE entry of a collection, relative to the collection's folder. A path that is missing
 // there is also looked for by its file name beside the collection (data sets copied flat, such
-// as the viscous-fingers CSV whose paths keep the "run01/" folder of the original layout).
-std::string resolve(const fs::path& collection, const std::string& name, const std::string& where) {
+// as the viscous-fingers CSV whose paths keep the "run01/" folder of the original layout); the
+// entry says so, and open_series turns that into one warning for the series.
+Entry resolve(const fs::path& collection, double time, const std::string& name,
+              const std::string& where) {
   fs::path p(name);
   if (p.is_relative()) p = collection.parent_path() / p;
   std::error_code ec;
-  if (fs::exists(p, ec)) return p.string();
+  if (fs::exists(p, ec)) return {time, p.string(), where, name, false};
   const fs::path flat = collection.parent_path() / fs::path(name).filename();
-  if (fs::exists(flat, ec)) return flat.string();
+  if (fs::exists(flat, ec)) return {time, flat.string(), where, name, true};
   throw InputError(collection.string(), where,
                    "file '" + name + "' not found (looked for " + p.string() + " and " +
                        flat.string() + ")");
 }
+
+// One line for the whole series however many steps were found by name: how many, and the first.
+std::optional<std::string> by_name_warning(const std::string& collection,
+                                           const std::vector<Entry>& entries) {
+  std::size_t count = 0;
+  const Entry* first = nullptr;
+  for (const Entry& e : entries)
+    if (e.by_name) {
+      if (!first) first = &e;
+      ++count;
+    }
+  if (!first) return std::nullopt;
+  return collection + ": " + std::to_string(count) + " of " + std::to_string(entries.size()) +
+         " listed paths not found where listed, used the file of the same name beside it (" +
+         first->listed + " -> " + first->spec + (count > 1 ? ", ..." : "") + ")";
+}
+
+// The reader warnings of every step, each said once: a warning that several steps give alike
+// (the same text after the file name) is said for the first step with the count of the others.
+class StepWarnings {
+ public:
+  void add(const std::string& file, const std::vector<std::string>& warnings) {
+    for (const std::string& w0 : warnings) {
+      // Some readers name the file themselves (PLOT3D); strip it so that steps compare alike.
+      const std::string prefix = file + ": ";
+      const std::string w = w0.rfind(prefix, 0) == 0 ? w0.substr(prefix.size()) : w0;
+      bool seen = false;
+      for (Said& s : said_)
+        if (s.text == w) {
+          ++s.others;
+          seen = true;
+        }
+      if (!seen) said_.push_back({w, file, 0});
+    }
+  }
+  void into(TimeSeries& series) const {
+    for (const Said& s : said_)
+      series.add_warning(s.file + ": " + s.text +
+                         (s.others ? " (and in " + std::to_string(s.others) + " more steps)" : ""));
+  }
+
+ private:
+  struct Said {
+    std::string text, file;
+    std::size_t others = 0;
+  };
+  std::vector<Said> said_;
+};
 
 std::vector<Entry> read_pvd(const fs::path& pvd) {
   const std::string bytes = io::read_file(pvd);
@@ -64,7 +118,7 @@ std::vector<Entry> read_pvd(const fs::path& pvd) {
     const std::string ts = ds.attribute("timestep").as_string("0");
     if (!io::parse_double(io::trim(ts), t))
       throw InputError(pvd.string(), where, "timestep '" + ts + "' is not a number");
-    out.push_back({t, resolve(pvd, file.value(), where), where});
+    out.push_back(resolve(pvd, t, file.value(), where));
   }
   if (out.empty()) throw InputError(pvd.string(), "Collection", "no DataSet entries");
   return out;
@@ -115,7 +169,7 @@ std::vector<Entry> read_csv(const fs::path& csv) {
     double t;
     if (!io::parse_double(cells[time_col], t))
       throw InputError(csv.string(), where, "Time '" + cells[time_col] + "' is not a number");
-    out.push_back({t, resolve(csv, cells[file_col], where), where});
+    out.push_back(resolve(csv, t, cells[file_col], where));
   }
   if (time_col < 0) throw InputError(csv.string(), "", "empty CSV; expected Time and FILE columns");
   if (out.empty()) throw InputError(csv.string(), "", "no rows after the header");
@@ -138,7 +192,7 @@ std::vector<Entry> read_series_json(const fs::path& file) {
     if (!f.is_object() || !f.contains("name") || !f["name"].is_string() || !f.contains("time") ||
         !f["time"].is_number())
       throw InputError(file.string(), where, "expected {\"name\": FILE, \"time\": NUMBER}");
-    out.push_back({f["time"].get<double>(), resolve(file, f["name"].get<std::string>(), where), where});
+    out.push_back(resolve(file, f["time"].get<double>(), f["name"].get<std::string>(), where));
   }
   if (out.empty()) throw InputError(file.string(), "files", "no entries");
   return out;
@@ -211,7 +265,8 @@ TimeSeries open_series(const std::vector<std::string>& specs, const SeriesOption
                        std::to_string(times.size()) + " times given for " +
                            std::to_string(specs.size()) + " files");
     for (std::size_t k = 0; k < specs.size(); ++k)
-      entries.push_back({times.empty() ? double(k) : times[k], specs[k], "step " + std::to_string(k)});
+      entries.push_back({times.empty() ? double(k) : times[k], specs[k], "step " + std::to_string(k),
+                         specs[k], false});
   }
   for (std::size_t k = 1; k < entries.size(); ++k) {
     const std::string& source = collection.empty() ? entries[k].spec : collection;
@@ -230,6 +285,8 @@ TimeSeries open_series(const std::vector<std::string>& specs, const SeriesOption
   read.allow_nonfinite = options.allow_nonfinite;
   read.grid_only = false;
   Dataset first = read_dataset(entries[0].spec, read);
+  StepWarnings warnings;
+  warnings.add(entries[0].spec, first.warnings);
   std::string array = options.array.empty() ? first_scalar_name(first, entries[0].spec) : options.array;
   read.array = array;
   // One file without a given time: its own time (FieldData TimeValue, PLOT3D Q header) if any.
@@ -245,6 +302,7 @@ TimeSeries open_series(const std::vector<std::string>& specs, const SeriesOption
       ReadOptions header = read;
       header.grid_only = true;
       const Dataset d = read_dataset(spec, header);
+      warnings.add(spec, d.warnings);
       const std::string diff = grid_difference(*grid, d.grid);
       if (!diff.empty())
         throw InputError(spec, "grid", diff + " in step 0 (" + entries[0].spec + ")");
@@ -259,11 +317,52 @@ TimeSeries open_series(const std::vector<std::string>& specs, const SeriesOption
   }
   TimeSeries series(grid, std::move(steps), array);
   series.set_allow_nonfinite(options.allow_nonfinite);
+  if (const auto w = by_name_warning(collection, entries)) series.add_warning(*w);
+  warnings.into(series);
   return series;
 }
 
-std::vector<fs::path> write_series(const fs::path& pvd, const TimeSeries& series,
-                                   const std::string& step_extension) {
+bool is_series_index(const fs::path& file) {
+  const std::string ext = io::lower(file.extension().string());
+  return ext == ".pvd" || ext == ".csv" || ext == ".series";
+}
+
+namespace {
+
+std::string shortest_text(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// The index of a written series, in the format its extension names (each read by open_series).
+void write_series_index(const fs::path& index,
+                        const std::vector<std::pair<double, std::string>>& entries) {
+  const std::string ext = io::lower(index.extension().string());
+  if (ext == ".pvd") {
+    write_pvd(index, entries);
+    return;
+  }
+  std::string text;
+  if (ext == ".csv") {
+    text = "Time,FILE\n";
+    for (const auto& [time, file] : entries) {
+      // read_csv splits at commas outside double quotes (and takes no quote inside a name).
+      const bool quote = file.find(',') != std::string::npos;
+      text += shortest_text(time) + "," + (quote ? "\"" + file + "\"" : file) + "\n";
+    }
+  } else {
+    nlohmann::json j = {{"file-series-version", "1.0"}, {"files", nlohmann::json::array()}};
+    for (const auto& [time, file] : entries) j["files"].push_back({{"name", file}, {"time", time}});
+    text = j.dump(2) + "\n";
+  }
+  write_file_atomically(index, [&](std::ostream& out) { out.write(text.data(), text.size()); });
+}
+
+}  // namespace
+
+std::vector<fs::path> write_series(const fs::path& index, const TimeSeries& series,
+                                   const std::string& step_extension, const WriteOptions& options) {
   std::string ext = step_extension;
   if (ext.empty()) {
     switch (grid_kind(series.grid())) {
@@ -273,18 +372,22 @@ std::vector<fs::path> write_series(const fs::path& pvd, const TimeSeries& series
     }
   }
   if (!ext.empty() && ext[0] != '.') ext = "." + ext;
-  if (io::lower(pvd.extension().string()) != ".pvd")
-    throw InputError(pvd.string(), "", "a series is written as a .pvd collection");
-  const fs::path folder = pvd.has_parent_path() ? pvd.parent_path() : fs::path(".");
+  if (!is_series_index(index))
+    throw InputError(index.string(), "",
+                     "a series is written as a .pvd, .csv or .series index with one file per step");
+  if (io::lower(ext) == ".pvd" || io::lower(ext) == ".csv" || io::lower(ext) == ".series")
+    throw InputError(index.string(), "", "the steps cannot be series indexes themselves (" + ext + ")");
+  const fs::path folder = index.has_parent_path() ? index.parent_path() : fs::path(".");
   // Checked before the first step file, so that the error names the series the user asked
-  // for (the .pvd), not a step file name they never typed.
+  // for (the index), not a step file name they never typed.
   std::error_code ec;
   if (!fs::is_directory(folder, ec))
-    throw InputError(pvd.string(), "", "output folder '" + folder.string() + "' does not exist");
+    throw InputError(index.string(), "", "output folder '" + folder.string() + "' does not exist");
   if (::access(folder.c_str(), W_OK) != 0)
-    throw InputError(pvd.string(), "", "output folder '" + folder.string() + "' is not writable");
-  const std::string stem = pvd.stem().string();
-  std::vector<fs::path> files;
+    throw InputError(index.string(), "", "output folder '" + folder.string() + "' is not writable");
+  const std::string stem = index.stem().string();
+  std::vector<fs::path> files;    // the step files (returned)
+  std::vector<fs::path> created;  // and the files they come with (a .nhdr's data file)
   // A failure part way (disk full, interrupted read of a step) removes the step files already
   // written: a series is all there or not there.
   struct RemoveOnFailure {
@@ -295,23 +398,25 @@ std::vector<fs::path> write_series(const fs::path& pvd, const TimeSeries& series
       std::error_code ignored;
       for (const fs::path& f : files) fs::remove(f, ignored);
     }
-  } remove_on_failure{files};
+  } remove_on_failure{created};
   std::vector<std::pair<double, std::string>> entries;
   const std::string name = series.array_name().empty() ? "values" : series.array_name();
   for (std::size_t k = 0; k < series.step_count(); ++k) {
-    char index[32];
-    std::snprintf(index, sizeof index, "_%04zu", k);
-    const std::string file_name = stem + index + ext;
+    char number[32];
+    std::snprintf(number, sizeof number, "_%04zu", k);
+    const std::string file_name = stem + number + ext;
     Dataset d;
     d.grid = series.grid();
     d.point_arrays.push_back({name, 1, series.values(k)});
     d.time = series.time(k);
     d.has_time = true;
-    write_dataset(folder / file_name, d);
+    const std::vector<fs::path> made = dataset_files(folder / file_name, options);
+    write_dataset(folder / file_name, d, options);
+    created.insert(created.end(), made.begin(), made.end());
     files.push_back(folder / file_name);
     entries.emplace_back(series.time(k), file_name);
   }
-  write_pvd(pvd, entries);
+  write_series_index(index, entries);
   remove_on_failure.done = true;
   return files;
 }

@@ -357,14 +357,6 @@ void write_vtk_xml(const std::filesystem::path& file, const Dataset& data,
   write_file_atomically(file, [&](std::ostream& out) { out.write(text.data(), text.size()); });
 }
 
-void write_dataset(const std::filesystem::path& file, const Dataset& data) {
-  const std::string ext = io::lower(file.extension().string());
-  if (ext != ".vti" && ext != ".vts" && ext != ".vtu")
-    throw InputError(file.string(), "",
-                     "cannot write '" + ext + "' files; expected .vti, .vts or .vtu");
-  write_vtk_xml(file, data);
-}
-
 namespace {
 void write_collection(const std::filesystem::path& pvd,
                       const std::vector<std::pair<double, std::string>>& entries, bool parts) {

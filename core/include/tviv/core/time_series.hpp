@@ -39,14 +39,22 @@ class TimeSeries {
   void set_allow_nonfinite(bool allow) { allow_nonfinite_ = allow; }
   bool allow_nonfinite() const { return allow_nonfinite_; }
 
-  // Steps first..last inclusive (0-based), as a new series sharing the grid.
+  // Steps first..last inclusive (0-based), as a new series sharing the grid (and the warnings).
   TimeSeries slice(std::size_t first, std::size_t last) const;
+
+  // What the reader changed or guessed while opening the series (cells skipped or split, a
+  // WholeExtent larger than the piece, PLOT3D trailing bytes, CSV paths found by file name),
+  // one line each, said once per series rather than per step. Commands print them on standard
+  // error and list them in --json as "warnings".
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  void add_warning(std::string warning) { warnings_.push_back(std::move(warning)); }
 
  private:
   std::shared_ptr<const Grid> grid_;
   std::vector<TimeStep> steps_;
   std::string array_name_;
   bool allow_nonfinite_ = false;
+  std::vector<std::string> warnings_;
 };
 
 // A series held entirely in memory (synthetic fields, tests).

@@ -2,7 +2,8 @@
 // A render scene: what to draw and which effects to pay for, read from JSON.
 //
 //   {
-//     "data": "viscous-fingers/data.csv",   // a file, a list of files, or "synthetic:NAME"
+//     "data": "viscous-fingers/data.csv",   // as --data: a file, a list of files, a .pvd/.csv
+//                                           // series, GRID+Q, or a synthetic name
 //     "array": "",                          // scalar array ("" = the first)
 //     "interval": [20, 40],                 // [alpha, beta]
 //     "steps": [1, 2],                      // first and last step, 1-based, inclusive
@@ -23,7 +24,7 @@
 //                 "preview"]                 // the approximate whole-run preview of the volume
 //   }
 //
-// Only "data", "interval" and "effects" are required. An effect given as a bare string
+// docs/scene-format.md documents every key. Only "data", "interval" and "effects" are required. An effect given as a bare string
 // ("boundary_surfaces") means all four of its kind. Unknown keys, wrong types and bad values are
 // InputErrors whose `where` is the key's JSON path (for example "camera.projection").
 #include <array>
@@ -107,9 +108,26 @@ struct Scene {
 // Parses and checks a scene; `source` names it in errors. Relative data paths are kept as given
 // (resolve them with resolve_scene_paths).
 Scene parse_scene(const nlohmann::json& json, const std::string& source);
+// parse_scene of the file, its relative data paths made relative to the file's folder.
 Scene read_scene_file(const std::filesystem::path& file);
-// Makes relative data paths relative to `folder` (the scene file's folder).
+
+// Finds the scene's relative data paths: each in the first of `folders` where it exists (an
+// empty path is the working directory); one that none has becomes the first folder's, and is
+// returned (as the scene gave it) so that the caller can say where it looked. A single entry
+// naming a synthetic field ("ramp" or "synthetic:ramp", as `--data` takes it) is left as it
+// is; so are absolute paths. A PLOT3D "GRID+Q" entry is tried whole, then half by half.
+// `tviv render` looks in the scene file's folder, then the working directory, then the data
+// folder (docs/scene-format.md).
+std::vector<std::string> resolve_scene_paths(Scene& scene,
+                                             const std::vector<std::filesystem::path>& folders);
+// The same with the one folder `folder` (the scene file's folder).
 void resolve_scene_paths(Scene& scene, const std::filesystem::path& folder);
+
+// Every key path parse_scene accepts ("camera.frame", "transfer.boundary_colours.iso_alpha"),
+// the one list the parser checks objects against and docs/scene-format.md documents.
+const std::vector<std::string>& scene_keys();
+// The effect names "effects" accepts.
+const std::vector<std::string>& scene_effect_names();
 
 // The scene as JSON (every field), so that a scene built from command-line flags can be saved.
 nlohmann::json scene_to_json(const Scene& scene);
