@@ -55,6 +55,12 @@ struct StepPair {
   std::vector<Vec3> node_points;
   int handedness = 1;  // grid_handedness(*grid): how every hexahedral cell is listed
   bool curvilinear = false;
+  std::span<const std::int64_t> cells;  // ExtractOptions::cells (empty: every cell)
+  std::int64_t grid_cells = 0;           // cell_count(*grid)
+  // The cell at position c of the cells visited.
+  std::int64_t cell_at(std::int64_t c) const {
+    return cells.empty() ? c : cells[static_cast<std::size_t>(c)];
+  }
 };
 
 struct ChunkBuffer {
@@ -110,7 +116,8 @@ class StepPairExtractor {
     std::array<std::int64_t, 8> raw{};
     for (std::int64_t c = first; c < last; ++c) {
       auto& nd = nodes[static_cast<std::size_t>(c - first)];
-      cell_nodes(*sp_.grid, c, std::span<std::int64_t>(raw.data(), static_cast<std::size_t>(nv)));
+      cell_nodes(*sp_.grid, sp_.cell_at(c),
+                 std::span<std::int64_t>(raw.data(), static_cast<std::size_t>(nv)));
       if (sp_.kind == CellKind::Tetrahedron) {
         const auto order = prism_local_order(std::span<const std::int64_t>(raw.data(), 4));
         std::copy(order.begin(), order.end(), nd.begin());
@@ -178,8 +185,8 @@ class StepPairExtractor {
       if (sign < 0) ++out.flipped;
       std::fill(code_index.begin(), code_index.begin() + code_count, ~std::uint32_t{0});
       const std::uint64_t cell_id =
-          static_cast<std::uint64_t>(first + i) +
-          static_cast<std::uint64_t>(sp_.k) * static_cast<std::uint64_t>(cell_count(*sp_.grid));
+          static_cast<std::uint64_t>(sp_.cell_at(first + i)) +
+          static_cast<std::uint64_t>(sp_.k) * static_cast<std::uint64_t>(sp_.grid_cells);
       const std::size_t per = 5;
       for (std::size_t s = 0; s + per <= entry->vertices.size(); s += per) {
         std::array<std::uint32_t, 5> simplex{};
@@ -376,8 +383,20 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
     sp.node_points[static_cast<std::size_t>(i)] = relative_node_position(grid, i, origin);
   sp.curvilinear = std::holds_alternative<CurvilinearGrid>(grid);
   sp.handedness = grid_handedness(grid);
+  sp.grid_cells = cell_count(grid);
+  sp.cells = options.cells;
+  for (std::size_t i = 0; i < options.cells.size(); ++i)
+    if (options.cells[i] < 0 || options.cells[i] >= sp.grid_cells ||
+        (i > 0 && options.cells[i] <= options.cells[i - 1]))
+      throw InputError("", "cells",
+                       "cell subset entry " + std::to_string(i) + " (" +
+                           std::to_string(options.cells[i]) +
+                           ") is not strictly ascending inside the grid's " +
+                           std::to_string(sp.grid_cells) + " cells");
 
-  const std::int64_t cells = cell_count(grid);
+  // Positions visited: every cell, or the subset's.
+  const std::int64_t cells =
+      options.cells.empty() ? sp.grid_cells : static_cast<std::int64_t>(options.cells.size());
   const std::int64_t chunk = std::max<std::int64_t>(1, options.chunk_cells);
   const std::int64_t chunks = (cells + chunk - 1) / chunk;
   std::unordered_set<std::uint64_t> distinct;

@@ -31,8 +31,25 @@ bool count_boundary_facet(FacetCounts& n, std::uint32_t kinds) {
   return false;
 }
 
+std::string facet_detail(const FacetCounts& n) {
+  std::ostringstream d;
+  d << n.facets << " facets: " << n.interior << " interior, boundary alpha " << n.on_alpha
+    << ", beta " << n.on_beta << ", grid " << n.on_grid << ", t1 " << n.on_time_start << ", t2 "
+    << n.on_time_end << "; cracks " << n.unmatched << ", overshared " << n.overshared
+    << ", same-orientation pairs " << n.same_orientation;
+  return d.str();
+}
+
 ConsistencyCheck check_facets(const SimplexMesh4& mesh, const BoundaryClassifier& classifier,
                               FacetCounts* counts_out) {
+  return check_facets_deferring(mesh, classifier, {}, {}, counts_out);
+}
+
+ConsistencyCheck check_facets_deferring(const SimplexMesh4& mesh,
+                                        const BoundaryClassifier& classifier,
+                                        const FacetDeferral& defer,
+                                        const DeferredFacetSink& deferred,
+                                        FacetCounts* counts_out) {
   ConsistencyCheck c;
   c.name = "facets";
   c.worst_kind = "simplex";
@@ -55,6 +72,11 @@ ConsistencyCheck check_facets(const SimplexMesh4& mesh, const BoundaryClassifier
   for (std::size_t i = 0; i < facets.size();) {
     std::size_t j = i + 1;
     while (j < facets.size() && facets[j].v == facets[i].v) ++j;
+    if (defer && defer(facets[i])) {  // judged elsewhere, with its uses in other meshes
+      for (std::size_t u = i; u < j; ++u) deferred(facets[u]);
+      i = j;
+      continue;
+    }
     ++n.facets;
     const std::size_t uses = j - i;
     if (uses > 2) {
@@ -82,12 +104,7 @@ ConsistencyCheck check_facets(const SimplexMesh4& mesh, const BoundaryClassifier
   }
   c.checked = n.facets;
   c.passed = c.failures == 0;
-  std::ostringstream d;
-  d << n.facets << " facets: " << n.interior << " interior, boundary alpha " << n.on_alpha
-    << ", beta " << n.on_beta << ", grid " << n.on_grid << ", t1 " << n.on_time_start << ", t2 "
-    << n.on_time_end << "; cracks " << n.unmatched << ", overshared " << n.overshared
-    << ", same-orientation pairs " << n.same_orientation;
-  c.detail = d.str();
+  c.detail = facet_detail(n);
   if (counts_out) *counts_out = n;
   return c;
 }

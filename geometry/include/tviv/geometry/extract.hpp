@@ -52,6 +52,11 @@ struct ExtractOptions {
   std::int64_t chunk_cells = 2048;  // cells per task; fixed, so the output ignores thread count
   bool parallel = true;
   bool count_distinct_cases = false;  // costs a set insertion per crossed cell
+  // The spatial cells to extract: strictly ascending cell ids of the grid (a spatial block,
+  // spatial_blocks.hpp); empty = every cell. Keys, positions, orientation (grid_handedness of the
+  // whole grid) and simplex_cell stay those of the whole grid, so each cell gives exactly the
+  // simplices it gives in the whole extraction. Non-owning: the ids must outlive the call.
+  std::span<const std::int64_t> cells;
 };
 
 // Counters and time per phase. Phase times are summed over worker threads (thread-seconds).
@@ -82,7 +87,8 @@ struct ExtractStats {
 };
 
 // Extracts steps first_step..last_step of `series`. Throws InputError for alpha > beta, NaN
-// isovalues, a step range outside the series or fewer than two steps, and a missing table.
+// isovalues, a step range outside the series or fewer than two steps, a missing table, and
+// ExtractOptions::cells not strictly ascending or outside the grid.
 SimplexMesh4 extract_interval_volume(const TimeSeries& series, const ExtractTables& tables,
                                      const ExtractOptions& options, ExtractStats* stats = nullptr);
 

@@ -35,6 +35,7 @@
 //             has f = its isovalue.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -92,6 +93,20 @@ struct VolumeContext {
 
 ConsistencyCheck check_facets(const SimplexMesh4& mesh, const BoundaryClassifier& classifier,
                               FacetCounts* counts = nullptr);
+
+// check_facets with some faces left to another check: a face (its first FacetRecord of the
+// sorted facets) for which `defer` is true is neither counted nor judged, and each of its uses
+// goes to `deferred` instead (a spatial block's faces on its seams, block_seams.hpp, paired
+// across blocks there). An empty `defer` is check_facets.
+using FacetDeferral = std::function<bool(const FacetRecord&)>;
+using DeferredFacetSink = std::function<void(const FacetRecord&)>;
+ConsistencyCheck check_facets_deferring(const SimplexMesh4& mesh,
+                                        const BoundaryClassifier& classifier,
+                                        const FacetDeferral& defer,
+                                        const DeferredFacetSink& deferred,
+                                        FacetCounts* counts = nullptr);
+// check_facets' detail line for `counts` (shared with the checks that sum its counts).
+std::string facet_detail(const FacetCounts& counts);
 
 // How the facet check is run, here and in StreamingConsistency (consistency_stream.hpp).
 struct FacetCheckForm {
