@@ -250,20 +250,26 @@ void join_pair(std::size_t step, std::span<const SimplexRun> runs, std::int64_t 
     const std::uint64_t cell = m.simplex_cell[at[best]];
     for (; at[best] < runs[best].end && m.simplex_cell[at[best]] == cell; ++at[best]) {
       const auto& s = m.simplices[at[best]];
-      std::array<std::uint32_t, 5> g{};
-      for (int v = 0; v < 5; ++v) {
-        const VertexKey& key = m.keys[s[v]];
+      // Points new to the whole are numbered in the block's own first-use order (its point
+      // order), not the simplex's listing: the extraction numbers a reversed simplex's points
+      // before it swaps two of them. A point new to the whole is new to its block here too
+      // (the block's simplices are a subsequence of the whole's), so that order is the whole's.
+      std::array<std::uint32_t, 5> fresh{};
+      int fresh_count = 0;
+      for (int v = 0; v < 5; ++v)
+        if (!index.count(m.keys[s[v]])) fresh[fresh_count++] = s[v];
+      std::sort(fresh.begin(), fresh.begin() + fresh_count);
+      for (int f = 0; f < fresh_count; ++f) {
         const std::uint64_t next = point_total + out.points.size();
         if (next > std::numeric_limits<std::uint32_t>::max())
           throw InputError("", "output", "more than 2^32 output vertices");
-        auto [it, inserted] = index.try_emplace(key, static_cast<std::uint32_t>(next));
-        if (inserted) {
-          out.points.push_back(m.points[s[v]]);
-          out.keys.push_back(key);
-          out.values.push_back(m.values[s[v]]);
-        }
-        g[v] = it->second;
+        index.emplace(m.keys[fresh[f]], static_cast<std::uint32_t>(next));
+        out.points.push_back(m.points[fresh[f]]);
+        out.keys.push_back(m.keys[fresh[f]]);
+        out.values.push_back(m.values[fresh[f]]);
       }
+      std::array<std::uint32_t, 5> g{};
+      for (int v = 0; v < 5; ++v) g[v] = index.at(m.keys[s[v]]);
       out.simplices.push_back(g);
       out.simplex_cell.push_back(cell);
     }
