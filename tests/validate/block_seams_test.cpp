@@ -227,3 +227,44 @@ TEST(BlockSeams, WireFormRoundTripsAndRefusesATruncatedBuffer) {
 
 }  // namespace
 }  // namespace tviv
+
+namespace tviv {
+namespace {
+
+TEST(BlockSeams, StreamedBlockPairsPoolToTheWholeVolumesFacets) {
+  // A rank streaming its block pair by pair: each pair's check defers its seam faces and the
+  // faces on the steps it shares with the pairs next to it; pooling every list gives the whole
+  // volume's counts.
+  for (const auto& c : test::block_cases()) {
+    const BoundaryClassifier classifier = classifier_of(c);
+    const GridTables& tables = test::block_tables(c.series.grid());
+    const ExtractOptions eo = interval_options(c.alpha, c.beta);
+    FacetCounts whole_counts;
+    check_facets(extract_interval_volume(c.series, tables.view(), eo), classifier, &whole_counts);
+    const BlockDecomposition d = split_into_blocks(c.series.grid(), 2);
+    std::vector<BlockFacetCheck> parts;
+    std::vector<std::vector<SeamFacet>> seams;
+    std::uint64_t step_faces = 0;
+    SimplexMesh4 first_pair;
+    for (const SpatialBlock& b : d.blocks)
+      stream_block_pair_volumes(c.series, tables, eo, b, [&](const PairVolume& p) {
+        if (b.index == 0 && p.pair_index == 0) first_pair = p.mesh;
+        parts.push_back(check_block_facets(p.mesh, d, b.index, classifier, true));
+        for (const SeamFacet& f : parts.back().seam) step_faces += f.plane >= 6;
+        seams.push_back(parts.back().seam);
+      });
+    EXPECT_GT(step_faces, 0u) << c.name;
+    FacetCounts seam_counts, total;
+    const ConsistencyCheck seam = check_seam_facets(seams, classifier, &seam_counts);
+    const ConsistencyCheck merged = merge_block_facet_checks(parts, seam, seam_counts, &total);
+    EXPECT_TRUE(merged.passed) << c.name << ": " << merged.summary();
+    EXPECT_TRUE(same_counts(total, whole_counts)) << c.name << ": " << merged.detail;
+    // Without deferring the step faces, a pair's faces on an inner step are cracks.
+    EXPECT_FALSE(check_block_facets(first_pair, d, 0, classifier).check.passed) << c.name;
+    const BlockFacetCheck deferred = check_block_facets(first_pair, d, 0, classifier, true);
+    EXPECT_TRUE(deferred.check.passed) << c.name << ": " << deferred.check.summary();
+  }
+}
+
+}  // namespace
+}  // namespace tviv

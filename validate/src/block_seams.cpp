@@ -11,6 +11,8 @@ namespace tviv {
 
 namespace {
 
+constexpr int kStepFacePlane = 6;
+
 void add_counts(FacetCounts& a, const FacetCounts& b) {
   a.facets += b.facets;
   a.interior += b.interior;
@@ -100,7 +102,8 @@ std::vector<SeamFacet> decode_seam_facets(std::span<const std::uint8_t> bytes) {
 }
 
 BlockFacetCheck check_block_facets(const SimplexMesh4& mesh, const BlockDecomposition& blocks,
-                                   int block_index, const BoundaryClassifier& classifier) {
+                                   int block_index, const BoundaryClassifier& classifier,
+                                   bool defer_step_faces) {
   if (block_index < 0 || block_index >= static_cast<int>(blocks.blocks.size()))
     throw std::logic_error("check_block_facets: no block " + std::to_string(block_index));
   if (mesh.keys.size() != mesh.points.size() || mesh.simplex_cell.size() != mesh.simplices.size())
@@ -122,8 +125,26 @@ BlockFacetCheck check_block_facets(const SimplexMesh4& mesh, const BlockDecompos
     }
     return n;
   };
+  // The one step all the face's vertices lie on, or -1.
+  auto face_step = [&](const FacetRecord& f) -> std::int64_t {
+    const SpaceTimeNode s = mesh.keys[f.v[0]].a / nodes;
+    for (int i = 0; i < 4; ++i) {
+      const VertexKey& k = mesh.keys[f.v[i]];
+      if (k.a / nodes != s || k.b / nodes != s) return -1;
+    }
+    return static_cast<std::int64_t>(s);
+  };
+  const auto first_step = static_cast<std::int64_t>(classifier.first_step());
+  const auto last_step = static_cast<std::int64_t>(classifier.last_step());
   int plane_of_group = -1;
   auto defer = [&](const FacetRecord& f) {
+    if (defer_step_faces) {
+      const std::int64_t s = face_step(f);
+      if (s > first_step && s < last_step) {
+        plane_of_group = kStepFacePlane;  // 6 or 7 decided per use, from its simplex's pair
+        return true;
+      }
+    }
     std::array<std::int64_t, 8> nd{};
     const int n = face_nodes(f, nd);
     for (int i = 0; i < n; ++i)
@@ -157,6 +178,10 @@ BlockFacetCheck check_block_facets(const SimplexMesh4& mesh, const BlockDecompos
     s.plane = static_cast<std::int8_t>(plane_of_group);
     s.block = block_index;
     s.cell = mesh.simplex_cell[f.simplex];
+    if (plane_of_group == kStepFacePlane) {
+      const auto pair_step = static_cast<std::int64_t>(s.cell / static_cast<std::uint64_t>(blocks.grid_cells));
+      s.plane = static_cast<std::int8_t>(face_step(f) == pair_step ? 6 : 7);
+    }
     out.seam.push_back(s);
   };
   out.check = check_facets_deferring(mesh, classifier, defer, deferred, &out.counts);

@@ -44,7 +44,10 @@ namespace tviv {
 struct SeamFacet {
   std::array<VertexKey, 4> keys{};  // ascending
   std::int8_t sign = 1;             // +1 or -1 relative to the ascending keys
-  std::int8_t plane = -1;  // structured: 2 axis + (side > 0), the block's seam plane; -1 none/tet
+  // Where the face lies: 2 axis + (side > 0) for the block's seam plane on a structured grid; 6 /
+  // 7 for a face on the earlier / later step of its pair (defer_step_faces); -1 otherwise
+  // (tetrahedral seams).
+  std::int8_t plane = -1;
   std::int32_t block = -1;          // the block whose simplex uses it
   std::uint64_t cell = 0;           // that simplex's space-time cell (whole grid's id)
   friend bool operator==(const SeamFacet&, const SeamFacet&) = default;
@@ -65,8 +68,15 @@ struct BlockFacetCheck {
 
 // Step 1 for block `block` of `blocks`, on its mesh (extract_block; keys, values and
 // simplex_cell needed). `classifier` is the whole grid's (BoundaryClassifier of the series).
+// Streamed by step pairs (the block's PairVolume meshes, stream_block_pair_volumes), pass
+// defer_step_faces: a face with every vertex on one step strictly between the classifier's
+// first and last step is then deferred too (plane 6 on its pair's earlier step, 7 on the later),
+// to be pooled with the next pair's plane-6 faces of the same block, as a rank keeps them from
+// one pair to the next; seam faces are then per pair. Pooling every pair's lists of every block
+// gives the whole volume's counts.
 BlockFacetCheck check_block_facets(const SimplexMesh4& block_mesh, const BlockDecomposition& blocks,
-                                   int block, const BoundaryClassifier& classifier);
+                                   int block, const BoundaryClassifier& classifier,
+                                   bool defer_step_faces = false);
 
 // Step 2: every seam facet in `lists` (any number of blocks' lists, any order: the result does
 // not depend on it), grouped by keys and judged. worst_kind "cell": worst_index and worst_cell
