@@ -21,7 +21,9 @@ function(tviv_library name)
   string(REGEX REPLACE "^tviv_" "" stage ${name})
   set_target_properties(${name} PROPERTIES EXPORT_NAME ${stage})
   add_library(tviv::${stage} ALIAS ${name})
-  install(TARGETS ${name} EXPORT tvivTargets
+  # One export set per stage, so that a consumer asking for some components loads (and finds the
+  # dependencies of) only those (tvivConfig.cmake).
+  install(TARGETS ${name} EXPORT tviv_${stage}Targets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   # Every public header; generated headers are private (render's shaders header is included

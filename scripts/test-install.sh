@@ -90,6 +90,51 @@ step "$work/synth.log" "${tviv[@]}" synth "${series[0]}" --dims "$dims" "$dims" 
 diff "$work/consumer.out" "$work/consumer-file.out" >&2 ||
   fail "the consumer's output on the synthetic name and on its .pvd differ (diff above)"
 
+# Components: a project asking for tviv::core alone configures and builds with CGAL, Eigen, glm,
+# libpng and pkg-config (OSMesa) hidden from find_package, reads the .pvd above and sees no other
+# stage; asked for geometry with CGAL hidden it must fail, and so must an unknown component.
+mkdir "$work/core-only"
+cat >"$work/core-only/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.25)
+project(tviv_core_only LANGUAGES CXX)
+set(TVIV_COMPONENTS core CACHE STRING "components to ask for")
+find_package(tviv 0.1 REQUIRED COMPONENTS ${TVIV_COMPONENTS})
+foreach(stage geometry render validate)
+  if(TARGET tviv::${stage} AND NOT stage IN_LIST TVIV_COMPONENTS)
+    message(FATAL_ERROR "tviv::${stage} was loaded though only ${TVIV_COMPONENTS} was asked for")
+  endif()
+endforeach()
+add_executable(core_only main.cpp)
+target_link_libraries(core_only PRIVATE tviv::core)
+CMAKE
+cat >"$work/core-only/main.cpp" <<'CPP'
+#include <iostream>
+#include "tviv/core/io.hpp"
+int main(int argc, char** argv) {
+  if (argc < 2) return 2;
+  const tviv::TimeSeries series = tviv::open_series({argv[1]});
+  std::cout << series.step_count() << " steps\n";
+}
+CPP
+hidden=(-DCMAKE_DISABLE_FIND_PACKAGE_CGAL=ON -DCMAKE_DISABLE_FIND_PACKAGE_Eigen3=ON
+        -DCMAKE_DISABLE_FIND_PACKAGE_glm=ON -DCMAKE_DISABLE_FIND_PACKAGE_PNG=ON
+        -DCMAKE_DISABLE_FIND_PACKAGE_PkgConfig=ON)
+core_only=(-S "$work/core-only" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$compiler"
+           -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF "${hidden[@]}")
+step "$work/core-only-configure.log" cmake "${core_only[@]}" -B "$work/core-only/build"
+step "$work/core-only-build.log" cmake --build "$work/core-only/build"
+[ "$("$work/core-only/build/core_only" "$work/series/${series[0]}.pvd")" = "$steps steps" ] ||
+  fail "the core-only consumer did not read $steps steps from the .pvd"
+if cmake "${core_only[@]}" -B "$work/core-only/geometry" -DTVIV_COMPONENTS=geometry \
+     >"$work/core-only-geometry.log" 2>&1; then
+  fail "COMPONENTS geometry configured with CGAL hidden (its dependencies were not looked for)"
+fi
+unknown_status=0
+cmake "${core_only[@]}" -B "$work/core-only/unknown" -DTVIV_COMPONENTS=shading \
+  >"$work/core-only-unknown.log" 2>&1 || unknown_status=$?
+[ "$unknown_status" != 0 ] && grep -q "no component 'shading'" "$work/core-only-unknown.log" ||
+  fail "an unknown component was not refused by name (exit $unknown_status, $work/core-only-unknown.log)"
+
 # Bad input: exit 2, one line on standard error, nothing on standard output.
 bad_status=0
 "$work/consumer/tviv_consumer" "$work/missing.pvd" 0 1 >"$work/bad.out" 2>"$work/bad.err" ||
@@ -102,4 +147,4 @@ libraries=$(find "$prefix/$libdir" -name 'libtviv_*' | wc -l)
 echo "test-install: installed $(wc -l <"$work/headers-installed") headers, $libraries libraries and tviv;" \
      "the consumer built against them agrees with tviv on ${series[0]} ${dims}^3 x $steps steps" \
      "[${series[1]}, ${series[2]}] (and on it as a .pvd): $simplices 4-simplices, $tets tetrahedra," \
-     "checks $checks_consumer: PASS"
+     "checks $checks_consumer: PASS; COMPONENTS core alone needs no CGAL, glm, PNG or OSMesa"
