@@ -72,19 +72,23 @@ struct CallbackRaised : std::exception {
   const char* what() const noexcept override { return "progress callback raised"; }
 };
 
-// Calls progress(done, total) after each step pair, taking the GIL only for the call.
-// Constructed and destroyed with the GIL held (it owns a Python reference).
+// After each step pair: checks for Ctrl-C (and other signals with a Python handler) and calls
+// progress(done, total), taking the GIL only for that. Signals are delivered to Python's main
+// thread, which is inside the GIL-released call: without this check a KeyboardInterrupt would
+// wait for the whole run to finish. Constructed and destroyed with the GIL held (it owns a
+// Python reference).
 class ProgressRelay {
  public:
   ProgressRelay(py::object callback, std::uint64_t total)
       : callback_(std::move(callback)), total_(total) {}
-  // Without the GIL (inside gil_scoped_release). Throws CallbackRaised if the callback raised.
+  // Without the GIL (inside gil_scoped_release). Throws CallbackRaised if a signal handler or the
+  // callback raised.
   void advance() {
     ++done_;
-    if (callback_.is_none()) return;
     py::gil_scoped_acquire gil;
     try {
-      callback_(done_, total_);
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      if (!callback_.is_none()) callback_(done_, total_);
     } catch (py::error_already_set&) {
       raised_ = std::current_exception();
       throw CallbackRaised{};

@@ -1,5 +1,6 @@
 """Bad input as tviv.InputError with the command's line; the GIL released during work; progress
-callbacks, and a raising one aborting the run."""
+callbacks, and a raising one aborting the run; Ctrl-C stopping a run."""
+import _thread
 import math
 import threading
 import time
@@ -93,3 +94,26 @@ def test_an_exception_in_progress_aborts_the_run():
         tviv.extract(series, 1, 2, progress=stop_at_first)
     assert calls == [1]  # aborted: no later pair was reported
     assert tviv.extract(series, 1, 2).simplex_count > 0  # and the module is fine afterwards
+
+
+def test_ctrl_c_stops_a_run_between_step_pairs():
+    # The progress callback is a builtin (dict.__setitem__): calling it runs no Python bytecode,
+    # so Python itself never looks at pending signals during the call; only the module's own
+    # check between pairs can. A thread presses "Ctrl-C" once the first pair is done.
+    series = tviv.synthetic("blobs", dims=(12, 12, 12), steps=40)
+    done = {}
+
+    def press_ctrl_c():
+        while not done:
+            time.sleep(0.001)
+        _thread.interrupt_main()
+
+    presser = threading.Thread(target=press_ctrl_c)
+    presser.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            tviv.extract(series, 20, 40, progress=done.__setitem__)
+    finally:
+        presser.join()
+    # Without the check the run finishes all 39 pairs and the interrupt comes after it.
+    assert 1 <= len(done) < 39, len(done)
