@@ -47,7 +47,7 @@ endforeach()
 # series_arg.cpp: the --data / --steps rules of the command line (synthetic names, "i:j"), so a
 # Python call opens a series exactly as `tviv ... --data` does, with the same error lines.
 pybind11_add_module(tviv_python MODULE
-  src/module.cpp src/render.cpp
+  src/module.cpp src/render.cpp src/boundaries.cpp
   ${CMAKE_SOURCE_DIR}/apps/tviv/series_arg.cpp)
 target_include_directories(tviv_python PRIVATE ${CMAKE_SOURCE_DIR}/apps/tviv)
 target_link_libraries(tviv_python PRIVATE tviv_render tviv_validate tviv_geometry tviv_core

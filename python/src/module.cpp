@@ -413,4 +413,5 @@ PYBIND11_MODULE(tviv, m) {
         "Generates a whole lookup table (`tviv table generate`): its counts, checksum and "
         "simplices per entry; written as .xit to output when given.");
   register_render(m);
+  register_boundaries(m);
 }

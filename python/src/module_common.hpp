@@ -116,5 +116,6 @@ class ProgressRelay {
 };
 
 void register_render(py::module_& m);
+void register_boundaries(py::module_& m);
 
 }  // namespace tviv::python
