@@ -45,9 +45,12 @@ inline const std::vector<BlockCase>& block_cases() {
 // The grid's tables, made once per cell kind and test program (the lazily filled 4-cube table
 // would otherwise recompute its entries in every test).
 inline const GridTables& block_tables(const Grid& grid) {
-  static const GridTables hexahedra = make_grid_tables(Grid{box(2, 1.0)});
+  if (cell_kind(grid) == CellKind::Hexahedron) {
+    static const GridTables hexahedra = make_grid_tables(Grid{box(2, 1.0)});
+    return hexahedra;
+  }
   static const GridTables tetrahedra = make_grid_tables(Grid{kuhn_box(2, 1.0)});
-  return cell_kind(grid) == CellKind::Hexahedron ? hexahedra : tetrahedra;
+  return tetrahedra;
 }
 
 }  // namespace tviv::test
