@@ -10,6 +10,7 @@
 #include "tviv/core/error.hpp"
 #include "tviv/geometry/spatial_blocks.hpp"
 #include "tviv/validate/block_seams.hpp"
+#include "tviv/validate/mutations.hpp"
 
 namespace tviv {
 namespace {
@@ -264,6 +265,63 @@ TEST(BlockSeams, StreamedBlockPairsPoolToTheWholeVolumesFacets) {
     const BlockFacetCheck deferred = check_block_facets(first_pair, d, 0, classifier, true);
     EXPECT_TRUE(deferred.check.passed) << c.name << ": " << deferred.check.summary();
   }
+}
+
+}  // namespace
+}  // namespace tviv
+
+namespace tviv {
+namespace {
+
+TEST(BlockSeams, ACellRetriangulatedByAnotherTableEntryAtASeamIsReported) {
+  // One block lists a cell by another entry (its x-mirrored case's, mapped back: the same region,
+  // its y and z faces triangulated differently), as a rank with a different table would. With
+  // one block per y layer every cell touches a y seam, so the changed faces meet the neighbour's
+  // unchanged ones there.
+  const std::vector<double> times{0.0, 0.3};
+  const TimeSeries series = test::series_of(test::box(7, 1.0), times, test::block_field);
+  const double alpha = -0.2, beta = 0.5;
+  const SimplexMesh4 whole =
+      extract_interval_volume(series, test::block_tables(series.grid()).view(),
+                              interval_options(alpha, beta));
+  const auto mutated =
+      retriangulate_cell_mirrored(whole, series, alpha, beta, *test::block_tables(series.grid()).interval);
+  ASSERT_TRUE(mutated.has_value());
+  const BlockDecomposition d = split_into_blocks(series.grid(), std::array<int, 3>{1, 6, 1});
+  // Block meshes cut out of a whole mesh by cell (sharing its points).
+  auto cut = [&](const SimplexMesh4& m) {
+    std::vector<int> block_of(static_cast<std::size_t>(d.grid_cells));
+    for (const SpatialBlock& b : d.blocks)
+      for (std::int64_t c : b.cells) block_of[static_cast<std::size_t>(c)] = b.index;
+    std::vector<SimplexMesh4> out(d.blocks.size(), m);
+    for (auto& o : out) {
+      o.simplices.clear();
+      o.simplex_cell.clear();
+    }
+    for (std::size_t s = 0; s < m.simplices.size(); ++s) {
+      const auto cell = m.simplex_cell[s] % static_cast<std::uint64_t>(d.grid_cells);
+      SimplexMesh4& o = out[static_cast<std::size_t>(block_of[cell])];
+      o.simplices.push_back(m.simplices[s]);
+      o.simplex_cell.push_back(m.simplex_cell[s]);
+    }
+    return out;
+  };
+  const BoundaryClassifier classifier(series.grid_ptr(), 0, 1, alpha, beta);
+  ASSERT_TRUE(check_facets_in_blocks(cut(whole), d, classifier).passed);
+  const std::vector<SimplexMesh4> blocks = cut(mutated->mesh);
+  std::vector<std::vector<SeamFacet>> seams;
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+    seams.push_back(check_block_facets(blocks[b], d, static_cast<int>(b), classifier).seam);
+  FacetCounts seam_counts;
+  const ConsistencyCheck seam = check_seam_facets(seams, classifier, &seam_counts);
+  EXPECT_FALSE(seam.passed) << seam.summary();
+  EXPECT_GT(seam_counts.unmatched, 0u);
+  FacetCounts whole_counts, block_counts;
+  const ConsistencyCheck w = check_facets(mutated->mesh, classifier, &whole_counts);
+  const ConsistencyCheck b = check_facets_in_blocks(blocks, d, classifier, &block_counts);
+  EXPECT_FALSE(b.passed);
+  // The same faults as the whole volume's check finds.
+  EXPECT_EQ(b.detail, w.detail);
 }
 
 }  // namespace
