@@ -9,10 +9,11 @@
 //    nodes between them. For a block count B, the parts come from block_parts: B's prime
 //    factors, largest first, each multiplies the parts of the axis with the most cells per part
 //    (ties: the lowest axis), so B = 2 halves the longest axis, and 8 on a cube is 2 x 2 x 2.
-//    Tetrahedral grids: the tetrahedra ordered by the sum of their four nodes' coordinates along
-//    the longest axis of the grid's bounds (ties: x before y before z, then by tet id), cut into B
-//    runs of floor/ceil(T / B) in that order; blocks are slabs along that axis, sharing the nodes
-//    of the faces between them (not planes). Blocks are numbered x fastest, then y, then z (the
+//    Tetrahedral grids: the tetrahedra ordered by the sum (in double, in node order) of their
+//    four nodes' coordinates along the longest axis of the grid's bounds (equal lengths: the
+//    lower axis), equal sums by tet id, and cut in that order into B runs, run q holding
+//    positions [q T / B, (q + 1) T / B); blocks are slabs along that axis, sharing the nodes of
+//    the faces between them (not planes). Blocks are numbered x fastest, then y, then z (the
 //    run's place for tetrahedra); every rule is a function of the grid alone.
 //  - Global ids. A block is extracted through ExtractOptions::cells on the WHOLE grid: the
 //    vertex ids are the whole grid's VertexKeys (space-time node n + k N with N = node_count of
