@@ -64,3 +64,23 @@ if(TVIV_BUILD_TESTS)
     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;TVIV_BIN=$<TARGET_FILE:tviv>;TVIV_DATA_DIR=${TVIV_DATA_DIR}"
     TIMEOUT 120)
 endif()
+
+# The ParaView plugin (python/paraview/) against `tviv project`, run by pvpython (Debian
+# python3-paraview). Without pvpython the script runs under the module's Python, finds no
+# ParaView and exits 77: ctest shows it as skipped, with the reason in its output.
+if(TVIV_BUILD_TESTS)
+  find_program(TVIV_PVPYTHON pvpython DOC "ParaView's Python (the plugin test)")
+  if(TVIV_PVPYTHON)
+    set(tviv_plugin_runner "${TVIV_PVPYTHON}")
+  else()
+    set(tviv_plugin_runner "${Python_EXECUTABLE}")
+    message(STATUS "tviv: no pvpython: the ParaView plugin test (paraview_plugin) will skip "
+                   "(Debian python3-paraview; scripts/install-deps.sh)")
+  endif()
+  add_test(NAME paraview_plugin
+           COMMAND ${tviv_plugin_runner} ${CMAKE_CURRENT_SOURCE_DIR}/paraview/test_paraview_plugin.py)
+  set_tests_properties(paraview_plugin PROPERTIES
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;TVIV_BIN=$<TARGET_FILE:tviv>;TVIV_DATA_DIR=${TVIV_DATA_DIR}"
+    SKIP_RETURN_CODE 77
+    TIMEOUT 120)
+endif()

@@ -114,6 +114,59 @@ SeriesPtr from_numpy(const py::array_t<double, py::array::c_style | py::array::f
   return series;
 }
 
+// A series on a curvilinear grid (dims given: points x fastest, then y, then z) or a
+// tetrahedral one (tets given) from (N, 3) points and (S, N) node values, each copied once into
+// the series as from_numpy does. For inputs that are not regular grids (a VTK structured or
+// unstructured grid, the ParaView filter's inputs).
+SeriesPtr from_mesh(const py::array_t<double, py::array::c_style | py::array::forcecast>& points,
+                    const py::array_t<double, py::array::c_style | py::array::forcecast>& values,
+                    const std::optional<std::array<std::int64_t, 3>>& dims,
+                    const std::optional<py::array_t<std::int64_t, py::array::c_style |
+                                                                       py::array::forcecast>>& tets,
+                    const std::optional<std::vector<double>>& times_arg, const std::string& name,
+                    bool allow_nonfinite) {
+  const std::string source = "numpy array '" + name + "'";
+  if (points.ndim() != 2 || points.shape(1) != 3)
+    throw InputError(source, "points", "expected an (N, 3) array");
+  if (values.ndim() != 2 || values.shape(1) != points.shape(0))
+    throw InputError(source, "values", "expected (steps, " + std::to_string(points.shape(0)) +
+                                           ") values, one per point and step");
+  if (dims.has_value() == tets.has_value())
+    throw InputError(source, "", "give dims (a curvilinear grid) or tets (a tetrahedral grid)");
+  const auto n = static_cast<std::size_t>(points.shape(0));
+  std::vector<Vec3> pts(n);
+  for (std::size_t i = 0; i < n; ++i) pts[i] = {points.at(i, 0), points.at(i, 1), points.at(i, 2)};
+  Grid grid;
+  if (dims) {
+    grid = CurvilinearGrid{{(*dims)[0], (*dims)[1], (*dims)[2]}, std::move(pts)};
+  } else {
+    if (tets->ndim() != 2 || tets->shape(1) != 4)
+      throw InputError(source, "tets", "expected an (M, 4) array of point indices");
+    TetrahedralGrid tg;
+    tg.points = std::move(pts);
+    tg.tets.resize(static_cast<std::size_t>(tets->shape(0)));
+    for (std::size_t c = 0; c < tg.tets.size(); ++c)
+      for (std::size_t v = 0; v < 4; ++v) tg.tets[c][v] = tets->at(c, v);
+    grid = std::move(tg);
+  }
+  check_grid(grid, source);
+  const auto steps = static_cast<std::size_t>(values.shape(0));
+  std::vector<double> times;
+  if (times_arg) times = *times_arg;
+  else for (std::size_t k = 0; k < steps; ++k) times.push_back(static_cast<double>(k));
+  if (times.size() != steps)
+    throw InputError(source, "times", std::to_string(times.size()) + " times for " +
+                                          std::to_string(steps) + " steps");
+  check_increasing_times(times, source);
+  std::vector<std::vector<double>> fields;
+  for (std::size_t k = 0; k < steps; ++k)
+    fields.emplace_back(values.data() + k * n, values.data() + (k + 1) * n);
+  auto series = std::make_shared<TimeSeries>(
+      make_in_memory_series(std::move(grid), std::move(times), std::move(fields), name));
+  series->set_allow_nonfinite(allow_nonfinite);
+  return series;
+}
+
 // The extraction's own precondition, as `tviv extract` states it.
 void check_extractable(const TimeSeries& series) {
   if (series.step_count() < 2)
@@ -201,8 +254,53 @@ std::shared_ptr<Tets> project(const Volume& volume, SeriesPtr series_arg, const 
   auto tets = std::make_shared<Tets>();
   {
     py::gil_scoped_release release;
-    tets->mesh = project_simplices(volume.mesh, projection_options(series->grid(), direction), k);
+    tets->mesh =
+        project_simplices(volume.mesh, projection_options(series->grid(), direction), k, &tets->stats);
   }
+  for (std::size_t s = 0; s < series->step_count(); ++s) tets->step_times.push_back(series->time(s));
+  tets->grid_box = grid_bounds(series->grid());
+  return tets;
+}
+
+// `tviv project -o one.vtu` in one call: the pairs extracted and projected as a stream
+// (stream_projection, as the command does), each pair's tetrahedra appended in pair order with
+// point indices shifted and source simplices counted over the whole volume. So the points, the
+// tetrahedra and their arrays come in the order of the command's file; project() of a whole
+// Volume numbers the points of all pairs first, then the Radon points, and shares the points
+// two pairs have in common.
+std::shared_ptr<Tets> project_series(SeriesPtr series, double alpha, double beta,
+                                     const std::string& kernel,
+                                     const std::array<double, 4>& direction,
+                                     const py::object& progress) {
+  cli::check_interval(alpha, beta);
+  check_extractable(*series);
+  const ProjectionKernel k = parse_projection_kernel(kernel);
+  make_projection_frame(direction);  // InputError on a zero or non-finite direction
+  auto tets = std::make_shared<Tets>();
+  ThickTetMesh& all = tets->mesh;
+  ProgressRelay relay(progress, series->step_count() - 1);
+  relay.run([&] {
+    const GridTables tables = make_grid_tables(series->grid());
+    std::uint32_t simplex_base = 0;
+    stream_projection(
+        *series, tables, interval_options(alpha, beta), projection_options(series->grid(), direction),
+        k,
+        [&](const ProjectedPair& pair) {
+          const ThickTetMesh& part = pair.tets;
+          all.origin = part.origin;  // one origin for every pair of an extraction
+          const auto base = static_cast<std::uint32_t>(all.points.size());
+          all.points.insert(all.points.end(), part.points.begin(), part.points.end());
+          all.t.insert(all.t.end(), part.t.begin(), part.t.end());
+          all.dt.insert(all.dt.end(), part.dt.begin(), part.dt.end());
+          for (const auto& t : part.tets)
+            all.tets.push_back({t[0] + base, t[1] + base, t[2] + base, t[3] + base});
+          all.tet_class.insert(all.tet_class.end(), part.tet_class.begin(), part.tet_class.end());
+          for (const auto s : part.tet_source) all.tet_source.push_back(s + simplex_base);
+          simplex_base += static_cast<std::uint32_t>(pair.volume->mesh.simplices.size());
+          relay.advance();
+        },
+        nullptr, &tets->stats);
+  });
   for (std::size_t s = 0; s < series->step_count(); ++s) tets->step_times.push_back(series->time(s));
   tets->grid_box = grid_bounds(series->grid());
   return tets;
@@ -372,6 +470,16 @@ PYBIND11_MODULE(tviv, m) {
       .def_property_readonly("tet_source", [](py::object self) {
         return view_vector(self.cast<const Tets&>().mesh.tet_source, self);
       }, "(T,) uint32 index of the source 4-simplex")
+      .def_property_readonly("simplex_count", [](const Tets& t) { return t.stats.simplices; },
+                             "4-simplices projected")
+      .def_property_readonly("class_histogram", [](const Tets& t) {
+        py::dict d;
+        for (int c = 0; c < kProjectionClassCount; ++c)
+          d[py::str(std::string(projection_class_name(static_cast<ProjectionClass>(c))))] =
+              t.stats.class_count[c];
+        return d;
+      }, "4-simplices per projection class, by the class's name (flat, 1, 2, 3a, 3b, 4, 5): "
+         "`tviv project --json`'s class_histogram")
       .def("__len__", [](const Tets& t) { return t.mesh.tets.size(); })
       .def("__repr__", [](const Tets& t) {
         return "<tviv.Tets " + std::to_string(t.mesh.tets.size()) + " tetrahedra>";
@@ -392,6 +500,11 @@ PYBIND11_MODULE(tviv, m) {
         py::arg("name") = "python", py::arg("allow_nonfinite") = false,
         "A series on a regular grid from an (S, nz, ny, nx) float array (copied once into the "
         "series), with step times (default 0, 1, ...), the grid's origin and spacing.");
+  m.def("from_mesh", &from_mesh, py::arg("points"), py::arg("values"), py::arg("dims") = py::none(),
+        py::arg("tets") = py::none(), py::arg("times") = py::none(), py::arg("name") = "python",
+        py::arg("allow_nonfinite") = false,
+        "A series on a curvilinear grid (dims = nodes per axis, points x fastest) or a "
+        "tetrahedral grid ((M, 4) tets) from (N, 3) points and (S, N) values (copied once).");
   m.def("synthetic_names", [] {
     std::vector<std::string> names;
     for (const auto& f : synthetic_fields()) names.push_back(f.name);
@@ -408,6 +521,12 @@ PYBIND11_MODULE(tviv, m) {
   m.def("project", &project, py::arg("volume"), py::arg("series") = py::none(),
         py::arg("kernel") = "filtered", py::arg("direction") = std::array<double, 4>{0, 0, 0, 1},
         "The volume projected along direction (default +t) to tetrahedra with t and dt.");
+  m.def("project_series", &project_series, py::arg("series"), py::arg("alpha"), py::arg("beta"),
+        py::arg("kernel") = "filtered", py::arg("direction") = std::array<double, 4>{0, 0, 0, 1},
+        py::arg("progress") = py::none(),
+        "`tviv project` in one call: the series' interval volume extracted and projected step "
+        "pair by step pair, the tetrahedra in the order of the command's .vtu (GIL released; "
+        "progress(done, total) after each pair).");
   m.def("table", &table, py::arg("cell") = "cube", py::arg("dim") = 3, py::arg("interval") = true,
         py::arg("kernel") = "epick", py::arg("output") = py::none(),
         "Generates a whole lookup table (`tviv table generate`): its counts, checksum and "

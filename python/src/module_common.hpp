@@ -36,6 +36,7 @@ struct Tets {
   ThickTetMesh mesh;
   std::vector<double> step_times;
   std::array<Vec3, 2> grid_box{};
+  ProjectStats stats;  // simplices in, tets out, simplices per projection class
 };
 
 // A read-only NumPy view of rows of N values, sharing `rows`' storage; `owner` (the Python object
