@@ -83,10 +83,15 @@ _KERNEL_DOMAIN = """<EnumerationDomain name="enum">
 
 def load(ns=None, remote=True):
     """Loads this file as a ParaView plugin (paraview.simple.LoadPlugin) after the getargspec fix
-    above; ns: the namespace that gets the proxies' constructors TvivProject and TvivProjectSeries
-    (pass globals() after `from paraview.simple import *`; default: paraview.simple's)."""
+    above. The proxies' constructors tvivProject (the filter) and tvivProjectSeries (the source)
+    go into paraview.simple and into `ns` when given (globals() after `from paraview.simple
+    import *`); returned as a dict too."""
     from paraview import simple
-    simple.LoadPlugin(os.path.abspath(__file__), remote=remote, ns=ns)
+    simple.LoadPlugin(os.path.abspath(__file__), remote=remote)
+    constructors = {name: getattr(simple, name) for name in ("tvivProject", "tvivProjectSeries")}
+    if ns is not None:
+        ns.update(constructors)
+    return constructors
 
 
 # --- VTK data -> tviv series ---
