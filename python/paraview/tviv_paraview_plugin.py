@@ -99,7 +99,7 @@ def load(ns=None, remote=True):
 def _one_component(data, array_name, step_label):
     arrays = data.GetPointData()
     if array_name:
-        array = arrays.GetAbstractArray(array_name)
+        array = arrays.GetArray(array_name)  # numeric arrays only
         if array is None:
             names = [arrays.GetArrayName(i) for i in range(arrays.GetNumberOfArrays())]
             raise ValueError(f"{step_label}: no point array '{array_name}' (arrays: {', '.join(names)})")
@@ -112,14 +112,13 @@ def _one_component(data, array_name, step_label):
     if array.GetNumberOfComponents() != 1:
         raise ValueError(f"{step_label}: point array '{array.GetName()}' has "
                          f"{array.GetNumberOfComponents()} components, expected one")
-    return array.GetName(), numpy_support.vtk_to_numpy(array)
+    return array.GetName(), vtk_to_numpy(array)
 
 
 class _Grid:
     """The grid of the first step, to check every later step against and to build the series."""
 
     def __init__(self, data, label):
-        self.data_type = data.GetClassName()
         if isinstance(data, vtkImageData):
             direction = [data.GetDirectionMatrix().GetElement(i, j) for i in range(3) for j in range(3)]
             if direction != [1, 0, 0, 0, 1, 0, 0, 0, 1]:
@@ -132,16 +131,16 @@ class _Grid:
                         tuple(spacing))
         elif isinstance(data, vtkStructuredGrid):
             self.key = ("structured", tuple(data.GetDimensions()))
-            self.points = np.array(numpy_support.vtk_to_numpy(data.GetPoints().GetData()), np.float64)
+            self.points = np.array(vtk_to_numpy(data.GetPoints().GetData()), np.float64)
         elif isinstance(data, vtkUnstructuredGrid):
-            types = numpy_support.vtk_to_numpy(data.GetCellTypesArray())
+            types = vtk_to_numpy(data.GetCellTypesArray())
             if types.size == 0 or np.any(types != VTK_TETRA):
                 raise ValueError(f"{label}: an unstructured grid of tetrahedra only "
                                  f"({np.count_nonzero(types != VTK_TETRA)} other cells)")
             self.key = ("tetrahedra",)
-            self.points = np.array(numpy_support.vtk_to_numpy(data.GetPoints().GetData()), np.float64)
-            self.tets = np.array(numpy_support.vtk_to_numpy(
-                data.GetCells().GetConnectivityArray()), np.int64).reshape(-1, 4)
+            self.points = np.array(vtk_to_numpy(data.GetPoints().GetData()), np.float64)
+            self.tets = np.array(vtk_to_numpy(data.GetCells().GetConnectivityArray()),
+                                 np.int64).reshape(-1, 4)
         else:
             raise ValueError(f"{label}: a {data.GetClassName()}; tviv takes image data, structured "
                              "grids and tetrahedral unstructured grids")
@@ -426,17 +425,17 @@ class TvivProject(_ProjectionProperties, VTKPythonAlgorithmBase):
         label = f"time step {step + 1} (t = {time:g})"
         if data is None:
             raise ValueError(f"{label}: no input data set")
-        if self._collected is None:
+        if self._collected is None:  # the first step: its grid and array name hold for all
             grid = _Grid(data, label)
             name, values = _one_component(data, self._array, label)
             # The steps' values in one (steps, nodes) block: the one conversion from the reader's
             # arrays (a reader may reuse its buffer for the next step); tviv copies it once more.
             block = np.empty((len(steps), grid.node_count), np.float64)
             self._collected = (grid, name, block)
-        grid, name, block = self._collected
-        if step != steps[0]:
+        else:
+            grid, name, block = self._collected
             grid.check_same(data, label)
-        array_name, values = _one_component(data, name, label)
+            _, values = _one_component(data, name, label)
         block[steps.index(step)] = values
 
 
