@@ -99,7 +99,13 @@ def differences(ours, theirs, report):
             # Compared in the file's type: the file may store an integer array as Float32
             # (source_simplex), so equal means "what the file can hold of the plugin's values".
             if not np.array_equal(mine[name].astype(file[name].dtype), file[name]):
-                out.append(f"{kind} array {name}: {np.count_nonzero(mine[name].astype(file[name].dtype) != file[name])} values differ")
+                differing = mine[name].astype(file[name].dtype) != file[name]
+                out.append(f"{kind} array {name}: {np.count_nonzero(differing)} values differ")
+                if name == "class":  # an encoding change shows as pairs (plugin value, file value)
+                    pairs = np.unique(np.stack([mine[name][differing].astype(np.float64),
+                                                file[name][differing].astype(np.float64)]), axis=1)
+                    out.append("class (plugin, command) pairs: " +
+                               ", ".join(f"({a:g}, {b:g})" for a, b in pairs.T[:8]))
     if histogram(ours) != report["class_histogram"]:
         out.append(f"class histogram {histogram(ours)} vs the command's {report['class_histogram']}")
     return out

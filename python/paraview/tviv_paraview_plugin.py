@@ -219,13 +219,21 @@ def tets_to_vtk(tets, output):
 
     add(output.GetPointData(), "t", tets.t)
     add(output.GetPointData(), "dt", tets.dt)
-    add(output.GetCellData(), "class", tets.tet_class)
+    add(output.GetCellData(), "class", class_values(tets))
     add(output.GetCellData(), "source_simplex", tets.tet_source)
 
     names, counts = _histogram_arrays(tets)
     output.GetFieldData().AddArray(names)
     output.GetFieldData().AddArray(counts)
     return output
+
+
+def class_values(tets):
+    """The `class` cell array as `tviv project` writes it: the library's projection class code of
+    each tetrahedron's source 4-simplex (flat 0, 1 1, 2 2, 3a 3, 3b 4, 4 5, 5 6). Should the
+    command write another encoding, this is the one place to follow it (the plugin's test
+    compares the two files and prints the code-to-value pairs it sees)."""
+    return tets.tet_class
 
 
 def _histogram_arrays(tets):
