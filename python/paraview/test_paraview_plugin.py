@@ -13,6 +13,8 @@ case is skipped with a message when TVIV_DATA_DIR has no viscous-fingers steps.
 import json
 import os
 import pathlib
+import runpy
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -230,6 +232,19 @@ if all(f.exists() for f in files):
 else:
     print(f"skip viscous-fingers: {files[0]} not found (TVIV_DATA_DIR={data.parent})")
 
+# 4. examples/paraview_project.py (run in this interpreter): its saved .vtu is the command's.
+example = HERE.parents[1] / "examples" / "paraview_project.py"
+theirs, report = cli_project(work / "ramp.pvd", 8.0, 12.0, work / "ramp-example-cli.vtu")
+saved = work / "ramp-example.vtu"
+argv, sys.argv = sys.argv, [str(example), str(work / "ramp.pvd"), "8", "12", str(saved)]
+runpy.run_path(str(example), run_name="__main__")
+sys.argv = argv
+reader = vtkXMLUnstructuredGridReader()
+reader.SetFileName(str(saved))
+reader.Update()
+check("examples/paraview_project.py's .vtu vs tviv project's", differences(reader.GetOutput(), theirs, report))
+
+shutil.rmtree(work, ignore_errors=True)
 print("timings: " + ", ".join(f"{name} {seconds:.2f} s" for name, seconds in timings))
 if failures:
     print(f"paraview_plugin: {len(failures)} failed: {', '.join(failures)}")
