@@ -65,9 +65,9 @@ if(TVIV_BUILD_TESTS)
     TIMEOUT 120)
 endif()
 
-# The ParaView plugin (python/paraview/) against `tviv project`, run by pvpython (Debian
-# python3-paraview). Without pvpython the script runs under the module's Python, finds no
-# ParaView and exits 77: ctest shows it as skipped, with the reason in its output.
+# The ParaView plugin (python/paraview/) against `tviv project`: python/tests/paraview_plugin.py,
+# run by pvpython (Debian python3-paraview). Without pvpython the script runs under the module's
+# Python, finds no ParaView and exits 77: ctest shows it as skipped, with the reason in its output.
 if(TVIV_BUILD_TESTS)
   find_program(TVIV_PVPYTHON pvpython DOC "ParaView's Python (the plugin test)")
   if(TVIV_PVPYTHON)
@@ -78,7 +78,7 @@ if(TVIV_BUILD_TESTS)
                    "(Debian python3-paraview; scripts/install-deps.sh)")
   endif()
   add_test(NAME paraview_plugin
-           COMMAND ${tviv_plugin_runner} ${CMAKE_CURRENT_SOURCE_DIR}/paraview/test_paraview_plugin.py)
+           COMMAND ${tviv_plugin_runner} ${CMAKE_CURRENT_SOURCE_DIR}/tests/paraview_plugin.py)
   set_tests_properties(paraview_plugin PROPERTIES
     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;TVIV_BIN=$<TARGET_FILE:tviv>;TVIV_DATA_DIR=${TVIV_DATA_DIR}"
     SKIP_RETURN_CODE 77

@@ -27,8 +27,10 @@ except ImportError:
           "python3-paraview)")
     sys.exit(77)
 
+# Not in python/paraview/ beside the plugin: ParaView loads every .py of a PV_PLUGIN_PATH folder
+# as a plugin. Not named test_*.py: pytest (python_pytest) would collect it.
 HERE = pathlib.Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE.parent / "paraview"))
 import numpy as np  # noqa: E402
 import tviv_paraview_plugin as plugin  # noqa: E402  (adds inspect.getargspec for ParaView 5.11)
 from paraview import servermanager  # noqa: E402
