@@ -273,7 +273,6 @@ class _ProjectionProperties:
         self._kernel = "filtered"
         self._direction = (0.0, 0.0, 0.0, 1.0)
         self.last_error = None
-        self.tets = None  # the last result (tviv.Tets): kept by the output arrays anyway
 
     @smproperty.doublevector(name="Alpha", default_values=0.0)
     def SetAlpha(self, value):
@@ -290,7 +289,7 @@ class _ProjectionProperties:
     @smproperty.intvector(name="Kernel", default_values=0)
     @smdomain.xml(_KERNEL_DOMAIN)
     def SetKernel(self, value):
-        name = KERNELS[value] if isinstance(value, int) else str(value)
+        name = KERNELS[value] if isinstance(value, int) and 0 <= value < len(KERNELS) else str(value)
         if name not in KERNELS:
             raise ValueError(f"kernel '{value}': one of {', '.join(KERNELS)}")
         if name != self._kernel:
@@ -307,11 +306,16 @@ class _ProjectionProperties:
         self.UpdateProgress(done / max(total, 1))
 
     def _project(self, series):
-        return tviv.project_series(series, self._alpha, self._beta, kernel=self._kernel,
+        tets = tviv.project_series(series, self._alpha, self._beta, kernel=self._kernel,
                                    direction=self._direction, progress=self._progress)
+        if tets.simplex_count == 0:  # as `tviv project` warns
+            vtkOutputWindow.GetInstance().DisplayWarningText(
+                f"{type(self).__name__}: warning: the interval [{self._alpha:.10g}, "
+                f"{self._beta:.10g}] contains no part of the data (0 4-simplices); the result is "
+                "empty\n")
+        return tets
 
     def _fill(self, outInfo, tets):
-        self.tets = tets
         tets_to_vtk(tets, vtkUnstructuredGrid.GetData(outInfo.GetInformationObject(0)))
         histogram_table(tets, vtkTable.GetData(outInfo.GetInformationObject(1)))
 

@@ -188,6 +188,16 @@ for field, steps, alpha, beta in (("ramp", 3, 8.0, 12.0), ("tapered-cylinder", 2
         vtk_filter.Update()
         check("TvivProject as a plain VTK algorithm vs tviv project",
               differences(vtk_filter.GetOutputDataObject(0), theirs, report))
+        # An interval above the data: an empty grid and a warning, as the command gives.
+        vtk_filter.SetAlpha(1000.0)
+        vtk_filter.SetBeta(1001.0)
+        status = vtk_filter.GetExecutive().Update()
+        empty = vtk_filter.GetOutputDataObject(0)
+        check("an empty interval gives an empty grid",
+              [] if status == 1 and empty.GetNumberOfCells() == 0 and histogram(empty)["flat"] == 0
+              else [f"update {status}, {empty.GetNumberOfCells()} cells"])
+        vtk_filter.SetAlpha(alpha)
+        vtk_filter.SetBeta(beta)
         # Bad settings: one error line each, the update fails.
         vtk_filter.SetArrayName("nope")
         status = vtk_filter.GetExecutive().Update()
