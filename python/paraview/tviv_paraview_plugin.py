@@ -66,7 +66,13 @@ def _import_tviv():
                        os.path.join(here, "..", "..", "build", "python")):
             if folder and os.path.isdir(folder) and folder not in sys.path:
                 sys.path.insert(0, folder)
-        import tviv  # the ImportError names what is missing
+        try:
+            import tviv
+        except ImportError as error:
+            raise ImportError(
+                f"tviv_paraview_plugin: the tviv Python module is not found ({error}): build it "
+                "(cmake --build build --target tviv_python) and start ParaView with "
+                "PYTHONPATH=build/python or TVIV_PYTHON_DIR=build/python") from error
         return tviv
 
 
