@@ -10,6 +10,7 @@
 #include <set>
 
 #include "cli.hpp"
+#include "series_arg.hpp"
 #include "tviv/core/io.hpp"
 #include "tviv/core/synthetic.hpp"
 #include "tviv/geometry/extract.hpp"
@@ -163,7 +164,12 @@ void register_info(CLI::App& app, Context& ctx) {
       } else if (is_series_file(spec)) {
         SeriesOptions options;
         options.array = args->array;
-        j = describe_series(spec, open_series({spec}, options));
+        const TimeSeries series = open_series({spec}, options);
+        j = describe_series(spec, series);
+        // The series' reader warnings (a CSV path found by name, the step files' own), as a
+        // single file's below: in the JSON and on standard error.
+        j["warnings"] = series.warnings();
+        print_series_warnings("info", series, ctx.common.quiet);
       } else {
         const Dataset data = read_dataset(spec);
         std::vector<double> values = select_scalar(data, args->array, spec);

@@ -120,6 +120,12 @@ TEST(ConvertCli, SeriesToSeriesKeepsValuesAndTimes) {
       expect_bit_identical(got.values(k), original.values(k));
     }
   }
+  // An unknown step format names the series asked for, before any step file is written.
+  const auto png = run_tviv("convert --step-format png " + quoted(dir / "s.pvd") + " " + quoted(dir / "p.pvd"));
+  EXPECT_EQ(png.exit_code, 2);
+  EXPECT_EQ(test::count_lines(png.err), 1) << png.err;
+  EXPECT_NE(png.err.find("p.pvd"), std::string::npos) << png.err;
+  EXPECT_FALSE(fs::exists(dir / "p_0000.png"));
   // A series of several steps is not one file.
   const auto one = run_tviv("convert " + quoted(dir / "s.pvd") + " " + quoted(dir / "one.vti"));
   EXPECT_EQ(one.exit_code, 2);
@@ -128,7 +134,8 @@ TEST(ConvertCli, SeriesToSeriesKeepsValuesAndTimes) {
 }
 
 // The shared viscous-fingers layout in small: a CSV whose paths keep a "run01/" folder that the
-// copy does not have. Each command says so once on stderr, not under --quiet, and in --json.
+// copy does not have. Each command says so once on stderr, not under --quiet, and in --json
+// (info, extract, validate, project, render; convert on stderr).
 class CsvByName : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -181,6 +188,13 @@ TEST_F(CsvByName, ProjectSaysIt) {
 TEST_F(CsvByName, RenderSaysIt) {
   expect_said_once("render", "render " + data() + " --interval 1 2.5 --effects volume --size 16 16 -o " +
                                  quoted(dir_ / "r.png"));
+}
+
+TEST_F(CsvByName, InfoSaysIt) {
+  const auto r = run_tviv("info --json " + quoted(dir_ / "data.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(warning_lines(r.err), 1) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["warnings"].size(), 1u) << r.out;
 }
 
 TEST_F(CsvByName, ConvertSaysIt) {

@@ -375,8 +375,12 @@ std::vector<fs::path> write_series(const fs::path& index, const TimeSeries& seri
   if (!is_series_index(index))
     throw InputError(index.string(), "",
                      "a series is written as a .pvd, .csv or .series index with one file per step");
-  if (io::lower(ext) == ".pvd" || io::lower(ext) == ".csv" || io::lower(ext) == ".series")
-    throw InputError(index.string(), "", "the steps cannot be series indexes themselves (" + ext + ")");
+  // Checked before any step is written, naming the series rather than a step file.
+  const std::string step_ext = io::lower(ext);
+  if (step_ext != ".vti" && step_ext != ".vts" && step_ext != ".vtu" && step_ext != ".vtk" &&
+      step_ext != ".nrrd" && step_ext != ".nhdr")
+    throw InputError(index.string(), "step format",
+                     "cannot write steps as '" + ext + "'; expected vti, vts, vtu, vtk, nrrd or nhdr");
   const fs::path folder = index.has_parent_path() ? index.parent_path() : fs::path(".");
   // Checked before the first step file, so that the error names the series the user asked
   // for (the index), not a step file name they never typed.
