@@ -252,7 +252,7 @@ int main(int argc, char** argv) {
               "Each image is framed on its tetrahedra, with tau chosen so that 95 % of the covered "
               "pixels have optical depth at most 2.5 (notebooks_cpp/exposure.hpp; the value is in "
               "the table above and in the command). A `tviv render` command draws the same "
-              "picture (framed on the grid's box instead), the derived series (the scaled "
+              "picture (framed on the interval volume's box from the node values), the derived series (the scaled "
               "combustor, the TetGen resampling) included.");
   for (std::size_t i = 0; i < sets.size() && renderer; ++i)
     report.image("table3_" + std::to_string(i) + ".png",

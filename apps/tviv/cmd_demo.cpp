@@ -1,7 +1,8 @@
 // tviv demo: the main job on embedded default data. A synthetic two-step field (moving Gaussian
 // blobs) is extracted as a 4D interval volume, projected along t and rendered with the
 // projected-tetrahedra renderer: green where the interval volume is at t1, red at t2, yellow
-// where it stays. Writes the PNG and the scene it used, and prints where.
+// where it stays. Writes the PNG and the scene it used, and prints where (unless --quiet). The
+// scene names no variant: the demo draws with the default one, as a scene of the user's would.
 #include <filesystem>
 #include <iostream>
 
@@ -21,9 +22,8 @@ const char* kDemoScene = R"({
   "interval": [20, 40],
   "steps": [1, 2],
   "camera": {"projection": "orthographic", "view_direction": [0.35, -0.55, -1.0]},
-  "image": {"width": 512, "height": 512},
+  "image": {"width": 512, "height": 512, "legend": true},
   "transfer": {"tau": "auto", "colours": "paper"},
-  "variant": "exact",
   "effects": ["volume"]
 })";
 }  // namespace
@@ -48,8 +48,8 @@ void register_demo(CLI::App& app, Context& ctx) {
       for (const auto& s : res.stages)
         std::cerr << "  " << s.name << ": " << s.seconds << " s"
                   << (s.detail.empty() ? "" : " (" + s.detail + ")") << "\n";
+      std::cout << "wrote " << png.string() << " (scene: " << scene_file.string() << ")\n";
     }
-    std::cout << "wrote " << png.string() << " (scene: " << scene_file.string() << ")\n";
     return kExitOk;
   });
 }

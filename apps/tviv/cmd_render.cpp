@@ -29,6 +29,7 @@ struct RenderArgs {
   std::vector<std::string> effects;
   double tau = 0;
   int bits = 0;
+  bool legend = false;
 };
 
 std::filesystem::path sibling(const std::filesystem::path& out, const std::string& suffix) {
@@ -78,6 +79,7 @@ nlohmann::json build_scene_json(const RenderArgs& a) {
     j["image"]["height"] = int(a.size[1]);
   }
   if (a.bits) j["image"]["bits"] = a.bits;
+  if (a.legend) j["image"]["legend"] = true;
   if (a.tau > 0) j["transfer"]["tau"] = a.tau;
   return j;
 }
@@ -99,21 +101,29 @@ void register_render(CLI::App& app, Context& ctx) {
   add_series_options(sub, a->series, false);
   sub->add_option("--interval", a->interval, "alpha beta")->expected(2);
   sub->add_option("--effects", a->effects,
-                  "volume, boundary_surfaces, volumetric_boundaries, maximum_intensity, "
-                  "priority_sort, reference")
+                  "what to draw, comma-separated (default: volume, and nothing else is computed): "
+                  "volume (the interval volume, coloured by time), boundary_surfaces, "
+                  "volumetric_boundaries, maximum_intensity (with volume: each pixel the largest "
+                  "optical depth of one tetrahedron on its ray, instead of their sum), "
+                  "priority_sort (with volumetric_boundaries), reference (also draw with the CPU "
+                  "reference and compare), preview (with volume: the approximate whole-run preview)")
       ->delimiter(',');
   sub->add_option("--variant", a->variant, "ray (default: exact, fastest), exact (the paper's PT), cheap, plain");
   sub->add_option("--classification", a->classification,
                   "where PT classification runs: geometry_shader (default) or cpu");
   sub->add_option("--projection", a->projection, "orthographic (default) or perspective");
   sub->add_option("--frame", a->frame,
-                  "what the camera frames: grid (default, the grid's box) or volume (the interval volume's "
-                "box, from the node values before the stream)");
+                  "what the camera frames: volume (default: the interval volume's box, from the node "
+                  "values before the stream, so what is drawn is centred) or grid (the grid's box: "
+                  "the same view for every interval and steps, to compare images)");
   sub->add_option("--view", a->view, "view direction x y z")->expected(3);
   sub->add_option("--direction", a->direction, "4D projection direction x y z t")->expected(4);
   sub->add_option("--size", a->size, "image width height")->expected(2);
   sub->add_option("--bits", a->bits, "PNG bits per channel: 8 or 16");
   sub->add_option("--tau", a->tau, "extinction (default auto)");
+  sub->add_flag("--legend", a->legend,
+                "draw the time colour legend (a bar of the step times' colours, labelled with the "
+                "times) along the bottom of the image");
   ctx.add(sub, [a, &ctx] {
     const nlohmann::json j = build_scene_json(*a);
     const std::string source = a->scene_file.empty() ? "scene (from flags)" : a->scene_file;
@@ -174,7 +184,7 @@ void register_render(CLI::App& app, Context& ctx) {
     report["written"] = written;
     if (a->json) {
       std::cout << report.dump(2) << "\n";
-    } else {
+    } else if (!ctx.common.quiet) {
       for (const auto& w : written) std::cout << "wrote " << w << "\n";
     }
     if (!ctx.common.quiet) {

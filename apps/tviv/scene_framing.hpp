@@ -1,9 +1,11 @@
 #pragma once
 // Framing a scene's camera before anything is drawn (a streamed run draws each step pair as it
 // comes, so the camera cannot wait for the volume):
-//  - frame "grid" (the default): the grid's box, or with a projection direction other than t
-//    the box of the grid x the time span projected; it needs nothing from the volume;
-//  - frame "volume": the box of the interval volume from the node values alone
+//  - frame "grid": the grid's box, or with a projection direction other than t the box of the
+//    grid x the time span projected; it needs nothing from the volume, and gives one view for
+//    every interval and step range;
+//  - frame "volume" (the default: what is drawn is centred): the box of the interval volume
+//    from the node values alone
 //    (geometry/volume_bounds.hpp: inside nodes and edge crossings, one scan of the values per
 //    step, no extraction), which is the box of the projected tetrahedra. The steps are then
 //    read twice (once for the box, once for the stream); nothing of the volume is held. The

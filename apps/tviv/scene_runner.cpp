@@ -16,6 +16,7 @@
 #include "tviv/geometry/boundary.hpp"
 #include "tviv/geometry/pipeline.hpp"
 #include "tviv/geometry/preview.hpp"
+#include "tviv/render/legend.hpp"
 
 namespace tviv::cli {
 
@@ -283,6 +284,11 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
     res.metrics = {{"max_abs", m.max_abs}, {"rmse", m.rmse}, {"psnr_db", m.psnr_db},
                    {"worst_pixel", {m.worst_x, m.worst_y}}};
     t.done("display images, all channels");
+  }
+  // After the comparison: the legend is the same on both images and no part of the render.
+  if (scene.legend) {
+    draw_time_legend(res.display, colours);
+    if (res.reference_display.width > 0) draw_time_legend(res.reference_display, colours);
   }
   return res;
 }

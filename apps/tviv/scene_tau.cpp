@@ -14,9 +14,11 @@ VolumeTau::VolumeTau(const Scene& scene, const Camera& camera, double diagonal, 
     return;
   }
   AutoTauOptions& o = options_;
-  o.rule = scene.tau_reference       ? AutoTauRule::reference
-           : scene.maximum_intensity ? AutoTauRule::splat
-                                     : AutoTauRule::image;
+  // Maximum intensity too reads its tau off its own frame: the splat estimates the SUM of the
+  // depths along a ray, about 30 times the largest single tetrahedron's on the viscous-fingers
+  // scene (bench/RESULTS.md, Session 7: pictures), which left the maximum nearly black. The
+  // maximum is linear in tau as the sum is (max(tau x) = tau max(x)), so the image rule holds.
+  o.rule = scene.tau_reference ? AutoTauRule::reference : AutoTauRule::image;
   o.target_opacity = boundary_surfaces_ ? 0.5 : 0.85;
   if (!scene.volume) return;
   if (o.rule == AutoTauRule::image) from_image_ = true;
@@ -37,8 +39,8 @@ double VolumeTau::finish(const ImageF* drawn) {
 std::string VolumeTau::detail() const {
   const std::string opacity = boundary_surfaces_ ? "0.5" : "0.85";
   if (from_image_) return "median covered pixel of the frame drawn at tau 1, at opacity " + opacity;
-  return std::string("median covered pixel of a ") + (reference_rule_ ? "reference" : "mass-splat") +
-         " estimate at opacity " + opacity + ", accumulated over the step pairs";
+  return "median covered pixel of a reference estimate at opacity " + opacity +
+         ", accumulated over the step pairs";
 }
 
 LayerTau::LayerTau(const Scene& scene, const Camera& camera, double diagonal, std::size_t layer_count)

@@ -6,9 +6,10 @@
 //  - The volume: the median covered pixel reaches opacity 0.85, or 0.5 when boundary surfaces
 //    are drawn with it (so that they show through); the box rule 50 / (diagonal x span) when
 //    nothing is covered. Which pixels (render/auto_tau.hpp): with additive compositing those of
-//    the frame itself, drawn at tau = 1 (the image rule: no pass over the tetrahedra); with
-//    maximum intensity a mass-splat estimate accumulated over the pieces; with
-//    "auto-reference" the CPU reference's estimate.
+//    the frame itself, drawn at tau = 1 (the image rule: no pass over the tetrahedra), with
+//    maximum intensity as with additive compositing (its frame holds each pixel's largest
+//    single-tetrahedron depth, which the rule brings to the target as it does a sum); with
+//    "auto-reference" the CPU reference's estimate (of the sums, also for maximum intensity).
 //  - The volumetric boundaries (dt = 1, a constant colour each): the same percentile rule per
 //    layer at 0.85, the smallest over the layers so that none saturates; with an explicit scene
 //    tau, or when nothing is covered, the box rule 4 / diagonal.

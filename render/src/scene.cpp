@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tviv/core/error.hpp"
+#include "tviv/render/legend.hpp"
 
 namespace tviv::render {
 
@@ -194,13 +195,14 @@ Scene parse_scene(const json& j, const std::string& source) {
   }
   if (j.contains("image")) {
     const json& im = j["image"];
-    r.only_keys(im, "image", {"width", "height", "bits"});
+    r.only_keys(im, "image", {"width", "height", "bits", "legend"});
     if (im.contains("width")) s.width = r.integer(im["width"], "image.width", 1, 8192);
     if (im.contains("height")) s.height = r.integer(im["height"], "image.height", 1, 8192);
     if (im.contains("bits")) {
       s.bits = r.integer(im["bits"], "image.bits", 8, 16);
       if (s.bits != 8 && s.bits != 16) r.fail("image.bits", "must be 8 or 16");
     }
+    if (im.contains("legend")) s.legend = r.boolean(im["legend"], "image.legend");
   }
   if (j.contains("transfer")) {
     const json& tr = j["transfer"];
@@ -252,8 +254,8 @@ Scene parse_scene(const json& j, const std::string& source) {
     s.classification = pick<PtClassification>(
         r, j["classification"], "classification",
         {{"geometry_shader", PtClassification::geometry_shader}, {"cpu", PtClassification::cpu}});
-  if (!j.contains("effects")) r.fail("effects", "missing (for example [\"volume\"])");
-  const json& ef = j["effects"];
+  const json default_effects = json::array({"volume"});
+  const json& ef = j.contains("effects") ? j["effects"] : default_effects;
   if (!ef.is_array() || ef.empty()) r.fail("effects", "expected a non-empty array");
   std::set<std::string> seen;
   for (std::size_t i = 0; i < ef.size(); ++i) {
@@ -304,6 +306,11 @@ Scene parse_scene(const json& j, const std::string& source) {
                       "or maximum_intensity");
   if (s.maximum_intensity && !s.volume)
     r.fail("effects", "maximum_intensity applies to the volume: name volume too");
+  if (s.legend && !s.volume)
+    r.fail("image.legend", "the legend shows the volume's time colours: name volume too");
+  if (s.legend && (s.width < kLegendMinWidth || s.height < kLegendMinHeight))
+    r.fail("image.legend", "needs an image of at least " + std::to_string(kLegendMinWidth) + " x " +
+                               std::to_string(kLegendMinHeight) + " pixels");
   if (s.priority_sort && s.volumetric_boundaries.empty())
     r.fail("effects", "priority_sort orders volumetric boundaries: name volumetric_boundaries too");
   // Every step by default: the count is known once the series is open (check_scene_colours);
@@ -371,7 +378,7 @@ json scene_to_json(const Scene& s) {
   if (s.camera.up) c["up"] = v3(*s.camera.up);
   if (s.camera.half_height) c["half_height"] = *s.camera.half_height;
   j["camera"] = c;
-  j["image"] = {{"width", s.width}, {"height", s.height}, {"bits", s.bits}};
+  j["image"] = {{"width", s.width}, {"height", s.height}, {"bits", s.bits}, {"legend", s.legend}};
   json tr;
   if (s.tau > 0) tr["tau"] = s.tau;
   else tr["tau"] = s.tau_reference ? "auto-reference" : "auto";

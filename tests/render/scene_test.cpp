@@ -34,8 +34,10 @@ TEST(Scene, MinimalSceneTakesDefaults) {
   EXPECT_FALSE(s.reference);
   EXPECT_EQ(s.variant, PtVariant::ray);  // the documented default (scene.hpp)
   EXPECT_EQ(s.classification, PtClassification::geometry_shader);
-  EXPECT_EQ(s.camera.frame, Framing::grid);
+  // Issue 16: what is drawn is centred by default (frame "grid" is asked for by name).
+  EXPECT_EQ(s.camera.frame, Framing::volume);
   EXPECT_EQ(s.width, 512);
+  EXPECT_FALSE(s.legend);
   // Every step of the series unless the scene names its steps (as tviv extract), also after a
   // round trip through JSON.
   EXPECT_TRUE(s.all_steps());
@@ -52,12 +54,31 @@ TEST(Scene, MinimalSceneTakesDefaults) {
   EXPECT_THROW(parse_scene(j, "s.json"), InputError);
 }
 
+// Issue 16: a scene that names no effects draws the volume and pays for nothing else (it failed
+// with "effects: missing" before).
+TEST(Scene, NoEffectsMeansTheVolumeAlone) {
+  json j = minimal();
+  j.erase("effects");
+  const Scene s = parse_scene(j, "s.json");
+  EXPECT_TRUE(s.volume);
+  EXPECT_FALSE(s.needs_boundaries() || s.maximum_intensity || s.priority_sort || s.reference ||
+               s.preview);
+}
+
+TEST(Scene, LegendIsSelectableAndRoundTrips) {
+  json j = minimal();
+  j["image"]["legend"] = true;
+  const Scene s = parse_scene(j, "s.json");
+  EXPECT_TRUE(s.legend);
+  EXPECT_TRUE(parse_scene(scene_to_json(s), "again.json").legend);
+}
+
 TEST(Scene, FrameIsSelectableAndRoundTrips) {
   json j = minimal();
-  j["camera"]["frame"] = "volume";
+  j["camera"]["frame"] = "grid";
   const Scene s = parse_scene(j, "s.json");
-  EXPECT_EQ(s.camera.frame, Framing::volume);
-  EXPECT_EQ(parse_scene(scene_to_json(s), "again.json").camera.frame, Framing::volume);
+  EXPECT_EQ(s.camera.frame, Framing::grid);
+  EXPECT_EQ(parse_scene(scene_to_json(s), "again.json").camera.frame, Framing::grid);
 }
 
 TEST(Scene, ClassificationIsSelectableAndRoundTrips) {
@@ -133,6 +154,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"({"camera": {"eye": [0, 0, 5]}})", "camera.target"},
         BadCase{R"({"image": {"width": 0}})", "image.width"},
         BadCase{R"({"image": {"bits": 12}})", "image.bits"},
+        BadCase{R"({"image": {"legend": 1}})", "image.legend"},
+        BadCase{R"({"image": {"legend": true}, "effects": ["boundary_surfaces"]})", "image.legend"},
         BadCase{R"({"transfer": {"tau": -1}})", "transfer.tau"},
         BadCase{R"({"transfer": {"colours": [[2, 0, 0], [0, 1, 0]]}})", "transfer.colours[0][0]"},
         BadCase{R"({"transfer": {"colours": [[1, 0, 0]]}})", "transfer.colours"},

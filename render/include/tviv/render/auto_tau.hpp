@@ -9,8 +9,9 @@
 //    in tau, so a stream draws at tau = 1 and its accumulated image (channel D, the integral of
 //    dt along each pixel's ray) IS the estimate, at full resolution and exact at pixel centres,
 //    for the cost of one nth_element over the covered pixels: no pass over the tetrahedra at all
-//    (tau_from_depth_image). Maximum-intensity frames hold maxima, not the sums the rule is
-//    stated for, so they keep the splat.
+//    (tau_from_depth_image). A maximum-intensity frame holds maxima; the rule applies to them
+//    as they are (scenes do so: the splat's sums are tens of times the maxima, which it left
+//    nearly black).
 //  - splat: each tetrahedron's mass, integral of dt dV = volume x mean vertex dt,
 //    is added to the estimate pixels it projects to (points inside it, one per pixel its screen
 //    box spans), divided by the world area a pixel covers at that depth; a pixel's sum is then

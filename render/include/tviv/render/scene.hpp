@@ -9,21 +9,23 @@
 //                                           // (default: every step of the series, as extract)
 //     "projection_direction": [0, 0, 0, 1], // 4D direction the 4-simplices are projected along
 //     "camera": {"projection": "orthographic", "view_direction": [0.3, -0.5, -1],
-//                "frame": "grid",           // grid | volume (the box of what is drawn)
+//                "frame": "volume",         // volume (the box of what is drawn) | grid
 //                "fovy": 30, "eye": [..], "target": [..], "up": [..], "half_height": 1},
-//     "image": {"width": 512, "height": 512, "bits": 8},
+//     "image": {"width": 512, "height": 512, "bits": 8,
+//               "legend": false},           // the time colour bar (render/legend.hpp)
 //     "transfer": {"tau": "auto",           // "auto" | "auto-reference" | a number "colours": "paper", "surface_opacity": 0.5,
 //                  "boundary_colours": {"volume_start": [1, 1, 0], ...}},
 //     "variant": "ray",                     // ray (default) | exact | cheap | plain
 //     "classification": "geometry_shader",  // where PT classification runs: geometry_shader | cpu
-//     "effects": ["volume",
+//     "effects": ["volume",                 // default ["volume"]
 //                 {"boundary_surfaces": ["alpha_start", "beta_end"]},
 //                 {"volumetric_boundaries": ["volume_start", "volume_end"]},
 //                 "maximum_intensity", "priority_sort", "reference",
 //                 "preview"]                 // the approximate whole-run preview of the volume
 //   }
 //
-// Only "data", "interval" and "effects" are required. An effect given as a bare string
+// Only "data" and "interval" are required; without "effects" a scene draws the volume alone
+// (the one effect that shows the whole interval volume, and the cheapest). An effect given as a bare string
 // ("boundary_surfaces") means all four of its kind. Unknown keys, wrong types and bad values are
 // InputErrors whose `where` is the key's JSON path (for example "camera.projection").
 #include <array>
@@ -45,13 +47,14 @@ enum class VolumeBoundary { iso_alpha, iso_beta, volume_start, volume_end };
 const char* to_string(SurfaceBoundary b);
 const char* to_string(VolumeBoundary b);
 
-// What a fitted camera frames: the grid's box (the same view for every interval and step range,
-// the default) or the box of what the scene draws.
+// What a fitted camera frames: the box of what the scene draws (the default: what is drawn is
+// centred and fills the view), or the grid's box (the same view for every interval and step
+// range, to compare images).
 enum class Framing { grid, volume };
 
 struct SceneCamera {
   Projection projection = Projection::orthographic;
-  Framing frame = Framing::grid;
+  Framing frame = Framing::volume;
   glm::dvec3 view_direction{0.35, -0.55, -1.0};  // used unless eye and target are both given
   double fovy_degrees = 30.0;
   std::optional<glm::dvec3> eye, target, up;
@@ -69,6 +72,8 @@ struct Scene {
   std::array<double, 4> projection_direction{0, 0, 0, 1};
   SceneCamera camera;
   int width = 512, height = 512, bits = 8;
+  // The time colour legend drawn into the image (render/legend.hpp); needs the volume.
+  bool legend = false;
   // Extinction per unit length per unit time; 0 = auto: 50 / (diagonal of the data's box x the
   // time span), so that a ray across the whole box through the whole span has depth about 50 (interval volumes fill a small part of it).
   double tau = 0.0;
