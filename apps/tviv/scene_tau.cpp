@@ -15,9 +15,10 @@ VolumeTau::VolumeTau(const Scene& scene, const Camera& camera, double diagonal, 
   }
   AutoTauOptions& o = options_;
   // Maximum intensity too reads its tau off its own frame: the splat estimates the SUM of the
-  // depths along a ray, about 30 times the largest single tetrahedron's on the viscous-fingers
-  // scene (bench/RESULTS.md, Session 7: pictures), which left the maximum nearly black. The
-  // maximum is linear in tau as the sum is (max(tau x) = tau max(x)), so the image rule holds.
+  // depths along a ray, 9 times the largest single tetrahedron's at the median pixel of the
+  // viscous-fingers scene (bench/RESULTS.md, Session 7: pictures), which left the maximum nearly
+  // black. The maximum is linear in tau as the sum is (max(tau x) = tau max(x)), so the image
+  // rule holds for it.
   o.rule = scene.tau_reference ? AutoTauRule::reference : AutoTauRule::image;
   o.target_opacity = boundary_surfaces_ ? 0.5 : 0.85;
   if (!scene.volume) return;

@@ -335,7 +335,7 @@ TEST(RenderCli, DefaultFramingCentresWhatIsDrawn) {
   const auto data = corner_octahedron(dir);
   auto drawn = [&](const std::string& flags) {
     const auto out = dir / "o.png";
-    const auto r = run_tviv("render --data '" + data.string() + "' --interval 0 3 --size 96 96 --quiet -o '" +
+    const auto r = run_tviv("render --data '" + data.string() + "' --interval 0 3 --effects volume --size 96 96 --quiet -o '" +
                             out.string() + "' " + flags);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return coverage(tviv::render::read_png(out), 96);
@@ -361,7 +361,7 @@ TEST(RenderCli, DefaultFramingCentresWhatIsDrawn) {
 TEST(RenderCli, LegendShowsTheTimeColoursAndOnlyWhenAsked) {
   TempDir dir;
   auto render = [&](const std::string& name, const std::string& flags) {
-    const auto r = run_tviv("render --data synthetic:ramp --interval 8 12 --size 96 96 --quiet -o '" +
+    const auto r = run_tviv("render --data synthetic:ramp --interval 8 12 --effects volume --size 96 96 --quiet -o '" +
                             (dir / name).string() + "' " + flags);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return tviv::render::read_png(dir / name);
@@ -399,12 +399,12 @@ TEST(RenderCli, LegendShowsTheTimeColoursAndOnlyWhenAsked) {
 // Issue 16: --quiet silences render (it printed "wrote X" on standard output).
 TEST(RenderCli, QuietPrintsNothing) {
   TempDir dir;
-  const auto r = run_tviv("render --data synthetic:ramp --interval 8 12 --size 32 32 --quiet -o '" +
+  const auto r = run_tviv("render --data synthetic:ramp --interval 8 12 --effects volume --size 32 32 --quiet -o '" +
                           (dir / "q.png").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(r.err, "");
-  const auto loud = run_tviv("render --data synthetic:ramp --interval 8 12 --size 32 32 -o '" +
+  const auto loud = run_tviv("render --data synthetic:ramp --interval 8 12 --effects volume --size 32 32 -o '" +
                              (dir / "l.png").string() + "'");
   EXPECT_NE(loud.out.find("wrote"), std::string::npos) << "without --quiet it says where";
 }
@@ -423,10 +423,11 @@ double median_brightness(const tviv::render::ImageF& img, int skip_y0) {
 }
 
 // Issue 16: maximum intensity was nearly black (its auto tau was chosen for the sum of the
-// depths along a ray, tens of times the largest one tetrahedron gives). The auto rule brings
-// the median covered pixel to opacity 0.85 (D = 1.9); halfway between the ramp's green and red
-// (0.5, 0.5, 0) a channel then shows 1 - exp(-0.95) = 0.61, so the median pixel's brightest
-// channel is about 0.6; 0.4 leaves room for the colours' spread. Before: 0.10.
+// depths along a ray, several times the largest one tetrahedron gives: 9 times on the
+// viscous-fingers scene). The auto rule brings the median covered pixel to opacity 0.85
+// (D = 1.9); halfway between the ramp's green and red (0.5, 0.5, 0) a channel then shows
+// 1 - exp(-0.95) = 0.61, so the median pixel's brightest channel is about 0.6; 0.4 leaves room
+// for the colours' spread. Before: 0.10.
 TEST(RenderCli, MaximumIntensityIsReadable) {
   TempDir dir;
   const auto r = run_tviv("render --data synthetic:ramp --interval 8 12 --size 96 96 --quiet "

@@ -10,8 +10,8 @@
 //    dt along each pixel's ray) IS the estimate, at full resolution and exact at pixel centres,
 //    for the cost of one nth_element over the covered pixels: no pass over the tetrahedra at all
 //    (tau_from_depth_image). A maximum-intensity frame holds maxima; the rule applies to them
-//    as they are (scenes do so: the splat's sums are tens of times the maxima, which it left
-//    nearly black).
+//    as they are (scenes do so: the splat's sums are several times the maxima, 9 times on the
+//    viscous-fingers scene, which left the maximum nearly black).
 //  - splat: each tetrahedron's mass, integral of dt dV = volume x mean vertex dt,
 //    is added to the estimate pixels it projects to (points inside it, one per pixel its screen
 //    box spans), divided by the world area a pixel covers at that depth; a pixel's sum is then
