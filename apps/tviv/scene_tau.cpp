@@ -7,7 +7,7 @@ namespace tviv::cli {
 using namespace tviv::render;
 
 VolumeTau::VolumeTau(const Scene& scene, const Camera& camera, double diagonal, double span)
-    : boundary_surfaces_(!scene.boundary_surfaces.empty()), reference_rule_(scene.tau_reference) {
+    : boundary_surfaces_(!scene.boundary_surfaces.empty()) {
   fallback_ = 50.0 / (diagonal * (span > 0 ? span : 1.0));
   if (scene.tau > 0) {
     draw_tau_ = tau_ = scene.tau;

@@ -40,7 +40,7 @@ class VolumeTau {
 
  private:
   double draw_tau_ = 1, tau_ = 0, fallback_ = 0;
-  bool boundary_surfaces_ = false, reference_rule_ = false, from_image_ = false;
+  bool boundary_surfaces_ = false, from_image_ = false;
   render::AutoTauOptions options_;
   std::optional<render::AutoTauEstimate> estimate_;
 };

@@ -25,8 +25,8 @@
 //   }
 //
 // Only "data" and "interval" are required; without "effects" a scene draws the volume alone
-// (the one effect that shows the whole interval volume, and the cheapest). An effect given as a bare string
-// ("boundary_surfaces") means all four of its kind. Unknown keys, wrong types and bad values are
+// (the one effect that shows the whole interval volume, and the cheapest). An effect given as a
+// bare string ("boundary_surfaces") means all four of its kind. Unknown keys, wrong types and bad values are
 // InputErrors whose `where` is the key's JSON path (for example "camera.projection").
 #include <array>
 #include <filesystem>
