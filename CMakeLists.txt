@@ -19,6 +19,9 @@ option(TVIV_BUILD_TESTS "Build the test suite" ON)
 option(TVIV_BUILD_BENCH "Build the benchmarks" ON)
 option(TVIV_BUILD_NOTEBOOKS "Build the C++ notebooks" ON)
 option(TVIV_PYTHON "Build the Python module (python/; on where pybind11 and Python are found)" ON)
+# Distributed runs over MPI ranks (apps/tviv/distributed.hpp): on where MPI is found (Open MPI from
+# Debian, openmpi-bin + libopenmpi-dev); without it the tviv program runs as one process only.
+option(TVIV_MPI "Build tviv with MPI (mpirun -np N tviv ...; on where MPI is found)" ON)
 option(TVIV_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see fuzz/CMakeLists.txt)" OFF)
 # Compile options for the test programs and the tviv program's own sources (apps/tviv), not the
 # libraries: the ASan build (scripts/configure-asan.sh) gives -O0 here, where speed does not

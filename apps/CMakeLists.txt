@@ -3,3 +3,9 @@ add_executable(tviv ${srcs})
 target_link_libraries(tviv PRIVATE tviv_render tviv_validate tviv_geometry tviv_core
                       CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_options(tviv PRIVATE ${TVIV_HARNESS_COMPILE_OPTIONS})
+if(TVIV_MPI)
+  # The C bindings only (the C++ bindings are deprecated); distributed.cpp is the one file using them.
+  target_link_libraries(tviv PRIVATE MPI::MPI_C)
+  # mpi.h would otherwise declare the (deprecated, separately linked) C++ bindings.
+  target_compile_definitions(tviv PRIVATE TVIV_HAVE_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+endif()

@@ -35,6 +35,15 @@ tviv_require(OSMESA_FOUND libosmesa6-dev "OSMesa")
 find_package(TBB CONFIG QUIET)
 tviv_require(TBB_FOUND libtbb-dev "oneTBB")
 
+# MPI is optional: TVIV_MPI asks for it, and a machine without it builds the one-process tviv.
+if(TVIV_MPI)
+  find_package(MPI QUIET COMPONENTS C)
+  if(NOT MPI_C_FOUND)
+    message(STATUS "tviv: MPI not found (Debian: openmpi-bin libopenmpi-dev): tviv runs as one process only")
+    set(TVIV_MPI OFF)
+  endif()
+endif()
+
 find_package(CLI11 CONFIG QUIET)
 tviv_require(CLI11_FOUND libcli11-dev "CLI11")
 

@@ -21,9 +21,11 @@ if [ -f "$build/CMakeCache.txt" ] && ! grep -q '^CMAKE_CXX_COMPILER:FILEPATH=.*c
   exit 1
 fi
 flags="-O1 -g1 -DNDEBUG"
+# TVIV_MPI=OFF: Open MPI's own allocations (never freed at exit) would flood LeakSanitizer, and
+# the MPI runs are tested in the Release pass.
 CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$flags" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=$flags" \
-  -DTVIV_SANITIZE=ON -DTVIV_FUZZ=ON -DTVIV_BUILD_TESTS=ON -DTVIV_BUILD_BENCH=OFF \
+  -DTVIV_SANITIZE=ON -DTVIV_MPI=OFF -DTVIV_FUZZ=ON -DTVIV_BUILD_TESTS=ON -DTVIV_BUILD_BENCH=OFF \
   -DTVIV_BUILD_NOTEBOOKS=OFF "-DTVIV_TEST_STAGES=core;geometry;render;apps" \
   -DTVIV_HARNESS_COMPILE_OPTIONS=-O0 \
   ${TVIV_DATA_DIR:+-DTVIV_DATA_DIR="$TVIV_DATA_DIR"} "$@" >/dev/null

@@ -26,6 +26,9 @@
 #        TBB-parallel 1-vs-2-thread tests are not run under TSan: libtbb.so is not instrumented,
 #        so TSan reports every TBB handoff (why, and why no suppression: scripts/tsan.supp);
 #        they run in the Release pass.
+#  Both are built with TVIV_MPI=OFF: Open MPI's allocations that live until exit and its
+#  progress threads would be reported as leaks and races in code that is not ours; the MPI runs
+#  (tests/apps/mpi_test.cpp) are tested in the Release pass.
 #
 # A finding fails the run: ASan and UBSan abort the process (abort_on_error, halt_on_error),
 # TSan exits at its first report (halt_on_error); ctest then reports the test as failed and
@@ -136,7 +139,7 @@ for pass in $passes; do
       flags="-O1 -g1 -DNDEBUG"
       CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
         "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$flags" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=$flags" \
-        -DTVIV_TSAN=ON -DTVIV_BUILD_BENCH=OFF -DTVIV_BUILD_NOTEBOOKS=OFF \
+        -DTVIV_TSAN=ON -DTVIV_MPI=OFF -DTVIV_BUILD_BENCH=OFF -DTVIV_BUILD_NOTEBOOKS=OFF \
         "-DTVIV_TEST_STAGES=geometry" -DTVIV_TESTS_BUILD_CLI=OFF $data >/dev/null
       cmake --build "$build" -j "$jobs" --target "${tsan_tests[@]}"
       echo "sanitize-tests: tsan build took $((SECONDS - start)) s" >&2

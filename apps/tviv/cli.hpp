@@ -10,6 +10,8 @@
 
 namespace tviv::cli {
 
+class World;  // distributed.hpp
+
 struct CommonOptions {
   int threads = 0;  // 0 = all cores
   bool quiet = false;
@@ -17,6 +19,8 @@ struct CommonOptions {
 
 struct Context {
   CommonOptions common;
+  // The MPI ranks of the run (distributed.hpp); one process when not launched by mpirun.
+  const World* world = nullptr;
   // (subcommand, run) pairs; main runs the one the user chose, after setting up threads.
   std::vector<std::pair<CLI::App*, std::function<int()>>> commands;
 

@@ -15,6 +15,7 @@
 #endif
 
 #include "cli.hpp"
+#include "distributed.hpp"
 #include "extraction.hpp"
 #include "series_arg.hpp"
 #include "tviv/core/error.hpp"
@@ -178,10 +179,10 @@ void stream_extraction(const ExtractArgs& a, Extraction& x, SimplexMeshStreamWri
           on_piece(*pair.piece);
           per_pair(pair);
         },
-        &x.stats);
+        &x.stats, piece_source(a.distributed));
   else
-    extract_interval_volume_streaming(x.series, extract_tables(x), extract_options(a), on_piece,
-                                      &x.stats);
+    extract_pieces(piece_source(a.distributed), x.series, extract_tables(x), extract_options(a),
+                   on_piece, &x.stats);
   if (checks) {
     const auto t = Clock::now();
     x.streamed_report = checks->finish();
@@ -214,8 +215,8 @@ std::shared_ptr<Extraction> run_validation_streaming(const ExtractArgs& a, Consi
   {
     StreamingConsistency checks(x.context, vo, facet_check_form(a, x));
     Progress progress("validate", x.series.step_count() - 1, a.progress);
-    extract_interval_volume_streaming(
-        x.series, extract_tables(x), extract_options(a),
+    extract_pieces(
+        piece_source(a.distributed), x.series, extract_tables(x), extract_options(a),
         [&](const ExtractedPiece& piece) {
           checks.add(piece);
           progress.advance();
@@ -569,6 +570,7 @@ int run_extract(const ExtractArgs& a, Context& ctx, const std::string& out, bool
   // Streamed one step pair at a time (and checked so): flat memory over long series.
   ExtractOutputs o;
   Extraction x;
+  if (in_memory) only_root_from_here(ctx);  // the whole-volume reference is not distributed
   if (in_memory) {
     x = extract_in_memory(a, out_path, boundaries, slices, o);
   } else if (boundaries || !slices.empty()) {
@@ -589,6 +591,7 @@ int run_extract(const ExtractArgs& a, Context& ctx, const std::string& out, bool
                            {"files", o.files},
                            {"write_seconds", o.write_seconds},
                            {"streamed", !in_memory}};
+  if (a.distributed) report["distributed"] = a.distributed->ranks_json();
   if (boundaries) report["boundaries"] = o.pieces;
   if (!slices.empty()) report["slices"] = o.slices;
   bool passed = true;
@@ -641,6 +644,7 @@ void register_extract(CLI::App& app, Context& ctx) {
       ->group("");
   ctx.add(sub, [=, &ctx] {
     a->progress = !ctx.common.quiet;
+    a->distributed = distributed_run(ctx);
     return run_extract(*a, ctx, *out, *boundaries, *slices, *in_memory, *stats, *json,
                        !*no_validate);
   });

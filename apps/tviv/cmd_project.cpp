@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "distributed.hpp"
 #include "extraction.hpp"
 #include "series_arg.hpp"
 #include "tviv/core/error.hpp"
@@ -77,7 +78,9 @@ bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-int run_project(const ProjectArgs& a, const CommonOptions& common) {
+int run_project(const ProjectArgs& a, const Context& ctx) {
+  const CommonOptions& common = ctx.common;
+  const auto distributed = distributed_run(ctx);
   check_interval(a.alpha, a.beta);
   if (a.direction.size() != 4)
     throw InputError("", "--direction", "expected four components x,y,z,t");
@@ -173,7 +176,7 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
         progress.advance();
         sink_seconds += since(t_sink);
       },
-      &es, &ps);
+      &es, &ps, piece_source(distributed));
   // Keep the report order stable (constant-thickness only where cells exist).
   reports.erase(std::remove_if(reports.begin(), reports.end(),
                                [](const ThicknessReport& r) { return r.name.empty(); }),
@@ -222,6 +225,7 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
       {"validators", nlohmann::json::array()},
       {"passed", passed}};
   for (const auto& r : reports) j["validators"].push_back(to_json(r));
+  if (distributed) j["distributed"] = distributed->ranks_json();
 
   if (a.json) std::cout << j.dump(2) << "\n";
   if (a.stats) {
@@ -280,7 +284,7 @@ void register_project(CLI::App& app, Context& ctx) {
   sub->add_option("--samples-per-cell", a->samples_per_cell,
                   "random points per fully-inside cell for the constant-thickness check")
       ->check(CLI::PositiveNumber);
-  ctx.add(sub, [a, &ctx] { return run_project(*a, ctx.common); });
+  ctx.add(sub, [a, &ctx] { return run_project(*a, ctx); });
 }
 
 }  // namespace tviv::cli

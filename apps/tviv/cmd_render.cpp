@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
+#include "distributed.hpp"
 #include "scene_runner.hpp"
 #include "series_arg.hpp"
 #include "tviv/core/error.hpp"
@@ -132,6 +133,8 @@ void register_render(CLI::App& app, Context& ctx) {
     opt.compare = a->compare;
     opt.progress = !ctx.common.quiet;
     opt.series = a->series;
+    const auto distributed = distributed_run(ctx);
+    opt.source = piece_source(distributed);
     if (opt.reference_only && (opt.compare || scene.reference))
       throw InputError("", "--reference", "cannot be combined with --compare / the reference effect");
     const SceneRunResult res = [&] {
@@ -149,6 +152,7 @@ void register_render(CLI::App& app, Context& ctx) {
         throw;
       }
     }();
+    only_root_from_here(ctx);  // a scene drawn without a stream (preview) is rank 0's alone
     // The outputs are one result: if a later one cannot be written (its path is a folder, the
     // disk is full) the earlier ones are removed again, so a failed run leaves no part of it.
     std::vector<std::string> written;
@@ -172,6 +176,7 @@ void register_render(CLI::App& app, Context& ctx) {
     }
     nlohmann::json report = scene_report(scene, res);
     report["written"] = written;
+    if (distributed) report["distributed"] = distributed->ranks_json();
     if (a->json) {
       std::cout << report.dump(2) << "\n";
     } else {

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "cli.hpp"
+#include "distributed.hpp"
 #include "extraction.hpp"
 #include "series_arg.hpp"
 #include "tviv/core/error.hpp"
@@ -44,6 +45,7 @@ int run_validate(const ExtractArgs& a, Context& ctx, bool json, bool stats) {
                              {"stats", stats_json(x)},
                              {"validation", report_json(r)},
                              {"seconds", seconds}};
+    if (a.distributed) report["distributed"] = a.distributed->ranks_json();
     std::cout << report.dump(2) << "\n";
   } else {
     std::cout << r.summary();
@@ -75,9 +77,11 @@ void register_validate(CLI::App& app, Context& ctx) {
                   "cell tables; default 0: rounding only)");
   const auto mutations = add_mutations_option(sub);
   ctx.add(sub, [=, &ctx] {
+    if (mutations() || !volume->empty()) only_root_from_here(ctx);  // not distributed
     if (mutations()) return run_validate_mutations(*json);
     if (!volume->empty()) return run_validate_volume(*a, *volume, *volume_tolerance, *json);
     a->progress = !ctx.common.quiet;
+    a->distributed = distributed_run(ctx);
     return run_validate(*a, ctx, *json, *stats);
   });
 }

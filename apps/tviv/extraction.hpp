@@ -20,6 +20,8 @@
 
 namespace tviv::cli {
 
+class DistributedRun;  // distributed.hpp
+
 // Options shared by extract and validate.
 struct ExtractArgs {
   SeriesArgs series;
@@ -31,6 +33,8 @@ struct ExtractArgs {
   std::int64_t chunk_cells = 2048;
   bool exhaustive_checks = false;  // the per-facet facet check instead of the certificate
   bool progress = false;  // a progress line per step pair on a terminal (set from !--quiet)
+  // Under mpirun: the ranks' extraction stream (distributed.hpp); null for one process.
+  std::shared_ptr<DistributedRun> distributed;
 };
 
 struct Extraction {

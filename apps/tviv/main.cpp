@@ -2,11 +2,14 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <string>
 #include <iostream>
 #include <memory>
 
 #include "cli.hpp"
+#include "distributed.hpp"
 #include "tviv/core/error.hpp"
 #include "tviv/core/interrupt_cleanup.hpp"
 
@@ -24,13 +27,17 @@ void register_validate(CLI::App& app, Context& ctx);
 void register_table(CLI::App& app, Context& ctx);
 }  // namespace tviv::cli
 
-int main(int argc, char** argv) {
-  tviv::install_interrupt_cleanup();  // Ctrl-C mid-write leaves no temporary behind
+namespace {
+
+// The command the user chose, run; its exit code, and the error line not yet printed (printed
+// by main, or under mpirun by the one rank the final agreement picks).
+int run_command(int argc, char** argv, const tviv::cli::World& world, std::string& error_line) {
   using namespace tviv::cli;
   CLI::App app{"tviv: time-varying interval volumes (compute, project, render, validate)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "tviv 0.1.0");
   Context ctx;
+  ctx.world = &world;
   register_info(app, ctx);
   register_convert(app, ctx);
   register_synth(app, ctx);
@@ -45,39 +52,76 @@ int main(int argc, char** argv) {
     bool known = false;
     for (const CLI::App* sub : app.get_subcommands({})) known |= sub->check_name(argv[1]);
     if (!known) {
-      std::cerr << "tviv: unknown command '" << argv[1] << "' (see --help)\n";
+      error_line = std::string("tviv: unknown command '") + argv[1] + "' (see --help)";
       return kExitBadInput;
     }
   }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return world.root() ? app.exit(e) : 0;
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return world.root() ? app.exit(e) : 0;
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return world.root() ? app.exit(e) : 0;
   } catch (const CLI::ParseError& e) {
-    std::cerr << "tviv: " << e.what() << " (see --help)\n";
+    error_line = std::string("tviv: ") + e.what() + " (see --help)";
     return kExitBadInput;
   }
   std::unique_ptr<tbb::global_control> threads;
   if (ctx.common.threads > 0)
     threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                     ctx.common.threads);
+  // Under mpirun the commands that split their work by step pairs run on every rank; any other
+  // runs on rank 0 alone (the others wait for its exit code).
+  static constexpr const char* kDistributed[] = {"extract", "validate", "project", "render"};
   try {
-    for (auto& [sub, run] : ctx.commands)
-      if (sub->parsed()) return run();
+    for (auto& [sub, run] : ctx.commands) {
+      if (!sub->parsed()) continue;
+      const bool distributed =
+          std::find(std::begin(kDistributed), std::end(kDistributed), sub->get_name()) !=
+          std::end(kDistributed);
+      if (!distributed) only_root_from_here(ctx);
+      return run();
+    }
   } catch (const tviv::InputError& e) {
-    std::cerr << "tviv: " << e.what() << "\n";
+    error_line = std::string("tviv: ") + e.what();
     return kExitBadInput;
   } catch (const std::bad_alloc&) {
-    std::cerr << "tviv: out of memory\n";
+    error_line = "tviv: out of memory";
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "tviv: internal error: " << e.what() << "\n";
+    error_line = std::string("tviv: internal error: ") + e.what();
     return 3;
   }
-  std::cerr << "tviv: no command given (see --help)\n";
+  error_line = "tviv: no command given (see --help)";
   return kExitBadInput;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  tviv::install_interrupt_cleanup();  // Ctrl-C mid-write leaves no temporary behind
+  using namespace tviv::cli;
+  const World world(&argc, &argv);  // MPI only under a launcher (distributed.hpp)
+  if (!world.startup_error().empty()) {
+    std::cerr << "tviv: " << world.startup_error() << "\n";
+    return kExitBadInput;
+  }
+  std::string error_line;
+  int code = kExitOk;
+  try {
+    code = run_command(argc, argv, world, error_line);
+  } catch (const RankDone&) {
+    code = kExitOk;  // this rank's share is done; rank 0's code decides
+  } catch (const ReportedFailure& f) {
+    if (f.agreed) return f.code;
+    code = f.code;
+  }
+  if (!world.launched()) {
+    if (!error_line.empty()) std::cerr << error_line << "\n";
+    return code;
+  }
+  // Every rank leaves with the same code; the error line is printed once.
+  return world.agree(code, error_line, true).code;
 }

@@ -142,6 +142,7 @@ class SceneBoundaries {
 // The stream: per step pair, extract; project and draw (when the scene draws the volume); its
 // boundary pieces (when an effect needs them); then drop it. Stage times summed over the pairs.
 void stream_scene(const Scene& scene, const TimeSeries& series, bool show_progress,
+                  const PieceSource& source,
                   const std::function<void(const ThickTetMesh&)>& draw_volume,
                   SceneBoundaries& boundaries, StageLog& log, nlohmann::json& counts) {
   auto t = log.time("table");
@@ -179,7 +180,7 @@ void stream_scene(const Scene& scene, const TimeSeries& series, bool show_progre
           progress.advance();
           sink_seconds += since(t0);
         },
-        &es);
+        &es, nullptr, source);
   } else {
     stream_pair_volumes(
         series, tables, eo,
@@ -189,7 +190,7 @@ void stream_scene(const Scene& scene, const TimeSeries& series, bool show_progre
           progress.advance();
           sink_seconds += since(t0);
         },
-        &es);
+        &es, source);
   }
   log.add("extract", es.total_seconds - sink_seconds - project_seconds);
   log.detail("extract", std::to_string(simplices) + " 4-simplices, " +
@@ -255,7 +256,7 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
   };
 
   if (scene.preview) draw_volume(preview);
-  else stream_scene(scene, series, options.progress, draw_volume, boundaries, log, res.counts);
+  else stream_scene(scene, series, options.progress, options.source, draw_volume, boundaries, log, res.counts);
   boundaries.finish(res.counts, log);
 
   if (tau.from_image() && !canvases.empty()) {

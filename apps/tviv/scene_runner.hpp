@@ -14,6 +14,7 @@
 
 #include "scene_stages.hpp"
 #include "series_arg.hpp"
+#include "tviv/geometry/pipeline.hpp"
 #include "tviv/render/gl_renderer.hpp"
 #include "tviv/render/image.hpp"
 #include "tviv/render/scene.hpp"
@@ -27,6 +28,9 @@ struct SceneRunOptions {
   // How to open the scene's data besides its data, array and steps (which the scene gives):
   // --synth-steps, --synth-dims, --times, ... (series_arg.hpp).
   SeriesArgs series;
+  // Where the step pairs' pieces come from (pipeline.hpp): empty for this process's own
+  // extraction; under mpirun the ranks' stream (distributed.hpp).
+  PieceSource source;
 };
 
 struct SceneRunResult {

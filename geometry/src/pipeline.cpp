@@ -173,22 +173,29 @@ const PairVolume& PairAssembler::add(const ExtractedPiece& piece) {
   return pair_;
 }
 
+void extract_pieces(const PieceSource& source, const TimeSeries& series, const ExtractTables& tables,
+                    const ExtractOptions& options, const ExtractSink& sink, ExtractStats* stats) {
+  if (source) source(series, tables, options, sink, stats);
+  else extract_interval_volume_streaming(series, tables, options, sink, stats);
+}
+
 void stream_pair_volumes(const TimeSeries& series, const GridTables& tables,
                          const ExtractOptions& options, const PairVolumeSink& sink,
-                         ExtractStats* stats) {
+                         ExtractStats* stats, const PieceSource& source) {
   check_extract_options(series, options);
   const std::size_t last = std::min(options.last_step, series.step_count() - 1);
   const std::size_t pair_count = last - options.first_step;
   PairAssembler assembler(pair_count);
-  extract_interval_volume_streaming(
-      series, tables.view(), options,
+  extract_pieces(
+      source, series, tables.view(), options,
       [&](const ExtractedPiece& piece) { sink(assembler.add(piece)); }, stats);
 }
 
 void stream_projection(const TimeSeries& series, const GridTables& tables,
                        const ExtractOptions& extract, const ProjectOptions& project,
                        ProjectionKernel kernel, const ProjectedPairSink& sink,
-                       ExtractStats* extract_stats, ProjectStats* total) {
+                       ExtractStats* extract_stats, ProjectStats* total,
+                       const PieceSource& source) {
   stream_pair_volumes(
       series, tables, extract,
       [&](const PairVolume& pair) {
@@ -198,7 +205,7 @@ void stream_projection(const TimeSeries& series, const GridTables& tables,
         if (total) accumulate(*total, out.stats);
         sink(out);
       },
-      extract_stats);
+      extract_stats, source);
 }
 
 // --- Boundary pieces of a stream ---

@@ -117,11 +117,22 @@ class PairAssembler {
   std::size_t pairs_ = 0;
 };
 
+// Where a stream's raw pieces come from: a function that extracts `options`' steps of `series`
+// and hands every piece, in order, to the sink, as extract_interval_volume_streaming does (the
+// default, when empty). A distributed run (apps/tviv/distributed.hpp) gives instead the pieces
+// other processes extracted, renumbered and in the same order, so every stage downstream sees
+// the one-process stream.
+using PieceSource = std::function<void(const TimeSeries&, const ExtractTables&,
+                                       const ExtractOptions&, const ExtractSink&, ExtractStats*)>;
+// `source`'s pieces, or extract_interval_volume_streaming's when `source` is empty.
+void extract_pieces(const PieceSource& source, const TimeSeries& series, const ExtractTables& tables,
+                    const ExtractOptions& options, const ExtractSink& sink, ExtractStats* stats);
+
 // Streams the interval volume of `series` pair by pair (options as for extraction; the grid's
 // table from `tables`). pair_count is known up front.
 void stream_pair_volumes(const TimeSeries& series, const GridTables& tables,
                          const ExtractOptions& options, const PairVolumeSink& sink,
-                         ExtractStats* stats = nullptr);
+                         ExtractStats* stats = nullptr, const PieceSource& source = {});
 
 // One step pair projected: its tetrahedra (points, t, dt; tet_source indexes pair.mesh's
 // simplices) and the pair's projection counters.
@@ -137,7 +148,8 @@ using ProjectedPairSink = std::function<void(const ProjectedPair&)>;
 void stream_projection(const TimeSeries& series, const GridTables& tables,
                        const ExtractOptions& extract, const ProjectOptions& project,
                        ProjectionKernel kernel, const ProjectedPairSink& sink,
-                       ExtractStats* extract_stats = nullptr, ProjectStats* total = nullptr);
+                       ExtractStats* extract_stats = nullptr, ProjectStats* total = nullptr,
+                       const PieceSource& source = {});
 
 // --- Boundary pieces and slices of a stream ---
 

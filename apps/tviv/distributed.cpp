@@ -1,0 +1,615 @@
+#include "distributed.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <limits>
+#include <stdexcept>
+#include <unordered_map>
+
+#ifdef TVIV_HAVE_MPI
+#include <mpi.h>
+#endif
+
+#include "cli.hpp"
+#include "tviv/core/error.hpp"
+
+namespace tviv::cli {
+
+namespace {
+
+// The world size the launcher's environment names (0 when not launched).
+long launcher_world_size() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char* v = std::getenv(name); v && *v) return std::max(1L, std::strtol(v, nullptr, 10));
+  return 0;
+}
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Tags of the point-to-point messages (one stream at a time, so fixed tags suffice).
+constexpr int kTagCarryKeys = 11, kTagCarryIndices = 12, kTagControl = 13, kTagPiece = 14;
+constexpr std::uint8_t kGo = 1, kStop = 2;
+constexpr std::uint64_t kPieceOk = 1, kPieceFailed = 2;
+
+// --- Byte packing (the ranks run the same binary on the same kind of machine) ---
+
+struct Packer {
+  std::vector<std::uint8_t> bytes;
+  template <class T>
+  void put(const T& v) {
+    const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
+    bytes.insert(bytes.end(), p, p + sizeof(T));
+  }
+  template <class T>
+  void put_all(const std::vector<T>& v) {
+    const auto* p = reinterpret_cast<const std::uint8_t*>(v.data());
+    bytes.insert(bytes.end(), p, p + v.size() * sizeof(T));
+  }
+};
+
+struct Unpacker {
+  const std::vector<std::uint8_t>& bytes;
+  std::size_t at = 0;
+  template <class T>
+  T get() {
+    T v;
+    take(&v, sizeof(T));
+    return v;
+  }
+  template <class T>
+  void get_all(std::vector<T>& v, std::size_t n) {
+    v.resize(n);
+    take(v.data(), n * sizeof(T));
+  }
+  void take(void* out, std::size_t n) {
+    if (at + n > bytes.size()) throw std::runtime_error("distributed: truncated message");
+    std::memcpy(out, bytes.data() + at, n);
+    at += n;
+  }
+};
+
+// A piece as a record: step, first point, counts, origin, points, values, keys, simplices, cells.
+void pack_piece(Packer& p, std::size_t step, std::uint64_t first_point, const SimplexMesh4& m) {
+  p.put<std::uint64_t>(step);
+  p.put<std::uint64_t>(first_point);
+  p.put<std::uint64_t>(m.points.size());
+  p.put<std::uint64_t>(m.simplices.size());
+  p.put(m.origin);
+  p.put_all(m.points);
+  p.put_all(m.values);
+  for (const VertexKey& k : m.keys) {
+    p.put(k.a);
+    p.put(k.b);
+    p.put<std::uint64_t>(k.level);
+  }
+  p.put_all(m.simplices);
+  p.put_all(m.simplex_cell);
+}
+
+void unpack_piece(Unpacker& u, std::size_t& step, std::uint64_t& first_point, SimplexMesh4& m) {
+  step = u.get<std::uint64_t>();
+  first_point = u.get<std::uint64_t>();
+  const auto np = u.get<std::uint64_t>(), ns = u.get<std::uint64_t>();
+  m.origin = u.get<MeshOrigin>();
+  u.get_all(m.points, np);
+  u.get_all(m.values, np);
+  m.keys.resize(np);
+  for (auto& k : m.keys) {
+    k.a = u.get<std::uint64_t>();
+    k.b = u.get<std::uint64_t>();
+    k.level = static_cast<std::uint8_t>(u.get<std::uint64_t>());
+  }
+  u.get_all(m.simplices, ns);
+  u.get_all(m.simplex_cell, ns);
+}
+
+// This rank's pieces in its own numbering, in an unlinked temporary (nothing is left behind,
+// even on SIGKILL).
+class Spool {
+ public:
+  Spool() : file_(std::tmpfile()) {
+    if (!file_) throw InputError("", "distributed", "cannot create a spool file in the temporary folder");
+  }
+  ~Spool() { std::fclose(file_); }
+  Spool(const Spool&) = delete;
+  Spool& operator=(const Spool&) = delete;
+  void write(const std::vector<std::uint8_t>& record) {
+    const std::uint64_t n = record.size();
+    if (std::fwrite(&n, sizeof n, 1, file_) != 1 ||
+        (n && std::fwrite(record.data(), 1, n, file_) != n))
+      throw InputError("", "distributed", "cannot write the spool file (temporary folder full?)");
+    bytes_ += n + sizeof n;
+  }
+  void rewind() { std::rewind(file_); }
+  std::vector<std::uint8_t> read() {
+    std::uint64_t n = 0;
+    if (std::fread(&n, sizeof n, 1, file_) != 1)
+      throw InputError("", "distributed", "cannot read back the spool file");
+    std::vector<std::uint8_t> record(n);
+    if (n && std::fread(record.data(), 1, n, file_) != n)
+      throw InputError("", "distributed", "cannot read back the spool file");
+    return record;
+  }
+  std::uint64_t bytes() const { return bytes_; }
+
+ private:
+  std::FILE* file_;
+  std::uint64_t bytes_ = 0;
+};
+
+struct KeyHash {
+  std::size_t operator()(const VertexKey& k) const noexcept { return VertexKeyHash{}(k); }
+};
+
+// What one rank reports to rank 0 at the end (fixed size, copied as bytes).
+struct RankFigures {
+  ExtractStats stats;
+  std::uint64_t first_pair = 0, last_pair = 0;
+  std::uint64_t local_points = 0, new_points = 0, carry_keys = 0, duplicates = 0;
+  std::uint64_t spool_bytes = 0, bytes_sent = 0, bytes_received = 0;
+  double extract_seconds = 0, hand_over_seconds = 0;
+};
+
+}  // namespace
+
+// --- World ---
+
+World::World(int* argc, char*** argv) {
+  const long launched_size = launcher_world_size();
+  if (launched_size == 0) return;
+#ifdef TVIV_HAVE_MPI
+  int provided = 0;
+  // Only the main thread calls MPI (TBB workers never do).
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  launched_ = true;
+#else
+  (void)argc;
+  (void)argv;
+  if (launched_size > 1)
+    startup_error_ = "this tviv was built without MPI (TVIV_MPI=OFF): it cannot run on " +
+                     std::to_string(launched_size) + " ranks (rebuild with libopenmpi-dev)";
+#endif
+}
+
+World::~World() {
+#ifdef TVIV_HAVE_MPI
+  if (launched_) MPI_Finalize();
+#endif
+}
+
+World::Agreement World::agree(int code, const std::string& error_line, bool final) const {
+  Agreement a{code, final};
+  if (!launched_) {
+    if (!error_line.empty()) std::cerr << error_line << "\n";
+    return a;
+  }
+#ifdef TVIV_HAVE_MPI
+  int mine[2] = {code, final ? 1 : 0}, all[2] = {0, 0};
+  MPI_Allreduce(mine, all, 2, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  a.code = all[0];
+  a.final_seen = all[1] != 0;
+  const int candidate = (code == a.code && !error_line.empty()) ? rank_ : size_;
+  int printer = size_;
+  MPI_Allreduce(&candidate, &printer, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  if (printer == rank_) std::cerr << error_line << std::endl;
+#endif
+  return a;
+}
+
+void World::send(int to, int tag, const std::vector<std::uint8_t>& bytes) const {
+#ifdef TVIV_HAVE_MPI
+  // Counts above 2^31 bytes go as several messages' worth of MPI_BYTE blocks of 1 MiB.
+  const std::uint64_t n = bytes.size();
+  MPI_Send(&n, 1, MPI_UINT64_T, to, tag, MPI_COMM_WORLD);
+  constexpr std::uint64_t block = std::uint64_t{1} << 30;
+  for (std::uint64_t at = 0; at < n; at += block)
+    MPI_Send(bytes.data() + at, static_cast<int>(std::min(block, n - at)), MPI_BYTE, to, tag,
+             MPI_COMM_WORLD);
+#else
+  (void)to, (void)tag, (void)bytes;
+#endif
+}
+
+std::vector<std::uint8_t> World::receive(int from, int tag) const {
+  std::vector<std::uint8_t> bytes;
+#ifdef TVIV_HAVE_MPI
+  std::uint64_t n = 0;
+  MPI_Recv(&n, 1, MPI_UINT64_T, from, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  bytes.resize(n);
+  constexpr std::uint64_t block = std::uint64_t{1} << 30;
+  for (std::uint64_t at = 0; at < n; at += block)
+    MPI_Recv(bytes.data() + at, static_cast<int>(std::min(block, n - at)), MPI_BYTE, from, tag,
+             MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+#else
+  (void)from, (void)tag;
+#endif
+  return bytes;
+}
+
+std::vector<std::uint64_t> World::all_gather(std::uint64_t value) const {
+  std::vector<std::uint64_t> all(static_cast<std::size_t>(size_), value);
+#ifdef TVIV_HAVE_MPI
+  if (launched_) MPI_Allgather(&value, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, MPI_COMM_WORLD);
+#endif
+  return all;
+}
+
+PairBlock rank_pairs(std::size_t pairs, int rank, int size) {
+  const auto r = static_cast<std::size_t>(rank), n = static_cast<std::size_t>(size);
+  return {r * pairs / n, (r + 1) * pairs / n};
+}
+
+// --- DistributedRun ---
+
+struct DistributedRun::Impl {
+  const World& world;
+  std::vector<RankFigures> figures;  // rank 0, after a run
+
+  explicit Impl(const World& w) : world(w) {}
+  void run(const TimeSeries& series, const ExtractTables& tables, const ExtractOptions& options,
+           const ExtractSink& sink, ExtractStats* stats);
+};
+
+DistributedRun::DistributedRun(const World& world) : impl_(std::make_shared<Impl>(world)) {}
+DistributedRun::~DistributedRun() = default;
+
+PieceSource DistributedRun::source() {
+  auto impl = impl_;
+  return [impl](const TimeSeries& series, const ExtractTables& tables, const ExtractOptions& options,
+                const ExtractSink& sink, ExtractStats* stats) {
+    impl->run(series, tables, options, sink, stats);
+  };
+}
+
+void DistributedRun::Impl::run(const TimeSeries& series, const ExtractTables& tables,
+                               const ExtractOptions& options, const ExtractSink& sink,
+                               ExtractStats* stats_out) {
+  const auto wall = Clock::now();
+  const int rank = world.rank(), ranks = world.size();
+  RankFigures mine;
+  Spool spool;
+  const std::size_t first_step = options.first_step;
+  std::size_t last_step = 0;
+  std::int64_t nodes = 0;
+  PairBlock block;
+  // Of this rank's first pair: its point count and its points on its first step (the ones the
+  // previous rank's last pair may have made); of its last pair: its points on its later step.
+  std::uint64_t first_piece_points = 0, pieces = 0;
+  std::vector<std::pair<VertexKey, std::uint64_t>> first_plane, carry_out;
+
+  // Phase 1: every rank extracts its block into its spool; failures are agreed on below.
+  int code = kExitOk;
+  std::string error_line;
+  try {
+    check_extract_options(series, options);
+    last_step = std::min(options.last_step, series.step_count() - 1);
+    nodes = node_count(series.grid());
+    block = rank_pairs(last_step - first_step, rank, ranks);
+    mine.first_pair = block.first;
+    mine.last_pair = block.last;
+    if (!block.empty()) {
+      ExtractOptions mine_options = options;
+      mine_options.first_step = first_step + block.first;
+      mine_options.last_step = first_step + block.last;
+      const auto t = Clock::now();
+      extract_interval_volume_streaming(
+          series, tables, mine_options,
+          [&](const ExtractedPiece& piece) {
+            const SimplexMesh4& m = piece.mesh;
+            if (pieces == 0) {
+              first_piece_points = m.points.size();
+              const SpaceTimeNode later = space_time_node(0, piece.step + 1, nodes);
+              for (std::size_t i = 0; i < m.keys.size(); ++i)
+                if (m.keys[i].b < later) first_plane.emplace_back(m.keys[i], piece.first_point + i);
+            }
+            // The rule extraction shares keys by (extract_interval_volume.cpp): on the later step.
+            carry_out.clear();
+            const SpaceTimeNode later_first = space_time_node(0, piece.step + 1, nodes);
+            for (std::size_t i = 0; i < m.keys.size(); ++i)
+              if (m.keys[i].a >= later_first) carry_out.emplace_back(m.keys[i], piece.first_point + i);
+            Packer p;
+            pack_piece(p, piece.step, piece.first_point, m);
+            spool.write(p.bytes);
+            ++pieces;
+          },
+          &mine.stats);
+      mine.extract_seconds = since(t);
+      mine.local_points = mine.stats.vertices;
+    }
+  } catch (const InputError& e) {
+    code = kExitBadInput;
+    error_line = std::string("tviv: ") + e.what();
+  } catch (const std::bad_alloc&) {
+    code = kExitBadInput;
+    error_line = "tviv: out of memory";
+  } catch (const std::exception& e) {
+    code = 3;
+    error_line = std::string("tviv: internal error: ") + e.what();
+  }
+  const World::Agreement agreed = world.agree(code, error_line, false);
+  if (agreed.code != kExitOk || agreed.final_seen) throw ReportedFailure{agreed.code, agreed.final_seen};
+
+  // Phase 2: the joins between blocks. Active ranks (a block of their own) in order; each
+  // sends the next its carried keys, learns which of its first-step points are duplicates,
+  // and, once every rank's new-point count is known, sends the next their global indices.
+  const auto t_join = Clock::now();
+  std::vector<int> active;
+  for (int r = 0; r < ranks; ++r)
+    if (!rank_pairs(last_step - first_step, r, ranks).empty()) active.push_back(r);
+  const auto at = std::find(active.begin(), active.end(), rank);
+  const int prev = (at != active.end() && at != active.begin()) ? *(at - 1) : -1;
+  const int next = (at != active.end() && at + 1 != active.end()) ? *(at + 1) : -1;
+  auto pack_keys = [](const std::vector<std::pair<VertexKey, std::uint64_t>>& v) {
+    Packer p;
+    p.put<std::uint64_t>(v.size());
+    for (const auto& [k, i] : v) {
+      p.put(k.a);
+      p.put(k.b);
+      p.put<std::uint64_t>(k.level);
+    }
+    return p.bytes;
+  };
+  // Even ranks of the chain send first, odd ones receive first: no two wait on each other.
+  const bool sends_first = (at - active.begin()) % 2 == 0;
+  std::vector<std::uint8_t> prev_keys_bytes;
+  auto exchange = [&](int tag, const std::vector<std::uint8_t>& out) {
+    std::vector<std::uint8_t> in;
+    if (sends_first) {
+      if (next >= 0) world.send(next, tag, out);
+      if (prev >= 0) in = world.receive(prev, tag);
+    } else {
+      if (prev >= 0) in = world.receive(prev, tag);
+      if (next >= 0) world.send(next, tag, out);
+    }
+    if (next >= 0) mine.bytes_sent += out.size();
+    mine.bytes_received += in.size();
+    return in;
+  };
+  std::vector<std::uint8_t> keys_in = exchange(kTagCarryKeys, at != active.end() ? pack_keys(carry_out) : std::vector<std::uint8_t>{});
+  // Duplicates: this rank's first-step points the previous block made (local index -> position
+  // in the previous rank's carried list).
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> duplicates;
+  if (prev >= 0) {
+    Unpacker u{keys_in};
+    const auto n = u.get<std::uint64_t>();
+    std::unordered_map<VertexKey, std::uint64_t, KeyHash> carried;
+    carried.reserve(n);
+    for (std::uint64_t i = 0; i < n; ++i) {
+      VertexKey k;
+      k.a = u.get<std::uint64_t>();
+      k.b = u.get<std::uint64_t>();
+      k.level = static_cast<std::uint8_t>(u.get<std::uint64_t>());
+      carried.emplace(k, i);
+    }
+    for (const auto& [k, local] : first_plane)
+      if (auto it = carried.find(k); it != carried.end()) duplicates.emplace_back(local, it->second);
+    std::sort(duplicates.begin(), duplicates.end());
+  }
+  mine.carry_keys = carry_out.size();
+  mine.duplicates = duplicates.size();
+  mine.new_points = mine.local_points - duplicates.size();
+  const std::vector<std::uint64_t> new_points = world.all_gather(mine.new_points);
+  std::uint64_t offset = 0;
+  for (int r = 0; r < rank; ++r) offset += new_points[static_cast<std::size_t>(r)];
+  // Global index of each point of the first piece (duplicates filled once their indices come).
+  std::vector<std::uint64_t> first_global(first_piece_points);
+  {
+    std::size_t d = 0;
+    for (std::uint64_t i = 0; i < first_piece_points; ++i) {
+      while (d < duplicates.size() && duplicates[d].first < i) ++d;
+      first_global[i] = offset + i - d;  // overwritten below for the duplicates themselves
+    }
+  }
+  auto global_of = [&](std::uint64_t local) {
+    return local < first_piece_points ? first_global[local] : offset + local - duplicates.size();
+  };
+  // Carried points lie on this block's last step, never on its first: not duplicates.
+  Packer carried_indices;
+  for (const auto& [k, local] : carry_out) carried_indices.put<std::uint64_t>(global_of(local));
+  std::vector<std::uint8_t> indices_in = exchange(kTagCarryIndices, carried_indices.bytes);
+  if (prev >= 0) {
+    Unpacker u{indices_in};
+    std::vector<std::uint64_t> prev_global;
+    u.get_all(prev_global, indices_in.size() / sizeof(std::uint64_t));
+    for (const auto& [local, position] : duplicates) first_global[local] = prev_global.at(position);
+  }
+  std::vector<char> is_duplicate(first_piece_points, 0);
+  for (const auto& [local, position] : duplicates) is_duplicate[local] = 1;
+
+  // A spooled piece in the one-process numbering: duplicates dropped, indices global.
+  auto renumbered = [&](std::size_t index, std::size_t& step, std::uint64_t& first_point,
+                        SimplexMesh4& m) {
+    const std::vector<std::uint8_t> record = spool.read();
+    Unpacker u{record};
+    std::uint64_t local_first = 0;
+    unpack_piece(u, step, local_first, m);
+    if (index == 0 && !duplicates.empty()) {
+      std::size_t keep = 0;
+      for (std::size_t i = 0; i < m.points.size(); ++i) {
+        if (is_duplicate[i]) continue;
+        m.points[keep] = m.points[i];
+        m.values[keep] = m.values[i];
+        m.keys[keep] = m.keys[i];
+        ++keep;
+      }
+      m.points.resize(keep);
+      m.values.resize(keep);
+      m.keys.resize(keep);
+    }
+    first_point = index == 0 ? offset : offset + local_first - duplicates.size();
+    for (auto& s : m.simplices)
+      for (auto& v : s) {
+        const std::uint64_t g = global_of(v);
+        if (g > std::numeric_limits<std::uint32_t>::max())
+          throw InputError("", "output", "more than 2^32 output vertices");
+        v = static_cast<std::uint32_t>(g);
+      }
+  };
+  spool.rewind();
+  mine.spool_bytes = spool.bytes();
+
+  // Phase 3: rank 0 takes the pieces in pair order and runs the sink; the others hand theirs
+  // over one at a time, each on rank 0's request, so that rank 0 can stop them at any point (a
+  // failed write or check) and no rank is left waiting. A rank's figures ride on its last piece.
+  figures.assign(static_cast<std::size_t>(ranks), RankFigures{});
+  if (world.root()) {
+    ExtractedPiece piece;
+    std::vector<double> values0, values1;
+    std::size_t values1_step = std::size_t(-1);
+    auto give = [&](std::size_t step, std::uint64_t first_point) {
+      // The pair's two steps' node values, read here (the ranks' pieces do not carry them).
+      if (values1_step == step) values0 = std::move(values1);
+      else values0 = series.values(step);
+      values1 = series.values(step + 1);
+      values1_step = step + 1;
+      piece.step = step;
+      piece.first_point = first_point;
+      piece.values0 = values0;
+      piece.values1 = values1;
+      sink(piece);
+    };
+    // Whether each active rank still waits for a request from rank 0.
+    std::vector<char> awaiting(active.size(), 1);
+    awaiting[0] = 0;
+    try {
+      for (std::size_t i = 0; i < active.size(); ++i) {
+        const int owner = active[i];
+        const PairBlock b = rank_pairs(last_step - first_step, owner, ranks);
+        figures[static_cast<std::size_t>(owner)].first_pair = b.first;
+        figures[static_cast<std::size_t>(owner)].last_pair = b.last;
+        for (std::size_t j = 0; j < b.last - b.first; ++j) {
+          std::size_t step = 0;
+          std::uint64_t first_point = 0;
+          if (owner == 0) {
+            renumbered(j, step, first_point, piece.mesh);
+          } else {
+            world.send(owner, kTagControl, {kGo});
+            const std::vector<std::uint8_t> record = world.receive(owner, kTagPiece);
+            mine.bytes_received += record.size();
+            Unpacker u{record};
+            if (u.get<std::uint64_t>() != kPieceOk) {
+              awaiting[i] = 0;
+              throw ReportedFailure{kExitBadInput, false};  // the owner printed its line
+            }
+            unpack_piece(u, step, first_point, piece.mesh);
+            if (j + 1 == b.last - b.first) {
+              awaiting[i] = 0;
+              figures[static_cast<std::size_t>(owner)] = u.get<RankFigures>();
+            }
+          }
+          give(step, first_point);
+        }
+      }
+    } catch (...) {
+      for (std::size_t i = 0; i < active.size(); ++i)
+        if (awaiting[i]) world.send(active[i], kTagControl, {kStop});
+      throw;
+    }
+  } else if (!block.empty()) {
+    for (std::size_t i = 0; i < pieces; ++i) {
+      if (world.receive(0, kTagControl).at(0) != kGo) throw RankDone{};
+      Packer p;
+      try {
+        std::size_t step = 0;
+        std::uint64_t first_point = 0;
+        SimplexMesh4 m;
+        renumbered(i, step, first_point, m);
+        p.put(kPieceOk);
+        pack_piece(p, step, first_point, m);
+      } catch (const InputError& e) {
+        std::cerr << "tviv: " << e.what() << std::endl;
+        Packer failed;
+        failed.put(kPieceFailed);
+        world.send(0, kTagPiece, failed.bytes);
+        throw ReportedFailure{kExitBadInput, false};
+      }
+      mine.bytes_sent += p.bytes.size();
+      if (i + 1 == pieces) {
+        mine.hand_over_seconds = since(t_join);
+        p.put(mine);
+      }
+      world.send(0, kTagPiece, p.bytes);
+    }
+  }
+  if (!world.root()) throw RankDone{};
+  mine.hand_over_seconds = since(t_join);
+  figures[0] = mine;
+  ExtractStats summed;
+  for (const RankFigures& r : figures) {
+    const ExtractStats& s = r.stats;
+    summed.step_pairs += s.step_pairs;
+    summed.cells_visited += s.cells_visited;
+    summed.cells_trivial += s.cells_trivial;
+    summed.cells_crossed += s.cells_crossed;
+    summed.cells_flipped += s.cells_flipped;
+    summed.cells_folded += s.cells_folded;
+    summed.cells_degenerate += s.cells_degenerate;
+    summed.simplices += s.simplices;
+    summed.vertices += r.new_points;
+    // The union of the ranks' case sets is not known here: the largest is a lower bound.
+    summed.distinct_cases = std::max(summed.distinct_cases, s.distinct_cases);
+    summed.lookups += s.lookups;
+    summed.hits += s.hits;
+    summed.misses += s.misses;
+    summed.miss_seconds += s.miss_seconds;
+    summed.load_seconds += s.load_seconds;
+    summed.scan_seconds += s.scan_seconds;
+    summed.lookup_seconds += s.lookup_seconds;
+    summed.emit_seconds += s.emit_seconds;
+    summed.merge_seconds += s.merge_seconds;
+  }
+  summed.total_seconds = since(wall);
+  if (stats_out) *stats_out = summed;
+}
+
+nlohmann::json DistributedRun::ranks_json() const {
+  nlohmann::json per_rank = nlohmann::json::array();
+  std::uint64_t lookups = 0, hits = 0, sent = 0;
+  for (std::size_t r = 0; r < impl_->figures.size(); ++r) {
+    const RankFigures& f = impl_->figures[r];
+    lookups += f.stats.lookups;
+    hits += f.stats.hits;
+    sent += f.bytes_sent;
+    per_rank.push_back(
+        {{"rank", r},
+         {"pairs", {f.first_pair, f.last_pair}},
+         {"simplices", f.stats.simplices},
+         {"points_made", f.local_points},
+         {"points_new", f.new_points},
+         {"points_shared_with_previous_rank", f.duplicates},
+         {"cache", {{"lookups", f.stats.lookups},
+                    {"hits", f.stats.hits},
+                    {"misses", f.stats.misses},
+                    {"hit_rate", f.stats.lookups ? double(f.stats.hits) / double(f.stats.lookups) : 0.0},
+                    {"distinct_cases", f.stats.distinct_cases}}},
+         {"bytes", {{"spooled", f.spool_bytes}, {"sent", f.bytes_sent}, {"received", f.bytes_received}}},
+         {"seconds", {{"extract", f.extract_seconds}, {"join_and_hand_over", f.hand_over_seconds}}}});
+  }
+  return {{"ranks", impl_->figures.size()},
+          {"split", "contiguous blocks of step pairs: rank r of R takes [r P / R, (r + 1) P / R)"},
+          {"cache_hit_rate_summed", lookups ? double(hits) / double(lookups) : 0.0},
+          {"bytes_sent_summed", sent},
+          {"per_rank", per_rank}};
+}
+
+std::shared_ptr<DistributedRun> distributed_run(const Context& ctx) {
+  if (!ctx.world || !ctx.world->launched()) return nullptr;
+  return std::make_shared<DistributedRun>(*ctx.world);
+}
+
+PieceSource piece_source(const std::shared_ptr<DistributedRun>& run) {
+  return run ? run->source() : PieceSource{};
+}
+
+void only_root_from_here(const Context& ctx) {
+  if (ctx.world && ctx.world->launched() && !ctx.world->root()) throw RankDone{};
+}
+
+}  // namespace tviv::cli

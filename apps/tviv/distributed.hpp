@@ -1,0 +1,129 @@
+#pragma once
+// Runs over MPI ranks: `mpirun -np N tviv extract|validate|project|render ...` takes the same
+// options and writes the same bytes as one process. The MPI calls are all in distributed.cpp.
+//
+// When MPI is used (the contract):
+//  - MPI is initialised only when the process was started by an MPI launcher, as its
+//    environment says: OMPI_COMM_WORLD_SIZE (Open MPI's mpirun / mpiexec) or PMI_SIZE (MPICH's
+//    Hydra, Slurm's srun). A plain start never calls MPI_Init: it needs no launcher and costs
+//    nothing. Under a launcher the distributed path runs at any rank count, also -np 1.
+//  - A tviv built without MPI (TVIV_MPI=OFF) and launched with more than one rank refuses to
+//    run (exit 2): N independent copies would each write the same outputs.
+//
+// How the work is split (DistributedRun): by step pairs, in contiguous blocks, rank r of R
+// taking pairs [r P / R, (r + 1) P / R) of the P pairs (floor division; with R > P some ranks
+// have none). Each rank extracts its block with its own lazy table cache (seeded from
+// --table-cache when given; only rank 0 saves it) into an unlinked spool file, in its own point
+// numbering. After an agreement that every rank succeeded, the ranks exchange what joins their
+// blocks: rank r sends the next rank the vertex keys of its last pair on the step they share,
+// so the next rank drops the points it made again there and names them by rank r's global
+// indices (the one-process run makes them once, in the earlier pair); an exclusive prefix sum
+// of the new-point counts gives each rank its first global index. Rank 0 then takes the pieces
+// in pair order, renumbered to the one-process numbering, and hands them to the pipeline
+// (pipeline.hpp PieceSource) exactly as one process would: every stage after extraction (the
+// .tv4 writer, the streamed checks with their facet pairing across every step, including the
+// steps where two ranks' blocks meet, the boundary pieces, projection, drawing) sees the
+// one-process stream, so every output is byte-identical. Extraction (the table lookups, the
+// bulk of `extract` and `validate`) runs in parallel; what follows it runs on rank 0.
+//
+// Faults: an error on any rank during its block (a step it cannot read, a table it cannot
+// load) is agreed on before any piece moves: the lowest failing rank prints its one line,
+// every rank exits with its code (2 bad input), nothing is written. A failure on rank 0 while
+// it consumes the stream (a failed check: 1; a write error: 2) stops the other ranks; every
+// rank exits with rank 0's code. Spools are unlinked temporaries and rank 0 writes through
+// the one-process writers (temporaries renamed at the end), so an interrupted run leaves
+// nothing behind.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tviv/geometry/pipeline.hpp"
+
+namespace tviv::cli {
+
+struct Context;
+
+// Thrown on a rank other than 0 once its share of a distributed command is handed over: what
+// remains (writing the outputs, the report) is rank 0's. main turns it into the agreed exit code.
+struct RankDone {};
+
+// A failure already reported (its line printed once, by one rank); main exits with `code`,
+// printing nothing. `agreed` when the final agreement has already been made.
+struct ReportedFailure {
+  int code = 2;
+  bool agreed = false;
+};
+
+// The processes of this run: MPI_COMM_WORLD under a launcher (see the contract above), else one.
+class World {
+ public:
+  World(int* argc, char*** argv);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+  // Started by an MPI launcher and MPI initialised: the distributed paths run.
+  bool launched() const { return launched_; }
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  bool root() const { return rank_ == 0; }
+  // Non-empty when this run cannot go on (launched with several ranks, built without MPI).
+  const std::string& startup_error() const { return startup_error_; }
+
+  // Collective: every rank gives its exit code and its error line (empty if none or already
+  // printed); returns the largest code. The lowest rank with that code and a line prints it
+  // (once). `final` marks main's last agreement; `final_seen` is set when some rank gave it.
+  struct Agreement {
+    int code = 0;
+    bool final_seen = false;
+  };
+  Agreement agree(int code, const std::string& error_line, bool final) const;
+
+  // Point-to-point bytes (blocking; the receiver learns the size).
+  void send(int to, int tag, const std::vector<std::uint8_t>& bytes) const;
+  std::vector<std::uint8_t> receive(int from, int tag) const;
+  // Every rank's value, in rank order.
+  std::vector<std::uint64_t> all_gather(std::uint64_t value) const;
+
+ private:
+  bool launched_ = false;
+  int rank_ = 0, size_ = 1;
+  std::string startup_error_;
+};
+
+// The contiguous block of step pairs rank `rank` of `size` extracts: [first, last).
+struct PairBlock {
+  std::size_t first = 0, last = 0;
+  bool empty() const { return first == last; }
+};
+PairBlock rank_pairs(std::size_t pairs, int rank, int size);
+
+// One distributed extraction stream (the split, exchange and hand-over described above).
+class DistributedRun {
+ public:
+  explicit DistributedRun(const World& world);
+  ~DistributedRun();
+  // The pipeline's piece source: on rank 0 it calls the sink with the one-process pieces and
+  // fills `stats` with the counters summed over the ranks (cache figures per rank in
+  // ranks_json()); on the other ranks it calls no sink and throws RankDone when done.
+  PieceSource source();
+  // Per rank (rank 0, after the stream): pairs, time, cache lookups and hit rate, points,
+  // bytes spooled and sent; plus the summed hit rate.
+  nlohmann::json ranks_json() const;
+
+ private:
+  struct Impl;
+  std::shared_ptr<Impl> impl_;
+};
+
+// The run for a command: null when not launched (one process, the plain pipeline).
+std::shared_ptr<DistributedRun> distributed_run(const Context& ctx);
+// The piece source of `run` (empty when null: the one-process extraction).
+PieceSource piece_source(const std::shared_ptr<DistributedRun>& run);
+// Called where a distributed command's remaining work is rank 0's alone (writing outputs, or a
+// path that is not distributed): throws RankDone on the other ranks.
+void only_root_from_here(const Context& ctx);
+
+}  // namespace tviv::cli
