@@ -27,10 +27,19 @@ function(tviv_add_tests stage)
     endif()
     target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
     # DISCOVERY_MODE PRE_TEST: listing tests at build time would run every binary during the build.
+    # Label: the stage, or "mpi" for the runs under mpirun (ctest -L mpi). One label only: a list
+    # would be split into property names on its way through gtest_discover_tests.
+    set(labels ${stage})
+    if(base STREQUAL "mpi")
+      set(labels mpi)
+      if(TVIV_MPI AND MPIEXEC_EXECUTABLE)
+        target_compile_definitions(${target} PRIVATE TVIV_TEST_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+      endif()
+    endif()
     gtest_discover_tests(${target}
       DISCOVERY_MODE PRE_TEST
       DISCOVERY_TIMEOUT 60
-      PROPERTIES ENVIRONMENT "TVIV_DATA_DIR=${TVIV_DATA_DIR}")
+      PROPERTIES ENVIRONMENT "TVIV_DATA_DIR=${TVIV_DATA_DIR}" LABELS "${labels}")
   endforeach()
 endfunction()
 
