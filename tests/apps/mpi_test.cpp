@@ -10,9 +10,9 @@
 // one-process run makes each vertex once (in the earlier pair) and the later pair names it by
 // that index. If the later rank's copies were not dropped, or its points not renumbered by the
 // exclusive prefix sum of the earlier ranks' new points, the .tv4's point count and every
-// index after the first seam would differ (verified by hand, 2026-12-22: skipping the drop of
-// duplicates in distributed.cpp made ExtractIsIdenticalAtOneTwoFourRanks fail at 2 ranks, the
-// .tv4 size differing by the 675 shared points). The validation reports are compared whole, so
+// index after the first seam would differ. Verified by hand (2026-12-22): keeping the
+// duplicates in distributed.cpp made ExtractIsIdenticalAtOneTwoFourRanks fail at 2 ranks (the
+// extraction's own streamed checks then find two points with one key at the seam: exit 1). The validation reports are compared whole, so
 // a facet pairing broken at a seam (a crack there) would show as a changed count.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
