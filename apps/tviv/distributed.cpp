@@ -8,6 +8,7 @@
 #include <iostream>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 #include <unordered_map>
 
 #ifdef TVIV_HAVE_MPI
@@ -29,6 +30,22 @@ long launcher_world_size() {
 }
 
 using Clock = std::chrono::steady_clock;
+
+#ifdef TVIV_HAVE_MPI
+// Waits for `request` without spinning: Open MPI's blocking calls poll at full speed, so a rank
+// waiting for rank 0 (which consumes the whole stream, or draws) would take a core from it. A
+// wait of up to 1 ms per check adds at most that to a hand-over that moves a pair's worth of data.
+void wait_idle(MPI_Request& request) {
+  int done = 0;
+  auto pause = std::chrono::microseconds(20);
+  while (true) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) return;
+    std::this_thread::sleep_for(pause);
+    pause = std::min<std::chrono::microseconds>(pause * 2, std::chrono::microseconds(1000));
+  }
+}
+#endif
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // Tags of the point-to-point messages (one stream at a time, so fixed tags suffice).
@@ -192,12 +209,15 @@ World::Agreement World::agree(int code, const std::string& error_line, bool fina
   }
 #ifdef TVIV_HAVE_MPI
   int mine[2] = {code, final ? 1 : 0}, all[2] = {0, 0};
-  MPI_Allreduce(mine, all, 2, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Request request;
+  MPI_Iallreduce(mine, all, 2, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &request);
+  wait_idle(request);
   a.code = all[0];
   a.final_seen = all[1] != 0;
   const int candidate = (code == a.code && !error_line.empty()) ? rank_ : size_;
   int printer = size_;
-  MPI_Allreduce(&candidate, &printer, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  MPI_Iallreduce(&candidate, &printer, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD, &request);
+  wait_idle(request);
   if (printer == rank_) std::cerr << error_line << std::endl;
 #endif
   return a;
@@ -221,7 +241,9 @@ std::vector<std::uint8_t> World::receive(int from, int tag) const {
   std::vector<std::uint8_t> bytes;
 #ifdef TVIV_HAVE_MPI
   std::uint64_t n = 0;
-  MPI_Recv(&n, 1, MPI_UINT64_T, from, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Request request;
+  MPI_Irecv(&n, 1, MPI_UINT64_T, from, tag, MPI_COMM_WORLD, &request);
+  wait_idle(request);
   bytes.resize(n);
   constexpr std::uint64_t block = std::uint64_t{1} << 30;
   for (std::uint64_t at = 0; at < n; at += block)
@@ -236,7 +258,11 @@ std::vector<std::uint8_t> World::receive(int from, int tag) const {
 std::vector<std::uint64_t> World::all_gather(std::uint64_t value) const {
   std::vector<std::uint64_t> all(static_cast<std::size_t>(size_), value);
 #ifdef TVIV_HAVE_MPI
-  if (launched_) MPI_Allgather(&value, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, MPI_COMM_WORLD);
+  if (launched_) {
+    MPI_Request request;
+    MPI_Iallgather(&value, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, MPI_COMM_WORLD, &request);
+    wait_idle(request);
+  }
 #endif
   return all;
 }
