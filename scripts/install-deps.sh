@@ -10,6 +10,7 @@ packages=(
   clang libclang-rt-14-dev
   pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest
   openmpi-bin libopenmpi-dev
+  python3-paraview  # pvpython: the ParaView plugin's test (python/paraview/)
 )
 missing=()
 for p in "${packages[@]}"; do
