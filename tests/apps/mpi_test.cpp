@@ -1,7 +1,8 @@
 // `mpirun -np N tviv ...` writes the same bytes as one process (issue 15; apps/tviv/distributed.hpp).
 //
-// Each case runs a command once as a plain process and then under mpirun at 1, 2 and 4 ranks
-// (--oversubscribe: the machine may have fewer cores) and compares every output file byte for
+// Each case runs a command once as a plain process and then under mpirun at some of 1, 2, 3 and 4
+// ranks (--oversubscribe: the machine may have fewer cores; each mpirun costs 0.3-1.5 s of
+// start-up, so each case takes only the counts it needs) and compares every output file byte for
 // byte, and the JSON reports modulo the fields that are per rank by nature (times, the lazy
 // table cache's lookups and hits, which each rank's own cache makes differently, the distinct
 // case count, and the "distributed" section itself).
@@ -113,6 +114,14 @@ void expect_same_as_one_process(const std::string& args, const std::vector<std::
         EXPECT_EQ(comparable(j), comparable(one));
         ASSERT_TRUE(j.contains("distributed"));
         EXPECT_EQ(j["distributed"]["ranks"], ranks);
+        // Where two ranks have pairs, their blocks meet at a step: the case must test a seam.
+        int active = 0;
+        std::uint64_t shared = 0;
+        for (const auto& r : j["distributed"]["per_rank"]) {
+          active += r["pairs"][0] != r["pairs"][1];
+          shared += r["points_shared_with_previous_rank"].get<std::uint64_t>();
+        }
+        if (active >= 2) EXPECT_GT(shared, 0u) << "no point on a seam: the case tests no join";
       }
     }
     if (ranks == 0) continue;
@@ -143,19 +152,19 @@ TEST(Mpi, ExtractIsIdenticalAtOneTwoFourRanks) {
                               "x_surface_alpha_t1.vtu", "x_slice_1.5.vtu"});
 }
 
-TEST(Mpi, ValidateReportIsIdenticalAtOneTwoFourRanks) {
+TEST(Mpi, ValidateReportIsIdenticalAtFourRanks) {
   TVIV_REQUIRE_MPI();
   expect_same_as_one_process("validate " + kBlobs + " --json", {}, true, {4});
 }
 
-TEST(Mpi, ProjectPiecesAreIdenticalAtOneTwoFourRanks) {
+TEST(Mpi, ProjectPiecesAreIdenticalAtTwoRanks) {
   TVIV_REQUIRE_MPI();
   expect_same_as_one_process("project " + kBlobs + " --json -o {out}/p.pvd",
                              {"p.pvd", "p/piece_00000.vtu", "p/piece_00002.vtu", "p/piece_00003.vtu"},
                              true, {2});
 }
 
-TEST(Mpi, RenderPngIsIdenticalAtOneTwoFourRanks) {
+TEST(Mpi, RenderPngIsIdenticalAtThreeRanks) {
   TVIV_REQUIRE_MPI();
   expect_same_as_one_process("render --data synthetic:blobs --synth-dims 16 16 16 --synth-steps 5 "
                              "--interval 20 40 --effects volume,volumetric_boundaries,priority_sort "
@@ -165,14 +174,15 @@ TEST(Mpi, RenderPngIsIdenticalAtOneTwoFourRanks) {
 
 TEST(Mpi, CurvilinearAndTetGenSeriesAreIdentical) {
   TVIV_REQUIRE_MPI();
-  // The curvilinear 4-cube path and the prism path (TetGen box), with more ranks than pairs at
-  // 4 (idle ranks pass the seam on).
-  expect_same_as_one_process("extract --data synthetic:tapered-cylinder --alpha 0.7 --beta 0.9 "
+  // The curvilinear 4-cube path (3 pairs: at 4 ranks one rank is idle, and the seams pass it
+  // by) and the prism path (TetGen box).
+  expect_same_as_one_process("extract --data synthetic:tapered-cylinder --synth-steps 4 --alpha 0.7 "
+                             "--beta 0.9 --json -o {out}/x.tv4",
+                             {"x.tv4"}, true, {2, 4});
+  // The TetGen box costs ~2.5 s to mesh per process: two pairs, two ranks.
+  expect_same_as_one_process("extract --data synthetic:tet-box --synth-steps 3 --alpha 20 --beta 40 "
                              "--json -o {out}/x.tv4",
-                             {"x.tv4"}, true, {4});
-  expect_same_as_one_process("extract --data synthetic:tet-box --alpha 20 --beta 40 --json "
-                             "-o {out}/x.tv4",
-                             {"x.tv4"}, true, {4});
+                             {"x.tv4"}, true, {2});
 }
 
 TEST(Mpi, ViscousFingersIsIdentical) {
