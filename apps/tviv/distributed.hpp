@@ -23,8 +23,13 @@
 // (pipeline.hpp PieceSource) exactly as one process would: every stage after extraction (the
 // .tv4 writer, the streamed checks with their facet pairing across every step, including the
 // steps where two ranks' blocks meet, the boundary pieces, projection, drawing) sees the
-// one-process stream, so every output is byte-identical. Extraction (the table lookups, the
-// bulk of `extract` and `validate`) runs in parallel; what follows it runs on rank 0.
+// one-process stream, so every output is byte-identical. Extraction (the table lookups and
+// cache misses) runs in parallel; what follows it runs on rank 0, which also reads each pair's
+// two steps again (the pieces do not carry node values). So the checks' worst cases are the
+// one-process ones (global simplex indices; no per-rank merge is needed), and the speed-up is
+// bounded by rank 0's serial share (bench/RESULTS.md, Session 7: MPI, measures and models it;
+// drawing and checking on each rank, with per-pair images summed in pair order on rank 0, is
+// the next step it describes).
 //
 // Faults: an error on any rank during its block (a step it cannot read, a table it cannot
 // load) is agreed on before any piece moves: the lowest failing rank prints its one line,
