@@ -18,8 +18,18 @@
 //   build/bench/bench_long_run --benchmark_filter='LongRun/marschner-lobb/steps:99/'
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -29,6 +39,7 @@
 #include "tviv/core/io.hpp"
 #include "tviv/core/synthetic.hpp"
 #include "tviv/geometry/pipeline.hpp"
+#include "tviv/geometry/table_cache.hpp"
 #include "tviv/render/accumulate.hpp"
 #include "tviv/render/camera.hpp"
 #include "tviv/render/gl_renderer.hpp"
@@ -42,6 +53,15 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double current_rss_mb() {
+  long pages = 0, resident = 0;
+  if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+    std::fclose(f);
+  }
+  return double(resident) * 4096.0 / (1024.0 * 1024.0);
 }
 
 double peak_rss_mb() {
@@ -58,44 +78,187 @@ GlRenderer& renderer(int size) {
   return *gl;
 }
 
+struct TetCounts { double sil_area = 0, cover_area = 0; std::uint64_t quads = 0; std::uint64_t n = 0, zero_dt = 0, bbox_empty = 0, sil_empty = 0, centres = 0; } g_counts;
+void tet_stats(const ThickTetMesh& m, const Camera& cam) {
+  const glm::dmat4 vp = cam.view_proj();
+  std::vector<glm::dvec2> s(m.points.size());
+  for (std::size_t i = 0; i < m.points.size(); ++i) {
+    auto w = world_position(m.origin, m.points[i]);
+    glm::dvec4 c = vp * glm::dvec4(w[0], w[1], w[2], 1.0);
+    s[i] = {(c.x / c.w + 1) * 0.5 * cam.width, (c.y / c.w + 1) * 0.5 * cam.height};
+  }
+  auto orient = [](glm::dvec2 a, glm::dvec2 b, glm::dvec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); };
+  for (const auto& tet : m.tets) {
+    ++g_counts.n;
+    bool zdt = true;
+    double x0 = 1e30, x1 = -1e30, y0 = 1e30, y1 = -1e30;
+    for (auto v : tet) { zdt &= m.dt[v] == 0; x0 = std::min(x0, s[v].x); x1 = std::max(x1, s[v].x); y0 = std::min(y0, s[v].y); y1 = std::max(y1, s[v].y); }
+    if (zdt) { ++g_counts.zero_dt; continue; }
+    {
+      double mu[4];
+      glm::dvec2 q[4] = {s[tet[0]], s[tet[1]], s[tet[2]], s[tet[3]]};
+      mu[0] = orient(q[1], q[2], q[3]); mu[1] = -orient(q[0], q[2], q[3]);
+      mu[2] = orient(q[0], q[1], q[3]); mu[3] = -orient(q[0], q[1], q[2]);
+      int np = 0, nn = 0;
+      for (double m : mu) { np += m > 0; nn += m < 0; }
+      double total = 0;
+      for (double m : mu) total += std::abs(m);
+      const double sil = 0.25 * total;  // sum |mu| = twice the hull area twice over
+      g_counts.sil_area += sil;
+      if (np == 2 && nn == 2) {
+        int a = -1, b = -1, c = -1, d = -1;
+        for (int k = 0; k < 4; ++k) { if (mu[k] > 0) { if (a < 0) a = k; else b = k; } else { if (c < 0) c = k; else d = k; } }
+        double ra = std::abs(mu[a]), rb = std::abs(mu[b]), rc = std::abs(mu[c]), rd = std::abs(mu[d]);
+        double r1 = std::min(ra, rb) / std::max(ra, rb), r2 = std::min(rc, rd) / std::max(rc, rd);
+        g_counts.cover_area += sil * (1 + std::min(r1, r2));
+        ++g_counts.quads;
+      } else g_counts.cover_area += sil;
+    }
+    const long i0 = long(std::ceil(x0 - 0.5)), i1 = long(std::floor(x1 - 0.5));
+    const long j0 = long(std::ceil(y0 - 0.5)), j1 = long(std::floor(y1 - 0.5));
+    if (i1 < i0 || j1 < j0) { ++g_counts.bbox_empty; continue; }
+    std::uint64_t inside = 0;
+    if ((i1 - i0 + 1) * (j1 - j0 + 1) > 400) { g_counts.centres += (i1 - i0 + 1) * (j1 - j0 + 1) / 2; continue; }
+    for (long i = i0; i <= i1; ++i)
+      for (long j = j0; j <= j1; ++j) {
+        glm::dvec2 q(i + 0.5, j + 0.5);
+        bool in = false;
+        for (int f = 0; f < 4 && !in; ++f) {
+          glm::dvec2 a = s[tet[(f + 1) & 3]], b = s[tet[(f + 2) & 3]], c = s[tet[(f + 3) & 3]];
+          double o = orient(a, b, c);
+          if (o == 0) continue;
+          double u = orient(a, b, q) / o, v = orient(b, c, q) / o, w = orient(c, a, q) / o;
+          in = u >= 0 && v >= 0 && w >= 0;
+        }
+        inside += in;
+      }
+    if (!inside) ++g_counts.sil_empty;
+    g_counts.centres += inside;
+  }
+}
+
 void run(benchmark::State& state, const TimeSeries& series, double alpha, double beta, int size) {
-  const GridTables tables = make_grid_tables(series.grid());
+  // TVIV_TABLE_CACHE: a 4-cube table cache file, loaded if present and saved after the run (a
+  // seeded cache leaves out the table generation of the cases first met; cold, the first two
+  // Marschner-Lobb pairs spend about 27 s generating 11,320 entries).
+  const char* cache_env = std::getenv("TVIV_TABLE_CACHE");
+  TableOptions table_options;
+  if (cache_env) table_options.cache_file = cache_env;
+  const GridTables tables = make_grid_tables(series.grid(), table_options);
+  auto* lazy = dynamic_cast<LazyIntervalTable*>(tables.interval.get());
+  const std::uint64_t seeded_entries = lazy ? lazy->stats().entries : 0;
   std::vector<double> times;
   for (std::size_t k = 0; k < series.step_count(); ++k) times.push_back(series.time(k));
   const auto box = grid_bounds(series.grid());
   const Camera camera = fit_camera(box[0], box[1], {0.35, -0.55, -1.0}, Projection::orthographic,
                                    size, size);
   GlRenderer& gl = renderer(size);
+  const bool overlap = state.range(0) != 0;
   for (auto _ : state) {
-    double pipeline_s = 0, render_s = 0, project_s = 0;
+    double sink_s = 0, render_s = 0, project_s = 0, render_wait_s = 0;
     std::uint64_t tets = 0, simplices = 0;
     DepthAccumulator sum(size, size);  // pairs summed in pair order, as scenes do
     ImageF pair_image;
     ExtractStats es;
-    auto t_pair = Clock::now();
+    const bool trace = std::getenv("TVIV_LONG_RUN_RSS_TRACE") != nullptr;
+    const bool tet_counts = std::getenv("TVIV_LONG_RUN_TET_STATS") != nullptr;
+    auto draw = [&](const ThickTetMesh& mesh, std::size_t pair_simplices, std::size_t pair_index) {
+      if (trace) std::fprintf(stderr, "pair %zu: before draw %.0f MB (peak %.0f)", pair_index, current_rss_mb(), peak_rss_mb());
+      const auto t_render = Clock::now();
+      DrawList list;
+      list.variant = PtVariant::ray;
+      list.volumes.push_back({&mesh, 1.0, ColorMap::paper(times)});
+      gl.render(list, camera, pair_image);
+      sum.add(pair_image);
+      render_s += seconds_since(t_render);
+      if (trace)
+        std::fprintf(stderr, ", after %.0f MB (peak %.0f); %zu tets, %zu points, %zu simplices\n",
+                     current_rss_mb(), peak_rss_mb(), mesh.tets.size(), mesh.points.size(), pair_simplices);
+      if (tet_counts) tet_stats(mesh, camera);
+      tets += mesh.tets.size();
+      simplices += pair_simplices;
+    };
     const auto t0 = Clock::now();
-    stream_projection(
-        series, tables, interval_options(alpha, beta), projection_options(series.grid()),
-        ProjectionKernel::filtered,
-        [&](const ProjectedPair& p) {
-          pipeline_s += seconds_since(t_pair);
-          project_s += p.stats.classify_seconds + p.stats.emit_seconds;
-          const auto t_render = Clock::now();
-          DrawList list;
-          list.variant = PtVariant::ray;
-          list.volumes.push_back({&p.tets, 1.0, ColorMap::paper(times)});
-          gl.render(list, camera, pair_image);
-          sum.add(pair_image);
-          render_s += seconds_since(t_render);
-          tets += p.tets.tets.size();
-          simplices += p.volume->mesh.simplices.size();
-          t_pair = Clock::now();
-        },
-        &es);
+    if (!overlap) {
+      stream_projection(
+          series, tables, interval_options(alpha, beta), projection_options(series.grid()),
+          ProjectionKernel::filtered,
+          [&](ProjectedPair& p) {
+            const auto t_sink = Clock::now();
+            project_s += p.stats.classify_seconds + p.stats.emit_seconds;
+            draw(p.tets, p.volume->mesh.simplices.size(), p.volume->pair_index);
+            sink_s += seconds_since(t_sink);
+          },
+          &es);
+    } else {
+      // Producer / consumer of depth 1: a thread extracts and projects pair k + 1 while this one
+      // (the GL context's) draws pair k; the producer waits while the slot is full, so at most
+      // two pairs' tetrahedra are held (the one drawn, the one handed on).
+      struct Handed {
+        ThickTetMesh tets;
+        std::size_t simplices = 0, index = 0;
+      };
+      std::mutex m;
+      std::condition_variable cv;
+      std::optional<Handed> slot;
+      bool produced = false, stop = false;
+      std::exception_ptr error;
+      std::thread producer([&] {
+        try {
+          stream_projection(
+              series, tables, interval_options(alpha, beta), projection_options(series.grid()),
+              ProjectionKernel::filtered,
+              [&](ProjectedPair& p) {
+                const auto t_sink = Clock::now();
+                project_s += p.stats.classify_seconds + p.stats.emit_seconds;
+                Handed h{std::move(p.tets), p.volume->mesh.simplices.size(), p.volume->pair_index};
+                std::unique_lock lock(m);
+                cv.wait(lock, [&] { return !slot || stop; });
+                if (stop) throw std::runtime_error("consumer stopped");
+                slot = std::move(h);
+                cv.notify_all();
+                sink_s += seconds_since(t_sink);
+              },
+              &es);
+        } catch (...) {
+          error = std::current_exception();
+        }
+        std::lock_guard lock(m);
+        produced = true;
+        cv.notify_all();
+      });
+      try {
+        for (;;) {
+          const auto t_wait = Clock::now();
+          std::unique_lock lock(m);
+          cv.wait(lock, [&] { return slot || produced; });
+          render_wait_s += seconds_since(t_wait);
+          if (!slot) break;
+          Handed h = std::move(*slot);
+          slot.reset();
+          cv.notify_all();
+          lock.unlock();
+          draw(h.tets, h.simplices, h.index);
+        }
+      } catch (...) {
+        {
+          std::lock_guard lock(m);
+          stop = true;
+          cv.notify_all();
+        }
+        producer.join();
+        throw;
+      }
+      producer.join();
+      if (error) std::rethrow_exception(error);
+    }
     const double total_s = seconds_since(t0);
     const double pairs = double(es.step_pairs ? es.step_pairs : 1);
     state.counters["total_s"] = total_s;
-    state.counters["extract_s"] = pipeline_s - project_s;
+    // Extraction: the stream's wall time less projection and the time in the sink (the draw, or
+    // with overlap the wait for the slot).
+    state.counters["extract_s"] = es.total_seconds - project_s - sink_s;
+    if (overlap) state.counters["draw_wait_s"] = render_wait_s;
     state.counters["project_s"] = project_s;
     state.counters["render_s"] = render_s;
     state.counters["s_per_pair"] = total_s / pairs;
@@ -103,8 +266,21 @@ void run(benchmark::State& state, const TimeSeries& series, double alpha, double
     state.counters["M_tets"] = double(tets) / 1e6;
     state.counters["render_Mtets/s"] = render_s > 0 ? double(tets) / 1e6 / render_s : 0;
     state.counters["peak_rss_MB"] = peak_rss_mb();
+    if (g_counts.n) {
+      state.counters["f_zero_dt"] = double(g_counts.zero_dt) / g_counts.n;
+      state.counters["f_bbox_empty"] = double(g_counts.bbox_empty) / g_counts.n;
+      state.counters["f_sil_empty"] = double(g_counts.sil_empty) / g_counts.n;
+      state.counters["cover_over_sil"] = g_counts.cover_area / g_counts.sil_area;
+      state.counters["f_quads"] = double(g_counts.quads) / g_counts.n;
+      state.counters["sil_px"] = g_counts.sil_area / g_counts.n;
+      state.counters["centres_per_tet"] = double(g_counts.centres) / g_counts.n;
+    }
+    state.counters["seeded_entries"] = double(seeded_entries);
+    state.counters["table_misses"] = double(es.misses);
+    state.counters["miss_s"] = es.miss_seconds;
     benchmark::DoNotOptimize(sum.pieces());
   }
+  if (cache_env && lazy) lazy->save(cache_env);
 }
 
 void register_all() {
@@ -114,6 +290,9 @@ void register_all() {
   for (const SyntheticInfo& s : synthetic_fields())
     if (s.name == field) interval = {s.suggested_interval[0], s.suggested_interval[1]};
   if (field == "marschner-lobb") interval = {0.45, 0.55};
+  // TVIV_LONG_RUN_INTERVAL="alpha beta" overrides the interval.
+  if (const char* iv = std::getenv("TVIV_LONG_RUN_INTERVAL"))
+    std::sscanf(iv, "%lf %lf", &interval[0], &interval[1]);
   for (int steps : {3, 10, 30, 99}) {
     benchmark::RegisterBenchmark(
         ("LongRun/" + field + "/steps:" + std::to_string(steps)).c_str(),
@@ -123,6 +302,9 @@ void register_all() {
           o.steps = steps;
           run(state, make_synthetic_series(field, o), interval[0], interval[1], 1024);
         })
+        ->ArgName("overlap")
+        ->Arg(0)
+        ->Arg(1)
         ->Iterations(1)
         ->Unit(benchmark::kSecond)
         ->UseRealTime();
@@ -137,6 +319,9 @@ void register_all() {
     }
     run(state, open_series({csv.string()}), 20, 40, 1024);
   })
+      ->ArgName("overlap")
+      ->Arg(0)
+      ->Arg(1)
       ->Iterations(1)
       ->Unit(benchmark::kSecond)
       ->UseRealTime();
@@ -145,6 +330,13 @@ void register_all() {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef __GLIBC__
+  // As `tviv render` (keep_large_blocks_out_of_the_heap, apps/tviv/cmd_extract.cpp): blocks of
+  // 128 kB and more are mapped, so each pair's freed buffers go back to the system instead of
+  // fragmenting the heap (without it the peak grew pair after pair: 629 MB after pair 1, 935 MB
+  // after pair 9 of 64^3 Marschner-Lobb).
+  ::mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+#endif
   benchmark::Initialize(&argc, argv);
   register_all();
   benchmark::RunSpecifiedBenchmarks();

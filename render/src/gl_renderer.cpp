@@ -36,8 +36,13 @@ double seconds_since(Clock::time_point t0) {
 }
 
 // Tetrahedra per draw call: llvmpipe rasterises one batch (after glFlush) while the next is
-// classified and set up, and a batch's buffer ranges are never rewritten within a frame.
+// classified and set up. On the CPU path a batch's buffer ranges are never rewritten within a
+// frame; on the geometry-shader path the indices go through a ring of kIndexRingSlots batches,
+// a slot rewritten only after the fence of the draw that read it (the points stay whole: any
+// batch may name any point). The ring holds 4 MB whatever the frame's size, where one range per
+// tetrahedron held 16 B x 1.5 per tetrahedron (100 MB for a 4.2 M-tetrahedron step pair).
 constexpr std::size_t kBatchTets = std::size_t(1) << 16;
+constexpr std::size_t kIndexRingSlots = 4;
 constexpr int kMaxKnots = kMaxShaderKnots;
 
 }  // namespace
@@ -49,6 +54,20 @@ struct GlRenderer::Impl {
   ShaderPrograms programs;
   PtBuffers buffers;
   std::vector<float> readback;
+  // The index ring's fences (geometry-shader path): slot k's last draw, or 0.
+  std::array<GLsync, kIndexRingSlots> ring_fence{};
+  std::size_t ring_next = 0;
+  void wait_ring_slot(std::size_t slot) {
+    if (!ring_fence[slot]) return;
+    glClientWaitSync(ring_fence[slot], GL_SYNC_FLUSH_COMMANDS_BIT, GLuint64(60) * 1000000000);
+    glDeleteSync(ring_fence[slot]);
+    ring_fence[slot] = nullptr;
+  }
+  void clear_ring() {
+    for (GLsync& f : ring_fence)
+      if (f) glDeleteSync(f), f = nullptr;
+    ring_next = 0;
+  }
 };
 
 GlRenderer::GlRenderer(int width, int height) {
@@ -67,6 +86,7 @@ GlRenderer::GlRenderer(int width, int height) {
 
 GlRenderer::~GlRenderer() {
   impl_->context.make_current();
+  impl_->clear_ring();
   impl_->framebuffers.release();
   impl_->programs.release();
   impl_->buffers.release();
@@ -152,7 +172,7 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
   if (gs) {
     if (total_points > std::numeric_limits<std::uint32_t>::max())
       throw std::invalid_argument("GlRenderer: too many points for 32-bit indices");
-    g.buffers.reserve_gs(total_points, total_tets);
+    g.buffers.reserve_gs(total_points, kIndexRingSlots * kBatchTets);  // the ring, whatever the frame
   } else {
     if (total_tets * kVerticesPerTet > std::numeric_limits<std::uint32_t>::max())
       throw std::invalid_argument("GlRenderer: too many tetrahedra for 32-bit indices");
@@ -219,17 +239,18 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
   // written.
   auto draw_gs = [&](std::size_t v, std::size_t begin, std::size_t end) {
     const ThickTetMesh& mesh = *list.volumes[v].mesh;
-    const std::size_t tet_offset = tet_offsets[v];
     const std::uint32_t point_offset = std::uint32_t(point_offsets[v]);
     const std::uint32_t* order = grouped ? plan.order[v].data() : nullptr;
-    std::uint32_t* idx = g.buffers.gs_ebo.as<std::uint32_t>() + tet_offset * 4;
     for (std::size_t first = begin; first < end; first += kBatchTets) {
       const std::size_t count = std::min(kBatchTets, end - first);
+      const std::size_t slot = g.ring_next++ % kIndexRingSlots;
       t0 = Clock::now();
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(first, first + count, 16384),
+      g.wait_ring_slot(slot);
+      std::uint32_t* idx = g.buffers.gs_ebo.as<std::uint32_t>() + slot * kBatchTets * 4;
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 16384),
                         [&](const tbb::blocked_range<std::size_t>& r) {
                           for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                            const auto& tet = mesh.tets[order ? order[i] : i];
+                            const auto& tet = mesh.tets[order ? order[first + i] : first + i];
                             for (int k = 0; k < 4; ++k)
                               idx[i * 4 + k] = std::uint32_t(tet[k] + point_offset);
                           }
@@ -237,7 +258,8 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
       st.classify_s += seconds_since(t0);
       t0 = Clock::now();
       glDrawElements(GL_LINES_ADJACENCY, GLsizei(count * 4), GL_UNSIGNED_INT,
-                     reinterpret_cast<const void*>((tet_offset + first) * 4 * sizeof(std::uint32_t)));
+                     reinterpret_cast<const void*>(slot * kBatchTets * 4 * sizeof(std::uint32_t)));
+      g.ring_fence[slot] = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
       glFlush();
       st.upload_draw_s += seconds_since(t0);
     }
@@ -343,6 +365,7 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
 
     t0 = Clock::now();
     glFinish();
+    g.clear_ring();  // every draw has completed
     st.upload_draw_s += seconds_since(t0);
     t0 = Clock::now();
     const int channels = pass.pieces == 1 ? 2 : 4;

@@ -130,7 +130,9 @@ struct ProjectedPair {
   ThickTetMesh tets;
   ProjectStats stats;
 };
-using ProjectedPairSink = std::function<void(const ProjectedPair&)>;
+// The sink may take the tetrahedra (std::move(pair.tets)), e.g. to draw them on another thread
+// while the next pair is extracted; `volume` is valid only during the call.
+using ProjectedPairSink = std::function<void(ProjectedPair&)>;
 
 // Extraction and projection streamed together: each pair is projected as it comes, handed to
 // the sink and dropped. `total` (optional) gets the projection counters summed over the pairs.
