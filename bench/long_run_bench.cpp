@@ -335,7 +335,10 @@ int main(int argc, char** argv) {
   // 128 kB and more are mapped, so each pair's freed buffers go back to the system instead of
   // fragmenting the heap (without it the peak grew pair after pair: 629 MB after pair 1, 935 MB
   // after pair 9 of 64^3 Marschner-Lobb).
-  ::mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+  // TVIV_LONG_RUN_MMAP_THRESHOLD=BYTES sets another threshold (0: glibc's dynamic default).
+  const char* threshold = std::getenv("TVIV_LONG_RUN_MMAP_THRESHOLD");
+  const long bytes = threshold ? std::atol(threshold) : 128 * 1024;
+  if (bytes > 0) ::mallopt(M_MMAP_THRESHOLD, int(bytes));
 #endif
   benchmark::Initialize(&argc, argv);
   register_all();
