@@ -15,7 +15,13 @@
 // process's high-water mark (getrusage): run one case per process (--benchmark_filter) to read it
 // for that case alone.
 //
-//   build/bench/bench_long_run --benchmark_filter='LongRun/marschner-lobb/steps:99/'
+// overlap:1 extracts and projects the next pair on a second thread while this one draws (depth 1;
+// no gain on two cores, bench/RESULTS.md session 7). Environment: TVIV_LONG_RUN_INTERVAL="a b"
+// (the density: [0.497, 0.503], 1.24 M simplices per pair), TVIV_TABLE_CACHE (a seeded
+// 4-cube table), TVIV_LONG_RUN_MMAP_THRESHOLD, and the diagnostics TVIV_LONG_RUN_RSS_TRACE (RSS
+// around each pair's draw) and TVIV_LONG_RUN_TET_STATS (pixel centres the tetrahedra cover).
+//
+//   build/bench/bench_long_run --benchmark_filter='LongRun/marschner-lobb/steps:99/overlap:0'
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 #ifdef __GLIBC__
