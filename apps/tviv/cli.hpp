@@ -29,6 +29,25 @@ struct Context {
   }
 };
 
+// --kernel, one vocabulary for `tviv project` (the classifier's orientation predicates) and
+// `tviv table` (the convex hulls): the same three choices in both.
+//   filtered  exact predicates behind a floating-point filter, double constructions (the
+//             default; for the tables CGAL's Epick)
+//   exact     exact predicates and exact constructions, rounded once (CGAL's Epeck)
+//   naive     plain double arithmetic: a baseline that can be wrong on degenerate input
+// CGAL's names epick and epeck are accepted for the first two.
+inline const std::vector<std::string> kKernelNames{"filtered", "exact", "naive", "epick", "epeck"};
+inline constexpr const char* kKernelHelp =
+    "filtered (default: exact predicates behind a floating-point filter; CGAL Epick), exact "
+    "(exact predicates and constructions; CGAL Epeck) or naive (plain doubles, can be wrong); "
+    "epick and epeck are accepted";
+// The name of the three above that `name` stands for ("epick" -> "filtered").
+inline std::string canonical_kernel(const std::string& name) {
+  if (name == "epick") return "filtered";
+  if (name == "epeck") return "exact";
+  return name;
+}
+
 // Exit codes: 0 success, 1 a validation or check failed, 2 bad input or usage.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitCheckFailed = 1;

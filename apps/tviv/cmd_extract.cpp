@@ -40,10 +40,10 @@ double extraction_beta(const ExtractArgs& a) { return a.beta; }
 
 void add_extract_options(CLI::App* sub, ExtractArgs& a) {
   add_series_options(sub, a.series);
-  sub->add_option("--alpha", a.alpha, "lower isovalue")->required();
-  sub->add_option("--beta", a.beta, "upper isovalue (alpha <= beta)")->required();
+  add_interval_options(sub, a.alpha, a.beta, a.interval);
   sub->add_option("--table-cache", a.table_cache,
-                  "4-cube table cache file: loaded if it exists, saved after extraction");
+                  "4-cube table cache file: loaded if it exists, saved after extraction (the "
+                  "name `tviv table sample` takes too)");
   sub->add_option("--table-capacity", a.table_capacity,
                   "4-cube table cache: most entries held at once (0 = unbounded; output ignores it)");
   sub->add_option("--table-policy", a.table_policy, "4-cube table cache eviction policy")
@@ -631,7 +631,8 @@ void register_extract(CLI::App& app, Context& ctx) {
   sub->add_flag("--boundaries", *boundaries,
                 "also write the isosurfaces in time (X_iso_alpha.pvd, X_iso_beta.pvd: one piece per "
                 "step pair), the volumes at t1/t2 and the surface boundaries (X_*.vtu)");
-  sub->add_option("--slice", *slices, "also write the slice at time c (any c in [t1, t2]; repeatable)");
+  sub->add_option("--slice", *slices, "also write the slice at time c (any c in [t1, t2]; repeatable, or c1,c2,...)")
+      ->delimiter(',');
   sub->add_flag("--stats", *stats, "print counts, cache figures and time per phase");
   sub->add_flag("--json", *json, "print the report as JSON on standard output");
   sub->add_flag("--no-validate", *no_validate, "skip the facet and orientation checks");
@@ -640,6 +641,7 @@ void register_extract(CLI::App& app, Context& ctx) {
                 "hold the whole volume; pieces as one .vtu each (memory grows with the steps)")
       ->group("");
   ctx.add(sub, [=, &ctx] {
+    resolve_interval(sub, a->alpha, a->beta, a->interval);
     a->progress = !ctx.common.quiet;
     return run_extract(*a, ctx, *out, *boundaries, *slices, *in_memory, *stats, *json,
                        !*no_validate);

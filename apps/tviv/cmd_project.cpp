@@ -29,6 +29,7 @@ struct ProjectArgs {
   SeriesArgs series;
   double alpha = std::nan("");
   double beta = std::nan("");
+  std::vector<double> interval;  // --interval A,B
   std::vector<double> direction{0, 0, 0, 1};
   bool table1 = false;
   std::string output;
@@ -88,7 +89,7 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
     throw InputError(a.output, "-o",
                      "the output must be a .vtu file (one file) or a .pvd (one .vtu per step pair, "
                      "written as they come)");
-  const ProjectionKernel kernel = parse_projection_kernel(a.kernel);
+  const ProjectionKernel kernel = parse_projection_kernel(canonical_kernel(a.kernel));
 
   const auto t_open = Clock::now();
   const TimeSeries series = open_series_arg(a.series);
@@ -200,7 +201,7 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
       {"steps", series.step_count()},
       {"direction", a.direction},
       {"decomposition", a.table1 ? "table1" : "table2"},
-      {"kernel", a.kernel},
+      {"kernel", canonical_kernel(a.kernel)},
       {"simplices_in", ps.simplices},
       {"tets_out", ps.tets},
       {"tets_per_simplex", ps.tets_per_simplex()},
@@ -260,8 +261,7 @@ void register_project(CLI::App& app, Context& ctx) {
   CLI::App* sub = app.add_subcommand(
       "project", "project the 4D interval volume to 3D tetrahedra carrying dt (.vtu)");
   add_series_options(sub, a->series);
-  sub->add_option("--alpha", a->alpha, "lower isovalue")->required();
-  sub->add_option("--beta", a->beta, "upper isovalue (alpha <= beta)")->required();
+  add_interval_options(sub, a->alpha, a->beta, a->interval);
   sub->add_option("--direction", a->direction, "projection direction x,y,z,t (default 0,0,0,1)")
       ->delimiter(',')
       ->expected(4);
@@ -271,8 +271,7 @@ void register_project(CLI::App& app, Context& ctx) {
                   "memory stays flat)")->required();
   sub->add_flag("--stats", a->stats, "print counts, timings and validator verdicts");
   sub->add_flag("--json", a->json, "print the report as JSON on standard output");
-  sub->add_option("--kernel", a->kernel, "classifier: filtered (default), exact, naive")
-      ->check(CLI::IsMember({"filtered", "exact", "naive"}));
+  sub->add_option("--kernel", a->kernel, kKernelHelp)->check(CLI::IsMember(kKernelNames));
   sub->add_flag("--no-shortcut", a->no_shortcut, "classify every simplex with the predicates");
   sub->add_flag("--no-validate", a->no_validate, "skip the thickness validators");
   sub->add_option("--fibre-samples", a->fibre_samples, "random points for the fibre identity")
@@ -280,7 +279,10 @@ void register_project(CLI::App& app, Context& ctx) {
   sub->add_option("--samples-per-cell", a->samples_per_cell,
                   "random points per fully-inside cell for the constant-thickness check")
       ->check(CLI::PositiveNumber);
-  ctx.add(sub, [a, &ctx] { return run_project(*a, ctx.common); });
+  ctx.add(sub, [a, sub, &ctx] {
+    resolve_interval(sub, a->alpha, a->beta, a->interval);
+    return run_project(*a, ctx.common);
+  });
 }
 
 }  // namespace tviv::cli

@@ -1,5 +1,6 @@
 // tviv render: draw a scene (JSON file, or built from flags) with the projected-tetrahedra
 // renderer, the CPU reference, or both compared.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -25,9 +26,10 @@ struct RenderArgs {
   SeriesArgs series;
   // Scene-building flags (override the file's keys).
   std::string variant, classification, projection, frame, colours;
+  double alpha = 0, beta = 0;
   std::vector<double> interval, view, direction, size;
   std::vector<std::string> effects;
-  double tau = 0;
+  std::string tau;  // a number > 0, auto or auto-reference; "" = the scene's
   int bits = 0;
 };
 
@@ -78,7 +80,19 @@ nlohmann::json build_scene_json(const RenderArgs& a) {
     j["image"]["height"] = int(a.size[1]);
   }
   if (a.bits) j["image"]["bits"] = a.bits;
-  if (a.tau > 0) j["transfer"]["tau"] = a.tau;
+  if (!a.tau.empty()) {
+    // 0 and negative numbers are refused as the scene file refuses them (they used to become auto).
+    double tau = 0;
+    std::size_t used = 0;
+    try {
+      tau = std::stod(a.tau, &used);
+    } catch (const std::logic_error&) {
+      used = 0;
+    }
+    if (a.tau == "auto" || a.tau == "auto-reference") j["transfer"]["tau"] = a.tau;
+    else if (used == a.tau.size() && std::isfinite(tau) && tau > 0) j["transfer"]["tau"] = tau;
+    else throw InputError("", "--tau " + a.tau, "expected a number > 0, auto or auto-reference");
+  }
   return j;
 }
 
@@ -97,7 +111,7 @@ void register_render(CLI::App& app, Context& ctx) {
   sub->add_flag("--json", a->json, "print the stage report as JSON on standard output");
   sub->add_option("--save-scene", a->save_scene, "also write the effective scene as JSON");
   add_series_options(sub, a->series, false);
-  sub->add_option("--interval", a->interval, "alpha beta")->expected(2);
+  add_interval_options(sub, a->alpha, a->beta, a->interval);
   sub->add_option("--effects", a->effects,
                   "volume, boundary_surfaces, volumetric_boundaries, maximum_intensity, "
                   "priority_sort, reference")
@@ -109,12 +123,13 @@ void register_render(CLI::App& app, Context& ctx) {
   sub->add_option("--frame", a->frame,
                   "what the camera frames: grid (default, the grid's box) or volume (the interval volume's "
                 "box, from the node values before the stream)");
-  sub->add_option("--view", a->view, "view direction x y z")->expected(3);
-  sub->add_option("--direction", a->direction, "4D projection direction x y z t")->expected(4);
-  sub->add_option("--size", a->size, "image width height")->expected(2);
+  sub->add_option("--view", a->view, "view direction x,y,z")->expected(3)->delimiter(',');
+  sub->add_option("--direction", a->direction, "4D projection direction x,y,z,t")->expected(4)->delimiter(',');
+  sub->add_option("--size", a->size, "image width,height")->expected(2)->delimiter(',');
   sub->add_option("--bits", a->bits, "PNG bits per channel: 8 or 16");
-  sub->add_option("--tau", a->tau, "extinction (default auto)");
-  ctx.add(sub, [a, &ctx] {
+  sub->add_option("--tau", a->tau, "extinction: a number > 0, auto (default) or auto-reference");
+  ctx.add(sub, [a, sub, &ctx] {
+    if (resolve_interval(sub, a->alpha, a->beta, a->interval, false)) a->interval = {a->alpha, a->beta};
     const nlohmann::json j = build_scene_json(*a);
     const std::string source = a->scene_file.empty() ? "scene (from flags)" : a->scene_file;
     render::Scene scene = render::parse_scene(j, source);
@@ -185,6 +200,8 @@ void register_render(CLI::App& app, Context& ctx) {
                   << ", RMSE " << res.metrics["rmse"].get<double>() << ", PSNR "
                   << res.metrics["psnr_db"].get<double>() << " dB\n";
     }
+    if (res.counts.contains("simplices"))  // as extract, validate and project warn
+      warn_if_empty_volume("render", res.counts["simplices"].get<std::uint64_t>(), scene.alpha, scene.beta);
     return kExitOk;
   });
 }

@@ -21,10 +21,10 @@ void register_synth(CLI::App& app, Context& ctx) {
   sub->add_option("-o,--output", args->out, "output .pvd (step files are written beside it)");
   sub->add_flag("--list", args->list, "list the synthetic fields");
   sub->add_option("--steps", args->options.steps, "number of time steps")->check(CLI::PositiveNumber);
-  sub->add_option("--dims", args->options.dims, "nodes per axis (structured fields)");
+  sub->add_option("--dims", args->options.dims, "nodes per axis nx,ny,nz (structured fields)")->delimiter(',');
   sub->add_option("--t0", args->options.t0, "time of the first step");
   sub->add_option("--time-step", args->options.time_step, "time between steps");
-  sub->add_option("--linear", args->options.linear, "linear field coefficients a b c d");
+  sub->add_option("--linear", args->options.linear, "linear field coefficients a,b,c,d")->delimiter(',');
   sub->add_option("--plate-value", args->options.plate_value, "constant-plate value");
   sub->add_option("--tet-max-volume", args->options.tet_max_volume, "TetGen volume bound");
   sub->add_option("--seed", args->options.seed, "blob placement seed");

@@ -94,7 +94,7 @@ void register_table(CLI::App& app, Context& ctx) {
   {
     auto* sub = table->add_subcommand("generate", "generate a whole table and write it (.xit, or .tvc cache file)");
     struct Args {
-      std::string cell = "cube", kernel = "epick", output;
+      std::string cell = "cube", kernel = "filtered", output;
       int dim = 3;
       bool interval = false, json = false;
     };
@@ -102,7 +102,7 @@ void register_table(CLI::App& app, Context& ctx) {
     sub->add_option("--cell", a->cell, "cube, simplex or prism (prism of --dim D: (D-1)-simplex x [0,1])");
     sub->add_option("--dim", a->dim, "dimension of the cell")->check(CLI::Range(1, 6));
     sub->add_flag("--interval", a->interval, "interval-volume table (default: isosurface)");
-    sub->add_option("--kernel", a->kernel, "epick (filtered exact), epeck (exact) or naive");
+    sub->add_option("--kernel", a->kernel, kKernelHelp)->check(CLI::IsMember(kKernelNames));
     sub->add_option("-o,--output", a->output, "output file (.xit; .tvc for the binary cache format)")->required();
     sub->add_flag("--json", a->json, "machine-readable summary on standard output");
     ctx.add(sub, [a, &ctx] {
@@ -122,14 +122,14 @@ void register_table(CLI::App& app, Context& ctx) {
       else write_xit(out, t);
       nlohmann::json j = table_json(t);
       j["file"] = a->output;
-      j["kernel"] = to_string(kernel);
+      j["kernel"] = canonical_kernel(a->kernel);
       j["seconds"] = secs;
       j["entries_per_second"] = secs > 0 ? t.entries.size() / secs : 0.0;
       if (a->json) std::cout << j.dump() << "\n";
       else if (!ctx.common.quiet)
         std::cerr << "tviv table: " << t.entries.size() << " " << to_string(type) << " entries of the "
                   << a->dim << "D " << a->cell << " (" << j["simplices"] << " simplices) in " << secs
-                  << " s (" << j["entries_per_second"].get<double>() << " entries/s, " << to_string(kernel)
+                  << " s (" << j["entries_per_second"].get<double>() << " entries/s, " << canonical_kernel(a->kernel)
                   << ") -> " << a->output << "\n";
       return kExitOk;
     });
@@ -228,7 +228,7 @@ void register_table(CLI::App& app, Context& ctx) {
   {
     auto* sub = table->add_subcommand("sample", "generate, time and check random entries (e.g. of the lazy 4-cube interval table)");
     struct Args {
-      std::string cell = "cube", kernel = "epick", cache, output;
+      std::string cell = "cube", kernel = "filtered", cache, output;
       int dim = 4;
       bool interval = false, json = false;
       std::uint64_t count = 2000, seed = 1, pairs = 0, capacity = 0;
@@ -241,9 +241,12 @@ void register_table(CLI::App& app, Context& ctx) {
     sub->add_option("--count", a->count, "random entries to generate and check")->check(CLI::PositiveNumber);
     sub->add_option("--seed", a->seed, "random seed");
     sub->add_option("--pairs", a->pairs, "random adjacent entry pairs for facet consistency (default: --count)");
-    sub->add_option("--kernel", a->kernel, "epick, epeck or naive");
-    sub->add_option("--cache", a->cache, "cache file: loaded if present, saved after (interval tables)");
-    sub->add_option("--capacity", a->capacity, "cache capacity in entries (0 = unbounded)");
+    sub->add_option("--kernel", a->kernel, kKernelHelp)->check(CLI::IsMember(kKernelNames));
+    // The names `tviv extract` and `tviv validate` take; --cache and --capacity as before.
+    sub->add_option("--table-cache,--cache", a->cache,
+                    "table cache file: loaded if present, saved after (interval tables)");
+    sub->add_option("--table-capacity,--capacity", a->capacity,
+                    "table cache: most entries held at once (0 = unbounded)");
     sub->add_option("--max-inverted", a->max_inverted, "fail above this inverted fraction")->check(CLI::Range(0.0, 1.0));
     sub->add_option("-o,--output", a->output, "write the sampled entries as a sparse .xit");
     sub->add_flag("--json", a->json, "JSON output");
@@ -296,7 +299,7 @@ void register_table(CLI::App& app, Context& ctx) {
                        {"cell", cell.name},
                        {"dim", cell.dim},
                        {"type", to_string(type)},
-                       {"kernel", to_string(kernel)},
+                       {"kernel", canonical_kernel(a->kernel)},
                        {"entries", sample.entries.size()},
                        {"generate_seconds", gen_secs},
                        {"entries_per_second", gen_secs > 0 ? sample.entries.size() / gen_secs : 0.0},
@@ -313,7 +316,7 @@ void register_table(CLI::App& app, Context& ctx) {
       } else {
         std::cout << "sample of " << sample.entries.size() << " " << to_string(type) << " entries of the " << cell.dim
                   << "D " << cell.name << ": " << (pass ? "PASS" : "FAIL") << "\n  generated in " << gen_secs
-                  << " s: " << j["entries_per_second"].get<double>() << " entries/s (" << to_string(kernel)
+                  << " s: " << j["entries_per_second"].get<double>() << " entries/s (" << canonical_kernel(a->kernel)
                   << ", includes cache lookups)\n";
         if (lazy) std::cout << "  cache: " << j["cache"].dump() << "\n";
         print_reports(reports);

@@ -76,6 +76,7 @@ void register_validate(CLI::App& app, Context& ctx) {
   const auto mutations = add_mutations_option(sub);
   ctx.add(sub, [=, &ctx] {
     if (mutations()) return run_validate_mutations(*json);
+    resolve_interval(sub, a->alpha, a->beta, a->interval);
     if (!volume->empty()) return run_validate_volume(*a, *volume, *volume_tolerance, *json);
     a->progress = !ctx.common.quiet;
     return run_validate(*a, ctx, *json, *stats);

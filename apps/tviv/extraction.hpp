@@ -13,6 +13,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "series_arg.hpp"
 #include "tviv/geometry/pipeline.hpp"
@@ -25,6 +26,7 @@ struct ExtractArgs {
   SeriesArgs series;
   double alpha = std::nan("");
   double beta = std::nan("");
+  std::vector<double> interval;  // --interval A,B (resolve_interval puts it into alpha, beta)
   std::string table_cache;       // lazy 4-cube table cache file (load if present, save after)
   std::uint64_t table_capacity = 0;  // lazy 4-cube cache: most entries held (0 = unbounded)
   std::string table_policy = "clock";

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli.hpp"
+#include "cli_spelling.hpp"
 #include "tviv/core/error.hpp"
 #include "tviv/core/interrupt_cleanup.hpp"
 
@@ -41,13 +42,17 @@ int main(int argc, char** argv) {
   register_extract(app, ctx);
   register_validate(app, ctx);
   register_table(app, ctx);
+  // Names the user typed that no command knows come first (CLI11 would report a missing
+  // required option instead of the misspelled one), with the nearest name.
   if (argc > 1 && argv[1][0] != '-') {
-    bool known = false;
-    for (const CLI::App* sub : app.get_subcommands({})) known |= sub->check_name(argv[1]);
-    if (!known) {
-      std::cerr << "tviv: unknown command '" << argv[1] << "' (see --help)\n";
+    if (const std::string line = unknown_command_message(app, argv[1]); !line.empty()) {
+      std::cerr << "tviv: " << line << "\n";
       return kExitBadInput;
     }
+  }
+  if (const std::string line = unknown_option_message(app, argc, argv); !line.empty()) {
+    std::cerr << line << "\n";
+    return kExitBadInput;
   }
   try {
     app.parse(argc, argv);

@@ -16,12 +16,16 @@ void add_series_options(CLI::App* sub, SeriesArgs& args, bool data_required) {
   if (data_required) data->required();
   sub->add_option("--array", args.array, "scalar point array (NAME or NAME:component)");
   sub->add_option("--steps", args.steps, "time steps i:j, 1-based, inclusive (default: all)");
-  sub->add_option("--times", args.times, "times of the files given to --data, in order");
+  sub->add_option("--times", args.times, "times of the files given to --data, in order (t1,t2,...)")
+      ->delimiter(',');
   sub->add_flag("--allow-nonfinite", args.allow_nonfinite, "let NaN and Inf values through");
   sub->add_option("--synth-steps", args.synthetic.steps, "synthetic fields: number of steps");
-  sub->add_option("--synth-dims", args.synthetic.dims, "synthetic fields: nodes per axis");
+  sub->add_option("--synth-dims", args.synthetic.dims, "synthetic fields: nodes per axis (nx,ny,nz)")
+      ->delimiter(',');
   sub->add_option("--variables-as-steps", args.variables_as_steps,
-                  "take these arrays of the one --data file as time steps 0, 1, ...");
+                  "take these arrays of the one --data file as the time steps, at t = 0, 1, ... "
+                  "(NAME,NAME,...)")
+      ->delimiter(',');
   sub->add_option("--scale-steps", args.scale_steps,
                   "make a steady --data field time-varying: N steps with f_k = f (1 + scale k)");
   sub->add_option("--scale", args.scale, "the scale of --scale-steps");
@@ -41,6 +45,12 @@ TimeSeries open_series_arg(const SeriesArgs& args) {
   if (name.rfind("synthetic:", 0) == 0) name = name.substr(10);
   if (args.data.size() == 1 && is_synthetic_name(name)) {
     series = make_synthetic_series(name, args.synthetic);
+    // A synthetic field has one array, named after it; another name is a mistake to say, not
+    // to ignore.
+    if (!args.array.empty() && args.array != series.array_name())
+      throw InputError("", "--array " + args.array,
+                       "the synthetic field '" + name + "' has one scalar array, '" +
+                           series.array_name() + "' (--array chooses among a file's arrays)");
   } else if (!args.variables_as_steps.empty()) {
     if (args.data.size() != 1)
       throw InputError("", "--variables-as-steps", "needs exactly one --data file");
@@ -74,6 +84,35 @@ TimeSeries open_series_arg(const SeriesArgs& args) {
   } catch (const std::logic_error&) {
     throw InputError("", "--steps " + args.steps, "expected i:j with whole numbers");
   }
+}
+
+void add_interval_options(CLI::App* sub, double& alpha, double& beta, std::vector<double>& interval) {
+  sub->add_option("--alpha", alpha, "lower bound of the interval alpha <= f <= beta (required, or --interval)");
+  sub->add_option("--beta", beta, "upper bound (alpha <= beta; required, or --interval)");
+  sub->add_option("--interval", interval, "the interval as alpha,beta (instead of --alpha and --beta)")
+      ->expected(2)
+      ->delimiter(',');
+}
+
+bool resolve_interval(const CLI::App* sub, double& alpha, double& beta,
+                      const std::vector<double>& interval, bool required) {
+  const bool has_alpha = sub->get_option("--alpha")->count() > 0;
+  const bool has_beta = sub->get_option("--beta")->count() > 0;
+  const bool has_interval = sub->get_option("--interval")->count() > 0;
+  if (has_interval && (has_alpha || has_beta))
+    throw InputError("", "--interval", "give the interval once: --interval A,B or --alpha A --beta B");
+  if (has_interval) {
+    alpha = interval.at(0);
+    beta = interval.at(1);
+    return true;
+  }
+  if (has_alpha != has_beta)
+    throw InputError("", has_alpha ? "--beta" : "--alpha",
+                     std::string("missing (") + (has_alpha ? "--alpha" : "--beta") +
+                         " is given; the interval needs both, or --interval A,B)");
+  if (!has_alpha && required)
+    throw InputError("", "--alpha/--beta", "the interval is required: --alpha A --beta B, or --interval A,B");
+  return has_alpha;
 }
 
 void check_interval(double alpha, double beta) {

@@ -35,6 +35,17 @@ void add_series_options(CLI::App* sub, SeriesArgs& args, bool data_required = tr
 // applies --steps. Throws InputError on bad input.
 TimeSeries open_series_arg(const SeriesArgs& args);
 
+// The interval alpha <= f <= beta, named alike in every command (extract, validate, project,
+// render): --alpha A --beta B, or --interval A,B (also "A B"). CLI11 requires neither form;
+// resolve_interval decides.
+void add_interval_options(CLI::App* sub, double& alpha, double& beta, std::vector<double>& interval);
+
+// Puts --interval into alpha and beta. InputError when both forms are given, when one of --alpha
+// and --beta is missing, or (when `required`) when neither form is; returns whether an interval
+// was given.
+bool resolve_interval(const CLI::App* sub, double& alpha, double& beta,
+                      const std::vector<double>& interval, bool required = true);
+
 // Checks alpha <= beta and both finite; InputError otherwise.
 void check_interval(double alpha, double beta);
 

@@ -53,7 +53,9 @@ TableKernel table_kernel_from_string(const std::string& name) {
   if (name == "epeck" || name == "exact") return TableKernel::exact;
   if (name == "naive" || name == "naive_double" || name == "double")
     return TableKernel::naive_double;
-  throw InputError("", "", "unknown table kernel '" + name + "' (expected epick, epeck or naive)");
+  throw InputError("", "--kernel", "unknown table kernel '" + name +
+                                     "' (expected filtered, exact or naive; epick and epeck are "
+                                     "CGAL's names for the first two)");
 }
 
 std::uint64_t case_count(const Polytope& polytope, TableType type) {

@@ -176,7 +176,8 @@ TableCheckReport compare_as_oriented(const LookupTable& a, const LookupTable& b,
     std::ostringstream os;
     if (fa.volume != fb.volume) {
       verdict[i] |= kMeasure;
-      os << "D! volume " << fa.volume << " vs " << fb.volume << "; ";
+      os << "volume " << detail::scaled_volume_text(fa.volume, a.polytope.dim) << " vs "
+         << detail::scaled_volume_text(fb.volume, a.polytope.dim) << "; ";
     }
     if (fa.vector_area != fb.vector_area) {
       verdict[i] |= kBoundary;

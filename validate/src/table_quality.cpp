@@ -104,12 +104,20 @@ TableCheckReport check_interpolated_quality(const LookupTable& declared, int sam
       rep.worst = std::to_string(res[i].inverted) + " of " + std::to_string(res[i].simplices) +
                   " sampled simplices inverted or flat";
     }
-    if (res[i].inverted) ++rep.failures;
+    if (res[i].inverted) ++rep.counts["entries_with_inverted"];
   }
   rep.fraction = rep.counts["simplices"]
                      ? static_cast<double>(rep.counts["inverted"]) / rep.counts["simplices"]
                      : 0.0;
   rep.passed = rep.fraction <= max_fraction;
+  // The verdict is on the fraction, so an entry with an inverted sample fails only when the
+  // fraction does: a PASS never comes with a count of failed entries ("PASS, 6559 checked, 843
+  // failed" read as a contradiction). The entries are counted either way.
+  rep.failures = rep.passed ? 0 : rep.counts["entries_with_inverted"];
+  std::ostringstream bound;
+  bound << "passes while the inverted fraction is at most " << max_fraction
+        << (max_fraction >= 1 ? " (report only)" : "");
+  rep.detail = rep.detail.empty() ? bound.str() : rep.detail + "; " + bound.str();
   return rep;
 }
 

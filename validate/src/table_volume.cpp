@@ -100,8 +100,8 @@ TableCheckReport check_volumes(const LookupTable& declared) {
       if (a > worst) {
         worst = a;
         rep.worst_index = static_cast<std::int64_t>(table.code_of(i));
-        rep.worst = "D! volume " + std::to_string(res[i].table) + " from the entry, " +
-                    std::to_string(res[i].independent) + " from the hulls";
+        rep.worst = "volume " + detail::scaled_volume_text(res[i].table, D) + " from the entry, " +
+                    detail::scaled_volume_text(res[i].independent, D) + " from the hulls";
       }
     }
   }

@@ -173,4 +173,20 @@ struct TableGeometry {
   }
 };
 
+// A volume held exactly as an integer times D! (simplex_det), written as the reduced fraction it
+// stands for ("1/6", "-4/3", "2") so that messages need not explain the scaling.
+inline std::string scaled_volume_text(long long scaled, int dim) {
+  long long factorial = 1;
+  for (int k = 2; k <= dim; ++k) factorial *= k;
+  long long a = scaled < 0 ? -scaled : scaled, b = factorial;
+  while (b) {
+    const long long r = a % b;
+    a = b;
+    b = r;
+  }
+  const long long g = a ? a : 1;
+  const long long num = scaled / g, den = factorial / g;
+  return den == 1 ? std::to_string(num) : std::to_string(num) + "/" + std::to_string(den);
+}
+
 }  // namespace tviv::validate::detail
