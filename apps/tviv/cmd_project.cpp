@@ -42,7 +42,9 @@ struct ProjectArgs {
   int samples_per_cell = 4;
 };
 
-// The tetrahedra as a dataset: points, t and dt per point; class and source simplex per tet.
+// The tetrahedra as a dataset: t, dt and f per point; per tet the paper's class number
+// (integer: 0 flat, 1, 2, 3, 4, 5), the subclass telling 3(a) from 3(b) (integer: 1 = a, 2 = b,
+// 0 otherwise; project.hpp "Class numbers in files") and the source 4-simplex (integer).
 Dataset tets_dataset(const ThickTetMesh& tets, std::uint64_t source_offset) {
   Dataset out;
   TetrahedralGrid tg;
@@ -52,12 +54,18 @@ Dataset tets_dataset(const ThickTetMesh& tets, std::uint64_t source_offset) {
   out.grid = std::move(tg);
   out.point_arrays.push_back({"t", 1, tets.t});
   out.point_arrays.push_back({"dt", 1, tets.dt});
-  DataArray cls{"class", 1, {}}, src{"source_simplex", 1, {}};
+  if (tets.f.size() == tets.points.size()) out.point_arrays.push_back({"f", 1, tets.f});
+  DataArray cls{"class", 1, {}, true}, sub{"subclass", 1, {}, true}, src{"source_simplex", 1, {}, true};
   cls.values.reserve(tets.tets.size());
+  sub.values.reserve(tets.tets.size());
   src.values.reserve(tets.tets.size());
-  for (auto c : tets.tet_class) cls.values.push_back(c);
+  for (auto c : tets.tet_class) {
+    cls.values.push_back(paper_class_number(static_cast<ProjectionClass>(c)));
+    sub.values.push_back(paper_subclass(static_cast<ProjectionClass>(c)));
+  }
   for (auto s : tets.tet_source) src.values.push_back(double(s + source_offset));
   out.cell_arrays.push_back(std::move(cls));
+  out.cell_arrays.push_back(std::move(sub));
   out.cell_arrays.push_back(std::move(src));
   return out;
 }
@@ -69,6 +77,7 @@ void append_tets(ThickTetMesh& all, const ThickTetMesh& part, std::uint32_t sour
   all.points.insert(all.points.end(), part.points.begin(), part.points.end());
   all.t.insert(all.t.end(), part.t.begin(), part.t.end());
   all.dt.insert(all.dt.end(), part.dt.begin(), part.dt.end());
+  all.f.insert(all.f.end(), part.f.begin(), part.f.end());
   for (auto t : part.tets) all.tets.push_back({t[0] + base, t[1] + base, t[2] + base, t[3] + base});
   all.tet_class.insert(all.tet_class.end(), part.tet_class.begin(), part.tet_class.end());
   for (auto s : part.tet_source) all.tet_source.push_back(s + source_offset);

@@ -54,9 +54,9 @@ TimeSeries make_in_memory_series(Grid grid, std::vector<double> times,
 void check_increasing_times(const std::vector<double>& times, const std::string& source) {
   for (std::size_t k = 0; k < times.size(); ++k) {
     if (!std::isfinite(times[k]))
-      throw InputError(source, "step " + std::to_string(k), "time is NaN or infinite");
+      throw InputError(source, "step " + std::to_string(k + 1), "time is NaN or infinite");
     if (k > 0 && !(times[k] > times[k - 1]))
-      throw InputError(source, "step " + std::to_string(k),
+      throw InputError(source, "step " + std::to_string(k + 1),
                        "times must increase strictly, got " + std::to_string(times[k - 1]) +
                            " then " + std::to_string(times[k]));
   }

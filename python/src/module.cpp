@@ -368,7 +368,26 @@ PYBIND11_MODULE(tviv, m) {
       })
       .def_property_readonly("tet_class", [](py::object self) {
         return view_vector(self.cast<const Tets&>().mesh.tet_class, self);
-      }, "(T,) uint8 projection class code of the source 4-simplex")
+      }, "(T,) uint8 projection class code of the source 4-simplex (the enum value: class 5 is 6; "
+         "paper_class and subclass give the paper's numbering)")
+      .def_property_readonly("f", [](py::object self) {
+        return view_vector(self.cast<const Tets&>().mesh.f, self);
+      }, "(P,) float64 f at each point (at a Radon point: midway along its fibre, as t)")
+      .def_property_readonly("paper_class", [](const Tets& t) {
+        py::array_t<std::int32_t> out(static_cast<py::ssize_t>(t.mesh.tet_class.size()));
+        auto* p = out.mutable_data();
+        for (std::size_t i = 0; i < t.mesh.tet_class.size(); ++i)
+          p[i] = paper_class_number(static_cast<ProjectionClass>(t.mesh.tet_class[i]));
+        return out;
+      }, "(T,) int32 the paper's class number (0 flat, 1, 2, 3, 4, 5; 3 for 3(a) and 3(b)), as "
+         "the .vtu's class array")
+      .def_property_readonly("subclass", [](const Tets& t) {
+        py::array_t<std::int32_t> out(static_cast<py::ssize_t>(t.mesh.tet_class.size()));
+        auto* p = out.mutable_data();
+        for (std::size_t i = 0; i < t.mesh.tet_class.size(); ++i)
+          p[i] = paper_subclass(static_cast<ProjectionClass>(t.mesh.tet_class[i]));
+        return out;
+      }, "(T,) int32 1 for class 3(a), 2 for 3(b), 0 otherwise, as the .vtu's subclass array")
       .def_property_readonly("tet_source", [](py::object self) {
         return view_vector(self.cast<const Tets&>().mesh.tet_source, self);
       }, "(T,) uint32 index of the source 4-simplex")
@@ -409,7 +428,7 @@ PYBIND11_MODULE(tviv, m) {
         py::arg("kernel") = "filtered", py::arg("direction") = std::array<double, 4>{0, 0, 0, 1},
         "The volume projected along direction (default +t) to tetrahedra with t and dt.");
   m.def("table", &table, py::arg("cell") = "cube", py::arg("dim") = 3, py::arg("interval") = true,
-        py::arg("kernel") = "epick", py::arg("output") = py::none(),
+        py::arg("kernel") = "filtered", py::arg("output") = py::none(),
         "Generates a whole lookup table (`tviv table generate`): its counts, checksum and "
         "simplices per entry; written as .xit to output when given.");
   register_render(m);

@@ -31,6 +31,7 @@ void append_tets(ThickTetMesh& all, const ThickTetMesh& pair) {
                           p[2] + (pair.origin[2] - all.origin[2])});
   all.t.insert(all.t.end(), pair.t.begin(), pair.t.end());
   all.dt.insert(all.dt.end(), pair.dt.begin(), pair.dt.end());
+  all.f.insert(all.f.end(), pair.f.begin(), pair.f.end());
   for (const auto& tet : pair.tets)
     all.tets.push_back({tet[0] + offset, tet[1] + offset, tet[2] + offset, tet[3] + offset});
   all.tet_class.insert(all.tet_class.end(), pair.tet_class.begin(), pair.tet_class.end());

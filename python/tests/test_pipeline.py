@@ -89,6 +89,16 @@ def test_project_counts_equal_the_command(ramp, ramp_volume, cli_json, tmp_path)
     assert np.all(tets.tet_source < ramp_volume.simplex_count)
 
 
+def test_project_gives_the_papers_class_numbers_and_f(ramp, ramp_volume):
+    tets = tviv.project(ramp_volume, ramp)
+    code_to_paper = np.array([0, 1, 2, 3, 3, 4, 5])  # ProjectionClass codes -> the paper's numbers
+    assert np.array_equal(tets.paper_class, code_to_paper[tets.tet_class])
+    assert np.array_equal(tets.subclass != 0, tets.paper_class == 3)
+    assert np.array_equal(tets.subclass[tets.tet_class == 4], np.full(np.sum(tets.tet_class == 4), 2))
+    assert tets.f.shape == tets.t.shape and tets.f.base is tets
+    assert np.all((tets.f >= 8) & (tets.f <= 12))  # inside [alpha, beta] of ramp_volume
+
+
 def test_render_series_and_tets(ramp, ramp_volume, tmp_path):
     image = tviv.render(ramp, 8, 12, width=48, height=32)
     assert image.shape == (32, 48, 4) and image.dtype == np.float32

@@ -74,8 +74,8 @@ TEST(ConsistencyChecks, ExtractedVolumePassesEveryCheck) {
   EXPECT_GT(r.facets.on_time_end, 0u);
   ASSERT_NE(r.find("tetgen:alpha@t1"), nullptr);
   EXPECT_FALSE(r.find("tetgen:alpha@t1")->skipped);
-  ASSERT_NE(r.find("slice@0"), nullptr);
-  EXPECT_TRUE(r.find("slice@0")->passed) << r.find("slice@0")->detail;
+  ASSERT_NE(r.find("slice@step1"), nullptr);
+  EXPECT_TRUE(r.find("slice@step1")->passed) << r.find("slice@step1")->detail;
 }
 
 TEST(ConsistencyChecks, DroppedSimplexIsACrack) {

@@ -102,10 +102,10 @@ TEST(ConsistencyStream, SameReportAsTheWholeVolume) {
 TEST(ConsistencyStream, SlicesAndTetgenAtTheEndsGiveTheSameReport) {
   ConsistencyReport r;
   compare([](ExtractedPiece&) {}, &r, true);
-  ASSERT_NE(r.find("slice@0"), nullptr) << r.summary();
-  ASSERT_NE(r.find("slice@5"), nullptr) << r.summary();
-  EXPECT_TRUE(r.find("slice@0")->passed) << r.summary();
-  EXPECT_TRUE(r.find("slice@5")->passed) << r.summary();
+  ASSERT_NE(r.find("slice@step1"), nullptr) << r.summary();
+  ASSERT_NE(r.find("slice@step6"), nullptr) << r.summary();
+  EXPECT_TRUE(r.find("slice@step1")->passed) << r.summary();
+  EXPECT_TRUE(r.find("slice@step6")->passed) << r.summary();
   ASSERT_NE(r.find("tetgen:alpha@t2"), nullptr) << r.summary();
 }
 

@@ -102,7 +102,28 @@ TEST(TableChecks, DroppedSimplexFails) {
   const auto v = validate::check_volumes(t);
   expect_fail(v);
   EXPECT_EQ(v.worst_index, static_cast<std::int64_t>(code));
-  expect_fail(validate::compare_tables(cube3_interval(), t));
+  const auto c = validate::compare_tables(cube3_interval(), t);
+  expect_fail(c);
+  // The volumes read as volumes (a fraction), not as the integers scaled by D! ("D! volume 6").
+  EXPECT_EQ(c.summary().find("D!"), std::string::npos) << c.summary();
+  EXPECT_EQ(v.summary().find("D!"), std::string::npos) << v.summary();
+  EXPECT_NE(v.worst.find("from the entry"), std::string::npos) << v.worst;
+}
+
+// A report-only quality check (the default --max-inverted 1) that passes counts the entries with
+// an inverted sample, but not as failures: "PASS, 6559 checked, 843 failed" contradicted itself.
+TEST(TableChecks, APassingQualityCheckReportsNoFailures) {
+  LookupTable all = cube3_interval();
+  for (auto& x : all.entries)
+    for (std::size_t s = 0; s < x.simplex_count(); ++s) std::swap(x.vertices[s * 4], x.vertices[s * 4 + 1]);
+  const auto lenient = validate::check_interpolated_quality(all, 1, 1, 1.0);
+  expect_pass(lenient);
+  EXPECT_EQ(lenient.failures, 0u) << lenient.summary();
+  EXPECT_GT(lenient.counts.at("entries_with_inverted"), 0u) << lenient.summary();
+  EXPECT_NE(lenient.summary().find("report only"), std::string::npos) << lenient.summary();
+  const auto strict = validate::check_interpolated_quality(all, 1, 1, 0.5);
+  expect_fail(strict);
+  EXPECT_EQ(strict.failures, strict.counts.at("entries_with_inverted")) << strict.summary();
 }
 
 TEST(TableChecks, InconsistentFacetFailsButCompareAgrees) {

@@ -122,8 +122,16 @@ ConsistencyCheck check_slice_at_step(const SimplexMesh4& mesh, const TimeSeries&
                                      std::size_t k, const VolumeContext& ctx,
                                      const IntervalTable& table3) {
   ConsistencyCheck c;
-  c.name = "slice@" + std::to_string(k);
+  // Steps are numbered from 1 for people (time_series.hpp), k is the index.
+  const std::size_t step_number = k + 1;
+  c.name = "slice@step" + std::to_string(step_number);
   const double time = ctx.times.at(k);
+  const std::string at_step = [&] {
+    std::ostringstream os;
+    os.precision(17);
+    os << "step " << step_number << " (t = " << time << ")";
+    return os.str();
+  }();
   const std::uint64_t nodes = static_cast<std::uint64_t>(node_count(series.grid()));
   if (mesh.keys.size() != mesh.points.size() || nodes == 0) {
     c.skipped = true;
@@ -152,13 +160,13 @@ ConsistencyCheck check_slice_at_step(const SimplexMesh4& mesh, const TimeSeries&
   while (i < a.size() || j < b.size()) {
     if (j == b.size() || (i < a.size() && a[i] < b[j])) {
       if (extra++ == 0 && first.empty())
-        first = "tet " + tet_text(a[i]) + " of the 4D volume's faces at step " + std::to_string(k) +
+        first = "tet " + tet_text(a[i]) + " of the 4D volume's faces at " + at_step +
                 " is not in the 3D table's interval volume";
       ++i;
     } else if (i == a.size() || b[j] < a[i]) {
       if (missing++ == 0 && first.empty())
-        first = "tet " + tet_text(b[j]) + " of the 3D table's interval volume at step " +
-                std::to_string(k) + " is missing from the 4D volume's faces there";
+        first = "tet " + tet_text(b[j]) + " of the 3D table's interval volume at " +
+                at_step + " is missing from the 4D volume's faces there";
       ++j;
     } else {
       ++i, ++j;
@@ -185,7 +193,7 @@ ConsistencyCheck check_slice_at_step(const SimplexMesh4& mesh, const TimeSeries&
       slice_at_time(mesh, time, ctx.times.at(ctx.first_step), ctx.times.at(ctx.last_step), &gs);
   std::ostringstream d;
   d.precision(17);
-  d << "faces at step " << k << " (t = " << time << "): " << slice.tets.size()
+  d << "faces at " << at_step << ": " << slice.tets.size()
     << " tets; 3D table: " << direct.tets.size() << " tets; " << extra << " extra, " << missing
     << " missing, " << moved << " vertices elsewhere; geometric slice: " << geometric.tets.size()
     << " tets, volume " << total_volume3(geometric) << " (3D table " << total_volume3(direct) << ")";

@@ -144,6 +144,13 @@ std::vector<Entry> read_series_json(const fs::path& file) {
   return out;
 }
 
+std::string number_text(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
 std::string dims_text(const Index3& d) {
   return std::to_string(d[0]) + " x " + std::to_string(d[1]) + " x " + std::to_string(d[2]);
 }
@@ -211,15 +218,16 @@ TimeSeries open_series(const std::vector<std::string>& specs, const SeriesOption
                        std::to_string(times.size()) + " times given for " +
                            std::to_string(specs.size()) + " files");
     for (std::size_t k = 0; k < specs.size(); ++k)
-      entries.push_back({times.empty() ? double(k) : times[k], specs[k], "step " + std::to_string(k)});
+      // No time given: the 0-based index, as ParaView gives a file series (time_series.hpp).
+      entries.push_back({times.empty() ? double(k) : times[k], specs[k], "step " + std::to_string(k + 1)});
   }
   for (std::size_t k = 1; k < entries.size(); ++k) {
     const std::string& source = collection.empty() ? entries[k].spec : collection;
     if (!std::isfinite(entries[k].time) || !(entries[k].time > entries[k - 1].time))
       throw InputError(source, entries[k].where,
-                       "times must increase strictly: step " + std::to_string(k) + " has time " +
-                           std::to_string(entries[k].time) + " after " +
-                           std::to_string(entries[k - 1].time));
+                       "times must increase strictly: step " + std::to_string(k + 1) + " (t = " +
+                           number_text(entries[k].time) + ") after step " + std::to_string(k) +
+                           " (t = " + number_text(entries[k - 1].time) + ")");
   }
   if (!std::isfinite(entries[0].time))
     throw InputError(collection.empty() ? entries[0].spec : collection, entries[0].where,

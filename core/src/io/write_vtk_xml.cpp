@@ -3,6 +3,7 @@
 // (coordinates too), so that write -> read is bit-identical;
 // connectivity and offsets as Int64, cell types as UInt8. Binary data is in the machine's byte
 // order, which the byte_order attribute states.
+#include <limits>
 #include <zlib.h>
 
 #include <algorithm>
@@ -58,6 +59,11 @@ std::string native_bytes(const OutArray& a) {
       case io::ScalarType::Float64: std::memcpy(p + 8 * i, &v, 8); break;
       case io::ScalarType::Float32: {
         const auto x = static_cast<float>(v);
+        std::memcpy(p + 4 * i, &x, 4);
+        break;
+      }
+      case io::ScalarType::Int32: {
+        const auto x = static_cast<std::int32_t>(v);
         std::memcpy(p + 4 * i, &x, 4);
         break;
       }
@@ -192,8 +198,16 @@ io::ScalarType narrowest_float(const std::vector<double>& values) {
   return io::ScalarType::Float32;
 }
 
+io::ScalarType narrowest_integer(const std::vector<double>& values) {
+  for (double v : values)
+    if (!(v >= std::numeric_limits<std::int32_t>::min() && v <= std::numeric_limits<std::int32_t>::max()))
+      return io::ScalarType::Int64;
+  return io::ScalarType::Int32;
+}
+
 OutArray from_data_array(const DataArray& a) {
-  return OutArray{a.name, narrowest_float(a.values), a.components, a.values, {}};
+  return OutArray{a.name, a.integer ? narrowest_integer(a.values) : narrowest_float(a.values),
+                  a.components, a.values, {}};
 }
 
 double tet_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {

@@ -26,6 +26,14 @@ struct Projected5 {
   std::array<P3, 5> u;
   std::array<double, 5> s;
   std::array<double, 5> t;
+  // f at each point (the mesh's values), or NaN when the mesh has none.
+  std::array<double, 5> f{kNoValue, kNoValue, kNoValue, kNoValue, kNoValue};
+  static constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
+  bool has_values() const {
+    for (double v : f)
+      if (!std::isfinite(v)) return false;
+    return true;
+  }
 };
 
 // The four indices other than i, increasing.
@@ -153,6 +161,7 @@ void construct_double(const Projected5& in, const double* w, SimplexProjection& 
   const double t_neg = side_mean(sd.neg, sd.nneg, w, in.t.data());
   out.dt = s_pos - s_neg;
   out.t_mid = 0.5 * (t_pos + t_neg);
+  out.f_mid = 0.5 * (side_mean(sd.pos, sd.npos, w, in.f.data()) + side_mean(sd.neg, sd.nneg, w, in.f.data()));
 }
 
 // Exact constructions: lambda, R, s+, s-, t+, t- in exact arithmetic, rounded once.
@@ -195,6 +204,13 @@ void construct_exact(const Projected5& in, SimplexProjection& out) {
   const FT t_neg = mean(sd.neg, sd.nneg, [&](int k) { return FT(in.t[k]); });
   out.dt = CGAL::to_double(FT(s_pos - s_neg).exact());
   out.t_mid = CGAL::to_double(FT((t_pos + t_neg) / 2).exact());
+  if (!in.has_values()) {
+    out.f_mid = Projected5::kNoValue;
+    return;
+  }
+  const FT f_pos = mean(sd.pos, sd.npos, [&](int k) { return FT(in.f[k]); });
+  const FT f_neg = mean(sd.neg, sd.nneg, [&](int k) { return FT(in.f[k]); });
+  out.f_mid = CGAL::to_double(FT((f_pos + f_neg) / 2).exact());
 }
 
 // Full classification: five orientations. The double kernels keep the determinant values as the
@@ -272,6 +288,7 @@ void classify_coincident_pair(const Projected5& in, int i, int j, SimplexProject
   out.radon_point = in.u[i];
   out.dt = in.s[p] - in.s[n];
   out.t_mid = 0.5 * (in.t[p] + in.t[n]);
+  out.f_mid = 0.5 * (in.f[p] + in.f[n]);
 }
 
 constexpr std::uint64_t kNoSpatialNode = std::numeric_limits<std::uint64_t>::max();
@@ -371,6 +388,7 @@ std::vector<SimplexProjection> classify_simplices(const SimplexMesh4& mesh,
       spatial[i] = spatial_node_of(mesh.keys[i], options.spatial_node_count);
   }
 
+  const bool with_values = mesh.values.size() == np;
   std::vector<SimplexProjection> result(ns);
   std::atomic<std::uint64_t> decided{0}, rejected{0}, calls{0};
   std::atomic<std::uint64_t> predicate_calls{0}, predicate_failures{0};
@@ -382,7 +400,9 @@ std::vector<SimplexProjection> classify_simplices(const SimplexMesh4& mesh,
     for (std::size_t s = range.begin(); s != range.end(); ++s) {
       const auto& simplex = mesh.simplices[s];
       for (int k = 0; k < 5; ++k) p[k] = mesh.points[simplex[k]];
-      const Projected5 in = gather(p, frame);
+      Projected5 in = gather(p, frame);
+      if (with_values)
+        for (int k = 0; k < 5; ++k) in.f[k] = mesh.values[simplex[k]];
       if (shortcut) {
         for (int k = 0; k < 5; ++k) node[k] = spatial[simplex[k]];
         int c = 0;

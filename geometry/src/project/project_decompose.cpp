@@ -91,6 +91,8 @@ ThickTetMesh decompose_simplices(const SimplexMesh4& mesh, const ProjectionFrame
   out.points.resize(total_points);
   out.t.resize(total_points);
   out.dt.resize(total_points);
+  const bool with_values = mesh.values.size() == np;
+  if (with_values) out.f.resize(total_points);
   out.tets.resize(tet_offset[ns]);
   out.tet_class.resize(tet_offset[ns]);
   out.tet_source.resize(tet_offset[ns]);
@@ -100,6 +102,7 @@ ThickTetMesh decompose_simplices(const SimplexMesh4& mesh, const ProjectionFrame
       out.points[i] = frame.project(mesh.points[i]);
       out.t[i] = mesh.points[i][3];
       out.dt[i] = table1 ? 1.0 : 0.0;
+      if (with_values) out.f[i] = mesh.values[i];
     }
   };
   auto tets = [&](const tbb::blocked_range<std::size_t>& range) {
@@ -113,6 +116,7 @@ ThickTetMesh decompose_simplices(const SimplexMesh4& mesh, const ProjectionFrame
         out.points[r] = pr.radon_point;
         out.t[r] = pr.t_mid;
         out.dt[r] = pr.dt;
+        if (with_values) out.f[r] = pr.f_mid;
       }
       const auto& simplex = mesh.simplices[s];
       for (int k = 0; k < n; ++k) {

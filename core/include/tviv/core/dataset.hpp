@@ -13,6 +13,9 @@ struct DataArray {
   std::string name;
   int components = 1;
   std::vector<double> values;  // components values per tuple, tuple-major
+  // Whole numbers, written as an integer array (Int32 when every value fits, else Int64), so
+  // that codes and indices read as integers in ParaView.
+  bool integer = false;
 };
 
 struct Dataset {

@@ -80,8 +80,13 @@ struct ThickTetMesh {
   std::vector<std::array<double, 3>> points;
   std::vector<double> t;
   std::vector<double> dt;
+  // f at each point: the input point's value; at R the mean of f at the fibre's two ends, each
+  // the Radon-weighted mean of its side's values (as t at R; project.hpp). Empty when the
+  // projected simplices carried no values.
+  std::vector<double> f;
   std::vector<std::array<std::uint32_t, 4>> tets;
-  std::vector<std::uint8_t> tet_class;   // projection class code of the source 4-simplex
+  std::vector<std::uint8_t> tet_class;   // ProjectionClass code of the source 4-simplex (enum value;
+                                         // paper_class_number() gives the paper's number)
   std::vector<std::uint32_t> tet_source;  // index of the source 4-simplex
 };
 

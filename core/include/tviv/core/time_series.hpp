@@ -2,6 +2,16 @@
 // A time-varying scalar field: one grid and a sequence of scalar fields at strictly increasing
 // times t_k (not necessarily uniform). Steps are loaded on demand so that a long series costs
 // the memory of the steps in use, not of all of them.
+//
+// Steps and times, one rule everywhere (reader, commands, messages, Python):
+//   - A step's time is the time its source gives: the .pvd timestep, the CSV Time column, the
+//     .series time, --times, a single file's own time (FieldData TimeValue, PLOT3D Q header), a
+//     synthetic field's t0 + k * time_step. Where none is given (a list of files, arrays taken as
+//     steps) the time is the step's 0-based index, 0, 1, 2, ..., as ParaView numbers a file
+//     series.
+//   - Steps are numbered from 1 wherever a person reads or types them (--steps i:j, messages,
+//     check names such as slice@step3); an index k here is that number minus one.
+//   - A message about a step says both: "step 3 (t = 2)".
 #include <functional>
 #include <memory>
 #include <string>

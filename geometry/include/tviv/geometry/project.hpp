@@ -25,7 +25,15 @@
 // ThickTetMesh::dt refer here): positive for a positively oriented 4-simplex, negative for an
 // inverted one, so that overlapping shadows of a consistently triangulated volume add up to the
 // right thickness (DESIGN.md section 1: signed volumes everywhere). The t at R is the mean of the
-// time coordinate at the two fibre ends.
+// time coordinate at the two fibre ends, and so is f at R (the point midway along the fibre: f
+// is linear on the 4-simplex, as the extraction interpolates it, and each fibre end's f is its
+// side's Radon-weighted mean of the vertex values, as its position is).
+//
+// Class numbers in files. ProjectionClass's enum values are codes (class 5 is 6). What is
+// written for people (tviv project's .vtu/.pvd, the Python module's paper_class) is the paper's
+// number, paper_class_number(): 0 flat, 1, 2, 3, 4, 5, with 3(a) and 3(b) both 3 and told apart
+// by paper_subclass(): 1 for (a), 2 for (b), 0 for every other class. Histograms (--json
+// class_histogram) are keyed by projection_class_name(): "flat", "1", "2", "3a", "3b", "4", "5".
 //
 // Decomposition (Table 2): the tetrahedra are the cone from R over the boundary triangles of the
 // shadow not containing R; combinatorially, every tetrahedron is R plus the five points minus one
@@ -74,6 +82,15 @@ inline constexpr int kProjectionClassCount = 7;
 
 // "flat", "1", "2", "3a", "3b", "4", "5".
 std::string_view projection_class_name(ProjectionClass c);
+// The paper's class number (0 for flat; 3 for both 3(a) and 3(b)) and the 3(a)/3(b) subclass
+// (1 = a, 2 = b, 0 otherwise): see "Class numbers in files" above.
+constexpr int paper_class_number(ProjectionClass c) {
+  constexpr int number[kProjectionClassCount] = {0, 1, 2, 3, 3, 4, 5};
+  return number[static_cast<int>(c)];
+}
+constexpr int paper_subclass(ProjectionClass c) {
+  return c == ProjectionClass::c3a ? 1 : c == ProjectionClass::c3b ? 2 : 0;
+}
 // Table 2 tetrahedra per class (0, 6, 4, 4, 3, 2, 1).
 int table2_tet_count(ProjectionClass c);
 // Table 1 tetrahedra per class (0, 2, 1, 2, 1, 1, 1).
@@ -127,6 +144,7 @@ struct SimplexProjection {
   std::array<std::int8_t, 5> sign{};      // sign of lambda_i
   std::array<double, 3> radon_point{};    // R (unset when flat)
   double t_mid = 0.0;                     // mean t of the two fibre ends at R
+  double f_mid = 0.0;                     // mean f of the two fibre ends at R (NaN without values)
   double dt = 0.0;                        // signed fibre length at R
   bool from_shortcut = false;             // decided by the structural shortcut
 };
@@ -148,7 +166,8 @@ struct ProjectStats {
   }
 };
 
-// Projects and classifies one 4-simplex given by its five 4D points (no shortcut).
+// Projects and classifies one 4-simplex given by its five 4D points (no shortcut; f_mid is NaN:
+// no values given).
 template <class Kernel = FilteredExactKernel>
 SimplexProjection project_simplex(const std::array<std::array<double, 4>, 5>& p,
                                   const ProjectionFrame& frame);
@@ -161,7 +180,8 @@ std::vector<SimplexProjection> classify_simplices(const SimplexMesh4& mesh,
                                                   ProjectStats* stats = nullptr);
 
 // The tetrahedra of already classified simplices. Points: first the projected input points (own
-// t, dt = 0; dt = 1 for Table 1), then one R per non-flat simplex (Table 2 only), in simplex order.
+// t and f, dt = 0; dt = 1 for Table 1), then one R per non-flat simplex (Table 2 only), in simplex
+// order. f is filled when mesh.values has one value per point, else left empty.
 // Tets are emitted in simplex order, each positively oriented (see above).
 ThickTetMesh decompose_simplices(const SimplexMesh4& mesh, const ProjectionFrame& frame,
                                  const std::vector<SimplexProjection>& projection,
