@@ -138,10 +138,8 @@ TEST(CliVocabulary, StepsAreNumberedFromOneAndPrintedWithTheirTimes) {
                             quoted(dir / "x_0002.vti");
   const auto v = run_tviv("validate --data " + files + " --interval 2,5");
   ASSERT_EQ(v.exit_code, 0) << v.out << v.err;
-  EXPECT_TRUE(contains(v.out, "slice@step1: PASS")) << v.out;
-  EXPECT_TRUE(contains(v.out, "faces at step 1 (t = 0)")) << v.out;
-  EXPECT_TRUE(contains(v.out, "slice@step3: PASS")) << v.out;
-  EXPECT_TRUE(contains(v.out, "faces at step 3 (t = 2)")) << v.out;
+  EXPECT_TRUE(contains(v.out, "slice@step1: faces at step 1 (t = 0)")) << v.out;
+  EXPECT_TRUE(contains(v.out, "slice@step3: faces at step 3 (t = 2)")) << v.out;
   EXPECT_FALSE(contains(v.out, "slice@0")) << v.out;
   // A CSV gives its own times (here 10, 20, 30): the step numbers stay 1..3.
   test::write_text(dir / "s.csv", "Time,FILE\n10,x_0000.vti\n20,x_0001.vti\n30,x_0002.vti\n");
@@ -193,11 +191,11 @@ TEST(CliVocabulary, RenderOfAnEmptyIntervalWarnsAsValidateDoes) {
 // tviv project's .vtu: class is the paper's number, subclass tells 3(a) from 3(b), both integer
 // arrays; counted against the --json histogram (keyed "1", "2", "3a", "3b", "4", "5") times the
 // Table 2 tetrahedra per class. f at each point is the field there: on the synthetic linear field
-// f = a x + b y + c z + d t is exact at every point of the volume, R included (at the fibre's
+// f = x + 0.5 y + 0.25 z + 2 t (its default coefficients) is exact at every point of the volume, R included (at the fibre's
 // midpoint, where t is).
 TEST(CliVocabulary, ProjectWritesThePapersClassNumbersAndF) {
   test::TempDir dir;
-  const auto p = run_tviv("project --data linear --synth-dims 6,6,6 --linear 1,0.5,0.25,2 --interval 1.5,3 "
+  const auto p = run_tviv("project --data linear --synth-dims 6,6,6 --interval 1.5,3 "
                           "--json --quiet -o " + quoted(dir / "p.vtu"));
   ASSERT_EQ(p.exit_code, 0) << p.err;
   const auto hist = nlohmann::json::parse(p.out)["class_histogram"];
@@ -225,8 +223,8 @@ TEST(CliVocabulary, ProjectWritesThePapersClassNumbersAndF) {
   EXPECT_GT(hist["5"].get<std::uint64_t>() + hist["4"].get<std::uint64_t>(), 0u) << hist.dump();
   // Integer arrays in the file.
   const std::string text = test::read_text(dir / "p.vtu");
-  EXPECT_TRUE(std::regex_search(text, std::regex("type=\"Int32\" Name=\"class\""))) << "class not Int32";
-  EXPECT_TRUE(std::regex_search(text, std::regex("type=\"Int32\" Name=\"subclass\"")));
+  EXPECT_TRUE(contains(text, "type=\"Int32\" Name=\"class\"")) << "class not Int32";
+  EXPECT_TRUE(contains(text, "type=\"Int32\" Name=\"subclass\""));
   // f: within the interval, and the linear field's value at every point. The tolerance is
   // rounding only: a weighted mean of five doubles and a four-term sum, scaled by |f| <= 12.
   const auto& pts = std::get<TetrahedralGrid>(d.grid).points;

@@ -255,13 +255,13 @@ TimeSeries open_series(const std::vector<std::string>& specs, const SeriesOption
       const Dataset d = read_dataset(spec, header);
       const std::string diff = grid_difference(*grid, d.grid);
       if (!diff.empty())
-        throw InputError(spec, "grid", diff + " in step 0 (" + entries[0].spec + ")");
+        throw InputError(spec, "grid", diff + " in step 1 (" + entries[0].spec + ")");
     }
     steps.push_back(TimeStep{entries[k].time, spec, [spec, read, grid, array] {
                                const Dataset d = read_dataset(spec, read);
                                const std::string diff = grid_difference(*grid, d.grid);
                                if (!diff.empty())
-                                 throw InputError(spec, "grid", diff + " in step 0 (changed since the series was opened)");
+                                 throw InputError(spec, "grid", diff + " in step 1 (changed since the series was opened)");
                                return select_scalar(d, array, spec);
                              }});
   }
