@@ -7,16 +7,19 @@ namespace tviv::cli {
 using namespace tviv::render;
 
 VolumeTau::VolumeTau(const Scene& scene, const Camera& camera, double diagonal, double span)
-    : boundary_surfaces_(!scene.boundary_surfaces.empty()), reference_rule_(scene.tau_reference) {
+    : boundary_surfaces_(!scene.boundary_surfaces.empty()) {
   fallback_ = 50.0 / (diagonal * (span > 0 ? span : 1.0));
   if (scene.tau > 0) {
     draw_tau_ = tau_ = scene.tau;
     return;
   }
   AutoTauOptions& o = options_;
-  o.rule = scene.tau_reference       ? AutoTauRule::reference
-           : scene.maximum_intensity ? AutoTauRule::splat
-                                     : AutoTauRule::image;
+  // Maximum intensity too reads its tau off its own frame: the splat estimates the SUM of the
+  // depths along a ray, 9 times the largest single tetrahedron's at the median pixel of the
+  // viscous-fingers scene (bench/RESULTS.md, Session 7: pictures), which left the maximum nearly
+  // black. The maximum is linear in tau as the sum is (max(tau x) = tau max(x)), so the image
+  // rule holds for it.
+  o.rule = scene.tau_reference ? AutoTauRule::reference : AutoTauRule::image;
   o.target_opacity = boundary_surfaces_ ? 0.5 : 0.85;
   if (!scene.volume) return;
   if (o.rule == AutoTauRule::image) from_image_ = true;
@@ -37,8 +40,8 @@ double VolumeTau::finish(const ImageF* drawn) {
 std::string VolumeTau::detail() const {
   const std::string opacity = boundary_surfaces_ ? "0.5" : "0.85";
   if (from_image_) return "median covered pixel of the frame drawn at tau 1, at opacity " + opacity;
-  return std::string("median covered pixel of a ") + (reference_rule_ ? "reference" : "mass-splat") +
-         " estimate at opacity " + opacity + ", accumulated over the step pairs";
+  return "median covered pixel of a reference estimate at opacity " + opacity +
+         ", accumulated over the step pairs";
 }
 
 LayerTau::LayerTau(const Scene& scene, const Camera& camera, double diagonal, std::size_t layer_count)
