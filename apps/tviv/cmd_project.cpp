@@ -216,6 +216,10 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
       {"tets_per_simplex", ps.tets_per_simplex()},
       {"flat", ps.class_count[0]},
       {"class_histogram", hist},
+      // What the .vtu's integer cell arrays hold (geometry/project.hpp "Class numbers in files").
+      {"class_arrays",
+       {{"class", "the paper's class number: 1, 2, 3, 4, 5 (3 for both 3(a) and 3(b))"},
+        {"subclass", "1 for class 3(a), 2 for 3(b), 0 otherwise"}}},
       {"shortcut",
        {{"decided", ps.shortcut_decided},
         {"rejected", ps.shortcut_rejected},
