@@ -3,3 +3,13 @@ add_executable(tviv ${srcs})
 target_link_libraries(tviv PRIVATE tviv_render tviv_validate tviv_geometry tviv_core
                       CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_options(tviv PRIVATE ${TVIV_HARNESS_COMPILE_OPTIONS})
+# A scene's relative data paths are also looked for in the data folder (TVIV_DATA_DIR at run
+# time, else this one): the bundled render/scenes name their data relative to it.
+get_filename_component(tviv_default_data_dir "${TVIV_DATA_DIR}" ABSOLUTE)
+target_compile_definitions(tviv PRIVATE TVIV_DEFAULT_DATA_DIR="${tviv_default_data_dir}")
+if(TVIV_MPI)
+  # The C bindings only (the C++ bindings are deprecated); distributed.cpp is the one file using them.
+  target_link_libraries(tviv PRIVATE MPI::MPI_C)
+  # mpi.h would otherwise declare the (deprecated, separately linked) C++ bindings.
+  target_compile_definitions(tviv PRIVATE TVIV_HAVE_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+endif()

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "distributed.hpp"
 #include "extraction.hpp"
 #include "series_arg.hpp"
 #include "tviv/core/error.hpp"
@@ -87,7 +88,9 @@ bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-int run_project(const ProjectArgs& a, const CommonOptions& common) {
+int run_project(const ProjectArgs& a, const Context& ctx) {
+  const CommonOptions& common = ctx.common;
+  const auto distributed = distributed_run(ctx);
   check_interval(a.alpha, a.beta);
   if (a.direction.size() != 4)
     throw InputError("", "--direction", "expected four components x,y,z,t");
@@ -183,13 +186,14 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
         progress.advance();
         sink_seconds += since(t_sink);
       },
-      &es, &ps);
+      &es, &ps, piece_source(distributed));
   // Keep the report order stable (constant-thickness only where cells exist).
   reports.erase(std::remove_if(reports.begin(), reports.end(),
                                [](const ThicknessReport& r) { return r.name.empty(); }),
                 reports.end());
   const double extract_seconds = es.total_seconds - sink_seconds;
   warn_if_empty_volume("project", ps.simplices, a.alpha, a.beta);
+  print_series_warnings("project", series, common.quiet);
 
   const auto t_write = Clock::now();
   if (pieces) pieces->finish();
@@ -234,8 +238,10 @@ int run_project(const ProjectArgs& a, const CommonOptions& common) {
         {"validate", validate_seconds},
         {"write", write_seconds}}},
       {"validators", nlohmann::json::array()},
-      {"passed", passed}};
+      {"passed", passed},
+      {"warnings", series.warnings()}};
   for (const auto& r : reports) j["validators"].push_back(to_json(r));
+  if (distributed) j["distributed"] = distributed->ranks_json();
 
   if (a.json) std::cout << j.dump(2) << "\n";
   if (a.stats) {
@@ -294,7 +300,7 @@ void register_project(CLI::App& app, Context& ctx) {
       ->check(CLI::PositiveNumber);
   ctx.add(sub, [a, sub, &ctx] {
     resolve_interval(sub, a->alpha, a->beta, a->interval);
-    return run_project(*a, ctx.common);
+    return run_project(*a, ctx);
   });
 }
 

@@ -1,6 +1,7 @@
 // tviv render: draw a scene (JSON file, or built from flags) with the projected-tetrahedra
 // renderer, the CPU reference, or both compared.
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
+#include "distributed.hpp"
 #include "scene_runner.hpp"
 #include "series_arg.hpp"
 #include "tviv/core/error.hpp"
@@ -98,6 +100,34 @@ nlohmann::json build_scene_json(const RenderArgs& a) {
   return j;
 }
 
+// The data folder: TVIV_DATA_DIR, else the folder the build was configured with (CMake's
+// TVIV_DATA_DIR); "" when neither is set.
+std::filesystem::path data_folder() {
+  if (const char* env = std::getenv("TVIV_DATA_DIR"); env && *env) return env;
+#ifdef TVIV_DEFAULT_DATA_DIR
+  return TVIV_DEFAULT_DATA_DIR;
+#else
+  return {};
+#endif
+}
+
+// A scene file's relative data paths: in the scene file's folder, then the working directory,
+// then the data folder; one found in none is an error saying where it was looked for.
+void resolve_scene_data(render::Scene& scene, const std::string& scene_file) {
+  const std::filesystem::path file(scene_file), data = data_folder();
+  std::vector<std::filesystem::path> folders = {file.parent_path(), {}};
+  if (!data.empty()) folders.push_back(data);
+  const std::vector<std::string> missing = render::resolve_scene_paths(scene, folders);
+  if (missing.empty()) return;
+  const std::string scene_folder = file.has_parent_path() ? file.parent_path().string() : ".";
+  throw InputError(scene_file, "data",
+                   "'" + missing.front() + "' not found in the scene's folder (" + scene_folder +
+                       "), the working directory" +
+                       (data.empty() ? std::string(" or a data folder (TVIV_DATA_DIR is not set)")
+                                     : " or the data folder (" + data.string() +
+                                           ", TVIV_DATA_DIR)"));
+}
+
 }  // namespace
 
 void register_render(CLI::App& app, Context& ctx) {
@@ -143,12 +173,10 @@ void register_render(CLI::App& app, Context& ctx) {
     const nlohmann::json j = build_scene_json(*a);
     const std::string source = a->scene_file.empty() ? "scene (from flags)" : a->scene_file;
     render::Scene scene = render::parse_scene(j, source);
-    if (!a->scene_file.empty()) {
-      const std::filesystem::path f(a->scene_file);
-      // Paths from the file are relative to it; paths from --data to the working directory.
-      if (a->series.data.empty())
-        render::resolve_scene_paths(scene, f.has_parent_path() ? f.parent_path() : ".");
-    }
+    // Paths from --data are the command line's (relative to the working directory); paths
+    // from the file are looked for beside it, then as the command line would, then in the
+    // data folder (so that a bundled scene copied elsewhere still finds its data).
+    if (!a->scene_file.empty() && a->series.data.empty()) resolve_scene_data(scene, a->scene_file);
     const std::filesystem::path out(a->output);
     if (out.extension() != ".png")
       throw InputError(a->output, "", "output must be a .png file");
@@ -157,6 +185,8 @@ void register_render(CLI::App& app, Context& ctx) {
     opt.compare = a->compare;
     opt.progress = !ctx.common.quiet;
     opt.series = a->series;
+    const auto distributed = distributed_run(ctx);
+    opt.source = piece_source(distributed);
     if (opt.reference_only && (opt.compare || scene.reference))
       throw InputError("", "--reference", "cannot be combined with --compare / the reference effect");
     const SceneRunResult res = [&] {
@@ -174,6 +204,7 @@ void register_render(CLI::App& app, Context& ctx) {
         throw;
       }
     }();
+    only_root_from_here(ctx);  // a scene drawn without a stream (preview) is rank 0's alone
     // The outputs are one result: if a later one cannot be written (its path is a folder, the
     // disk is full) the earlier ones are removed again, so a failed run leaves no part of it.
     std::vector<std::string> written;
@@ -195,8 +226,11 @@ void register_render(CLI::App& app, Context& ctx) {
       for (const auto& w : written) std::filesystem::remove(w, ignored);
       throw;
     }
+    if (!ctx.common.quiet)
+      for (const std::string& w : res.warnings) std::cerr << "tviv render: warning: " << w << "\n";
     nlohmann::json report = scene_report(scene, res);
     report["written"] = written;
+    if (distributed) report["distributed"] = distributed->ranks_json();
     if (a->json) {
       std::cout << report.dump(2) << "\n";
     } else if (!ctx.common.quiet) {

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "cli.hpp"
+#include "distributed.hpp"
 #include "extraction.hpp"
 #include "series_arg.hpp"
 #include "tviv/core/error.hpp"
@@ -20,7 +21,7 @@ namespace tviv::cli {
 
 // cmd_validate_volume.cpp: --volume FILE, a volume another program may have made.
 int run_validate_volume(const ExtractArgs& a, const std::string& volume, double volume_tolerance,
-                        bool json);
+                        bool json, bool quiet);
 // cmd_validate_mutations.cpp: --mutations, the mutation catalog's matrix on built-in inputs.
 std::function<bool()> add_mutations_option(CLI::App* sub);
 int run_validate_mutations(bool json);
@@ -36,6 +37,7 @@ int run_validate(const ExtractArgs& a, Context& ctx, bool json, bool stats) {
   const Extraction& x = *xp;
   const TimeSeries& series = extraction_series(x);
   warn_if_empty_volume("validate", r.simplices, extraction_alpha(a), extraction_beta(a));
+  print_series_warnings("validate", series, ctx.common.quiet);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (json) {
     nlohmann::json report = {{"command", "validate"},
@@ -43,7 +45,9 @@ int run_validate(const ExtractArgs& a, Context& ctx, bool json, bool stats) {
                              {"beta", extraction_beta(a)},
                              {"stats", stats_json(x)},
                              {"validation", report_json(r)},
-                             {"seconds", seconds}};
+                             {"seconds", seconds},
+                             {"warnings", series.warnings()}};
+    if (a.distributed) report["distributed"] = a.distributed->ranks_json();
     std::cout << report.dump(2) << "\n";
   } else {
     std::cout << r.summary();
@@ -51,7 +55,6 @@ int run_validate(const ExtractArgs& a, Context& ctx, bool json, bool stats) {
     std::cout << (r.passed() ? "PASS" : "FAIL") << ": " << r.simplices
               << " 4-simplices over " << series.step_count() << " steps\n";
   }
-  (void)ctx;
   return r.passed() ? kExitOk : kExitCheckFailed;
 }
 
@@ -75,10 +78,13 @@ void register_validate(CLI::App& app, Context& ctx) {
                   "cell tables; default 0: rounding only)");
   const auto mutations = add_mutations_option(sub);
   ctx.add(sub, [=, &ctx] {
+    if (mutations() || !volume->empty()) only_root_from_here(ctx);  // not distributed
     if (mutations()) return run_validate_mutations(*json);
     resolve_interval(sub, a->alpha, a->beta, a->interval);
-    if (!volume->empty()) return run_validate_volume(*a, *volume, *volume_tolerance, *json);
+    if (!volume->empty())
+      return run_validate_volume(*a, *volume, *volume_tolerance, *json, ctx.common.quiet);
     a->progress = !ctx.common.quiet;
+    a->distributed = distributed_run(ctx);
     return run_validate(*a, ctx, *json, *stats);
   });
 }

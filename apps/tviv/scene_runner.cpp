@@ -143,6 +143,7 @@ class SceneBoundaries {
 // The stream: per step pair, extract; project and draw (when the scene draws the volume); its
 // boundary pieces (when an effect needs them); then drop it. Stage times summed over the pairs.
 void stream_scene(const Scene& scene, const TimeSeries& series, bool show_progress,
+                  const PieceSource& source,
                   const std::function<void(const ThickTetMesh&)>& draw_volume,
                   SceneBoundaries& boundaries, StageLog& log, nlohmann::json& counts) {
   auto t = log.time("table");
@@ -180,7 +181,7 @@ void stream_scene(const Scene& scene, const TimeSeries& series, bool show_progre
           progress.advance();
           sink_seconds += since(t0);
         },
-        &es);
+        &es, nullptr, source);
   } else {
     stream_pair_volumes(
         series, tables, eo,
@@ -190,7 +191,7 @@ void stream_scene(const Scene& scene, const TimeSeries& series, bool show_progre
           progress.advance();
           sink_seconds += since(t0);
         },
-        &es);
+        &es, source);
   }
   log.add("extract", es.total_seconds - sink_seconds - project_seconds);
   log.detail("extract", std::to_string(simplices) + " 4-simplices, " +
@@ -214,6 +215,7 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
   const bool draw_ref = options.reference_only || compare;
 
   const TimeSeries series = open_scene_series(scene, options.series, log);
+  res.warnings = series.warnings();
   check_scene_colours(scene, series.step_count());
   const ColorMap colours = scene_colour_map(scene, step_times(series));
   const ProjectionFrame frame = make_projection_frame(scene.projection_direction);
@@ -256,7 +258,7 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
   };
 
   if (scene.preview) draw_volume(preview);
-  else stream_scene(scene, series, options.progress, draw_volume, boundaries, log, res.counts);
+  else stream_scene(scene, series, options.progress, options.source, draw_volume, boundaries, log, res.counts);
   boundaries.finish(res.counts, log);
 
   if (tau.from_image() && !canvases.empty()) {
@@ -304,6 +306,7 @@ nlohmann::json scene_report(const Scene& scene, const SceneRunResult& result) {
   }
   j["total_seconds"] = total;
   j["counts"] = result.counts;
+  j["warnings"] = result.warnings;
   if (!result.metrics.empty()) j["metrics"] = result.metrics;
   if (!result.gl.version.empty())
     j["gl"] = {{"version", result.gl.version}, {"renderer", result.gl.renderer}};

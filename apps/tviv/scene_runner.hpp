@@ -14,6 +14,7 @@
 
 #include "scene_stages.hpp"
 #include "series_arg.hpp"
+#include "tviv/geometry/pipeline.hpp"
 #include "tviv/render/gl_renderer.hpp"
 #include "tviv/render/image.hpp"
 #include "tviv/render/scene.hpp"
@@ -27,6 +28,9 @@ struct SceneRunOptions {
   // How to open the scene's data besides its data, array and steps (which the scene gives):
   // --synth-steps, --synth-dims, --times, ... (series_arg.hpp).
   SeriesArgs series;
+  // Where the step pairs' pieces come from (pipeline.hpp): empty for this process's own
+  // extraction; under mpirun the ranks' stream (distributed.hpp).
+  PieceSource source;
 };
 
 struct SceneRunResult {
@@ -37,6 +41,7 @@ struct SceneRunResult {
   render::GlInfo gl;
   nlohmann::json counts = nlohmann::json::object();
   nlohmann::json metrics = nlohmann::json::object();  // when compared
+  std::vector<std::string> warnings;  // the reader's, about the scene's series (TimeSeries)
   bool ran(const std::string& stage) const {
     for (const auto& s : stages)
       if (s.name == stage) return true;
@@ -46,7 +51,7 @@ struct SceneRunResult {
 
 SceneRunResult run_scene(const render::Scene& scene, const SceneRunOptions& options);
 
-// The report as JSON: scene, stages, counts, metrics, GL strings.
+// The report as JSON: scene, stages, counts, metrics, GL strings, warnings.
 nlohmann::json scene_report(const render::Scene& scene, const SceneRunResult& result);
 
 }  // namespace tviv::cli

@@ -46,6 +46,12 @@ void add_interval_options(CLI::App* sub, double& alpha, double& beta, std::vecto
 bool resolve_interval(const CLI::App* sub, double& alpha, double& beta,
                       const std::vector<double>& interval, bool required = true);
 
+// The reader's warnings about the series (TimeSeries::warnings: cells skipped or split, a
+// WholeExtent beyond the piece, PLOT3D trailing bytes, CSV paths found by file name), one line
+// each on standard error as "tviv COMMAND: warning: ...", once per series; none under --quiet
+// (the --json reports list them as "warnings" either way).
+void print_series_warnings(const std::string& command, const TimeSeries& series, bool quiet);
+
 // Checks alpha <= beta and both finite; InputError otherwise.
 void check_interval(double alpha, double beta);
 
