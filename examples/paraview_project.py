@@ -3,8 +3,8 @@ its interval volume with the tviv plugin, save the tetrahedra and print the clas
 
     PYTHONPATH=build/python pvpython examples/paraview_project.py SERIES.pvd ALPHA BETA OUT.vtu
 
-(pvbatch works the same.) The .vtu has the arrays of `tviv project -o OUT.vtu` (t, dt per point,
-class and source_simplex per tetrahedron); open it in ParaView, colour by dt.
+(pvbatch works the same.) The .vtu has the arrays of `tviv project -o OUT.vtu` (t, dt, f per point;
+class, subclass and source_simplex per tetrahedron); open it in ParaView, colour by dt.
 """
 import pathlib
 import sys

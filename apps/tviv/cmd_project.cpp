@@ -30,6 +30,7 @@ struct ProjectArgs {
   SeriesArgs series;
   double alpha = std::nan("");
   double beta = std::nan("");
+  std::vector<double> interval;  // --interval A,B
   std::vector<double> direction{0, 0, 0, 1};
   bool table1 = false;
   std::string output;
@@ -42,7 +43,9 @@ struct ProjectArgs {
   int samples_per_cell = 4;
 };
 
-// The tetrahedra as a dataset: points, t and dt per point; class and source simplex per tet.
+// The tetrahedra as a dataset: t, dt and f per point; per tet the paper's class number
+// (integer: 0 flat, 1, 2, 3, 4, 5), the subclass telling 3(a) from 3(b) (integer: 1 = a, 2 = b,
+// 0 otherwise; project.hpp "Class numbers in files") and the source 4-simplex (integer).
 Dataset tets_dataset(const ThickTetMesh& tets, std::uint64_t source_offset) {
   Dataset out;
   TetrahedralGrid tg;
@@ -52,12 +55,18 @@ Dataset tets_dataset(const ThickTetMesh& tets, std::uint64_t source_offset) {
   out.grid = std::move(tg);
   out.point_arrays.push_back({"t", 1, tets.t});
   out.point_arrays.push_back({"dt", 1, tets.dt});
-  DataArray cls{"class", 1, {}}, src{"source_simplex", 1, {}};
+  if (tets.f.size() == tets.points.size()) out.point_arrays.push_back({"f", 1, tets.f});
+  DataArray cls{"class", 1, {}, true}, sub{"subclass", 1, {}, true}, src{"source_simplex", 1, {}, true};
   cls.values.reserve(tets.tets.size());
+  sub.values.reserve(tets.tets.size());
   src.values.reserve(tets.tets.size());
-  for (auto c : tets.tet_class) cls.values.push_back(c);
+  for (auto c : tets.tet_class) {
+    cls.values.push_back(paper_class_number(static_cast<ProjectionClass>(c)));
+    sub.values.push_back(paper_subclass(static_cast<ProjectionClass>(c)));
+  }
   for (auto s : tets.tet_source) src.values.push_back(double(s + source_offset));
   out.cell_arrays.push_back(std::move(cls));
+  out.cell_arrays.push_back(std::move(sub));
   out.cell_arrays.push_back(std::move(src));
   return out;
 }
@@ -69,6 +78,7 @@ void append_tets(ThickTetMesh& all, const ThickTetMesh& part, std::uint32_t sour
   all.points.insert(all.points.end(), part.points.begin(), part.points.end());
   all.t.insert(all.t.end(), part.t.begin(), part.t.end());
   all.dt.insert(all.dt.end(), part.dt.begin(), part.dt.end());
+  all.f.insert(all.f.end(), part.f.begin(), part.f.end());
   for (auto t : part.tets) all.tets.push_back({t[0] + base, t[1] + base, t[2] + base, t[3] + base});
   all.tet_class.insert(all.tet_class.end(), part.tet_class.begin(), part.tet_class.end());
   for (auto s : part.tet_source) all.tet_source.push_back(s + source_offset);
@@ -91,7 +101,7 @@ int run_project(const ProjectArgs& a, const Context& ctx) {
     throw InputError(a.output, "-o",
                      "the output must be a .vtu file (one file) or a .pvd (one .vtu per step pair, "
                      "written as they come)");
-  const ProjectionKernel kernel = parse_projection_kernel(a.kernel);
+  const ProjectionKernel kernel = parse_projection_kernel(canonical_kernel(a.kernel));
 
   const auto t_open = Clock::now();
   const TimeSeries series = open_series_arg(a.series);
@@ -204,12 +214,16 @@ int run_project(const ProjectArgs& a, const Context& ctx) {
       {"steps", series.step_count()},
       {"direction", a.direction},
       {"decomposition", a.table1 ? "table1" : "table2"},
-      {"kernel", a.kernel},
+      {"kernel", canonical_kernel(a.kernel)},
       {"simplices_in", ps.simplices},
       {"tets_out", ps.tets},
       {"tets_per_simplex", ps.tets_per_simplex()},
       {"flat", ps.class_count[0]},
       {"class_histogram", hist},
+      // What the .vtu's integer cell arrays hold (geometry/project.hpp "Class numbers in files").
+      {"class_arrays",
+       {{"class", "the paper's class number: 1, 2, 3, 4, 5 (3 for both 3(a) and 3(b))"},
+        {"subclass", "1 for class 3(a), 2 for 3(b), 0 otherwise"}}},
       {"shortcut",
        {{"decided", ps.shortcut_decided},
         {"rejected", ps.shortcut_rejected},
@@ -266,8 +280,7 @@ void register_project(CLI::App& app, Context& ctx) {
   CLI::App* sub = app.add_subcommand(
       "project", "project the 4D interval volume to 3D tetrahedra carrying dt (.vtu)");
   add_series_options(sub, a->series);
-  sub->add_option("--alpha", a->alpha, "lower isovalue")->required();
-  sub->add_option("--beta", a->beta, "upper isovalue (alpha <= beta)")->required();
+  add_interval_options(sub, a->alpha, a->beta, a->interval);
   sub->add_option("--direction", a->direction, "projection direction x,y,z,t (default 0,0,0,1)")
       ->delimiter(',')
       ->expected(4);
@@ -277,8 +290,7 @@ void register_project(CLI::App& app, Context& ctx) {
                   "memory stays flat)")->required();
   sub->add_flag("--stats", a->stats, "print counts, timings and validator verdicts");
   sub->add_flag("--json", a->json, "print the report as JSON on standard output");
-  sub->add_option("--kernel", a->kernel, "classifier: filtered (default), exact, naive")
-      ->check(CLI::IsMember({"filtered", "exact", "naive"}));
+  sub->add_option("--kernel", a->kernel, kKernelHelp)->check(CLI::IsMember(kKernelNames));
   sub->add_flag("--no-shortcut", a->no_shortcut, "classify every simplex with the predicates");
   sub->add_flag("--no-validate", a->no_validate, "skip the thickness validators");
   sub->add_option("--fibre-samples", a->fibre_samples, "random points for the fibre identity")
@@ -286,7 +298,10 @@ void register_project(CLI::App& app, Context& ctx) {
   sub->add_option("--samples-per-cell", a->samples_per_cell,
                   "random points per fully-inside cell for the constant-thickness check")
       ->check(CLI::PositiveNumber);
-  ctx.add(sub, [a, &ctx] { return run_project(*a, ctx); });
+  ctx.add(sub, [a, sub, &ctx] {
+    resolve_interval(sub, a->alpha, a->beta, a->interval);
+    return run_project(*a, ctx);
+  });
 }
 
 }  // namespace tviv::cli

@@ -80,6 +80,7 @@ void register_validate(CLI::App& app, Context& ctx) {
   ctx.add(sub, [=, &ctx] {
     if (mutations() || !volume->empty()) only_root_from_here(ctx);  // not distributed
     if (mutations()) return run_validate_mutations(*json);
+    resolve_interval(sub, a->alpha, a->beta, a->interval);
     if (!volume->empty())
       return run_validate_volume(*a, *volume, *volume_tolerance, *json, ctx.common.quiet);
     a->progress = !ctx.common.quiet;

@@ -225,7 +225,9 @@ def tets_to_vtk(tets, output):
 
     add(output.GetPointData(), "t", tets.t)
     add(output.GetPointData(), "dt", tets.dt)
+    add(output.GetPointData(), "f", tets.f)
     add(output.GetCellData(), "class", class_values(tets))
+    add(output.GetCellData(), "subclass", tets.subclass)
     add(output.GetCellData(), "source_simplex", tets.tet_source)
 
     names, counts = _histogram_arrays(tets)
@@ -235,11 +237,12 @@ def tets_to_vtk(tets, output):
 
 
 def class_values(tets):
-    """The `class` cell array as `tviv project` writes it: the library's projection class code of
-    each tetrahedron's source 4-simplex (flat 0, 1 1, 2 2, 3a 3, 3b 4, 4 5, 5 6). Should the
-    command write another encoding, this is the one place to follow it (the plugin's test
-    compares the two files and prints the code-to-value pairs it sees)."""
-    return tets.tet_class
+    """The `class` cell array as `tviv project` writes it: the paper's class number of each
+    tetrahedron's source 4-simplex (1, 2, 3, 4, 5; 3(a) and 3(b) are both 3, told apart by the
+    `subclass` array: 1 = a, 2 = b, 0 otherwise; geometry/project.hpp "Class numbers in files").
+    Should the command write another encoding, this is the one place to follow it (the plugin's
+    test compares the two files and prints the code-to-value pairs it sees)."""
+    return tets.paper_class
 
 
 def _histogram_arrays(tets):

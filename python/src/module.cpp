@@ -292,6 +292,7 @@ std::shared_ptr<Tets> project_series(SeriesPtr series, double alpha, double beta
           all.points.insert(all.points.end(), part.points.begin(), part.points.end());
           all.t.insert(all.t.end(), part.t.begin(), part.t.end());
           all.dt.insert(all.dt.end(), part.dt.begin(), part.dt.end());
+          all.f.insert(all.f.end(), part.f.begin(), part.f.end());
           for (const auto& t : part.tets)
             all.tets.push_back({t[0] + base, t[1] + base, t[2] + base, t[3] + base});
           all.tet_class.insert(all.tet_class.end(), part.tet_class.begin(), part.tet_class.end());
@@ -466,7 +467,26 @@ PYBIND11_MODULE(tviv, m) {
       })
       .def_property_readonly("tet_class", [](py::object self) {
         return view_vector(self.cast<const Tets&>().mesh.tet_class, self);
-      }, "(T,) uint8 projection class code of the source 4-simplex")
+      }, "(T,) uint8 projection class code of the source 4-simplex (the enum value: class 5 is 6; "
+         "paper_class and subclass give the paper's numbering)")
+      .def_property_readonly("f", [](py::object self) {
+        return view_vector(self.cast<const Tets&>().mesh.f, self);
+      }, "(P,) float64 f at each point (at a Radon point: midway along its fibre, as t)")
+      .def_property_readonly("paper_class", [](const Tets& t) {
+        py::array_t<std::int32_t> out(static_cast<py::ssize_t>(t.mesh.tet_class.size()));
+        auto* p = out.mutable_data();
+        for (std::size_t i = 0; i < t.mesh.tet_class.size(); ++i)
+          p[i] = paper_class_number(static_cast<ProjectionClass>(t.mesh.tet_class[i]));
+        return out;
+      }, "(T,) int32 the paper's class number (0 flat, 1, 2, 3, 4, 5; 3 for 3(a) and 3(b)), as "
+         "the .vtu's class array")
+      .def_property_readonly("subclass", [](const Tets& t) {
+        py::array_t<std::int32_t> out(static_cast<py::ssize_t>(t.mesh.tet_class.size()));
+        auto* p = out.mutable_data();
+        for (std::size_t i = 0; i < t.mesh.tet_class.size(); ++i)
+          p[i] = paper_subclass(static_cast<ProjectionClass>(t.mesh.tet_class[i]));
+        return out;
+      }, "(T,) int32 1 for class 3(a), 2 for 3(b), 0 otherwise, as the .vtu's subclass array")
       .def_property_readonly("tet_source", [](py::object self) {
         return view_vector(self.cast<const Tets&>().mesh.tet_source, self);
       }, "(T,) uint32 index of the source 4-simplex")
@@ -528,7 +548,7 @@ PYBIND11_MODULE(tviv, m) {
         "pair by step pair, the tetrahedra in the order of the command's .vtu (GIL released; "
         "progress(done, total) after each pair).");
   m.def("table", &table, py::arg("cell") = "cube", py::arg("dim") = 3, py::arg("interval") = true,
-        py::arg("kernel") = "epick", py::arg("output") = py::none(),
+        py::arg("kernel") = "filtered", py::arg("output") = py::none(),
         "Generates a whole lookup table (`tviv table generate`): its counts, checksum and "
         "simplices per entry; written as .xit to output when given.");
   register_render(m);

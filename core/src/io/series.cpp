@@ -198,6 +198,13 @@ std::vector<Entry> read_series_json(const fs::path& file) {
   return out;
 }
 
+std::string number_text(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
 std::string dims_text(const Index3& d) {
   return std::to_string(d[0]) + " x " + std::to_string(d[1]) + " x " + std::to_string(d[2]);
 }
@@ -265,16 +272,17 @@ TimeSeries open_series(const std::vector<std::string>& specs, const SeriesOption
                        std::to_string(times.size()) + " times given for " +
                            std::to_string(specs.size()) + " files");
     for (std::size_t k = 0; k < specs.size(); ++k)
-      entries.push_back({times.empty() ? double(k) : times[k], specs[k], "step " + std::to_string(k),
+      // No time given: the 0-based index, as ParaView gives a file series (time_series.hpp).
+      entries.push_back({times.empty() ? double(k) : times[k], specs[k], "step " + std::to_string(k + 1),
                          specs[k], false});
   }
   for (std::size_t k = 1; k < entries.size(); ++k) {
     const std::string& source = collection.empty() ? entries[k].spec : collection;
     if (!std::isfinite(entries[k].time) || !(entries[k].time > entries[k - 1].time))
       throw InputError(source, entries[k].where,
-                       "times must increase strictly: step " + std::to_string(k) + " has time " +
-                           std::to_string(entries[k].time) + " after " +
-                           std::to_string(entries[k - 1].time));
+                       "times must increase strictly: step " + std::to_string(k + 1) + " (t = " +
+                           number_text(entries[k].time) + ") after step " + std::to_string(k) +
+                           " (t = " + number_text(entries[k - 1].time) + ")");
   }
   if (!std::isfinite(entries[0].time))
     throw InputError(collection.empty() ? entries[0].spec : collection, entries[0].where,
@@ -305,13 +313,13 @@ TimeSeries open_series(const std::vector<std::string>& specs, const SeriesOption
       warnings.add(spec, d.warnings);
       const std::string diff = grid_difference(*grid, d.grid);
       if (!diff.empty())
-        throw InputError(spec, "grid", diff + " in step 0 (" + entries[0].spec + ")");
+        throw InputError(spec, "grid", diff + " in step 1 (" + entries[0].spec + ")");
     }
     steps.push_back(TimeStep{entries[k].time, spec, [spec, read, grid, array] {
                                const Dataset d = read_dataset(spec, read);
                                const std::string diff = grid_difference(*grid, d.grid);
                                if (!diff.empty())
-                                 throw InputError(spec, "grid", diff + " in step 0 (changed since the series was opened)");
+                                 throw InputError(spec, "grid", diff + " in step 1 (changed since the series was opened)");
                                return select_scalar(d, array, spec);
                              }});
   }
