@@ -1,7 +1,18 @@
 file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tviv/*.cpp)
-add_executable(tviv ${srcs})
-target_link_libraries(tviv PRIVATE tviv_render tviv_validate tviv_geometry tviv_core
+# The scene runner and the --data rules, compiled once for the program and the Python module
+# (python/: tviv.render runs scenes through the same runner).
+set(tviv_scene_sources scene_runner scene_canvas scene_framing scene_layers scene_tau series_arg)
+list(TRANSFORM tviv_scene_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/tviv/)
+list(TRANSFORM tviv_scene_sources APPEND .cpp)
+list(REMOVE_ITEM srcs ${tviv_scene_sources})
+add_library(tviv_scene_objects OBJECT ${tviv_scene_sources})
+target_include_directories(tviv_scene_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tviv)
+target_link_libraries(tviv_scene_objects PUBLIC tviv_render tviv_validate tviv_geometry tviv_core
                       CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+target_compile_options(tviv_scene_objects PRIVATE ${TVIV_HARNESS_COMPILE_OPTIONS})
+add_executable(tviv ${srcs})
+target_link_libraries(tviv PRIVATE tviv_scene_objects tviv_render tviv_validate tviv_geometry
+                      tviv_core CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_options(tviv PRIVATE ${TVIV_HARNESS_COMPILE_OPTIONS})
 # A scene's relative data paths are also looked for in the data folder (TVIV_DATA_DIR at run
 # time, else this one): the bundled render/scenes name their data relative to it.

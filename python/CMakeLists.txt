@@ -37,21 +37,20 @@ message(STATUS "tviv: Python module for ${Python_EXECUTABLE} (pybind11 ${pybind1
 # independent code (CGAL's thread-local statics otherwise cannot be relocated into it). With
 # -fno-semantic-interposition GCC still inlines and calls the libraries' own functions directly,
 # as in the default PIE build, so the command's code is not slowed by the flag.
-foreach(lib tviv_core tviv_geometry tviv_validate tviv_render)
+foreach(lib tviv_core tviv_geometry tviv_validate tviv_render tviv_scene_objects)
   set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     target_compile_options(${lib} PRIVATE -fno-semantic-interposition)
   endif()
 endforeach()
 
-# series_arg.cpp: the --data / --steps rules of the command line (synthetic names, "i:j"), so a
-# Python call opens a series exactly as `tviv ... --data` does, with the same error lines.
+# tviv_scene_objects (apps/): the --data / --steps rules of the command line (synthetic names,
+# "i:j"), so a Python call opens a series exactly as `tviv ... --data` does, with the same error
+# lines, and the scene runner, so tviv.render streams a series as `tviv render` does.
 pybind11_add_module(tviv_python MODULE
-  src/module.cpp src/render.cpp src/boundaries.cpp
-  ${CMAKE_SOURCE_DIR}/apps/tviv/series_arg.cpp)
-target_include_directories(tviv_python PRIVATE ${CMAKE_SOURCE_DIR}/apps/tviv)
-target_link_libraries(tviv_python PRIVATE tviv_render tviv_validate tviv_geometry tviv_core
-                      CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+  src/module.cpp src/render.cpp src/boundaries.cpp)
+target_link_libraries(tviv_python PRIVATE tviv_scene_objects tviv_render tviv_validate
+                      tviv_geometry tviv_core CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 set_target_properties(tviv_python PROPERTIES
   OUTPUT_NAME tviv
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
+#include "extraction.hpp"
 #include "scene_runner.hpp"
 #include "tviv/core/error.hpp"
 #include "tviv/core/io.hpp"
@@ -40,6 +41,7 @@ void register_demo(CLI::App& app, Context& ctx) {
     const std::filesystem::path dir(*out_dir);
     const nlohmann::json j = nlohmann::json::parse(kDemoScene);
     const render::Scene scene = render::parse_scene(j, "embedded demo scene");
+    keep_large_blocks_out_of_the_heap();
     const SceneRunResult res = run_scene(scene, {});
     const auto png = dir / "demo.png", scene_file = dir / "demo-scene.json";
     render::write_png(png, res.display, scene.bits);

@@ -11,6 +11,7 @@
 
 #include "cli.hpp"
 #include "distributed.hpp"
+#include "extraction.hpp"
 #include "scene_runner.hpp"
 #include "series_arg.hpp"
 #include "tviv/core/error.hpp"
@@ -189,6 +190,7 @@ void register_render(CLI::App& app, Context& ctx) {
     opt.source = piece_source(distributed);
     if (opt.reference_only && (opt.compare || scene.reference))
       throw InputError("", "--reference", "cannot be combined with --compare / the reference effect");
+    keep_large_blocks_out_of_the_heap();  // freed per-pair buffers go back to the system
     const SceneRunResult res = [&] {
       try {
         return run_scene(scene, opt);

@@ -4,7 +4,6 @@
 #include <functional>
 #include <memory>
 
-#include "extraction.hpp"
 #include "scene_canvas.hpp"
 #include "scene_framing.hpp"
 #include "scene_layers.hpp"
@@ -27,6 +26,13 @@ namespace {
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+void check_scene_series(const TimeSeries& series) {
+  if (series.step_count() < 2)
+    throw InputError(series.step_count() ? series.step(0).source : "", "--steps",
+                     "rendering needs at least two time steps, the series has " +
+                         std::to_string(series.step_count()));
+}
+
 // The scene's series and steps (every step unless the scene names them).
 TimeSeries open_scene_series(const Scene& scene, const SeriesArgs& options, StageLog& log) {
   auto t = log.time("open");
@@ -37,10 +43,7 @@ TimeSeries open_scene_series(const Scene& scene, const SeriesArgs& options, Stag
   if (!scene.all_steps())
     args.steps = std::to_string(scene.first_step) + ":" + std::to_string(scene.last_step);
   TimeSeries series = open_series_arg(args);
-  if (series.step_count() < 2)
-    throw InputError(series.step_count() ? series.step(0).source : "", "--steps",
-                     "rendering needs at least two time steps, the series has " +
-                         std::to_string(series.step_count()));
+  check_scene_series(series);
   t.done(std::to_string(series.step_count()) + " steps, " +
          std::to_string(node_count(series.grid())) + " nodes");
   return series;
@@ -143,13 +146,12 @@ class SceneBoundaries {
 // The stream: per step pair, extract; project and draw (when the scene draws the volume); its
 // boundary pieces (when an effect needs them); then drop it. Stage times summed over the pairs.
 void stream_scene(const Scene& scene, const TimeSeries& series, bool show_progress,
-                  const PieceSource& source,
+                  const PieceSource& source, const std::function<void()>& on_pair,
                   const std::function<void(const ThickTetMesh&)>& draw_volume,
                   SceneBoundaries& boundaries, StageLog& log, nlohmann::json& counts) {
   auto t = log.time("table");
   const GridTables tables = make_grid_tables(series.grid());
   t.done(tables.kind == CellKind::Tetrahedron ? "prism (tet x time)" : "4-cube (lazy)");
-  keep_large_blocks_out_of_the_heap();  // freed per-pair buffers go back to the system
   const ExtractOptions eo = interval_options(scene.alpha, scene.beta);
   ExtractStats es;
   std::uint64_t simplices = 0, tets = 0;
@@ -179,6 +181,7 @@ void stream_scene(const Scene& scene, const TimeSeries& series, bool show_progre
           draw_volume(p.tets);
           take_pair(*p.volume);
           progress.advance();
+          if (on_pair) on_pair();
           sink_seconds += since(t0);
         },
         &es, nullptr, source);
@@ -189,6 +192,7 @@ void stream_scene(const Scene& scene, const TimeSeries& series, bool show_progre
           const auto t0 = Clock::now();
           take_pair(pair);
           progress.advance();
+          if (on_pair) on_pair();
           sink_seconds += since(t0);
         },
         &es, source);
@@ -207,14 +211,14 @@ void stream_scene(const Scene& scene, const TimeSeries& series, bool show_progre
 
 }  // namespace
 
-SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
-  SceneRunResult res;
-  StageLog log(res.stages);
+namespace {
+
+// Everything after opening the series.
+void run_opened_scene(const Scene& scene, const TimeSeries& series,
+                      const SceneRunOptions& options, SceneRunResult& res, StageLog& log) {
   const bool compare = options.compare || scene.reference;
   const bool draw_pt = !options.reference_only;
   const bool draw_ref = options.reference_only || compare;
-
-  const TimeSeries series = open_scene_series(scene, options.series, log);
   res.warnings = series.warnings();
   check_scene_colours(scene, series.step_count());
   const ColorMap colours = scene_colour_map(scene, step_times(series));
@@ -258,7 +262,8 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
   };
 
   if (scene.preview) draw_volume(preview);
-  else stream_scene(scene, series, options.progress, options.source, draw_volume, boundaries, log, res.counts);
+  else stream_scene(scene, series, options.progress, options.source, options.on_pair, draw_volume,
+                    boundaries, log, res.counts);
   boundaries.finish(res.counts, log);
 
   if (tau.from_image() && !canvases.empty()) {
@@ -292,6 +297,24 @@ SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
     draw_time_legend(res.display, colours);
     if (res.reference_display.width > 0) draw_time_legend(res.reference_display, colours);
   }
+}
+
+}  // namespace
+
+SceneRunResult run_scene(const Scene& scene, const SceneRunOptions& options) {
+  SceneRunResult res;
+  StageLog log(res.stages);
+  const TimeSeries series = open_scene_series(scene, options.series, log);
+  run_opened_scene(scene, series, options, res, log);
+  return res;
+}
+
+SceneRunResult run_scene(const Scene& scene, const TimeSeries& series,
+                         const SceneRunOptions& options) {
+  SceneRunResult res;
+  StageLog log(res.stages);
+  check_scene_series(series);
+  run_opened_scene(scene, series, options, res, log);
   return res;
 }
 

@@ -7,6 +7,7 @@
 // (tests/apps/memory_test.cpp). Every stage that runs is timed (summed over the pairs) and
 // listed in the report; stages the scene does not need do not run.
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,9 @@ struct SceneRunOptions {
   // Where the step pairs' pieces come from (pipeline.hpp): empty for this process's own
   // extraction; under mpirun the ranks' stream (distributed.hpp).
   PieceSource source;
+  // Called after each step pair (the Python module's progress callback and Ctrl-C check); an
+  // exception thrown from it stops the run and comes out of run_scene.
+  std::function<void()> on_pair;
 };
 
 struct SceneRunResult {
@@ -50,6 +54,12 @@ struct SceneRunResult {
 };
 
 SceneRunResult run_scene(const render::Scene& scene, const SceneRunOptions& options);
+
+// The same on a series already open (the scene's data, array and steps are not used; every step
+// of `series` is drawn). The caller sets the memory policy of its process: the commands call
+// keep_large_blocks_out_of_the_heap() (extraction.hpp) first, a library caller need not.
+SceneRunResult run_scene(const render::Scene& scene, const TimeSeries& series,
+                         const SceneRunOptions& options);
 
 // The report as JSON: scene, stages, counts, metrics, GL strings, warnings.
 nlohmann::json scene_report(const render::Scene& scene, const SceneRunResult& result);

@@ -1,7 +1,8 @@
 // tviv.render and tviv.write_png. The options go through the scene parser (render/scene.hpp),
-// so a bad width or variant is refused with the scene's own error line; framing (the grid's
-// box), colours (the paper's scheme over the step times) and the automatic tau are the scene's
-// rules, as `tviv render --effects volume` applies them.
+// so a bad width or variant is refused with the scene's own error line. A series is rendered by
+// `tviv render`'s scene runner (apps/tviv/scene_runner.hpp), so framing, colours and the
+// automatic tau are the command's and the image is its image; projected tets (an in-memory
+// mesh) are drawn whole, framed on the grid's box.
 #include <pybind11/stl.h>
 
 #include <nlohmann/json.hpp>
@@ -10,6 +11,7 @@
 #include <optional>
 
 #include "module_common.hpp"
+#include "scene_runner.hpp"
 #include "series_arg.hpp"
 #include "tviv/core/error.hpp"
 #include "tviv/render/auto_tau.hpp"
@@ -19,23 +21,6 @@
 namespace tviv::python {
 
 namespace {
-
-// Appends `pair` to `all` (the pairs' points are their own; a point on a shared step appears
-// once per pair, which draws the same).
-void append_tets(ThickTetMesh& all, const ThickTetMesh& pair) {
-  if (all.points.empty()) all.origin = pair.origin;
-  const auto offset = static_cast<std::uint32_t>(all.points.size());
-  for (const auto& p : pair.points)
-    all.points.push_back({p[0] + (pair.origin[0] - all.origin[0]),
-                          p[1] + (pair.origin[1] - all.origin[1]),
-                          p[2] + (pair.origin[2] - all.origin[2])});
-  all.t.insert(all.t.end(), pair.t.begin(), pair.t.end());
-  all.dt.insert(all.dt.end(), pair.dt.begin(), pair.dt.end());
-  all.f.insert(all.f.end(), pair.f.begin(), pair.f.end());
-  for (const auto& tet : pair.tets)
-    all.tets.push_back({tet[0] + offset, tet[1] + offset, tet[2] + offset, tet[3] + offset});
-  all.tet_class.insert(all.tet_class.end(), pair.tet_class.begin(), pair.tet_class.end());
-}
 
 render::ImageF draw(const ThickTetMesh& mesh, const std::vector<double>& times,
                     const std::array<Vec3, 2>& box, const render::Scene& scene) {
@@ -88,24 +73,13 @@ py::array_t<float> render_any(const py::object& source, std::optional<double> al
     return image_array(std::move(image));
   }
   const auto& series = source.cast<const TimeSeries&>();
-  if (series.step_count() < 2)
-    throw InputError("", "--steps", "extraction needs at least two time steps, the series has " +
-                                        std::to_string(series.step_count()));
-  ProgressRelay relay(progress, series.step_count() - 1);
+  ProgressRelay relay(progress, series.step_count() > 1 ? series.step_count() - 1 : 0);
   relay.run([&] {
-    // Streamed: each step pair is extracted, projected and appended as tetrahedra, so the 4D
-    // volume is never held whole.
-    const GridTables tables = make_grid_tables(series.grid());
-    ThickTetMesh all;
-    stream_projection(series, tables, interval_options(scene.alpha, scene.beta),
-                      projection_options(series.grid(), scene.projection_direction),
-                      ProjectionKernel::filtered, [&](const ProjectedPair& pair) {
-                        append_tets(all, pair.tets);
-                        relay.advance();
-                      });
-    std::vector<double> times;
-    for (std::size_t k = 0; k < series.step_count(); ++k) times.push_back(series.time(k));
-    image = draw(all, times, grid_bounds(series.grid()), scene);
+    // `tviv render`'s own scene runner: each step pair is extracted, projected, drawn and
+    // dropped; framing, colours and the automatic tau are the command's.
+    cli::SceneRunOptions options;
+    options.on_pair = [&] { relay.advance(); };
+    image = std::move(cli::run_scene(scene, series, options).display);
   });
   return image_array(std::move(image));
 }

@@ -159,3 +159,17 @@ def test_numpy_nan_is_refused_naming_the_step():
         tviv.extract(series, -1, 1)
     with pytest.raises(tviv.InputError, match="shape"):
         tviv.from_numpy(np.zeros((3, 3, 3)))
+
+
+def test_render_of_a_series_is_the_commands_image(cli, tmp_path):
+    # tviv.render runs `tviv render`'s scene runner: framing on the volume, the paper's colours,
+    # the image rule's tau. The command parses its own options and writes its own PNG.
+    series = tviv.synthetic("blobs", dims=(12, 12, 12), steps=4)
+    image = tviv.render(series, 20, 40, width=40, height=30)
+    ours = tmp_path / "python.png"
+    tviv.write_png(str(ours), image)
+    theirs = tmp_path / "command.png"
+    code, _, err = cli("render", "--data", "blobs", "--synth-dims", "12,12,12", "--synth-steps",
+                       "4", "--interval", "20,40", "--size", "40,30", "-o", str(theirs), "--quiet")
+    assert code == 0, err
+    assert ours.read_bytes() == theirs.read_bytes()

@@ -225,7 +225,10 @@ TEST(Cli, DemoRunsOnTheEmbeddedDefault) {
   test::TempDir dir;
   const auto r = run_tviv("demo --quiet -o " + quoted(dir / "demo"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("wrote"), std::string::npos) << r.out;
+  // --quiet: nothing printed; the image and its scene written all the same.
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_GT(std::filesystem::file_size(dir / "demo" / "demo.png"), 0u);
+  EXPECT_GT(std::filesystem::file_size(dir / "demo" / "demo-scene.json"), 0u);
 }
 
 }  // namespace
