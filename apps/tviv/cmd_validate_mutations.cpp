@@ -26,11 +26,18 @@ std::function<bool()> add_mutations_option(CLI::App* sub) {
       o->description(o->get_description() + " (required without --mutations)");
       required.push_back(o);
     }
-  sub->parse_complete_callback([flag, required] {
+  // The interval is not a required option (--alpha/--beta or --interval: resolve_interval
+  // requires one form) but is extraction input all the same.
+  std::vector<CLI::Option*> interval;
+  for (const char* name : {"--alpha", "--beta", "--interval"})
+    if (CLI::Option* o = sub->get_option_no_throw(name)) interval.push_back(o);
+  sub->parse_complete_callback([flag, required, interval] {
     for (CLI::Option* o : required) {
       if (flag->count() && o->count()) throw CLI::ExcludesError(flag->get_name(), o->get_name());
       if (!flag->count() && !o->count()) throw CLI::RequiredError(o->get_name());
     }
+    for (CLI::Option* o : interval)
+      if (flag->count() && o->count()) throw CLI::ExcludesError(flag->get_name(), o->get_name());
   });
   return [on] { return *on; };
 }

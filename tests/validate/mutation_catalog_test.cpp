@@ -285,7 +285,9 @@ TEST(MutationCatalog, CommandLineOptions) {
   EXPECT_EQ(both.exit_code, 2) << both.err;
   const auto none = test::run_tviv("validate --beta 2 --data synthetic:ramp");
   EXPECT_EQ(none.exit_code, 2) << none.err;
-  EXPECT_NE(none.err.find("--alpha is required"), std::string::npos) << none.err;
+  EXPECT_NE(none.err.find("--alpha: missing"), std::string::npos) << none.err;
+  const auto interval = test::run_tviv("validate --mutations --interval 1,2");
+  EXPECT_EQ(interval.exit_code, 2) << interval.err;
 }
 
 }  // namespace
