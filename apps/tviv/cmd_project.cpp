@@ -71,19 +71,6 @@ Dataset tets_dataset(const ThickTetMesh& tets, std::uint64_t source_offset) {
   return out;
 }
 
-// Appends a pair's tetrahedra to the whole projection (indices shifted).
-void append_tets(ThickTetMesh& all, const ThickTetMesh& part, std::uint32_t source_offset) {
-  all.origin = part.origin;  // one origin for every pair of an extraction
-  const auto base = static_cast<std::uint32_t>(all.points.size());
-  all.points.insert(all.points.end(), part.points.begin(), part.points.end());
-  all.t.insert(all.t.end(), part.t.begin(), part.t.end());
-  all.dt.insert(all.dt.end(), part.dt.begin(), part.dt.end());
-  all.f.insert(all.f.end(), part.f.begin(), part.f.end());
-  for (auto t : part.tets) all.tets.push_back({t[0] + base, t[1] + base, t[2] + base, t[3] + base});
-  all.tet_class.insert(all.tet_class.end(), part.tet_class.begin(), part.tet_class.end());
-  for (auto s : part.tet_source) all.tet_source.push_back(s + source_offset);
-}
-
 bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
@@ -180,7 +167,7 @@ int run_project(const ProjectArgs& a, const Context& ctx) {
         }
         const auto t_write = Clock::now();
         if (pieces) pieces->add(tets_dataset(p.tets, simplex_base));
-        else append_tets(all, p.tets, static_cast<std::uint32_t>(simplex_base));
+        else append_projected(all, p.tets, static_cast<std::uint32_t>(simplex_base));
         write_seconds += since(t_write);
         simplex_base += mesh.simplices.size();
         progress.advance();

@@ -37,6 +37,7 @@ TimeSeries TimeSeries::slice(std::size_t first, std::size_t last) const {
                   array_name_);
   part.allow_nonfinite_ = allow_nonfinite_;
   part.warnings_ = warnings_;
+  part.first_step_number_ = first_step_number_ + first;
   return part;
 }
 

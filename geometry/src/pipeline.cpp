@@ -97,6 +97,19 @@ std::vector<SimplexProjection> classify_simplices(const SimplexMesh4& mesh,
   return classify_simplices<FilteredExactKernel>(mesh, options, stats);
 }
 
+void append_projected(ThickTetMesh& all, const ThickTetMesh& part, std::uint32_t source_offset) {
+  all.origin = part.origin;
+  const auto base = static_cast<std::uint32_t>(all.points.size());
+  all.points.insert(all.points.end(), part.points.begin(), part.points.end());
+  all.t.insert(all.t.end(), part.t.begin(), part.t.end());
+  all.dt.insert(all.dt.end(), part.dt.begin(), part.dt.end());
+  all.f.insert(all.f.end(), part.f.begin(), part.f.end());
+  for (const auto& t : part.tets)
+    all.tets.push_back({t[0] + base, t[1] + base, t[2] + base, t[3] + base});
+  all.tet_class.insert(all.tet_class.end(), part.tet_class.begin(), part.tet_class.end());
+  for (const auto s : part.tet_source) all.tet_source.push_back(s + source_offset);
+}
+
 void accumulate(ProjectStats& a, const ProjectStats& b) {
   a.simplices += b.simplices;
   a.tets += b.tets;

@@ -286,17 +286,7 @@ std::shared_ptr<Tets> project_series(SeriesPtr series, double alpha, double beta
         *series, tables, interval_options(alpha, beta), projection_options(series->grid(), direction),
         k,
         [&](const ProjectedPair& pair) {
-          const ThickTetMesh& part = pair.tets;
-          all.origin = part.origin;  // one origin for every pair of an extraction
-          const auto base = static_cast<std::uint32_t>(all.points.size());
-          all.points.insert(all.points.end(), part.points.begin(), part.points.end());
-          all.t.insert(all.t.end(), part.t.begin(), part.t.end());
-          all.dt.insert(all.dt.end(), part.dt.begin(), part.dt.end());
-          all.f.insert(all.f.end(), part.f.begin(), part.f.end());
-          for (const auto& t : part.tets)
-            all.tets.push_back({t[0] + base, t[1] + base, t[2] + base, t[3] + base});
-          all.tet_class.insert(all.tet_class.end(), part.tet_class.begin(), part.tet_class.end());
-          for (const auto s : part.tet_source) all.tet_source.push_back(s + simplex_base);
+          append_projected(all, pair.tets, simplex_base);
           simplex_base += static_cast<std::uint32_t>(pair.volume->mesh.simplices.size());
           relay.advance();
         },

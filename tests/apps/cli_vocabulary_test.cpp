@@ -141,6 +141,12 @@ TEST(CliVocabulary, StepsAreNumberedFromOneAndPrintedWithTheirTimes) {
   EXPECT_TRUE(contains(v.out, "slice@step1: faces at step 1 (t = 0)")) << v.out;
   EXPECT_TRUE(contains(v.out, "slice@step3: faces at step 3 (t = 2)")) << v.out;
   EXPECT_FALSE(contains(v.out, "slice@0")) << v.out;
+  // --steps 2:3 keeps the steps' own numbers (not 1..2 of the slice).
+  const auto part = run_tviv("validate --data " + files + " --interval 2,5 --steps 2:3");
+  ASSERT_EQ(part.exit_code, 0) << part.out << part.err;
+  EXPECT_TRUE(contains(part.out, "slice@step2: faces at step 2 (t = 1)")) << part.out;
+  EXPECT_TRUE(contains(part.out, "slice@step3: faces at step 3 (t = 2)")) << part.out;
+  EXPECT_FALSE(contains(part.out, "slice@step1")) << part.out;
   // A CSV gives its own times (here 10, 20, 30): the step numbers stay 1..3.
   test::write_text(dir / "s.csv", "Time,FILE\n10,x_0000.vti\n20,x_0001.vti\n30,x_0002.vti\n");
   const auto c = run_tviv("validate --data " + quoted(dir / "s.csv") + " --interval 2,5");

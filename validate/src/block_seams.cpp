@@ -13,19 +13,6 @@ namespace {
 
 constexpr int kStepFacePlane = 6;
 
-void add_counts(FacetCounts& a, const FacetCounts& b) {
-  a.facets += b.facets;
-  a.interior += b.interior;
-  a.on_alpha += b.on_alpha;
-  a.on_beta += b.on_beta;
-  a.on_grid += b.on_grid;
-  a.on_time_start += b.on_time_start;
-  a.on_time_end += b.on_time_end;
-  a.unmatched += b.unmatched;
-  a.overshared += b.overshared;
-  a.same_orientation += b.same_orientation;
-}
-
 // Sorts the four keys ascending; returns the parity of the permutation (+1 even, -1 odd).
 int sort_keys_with_parity(std::array<VertexKey, 4>& k) {
   int parity = 1;
@@ -264,7 +251,7 @@ ConsistencyCheck merge_block_facet_checks(std::span<const BlockFacetCheck> block
     }
   };
   for (std::size_t b = 0; b < blocks.size(); ++b) {
-    add_counts(n, blocks[b].counts);
+    n += blocks[b].counts;
     take(blocks[b].check, "block " + std::to_string(b) + ": ");
   }
   take(seam, "seam: ");

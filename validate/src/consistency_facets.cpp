@@ -20,6 +20,20 @@ std::string facet_text(const SimplexMesh4& m, const FacetRecord& f) {
 }
 }  // namespace
 
+FacetCounts& FacetCounts::operator+=(const FacetCounts& b) {
+  facets += b.facets;
+  interior += b.interior;
+  on_alpha += b.on_alpha;
+  on_beta += b.on_beta;
+  on_grid += b.on_grid;
+  on_time_start += b.on_time_start;
+  on_time_end += b.on_time_end;
+  unmatched += b.unmatched;
+  overshared += b.overshared;
+  same_orientation += b.same_orientation;
+  return *this;
+}
+
 bool count_boundary_facet(FacetCounts& n, std::uint32_t kinds) {
   n.on_alpha += (kinds & kOnAlpha) != 0;
   n.on_beta += (kinds & kOnBeta) != 0;

@@ -122,8 +122,9 @@ ConsistencyCheck check_slice_at_step(const SimplexMesh4& mesh, const TimeSeries&
                                      std::size_t k, const VolumeContext& ctx,
                                      const IntervalTable& table3) {
   ConsistencyCheck c;
-  // Steps are numbered from 1 for people (time_series.hpp), k is the index.
-  const std::size_t step_number = k + 1;
+  // Steps are numbered from 1 for people, in the series as opened (time_series.hpp); k is the
+  // index in this (possibly sliced) series.
+  const std::size_t step_number = series.step_number(k);
   c.name = "slice@step" + std::to_string(step_number);
   const double time = ctx.times.at(k);
   const std::string at_step = [&] {

@@ -58,19 +58,6 @@ struct Offence {
   }
 };
 
-void add_counts(FacetCounts& a, const FacetCounts& b) {
-  a.facets += b.facets;
-  a.interior += b.interior;
-  a.on_alpha += b.on_alpha;
-  a.on_beta += b.on_beta;
-  a.on_grid += b.on_grid;
-  a.on_time_start += b.on_time_start;
-  a.on_time_end += b.on_time_end;
-  a.unmatched += b.unmatched;
-  a.overshared += b.overshared;
-  a.same_orientation += b.same_orientation;
-}
-
 struct Tally {
   FacetCounts n;
   std::uint64_t failures = 0;
@@ -81,7 +68,7 @@ struct Tally {
     if (worst.beaten_by(rank, cell, simplex)) worst = {rank, cell, simplex, what()};
   }
   void merge(const Tally& o) {
-    add_counts(n, o.n);
+    n += o.n;
     failures += o.failures;
     if (o.worst.rank != kNone && worst.beaten_by(o.worst.rank, o.worst.cell, o.worst.simplex))
       worst = o.worst;

@@ -40,6 +40,9 @@ class TimeSeries {
   std::size_t step_count() const { return steps_.size(); }
   const TimeStep& step(std::size_t k) const { return steps_.at(k); }
   double time(std::size_t k) const { return steps_.at(k).time; }
+  // The number people know step k by: its 1-based place in the series as opened, which a slice
+  // keeps (step 0 of --steps 3:5 is step 3).
+  std::size_t step_number(std::size_t k) const { return first_step_number_ + k; }
 
   // Loads step k and checks its length against the grid and its values for NaN/Inf (unless
   // allow_nonfinite()).
@@ -65,6 +68,7 @@ class TimeSeries {
   std::string array_name_;
   bool allow_nonfinite_ = false;
   std::vector<std::string> warnings_;
+  std::size_t first_step_number_ = 1;
 };
 
 // A series held entirely in memory (synthetic fields, tests).

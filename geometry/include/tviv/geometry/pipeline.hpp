@@ -83,6 +83,11 @@ std::vector<SimplexProjection> classify_simplices(const SimplexMesh4& mesh,
 // Adds b's counters and times to a (for per-pair projection stats summed over a stream).
 void accumulate(ProjectStats& a, const ProjectStats& b);
 
+// Appends one pair's projected tetrahedra to `all` (a whole projection gathered pair by pair):
+// point indices shifted past all's points, tet_source by `source_offset` (the simplices of the
+// pairs before). The pairs of one extraction share one origin, which `all` takes.
+void append_projected(ThickTetMesh& all, const ThickTetMesh& part, std::uint32_t source_offset);
+
 // --- Streams of step pairs ---
 
 // One step pair as a self-contained mesh (see Streaming above). `mesh` uses local indices;

@@ -62,6 +62,8 @@ struct FacetCounts {
   std::uint64_t unmatched = 0;    // used once and on no boundary: a crack
   std::uint64_t overshared = 0;   // used three or more times
   std::uint64_t same_orientation = 0;  // used twice with the same induced orientation
+  // Sums counts of disjoint sets of facets (blocks, chunks of a stream).
+  FacetCounts& operator+=(const FacetCounts& b);
 };
 
 // Counts a facet used by one simplex on each boundary it lies on (`kinds`: the FacetKind bits of
