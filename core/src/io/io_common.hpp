@@ -3,6 +3,7 @@
 // types and byte-order conversion, base64, zlib, number parsing, and the cell filter that turns
 // VTK cells into tetrahedra.
 #include <array>
+#include <charconv>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -15,6 +16,13 @@
 #include "tviv/core/io.hpp"
 
 namespace tviv::io {
+
+// The shortest text that reads back as exactly v (std::to_chars): the writers' numbers.
+inline std::string round_trip_text(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
 
 enum class ScalarType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float32, Float64 };
 

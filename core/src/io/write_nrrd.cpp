@@ -21,11 +21,6 @@
 namespace tviv::io {
 namespace {
 
-std::string number_text(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 // A gzip stream (deflate with a gzip wrapper: windowBits 15 + 16), level 6 (gzip's default).
 std::string gzip_bytes(const std::string& raw, const std::string& target) {
@@ -108,16 +103,16 @@ NrrdParts nrrd_parts(const Dataset& data, const NrrdWriteOptions& options,
   if (vector) h += " none";
   for (int ax = 0; ax < 3; ++ax) {
     h += " (";
-    for (int c = 0; c < 3; ++c) h += (c ? "," : "") + number_text(c == ax ? g->spacing[ax] : 0.0);
+    for (int c = 0; c < 3; ++c) h += (c ? "," : "") + round_trip_text(c == ax ? g->spacing[ax] : 0.0);
     h += ")";
   }
   h += std::string("\nkinds: ") + (vector ? "vector " : "") + "domain domain domain\n";
   h += std::string("endian: ") + (std::endian::native == std::endian::little ? "little" : "big") + "\n";
   h += "encoding: " + options.encoding + "\n";
-  h += "space origin: (" + number_text(g->origin[0]) + "," + number_text(g->origin[1]) + "," +
-       number_text(g->origin[2]) + ")\n";
+  h += "space origin: (" + round_trip_text(g->origin[0]) + "," + round_trip_text(g->origin[1]) + "," +
+       round_trip_text(g->origin[2]) + ")\n";
   if (!options.data_file.empty()) h += "data file: " + options.data_file + "\n";
-  if (data.has_time) h += "time:=" + number_text(data.time) + "\n";
+  if (data.has_time) h += "time:=" + round_trip_text(data.time) + "\n";
   parts.header = h + "\n";  // the blank line ends the header
   return parts;
 }

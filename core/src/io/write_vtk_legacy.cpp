@@ -22,11 +22,6 @@
 namespace tviv::io {
 namespace {
 
-std::string number_text(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 // VTK's vtkDataWriter::EncodeString: bytes outside printable ASCII, space, '"' and '%' as %XX.
 std::string encoded_name(const std::string& name) {
@@ -73,7 +68,7 @@ class LegacyWriter {
       return;
     }
     for (std::size_t i = 0; i < values.size(); ++i) {
-      out_ += number_text(values[i]);
+      out_ += round_trip_text(values[i]);
       out_ += (i + 1) % per_line == 0 || i + 1 == values.size() ? '\n' : ' ';
     }
   }
@@ -159,10 +154,10 @@ std::string vtk_legacy_bytes(const Dataset& data, bool binary, const std::string
     field_time();
     w.line("DIMENSIONS " + std::to_string(g->dims[0]) + " " + std::to_string(g->dims[1]) + " " +
            std::to_string(g->dims[2]));
-    w.line("ORIGIN " + number_text(g->origin[0]) + " " + number_text(g->origin[1]) + " " +
-           number_text(g->origin[2]));
-    w.line("SPACING " + number_text(g->spacing[0]) + " " + number_text(g->spacing[1]) + " " +
-           number_text(g->spacing[2]));
+    w.line("ORIGIN " + round_trip_text(g->origin[0]) + " " + round_trip_text(g->origin[1]) + " " +
+           round_trip_text(g->origin[2]));
+    w.line("SPACING " + round_trip_text(g->spacing[0]) + " " + round_trip_text(g->spacing[1]) + " " +
+           round_trip_text(g->spacing[2]));
   } else if (const auto* c = std::get_if<CurvilinearGrid>(&data.grid)) {
     w.line("DATASET STRUCTURED_GRID");
     field_time();

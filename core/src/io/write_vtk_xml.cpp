@@ -43,11 +43,6 @@ std::string xml_escape(const std::string& s) {
   return out;
 }
 
-std::string number_text(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 std::string native_bytes(const OutArray& a) {
   const std::size_t n = a.values.size();
@@ -135,7 +130,7 @@ class XmlDocumentWriter {
         for (std::size_t i = 0; i < a.values.size(); ++i) {
           if (i % 6 == 0) xml << (i ? "\n" : "") << indent << "  ";
           else xml << ' ';
-          xml << number_text(a.values[i]);
+          xml << io::round_trip_text(a.values[i]);
         }
         xml << "\n" << indent << "</DataArray>\n";
         return;
@@ -297,9 +292,9 @@ std::string vtk_xml_text(const Dataset& data, const std::string& extension,
                          "a .vti holds a regular grid; this is " +
                              grid_kind_name(grid_kind(data.grid)) + " (write .vts or .vtu)");
       xml << "  <ImageData WholeExtent=\"" << extent.str() << "\" Origin=\""
-          << number_text(g->origin[0]) << " " << number_text(g->origin[1]) << " "
-          << number_text(g->origin[2]) << "\" Spacing=\"" << number_text(g->spacing[0]) << " "
-          << number_text(g->spacing[1]) << " " << number_text(g->spacing[2])
+          << io::round_trip_text(g->origin[0]) << " " << io::round_trip_text(g->origin[1]) << " "
+          << io::round_trip_text(g->origin[2]) << "\" Spacing=\"" << io::round_trip_text(g->spacing[0]) << " "
+          << io::round_trip_text(g->spacing[1]) << " " << io::round_trip_text(g->spacing[2])
           << "\" Direction=\"1 0 0 0 1 0 0 0 1\">\n";
       write_field_data(w, xml, data);
       xml << "    <Piece Extent=\"" << extent.str() << "\">\n";
@@ -380,7 +375,7 @@ void write_collection(const std::filesystem::path& pvd,
       << "\">\n  <Collection>\n";
   std::size_t part = 0;
   for (const auto& [time, file] : entries)
-    xml << "    <DataSet timestep=\"" << number_text(time) << "\" group=\"\" part=\""
+    xml << "    <DataSet timestep=\"" << io::round_trip_text(time) << "\" group=\"\" part=\""
         << (parts ? part++ : 0) << "\" file=\"" << xml_escape(file) << "\"/>\n";
   xml << "  </Collection>\n</VTKFile>\n";
   const std::string text = xml.str();
