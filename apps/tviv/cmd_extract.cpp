@@ -215,6 +215,12 @@ std::shared_ptr<Extraction> run_validation_streaming(const ExtractArgs& a, Consi
   {
     StreamingConsistency checks(x.context, vo, facet_check_form(a, x));
     Progress progress("validate", x.series.step_count() - 1, a.progress);
+    if (a.distributed) {  // under mpirun: the checks run on every rank (distributed_checks.cpp)
+      report = check_on_every_rank(*a.distributed, checks, x.series, extract_tables(x),
+                                   extract_options(a), &x.stats, [&] { progress.advance(); });
+      save_table_cache(a, x);
+      return std::make_shared<Extraction>(std::move(x));
+    }
     extract_pieces(
         piece_source(a.distributed), x.series, extract_tables(x), extract_options(a),
         [&](const ExtractedPiece& piece) {

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 #include <unordered_map>
@@ -50,6 +51,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 // Tags of the point-to-point messages (one stream at a time, so fixed tags suffice).
 constexpr int kTagCarryKeys = 11, kTagCarryIndices = 12, kTagControl = 13, kTagPiece = 14;
+constexpr int kTagSeamPair = 15, kTagFigures = 16;  // the rank-local stream (h-mpicheck)
 constexpr std::uint8_t kGo = 1, kStop = 2;
 constexpr std::uint64_t kPieceOk = 1, kPieceFailed = 2;
 
@@ -274,9 +276,15 @@ PairBlock rank_pairs(std::size_t pairs, int rank, int size) {
 
 // --- DistributedRun ---
 
+namespace {
+ExtractStats summed_stats(const std::vector<RankFigures>& figures, Clock::time_point wall);
+}  // namespace
+
 struct DistributedRun::Impl {
   const World& world;
   std::vector<RankFigures> figures;  // rank 0, after a run
+  std::optional<LocalStream> local;  // set: the rank-local stream (checks on every rank)
+  nlohmann::json checks;             // the checks' figures (distributed_checks.cpp)
 
   explicit Impl(const World& w) : world(w) {}
   void run(const TimeSeries& series, const ExtractTables& tables, const ExtractOptions& options,
@@ -285,6 +293,30 @@ struct DistributedRun::Impl {
 
 DistributedRun::DistributedRun(const World& world) : impl_(std::make_shared<Impl>(world)) {}
 DistributedRun::~DistributedRun() = default;
+
+PieceSource DistributedRun::local_source(LocalStream hooks) {
+  impl_->local = std::move(hooks);
+  return source();
+}
+
+void DistributedRun::set_checks_json(nlohmann::json checks) { impl_->checks = std::move(checks); }
+
+const World& DistributedRun::world() const { return impl_->world; }
+
+std::vector<std::uint8_t> pack_mesh(const SimplexMesh4& mesh) {
+  Packer p;
+  pack_piece(p, 0, 0, mesh);
+  return p.bytes;
+}
+
+SimplexMesh4 unpack_mesh(const std::vector<std::uint8_t>& bytes) {
+  Unpacker u{bytes};
+  std::size_t step = 0;
+  std::uint64_t first_point = 0;
+  SimplexMesh4 m;
+  unpack_piece(u, step, first_point, m);
+  return m;
+}
 
 PieceSource DistributedRun::source() {
   auto impl = impl_;
@@ -309,6 +341,11 @@ void DistributedRun::Impl::run(const TimeSeries& series, const ExtractTables& ta
   // previous rank's last pair may have made); of its last pair: its points on its later step.
   std::uint64_t first_piece_points = 0, pieces = 0;
   std::vector<std::pair<VertexKey, std::uint64_t>> first_plane, carry_out;
+  // The rank-local stream: the last piece's record, and the points on its earlier step of the
+  // piece before it (local indices), for the next rank's checks (the seam).
+  std::vector<std::uint8_t> last_record;
+  SimplexMesh4 latest_carry, before_last_carry;
+  std::vector<std::uint64_t> latest_carry_ids, before_last_carry_ids;
 
   // Phase 1: every rank extracts its block into its spool; failures are agreed on below.
   int code = kExitOk;
@@ -343,6 +380,20 @@ void DistributedRun::Impl::run(const TimeSeries& series, const ExtractTables& ta
             Packer p;
             pack_piece(p, piece.step, piece.first_point, m);
             spool.write(p.bytes);
+            if (local) {
+              last_record = p.bytes;
+              before_last_carry = std::move(latest_carry);
+              before_last_carry_ids = std::move(latest_carry_ids);
+              latest_carry = SimplexMesh4{};
+              latest_carry_ids.clear();
+              for (const auto& [k, i] : carry_out) {
+                const std::size_t l = static_cast<std::size_t>(i - piece.first_point);
+                latest_carry.points.push_back(m.points[l]);
+                latest_carry.keys.push_back(k);
+                latest_carry.values.push_back(m.values[l]);
+                latest_carry_ids.push_back(i);
+              }
+            }
             ++pieces;
           },
           &mine.stats);
@@ -450,9 +501,8 @@ void DistributedRun::Impl::run(const TimeSeries& series, const ExtractTables& ta
   for (const auto& [local, position] : duplicates) is_duplicate[local] = 1;
 
   // A spooled piece in the one-process numbering: duplicates dropped, indices global.
-  auto renumbered = [&](std::size_t index, std::size_t& step, std::uint64_t& first_point,
-                        SimplexMesh4& m) {
-    const std::vector<std::uint8_t> record = spool.read();
+  auto renumber_record = [&](const std::vector<std::uint8_t>& record, std::size_t index,
+                             std::size_t& step, std::uint64_t& first_point, SimplexMesh4& m) {
     Unpacker u{record};
     std::uint64_t local_first = 0;
     unpack_piece(u, step, local_first, m);
@@ -478,8 +528,123 @@ void DistributedRun::Impl::run(const TimeSeries& series, const ExtractTables& ta
         v = static_cast<std::uint32_t>(g);
       }
   };
+  auto renumbered = [&](std::size_t index, std::size_t& step, std::uint64_t& first_point,
+                        SimplexMesh4& m) { renumber_record(spool.read(), index, step, first_point, m); };
   spool.rewind();
   mine.spool_bytes = spool.bytes();
+
+  // --- h-mpicheck: the rank-local stream (distributed.hpp LocalStream) ---
+  // Every rank consumes its own pieces: first the seam (its last pair to the next active rank,
+  // with the points of the pair before it that it refers to), then its block. Failures are
+  // agreed on at the end; the figures go to rank 0 for the summed stats.
+  if (local) {
+    const std::vector<std::uint64_t> simplex_counts = world.all_gather(mine.stats.simplices);
+    RankBlock rb;
+    rb.active = at != active.end();
+    rb.previous = prev;
+    rb.next = next;
+    rb.active_ranks = active;
+    for (int r = 0; r < rank; ++r) rb.first_simplex += simplex_counts[static_cast<std::size_t>(r)];
+    rb.simplices = mine.stats.simplices;
+    if (local->block) local->block(rb);
+    int local_code = kExitOk;
+    std::string local_line;
+    try {
+      std::vector<std::uint8_t> seam_out;
+      if (rb.active && next >= 0) {
+        std::size_t step = 0;
+        std::uint64_t first_point = 0;
+        SimplexMesh4 m, carried;
+        std::vector<std::uint64_t> ids;
+        renumber_record(last_record, pieces - 1, step, first_point, m);
+        if (pieces == 1) {
+          // The pair's earlier step is the previous block's: its points there are the duplicates.
+          Unpacker u{last_record};
+          std::size_t raw_step = 0;
+          std::uint64_t raw_first = 0;
+          SimplexMesh4 raw;
+          unpack_piece(u, raw_step, raw_first, raw);
+          for (const auto& [l, position] : duplicates) {
+            carried.points.push_back(raw.points[l]);
+            carried.keys.push_back(raw.keys[l]);
+            carried.values.push_back(raw.values[l]);
+            ids.push_back(first_global[l]);
+          }
+        } else {
+          carried = std::move(before_last_carry);
+          for (const std::uint64_t l : before_last_carry_ids) ids.push_back(global_of(l));
+        }
+        Packer p;
+        p.put<std::uint64_t>(rb.first_simplex + rb.simplices - m.simplices.size());
+        pack_piece(p, step, first_point, m);
+        pack_piece(p, 0, 0, carried);
+        p.put<std::uint64_t>(ids.size());
+        p.put_all(ids);
+        seam_out = std::move(p.bytes);
+      }
+      const std::vector<std::uint8_t> seam_in = exchange(kTagSeamPair, seam_out);
+      std::vector<double> values0, values1;
+      std::size_t values1_step = std::size_t(-1);
+      if (rb.active && prev >= 0) {
+        Unpacker u{seam_in};
+        const auto first_simplex = u.get<std::uint64_t>();
+        ExtractedPiece previous;
+        unpack_piece(u, previous.step, previous.first_point, previous.mesh);
+        SimplexMesh4 carried;
+        std::size_t carried_step = 0;
+        std::uint64_t carried_first = 0;
+        unpack_piece(u, carried_step, carried_first, carried);
+        std::vector<std::uint64_t> ids;
+        u.get_all(ids, u.get<std::uint64_t>());
+        values0 = series.values(previous.step);
+        values1 = series.values(previous.step + 1);
+        previous.values0 = values0;
+        previous.values1 = values1;
+        values1_step = previous.step + 1;
+        if (local->previous) local->previous(previous, first_simplex, carried, ids, seam_in.size());
+      }
+      ExtractedPiece piece;
+      for (std::size_t i = 0; i < pieces; ++i) {
+        renumbered(i, piece.step, piece.first_point, piece.mesh);
+        if (values1_step == piece.step) values0 = std::move(values1);
+        else values0 = series.values(piece.step);
+        values1 = series.values(piece.step + 1);
+        values1_step = piece.step + 1;
+        piece.values0 = values0;
+        piece.values1 = values1;
+        sink(piece);
+      }
+    } catch (const InputError& e) {
+      local_code = kExitBadInput;
+      local_line = std::string("tviv: ") + e.what();
+    } catch (const std::bad_alloc&) {
+      local_code = kExitBadInput;
+      local_line = "tviv: out of memory";
+    } catch (const std::exception& e) {
+      local_code = 3;
+      local_line = std::string("tviv: internal error: ") + e.what();
+    }
+    const World::Agreement done = world.agree(local_code, local_line, false);
+    if (done.code != kExitOk || done.final_seen) throw ReportedFailure{done.code, done.final_seen};
+    mine.hand_over_seconds = since(t_join);
+    if (!world.root()) {
+      Packer p;
+      p.put(mine);
+      world.send(0, kTagFigures, p.bytes);
+      if (stats_out) *stats_out = mine.stats;
+      return;
+    }
+    figures.assign(static_cast<std::size_t>(ranks), RankFigures{});
+    figures[0] = mine;
+    for (int r = 1; r < ranks; ++r) {
+      const std::vector<std::uint8_t> bytes = world.receive(r, kTagFigures);
+      Unpacker u{bytes};
+      figures[static_cast<std::size_t>(r)] = u.get<RankFigures>();
+    }
+    if (stats_out) *stats_out = summed_stats(figures, wall);
+    return;
+  }
+  // --- end h-mpicheck ---
 
   // Phase 3: rank 0 takes the pieces in pair order and runs the sink; the others hand theirs
   // over one at a time, each on rank 0's request, so that rank 0 can stop them at any point (a
@@ -567,6 +732,11 @@ void DistributedRun::Impl::run(const TimeSeries& series, const ExtractTables& ta
   if (!world.root()) throw RankDone{};
   mine.hand_over_seconds = since(t_join);
   figures[0] = mine;
+  if (stats_out) *stats_out = summed_stats(figures, wall);
+}
+
+namespace {
+ExtractStats summed_stats(const std::vector<RankFigures>& figures, Clock::time_point wall) {
   ExtractStats summed;
   for (const RankFigures& r : figures) {
     const ExtractStats& s = r.stats;
@@ -592,8 +762,9 @@ void DistributedRun::Impl::run(const TimeSeries& series, const ExtractTables& ta
     summed.merge_seconds += s.merge_seconds;
   }
   summed.total_seconds = since(wall);
-  if (stats_out) *stats_out = summed;
+  return summed;
 }
+}  // namespace
 
 nlohmann::json DistributedRun::ranks_json() const {
   nlohmann::json per_rank = nlohmann::json::array();
@@ -618,11 +789,13 @@ nlohmann::json DistributedRun::ranks_json() const {
          {"bytes", {{"spooled", f.spool_bytes}, {"sent", f.bytes_sent}, {"received", f.bytes_received}}},
          {"seconds", {{"extract", f.extract_seconds}, {"join_and_hand_over", f.hand_over_seconds}}}});
   }
-  return {{"ranks", impl_->figures.size()},
+  nlohmann::json out = {{"ranks", impl_->figures.size()},
           {"split", "contiguous blocks of step pairs: rank r of R takes [r P / R, (r + 1) P / R)"},
           {"cache_hit_rate_summed", lookups ? double(hits) / double(lookups) : 0.0},
           {"bytes_sent_summed", sent},
           {"per_rank", per_rank}};
+  if (!impl_->checks.is_null()) out["checks"] = impl_->checks;  // checks on every rank (h-mpicheck)
+  return out;
 }
 
 std::shared_ptr<DistributedRun> distributed_run(const Context& ctx) {

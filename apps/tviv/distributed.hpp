@@ -39,6 +39,7 @@
 // the one-process writers (temporaries renamed at the end), so an interrupted run leaves
 // nothing behind.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -46,6 +47,11 @@
 #include <nlohmann/json.hpp>
 
 #include "tviv/geometry/pipeline.hpp"
+
+namespace tviv {
+class StreamingConsistency;
+struct ConsistencyReport;
+}  // namespace tviv
 
 namespace tviv::cli {
 
@@ -105,6 +111,32 @@ struct PairBlock {
 };
 PairBlock rank_pairs(std::size_t pairs, int rank, int size);
 
+// --- Checks on every rank (h-mpicheck; distributed_checks.cpp) ---
+// The rank-local stream: each rank's sink gets its own block's pieces, in the one-process
+// numbering, with their steps' values; nothing is handed to rank 0. Before them, `previous`
+// gets the previous active rank's last pair (the seam: its points on the step the two blocks
+// share, and what a check pairs with the block's first pair there), with the points of the
+// pair before it that it refers to and its first simplex's global index; not called on the
+// first active rank. `block` is told where this rank's block lies before any piece.
+struct RankBlock {
+  bool active = false;
+  int previous = -1, next = -1;      // the neighbouring active ranks (-1: none)
+  std::vector<int> active_ranks;     // in order
+  std::uint64_t first_simplex = 0;   // global index of the block's first simplex
+  std::uint64_t simplices = 0;       // the block's
+};
+struct LocalStream {
+  std::function<void(const RankBlock&)> block;
+  std::function<void(const ExtractedPiece& previous, std::uint64_t first_simplex,
+                     const SimplexMesh4& carried, const std::vector<std::uint64_t>& carried_ids,
+                     std::uint64_t message_bytes)>
+      previous;
+};
+
+// A mesh as bytes and back (messages between ranks of one run: same binary, same machine kind).
+std::vector<std::uint8_t> pack_mesh(const SimplexMesh4& mesh);
+SimplexMesh4 unpack_mesh(const std::vector<std::uint8_t>& bytes);
+
 // One distributed extraction stream (the split, exchange and hand-over described above).
 class DistributedRun {
  public:
@@ -114,6 +146,12 @@ class DistributedRun {
   // fills `stats` with the counters summed over the ranks (cache figures per rank in
   // ranks_json()); on the other ranks it calls no sink and throws RankDone when done.
   PieceSource source();
+  // The rank-local stream (above): on every rank the sink gets its own pieces; `stats` is
+  // summed over the ranks on rank 0 (the other ranks' own); every rank returns.
+  PieceSource local_source(LocalStream hooks);
+  // Figures of the checks on every rank, shown under "checks" in ranks_json().
+  void set_checks_json(nlohmann::json checks);
+  const World& world() const;
   // Per rank (rank 0, after the stream): pairs, time, cache lookups and hit rate, points,
   // bytes spooled and sent; plus the summed hit rate.
   nlohmann::json ranks_json() const;
@@ -122,6 +160,14 @@ class DistributedRun {
   struct Impl;
   std::shared_ptr<Impl> impl_;
 };
+
+// `tviv validate` under a launcher (distributed_checks.cpp): `checks` (set up for the whole
+// volume, as one process sets it up) runs on this rank's block of pairs; rank 0 returns the
+// merged report, the other ranks throw RankDone once their findings are sent.
+ConsistencyReport check_on_every_rank(DistributedRun& run, StreamingConsistency& checks,
+                                      const TimeSeries& series, const ExtractTables& tables,
+                                      const ExtractOptions& options, ExtractStats* stats,
+                                      const std::function<void()>& progress);
 
 // The run for a command: null when not launched (one process, the plain pipeline).
 std::shared_ptr<DistributedRun> distributed_run(const Context& ctx);

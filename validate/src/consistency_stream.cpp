@@ -65,6 +65,13 @@ struct StreamingConsistency::Impl {
   // volume's first and last step (no other pair reaches those steps).
   SimplexMesh4 first_pair, last_pair;
   bool keep_ends = false;
+  bool has_first = false, has_last = false;
+
+  // Blocks of pairs (start_after, partial, finish_blocks): whether a pair counts (the pair
+  // before a block does not), where the block starts, and where its volumes go.
+  bool counting = true;
+  std::uint64_t block_first_simplex = 0, block_first_point = 0;
+  std::function<void(std::span<const double>)> volume_sink;
 
   // facets
   ConsistencyCheck facets;
@@ -312,8 +319,14 @@ struct StreamingConsistency::Impl {
       }
       orientation_failures += c.failures;
     }
-    if (keep_ends && k == ctx.first_step) first_pair = local;
-    if (keep_ends && k + 1 == ctx.last_step) last_pair = local;
+    if (keep_ends && counting && k == ctx.first_step) {
+      first_pair = local;
+      has_first = true;
+    }
+    if (keep_ends && counting && k + 1 == ctx.last_step) {
+      last_pair = local;
+      has_last = true;
+    }
     // The volumes in parallel, their sum in global simplex order (bit-identical to the serial sum).
     if (!options.orientations) {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, volumes.size(), 4096), [&](const auto& r) {
@@ -324,7 +337,9 @@ struct StreamingConsistency::Impl {
         }
       });
     }
-    for (const double v : volumes) total += v;
+    if (counting && volume_sink) volume_sink(volumes);
+    else if (counting)
+      for (const double v : volumes) total += v;
 
     // Carry this pair's points on its later step.
     carry.points.clear();
@@ -341,6 +356,149 @@ struct StreamingConsistency::Impl {
       }
     simplices += m.simplices.size();
     points += m.points.size();
+  }
+
+  // The counts and worst offenders gathered so far, forgotten (what the next pair needs from
+  // the previous one is kept).
+  void forget_findings() {
+    facet_counts = {};
+    facets = ConsistencyCheck{};
+    facets.name = "facets";
+    facets.worst_kind = "simplex";
+    worst_rank = 0;
+    volume_counts = {};
+    orientation_failures = 0;
+    orientation_worst.clear();
+    orientation_worst_simplex = orientation_worst_cell = -1;
+    orientation_worst_value = 0;
+    total = 0;
+    if (certificate) certificate->forget_findings();
+  }
+
+  void start_after(const ExtractedPiece& previous, std::uint64_t first_simplex,
+                   const SimplexMesh4& carried, std::span<const std::uint64_t> carried_ids) {
+    if (simplices != 0 || points != 0)
+      throw std::logic_error("StreamingConsistency: start_after after the first piece");
+    if (carried_ids.size() != carried.points.size() || carried.keys.size() != carried.points.size() ||
+        carried.values.size() != carried.points.size())
+      throw std::logic_error("StreamingConsistency: start_after needs the carried points' keys and values");
+    // The carried points in ascending global order (local order = global order, as add keeps it).
+    std::vector<std::size_t> order(carried_ids.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return carried_ids[x] < carried_ids[y]; });
+    carry = SimplexMesh4{};
+    carry_ids.clear();
+    for (const std::size_t i : order) {
+      carry_ids.push_back(carried_ids[i]);
+      carry.points.push_back(carried.points[i]);
+      carry.keys.push_back(carried.keys[i]);
+      carry.values.push_back(carried.values[i]);
+    }
+    simplices = first_simplex;
+    points = previous.first_point;
+    counting = false;
+    add(previous);
+    counting = true;
+    forget_findings();
+    block_first_simplex = simplices;
+    block_first_point = points;
+  }
+
+  StreamingPartial partial() {
+    StreamingPartial p;
+    p.simplices = simplices - block_first_simplex;
+    p.points = points - block_first_point;
+    if (certificate) {
+      const detail::CertificateFindings f = certificate->findings();
+      p.facet_counts = f.n;
+      p.facet_failures = f.failures;
+      p.facet_worst_rank = f.rank;
+      p.facet_worst_cell = f.cell;
+      p.facet_worst_simplex = f.simplex;
+      p.facet_worst = f.what;
+    } else {
+      p.facet_counts = facet_counts;
+      p.facet_failures = facets.failures;
+      p.facet_worst_rank = worst_rank;
+      p.facet_worst_cell = facets.worst_cell;
+      p.facet_worst_simplex = facets.worst_index;
+      p.facet_worst = facets.worst;
+    }
+    p.volume_counts = volume_counts;
+    p.volume_counts.total = total;
+    p.orientation_failures = orientation_failures;
+    p.orientation_worst = orientation_worst;
+    p.orientation_worst_simplex = orientation_worst_simplex;
+    p.orientation_worst_cell = orientation_worst_cell;
+    p.orientation_worst_value = orientation_worst_value;
+    if (has_first) p.first_pair = first_pair;
+    if (has_last) p.last_pair = last_pair;
+    return p;
+  }
+
+  // A later block's findings after this object's, by the rules add() applies pair by pair.
+  void merge(const StreamingPartial& p) {
+    simplices += p.simplices;
+    points += p.points;
+    if (certificate) {
+      certificate->merge_findings({p.facet_counts, p.facet_failures, p.facet_worst_rank,
+                                   p.facet_worst_cell, p.facet_worst_simplex, p.facet_worst});
+    } else {
+      facet_counts += p.facet_counts;
+      facets.failures += p.facet_failures;
+      // offend()'s rule: the higher rank, then the smaller simplex (earlier blocks' are smaller).
+      if (p.facet_worst_rank > worst_rank ||
+          (p.facet_worst_rank == worst_rank && p.facet_worst_rank > 0 &&
+           p.facet_worst_simplex < facets.worst_index)) {
+        worst_rank = p.facet_worst_rank;
+        facets.worst = p.facet_worst;
+        facets.worst_index = p.facet_worst_simplex;
+        facets.worst_cell = p.facet_worst_cell;
+      }
+    }
+    const VolumeCounts& n = p.volume_counts;
+    volume_counts.positive += n.positive;
+    volume_counts.inverted += n.inverted;
+    volume_counts.zero += n.zero;
+    volume_counts.zero_forced += n.zero_forced;
+    volume_counts.wrong += n.wrong;
+    volume_counts.vertical += n.vertical;
+    volume_counts.vertical_undecided += n.vertical_undecided;
+    // add()'s rule: the first failing block's worst, else the most inverted (the first of equals).
+    if (p.orientation_worst_simplex >= 0) {
+      if (p.orientation_failures > 0 && orientation_failures == 0) {
+        orientation_worst = p.orientation_worst;
+        orientation_worst_simplex = p.orientation_worst_simplex;
+        orientation_worst_cell = p.orientation_worst_cell;
+        orientation_worst_value = 0;
+      } else if (p.orientation_failures == 0 && orientation_failures == 0 &&
+                 (orientation_worst_simplex < 0 || p.orientation_worst_value < orientation_worst_value)) {
+        orientation_worst = p.orientation_worst;
+        orientation_worst_simplex = p.orientation_worst_simplex;
+        orientation_worst_cell = p.orientation_worst_cell;
+        orientation_worst_value = p.orientation_worst_value;
+      }
+    }
+    orientation_failures += p.orientation_failures;
+    if (p.first_pair) {
+      first_pair = *p.first_pair;
+      has_first = true;
+    }
+    if (p.last_pair) {
+      last_pair = *p.last_pair;
+      has_last = true;
+    }
+  }
+
+  ConsistencyReport finish_blocks(std::span<const StreamingPartial> blocks, double whole_total) {
+    forget_findings();
+    simplices = points = 0;
+    has_first = has_last = false;
+    first_pair = last_pair = SimplexMesh4{};
+    for (const StreamingPartial& p : blocks) merge(p);
+    total = whole_total;
+    pending.clear();  // this object's own block's, paired by the next block
+    return finish();
   }
 
   ConsistencyReport finish() {
@@ -424,5 +582,22 @@ StreamingConsistency::~StreamingConsistency() = default;
 void StreamingConsistency::add(const ExtractedPiece& piece) { impl_->add(piece); }
 
 ConsistencyReport StreamingConsistency::finish() { return impl_->finish(); }
+
+void StreamingConsistency::start_after(const ExtractedPiece& previous, std::uint64_t first_simplex,
+                                       const SimplexMesh4& carried,
+                                       std::span<const std::uint64_t> carried_ids) {
+  impl_->start_after(previous, first_simplex, carried, carried_ids);
+}
+
+void StreamingConsistency::send_volumes_to(std::function<void(std::span<const double>)> sink) {
+  impl_->volume_sink = std::move(sink);
+}
+
+StreamingPartial StreamingConsistency::partial() { return impl_->partial(); }
+
+ConsistencyReport StreamingConsistency::finish_blocks(std::span<const StreamingPartial> blocks,
+                                                      double total) {
+  return impl_->finish_blocks(blocks, total);
+}
 
 }  // namespace tviv

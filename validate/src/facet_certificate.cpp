@@ -62,16 +62,26 @@ struct Tally {
   FacetCounts n;
   std::uint64_t failures = 0;
   Offence worst;
+  // On a tie in (rank, cell, simplex) (one cell's two cracked faces) the smaller text wins, so
+  // the worst does not depend on the order offences are tallied in (which faces were cached:
+  // a block of pairs checked on its own rank starts with an empty cache).
   template <class What>
   void offend(int rank, std::int64_t cell, std::int64_t simplex, const What& what) {
     ++failures;
     if (worst.beaten_by(rank, cell, simplex)) worst = {rank, cell, simplex, what()};
+    else if (worst.rank == rank && worst.cell == cell && worst.simplex == simplex)
+      worst.what = std::min(worst.what, std::string(what()));
+  }
+  void merge_worst(const Offence& o) {
+    if (o.rank == kNone) return;
+    if (worst.beaten_by(o.rank, o.cell, o.simplex)) worst = o;
+    else if (worst.rank == o.rank && worst.cell == o.cell && worst.simplex == o.simplex)
+      worst.what = std::min(worst.what, o.what);
   }
   void merge(const Tally& o) {
     n += o.n;
     failures += o.failures;
-    if (o.worst.rank != kNone && worst.beaten_by(o.worst.rank, o.worst.cell, o.worst.simplex))
-      worst = o.worst;
+    merge_worst(o.worst);
   }
 };
 
@@ -1212,5 +1222,20 @@ void FacetCertificate::add(std::size_t k, const SimplexMesh4& local, std::uint64
 }
 
 ConsistencyCheck FacetCertificate::finish(FacetCounts& counts) const { return impl_->finish(counts); }
+
+CertificateFindings FacetCertificate::findings() const {
+  const Tally& t = impl_->total;
+  return {t.n, t.failures, t.worst.rank, t.worst.cell, t.worst.simplex, t.worst.what};
+}
+
+void FacetCertificate::forget_findings() { impl_->total = Tally{}; }
+
+void FacetCertificate::merge_findings(const CertificateFindings& f) {
+  Tally t;
+  t.n = f.n;
+  t.failures = f.failures;
+  t.worst = {f.rank, f.cell, f.simplex, f.what};
+  impl_->total.merge(t);
+}
 
 }  // namespace tviv::detail

@@ -4,12 +4,22 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
 
 #include "tviv/geometry/boundary.hpp"
 #include "tviv/geometry/interval_table.hpp"
 #include "tviv/validate/consistency.hpp"
 
 namespace tviv::detail {
+
+// What a certificate has found so far (its counts and worst offence), to merge across blocks.
+struct CertificateFindings {
+  FacetCounts n;
+  std::uint64_t failures = 0;
+  int rank = 0;  // the worst offence's rank (0 = none)
+  std::int64_t cell = -1, simplex = -1;
+  std::string what;
+};
 
 class FacetCertificate {
  public:
@@ -33,6 +43,13 @@ class FacetCertificate {
   // The "facets" check and its counts: on a volume that passes, the very check check_facets
   // gives (name, counts, detail); on one that fails, the first offending cell.
   ConsistencyCheck finish(FacetCounts& counts) const;
+
+  // Blocks of pairs: the findings so far; forget them (keeping what the next pair needs, the
+  // previous pair's cells); add a later block's (worst offence by the same total order, so the
+  // merge does not depend on how the pairs were split).
+  CertificateFindings findings() const;
+  void forget_findings();
+  void merge_findings(const CertificateFindings& f);
 
  private:
   struct Impl;
