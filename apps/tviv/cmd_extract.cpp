@@ -217,14 +217,17 @@ std::shared_ptr<Extraction> run_validation_streaming(const ExtractArgs& a, Consi
     Progress progress("validate", x.series.step_count() - 1, a.progress);
     if (a.distributed) {  // under mpirun: the checks run on every rank (distributed_checks.cpp)
       report = check_on_every_rank(*a.distributed, checks, x.series, extract_tables(x),
-                                   extract_options(a), &x.stats, [&] { progress.advance(); });
+                                   extract_options(a), &x.stats, [&] { progress.advance(); },
+                                   a.drop_simplex);
       save_table_cache(a, x);
       return std::make_shared<Extraction>(std::move(x));
     }
     extract_pieces(
         piece_source(a.distributed), x.series, extract_tables(x), extract_options(a),
-        [&](const ExtractedPiece& piece) {
-          checks.add(piece);
+        [&, first_simplex = std::uint64_t{0}](const ExtractedPiece& piece) mutable {
+          const auto without = piece_without(piece, first_simplex, a.drop_simplex);
+          first_simplex += piece.mesh.simplices.size();
+          checks.add(without ? *without : piece);
           progress.advance();
         },
         &x.stats);
@@ -232,6 +235,18 @@ std::shared_ptr<Extraction> run_validation_streaming(const ExtractArgs& a, Consi
   }
   save_table_cache(a, x);
   return std::make_shared<Extraction>(std::move(x));
+}
+
+std::optional<ExtractedPiece> piece_without(const ExtractedPiece& piece, std::uint64_t first_simplex,
+                                            std::optional<std::uint64_t> drop) {
+  if (!drop || *drop < first_simplex || *drop - first_simplex >= piece.mesh.simplices.size())
+    return std::nullopt;
+  ExtractedPiece out = piece;
+  const auto at = static_cast<std::ptrdiff_t>(*drop - first_simplex);
+  out.mesh.simplices.erase(out.mesh.simplices.begin() + at);
+  if (static_cast<std::size_t>(at) < out.mesh.simplex_cell.size())
+    out.mesh.simplex_cell.erase(out.mesh.simplex_cell.begin() + at);
+  return out;
 }
 
 // The closed-form total 4-volume where the field has one (synthetic linear fields and the

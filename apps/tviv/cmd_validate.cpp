@@ -76,6 +76,10 @@ void register_validate(CLI::App& app, Context& ctx) {
   sub->add_option("--volume-tolerance", *volume_tolerance,
                   "--volume: accept this relative volume difference from tviv's (another program's "
                   "cell tables; default 0: rounding only)");
+  sub->add_option("--drop-simplex", a->drop_simplex,
+                  "testing: check the volume with this simplex (its index in the extraction's "
+                  ".tv4) left out, a fault the checks must catch (a crack; exit 1)")
+      ->group("Testing");
   const auto mutations = add_mutations_option(sub);
   ctx.add(sub, [=, &ctx] {
     if (mutations() || !volume->empty()) only_root_from_here(ctx);  // not distributed

@@ -41,6 +41,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -167,7 +168,8 @@ class DistributedRun {
 ConsistencyReport check_on_every_rank(DistributedRun& run, StreamingConsistency& checks,
                                       const TimeSeries& series, const ExtractTables& tables,
                                       const ExtractOptions& options, ExtractStats* stats,
-                                      const std::function<void()>& progress);
+                                      const std::function<void()>& progress,
+                                      std::optional<std::uint64_t> drop_simplex = std::nullopt);
 
 // The run for a command: null when not launched (one process, the plain pipeline).
 std::shared_ptr<DistributedRun> distributed_run(const Context& ctx);

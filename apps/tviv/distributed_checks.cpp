@@ -183,14 +183,17 @@ double bytes_double(const std::vector<std::uint8_t>& b) {
 ConsistencyReport check_on_every_rank(DistributedRun& run, StreamingConsistency& checks,
                                       const TimeSeries& series, const ExtractTables& tables,
                                       const ExtractOptions& options, ExtractStats* stats,
-                                      const std::function<void()>& progress) {
+                                      const std::function<void()>& progress,
+                                      std::optional<std::uint64_t> drop) {
   const World& world = run.world();
   RankBlock block;
   std::optional<VolumeSpool> volumes;
   RankCheckFigures mine;
   LocalStream hooks;
+  std::uint64_t next_simplex = 0;  // the extraction's global index of the next piece's first
   hooks.block = [&](const RankBlock& b) {
     block = b;
+    next_simplex = b.first_simplex;
     if (b.active && b.previous >= 0) {
       volumes.emplace();
       checks.send_volumes_to([&](std::span<const double> v) { volumes->write(v); });
@@ -200,12 +203,18 @@ ConsistencyReport check_on_every_rank(DistributedRun& run, StreamingConsistency&
                        const SimplexMesh4& carried, const std::vector<std::uint64_t>& ids,
                        std::uint64_t bytes) {
     mine.seam_bytes = bytes;
-    checks.start_after(previous, first_simplex, carried, ids);
+    // --drop-simplex: the checks see the volume without it, here as in one process (its index
+    // is the extraction's; the stream's indices after it are one less).
+    const auto without = piece_without(previous, first_simplex, drop);
+    const std::uint64_t before = drop && *drop < first_simplex ? 1 : 0;
+    checks.start_after(without ? *without : previous, first_simplex - before, carried, ids);
   };
   run.local_source(hooks)(series, tables, options,
                           [&](const ExtractedPiece& piece) {
                             const auto t = Clock::now();
-                            checks.add(piece);
+                            const auto without = piece_without(piece, next_simplex, drop);
+                            next_simplex += piece.mesh.simplices.size();
+                            checks.add(without ? *without : piece);
                             mine.check_seconds += since(t);
                             if (progress) progress();
                           },

@@ -35,6 +35,9 @@ struct ExtractArgs {
   std::int64_t chunk_cells = 2048;
   bool exhaustive_checks = false;  // the per-facet facet check instead of the certificate
   bool progress = false;  // a progress line per step pair on a terminal (set from !--quiet)
+  // validate --drop-simplex N (testing): the volume is checked with simplex N (the extraction's
+  // global index, as in its .tv4) left out, a fault the checks must catch, at any rank count.
+  std::optional<std::uint64_t> drop_simplex;
   // Under mpirun: the ranks' extraction stream (distributed.hpp); null for one process.
   std::shared_ptr<DistributedRun> distributed;
 };
@@ -62,6 +65,11 @@ Extraction run_extraction(const ExtractArgs& a);
 std::shared_ptr<Extraction> run_extraction_shared(const ExtractArgs& a);
 // `tviv validate`: streamed through every check; the report in `report`.
 std::shared_ptr<Extraction> run_validation_streaming(const ExtractArgs& a, ConsistencyReport& report);
+
+// `piece` (its first simplex at global index `first_simplex`) with simplex `drop` left out when
+// it holds it (validate --drop-simplex); null when it does not (use the piece as it is).
+std::optional<ExtractedPiece> piece_without(const ExtractedPiece& piece, std::uint64_t first_simplex,
+                                            std::optional<std::uint64_t> drop);
 
 // The closed-form 4-volume where the field has one, with what it is.
 std::optional<std::pair<double, std::string>> extraction_expected_volume(const ExtractArgs& a,

@@ -19,7 +19,9 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -93,8 +95,10 @@ std::string with_out(std::string args, const fs::path& out) {
 
 // Runs `args` as one process and at 1, 2 and 4 ranks; each of `files` must be byte-identical,
 // and the --json report (when `json`) identical modulo per-rank fields.
+// `also`, when given, is called on every distributed run's report.
 void expect_same_as_one_process(const std::string& args, const std::vector<std::string>& files,
-                                bool json = true, std::vector<int> rank_counts = {1, 2, 4}) {
+                                bool json = true, std::vector<int> rank_counts = {1, 2, 4},
+                                const std::function<void(const nlohmann::json&)>& also = {}) {
   test::TempDir dir;
   std::vector<int> runs{0};
   runs.insert(runs.end(), rank_counts.begin(), rank_counts.end());
@@ -122,6 +126,7 @@ void expect_same_as_one_process(const std::string& args, const std::vector<std::
           shared += r["points_shared_with_previous_rank"].get<std::uint64_t>();
         }
         if (active >= 2) EXPECT_GT(shared, 0u) << "no point on a seam: the case tests no join";
+        if (also) also(j);
       }
     }
     if (ranks == 0) continue;
@@ -193,6 +198,114 @@ TEST(Mpi, ViscousFingersIsIdentical) {
   expect_same_as_one_process("validate --data '" + f + "' --scale-steps 3 --scale 0.05 "
                              "--alpha 20 --beta 40 --json",
                              {}, true, {2});
+}
+
+// --- Checks on every rank (distributed_checks.cpp) ---
+
+// Each rank after the first must have checked its own pairs, starting from the previous rank's
+// last pair (the seam), and the report must name the rank of every worst offender.
+void expect_checked_on_every_rank(const nlohmann::json& j) {
+  ASSERT_TRUE(j["distributed"].contains("checks")) << j["distributed"].dump();
+  const auto& checks = j["distributed"]["checks"];
+  const auto& ranks = j["distributed"]["per_rank"];
+  bool first_active = true;
+  for (std::size_t r = 0; r < ranks.size(); ++r) {
+    if (ranks[r]["pairs"][0] == ranks[r]["pairs"][1]) continue;
+    if (!first_active)
+      EXPECT_GT(checks["per_rank"][r]["seam_bytes_received"].get<std::uint64_t>(), 0u) << "rank " << r;
+    first_active = false;
+  }
+  for (const auto& w : checks["worst_from_rank"]) EXPECT_GE(w["rank"].get<int>(), 0) << w.dump();
+}
+
+// validate's report at 1, 2 and 4 ranks against one process, every rank checking its pairs.
+void expect_same_validation(const std::string& args, std::vector<int> rank_counts) {
+  expect_same_as_one_process("validate " + args + " --json", {}, true, rank_counts,
+                             expect_checked_on_every_rank);
+}
+
+TEST(Mpi, ValidateOnEveryRankCurvilinearAndTetGenSeries) {
+  TVIV_REQUIRE_MPI();
+  // Curvilinear 4-cubes (3 pairs: at 4 ranks one rank is idle and the seam passes it by) and
+  // the prism path (TetGen box: ~2.5 s of meshing per process, so two ranks only).
+  expect_same_validation("--data synthetic:tapered-cylinder --synth-steps 4 --alpha 0.7 --beta 0.9",
+                         {2, 4});
+  expect_same_validation("--data synthetic:tet-box --synth-steps 3 --alpha 20 --beta 40", {2});
+}
+
+// The .tv4 of a one-process extraction, parsed as extract_io.hpp lays it out: the index of the
+// first simplex of pair `step - 1` with a facet on step `step` (four vertices whose keys lie on
+// it), i.e. one that the pair after it shares a facet with across that step.
+std::int64_t simplex_with_a_facet_on_step(const fs::path& tv4, std::uint64_t nodes, std::uint64_t cells,
+                                          std::uint64_t step) {
+  const std::string b = test::read_text(tv4);
+  auto u64 = [&](std::size_t at) {
+    std::uint64_t v = 0;
+    std::memcpy(&v, b.data() + at, 8);
+    return v;
+  };
+  auto u32 = [&](std::size_t at) {
+    std::uint32_t v = 0;
+    std::memcpy(&v, b.data() + at, 4);
+    return v;
+  };
+  if (b.size() < 56 || b.compare(0, 8, "TVIV4SX\n") != 0) return -1;
+  const std::uint64_t points = u64(16), simplices = u64(24);
+  const std::size_t keys = 56 + points * 40, simplex_at = keys + points * 24, cell_at = simplex_at + simplices * 20;
+  auto on_step = [&](std::uint32_t p) {
+    const std::uint64_t a = u64(keys + 24 * p), c = u64(keys + 24 * p + 8);
+    return a / nodes == step && c / nodes == step;
+  };
+  for (std::uint64_t s = 0; s < simplices; ++s) {
+    if (u64(cell_at + 8 * s) / cells != step - 1) continue;
+    int on = 0;
+    for (int v = 0; v < 5; ++v) on += on_step(u32(simplex_at + 20 * s + 4 * v));
+    if (on >= 4) return static_cast<std::int64_t>(s);
+  }
+  return -1;
+}
+
+// A crack at the seam of two ranks' blocks: a simplex of rank 0's last pair with a facet on the
+// step it shares with rank 1's first pair, left out (validate --drop-simplex). Only the pairing
+// across the seam sees that facet used once. Every rank exits 1; the report (printed once, by
+// rank 0) is the one-process report, the crack counted and the worst offender named alike.
+TEST(Mpi, CrackAtTheRankSeamFailsEveryRankWithTheOneProcessReport) {
+  TVIV_REQUIRE_MPI();
+  test::TempDir dir;
+  // 4 pairs: at 2 ranks the seam is step 2 (rank 0 has pairs 0, 1); at 4 ranks every step is one.
+  ASSERT_EQ(test::run_tviv("extract " + kBlobs + " --quiet -o '" + (dir / "x.tv4").string() + "'").exit_code, 0);
+  const std::int64_t drop = simplex_with_a_facet_on_step(dir / "x.tv4", 16 * 16 * 16, 15 * 15 * 15, 2);
+  ASSERT_GE(drop, 0) << "no simplex of pair 1 has a facet on step 2";
+  // The per-facet form (the seam step's facet uses held and paired across the ranks) at 2 and 4
+  // ranks, as text and JSON; the certificate (the seam pair's cells compared with the next
+  // pair's) at 2, as JSON.
+  for (const auto& [form, rank_counts] : std::vector<std::pair<std::string, std::vector<int>>>{
+           {" --exhaustive-checks", {2, 4}}, {"", {2}}}) {
+    SCOPED_TRACE("form" + form);
+    const std::string args = "validate " + kBlobs + form + " --drop-simplex " + std::to_string(drop) + " --quiet";
+    const auto one_json = run_ranks(0, args + " --json");
+    ASSERT_EQ(one_json.exit_code, 1) << one_json.err;
+    const auto expected = nlohmann::json::parse(one_json.out);
+    ASSERT_FALSE(expected["validation"]["passed"].get<bool>());
+    if (!form.empty())  // the per-facet form counts the seam facet as a crack
+      EXPECT_GT(expected["validation"]["facets"]["cracks"].get<int>(), 0);
+    const auto one = form.empty() ? test::CommandResult{} : run_ranks(0, args);
+    for (int ranks : rank_counts) {
+      SCOPED_TRACE("ranks " + std::to_string(ranks));
+      const auto j = run_ranks(ranks, args + " --json");
+      EXPECT_EQ(j.exit_code, 1) << j.err;
+      EXPECT_EQ(j.err, "");
+      const auto parsed = nlohmann::json::parse(j.out);
+      EXPECT_EQ(comparable(parsed), comparable(expected));
+      expect_checked_on_every_rank(parsed);
+      if (!form.empty() && ranks == 2) {
+        const auto r = run_ranks(ranks, args);
+        EXPECT_EQ(r.exit_code, 1) << r.err;
+        EXPECT_EQ(r.out, one.out);
+        EXPECT_NE(r.out.find("FAIL  facets"), std::string::npos) << r.out;
+      }
+    }
+  }
 }
 
 // A step no rank can read: every rank stops with exit 2, one line naming the file, no output.
