@@ -25,17 +25,32 @@
 // steps where two ranks' blocks meet, the boundary pieces, projection, drawing) sees the
 // one-process stream, so every output is byte-identical. Extraction (the table lookups and
 // cache misses) runs in parallel; what follows it runs on rank 0, which also reads each pair's
-// two steps again (the pieces do not carry node values). So the checks' worst cases are the
-// one-process ones (global simplex indices; no per-rank merge is needed), and the speed-up is
-// bounded by rank 0's serial share (bench/RESULTS.md, Session 7: MPI, measures and models it;
-// drawing and checking on each rank, with per-pair images summed in pair order on rank 0, is
-// the next step it describes).
+// two steps again (the pieces do not carry node values), and the speed-up is bounded by rank
+// 0's serial share (bench/RESULTS.md, Session 7: MPI, measures and models it).
+//
+// Checks on every rank (`tviv validate`; distributed_checks.cpp, bench/RESULTS.md Session 8):
+// the rank-local stream (local_source) replaces the hand-over. Each rank renumbers its own
+// pieces and runs the streamed checks (StreamingConsistency, set up for the whole volume) on
+// its block; nothing but findings goes to rank 0. The seam: each active rank sends the next its
+// last pair (renumbered, with the points of the pair before it that it refers to: one pair's
+// bytes), which the next rank's checks take first and count nothing of (start_after), so the
+// facets on the step two blocks share are paired as one process pairs them (held facet uses, or
+// the certificate's cell entries and signs across the time face) and a crack there is found and
+// named as one process names it. Rank 0 merges the blocks' findings in rank order (counts
+// summed; worst offenders by the stream's own order-independent rules, global simplex indices
+// and cells; finish_blocks) and the total 4-volume is summed in global simplex order (each later
+// rank spools its volumes and folds them onto the sum handed along the ranks), so the text and
+// --json reports equal one process's, apart from "distributed", whose "checks" section gives
+// per rank the check time, the seam bytes received and the rank of each worst offender.
 //
 // Faults: an error on any rank during its block (a step it cannot read, a table it cannot
 // load) is agreed on before any piece moves: the lowest failing rank prints its one line,
 // every rank exits with its code (2 bad input), nothing is written. A failure on rank 0 while
 // it consumes the stream (a failed check: 1; a write error: 2) stops the other ranks; every
-// rank exits with rank 0's code. Spools are unlinked temporaries and rank 0 writes through
+// rank exits with rank 0's code. Checks on every rank: an error on any rank while it checks
+// its block (a step it cannot read again) is agreed on at the end of the block (lowest failing
+// rank prints its line, exit 2); a failed check anywhere shows in the merged report, which
+// rank 0 prints once, and every rank exits 1 (main's final agreement takes rank 0's code). Spools are unlinked temporaries and rank 0 writes through
 // the one-process writers (temporaries renamed at the end), so an interrupted run leaves
 // nothing behind.
 #include <cstdint>
