@@ -233,8 +233,9 @@ ConsistencyReport check_on_every_rank(DistributedRun& run, StreamingConsistency&
   if (!world.root()) {
     if (block.active) {
       std::vector<std::uint8_t> message = encode_partial(partial, mine);
+      // The figures ride last: patch in the message's own size.
       mine.partial_bytes = message.size();
-      message = encode_partial(partial, mine);  // with its own size
+      std::memcpy(message.data() + message.size() - sizeof mine, &mine, sizeof mine);
       world.send(0, kTagPartial, message);
       if (block.next < 0) world.send(0, kTagVolumeTotal, double_bytes(total));
     }
