@@ -16,16 +16,24 @@
 // extraction's own streamed checks then find two points with one key at the seam: exit 1). The validation reports are compared whole, so
 // a facet pairing broken at a seam (a crack there) would show as a changed count.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "test_support.hpp"
+
+extern char** environ;
 
 namespace tviv {
 namespace {
@@ -305,6 +313,65 @@ TEST(Mpi, CrackAtTheRankSeamFailsEveryRankWithTheOneProcessReport) {
         EXPECT_NE(r.out.find("FAIL  facets"), std::string::npos) << r.out;
       }
     }
+  }
+}
+
+// SIGTERM to one rank (the last one mpirun started) while rank 0 writes a distributed
+// extraction's boundary pieces: the run fails (mpirun stops the other ranks), and leaves no
+// temporary, no .tv4 (joined only at the end) and no .pvd index of pieces never written.
+// Not asserted, as it does not hold (bench/RESULTS.md, Session 8): the boundary writer's hidden
+// piece folders (.x_iso_alpha.pieces-N/, complete pieces) stay behind; and a SIGINT or SIGTERM
+// to mpirun itself here let the run finish (x.tv4 written) and exit 1.
+TEST(Mpi, InterruptedDistributedRunLeavesNoPartialOutput) {
+  TVIV_REQUIRE_MPI();
+  const char* bin = std::getenv("TVIV_BIN");
+  ASSERT_NE(bin, nullptr);
+  test::TempDir dir;
+  const fs::path out = dir / "x.tv4";
+  const std::string cmd = std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 exec '") +
+                          kMpiexec + "' -q --oversubscribe -np 2 '" + bin +
+                          "' extract --data synthetic:blobs --synth-dims 24 24 24 --synth-steps 60 "
+                          "--alpha 20 --beta 40 --boundaries --no-validate --quiet -o '" +
+                          out.string() + "' >/dev/null 2>&1";
+  std::vector<std::string> args{"/bin/sh", "-c", cmd};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(::posix_spawn(&pid, "/bin/sh", nullptr, nullptr, argv.data(), environ), 0);
+  // Wait until rank 0 has written something (so the signal lands mid-run), at most 120 s.
+  auto anything = [&] {
+    for (const auto& e : fs::recursive_directory_iterator(dir.path()))
+      if (e.is_regular_file()) return true;
+    return false;
+  };
+  bool mid_run = false;
+  int status = 0;
+  bool ended = false;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!mid_run && !ended && std::chrono::steady_clock::now() < give_up) {
+    mid_run = anything();
+    if (!mid_run) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    ended = ::waitpid(pid, &status, WNOHANG) == pid;
+  }
+  ASSERT_FALSE(ended) << "the run ended before it wrote anything";
+  // mpirun's children are the ranks (Open MPI starts local ranks itself).
+  std::vector<pid_t> ranks;
+  {
+    std::ifstream children("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
+    for (long child; children >> child;) ranks.push_back(static_cast<pid_t>(child));
+  }
+  ASSERT_FALSE(ranks.empty()) << "no rank process under mpirun";
+  ::kill(ranks.back(), SIGTERM);
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(mid_run) << "nothing written within 120 s";
+  EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the interrupted run succeeded";
+  EXPECT_FALSE(fs::exists(out)) << "a .tv4 from an interrupted run";
+  for (const auto& e : fs::recursive_directory_iterator(dir.path())) {
+    const std::string name = e.path().filename().string();
+    EXPECT_FALSE(!name.empty() && name[0] == '.' && name.find(".tmp") != std::string::npos)
+        << "temporary left behind: " << e.path();
+    EXPECT_NE(e.path().extension(), ".pvd") << "an index of pieces never written: " << e.path();
   }
 }
 
