@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <span>
+#include <vector>
 
 #include "tviv/geometry/extract.hpp"
 #include "tviv/validate/consistency.hpp"
@@ -151,6 +153,110 @@ TEST(ConsistencyStream, FindsASameOrientationPairAcrossTheCut) {
   EXPECT_FALSE(r.find("orientations")->passed) << r.summary();
   EXPECT_GT(r.volumes.wrong, flipped / 2);  // all but the table's vertical simplices
   EXPECT_LE(r.volumes.wrong, flipped);
+}
+
+// --- Blocks of pairs (one rank's share of `mpirun tviv validate`) ---
+
+// The stream cut into contiguous blocks at `cuts` (pair indices), each block checked by its own
+// StreamingConsistency started after the previous block's last pair (start_after), volumes
+// folded in order, findings merged (finish_blocks): the report must be the whole stream's, in
+// both facet forms, with `edit` applied to every piece (the defects of the tests above, which
+// then sit on a block seam too).
+template <class Edit>
+void compare_blocks(Edit edit, bool certificate) {
+  const TimeSeries s = wavy_series();
+  const VolumeContext ctx = volume_context(s, 0, s.step_count() - 1, options().alpha, options().beta);
+  const ValidateOptions vo = checks();
+  const FacetCheckForm form{certificate ? &test::cube4_table() : nullptr, false, &s};
+  std::vector<ExtractedPiece> pieces;
+  std::vector<std::uint64_t> first_simplex{0};
+  StreamingConsistency whole(ctx, vo, form);
+  extract_interval_volume_streaming(s, ExtractTables{&test::cube4_table(), nullptr}, options(),
+                                    [&](const ExtractedPiece& p) {
+                                      ExtractedPiece q = p;
+                                      q.values0 = q.values1 = {};  // read again from the series
+                                      edit(q);
+                                      whole.add(q);
+                                      first_simplex.push_back(first_simplex.back() + q.mesh.simplices.size());
+                                      pieces.push_back(std::move(q));
+                                    });
+  const ConsistencyReport expected = whole.finish();
+  const auto nodes = static_cast<SpaceTimeNode>(node_count(*ctx.grid));
+  for (const std::vector<std::size_t>& cuts :
+       std::vector<std::vector<std::size_t>>{{1}, {2}, {3}, {4}, {1, 3}, {2, 3, 4}}) {
+    SCOPED_TRACE("cuts at " + std::to_string(cuts.front()) + (cuts.size() > 1 ? " and more" : ""));
+    std::vector<std::size_t> begin{0};
+    begin.insert(begin.end(), cuts.begin(), cuts.end());
+    begin.push_back(pieces.size());
+    std::vector<StreamingPartial> parts;
+    std::vector<std::vector<double>> volumes(begin.size() - 1);
+    for (std::size_t b = 0; b + 1 < begin.size(); ++b) {
+      StreamingConsistency block(ctx, vo, form);
+      if (b > 0) {
+        const std::size_t prev = begin[b] - 1;
+        // The points of the pair before `prev` on prev's earlier step, as a rank carries them.
+        SimplexMesh4 carried;
+        std::vector<std::uint64_t> ids;
+        if (prev > 0) {
+          const ExtractedPiece& q = pieces[prev - 1];
+          for (std::size_t i = 0; i < q.mesh.points.size(); ++i)
+            if (q.mesh.keys[i].a >= static_cast<SpaceTimeNode>(q.step + 1) * nodes) {
+              carried.points.push_back(q.mesh.points[i]);
+              carried.keys.push_back(q.mesh.keys[i]);
+              carried.values.push_back(q.mesh.values[i]);
+              ids.push_back(q.first_point + i);
+            }
+        }
+        block.start_after(pieces[prev], first_simplex[prev], carried, ids);
+        block.send_volumes_to([&, b](std::span<const double> v) {
+          volumes[b].insert(volumes[b].end(), v.begin(), v.end());
+        });
+      }
+      for (std::size_t k = begin[b]; k < begin[b + 1]; ++k) block.add(pieces[k]);
+      parts.push_back(block.partial());
+    }
+    double total = parts.front().volume_counts.total;
+    for (const auto& v : volumes)
+      for (const double x : v) total += x;
+    StreamingConsistency merger(ctx, vo, form);
+    const ConsistencyReport got = merger.finish_blocks(parts, total);
+    expect_same(expected, got);
+  }
+}
+
+TEST(ConsistencyStreamBlocks, SameReportAsOneStreamInBothForms) {
+  for (const bool certificate : {false, true}) {
+    SCOPED_TRACE(certificate ? "certificate" : "exhaustive");
+    compare_blocks([](ExtractedPiece&) {}, certificate);
+  }
+}
+
+TEST(ConsistencyStreamBlocks, CrackAndFlipAtABlockSeamAreReportedAsInOneStream) {
+  // Pair 2 loses a simplex with a facet on t_2 (the seam of a cut at 2), pair 1 is flipped
+  // (its facets on t_1 and t_2 meet the neighbours with the same orientation).
+  auto crack = [](ExtractedPiece& p) {
+    if (p.step != 2) return;
+    auto& m = p.mesh;
+    for (std::size_t s = 0; s < m.simplices.size(); ++s) {
+      int on_t2 = 0;
+      for (std::uint32_t v : m.simplices[s])
+        on_t2 += v >= p.first_point ? m.points[v - p.first_point][3] == 0.4 : 1;
+      if (on_t2 >= 4) {
+        m.simplices.erase(m.simplices.begin() + static_cast<std::ptrdiff_t>(s));
+        m.simplex_cell.erase(m.simplex_cell.begin() + static_cast<std::ptrdiff_t>(s));
+        return;
+      }
+    }
+  };
+  auto flip = [](ExtractedPiece& p) {
+    if (p.step == 1)
+      for (auto& s : p.mesh.simplices) std::swap(s[3], s[4]);
+  };
+  for (const bool certificate : {false, true}) {
+    SCOPED_TRACE(certificate ? "certificate" : "exhaustive");
+    compare_blocks(crack, certificate);
+    compare_blocks(flip, certificate);
+  }
 }
 
 }  // namespace
