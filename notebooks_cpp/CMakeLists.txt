@@ -7,7 +7,8 @@ foreach(src ${srcs})
   get_filename_component(base ${src} NAME_WE)
   add_executable(notebook_${base} ${src})
   target_link_libraries(notebook_${base} PRIVATE tviv_render tviv_validate tviv_geometry tviv_core)
-  target_compile_definitions(notebook_${base} PRIVATE TVIV_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  target_compile_definitions(notebook_${base} PRIVATE TVIV_BINARY_DIR="${CMAKE_BINARY_DIR}"
+                             TVIV_NOTEBOOK_MPI=$<BOOL:${TVIV_MPI}>)
   list(APPEND runs COMMAND notebook_${base} --data ${TVIV_DATA_DIR} --out ${CMAKE_BINARY_DIR}/notebooks)
   if(TVIV_BUILD_TESTS)
     add_test(NAME notebook_${base}_quick
