@@ -137,6 +137,7 @@ int main(int argc, char** argv) {
 
   report.heading("Strong scaling on this machine");
   std::vector<std::vector<std::string>> rows;
+  bool all_identical = true;  // the notebook fails (exit 1) when a run fails or an output differs
   for (const std::string kind : {"extract", "render"})
     for (int ranks : rank_counts) {
       const Measured& m = runs[{kind, ranks}];
@@ -144,11 +145,13 @@ int main(int argc, char** argv) {
       const fs::path out = tmp / (kind + "-" + std::to_string(ranks) + ext);
       const fs::path ref = tmp / (kind + "-0" + ext);
       const double base = runs[{kind, 0}].wall;
+      const bool identical = ranks == 0 || same_file(out, ref);
+      all_identical = all_identical && m.exit_code == 0 && identical;
       rows.push_back({kind, ranks ? "mpirun -np " + std::to_string(ranks) : "plain process",
                       m.exit_code == 0 ? fmt(m.wall, 2) : "exit " + std::to_string(m.exit_code),
                       m.exit_code == 0 && base > 0 ? fmt(base / m.wall, 2) : "-",
                       fmt(m.peak_mb, 0),
-                      ranks == 0 ? "(reference)" : same_file(out, ref) ? "yes" : "**no**"});
+                      ranks == 0 ? "(reference)" : identical ? "yes" : "**no**"});
     }
   report.table({"command", "run", "wall (s)", "speed-up vs plain", "peak RSS of the launcher's child (MB)",
                 "output byte-identical"},
@@ -251,6 +254,9 @@ int main(int argc, char** argv) {
               "swap over an exact accumulation keeps the reduction near a few image transfers at any "
               "R, at the price of changing the one-process image's rounding too (one rounding at the "
               "end instead of one per pair) and of rank 0 no longer being the only reducer.");
+  if (!all_identical)
+    report.text("**A run failed or an output under mpirun differs from the plain process's** (table above).");
   report.write();
-  return 0;
+  if (!all_identical) std::cerr << "notebook_07_distributed: a run failed or an MPI output differs\n";
+  return all_identical ? 0 : 1;
 }
