@@ -73,5 +73,67 @@ TEST(InterruptStream, SigintDuringStreamedExtractLeavesNothing) {
   EXPECT_TRUE(fs::is_empty(dir.path())) << "a file was left in the output folder";
 }
 
+// Pieces in place below `dir` (piece_*.vtu inside a collection's temporary folder; not the
+// temporary of the piece being written).
+int pieces_below(const fs::path& dir) {
+  int n = 0;
+  std::error_code ec;
+  for (const auto& e : fs::recursive_directory_iterator(dir, ec))
+    if (e.path().filename().string().rfind("piece_", 0) == 0) ++n;
+  return n;
+}
+
+// Ctrl-C while a command writes a .pvd collection piece by piece (the pieces go into a hidden
+// temporary folder beside the .pvd, swapped in at the end) removes the pieces and their folder:
+// the interrupt cleanup knows the folder and how many pieces it holds (interrupt_cleanup.hpp).
+// Checked to fail (2026-12-22) with the piece count not passed to the cleanup: the hidden
+// folder stayed with its pieces.
+void interrupt_while_writing_pieces(const std::vector<std::string>& command) {
+  const char* bin = std::getenv("TVIV_BIN");
+  ASSERT_NE(bin, nullptr) << "TVIV_BIN not set";
+  test::TempDir dir;
+  std::vector<std::string> args{bin};
+  for (const std::string& a : command)  // OUT.ext: the output, in the temporary folder
+    args.push_back(a.rfind("OUT.", 0) == 0 ? (dir / ("long" + a.substr(3))).string() : a);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(::posix_spawn(&pid, bin, nullptr, nullptr, argv.data(), environ), 0);
+  // Wait until three pieces are in place (at most 60 s).
+  bool writing = false;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!writing && std::chrono::steady_clock::now() < give_up) {
+    writing = pieces_below(dir.path()) >= 3;
+    int status = 0;
+    if (!writing && ::waitpid(pid, &status, WNOHANG) == pid) FAIL() << "ended before three pieces";
+    if (!writing) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  int status = 0;
+  const bool still_running = ::waitpid(pid, &status, WNOHANG) == 0;
+  ::kill(pid, SIGINT);
+  if (still_running) ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(writing) << "no piece was ever written";
+  ASSERT_TRUE(still_running) << "finished before the interrupt: the series is too short";
+  ASSERT_TRUE(WIFSIGNALED(status)) << "exit code " << WEXITSTATUS(status);
+  EXPECT_EQ(WTERMSIG(status), SIGINT);
+  std::string left;
+  for (const auto& e : fs::recursive_directory_iterator(dir.path()))
+    left += " " + fs::relative(e.path(), dir.path()).string();
+  EXPECT_TRUE(fs::is_empty(dir.path())) << "left behind:" << left;
+}
+
+TEST(InterruptStream, SigintDuringStreamedProjectLeavesNoPieces) {
+  interrupt_while_writing_pieces({"project", "--data", "synthetic:blobs", "--synth-dims", "32,32,32",
+                                  "--synth-steps", "99", "--alpha", "20", "--beta", "40", "--quiet",
+                                  "--no-validate", "--threads", "1", "-o", "OUT.pvd"});
+}
+
+TEST(InterruptStream, SigintDuringExtractBoundariesLeavesNoPieces) {
+  interrupt_while_writing_pieces({"extract", "--data", "synthetic:blobs", "--synth-dims", "32,32,32",
+                                  "--synth-steps", "99", "--alpha", "20", "--beta", "40", "--quiet",
+                                  "--no-validate", "--boundaries", "--threads", "1", "-o", "OUT.tv4"});
+}
+
 }  // namespace
 }  // namespace tviv

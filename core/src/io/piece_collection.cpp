@@ -4,6 +4,7 @@
 #include <system_error>
 
 #include "tviv/core/error.hpp"
+#include "tviv/core/interrupt_cleanup.hpp"
 #include "tviv/core/io.hpp"
 #include "tviv/core/io_vtk.hpp"
 
@@ -11,9 +12,13 @@ namespace tviv {
 namespace fs = std::filesystem;
 
 namespace {
+// piece_NNNNN.vtu; the interrupt cleanup is told the same rule.
+constexpr const char* kPiecePrefix = "piece_";
+constexpr int kPieceDigits = 5;
+constexpr const char* kPieceSuffix = ".vtu";
 std::string piece_name(std::size_t k) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "piece_%05zu.vtu", k);
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%s%0*zu%s", kPiecePrefix, kPieceDigits, k, kPieceSuffix);
   return buf;
 }
 
@@ -39,6 +44,9 @@ PieceCollectionWriter::PieceCollectionWriter(fs::path pvd) : pvd_(std::move(pvd)
                      "exists and is not a folder of tviv pieces (piece_*.vtu); will not replace it");
   const std::string tag = std::to_string(std::random_device{}());
   temporary_ = pvd_.parent_path() / ("." + pvd_.stem().string() + ".pieces-" + tag);
+  // Registered before the folder exists, so a signal at any point finds it.
+  cleanup_ = std::make_unique<InterruptFolderCleanupGuard>(temporary_, kPiecePrefix, kPieceDigits,
+                                                           kPieceSuffix);
   if (!fs::create_directory(temporary_, ec) || ec)
     throw InputError(pvd_.string(), "", "cannot create the piece folder beside it (" +
                                             (ec ? ec.message() : std::string("exists")) + ")");
@@ -53,6 +61,7 @@ PieceCollectionWriter::~PieceCollectionWriter() {
 void PieceCollectionWriter::add(const Dataset& piece) {
   write_dataset(temporary_ / piece_name(count_), piece);
   ++count_;
+  cleanup_->set_count(count_);
 }
 
 void PieceCollectionWriter::finish() {
@@ -63,8 +72,13 @@ void PieceCollectionWriter::finish() {
     fs::remove_all(folder_, ec);
     if (ec) throw InputError(folder_.string(), "", "cannot remove the old pieces: " + ec.message());
   }
+  // Both names registered across the rename, so a signal at any point finds the pieces.
+  auto placed = std::make_unique<InterruptFolderCleanupGuard>(folder_, kPiecePrefix, kPieceDigits,
+                                                              kPieceSuffix);
+  placed->set_count(count_);
   fs::rename(temporary_, folder_, ec);
   if (ec) throw InputError(folder_.string(), "", "cannot move the pieces in place: " + ec.message());
+  cleanup_ = std::move(placed);
   finished_ = true;
   std::vector<std::pair<double, std::string>> entries;
   const std::string dir = folder_.filename().string();
@@ -75,6 +89,7 @@ void PieceCollectionWriter::finish() {
     fs::remove_all(folder_, ec);  // no pieces without their index
     throw;
   }
+  cleanup_.reset();  // complete: the pieces and their index stay
 }
 
 }  // namespace tviv

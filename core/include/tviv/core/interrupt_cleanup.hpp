@@ -14,7 +14,9 @@
 //     EFBIG, which write_file_atomically reports as an InputError after removing the temporary,
 //     instead of the default action killing the process with the temporary left behind.
 // Files already renamed into place are complete and stay; the target of an interrupted write is
-// either absent or its previous content.
+// either absent or its previous content. A folder being filled with numbered files (the pieces
+// of a .pvd collection, io_vtk.hpp) is registered too (InterruptFolderCleanupGuard): the handler
+// removes its first `count` numbered files (and the next one), then the folder itself.
 #include <filesystem>
 
 namespace tviv {
@@ -30,6 +32,25 @@ class InterruptCleanupGuard {
   ~InterruptCleanupGuard();
   InterruptCleanupGuard(const InterruptCleanupGuard&) = delete;
   InterruptCleanupGuard& operator=(const InterruptCleanupGuard&) = delete;
+  bool registered() const { return slot_ >= 0; }
+
+ private:
+  int slot_ = -1;
+};
+
+// Registers a folder of numbered files `prefix` + index (zero-padded to `digits`) + `suffix`,
+// indices 0 .. count - 1, for removal (files, then the folder) on interruption, for the lifetime
+// of this object. The file being written is a registered temporary of its own. Unregistered
+// (the cleanup on a signal only is lost) when the registry is full or a name too long.
+class InterruptFolderCleanupGuard {
+ public:
+  InterruptFolderCleanupGuard(const std::filesystem::path& folder, const char* prefix, int digits,
+                              const char* suffix);
+  ~InterruptFolderCleanupGuard();
+  InterruptFolderCleanupGuard(const InterruptFolderCleanupGuard&) = delete;
+  InterruptFolderCleanupGuard& operator=(const InterruptFolderCleanupGuard&) = delete;
+  // Files 0 .. count - 1 exist (or may); called after each file is in place.
+  void set_count(std::size_t count);
   bool registered() const { return slot_ >= 0; }
 
  private:

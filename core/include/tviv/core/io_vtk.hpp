@@ -3,6 +3,7 @@
 // options (appended raw, zlib, UInt64 headers); the others exist so that every encoding the
 // readers accept can be produced and read back.
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -52,6 +53,8 @@ void write_pvd_parts(const std::filesystem::path& pvd,
 // removes its temporary folder, so neither a .pvd pointing at missing pieces nor stray pieces
 // remain. An existing OUT/ is replaced only if it holds nothing but piece_*.vtu files (a previous
 // run's); otherwise the constructor throws InputError before any work.
+class InterruptFolderCleanupGuard;
+
 class PieceCollectionWriter {
  public:
   explicit PieceCollectionWriter(std::filesystem::path pvd);
@@ -67,6 +70,8 @@ class PieceCollectionWriter {
   std::filesystem::path pvd_, folder_, temporary_;
   std::size_t count_ = 0;
   bool finished_ = false;
+  // Removes the pieces and their folder if the process is interrupted (interrupt_cleanup.hpp).
+  std::unique_ptr<InterruptFolderCleanupGuard> cleanup_;
 };
 
 }  // namespace tviv
