@@ -120,7 +120,7 @@ TEST(Determinism, StreamedAndInMemoryExtractionAgree) {
   struct Run {
     std::string data, slices;
   };
-  for (const Run run :
+  for (const Run& run :
        // Steps at times 0, 1, 2, ...: slices inside a pair, at interior steps, at the ends.
        {Run{"synthetic:blobs --synth-steps 4 --alpha 20 --beta 40", "--slice 0.5 --slice 1 --slice 3"},
         Run{"synthetic:linear --synth-steps 3 --alpha 0.2 --beta 0.6", "--slice 1 --slice 0.25"},
