@@ -317,11 +317,10 @@ TEST(Mpi, CrackAtTheRankSeamFailsEveryRankWithTheOneProcessReport) {
 }
 
 // SIGTERM to one rank (the last one mpirun started) while rank 0 writes a distributed
-// extraction's boundary pieces: the run fails (mpirun stops the other ranks), and leaves no
-// temporary, no .tv4 (joined only at the end) and no .pvd index of pieces never written.
-// Not asserted, as it does not hold (bench/RESULTS.md, Session 8): the boundary writer's hidden
-// piece folders (.x_iso_alpha.pieces-N/, complete pieces) stay behind; and a SIGINT or SIGTERM
-// to mpirun itself here let the run finish (x.tv4 written) and exit 1.
+// extraction's boundary pieces: the run fails (mpirun stops the other ranks) and leaves nothing:
+// no temporary, no .tv4 (joined only at the end), no .pvd index and no hidden piece folder.
+// Seen to fail before main's 77b1dee (the hidden .x_iso_alpha.pieces-N/ folders stayed, 58
+// complete pieces). Not covered: a signal to mpirun itself (bench/RESULTS.md, Session 8).
 TEST(Mpi, InterruptedDistributedRunLeavesNoPartialOutput) {
   TVIV_REQUIRE_MPI();
   const char* bin = std::getenv("TVIV_BIN");
@@ -367,12 +366,8 @@ TEST(Mpi, InterruptedDistributedRunLeavesNoPartialOutput) {
   ASSERT_TRUE(mid_run) << "nothing written within 120 s";
   EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the interrupted run succeeded";
   EXPECT_FALSE(fs::exists(out)) << "a .tv4 from an interrupted run";
-  for (const auto& e : fs::recursive_directory_iterator(dir.path())) {
-    const std::string name = e.path().filename().string();
-    EXPECT_FALSE(!name.empty() && name[0] == '.' && name.find(".tmp") != std::string::npos)
-        << "temporary left behind: " << e.path();
-    EXPECT_NE(e.path().extension(), ".pvd") << "an index of pieces never written: " << e.path();
-  }
+  for (const auto& e : fs::recursive_directory_iterator(dir.path()))
+    ADD_FAILURE() << "left behind by an interrupted run: " << e.path();
 }
 
 // A step no rank can read: every rank stops with exit 2, one line naming the file, no output.
