@@ -381,7 +381,7 @@ void DistributedRun::Impl::run(const TimeSeries& series, const ExtractTables& ta
             pack_piece(p, piece.step, piece.first_point, m);
             spool.write(p.bytes);
             if (local) {
-              last_record = p.bytes;
+              last_record = std::move(p.bytes);  // written to the spool above
               before_last_carry = std::move(latest_carry);
               before_last_carry_ids = std::move(latest_carry_ids);
               latest_carry = SimplexMesh4{};
