@@ -51,7 +51,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 // Tags of the point-to-point messages (one stream at a time, so fixed tags suffice).
 constexpr int kTagCarryKeys = 11, kTagCarryIndices = 12, kTagControl = 13, kTagPiece = 14;
-constexpr int kTagSeamPair = 15, kTagFigures = 16;  // the rank-local stream (h-mpicheck)
+constexpr int kTagSeamPair = 21, kTagLocalFigures = 22;  // checks on every rank (h-mpicheck)
 constexpr std::uint8_t kGo = 1, kStop = 2;
 constexpr std::uint64_t kPieceOk = 1, kPieceFailed = 2;
 
@@ -630,14 +630,14 @@ void DistributedRun::Impl::run(const TimeSeries& series, const ExtractTables& ta
     if (!world.root()) {
       Packer p;
       p.put(mine);
-      world.send(0, kTagFigures, p.bytes);
+      world.send(0, kTagLocalFigures, p.bytes);
       if (stats_out) *stats_out = mine.stats;
       return;
     }
     figures.assign(static_cast<std::size_t>(ranks), RankFigures{});
     figures[0] = mine;
     for (int r = 1; r < ranks; ++r) {
-      const std::vector<std::uint8_t> bytes = world.receive(r, kTagFigures);
+      const std::vector<std::uint8_t> bytes = world.receive(r, kTagLocalFigures);
       Unpacker u{bytes};
       figures[static_cast<std::size_t>(r)] = u.get<RankFigures>();
     }
