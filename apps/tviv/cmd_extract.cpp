@@ -54,6 +54,42 @@ void add_extract_options(CLI::App* sub, ExtractArgs& a) {
   sub->add_flag("--exhaustive-checks", a.exhaustive_checks,
                 "check every facet one by one (sorted) instead of the facet certificate "
                 "(cells against their table entries; same verdict, slower)");
+  sub->add_option("--blocks", a.blocks,
+                  "extract each step pair in B spatial blocks sharing one layer of nodes (or k,l,m "
+                  "blocks per axis) and join them; the facet check pairs faces across the block "
+                  "seams (output ignores it; under mpirun the ranks share the blocks)");
+  // Hidden test hook: a crack at a block seam (BlockFault, distributed.hpp).
+  sub->add_flag("--test-seam-crack", a.test_seam_crack,
+                "with --blocks: rename one seam crossing of the last block in the first pair")
+      ->group("");
+}
+
+void set_up_runs(ExtractArgs& a, const Context& ctx) {
+  if (a.test_seam_crack && a.blocks.empty())
+    throw InputError("", "--test-seam-crack", "needs --blocks");
+  a.block_run = block_run(ctx, a.blocks, BlockFault{a.test_seam_crack});
+  a.distributed = a.block_run ? nullptr : distributed_run(ctx);
+}
+
+void add_run_json(nlohmann::json& report, const ExtractArgs& a) {
+  if (a.distributed) report["distributed"] = a.distributed->ranks_json();
+  if (a.block_run) {
+    report["blocks"] = a.block_run->blocks_json();
+    if (a.block_run->distributed()) report["distributed"] = a.block_run->ranks_json();
+  }
+}
+
+// Where the pieces come from: the ranks' (DistributedRun), the blocks' joined (BlockRun), or
+// the one-process extraction (empty).
+PieceSource extraction_source(const ExtractArgs& a) {
+  return a.block_run ? a.block_run->source() : piece_source(a.distributed);
+}
+
+// The checks' options with the facet check left to the blocks when there are blocks.
+void leave_facets_to_blocks(const ExtractArgs& a, const Extraction& x, ValidateOptions& vo) {
+  if (!a.block_run) return;
+  vo.facets = false;
+  a.block_run->check_facets(x.context);
 }
 
 namespace {
@@ -160,9 +196,11 @@ void stream_extraction(const ExtractArgs& a, Extraction& x, SimplexMeshStreamWri
                        bool validate, const PairVolumeSink& per_pair = {}) {
   Progress progress("extract", x.series.step_count() - 1, a.progress);
   std::unique_ptr<StreamingConsistency> checks;
-  if (validate)
-    checks = std::make_unique<StreamingConsistency>(x.context, extract_validate_options(a, x.series),
-                                                    facet_check_form(a, x));
+  if (validate) {
+    ValidateOptions vo = extract_validate_options(a, x.series);
+    leave_facets_to_blocks(a, x, vo);
+    checks = std::make_unique<StreamingConsistency>(x.context, vo, facet_check_form(a, x));
+  }
   auto on_piece = [&](const ExtractedPiece& piece) {
     progress.advance();
     writer.append(piece.mesh);
@@ -179,13 +217,14 @@ void stream_extraction(const ExtractArgs& a, Extraction& x, SimplexMeshStreamWri
           on_piece(*pair.piece);
           per_pair(pair);
         },
-        &x.stats, piece_source(a.distributed));
+        &x.stats, extraction_source(a));
   else
-    extract_pieces(piece_source(a.distributed), x.series, extract_tables(x), extract_options(a),
+    extract_pieces(extraction_source(a), x.series, extract_tables(x), extract_options(a),
                    on_piece, &x.stats);
   if (checks) {
     const auto t = Clock::now();
     x.streamed_report = checks->finish();
+    if (a.block_run) a.block_run->put_facet_check(*x.streamed_report);
     x.streamed_validate_seconds += since(t);
   }
 }
@@ -212,17 +251,19 @@ std::shared_ptr<Extraction> run_validation_streaming(const ExtractArgs& a, Consi
   vo.tetgen = true;
   vo.table3 = table3.get();
   vo.series = &x.series;
+  leave_facets_to_blocks(a, x, vo);
   {
     StreamingConsistency checks(x.context, vo, facet_check_form(a, x));
     Progress progress("validate", x.series.step_count() - 1, a.progress);
     extract_pieces(
-        piece_source(a.distributed), x.series, extract_tables(x), extract_options(a),
+        extraction_source(a), x.series, extract_tables(x), extract_options(a),
         [&](const ExtractedPiece& piece) {
           checks.add(piece);
           progress.advance();
         },
         &x.stats);
     report = checks.finish();
+    if (a.block_run) a.block_run->put_facet_check(report);
   }
   save_table_cache(a, x);
   return std::make_shared<Extraction>(std::move(x));
@@ -570,6 +611,8 @@ int run_extract(const ExtractArgs& a, Context& ctx, const std::string& out, bool
   // Streamed one step pair at a time (and checked so): flat memory over long series.
   ExtractOutputs o;
   Extraction x;
+  if (in_memory && !a.blocks.empty())
+    throw InputError("", "--blocks", "--in-memory holds the whole volume; --blocks streams it");
   if (in_memory) only_root_from_here(ctx);  // the whole-volume reference is not distributed
   if (in_memory) {
     x = extract_in_memory(a, out_path, boundaries, slices, o);
@@ -593,7 +636,7 @@ int run_extract(const ExtractArgs& a, Context& ctx, const std::string& out, bool
                            {"write_seconds", o.write_seconds},
                            {"streamed", !in_memory},
                            {"warnings", x.series.warnings()}};
-  if (a.distributed) report["distributed"] = a.distributed->ranks_json();
+  add_run_json(report, a);
   if (boundaries) report["boundaries"] = o.pieces;
   if (!slices.empty()) report["slices"] = o.slices;
   bool passed = true;
@@ -648,7 +691,7 @@ void register_extract(CLI::App& app, Context& ctx) {
   ctx.add(sub, [=, &ctx] {
     resolve_interval(sub, a->alpha, a->beta, a->interval);
     a->progress = !ctx.common.quiet;
-    a->distributed = distributed_run(ctx);
+    set_up_runs(*a, ctx);
     return run_extract(*a, ctx, *out, *boundaries, *slices, *in_memory, *stats, *json,
                        !*no_validate);
   });

@@ -47,7 +47,7 @@ int run_validate(const ExtractArgs& a, Context& ctx, bool json, bool stats) {
                              {"validation", report_json(r)},
                              {"seconds", seconds},
                              {"warnings", series.warnings()}};
-    if (a.distributed) report["distributed"] = a.distributed->ranks_json();
+    add_run_json(report, a);
     std::cout << report.dump(2) << "\n";
   } else {
     std::cout << r.summary();
@@ -84,7 +84,7 @@ void register_validate(CLI::App& app, Context& ctx) {
     if (!volume->empty())
       return run_validate_volume(*a, *volume, *volume_tolerance, *json, ctx.common.quiet);
     a->progress = !ctx.common.quiet;
-    a->distributed = distributed_run(ctx);
+    set_up_runs(*a, ctx);
     return run_validate(*a, ctx, *json, *stats);
   });
 }

@@ -38,6 +38,7 @@
 // rank exits with rank 0's code. Spools are unlinked temporaries and rank 0 writes through
 // the one-process writers (temporaries renamed at the end), so an interrupted run leaves
 // nothing behind.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -46,6 +47,11 @@
 #include <nlohmann/json.hpp>
 
 #include "tviv/geometry/pipeline.hpp"
+
+namespace tviv {
+struct ConsistencyReport;
+struct VolumeContext;
+}  // namespace tviv
 
 namespace tviv::cli {
 
@@ -130,5 +136,73 @@ PieceSource piece_source(const std::shared_ptr<DistributedRun>& run);
 // Called where a distributed command's remaining work is rank 0's alone (writing outputs, or a
 // path that is not distributed): throws RankDone on the other ranks.
 void only_root_from_here(const Context& ctx);
+
+// --- Spatial blocks: `tviv extract|validate --blocks B|k,l,m` (distributed_blocks.cpp) ---
+//
+// The grid's cells split into blocks that share one layer of nodes (geometry/spatial_blocks.hpp:
+// --blocks B by its rule, --blocks k,l,m as parts per axis on a structured grid), each step pair
+// extracted block by block on the whole grid's ids and the blocks joined (BlockJoiner) into the
+// piece the whole extraction gives, so every output is byte-identical to the run without
+// --blocks. With the checks on (validate; extract without --no-validate) the facet check runs
+// in blocks (validate/block_seams.hpp): each block pair's own faces judged where it is
+// extracted, the faces a block may share with another (on a seam plane: "seam facets"; on the
+// step between two pairs: "step facets") pooled and judged by their keys, counts summed: the
+// same verdict and counts as the check of the whole (per-facet form; on a failing volume the
+// worst offender is named "block b: ..." or "seam: ..."). The other checks read the joined stream.
+//
+// Under mpirun (the contract for --blocks): the work items are the (step pair, block) pairs,
+// numbered pair-major, i = (pair - first pair) B + block; rank r of R takes the contiguous items
+// [r N / R, (r + 1) N / R) of the N = P B (floor division). So B = 1 is the split by step pairs,
+// R <= P keeps a rank's pairs whole but at its ends, and R > P splits pairs over ranks by
+// blocks. A rank reads each of its pairs' two steps once (whole steps: spatial_blocks.hpp,
+// Memory), extracts its items and checks their faces into an unlinked spool; after the
+// agreement that every rank succeeded, rank 0 takes the items in order (its own from its
+// spool, the others' on request, as DistributedRun), joins each pair and hands it to the
+// one-process consumers. Seam facets: the faces of a pair's seams (group S(k)) are pooled on
+// the rank that extracted every block of pair k, the step facets on step k (group T(k), pairs
+// k - 1 and k) on the rank that extracted both pairs; a group split over ranks has its facets
+// sent to rank 0 (encode_seam_facets), which pools it. Each group is judged once, and the groups'
+// results are merged in (step, group) order, so the report does not depend on the rank count.
+// Faults as DistributedRun's: agreed before anything moves, stopped by rank 0 after.
+struct BlockSpec {
+  int count = 0;                       // --blocks B
+  std::array<int, 3> parts{0, 0, 0};   // --blocks k,l,m (count 0)
+};
+// "B" or "k,l,m" (positive integers). InputError (parameter "--blocks") otherwise.
+BlockSpec parse_block_spec(const std::string& text);
+
+// A test hook, set only by the hidden option --test-seam-crack: in the first pair, the last
+// block renames one of its seam crossings (alpha <-> beta level, to a key it does not have), a
+// crack at a seam that only the pooled seam check can see in the facet check.
+struct BlockFault {
+  bool rename_seam_crossing = false;
+};
+
+class BlockRun {
+ public:
+  // `world` null or not launched: one process.
+  BlockRun(const World* world, BlockSpec spec, BlockFault fault);
+  ~BlockRun();
+  // The pieces, joined, for the pipeline (as DistributedRun::source; on ranks other than 0 it
+  // throws RankDone when done).
+  PieceSource source();
+  // Before the stream: run the facet check in blocks for the volume `context` describes.
+  void check_facets(const VolumeContext& context);
+  // After the stream (rank 0): puts the facet check in blocks first in `report` (where the
+  // streamed check's would be; the caller ran those with ValidateOptions::facets off).
+  void put_facet_check(ConsistencyReport& report) const;
+  // The "blocks" section of the --json report: the split, the seam and step facets.
+  nlohmann::json blocks_json() const;
+  // Under a launcher: the "distributed" section, per rank (items, cache, seam bytes sent).
+  bool distributed() const;
+  nlohmann::json ranks_json() const;
+
+ private:
+  struct Impl;
+  std::shared_ptr<Impl> impl_;
+};
+
+// The run for --blocks `spec` (null when `spec` is empty). InputError for a malformed spec.
+std::shared_ptr<BlockRun> block_run(const Context& ctx, const std::string& spec, BlockFault fault);
 
 }  // namespace tviv::cli

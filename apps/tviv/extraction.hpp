@@ -21,7 +21,9 @@
 
 namespace tviv::cli {
 
+struct Context;        // cli.hpp
 class DistributedRun;  // distributed.hpp
+class BlockRun;        // distributed.hpp
 
 // Options shared by extract and validate.
 struct ExtractArgs {
@@ -37,6 +39,11 @@ struct ExtractArgs {
   bool progress = false;  // a progress line per step pair on a terminal (set from !--quiet)
   // Under mpirun: the ranks' extraction stream (distributed.hpp); null for one process.
   std::shared_ptr<DistributedRun> distributed;
+  // --blocks B|k,l,m: each step pair extracted in spatial blocks and joined, in one process or
+  // over the ranks (distributed.hpp, "Spatial blocks"); the facet check then runs in blocks.
+  std::string blocks;
+  bool test_seam_crack = false;  // hidden test hook (BlockFault)
+  std::shared_ptr<BlockRun> block_run;
 };
 
 struct Extraction {
@@ -53,7 +60,7 @@ struct Extraction {
 };
 
 // --alpha, --beta, the series options, the table cache options, --chunk-cells,
-// --exhaustive-checks.
+// --exhaustive-checks, --blocks.
 std::shared_ptr<ExtractArgs> add_extract_options(CLI::App* sub);
 void add_extract_options(CLI::App* sub, ExtractArgs& a);
 
@@ -68,6 +75,11 @@ std::optional<std::pair<double, std::string>> extraction_expected_volume(const E
                                                                          const Extraction& x);
 nlohmann::json stats_json(const Extraction& x);
 void print_stats(std::ostream& os, const Extraction& x);
+
+// Sets up a.distributed or, with --blocks, a.block_run (the one or the other) for `ctx`.
+void set_up_runs(ExtractArgs& a, const Context& ctx);
+// The "distributed" and "blocks" sections of a --json report, where the run has them.
+void add_run_json(nlohmann::json& report, const ExtractArgs& a);
 
 // Long streamed runs: keeps large blocks out of the main heap so freed per-pair buffers go back
 // to the system (cmd_extract.cpp says why).

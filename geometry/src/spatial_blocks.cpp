@@ -286,7 +286,7 @@ void join_pair(std::size_t step, std::span<const SimplexRun> runs, std::int64_t 
 
 }  // namespace
 
-const ExtractedPiece& BlockJoiner::add(std::size_t step,
+ExtractedPiece& BlockJoiner::add(std::size_t step,
                                        std::span<const SimplexMesh4* const> blocks) {
   std::vector<SimplexRun> runs;
   runs.reserve(blocks.size());

@@ -99,8 +99,9 @@ class BlockJoiner {
   explicit BlockJoiner(std::int64_t grid_nodes) : grid_nodes_(grid_nodes) {}
   // The pieces of pair `step` (steps step, step + 1). Throws std::logic_error if a block mesh
   // lacks keys or simplex_cell, or a cell's simplices come from two blocks. The result is valid
-  // until the next call; its values0/values1 are empty.
-  const ExtractedPiece& add(std::size_t step, std::span<const SimplexMesh4* const> blocks);
+  // until the next call; its values0/values1 are empty (the caller sets them to the pair's step
+  // values before handing the piece to a stream's sinks, as `tviv extract --blocks` does).
+  ExtractedPiece& add(std::size_t step, std::span<const SimplexMesh4* const> blocks);
 
  private:
   std::int64_t grid_nodes_ = 0;
