@@ -218,6 +218,7 @@ struct BlockRun::Impl {
   BlockDecomposition decomposition;
   std::vector<BlockRankFigures> figures;
   std::optional<PartCheck> facets;
+  PartCheck seams;  // the pooled seam and step facet groups alone
   std::uint64_t seam_facets = 0, step_facets = 0, groups = 0, groups_on_root = 0;
 
   bool launched() const { return world && world->launched(); }
@@ -374,8 +375,21 @@ void BlockRun::Impl::run(const TimeSeries& series, const ExtractTables& tables,
     first = options.first_step;
     const std::size_t last = std::min(options.last_step, series.step_count() - 1);
     pairs = last - first;
-    decomposition = spec.count ? split_into_blocks(series.grid(), spec.count)
-                               : split_into_blocks(series.grid(), spec.parts);
+    if (spec.count > cell_count(series.grid()))
+      throw InputError("", "--blocks",
+                       "the grid has " + std::to_string(cell_count(series.grid())) +
+                           " cells, fewer than " + std::to_string(spec.count) + " blocks");
+    try {
+      decomposition = spec.count ? split_into_blocks(series.grid(), spec.count)
+                                 : split_into_blocks(series.grid(), spec.parts);
+    } catch (const InputError& e) {
+      if (!spec.count) throw;
+      const std::array<int, 3> p = block_parts(series.grid(), spec.count);
+      throw InputError("", "--blocks",
+                       std::to_string(spec.count) + " blocks are split " + std::to_string(p[0]) +
+                           "," + std::to_string(p[1]) + "," + std::to_string(p[2]) +
+                           " per axis, and " + e.detail() + "; give the parts per axis as k,l,m");
+    }
     block_count = decomposition.blocks.size();
     grid_nodes = decomposition.grid_nodes;
     items = static_cast<std::uint64_t>(pairs * block_count);
@@ -523,7 +537,7 @@ void BlockRun::Impl::run(const TimeSeries& series, const ExtractTables& tables,
               [](const GroupResult& a, const GroupResult& b) {
                 return std::pair(a.step, a.kind) < std::pair(b.step, b.kind);
               });
-    PartCheck seams;
+    seams = PartCheck{};
     seams.check.name = "facets";
     for (const GroupResult& g : group_results) add_part(seams, g.result);
     std::vector<BlockFacetCheck> parts(block_count);
@@ -589,6 +603,13 @@ nlohmann::json BlockRun::blocks_json() const {
     j["step_facets"] = m.step_facets;
     j["facet_groups"] = m.groups;
     j["facet_groups_pooled_on_rank_0"] = m.groups_on_root;
+    // The pooled groups' own verdict (a crack at a seam shows here whatever the blocks found).
+    j["seam_check"] = {{"passed", m.seams.check.passed},
+                       {"failures", m.seams.check.failures},
+                       {"facets", m.seams.counts.facets},
+                       {"interior", m.seams.counts.interior},
+                       {"cracks", m.seams.counts.unmatched},
+                       {"worst", m.seams.check.worst}};
   }
   return j;
 }

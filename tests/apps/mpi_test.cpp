@@ -195,6 +195,78 @@ TEST(Mpi, ViscousFingersIsIdentical) {
                              {}, true, {2});
 }
 
+// --blocks under mpirun (distributed.hpp, "Spatial blocks"): the (pair, block) items split
+// pair-major over the ranks. Each run is compared with the one-process run WITHOUT --blocks: the
+// files byte for byte, the reports modulo the per-run fields (and the "blocks" section). Blobs
+// over 3 steps (2 pairs) in 4 blocks: at 2 ranks each rank has one pair (the step facets on the
+// middle step go to rank 0), at 3 and 4 ranks pairs are split over ranks by blocks (their seam
+// facets go to rank 0 too); the seam bytes sent must show it. Why this can fail: a rank that
+// pooled a group it holds only part of would count its seam faces as cracks; rank 0 pooling a
+// group twice, or not at all, changes the facet counts; items taken out of order change the
+// .tv4.
+TEST(Mpi, BlocksAreIdenticalToOneProcessWithoutBlocks) {
+  TVIV_REQUIRE_MPI();
+  const std::string blobs =
+      "--data synthetic:blobs --synth-dims 16 16 16 --synth-steps 3 --alpha 20 --beta 40";
+  test::TempDir dir;
+  const std::vector<std::string> files{"x.tv4", "x_iso_alpha/piece_00001.vtu", "x_volume_t2.vtu"};
+  auto extract = [&](int ranks, const std::string& blocks, const fs::path& out) {
+    fs::create_directories(out);
+    return run_ranks(ranks, "extract " + blobs + blocks + " --boundaries --json --quiet -o '" +
+                                (out / "x.tv4").string() + "'");
+  };
+  const auto one = extract(0, "", dir / "one");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const auto one_validate = run_ranks(0, "validate " + blobs + " --json --quiet");
+  ASSERT_EQ(one_validate.exit_code, 0) << one_validate.err;
+  auto drop_blocks = [](nlohmann::json j) {
+    j.erase("blocks");
+    return comparable(j);
+  };
+  for (int ranks : {2, 4}) {
+    SCOPED_TRACE("ranks " + std::to_string(ranks));
+    const fs::path out = dir / ("n" + std::to_string(ranks));
+    const auto r = extract(ranks, " --blocks 4", out);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(drop_blocks(nlohmann::json::parse(r.out)), drop_blocks(nlohmann::json::parse(one.out)));
+    for (const std::string& name : files) {
+      std::string b = test::read_text(out / name);
+      const std::string a = test::read_text(dir / "one" / name);
+      ASSERT_GT(a.size(), 200u) << name;
+      EXPECT_TRUE(a == b) << name << " differs at " << ranks << " ranks";
+    }
+    // extract --json carries its checks' report (the facet check in blocks) and the sections.
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_TRUE(j.contains("distributed"));
+    EXPECT_EQ(j["distributed"]["ranks"], ranks);
+    EXPECT_GT(j["distributed"]["seam_bytes_sent_summed"].get<std::uint64_t>(), 0u)
+        << "no facet crossed a rank: the case tests no exchange";
+    EXPECT_GT(j["blocks"]["facet_groups_pooled_on_rank_0"].get<std::uint64_t>(), 0u);
+  }
+  // validate (every check) at 3 ranks: 8 items split 2, 3, 3, a pair split over two ranks.
+  const auto v = run_ranks(3, "validate " + blobs + " --blocks 4 --json --quiet");
+  ASSERT_EQ(v.exit_code, 0) << v.err;
+  EXPECT_EQ(drop_blocks(nlohmann::json::parse(v.out)), drop_blocks(nlohmann::json::parse(one_validate.out)));
+}
+
+// The seam crack (the explicit hook --test-seam-crack) is found whichever rank extracts the
+// block: the same failing report as one process with blocks, exit 1 on every rank.
+TEST(Mpi, SeamCrackIsReportedAtFourRanks) {
+  TVIV_REQUIRE_MPI();
+  const std::string args = "validate --data synthetic:blobs --synth-dims 16 16 16 --synth-steps 3 "
+                           "--alpha 20 --beta 40 --blocks 4 --test-seam-crack --json --quiet";
+  const auto one = run_ranks(0, args);
+  ASSERT_EQ(one.exit_code, 1) << one.err;
+  const auto r = run_ranks(4, args);
+  ASSERT_EQ(r.exit_code, 1) << r.err;
+  auto j = nlohmann::json::parse(r.out), k = nlohmann::json::parse(one.out);
+  EXPECT_FALSE(j["blocks"]["seam_check"]["passed"].get<bool>());
+  EXPECT_EQ(j["blocks"]["seam_check"], k["blocks"]["seam_check"]);
+  j.erase("blocks");
+  k.erase("blocks");
+  EXPECT_EQ(comparable(j), comparable(k));
+}
+
 // A step no rank can read: every rank stops with exit 2, one line naming the file, no output.
 TEST(Mpi, UnreadableStepStopsEveryRankWithOneLine) {
   TVIV_REQUIRE_MPI();

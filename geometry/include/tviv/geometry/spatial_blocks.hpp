@@ -27,7 +27,11 @@
 //    into the whole extraction's numbering.
 //  - Memory: a block still reads whole steps through the TimeSeries (and the extraction caches
 //    the whole grid's node positions); reading only a block's node box is left to the I/O layer.
-//    What is per block is the work (cells scanned, looked up, emitted) and the output.
+//    What is per block is the work (cells scanned, looked up, emitted) and the output. The
+//    commands (`tviv extract|validate --blocks`, apps/tviv/distributed.hpp) read each pair's two
+//    steps once and hand the same values to every block of the pair; per block and pair the
+//    extraction still computes the digits of every node of the grid (bench/RESULTS.md, Session 8:
+//    spatial blocks in the commands, measures what that costs).
 //  - Seams: a block's seam nodes are the nodes its cells share with another block's cells. A
 //    3-face whose every vertex sits on seam nodes (a node vertex on one; a crossing with both
 //    edge ends on them) may be shared with another block; the facet check defers those
