@@ -9,9 +9,9 @@
 // them in one block only, or dropped them) changes the facet counts: a seam face used once in
 // each block would count as two cracks instead of one interior face. The negative control
 // (--test-seam-crack, a seam crossing renamed in one block) must be reported by the pooled seam
-// check. Verified by hand (2026-12-22): pooling no seam group (distributed_blocks.cpp, `pool`
-// returning an empty check) made ExtractIsIdenticalAtAnyBlockCount fail (the facet counts) and
-// SeamCrackIsReported fail (seam_check passed).
+// check. Verified by hand (2026-12-22): with `pool` (distributed_blocks.cpp) returning an empty
+// check, i.e. no seam group judged, all four tests here failed (the facet counts of the first
+// three, seam_check passing in the last).
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
