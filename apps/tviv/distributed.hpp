@@ -10,7 +10,8 @@
 //  - A tviv built without MPI (TVIV_MPI=OFF) and launched with more than one rank refuses to
 //    run (exit 2): N independent copies would each write the same outputs.
 //
-// How the work is split (DistributedRun): by step pairs, in contiguous blocks, rank r of R
+// How the work is split (DistributedRun; with --blocks see "Spatial blocks" below, BlockRun,
+// which splits (step pair, spatial block) items instead): by step pairs, in contiguous blocks, rank r of R
 // taking pairs [r P / R, (r + 1) P / R) of the P pairs (floor division; with R > P some ranks
 // have none). Each rank extracts its block with its own lazy table cache (seeded from
 // --table-cache when given; only rank 0 saves it) into an unlinked spool file, in its own point
