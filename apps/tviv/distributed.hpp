@@ -49,11 +49,6 @@
 
 #include "tviv/geometry/pipeline.hpp"
 
-namespace tviv {
-struct ConsistencyReport;
-struct VolumeContext;
-}  // namespace tviv
-
 namespace tviv::cli {
 
 struct Context;
@@ -105,38 +100,14 @@ class World {
   std::string startup_error_;
 };
 
-// The contiguous block of step pairs rank `rank` of `size` extracts: [first, last).
-struct PairBlock {
-  std::size_t first = 0, last = 0;
-  bool empty() const { return first == last; }
-};
-PairBlock rank_pairs(std::size_t pairs, int rank, int size);
+}  // namespace tviv::cli
 
-// One distributed extraction stream (the split, exchange and hand-over described above).
-class DistributedRun {
- public:
-  explicit DistributedRun(const World& world);
-  ~DistributedRun();
-  // The pipeline's piece source: on rank 0 it calls the sink with the one-process pieces and
-  // fills `stats` with the counters summed over the ranks (cache figures per rank in
-  // ranks_json()); on the other ranks it calls no sink and throws RankDone when done.
-  PieceSource source();
-  // Per rank (rank 0, after the stream): pairs, time, cache lookups and hit rate, points,
-  // bytes spooled and sent; plus the summed hit rate.
-  nlohmann::json ranks_json() const;
+namespace tviv {
+struct ConsistencyReport;
+struct VolumeContext;
+}  // namespace tviv
 
- private:
-  struct Impl;
-  std::shared_ptr<Impl> impl_;
-};
-
-// The run for a command: null when not launched (one process, the plain pipeline).
-std::shared_ptr<DistributedRun> distributed_run(const Context& ctx);
-// The piece source of `run` (empty when null: the one-process extraction).
-PieceSource piece_source(const std::shared_ptr<DistributedRun>& run);
-// Called where a distributed command's remaining work is rank 0's alone (writing outputs, or a
-// path that is not distributed): throws RankDone on the other ranks.
-void only_root_from_here(const Context& ctx);
+namespace tviv::cli {
 
 // --- Spatial blocks: `tviv extract|validate --blocks B|k,l,m` (distributed_blocks.cpp) ---
 //
@@ -205,5 +176,38 @@ class BlockRun {
 
 // The run for --blocks `spec` (null when `spec` is empty). InputError for a malformed spec.
 std::shared_ptr<BlockRun> block_run(const Context& ctx, const std::string& spec, BlockFault fault);
+
+// The contiguous block of step pairs rank `rank` of `size` extracts: [first, last).
+struct PairBlock {
+  std::size_t first = 0, last = 0;
+  bool empty() const { return first == last; }
+};
+PairBlock rank_pairs(std::size_t pairs, int rank, int size);
+
+// One distributed extraction stream (the split, exchange and hand-over described above).
+class DistributedRun {
+ public:
+  explicit DistributedRun(const World& world);
+  ~DistributedRun();
+  // The pipeline's piece source: on rank 0 it calls the sink with the one-process pieces and
+  // fills `stats` with the counters summed over the ranks (cache figures per rank in
+  // ranks_json()); on the other ranks it calls no sink and throws RankDone when done.
+  PieceSource source();
+  // Per rank (rank 0, after the stream): pairs, time, cache lookups and hit rate, points,
+  // bytes spooled and sent; plus the summed hit rate.
+  nlohmann::json ranks_json() const;
+
+ private:
+  struct Impl;
+  std::shared_ptr<Impl> impl_;
+};
+
+// The run for a command: null when not launched (one process, the plain pipeline).
+std::shared_ptr<DistributedRun> distributed_run(const Context& ctx);
+// The piece source of `run` (empty when null: the one-process extraction).
+PieceSource piece_source(const std::shared_ptr<DistributedRun>& run);
+// Called where a distributed command's remaining work is rank 0's alone (writing outputs, or a
+// path that is not distributed): throws RankDone on the other ranks.
+void only_root_from_here(const Context& ctx);
 
 }  // namespace tviv::cli

@@ -195,6 +195,42 @@ TEST(Mpi, ViscousFingersIsIdentical) {
                              {}, true, {2});
 }
 
+// A step no rank can read: every rank stops with exit 2, one line naming the file, no output.
+TEST(Mpi, UnreadableStepStopsEveryRankWithOneLine) {
+  TVIV_REQUIRE_MPI();
+  test::TempDir dir;
+  ASSERT_EQ(test::run_tviv("synth blobs --dims 10 10 10 --steps 6 -o '" + (dir / "s.pvd").string() +
+                           "' --quiet")
+                .exit_code,
+            0);
+  // Step 5 of 6 (pair 4, on rank 3 of 4; on rank 1 of 2) cut short.
+  const fs::path bad = dir / "s_0004.vti";
+  const std::string text = test::read_text(bad);
+  test::write_text(bad, text.substr(0, 300));
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  const auto one = run_ranks(0, "extract --data '" + (dir / "s.pvd").string() +
+                                    "' --alpha 20 --beta 40 --quiet -o '" + (out / "x.tv4").string() + "'");
+  ASSERT_EQ(one.exit_code, 2);
+  for (int ranks : {4}) {
+    SCOPED_TRACE("ranks " + std::to_string(ranks));
+    const auto r = run_ranks(ranks, "extract --data '" + (dir / "s.pvd").string() +
+                                        "' --alpha 20 --beta 40 --quiet -o '" +
+                                        (out / "x.tv4").string() + "'");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(test::count_lines(r.err), 1) << r.err;
+    EXPECT_EQ(r.err, one.err);
+    EXPECT_NE(r.err.find("s_0004.vti"), std::string::npos) << r.err;
+    const auto v = run_ranks(ranks, "validate --data '" + (dir / "s.pvd").string() +
+                                        "' --alpha 20 --beta 40 --quiet");
+    EXPECT_EQ(v.exit_code, 2);
+    EXPECT_EQ(test::count_lines(v.err), 1) << v.err;
+    EXPECT_NE(v.err.find("s_0004.vti"), std::string::npos) << v.err;
+    EXPECT_TRUE(fs::is_empty(out)) << "a failed run left files behind";
+  }
+}
+
+
 // --blocks under mpirun (distributed.hpp, "Spatial blocks"): the (pair, block) items split
 // pair-major over the ranks. Each run is compared with the one-process run WITHOUT --blocks: the
 // files byte for byte, the reports modulo the per-run fields (and the "blocks" section). Blobs
@@ -265,41 +301,6 @@ TEST(Mpi, SeamCrackIsReportedAtFourRanks) {
   j.erase("blocks");
   k.erase("blocks");
   EXPECT_EQ(comparable(j), comparable(k));
-}
-
-// A step no rank can read: every rank stops with exit 2, one line naming the file, no output.
-TEST(Mpi, UnreadableStepStopsEveryRankWithOneLine) {
-  TVIV_REQUIRE_MPI();
-  test::TempDir dir;
-  ASSERT_EQ(test::run_tviv("synth blobs --dims 10 10 10 --steps 6 -o '" + (dir / "s.pvd").string() +
-                           "' --quiet")
-                .exit_code,
-            0);
-  // Step 5 of 6 (pair 4, on rank 3 of 4; on rank 1 of 2) cut short.
-  const fs::path bad = dir / "s_0004.vti";
-  const std::string text = test::read_text(bad);
-  test::write_text(bad, text.substr(0, 300));
-  const fs::path out = dir / "out";
-  fs::create_directories(out);
-  const auto one = run_ranks(0, "extract --data '" + (dir / "s.pvd").string() +
-                                    "' --alpha 20 --beta 40 --quiet -o '" + (out / "x.tv4").string() + "'");
-  ASSERT_EQ(one.exit_code, 2);
-  for (int ranks : {4}) {
-    SCOPED_TRACE("ranks " + std::to_string(ranks));
-    const auto r = run_ranks(ranks, "extract --data '" + (dir / "s.pvd").string() +
-                                        "' --alpha 20 --beta 40 --quiet -o '" +
-                                        (out / "x.tv4").string() + "'");
-    EXPECT_EQ(r.exit_code, 2);
-    EXPECT_EQ(test::count_lines(r.err), 1) << r.err;
-    EXPECT_EQ(r.err, one.err);
-    EXPECT_NE(r.err.find("s_0004.vti"), std::string::npos) << r.err;
-    const auto v = run_ranks(ranks, "validate --data '" + (dir / "s.pvd").string() +
-                                        "' --alpha 20 --beta 40 --quiet");
-    EXPECT_EQ(v.exit_code, 2);
-    EXPECT_EQ(test::count_lines(v.err), 1) << v.err;
-    EXPECT_NE(v.err.find("s_0004.vti"), std::string::npos) << v.err;
-    EXPECT_TRUE(fs::is_empty(out)) << "a failed run left files behind";
-  }
 }
 
 }  // namespace
