@@ -226,6 +226,12 @@ TEST(Mpi, UnreadableStepStopsEveryRankWithOneLine) {
     EXPECT_EQ(v.exit_code, 2);
     EXPECT_EQ(test::count_lines(v.err), 1) << v.err;
     EXPECT_NE(v.err.find("s_0004.vti"), std::string::npos) << v.err;
+    // With spatial blocks (BlockRun): the same agreement, the same line.
+    const auto b = run_ranks(ranks, "extract --data '" + (dir / "s.pvd").string() +
+                                        "' --alpha 20 --beta 40 --blocks 2 --quiet -o '" +
+                                        (out / "x.tv4").string() + "'");
+    EXPECT_EQ(b.exit_code, 2);
+    EXPECT_EQ(b.err, one.err);
     EXPECT_TRUE(fs::is_empty(out)) << "a failed run left files behind";
   }
 }
