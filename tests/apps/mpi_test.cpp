@@ -240,9 +240,10 @@ TEST(Mpi, UnreadableStepStopsEveryRankWithOneLine) {
 // --blocks under mpirun (distributed.hpp, "Spatial blocks"): the (pair, block) items split
 // pair-major over the ranks. Each run is compared with the one-process run WITHOUT --blocks: the
 // files byte for byte, the reports modulo the per-run fields (and the "blocks" section). Blobs
-// over 3 steps (2 pairs) in 4 blocks: at 2 ranks each rank has one pair (the step facets on the
-// middle step go to rank 0), at 3 and 4 ranks pairs are split over ranks by blocks (their seam
-// facets go to rank 0 too); the seam bytes sent must show it. Why this can fail: a rank that
+// over 3 steps (2 pairs) in 4 blocks: at 1 rank every item goes through rank 0's spool; at 2
+// ranks each rank has one pair (the step facets on the middle step go to rank 0), at 3 and 4
+// ranks pairs are split over ranks by blocks (their seam facets go to rank 0 too); the seam
+// bytes sent must show it. Why this can fail: a rank that
 // pooled a group it holds only part of would count its seam faces as cracks; rank 0 pooling a
 // group twice, or not at all, changes the facet counts; items taken out of order change the
 // .tv4.
@@ -265,7 +266,7 @@ TEST(Mpi, BlocksAreIdenticalToOneProcessWithoutBlocks) {
     j.erase("blocks");
     return comparable(j);
   };
-  for (int ranks : {2, 4}) {
+  for (int ranks : {1, 2, 4}) {
     SCOPED_TRACE("ranks " + std::to_string(ranks));
     const fs::path out = dir / ("n" + std::to_string(ranks));
     const auto r = extract(ranks, " --blocks 4", out);
@@ -281,6 +282,7 @@ TEST(Mpi, BlocksAreIdenticalToOneProcessWithoutBlocks) {
     const auto j = nlohmann::json::parse(r.out);
     ASSERT_TRUE(j.contains("distributed"));
     EXPECT_EQ(j["distributed"]["ranks"], ranks);
+    if (ranks == 1) continue;  // one rank holds every group (the spool path alone)
     EXPECT_GT(j["distributed"]["seam_bytes_sent_summed"].get<std::uint64_t>(), 0u)
         << "no facet crossed a rank: the case tests no exchange";
     EXPECT_GT(j["blocks"]["facet_groups_pooled_on_rank_0"].get<std::uint64_t>(), 0u);
