@@ -333,12 +333,6 @@ const std::vector<Row>& rows() {
        "extract --data {in}/series.csv --alpha 1 --beta 2 -o {in}/read-only/x.tv4", "x.tv4", 0, true},
       {"extract", "disk full, streamed (ulimit -f 16)",
        "extract --data synthetic:blobs --synth-dims 20 20 20 --alpha 0.2 --beta 0.6 --no-validate -o {out}/x.tv4", "x.tv4", 16},
-      {"extract", "bad --blocks (0)",
-       "extract --data {in}/series.csv --alpha 1 --beta 2 --blocks 0 -o {out}/x.tv4", "--blocks"},
-      {"extract", "bad --blocks (malformed list)",
-       "extract --data {in}/series.csv --alpha 1 --beta 2 --blocks 2,x -o {out}/x.tv4", "--blocks"},
-      {"extract", "bad --blocks (more blocks than cells)",
-       "extract --data {in}/series.csv --alpha 1 --beta 2 --blocks 100000 -o {out}/x.tv4", "--blocks"},
       warning_row("extract", "empty interval (warning, exit 0)",
                   "extract --data {in}/series.csv --alpha 100 --beta 200 -o {out}/x.tv4", "[100, 200]"),
       // validate
@@ -355,8 +349,6 @@ const std::vector<Row>& rows() {
       {"validate", "dims overflow",
        "validate --data {in}/dims-overflow.vtk {in}/dims-overflow.vtk --alpha 1 --beta 2", "dims-overflow.vtk"},
       {"validate", "NaN (alpha)", "validate --data {in}/series.csv --alpha nan --beta 1", "alpha"},
-      {"validate", "bad --blocks (parts above an axis' cells)",
-       "validate --data {in}/series.csv --alpha 1 --beta 2 --blocks 1,1,100000", "--blocks"},
       warning_row("validate", "empty interval (warning, exit 0)",
                   "validate --data {in}/series.csv --alpha 100 --beta 200", "[100, 200]"),
       // validate --volume (a volume file against the data it claims to come from)

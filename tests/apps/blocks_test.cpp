@@ -136,5 +136,22 @@ TEST(Blocks, SeamCrackIsReported) {
   EXPECT_EQ(test::count_lines(r.err), 1) << r.err;
 }
 
+// Bad --blocks (the bad-input matrix's rule, kept here so the ASan pass takes no new rows): exit 2,
+// one line naming --blocks, no output file.
+TEST(Blocks, BadBlocksExitTwoWithOneLine) {
+  for (const char* spec : {"0", "2,x", "2,2", "100000", "1,1,100000", "17"}) {
+    SCOPED_TRACE(std::string("--blocks ") + spec);
+    test::TempDir out;
+    const auto r = test::run_tviv("extract " + kBlobs + " --blocks " + spec + " -o " + quoted(out / "x.tv4"));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(test::count_lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("--blocks"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::is_empty(out.path())) << "a failed run left files behind";
+  }
+  const auto v = test::run_tviv("validate " + kBlobs + " --blocks 0");
+  EXPECT_EQ(v.exit_code, 2) << v.err;
+  EXPECT_EQ(test::count_lines(v.err), 1) << v.err;
+}
+
 }  // namespace
 }  // namespace tviv

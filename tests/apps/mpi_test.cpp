@@ -291,6 +291,10 @@ TEST(Mpi, BlocksAreIdenticalToOneProcessWithoutBlocks) {
   const auto v = run_ranks(3, "validate " + blobs + " --blocks 4 --json --quiet");
   ASSERT_EQ(v.exit_code, 0) << v.err;
   EXPECT_EQ(drop_blocks(nlohmann::json::parse(v.out)), drop_blocks(nlohmann::json::parse(one_validate.out)));
+  // A malformed --blocks: every rank refuses it, one line.
+  const auto bad = run_ranks(2, "validate " + blobs + " --blocks 2,x --quiet");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(test::count_lines(bad.err), 1) << bad.err;
 }
 
 // The seam crack (the explicit hook --test-seam-crack) is found whichever rank extracts the
