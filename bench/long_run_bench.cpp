@@ -18,7 +18,8 @@
 // overlap:1 extracts and projects the next pair on a second thread while this one draws (depth 1;
 // no gain on two cores, bench/RESULTS.md session 7). Environment: TVIV_LONG_RUN_INTERVAL="a b"
 // (the density: [0.497, 0.503], 1.24 M simplices per pair), TVIV_TABLE_CACHE (a seeded
-// 4-cube table), TVIV_LONG_RUN_MMAP_THRESHOLD, and the diagnostics TVIV_LONG_RUN_RSS_TRACE (RSS
+// 4-cube table), TVIV_LONG_RUN_MMAP_THRESHOLD, TVIV_LONG_RUN_CLASSIFICATION (geometry_shader or
+// cpu_covering), and the diagnostics TVIV_LONG_RUN_RSS_TRACE (RSS
 // around each pair's draw) and TVIV_LONG_RUN_TET_STATS (pixel centres the tetrahedra cover).
 //
 //   build/bench/bench_long_run --benchmark_filter='LongRun/marschner-lobb/steps:99/overlap:0'
@@ -160,6 +161,15 @@ void run(benchmark::State& state, const TimeSeries& series, double alpha, double
                                    size, size);
   GlRenderer& gl = renderer(size);
   const bool overlap = state.range(0) != 0;
+  // TVIV_LONG_RUN_CLASSIFICATION=cpu_covering draws with the CPU's covering triangles (else the
+  // default classification, DrawList{}).
+  PtClassification classification = DrawList{}.classification;
+  if (const char* c = std::getenv("TVIV_LONG_RUN_CLASSIFICATION")) {
+    const std::string name = c;
+    if (name == "cpu_covering") classification = PtClassification::cpu_covering;
+    else if (name == "geometry_shader") classification = PtClassification::geometry_shader;
+    else throw std::invalid_argument("TVIV_LONG_RUN_CLASSIFICATION: geometry_shader or cpu_covering");
+  }
   for (auto _ : state) {
     double sink_s = 0, render_s = 0, project_s = 0, render_wait_s = 0;
     std::uint64_t tets = 0, simplices = 0;
@@ -173,6 +183,7 @@ void run(benchmark::State& state, const TimeSeries& series, double alpha, double
       const auto t_render = Clock::now();
       DrawList list;
       list.variant = PtVariant::ray;
+      list.classification = classification;
       list.volumes.push_back({&mesh, 1.0, ColorMap::paper(times)});
       gl.render(list, camera, pair_image);
       sum.add(pair_image);

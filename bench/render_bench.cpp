@@ -311,6 +311,81 @@ void BM_AutoTau(benchmark::State& state, AutoTauRule rule) {
                                                 benchmark::Counter::kIsRate);
 }
 
+// One step pair of the long run (bench_long_run, issue 14): Marschner-Lobb 64^3, steps 1-2 of
+// 99, interval TVIV_LONG_RUN_INTERVAL (default [0.497, 0.503], 4.18 M tetrahedra), the paper's
+// map over the 99 steps, ray variant, orthographic, as bench_long_run draws each pair. Projected
+// once (TVIV_TABLE_CACHE: a seeded 4-cube table, else the first run generates about 11 k
+// entries), then drawn per iteration with each classification: the same-run ratio of the render
+// alone. Argument: image size.
+struct LongRunPair {
+  ThickTetMesh mesh;
+  std::vector<double> times;
+  std::array<double, 3> lo, hi;
+};
+const LongRunPair& long_run_pair() {
+  static const LongRunPair* pair = [] {
+    auto* data = new LongRunPair;
+    SyntheticOptions o;
+    o.dims = {64, 64, 64};
+    o.steps = 99;
+    const TimeSeries series = make_synthetic_series("marschner-lobb", o);
+    double alpha = 0.497, beta = 0.503;
+    if (const char* iv = std::getenv("TVIV_LONG_RUN_INTERVAL"))
+      std::sscanf(iv, "%lf %lf", &alpha, &beta);
+    TableOptions options;
+    if (const char* cache = std::getenv("TVIV_TABLE_CACHE")) options.cache_file = cache;
+    const GridTables tables = make_grid_tables(series.grid(), options);
+    const TimeSeries pair_series = series.slice(0, 1);
+    ExtractStats es;
+    stream_projection(pair_series, tables, interval_options(alpha, beta),
+                      projection_options(series.grid()), ProjectionKernel::filtered,
+                      [&](ProjectedPair& p) { data->mesh = std::move(p.tets); }, &es);
+    for (std::size_t k = 0; k < series.step_count(); ++k) data->times.push_back(series.time(k));
+    const auto box = grid_bounds(series.grid());
+    data->lo = box[0];
+    data->hi = box[1];
+    return data;
+  }();
+  return *pair;
+}
+
+void BM_LongRunPair(benchmark::State& state, PtClassification where) {
+  const LongRunPair& data = long_run_pair();
+  DrawList list;
+  list.variant = PtVariant::ray;
+  list.classification = where;
+  list.volumes.push_back({&data.mesh, 1.0, ColorMap::paper(data.times)});
+  const int size = int(state.range(0));
+  GlRenderer& r = renderer(size);
+  const Camera cam = fit_camera(data.lo, data.hi, {0.35, -0.55, -1.0}, Projection::orthographic,
+                                size, size);
+  ImageF img;
+  r.render(list, cam, img);  // warm-up
+  PtStats stats, sum;
+  const double cpu0 = process_cpu_seconds();
+  for (auto _ : state) {
+    r.render(list, cam, img, &stats);
+    benchmark::DoNotOptimize(img.data.data());
+    sum.classify_s += stats.classify_s;
+    sum.upload_draw_s += stats.upload_draw_s;
+    sum.readback_s += stats.readback_s;
+  }
+  const double n = double(state.iterations());
+  const double cpu_s = (process_cpu_seconds() - cpu0) / n;
+  state.counters["cpu_s"] = cpu_s;
+  state.counters["tets/cpu_s"] = double(stats.tets) / cpu_s;
+  state.counters["tets/s"] = benchmark::Counter(double(stats.tets) * n, benchmark::Counter::kIsRate);
+  state.counters["classify_ms"] = 1e3 * sum.classify_s / n;
+  state.counters["raster_ms"] = 1e3 * sum.upload_draw_s / n;
+  state.counters["readback_ms"] = 1e3 * sum.readback_s / n;
+  state.counters["tets"] = double(stats.tets);
+  state.counters["tris/tet"] = double(stats.triangles) / double(stats.tets);
+}
+
+BENCHMARK_CAPTURE(BM_LongRunPair, gs, PtClassification::geometry_shader)->Arg(1)->Arg(1024)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_LongRunPair, cpu_covering, PtClassification::cpu_covering)->Arg(1)->Arg(1024)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_LongRunPair, cpu, PtClassification::cpu)->Arg(1024)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 #define TVIV_VOLUME_BENCH(name, w, v, c, p)                                                  \
   BENCHMARK_CAPTURE(BM_Volume, name, PtClassification::w, PtVariant::v, Compositing::c,      \
                     Projection::p)                                                           \

@@ -155,7 +155,8 @@ void register_render(CLI::App& app, Context& ctx) {
       ->delimiter(',');
   sub->add_option("--variant", a->variant, "ray (default: exact, fastest), exact (the paper's PT), cheap, plain");
   sub->add_option("--classification", a->classification,
-                  "where PT classification runs: geometry_shader (default) or cpu");
+                  "where PT classification runs: geometry_shader (default), cpu, or cpu_covering "
+                  "(the CPU's covering triangles for the orthographic ray variant)");
   sub->add_option("--projection", a->projection, "orthographic (default) or perspective");
   sub->add_option("--frame", a->frame,
                   "what the camera frames: volume (default: the interval volume's box, from the node "

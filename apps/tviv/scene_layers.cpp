@@ -29,8 +29,7 @@ std::size_t layer_image(const Scene& scene, std::size_t layer) {
 }
 
 PtVariant layer_variant(const Scene& scene) {
-  return scene.classification == PtClassification::geometry_shader ? PtVariant::ray
-                                                                   : PtVariant::plain;
+  return scene.classification != PtClassification::cpu ? PtVariant::ray : PtVariant::plain;
 }
 
 DrawList layer_list(const Scene& scene, const Layer& layer, const ThickTetMesh& piece) {

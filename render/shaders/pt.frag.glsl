@@ -28,6 +28,12 @@ noperspective in vec3 v_exit;   // ... and leaves by (repeated faces where fewer
 noperspective in vec2 v_base;   // t and tau dt at ray parameter 0
 flat in vec3 v_slope;           // d t / ds, d (tau dt) / ds along the ray, their product / 12
 #endif
+#if COVER_FACES
+noperspective in vec4 v_face;   // ray parameter at the planes of the four faces
+flat in vec4 v_rate;            // d lambda_i / ds along the rays: > 0 entry faces, < 0 exit faces
+flat in vec4 v_t4;              // t at the vertices
+flat in vec4 v_dt4;             // tau dt at the vertices (with the world length of a unit of s)
+#endif
 #if COVER_PERSP
 noperspective in vec4 v_rate;   // d lambda_i / ds along the pixel's ray (affine in the pixel)
 noperspective in vec2 v_rate_t; // d t / ds and d (tau dt) / ds along it
@@ -80,6 +86,18 @@ void main() {
   // in s, D = len dt(mid) and Dt = len (t(mid) dt(mid) + t' dt' len^2 / 12).
   float D = len * (v_base.y + v_slope.y * mid);
   float Dt = D * (v_base.x + v_slope.x * mid) + len * len * len * v_slope.z;
+  o_depth = ray_output(D, Dt);
+#elif COVER_FACES
+  // lambda_i = rate_i (s - face_i) along the ray (zero on face i), so the segment is [max over
+  // the entry faces, min over the exit faces] and t, dt at its middle are the barycentric sums.
+  vec4 f = v_face, b = v_rate;
+  const float lo = -3.0e38, hi = 3.0e38;
+  float s0 = max(max(b.x > 0.0 ? f.x : lo, b.y > 0.0 ? f.y : lo), max(b.z > 0.0 ? f.z : lo, b.w > 0.0 ? f.w : lo));
+  float s1 = min(min(b.x < 0.0 ? f.x : hi, b.y < 0.0 ? f.y : hi), min(b.z < 0.0 ? f.z : hi, b.w < 0.0 ? f.w : hi));
+  float len = max(s1 - s0, 0.0), mid = 0.5 * (s0 + s1);
+  vec4 l = b * (mid - f);
+  float D = len * dot(l, v_dt4);
+  float Dt = D * dot(l, v_t4) + len * len * len * dot(b, v_t4) * dot(b, v_dt4) * (1.0 / 12.0);
   o_depth = ray_output(D, Dt);
 #elif COVER_PERSP
   // The ray e + s d, d = forward + ndc.x right + ndc.y up (s in units of |d|): lambda_i =

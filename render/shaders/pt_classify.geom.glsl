@@ -39,24 +39,9 @@ flat out vec3 v_ca;
 flat out vec3 v_cb;
 #elif MOMENTS == 2
 flat out float v_piece;
-uniform float u_piece_split;  // the knot between the pass's two pieces of the map
 #endif
-float piece;
-vec3 colour_a, colour_b;
-// The colour of the tetrahedron's t range: A + B t, or which piece of the map it lies in.
 void colour_of(vec4 t4) {
-  float t_lo = min(min(t4.x, t4.y), min(t4.z, t4.w)), t_hi = max(max(t4.x, t4.y), max(t4.z, t4.w));
-#if MOMENTS == 0
-  // The colour map as A + B t over the tetrahedron's range of t (one piece of it for
-  // tetrahedra of one step pair): the colour integral is then A D + B (integral of t dt ds).
-  vec3 c_lo = colour_at(t_lo), c_hi = colour_at(t_hi);
-  colour_b = t_hi > t_lo ? (c_hi - c_lo) / (t_hi - t_lo) : vec3(0.0);
-  colour_a = c_lo - colour_b * t_lo;
-#elif MOMENTS == 2
-  // The renderer sends only tetrahedra within one of the two pieces (gl/moments.hpp), so mid t
-  // tells which.
-  piece = 0.5 * (t_lo + t_hi) < u_piece_split ? 0.0 : 1.0;
-#endif
+  colour_of_range(min(min(t4.x, t4.y), min(t4.z, t4.w)), max(max(t4.x, t4.y), max(t4.z, t4.w)));
 }
 #endif
 

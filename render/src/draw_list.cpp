@@ -62,7 +62,12 @@ const char* to_string(Compositing c) {
 }
 
 const char* to_string(PtClassification c) {
-  return c == PtClassification::cpu ? "cpu" : "geometry_shader";
+  switch (c) {
+    case PtClassification::cpu: return "cpu";
+    case PtClassification::geometry_shader: return "geometry_shader";
+    case PtClassification::cpu_covering: return "cpu_covering";
+  }
+  return "?";
 }
 
 ThickTetMesh unit_thickness(const TetMesh3& mesh) {

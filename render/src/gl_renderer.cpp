@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -43,6 +44,18 @@ double seconds_since(Clock::time_point t0) {
 // tetrahedron held 16 B x 1.5 per tetrahedron (100 MB for a 4.2 M-tetrahedron step pair).
 constexpr std::size_t kBatchTets = std::size_t(1) << 16;
 constexpr std::size_t kIndexRingSlots = 4;
+// CPU covering triangles: a batch of kCoverBatchTets tetrahedra per ring slot (up to 6 corners
+// of 60 B each: 11.8 MB a slot), written in chunks of kCoverChunkTets, each chunk's corners packed
+// from the chunk's own start so that the chunks are filled in parallel and drawn in order by one
+// glMultiDrawArrays (same corners in the same order at any thread count).
+constexpr std::size_t kCoverBatchTets = std::size_t(1) << 15;
+constexpr std::size_t kCoverChunkTets = 1024;
+constexpr std::size_t kCoverChunks = kCoverBatchTets / kCoverChunkTets;
+// A quadrilateral silhouette is drawn as two triangles instead of one covering triangle when the
+// covering triangle would shade more than this many pixels outside it: on llvmpipe a triangle
+// costs about as much as 13 fragments (bench/RESULTS.md, session 8), so below that the extra
+// fragments are cheaper than the second triangle. (Speed only: both cover the silhouette.)
+constexpr double kSplitQuadExtraPixels = 16.0;
 constexpr int kMaxKnots = kMaxShaderKnots;
 
 }  // namespace
@@ -54,6 +67,7 @@ struct GlRenderer::Impl {
   ShaderPrograms programs;
   PtBuffers buffers;
   std::vector<float> readback;
+  std::vector<glm::dvec3> ndc;  // CPU covering triangles: every point of the frame in NDC
   // The index ring's fences (geometry-shader path): slot k's last draw, or 0.
   std::array<GLsync, kIndexRingSlots> ring_fence{};
   std::size_t ring_next = 0;
@@ -125,11 +139,15 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
   const bool perspective = camera.projection == Projection::perspective;
   const bool use_ray =
       list.variant == PtVariant::ray || (list.variant == PtVariant::exact && perspective);
-  const bool gs = list.classification == PtClassification::geometry_shader;
-  // The ray variant on the geometry-shader path interpolates what is affine in the pixel instead
-  // of intersecting per fragment: orthographic, the ray parameters at the four face planes;
-  // perspective, the barycentric rates along the ray (the eye's barycentrics are flat).
-  const bool ray_gs = use_ray && gs, ortho_ray = ray_gs && !perspective;
+  // cpu_covering takes the CPU's covering triangles for the orthographic ray variant, else the
+  // geometry shader (program_key).
+  const bool cover_cpu = program_key(list.variant, list.classification, camera.projection, 0).path ==
+                         PtPath::cpu_covering_triangle;
+  const bool gs = list.classification != PtClassification::cpu && !cover_cpu;
+  // The ray variant on the covering-triangle paths interpolates what is affine in the pixel
+  // instead of intersecting per fragment: orthographic, the ray parameters at the four face
+  // planes; perspective, the barycentric rates along the ray (the eye's barycentrics are flat).
+  const bool ray_gs = use_ray && (gs || cover_cpu), ortho_ray = ray_gs && !perspective;
   // The accumulation passes: moments of the colour map's pieces where they apply (gl/moments.hpp),
   // else one pass with the colour in the shader.
   MomentPlan plan = ray_gs ? plan_moments(list) : MomentPlan{};
@@ -169,7 +187,10 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
     total_tets += mesh.tets.size();
     total_points += mesh.points.size();
   }
-  if (gs) {
+  if (cover_cpu) {
+    g.buffers.reserve_cover(kIndexRingSlots * kCoverBatchTets * kCoverVerticesPerTet);
+    if (g.ndc.size() < total_points) g.ndc.resize(total_points);
+  } else if (gs) {
     if (total_points > std::numeric_limits<std::uint32_t>::max())
       throw std::invalid_argument("GlRenderer: too many points for 32-bit indices");
     g.buffers.reserve_gs(total_points, kIndexRingSlots * kBatchTets);  // the ring, whatever the frame
@@ -214,7 +235,7 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
       glUniform3fv(glGetUniformLocation(program, "u_up"), 1, glm::value_ptr(u));
       glUniform2f(glGetUniformLocation(program, "u_viewport"), float(g.width), float(g.height));
       glUniform1i(glGetUniformLocation(program, "u_ortho"), perspective ? 0 : 1);
-      if (!gs) glBindBufferRange(GL_SHADER_STORAGE_BUFFER, 0, g.buffers.ssbo.id,
+      if (list.classification == PtClassification::cpu) glBindBufferRange(GL_SHADER_STORAGE_BUFFER, 0, g.buffers.ssbo.id,
                                  GLintptr(tet_offset * sizeof(RayTet)),
                                  GLsizeiptr(std::max<std::size_t>(1, item.mesh->tets.size()) * sizeof(RayTet)));
     }
@@ -223,6 +244,18 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
     const ThickTetMesh& mesh = *list.volumes[v].mesh;
     const glm::dvec3 shift = mesh_shift(mesh, centre);
     t0 = Clock::now();
+    if (cover_cpu) {
+      glm::dvec3* ndc = g.ndc.data() + point_offsets[v];
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.points.size(), 16384),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                            const glm::dvec4 c = vp * glm::dvec4(relative_to(mesh.points[i], shift), 1.0);
+                            ndc[i] = glm::dvec3(c) / c.w;
+                          }
+                        });
+      st.classify_s += seconds_since(t0);
+      return;
+    }
     GsPoint* pts = g.buffers.gs_vbo.as<GsPoint>() + point_offsets[v];
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.points.size(), 16384),
                       [&](const tbb::blocked_range<std::size_t>& r) {
@@ -264,6 +297,53 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
       st.upload_draw_s += seconds_since(t0);
     }
     // The triangle count is decided in the shader; it is not read back (a query would stall).
+  };
+  // CPU covering triangles: positions [begin, end) of the volume's draw order, a batch per ring
+  // slot, drawn while the next is written.
+  const double split_area = std::getenv("TVIV_SPLIT_PX") ? std::atof(std::getenv("TVIV_SPLIT_PX")) * 4.0 / (double(g.width) * g.height) : kSplitQuadExtraPixels * 4.0 / (double(g.width) * g.height);  // NDC area of a pixel: (2 / w) (2 / h)
+  auto draw_cover = [&](std::size_t v, std::size_t begin, std::size_t end) {
+    const VolumeItem& item = list.volumes[v];
+    const ThickTetMesh& mesh = *item.mesh;
+    const glm::dvec3* ndc = g.ndc.data() + point_offsets[v];
+    const std::uint32_t* order = grouped ? plan.order[v].data() : nullptr;
+    const double depth_rate = vp[0][2] * fwd.x + vp[1][2] * fwd.y + vp[2][2] * fwd.z;
+    const double dt_scale = item.tau / std::abs(depth_rate);
+    std::array<GLint, kCoverChunks> firsts;
+    std::array<GLsizei, kCoverChunks> counts;
+    for (std::size_t first = begin; first < end; first += kCoverBatchTets) {
+      const std::size_t count = std::min(kCoverBatchTets, end - first);
+      const std::size_t chunks = (count + kCoverChunkTets - 1) / kCoverChunkTets;
+      const std::size_t slot = g.ring_next++ % kIndexRingSlots;
+      t0 = Clock::now();
+      g.wait_ring_slot(slot);
+      const std::size_t slot_vertex = slot * kCoverBatchTets * kCoverVerticesPerTet;
+      CoverVertex* corners = g.buffers.cover_vbo.as<CoverVertex>() + slot_vertex;
+      tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
+        const std::size_t chunk_first = c * kCoverChunkTets;
+        const std::size_t chunk_end = std::min(count, chunk_first + kCoverChunkTets);
+        CoverVertex* out = corners + chunk_first * kCoverVerticesPerTet;
+        int n = 0;
+        for (std::size_t i = chunk_first; i != chunk_end; ++i) {
+          const auto& tet = mesh.tets[order ? order[first + i] : first + i];
+          CoverInput in;
+          for (int k = 0; k < 4; ++k) {
+            in.ndc[k] = ndc[tet[k]];
+            in.t[k] = mesh.t[tet[k]];
+            in.dt[k] = mesh.dt[tet[k]];
+          }
+          n += cover_tet(in, dt_scale, split_area, out + n);
+        }
+        firsts[c] = GLint(slot_vertex + chunk_first * kCoverVerticesPerTet);
+        counts[c] = GLsizei(n);
+      });
+      st.classify_s += seconds_since(t0);
+      for (std::size_t c = 0; c < chunks; ++c) st.triangles += std::size_t(counts[c]) / 3;
+      t0 = Clock::now();
+      glMultiDrawArrays(GL_TRIANGLES, firsts.data(), counts.data(), GLsizei(chunks));
+      g.ring_fence[slot] = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+      glFlush();
+      st.upload_draw_s += seconds_since(t0);
+    }
   };
   auto draw_cpu = [&](std::size_t v) {
     const ThickTetMesh& mesh = *list.volumes[v].mesh;
@@ -316,6 +396,17 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
     for (std::size_t v = 0; v < list.volumes.size(); ++v) {
       const VolumeItem& item = list.volumes[v];
       set_uniforms(program, item, pass, tet_offsets[v]);
+      if (cover_cpu) {
+        glBindVertexArray(g.buffers.cover_vao);
+        if (grouped) {
+          draw_cover(v, plan.pass_begin[v][p], plan.pass_begin[v][p + 1]);
+          if (pass.pieces == 0) st.shader_colour_tets += plan.pass_begin[v][p + 1] - plan.pass_begin[v][p];
+        } else {
+          write_points(v);
+          draw_cover(v, 0, item.mesh->tets.size());
+        }
+        continue;
+      }
       if (!gs) {
         draw_cpu(v);
         continue;

@@ -288,7 +288,8 @@ Scene parse_scene(const json& j, const std::string& source) {
   if (j.contains("classification"))
     s.classification = pick<PtClassification>(
         r, j["classification"], "classification",
-        {{"geometry_shader", PtClassification::geometry_shader}, {"cpu", PtClassification::cpu}});
+        {{"geometry_shader", PtClassification::geometry_shader}, {"cpu", PtClassification::cpu},
+         {"cpu_covering", PtClassification::cpu_covering}});
   const json default_effects = json::array({"volume"});
   const json& ef = j.contains("effects") ? j["effects"] : default_effects;
   if (!ef.is_array() || ef.empty()) r.fail("effects", "expected a non-empty array");

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <tbb/global_control.h>
+
 #include "render_fixtures.hpp"
 #include "tviv/render/gl_renderer.hpp"
 #include "tviv/render/image.hpp"
@@ -49,6 +51,10 @@ Rect interior_pixels(const Camera& cam) {
   return {int(cx - hx), int(cy - hy), int(cx + hx), int(cy + hy)};
 }
 
+// The ray variant's two covering-triangle paths: from the geometry shader and from the CPU.
+constexpr PtClassification kCoveringPaths[] = {PtClassification::geometry_shader,
+                                               PtClassification::cpu_covering};
+
 TEST(PtRenderer, ReportsCoreProfileContext) {
   GlRenderer& r = renderer(64);
   std::printf("GL_VERSION %s\nGL_RENDERER %s\nGLSL %s\n", r.info().version.c_str(),
@@ -60,7 +66,8 @@ TEST(PtRenderer, ReportsCoreProfileContext) {
 
 TEST(ConstantPlate, UniformWithDtAndPatternedWithout) {
   const ThickTetMesh plate = test::constant_plate();
-  for (PtClassification where : {PtClassification::cpu, PtClassification::geometry_shader})
+  for (PtClassification where : {PtClassification::cpu, PtClassification::geometry_shader,
+                                  PtClassification::cpu_covering})
   for (Projection proj : {Projection::orthographic, Projection::perspective}) {
     SCOPED_TRACE(to_string(where));
     auto volume_list = [&](const ThickTetMesh& m, double tau, PtVariant v) {
@@ -158,7 +165,8 @@ TEST_P(ExactVsReference, MaxAbsErrorAtMost1e3) {
     EXPECT_LE(compare_images(tone_map(ref), tone_map(ref0), -1).max_abs, 1e-3)
         << "the reference moves with the scene";
   }
-  for (PtClassification where : {PtClassification::cpu, PtClassification::geometry_shader})
+  for (PtClassification where : {PtClassification::cpu, PtClassification::geometry_shader,
+                                  PtClassification::cpu_covering})
     for (PtVariant v : {PtVariant::exact, PtVariant::cheap, PtVariant::plain, PtVariant::ray}) {
       DrawList list = volume_list(mesh, tau, v);
       list.classification = where;
@@ -168,7 +176,7 @@ TEST_P(ExactVsReference, MaxAbsErrorAtMost1e3) {
       const ImageMetrics colour = compare_images(tone_map(pt), tone_map(ref), -1);
       std::printf("%-22s %-3s %-5s depth max %.3g rmse %.3g | opacity max %.3g psnr %.1f dB | "
                   "colour max %.3g\n",
-                  c.name.c_str(), where == PtClassification::cpu ? "cpu" : "gs", to_string(v),
+                  c.name.c_str(), where == PtClassification::cpu ? "cpu" : where == PtClassification::cpu_covering ? "cov" : "gs", to_string(v),
                   depth.max_abs, depth.rmse, opacity.max_abs, opacity.psnr_db, colour.max_abs);
       if (v == PtVariant::exact || v == PtVariant::ray) {
         EXPECT_LE(opacity.max_abs, 1e-3)
@@ -194,9 +202,12 @@ TEST(OrthoRay, MomentsEqualColourInTheShader) {
   const ThickTetMesh late = synthetic::random_thick_tets(300, 12, 0.3, 1.0, 2.0);
   const ColorMap two_steps = ColorMap::paper({0.0, 2.0});
   const ColorMap three_steps = ColorMap::paper({0.0, 1.0, 2.0});
+  for (PtClassification where : kCoveringPaths)
   for (const ColorMap* map : {&two_steps, &three_steps}) {
+    SCOPED_TRACE(to_string(where));
     DrawList list;
     list.variant = PtVariant::ray;
+    list.classification = where;
     list.volumes = {{&early, 0.8, *map}, {&late, 0.8, *map}};
     DrawList shader_colour = list;
     shader_colour.colour_moments = false;
@@ -254,10 +265,11 @@ TEST(OrthoRay, MomentsEqualColourInTheShader) {
 // the reference, and so must each pair alone (a streamed render: one piece, one pass).
 TEST(Moments, AnyKnotCountEqualsColourInTheShader) {
   constexpr int kSize = 128;
+  for (PtClassification where : kCoveringPaths)
   for (Projection projection : {Projection::orthographic, Projection::perspective})
     for (int knots : {1, 2, 3, 5, 12}) {
       const char* camera_name = projection == Projection::orthographic ? "ortho" : "persp";
-      SCOPED_TRACE(std::to_string(knots) + " knots " + camera_name);
+      SCOPED_TRACE(std::to_string(knots) + " knots " + camera_name + " " + to_string(where));
       std::vector<double> times;
       for (int k = 0; k < knots; ++k) times.push_back(k);
       const ColorMap map = ColorMap::paper(times);
@@ -266,6 +278,7 @@ TEST(Moments, AnyKnotCountEqualsColourInTheShader) {
         pairs.push_back(synthetic::random_thick_tets(120, std::uint64_t(100 + i), 0.3, i, i + 1));
       DrawList list;
       list.variant = PtVariant::ray;
+      list.classification = where;
       for (const ThickTetMesh& m : pairs) list.volumes.push_back({&m, 2.4 / double(pairs.size()), map});
       const Camera cam = camera_for(list, projection, kSize);
       auto check = [&](const DrawList& moments_list, int pieces, const char* what) {
@@ -313,9 +326,12 @@ TEST(Moments, TetrahedraSpanningKnotsTakeTheShaderPass) {
   const ColorMap map = ColorMap::paper({0.0, 1.0, 2.0, 3.0, 4.0});
   const ThickTetMesh within = synthetic::random_thick_tets(200, 21, 0.3, 1.0, 2.0);
   const ThickTetMesh spanning = synthetic::random_thick_tets(200, 22, 0.3, 0.5, 3.5);
+  for (PtClassification where : kCoveringPaths)
   for (bool two_pieces : {true, false}) {
+    SCOPED_TRACE(to_string(where));
     DrawList list;
     list.variant = PtVariant::ray;
+    list.classification = where;
     // Two pieces touched ([1, 2] and a volume within [0.5, 1.5] spanning 1) or five.
     const ThickTetMesh narrow = synthetic::random_thick_tets(200, 23, 0.3, 0.5, 1.5);
     list.volumes = {{&within, 0.6, map}, {two_pieces ? &narrow : &spanning, 0.6, map}};
@@ -334,6 +350,29 @@ TEST(Moments, TetrahedraSpanningKnotsTakeTheShaderPass) {
                 between.max_abs);
     EXPECT_LE(between.max_abs, 2e-4);  // as in AnyKnotCountEqualsColourInTheShader
   }
+}
+
+// The CPU's covering triangles are written by oneTBB in chunks, each packed from its own start and
+// drawn in chunk order: the same corners in the same order at any thread count, so the same
+// float sums per pixel. A chunk written at an offset that depended on the thread (a shared
+// atomic counter) would reorder the triangles and change the images' last bits.
+TEST(CpuCovering, SameImageAtAnyThreadCount) {
+  // More tetrahedra than one chunk (1024) and one batch (32768) of the renderer.
+  const ThickTetMesh mesh = synthetic::random_thick_tets(40000, 31, 0.05, 0.0, 1.0);
+  DrawList list = volume_list(mesh, 0.3, PtVariant::ray);
+  list.classification = PtClassification::cpu_covering;
+  const Camera cam = camera_for(list, Projection::orthographic, 128);
+  PtStats stats;
+  const ImageF all_threads = renderer(128).render(list, cam, &stats);
+  EXPECT_GT(stats.triangles, 39000u) << "drawn by the CPU path";
+  ImageF one_thread;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    one_thread = renderer(128).render(list, cam);
+  }
+  EXPECT_EQ(all_threads.data, one_thread.data);
+  EXPECT_EQ(all_threads.data, renderer(128).render(list, cam).data) << "again";
+  EXPECT_GT(compare_images(all_threads, ImageF(128, 128), 3).max_abs, 0.01) << "nothing drawn";
 }
 
 // render(list, camera, image) reuses the image's storage: every pixel must be rewritten, in the

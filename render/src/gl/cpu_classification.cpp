@@ -104,6 +104,94 @@ int classify_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dve
   return 0;
 }
 
+int cover_tet(const CoverInput& in, double dt_scale, double split_area, CoverVertex* out) {
+  glm::dvec2 s[4];
+  for (int k = 0; k < 4; ++k) s[k] = glm::dvec2(in.ndc[k]);
+  const double mu[4] = {orient2(s[1], s[2], s[3]), -orient2(s[0], s[2], s[3]),
+                        orient2(s[0], s[1], s[3]), -orient2(s[0], s[1], s[2])};
+  int n_pos = 0, n_neg = 0;
+  for (double m : mu) n_pos += m > 0, n_neg += m < 0;
+  const bool triangle = n_pos == 1 || n_neg == 1, quad = n_pos == 2 && n_neg == 2;
+  if (!triangle && !quad) return 0;  // zero area on the screen
+  // Ray parameter: NDC depth relative to vertex 0, affine along every (parallel) ray. At a fixed
+  // screen point the barycentric coordinates change along the ray in proportion to mu:
+  // d lambda_i / dz = mu_i / sum_k mu_k (z_k - z_0) = b_i (see pt_classify.geom.glsl).
+  double z4[4], depth = 0;
+  for (int k = 0; k < 4; ++k) {
+    z4[k] = in.ndc[k].z - in.ndc[0].z;
+    depth += mu[k] * z4[k];
+  }
+  if (depth == 0.0) return 0;  // flat: no ray has length inside it
+  double inv_b[4];
+  int n_entry = 0, n_exit = 0;
+  float rate[4], t[4], dt[4];
+  for (int k = 0; k < 4; ++k) {
+    const double b = mu[k] / depth;
+    inv_b[k] = b != 0.0 ? depth / mu[k] : 0.0;
+    n_entry += b > 0.0, n_exit += b < 0.0;
+    rate[k] = float(b);
+    t[k] = float(in.t[k]);
+    dt[k] = float(dt_scale * in.dt[k]);
+  }
+  if (n_entry == 0 || n_exit == 0) return 0;
+  // At vertex k the ray passes the vertex at parameter z4[k], in the planes of the three faces
+  // through it; face k's plane (lambda_k = 1 + b_k (s - z4[k]) = 0) is at z4[k] - 1 / b_k.
+  struct Values { double x, y, z, face[4]; };
+  auto at_vertex = [&](int k) {
+    Values v{in.ndc[k].x, in.ndc[k].y, in.ndc[k].z, {z4[k], z4[k], z4[k], z4[k]}};
+    v.face[k] -= inv_b[k];
+    return v;
+  };
+  int n = 0;
+  auto put = [&](const Values& v) {
+    CoverVertex& c = out[n++];
+    c.ndc[0] = float(v.x), c.ndc[1] = float(v.y), c.ndc[2] = float(v.z);
+    for (int f = 0; f < 4; ++f) {
+      c.face[f] = float(v.face[f]);
+      c.rate[f] = rate[f], c.t[f] = t[f], c.dt[f] = dt[f];
+    }
+  };
+  if (triangle) {
+    const double sign = n_pos == 1 ? 1.0 : -1.0;
+    int i = 0;
+    while (!(sign * mu[i] > 0)) ++i;
+    for (int q = 1; q <= 3; ++q) put(at_vertex((i + q) & 3));
+    return n;
+  }
+  int a = -1, bb = -1, c = -1, d = -1;
+  for (int q = 0; q < 4; ++q) {
+    if (mu[q] > 0) (a < 0 ? a : bb) = q;
+    else (c < 0 ? c : d) = q;
+  }
+  // One triangle around the quadrilateral, as the geometry shader draws it: apex P at an end of
+  // one diagonal, its other corners on the rays from P through the other diagonal's ends, scaled
+  // by k so that their edge passes through the fourth vertex. It has k - 1 times the
+  // quadrilateral's area (sum |mu| / 4) outside it.
+  const double ra = std::abs(mu[a]), rb = std::abs(mu[bb]), rc = std::abs(mu[c]), rd = std::abs(mu[d]);
+  const double r1 = std::min(ra, rb) / std::max(ra, rb), r2 = std::min(rc, rd) / std::max(rc, rd);
+  const double extra_area = std::min(r1, r2) * (ra + rb + rc + rd) / 4;
+  if (extra_area > split_area) {
+    // Two triangles along the diagonal a b of the quadrilateral a c b d: a c b and b d a.
+    const Values va = at_vertex(a), vb = at_vertex(bb);
+    put(va), put(at_vertex(c)), put(vb);
+    put(vb), put(at_vertex(d)), put(va);
+    return n;
+  }
+  int P, X, Y;
+  double k;
+  if (r1 <= r2) P = ra <= rb ? a : bb, X = c, Y = d, k = 1.0 + r1;
+  else P = rc <= rd ? c : d, X = a, Y = bb, k = 1.0 + r2;
+  const Values vp = at_vertex(P);
+  auto extrapolate = [&](const Values& x) {
+    Values v = vp;
+    v.x += k * (x.x - vp.x), v.y += k * (x.y - vp.y);  // z stays P's (inside the clip volume)
+    for (int f = 0; f < 4; ++f) v.face[f] += k * (x.face[f] - vp.face[f]);
+    return v;
+  };
+  put(vp), put(extrapolate(at_vertex(X))), put(extrapolate(at_vertex(Y)));
+  return n;
+}
+
 void ray_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dvec3& shift,
              RayTet& out) {
   const auto& tet = mesh.tets[tet_index];

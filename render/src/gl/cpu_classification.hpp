@@ -58,6 +58,38 @@ int classify_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dve
                  const glm::dmat4& vp, std::uint32_t local, std::uint32_t global, PtVertex* verts,
                  std::uint32_t* idx);
 
+// One corner of a covering triangle (PtPath::cpu_covering_triangle, pt_covering.vert.glsl): its
+// NDC position and the ray parameter there at the planes of the tetrahedron's four faces (the
+// only values interpolated), and, the same at every corner (flat), the rates d lambda_i / ds of
+// its barycentric coordinates along the rays (> 0: the faces a ray enters by), t and tau dt at
+// its vertices (dt times the world length of a unit of the ray parameter).
+struct CoverVertex {
+  float ndc[3];
+  float face[4];
+  float rate[4];
+  float t[4], dt[4];
+};
+static_assert(sizeof(CoverVertex) == 76);
+
+// At most this many corners per tetrahedron: two triangles over a quadrilateral silhouette.
+constexpr int kCoverVerticesPerTet = 6;
+
+// A tetrahedron's four vertices for cover_tet: NDC positions (orthographic camera: w = 1), t and
+// dt.
+struct CoverInput {
+  glm::dvec3 ndc[4];
+  double t[4], dt[4];
+};
+
+// The triangles over one tetrahedron's silhouette, written to `out` (kCoverVerticesPerTet room);
+// returns the number of corners written (0, 3 or 6). A triangle silhouette is its own triangle; a
+// quadrilateral is one triangle around it (the geometry shader's; its pixels outside the
+// silhouette get an empty segment) unless that triangle's area outside the quadrilateral exceeds
+// `split_area` (NDC units squared), then two triangles along a diagonal. dt_scale = tau x the world
+// length of a unit of NDC depth along the rays. The decisions are the geometry shader's, from the
+// affine dependence of the four screen points, in double.
+int cover_tet(const CoverInput& in, double dt_scale, double split_area, CoverVertex* out);
+
 // Barycentric rows of one tetrahedron (double, then float) for the ray variant, as functions of
 // the position relative to the frame's centre (shift = mesh_shift).
 void ray_tet(const ThickTetMesh& mesh, std::size_t tet_index, const glm::dvec3& shift,

@@ -54,6 +54,14 @@ void PtBuffers::create() {
   attrib(0, 3, GL_FLOAT, offsetof(GsPoint, x));
   attrib(1, 1, GL_FLOAT, offsetof(GsPoint, t));
   attrib(2, 1, GL_FLOAT, offsetof(GsPoint, dt));
+  // CPU covering triangles: corners with the ray variant's values.
+  glGenVertexArrays(1, &cover_vao);
+  glBindVertexArray(cover_vao);
+  attrib(0, 3, GL_FLOAT, offsetof(CoverVertex, ndc));
+  attrib(1, 4, GL_FLOAT, offsetof(CoverVertex, face));
+  attrib(2, 4, GL_FLOAT, offsetof(CoverVertex, rate));
+  attrib(3, 4, GL_FLOAT, offsetof(CoverVertex, t));
+  attrib(4, 4, GL_FLOAT, offsetof(CoverVertex, dt));
 
   glGenVertexArrays(1, &surface_vao);
   glBindVertexArray(surface_vao);
@@ -67,11 +75,11 @@ void PtBuffers::create() {
 }
 
 void PtBuffers::release() {
-  for (PersistentBuffer* b : {&vbo, &ebo, &ssbo, &gs_vbo, &gs_ebo}) b->release();
+  for (PersistentBuffer* b : {&vbo, &ebo, &ssbo, &gs_vbo, &gs_ebo, &cover_vbo}) b->release();
   glDeleteBuffers(1, &surface_vbo);
-  GLuint vaos[] = {vao, gs_vao, surface_vao};
-  glDeleteVertexArrays(3, vaos);
-  vao = gs_vao = surface_vao = surface_vbo = 0;
+  GLuint vaos[] = {vao, gs_vao, cover_vao, surface_vao};
+  glDeleteVertexArrays(4, vaos);
+  vao = gs_vao = cover_vao = surface_vao = surface_vbo = 0;
 }
 
 void PtBuffers::reserve_cpu(std::size_t tets, bool ray) {
@@ -89,6 +97,12 @@ void PtBuffers::reserve_gs(std::size_t points, std::size_t tets) {
     glBindVertexBuffer(0, gs_vbo.id, 0, sizeof(GsPoint));
   if (gs_ebo.reserve(tets * 4 * sizeof(std::uint32_t)))
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gs_ebo.id);
+}
+
+void PtBuffers::reserve_cover(std::size_t vertices) {
+  glBindVertexArray(cover_vao);
+  if (cover_vbo.reserve(vertices * sizeof(CoverVertex)))
+    glBindVertexBuffer(0, cover_vbo.id, 0, sizeof(CoverVertex));
 }
 
 }  // namespace tviv::render::gl

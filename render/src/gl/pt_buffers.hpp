@@ -38,6 +38,9 @@ struct PtBuffers {
   // Geometry-shader classification: points (GsPoint) and four indices per tetrahedron.
   GLuint gs_vao = 0;
   PersistentBuffer gs_vbo, gs_ebo;
+  // CPU covering triangles: corners (CoverVertex), non-indexed.
+  GLuint cover_vao = 0;
+  PersistentBuffer cover_vbo;
   // Boundary surfaces: position and weight per vertex, streamed per item.
   GLuint surface_vao = 0, surface_vbo = 0;
 
@@ -45,6 +48,7 @@ struct PtBuffers {
   void release();
   void reserve_cpu(std::size_t tets, bool ray);
   void reserve_gs(std::size_t points, std::size_t tets);
+  void reserve_cover(std::size_t vertices);
 };
 
 }  // namespace tviv::render::gl

@@ -55,18 +55,22 @@ std::string define(const char* name, bool on) {
 // 1, named after what it selects), then the colour map and the stage's body.
 std::string with_header(const ProgramKey& key, const char* body) {
   const bool cpu = key.path == PtPath::cpu_triangles;
-  const bool cover = key.path == PtPath::gs_covering_triangle;
+  const bool cover =
+      key.path == PtPath::gs_covering_triangle || key.path == PtPath::cpu_covering_triangle;
   const bool ray = key.variant == PtVariant::ray;
   std::string s = "#version " +
                   std::to_string(kRequiredGlVersion.major * 100 + kRequiredGlVersion.minor * 10) +
                   " core\n";
-  s += define("GS", !cpu);
+  s += define("GS", key.path == PtPath::gs_triangles || key.path == PtPath::gs_covering_triangle);
   s += define("INTERPOLATED_EXACT", key.variant == PtVariant::exact && !cover);
   s += define("CHEAP", key.variant == PtVariant::cheap);
   s += define("RAY_STORAGE", ray && cpu);  // per fragment, from the CPU's storage buffer
   s += define("COVER", cover);
-  s += define("COVER_ORTHO", cover && key.camera == Projection::orthographic);
-  s += define("COVER_PERSP", cover && key.camera == Projection::perspective);
+  s += define("COVER_ORTHO", key.path == PtPath::gs_covering_triangle &&
+                                 key.camera == Projection::orthographic);
+  s += define("COVER_FACES", key.path == PtPath::cpu_covering_triangle);
+  s += define("COVER_PERSP", key.path == PtPath::gs_covering_triangle &&
+                                 key.camera == Projection::perspective);
   s += "#define MOMENTS " + std::to_string(key.moment_pieces) + "\n";
   s += "#define MAX_KNOTS " + std::to_string(kMaxShaderKnots) + "\n";
   return s + shaders::colour_map + body;
@@ -79,10 +83,13 @@ ProgramKey program_key(PtVariant variant, PtClassification where, Projection cam
   ProgramKey key;
   key.variant = variant == PtVariant::exact && camera == Projection::perspective ? PtVariant::ray
                                                                                 : variant;
+  const bool cpu_cover = where == PtClassification::cpu_covering &&
+                         key.variant == PtVariant::ray && camera == Projection::orthographic;
   key.path = where == PtClassification::cpu   ? PtPath::cpu_triangles
+             : cpu_cover                     ? PtPath::cpu_covering_triangle
              : key.variant == PtVariant::ray ? PtPath::gs_covering_triangle
                                              : PtPath::gs_triangles;
-  if (key.path == PtPath::gs_covering_triangle) {
+  if (key.path == PtPath::gs_covering_triangle || cpu_cover) {
     key.camera = camera;
     key.moment_pieces = moment_pieces;
   }
@@ -95,6 +102,10 @@ void ShaderPrograms::build() {
       const ProgramKey key{PtVariant::ray, PtPath::gs_covering_triangle, camera, m};
       pt_[key] = link(with_header(key, shaders::pt_points_vert),
                       with_header(key, shaders::pt_classify_geom), with_header(key, shaders::pt_frag));
+      if (camera != Projection::orthographic) continue;
+      const ProgramKey cpu_key{PtVariant::ray, PtPath::cpu_covering_triangle, camera, m};
+      pt_[cpu_key] = link(with_header(cpu_key, shaders::pt_covering_vert), "",
+                          with_header(cpu_key, shaders::pt_frag));
     }
   for (PtVariant v : {PtVariant::exact, PtVariant::cheap, PtVariant::plain, PtVariant::ray}) {
     const ProgramKey cpu{v, PtPath::cpu_triangles, Projection::orthographic, 0};

@@ -22,6 +22,8 @@ enum class PtPath {
   gs_triangles,           // classified in the geometry shader, which emits the triangles
   gs_covering_triangle,   // one triangle over the silhouette from the geometry shader; the ray's
                           // segment from what is affine in the pixel (variant ray only)
+  cpu_covering_triangle,  // the same interpolants computed on the CPU for the silhouette's
+                          // triangles, drawn by a pass-through vertex shader (ray, orthographic)
 };
 
 struct ProgramKey {
@@ -30,17 +32,20 @@ struct ProgramKey {
   PtVariant variant = PtVariant::exact;
   PtPath path = PtPath::cpu_triangles;
   // Only gs_covering_triangle depends on the camera (orthographic: ray parameters at the face
-  // planes; perspective: barycentric rates along the ray); elsewhere it is orthographic.
+  // planes; perspective: barycentric rates along the ray); elsewhere it is orthographic
+  // (cpu_covering_triangle is orthographic only).
   Projection camera = Projection::orthographic;
   // Linear pieces of the colour map accumulated as moment pairs (0: colour in the shader; 1 or
-  // 2 on gs_covering_triangle only).
+  // 2 on the covering-triangle paths only).
   int moment_pieces = 0;
   auto operator<=>(const ProgramKey&) const = default;
 };
 
 // The key of the program that draws `variant` classified `where` under `camera`: exact under
 // perspective is the ray variant, and the ray variant with the geometry shader takes the
-// covering triangle (the only path that keeps the camera and the moment pieces).
+// covering triangle (the only path that keeps the camera and the moment pieces). cpu_covering
+// draws the orthographic ray variant from the CPU's covering triangles and everything else as
+// geometry_shader does.
 ProgramKey program_key(PtVariant variant, PtClassification where, Projection camera,
                        int moment_pieces);
 

@@ -38,6 +38,10 @@ enum class PtVariant {
 enum class PtClassification {
   cpu,              // oneTBB on the CPU, into persistently mapped vertex / index buffers
   geometry_shader,  // one lines_adjacency primitive per tetrahedron, 1 to 4 triangles emitted
+  cpu_covering,     // the ray variant, orthographic: oneTBB computes each tetrahedron's triangles
+                    // over its silhouette with the values the fragment shader intersects (in
+                    // double), a pass-through vertex shader draws them; every other variant and
+                    // camera as geometry_shader
 };
 
 enum class Compositing {

@@ -17,7 +17,7 @@
 //     "transfer": {"tau": "auto",           // "auto" | "auto-reference" | a number "colours": "paper", "surface_opacity": 0.5,
 //                  "boundary_colours": {"volume_start": [1, 1, 0], ...}},
 //     "variant": "ray",                     // ray (default) | exact | cheap | plain
-//     "classification": "geometry_shader",  // where PT classification runs: geometry_shader | cpu
+//     "classification": "geometry_shader",  // where PT classification runs: geometry_shader | cpu | cpu_covering
 //     "effects": ["volume",                 // default ["volume"]
 //                 {"boundary_surfaces": ["alpha_start", "beta_end"]},
 //                 {"volumetric_boundaries": ["volume_start", "volume_end"]},
