@@ -11,7 +11,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -300,7 +299,8 @@ void GlRenderer::render(const DrawList& list, const Camera& camera, ImageF& imag
   };
   // CPU covering triangles: positions [begin, end) of the volume's draw order, a batch per ring
   // slot, drawn while the next is written.
-  const double split_area = std::getenv("TVIV_SPLIT_PX") ? std::atof(std::getenv("TVIV_SPLIT_PX")) * 4.0 / (double(g.width) * g.height) : kSplitQuadExtraPixels * 4.0 / (double(g.width) * g.height);  // NDC area of a pixel: (2 / w) (2 / h)
+  const double split_area =  // a pixel has NDC area (2 / width) (2 / height)
+      kSplitQuadExtraPixels * 4.0 / (double(g.width) * double(g.height));
   auto draw_cover = [&](std::size_t v, std::size_t begin, std::size_t end) {
     const VolumeItem& item = list.volumes[v];
     const ThickTetMesh& mesh = *item.mesh;

@@ -87,6 +87,10 @@ TEST(Scene, ClassificationIsSelectableAndRoundTrips) {
   const Scene s = parse_scene(j, "s.json");
   EXPECT_EQ(s.classification, PtClassification::cpu);
   EXPECT_EQ(parse_scene(scene_to_json(s), "again").classification, PtClassification::cpu);
+  j["classification"] = "cpu_covering";
+  EXPECT_EQ(parse_scene(j, "cov").classification, PtClassification::cpu_covering);
+  EXPECT_EQ(parse_scene(scene_to_json(parse_scene(j, "cov")), "again").classification,
+            PtClassification::cpu_covering);
 }
 
 TEST(Scene, EffectsNameWhichBoundaries) {
