@@ -349,6 +349,71 @@ const LongRunPair& long_run_pair() {
   return *pair;
 }
 
+// What one primitive per 4-simplex would shade (issue 14, candidate (c) of session 8): the
+// tetrahedra of one simplex (tet_source) tile the simplex's 3D hull, so a primitive over the
+// hull's silhouette (the 2D convex hull of its points) would shade each of its pixels once. Areas
+// in pixels, summed over the pair: `tet_px` the tetrahedra's silhouettes (what PT shades, less the
+// covering triangles' excess), `hull_px` the simplices' silhouettes; `hull_tris` the triangles of
+// a fan over each hull polygon; `contiguous` 1 if every simplex's tetrahedra are adjacent in the
+// mesh.
+struct SimplexHullCounts {
+  double tet_px = 0, hull_px = 0, simplices = 0, hull_tris = 0, max_tets = 0, contiguous = 1;
+};
+SimplexHullCounts simplex_hull_counts(const ThickTetMesh& mesh, const Camera& cam) {
+  const glm::dmat4 vp = cam.view_proj();
+  std::vector<glm::dvec2> s(mesh.points.size());
+  for (std::size_t i = 0; i < mesh.points.size(); ++i) {
+    const auto& q = mesh.points[i];
+    const glm::dvec4 c = vp * glm::dvec4(q[0] + mesh.origin[0], q[1] + mesh.origin[1], q[2] + mesh.origin[2], 1.0);
+    s[i] = glm::dvec2((c.x / c.w * 0.5 + 0.5) * cam.width, (c.y / c.w * 0.5 + 0.5) * cam.height);
+  }
+  auto cross = [](glm::dvec2 o, glm::dvec2 a, glm::dvec2 b) {
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+  };
+  SimplexHullCounts n;
+  std::vector<std::uint32_t> seen_source;
+  std::size_t i = 0;
+  std::vector<std::uint32_t> last_start(0);
+  std::map<std::uint32_t, std::size_t> started;
+  while (i < mesh.tets.size()) {
+    std::size_t j = i;
+    std::vector<std::uint32_t> pts;
+    while (j < mesh.tets.size() && mesh.tet_source[j] == mesh.tet_source[i]) {
+      const auto& tet = mesh.tets[j];
+      const double mu = std::abs(cross(s[tet[1]], s[tet[2]], s[tet[3]])) + std::abs(cross(s[tet[0]], s[tet[2]], s[tet[3]])) +
+                        std::abs(cross(s[tet[0]], s[tet[1]], s[tet[3]])) + std::abs(cross(s[tet[0]], s[tet[1]], s[tet[2]]));
+      n.tet_px += mu / 4;
+      for (auto v : tet) pts.push_back(v);
+      ++j;
+    }
+    if (!started.emplace(mesh.tet_source[i], i).second) n.contiguous = 0;
+    n.max_tets = std::max(n.max_tets, double(j - i));
+    std::sort(pts.begin(), pts.end());
+    pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+    std::vector<glm::dvec2> p;
+    for (auto v : pts) p.push_back(s[v]);
+    std::sort(p.begin(), p.end(), [](glm::dvec2 a, glm::dvec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+    std::vector<glm::dvec2> h(2 * p.size());
+    std::size_t k = 0;
+    for (std::size_t q = 0; q < p.size(); ++q) {
+      while (k >= 2 && cross(h[k - 2], h[k - 1], p[q]) <= 0) --k;
+      h[k++] = p[q];
+    }
+    for (std::size_t q = p.size() - 1, t = k + 1; q-- > 0;) {
+      while (k >= t && cross(h[k - 2], h[k - 1], p[q]) <= 0) --k;
+      h[k++] = p[q];
+    }
+    const std::size_t hull = k > 1 ? k - 1 : 0;
+    double area = 0;
+    for (std::size_t q = 1; q + 1 < hull; ++q) area += cross(h[0], h[q], h[q + 1]) / 2;
+    n.hull_px += area;
+    n.hull_tris += hull >= 3 ? double(hull - 2) : 0;
+    n.simplices += 1;
+    i = j;
+  }
+  return n;
+}
+
 void BM_LongRunPair(benchmark::State& state, PtClassification where) {
   const LongRunPair& data = long_run_pair();
   DrawList list;
@@ -380,6 +445,15 @@ void BM_LongRunPair(benchmark::State& state, PtClassification where) {
   state.counters["readback_ms"] = 1e3 * sum.readback_s / n;
   state.counters["tets"] = double(stats.tets);
   state.counters["tris/tet"] = double(stats.triangles) / double(stats.tets);
+  if (std::getenv("TVIV_SIMPLEX_HULLS")) {
+    const SimplexHullCounts h = simplex_hull_counts(data.mesh, cam);
+    state.counters["simplices"] = h.simplices;
+    state.counters["tets/simplex_max"] = h.max_tets;
+    state.counters["contiguous"] = h.contiguous;
+    state.counters["tet_px/hull_px"] = h.tet_px / h.hull_px;
+    state.counters["hull_px/simplex"] = h.hull_px / h.simplices;
+    state.counters["hull_tris/simplex"] = h.hull_tris / h.simplices;
+  }
 }
 
 BENCHMARK_CAPTURE(BM_LongRunPair, gs, PtClassification::geometry_shader)->Arg(1)->Arg(1024)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
