@@ -44,7 +44,7 @@ double seconds_since(Clock::time_point t0) {
 constexpr std::size_t kBatchTets = std::size_t(1) << 16;
 constexpr std::size_t kIndexRingSlots = 4;
 // CPU covering triangles: a batch of kCoverBatchTets tetrahedra per ring slot (up to 6 corners
-// of 60 B each: 11.8 MB a slot), written in chunks of kCoverChunkTets, each chunk's corners packed
+// of 76 B each: 14.9 MB a slot), written in chunks of kCoverChunkTets, each chunk's corners packed
 // from the chunk's own start so that the chunks are filled in parallel and drawn in order by one
 // glMultiDrawArrays (same corners in the same order at any thread count).
 constexpr std::size_t kCoverBatchTets = std::size_t(1) << 15;

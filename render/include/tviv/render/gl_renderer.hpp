@@ -22,7 +22,10 @@
 // colour map is the same for every volume, additive frames accumulate the moments (D, integral of
 // t dt) of each piece of the map that a tetrahedron lies within in an RG32F (one piece) or RGBA32F
 // (two) target, in passes of two pieces for lists over more, and the colour is formed after
-// readback (render/src/gl/moments.hpp). Positions reach OpenGL in float relative to the camera's target
+// readback (render/src/gl/moments.hpp). PtClassification::cpu_covering computes the same covering
+// triangles on the CPU (oneTBB, double) for the orthographic ray variant, with the ray parameters
+// at the four face planes as the only interpolants, and draws them with a pass-through vertex
+// shader (selectable; not faster per frame at 1024^2, bench/RESULTS.md session 8). Positions reach OpenGL in float relative to the camera's target
 // (subtracted in double, the camera likewise), so a grid far from the origin renders as it does
 // at the origin. bench/RESULTS.md (Rendering) has the measurements
 // behind these choices and where a frame's time goes (llvmpipe's rasteriser threads).
