@@ -21,6 +21,8 @@ target_compile_definitions(tviv PRIVATE TVIV_DEFAULT_DATA_DIR="${tviv_default_da
 if(TVIV_MPI)
   # The C bindings only (the C++ bindings are deprecated); distributed.cpp is the one file using them.
   target_link_libraries(tviv PRIVATE MPI::MPI_C)
+  # distributed_render.cpp compresses the depth images the ranks send.
+  target_link_libraries(tviv PRIVATE ZLIB::ZLIB)
   # mpi.h would otherwise declare the (deprecated, separately linked) C++ bindings.
   target_compile_definitions(tviv PRIVATE TVIV_HAVE_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 endif()

@@ -188,6 +188,7 @@ void register_render(CLI::App& app, Context& ctx) {
     opt.series = a->series;
     const auto distributed = distributed_run(ctx);
     opt.source = piece_source(distributed);
+    if (distributed && draws_on_every_rank(scene)) share_scene_drawing(*distributed, opt);
     if (opt.reference_only && (opt.compare || scene.reference))
       throw InputError("", "--reference", "cannot be combined with --compare / the reference effect");
     keep_large_blocks_out_of_the_heap();  // freed per-pair buffers go back to the system

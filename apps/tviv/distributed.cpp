@@ -9,6 +9,7 @@
 #include <limits>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 #include <unordered_map>
 
 #ifdef TVIV_HAVE_MPI
@@ -159,6 +160,23 @@ class Spool {
   std::uint64_t bytes_ = 0;
 };
 
+// The points of a block's first piece that the previous block made (`duplicates`: local index,
+// position in its carried list), as a StreamStart gives them: by increasing global index.
+void collect_start(const SimplexMesh4& m,
+                   const std::vector<std::pair<std::uint64_t, std::uint64_t>>& duplicates,
+                   const std::vector<std::uint64_t>& first_global, StreamStart& start) {
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> by_global;  // (global, local)
+  for (const auto& [local, position] : duplicates) by_global.emplace_back(first_global[local], local);
+  std::sort(by_global.begin(), by_global.end());
+  const bool keys = m.keys.size() == m.points.size(), values = m.values.size() == m.points.size();
+  for (const auto& [global, local] : by_global) {
+    start.global.push_back(global);
+    start.points.push_back(m.points[local]);
+    if (keys) start.keys.push_back(m.keys[local]);
+    if (values) start.values.push_back(m.values[local]);
+  }
+}
+
 struct KeyHash {
   std::size_t operator()(const VertexKey& k) const noexcept { return VertexKeyHash{}(k); }
 };
@@ -277,10 +295,11 @@ PairBlock rank_pairs(std::size_t pairs, int rank, int size) {
 struct DistributedRun::Impl {
   const World& world;
   std::vector<RankFigures> figures;  // rank 0, after a run
+  std::vector<std::tuple<std::string, std::vector<nlohmann::json>, nlohmann::json>> stages;
 
   explicit Impl(const World& w) : world(w) {}
   void run(const TimeSeries& series, const ExtractTables& tables, const ExtractOptions& options,
-           const ExtractSink& sink, ExtractStats* stats);
+           const ExtractSink& sink, ExtractStats* stats, bool every_rank);
 };
 
 DistributedRun::DistributedRun(const World& world) : impl_(std::make_shared<Impl>(world)) {}
@@ -290,13 +309,21 @@ PieceSource DistributedRun::source() {
   auto impl = impl_;
   return [impl](const TimeSeries& series, const ExtractTables& tables, const ExtractOptions& options,
                 const ExtractSink& sink, ExtractStats* stats) {
-    impl->run(series, tables, options, sink, stats);
+    impl->run(series, tables, options, sink, stats, false);
+  };
+}
+
+PieceSource DistributedRun::local_source() {
+  auto impl = impl_;
+  return [impl](const TimeSeries& series, const ExtractTables& tables, const ExtractOptions& options,
+                const ExtractSink& sink, ExtractStats* stats) {
+    impl->run(series, tables, options, sink, stats, true);
   };
 }
 
 void DistributedRun::Impl::run(const TimeSeries& series, const ExtractTables& tables,
                                const ExtractOptions& options, const ExtractSink& sink,
-                               ExtractStats* stats_out) {
+                               ExtractStats* stats_out, bool every_rank) {
   const auto wall = Clock::now();
   const int rank = world.rank(), ranks = world.size();
   RankFigures mine;
@@ -449,7 +476,10 @@ void DistributedRun::Impl::run(const TimeSeries& series, const ExtractTables& ta
   std::vector<char> is_duplicate(first_piece_points, 0);
   for (const auto& [local, position] : duplicates) is_duplicate[local] = 1;
 
-  // A spooled piece in the one-process numbering: duplicates dropped, indices global.
+  // A spooled piece in the one-process numbering: duplicates dropped, indices global. With
+  // `start_out`, the dropped points of the first piece (the previous block's, by their global
+  // indices) go there: the rank-local stream starts from them (StreamStart).
+  StreamStart* start_out = nullptr;
   auto renumbered = [&](std::size_t index, std::size_t& step, std::uint64_t& first_point,
                         SimplexMesh4& m) {
     const std::vector<std::uint8_t> record = spool.read();
@@ -457,6 +487,7 @@ void DistributedRun::Impl::run(const TimeSeries& series, const ExtractTables& ta
     std::uint64_t local_first = 0;
     unpack_piece(u, step, local_first, m);
     if (index == 0 && !duplicates.empty()) {
+      if (start_out) collect_start(m, duplicates, first_global, *start_out);
       std::size_t keep = 0;
       for (std::size_t i = 0; i < m.points.size(); ++i) {
         if (is_duplicate[i]) continue;
@@ -480,6 +511,38 @@ void DistributedRun::Impl::run(const TimeSeries& series, const ExtractTables& ta
   };
   spool.rewind();
   mine.spool_bytes = spool.bytes();
+
+  // The rank-local stream (h-mpidraw): every rank hands its own block to the sink, in the
+  // one-process numbering, its first piece carrying where the block starts.
+  if (every_rank) {
+    StreamStart start;
+    start.pairs_before = block.first;
+    start_out = &start;
+    ExtractedPiece piece;
+    std::vector<double> values0, values1;
+    for (std::size_t j = 0; j < pieces; ++j) {
+      std::size_t step = 0;
+      std::uint64_t first_point = 0;
+      renumbered(j, step, first_point, piece.mesh);
+      values0 = j == 0 ? series.values(step) : std::move(values1);
+      values1 = series.values(step + 1);
+      piece.step = step;
+      piece.first_point = first_point;
+      piece.values0 = values0;
+      piece.values1 = values1;
+      piece.start = (j == 0 && block.first > 0) ? &start : nullptr;
+      sink(piece);
+    }
+    mine.hand_over_seconds = since(t_join);
+    figures.assign(static_cast<std::size_t>(ranks), RankFigures{});
+    figures[static_cast<std::size_t>(rank)] = mine;
+    if (stats_out) {
+      *stats_out = mine.stats;
+      stats_out->vertices = mine.new_points;
+      stats_out->total_seconds = since(wall);
+    }
+    return;
+  }
 
   // Phase 3: rank 0 takes the pieces in pair order and runs the sink; the others hand theirs
   // over one at a time, each on rank 0's request, so that rank 0 can stop them at any point (a
@@ -595,6 +658,29 @@ void DistributedRun::Impl::run(const TimeSeries& series, const ExtractTables& ta
   if (stats_out) *stats_out = summed;
 }
 
+const World& DistributedRun::world() const { return impl_->world; }
+
+void DistributedRun::gather_figures() {
+  constexpr int kTagFigures = 15;
+  const World& world = impl_->world;
+  if (!world.root()) {
+    Packer p;
+    p.put(impl_->figures.at(static_cast<std::size_t>(world.rank())));
+    world.send(0, kTagFigures, p.bytes);
+    return;
+  }
+  for (int r = 1; r < world.size(); ++r) {
+    const std::vector<std::uint8_t> bytes = world.receive(r, kTagFigures);
+    Unpacker u{bytes};
+    impl_->figures.at(static_cast<std::size_t>(r)) = u.get<RankFigures>();
+  }
+}
+
+void DistributedRun::add_stage_figures(const std::string& key, std::vector<nlohmann::json> per_rank,
+                                       nlohmann::json summed) {
+  impl_->stages.emplace_back(key, std::move(per_rank), std::move(summed));
+}
+
 nlohmann::json DistributedRun::ranks_json() const {
   nlohmann::json per_rank = nlohmann::json::array();
   std::uint64_t lookups = 0, hits = 0, sent = 0;
@@ -618,11 +704,17 @@ nlohmann::json DistributedRun::ranks_json() const {
          {"bytes", {{"spooled", f.spool_bytes}, {"sent", f.bytes_sent}, {"received", f.bytes_received}}},
          {"seconds", {{"extract", f.extract_seconds}, {"join_and_hand_over", f.hand_over_seconds}}}});
   }
-  return {{"ranks", impl_->figures.size()},
-          {"split", "contiguous blocks of step pairs: rank r of R takes [r P / R, (r + 1) P / R)"},
-          {"cache_hit_rate_summed", lookups ? double(hits) / double(lookups) : 0.0},
-          {"bytes_sent_summed", sent},
-          {"per_rank", per_rank}};
+  nlohmann::json j = {
+      {"ranks", impl_->figures.size()},
+      {"split", "contiguous blocks of step pairs: rank r of R takes [r P / R, (r + 1) P / R)"},
+      {"cache_hit_rate_summed", lookups ? double(hits) / double(lookups) : 0.0},
+      {"bytes_sent_summed", sent},
+      {"per_rank", per_rank}};
+  for (const auto& [key, stage, summed] : impl_->stages) {
+    for (std::size_t r = 0; r < stage.size() && r < j["per_rank"].size(); ++r) j["per_rank"][r][key] = stage[r];
+    if (!summed.is_null()) j[key + "_summed"] = summed;
+  }
+  return j;
 }
 
 std::shared_ptr<DistributedRun> distributed_run(const Context& ctx) {

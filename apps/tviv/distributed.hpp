@@ -114,6 +114,19 @@ class DistributedRun {
   // fills `stats` with the counters summed over the ranks (cache figures per rank in
   // ranks_json()); on the other ranks it calls no sink and throws RankDone when done.
   PieceSource source();
+  // The rank-local stream (drawing and projecting on every rank, distributed_render.cpp): on
+  // EVERY rank the sink gets that rank's own block of pairs, in the one-process numbering (the
+  // global point indices above), its first piece with a StreamStart (pipeline.hpp) so that the
+  // pairs are the one-process pairs; `stats` gets this rank's counters; no RankDone. Followed by
+  // gather_figures() on every rank.
+  PieceSource local_source();
+  // Collective, after a local_source() stream: rank 0 gets every rank's figures (ranks_json).
+  void gather_figures();
+  // Rank 0: per-rank figures of a stage after extraction, shown under `key` in each per_rank
+  // entry of ranks_json (and summed under "<key>_summed" where `summed` is given).
+  void add_stage_figures(const std::string& key, std::vector<nlohmann::json> per_rank,
+                         nlohmann::json summed = nullptr);
+  const World& world() const;
   // Per rank (rank 0, after the stream): pairs, time, cache lookups and hit rate, points,
   // bytes spooled and sent; plus the summed hit rate.
   nlohmann::json ranks_json() const;
@@ -130,5 +143,24 @@ PieceSource piece_source(const std::shared_ptr<DistributedRun>& run);
 // Called where a distributed command's remaining work is rank 0's alone (writing outputs, or a
 // path that is not distributed): throws RankDone on the other ranks.
 void only_root_from_here(const Context& ctx);
+
+// --- Drawing and projecting on every rank (distributed_render.cpp) ---
+
+}  // namespace tviv::cli
+namespace tviv::render {
+struct Scene;
+}
+namespace tviv::cli {
+struct SceneRunOptions;
+
+// Whether every rank draws its own pairs of `scene` (else rank 0 draws them all, as above): a
+// scene of the volume alone (additive or maximum intensity, PT and/or the CPU reference), at an
+// explicit tau or the image rule's auto tau. Boundary effects (their pieces carry faces from
+// pair to pair), the auto-reference tau (a chain of per-pair sums) and the preview stay on rank 0.
+bool draws_on_every_rank(const render::Scene& scene);
+// Sets `options` up for that: the rank-local stream, and hooks by which each rank records its
+// pairs' depth images (cropped to their nonzero box, zlib-compressed) and, after the stream,
+// sends them to rank 0, which adds them to its canvases in pair order after its own.
+void share_scene_drawing(DistributedRun& run, SceneRunOptions& options);
 
 }  // namespace tviv::cli

@@ -35,7 +35,8 @@ void SceneCanvas::draw_volume(const ThickTetMesh& piece, const ColorMap& colours
   list.classification = scene_.classification;
   list.compositing = volume_.compositing();
   list.volumes.push_back({&piece, tau, colours});
-  volume_.add(draw(list));
+  if (recorder_) recorder_(-1, draw(list));
+  else volume_.add(draw(list));
   t.done(std::string(to_string(list.compositing)) + ", " +
          (reference_ ? std::string("reference")
                      : std::string(to_string(list.variant)) + ", " + to_string(list.classification)));
@@ -44,8 +45,14 @@ void SceneCanvas::draw_volume(const ThickTetMesh& piece, const ColorMap& colours
 void SceneCanvas::draw_layer(std::size_t image, const DrawList& list) {
   if (list.volumes.empty() || list.volumes.front().mesh->tets.empty()) return;
   auto t = log_.time(stage("render_boundaries"));
-  layers_.at(image).add(draw(list));
+  if (recorder_) recorder_(static_cast<int>(image), draw(list));
+  else layers_.at(image).add(draw(list));
   t.done();
+}
+
+void SceneCanvas::add_piece(int target, const ImageF& depth) {
+  if (target < 0) volume_.add(depth);
+  else layers_.at(static_cast<std::size_t>(target)).add(depth);
 }
 
 void SceneCanvas::draw_surfaces(const std::vector<SurfaceItem>& surfaces) {

@@ -4,6 +4,7 @@
 // pair order, render/accumulate.hpp), the boundary surfaces into their own (they have their own
 // optical depth, not scaled by the volume's tau), the layers into theirs (scene_layers.hpp).
 // finish() scales by the taus chosen over the pass, tone maps and composites.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,6 +31,13 @@ class SceneCanvas {
   // The boundary surfaces (drawn once: they lie at the first and last steps).
   void draw_surfaces(const std::vector<render::SurfaceItem>& surfaces);
 
+  // Where each piece's depth image goes instead of being added here (a distributed run draws
+  // on every rank and adds on rank 0: distributed_render.cpp): target -1 the volume, i >= 0
+  // layer image i. add_piece adds a piece drawn elsewhere, as drawing it here would.
+  using PieceRecorder = std::function<void(int target, const render::ImageF& depth)>;
+  void record_pieces(PieceRecorder recorder) { recorder_ = std::move(recorder); }
+  void add_piece(int target, const render::ImageF& depth);
+
   // The volume's depth image as drawn (the pieces accumulated, unscaled).
   render::ImageF volume_depth() const { return volume_.result(); }
 
@@ -51,6 +59,7 @@ class SceneCanvas {
   render::DepthAccumulator volume_;
   render::ImageF surfaces_;  // empty unless drawn
   std::vector<render::DepthAccumulator> layers_;
+  PieceRecorder recorder_;
 };
 
 }  // namespace tviv::cli

@@ -247,6 +247,8 @@ void run_opened_scene(const Scene& scene, const TimeSeries& series,
   if (draw_ref)
     canvases.push_back(std::make_unique<SceneCanvas>(scene, camera, true,
                                                      layer_image_count(scene, layers), log, nullptr));
+  if (options.share_canvas)
+    for (std::size_t i = 0; i < canvases.size(); ++i) options.share_canvas(i, *canvases[i]);
   VolumeTau tau(scene, camera, framing.diagonal, framing.span);
   LayerTau layer_tau(scene, camera, framing.diagonal, layers.size());
   SceneBoundaries boundaries(scene, frame, layers, layer_tau, canvases, log);
@@ -264,6 +266,7 @@ void run_opened_scene(const Scene& scene, const TimeSeries& series,
   if (scene.preview) draw_volume(preview);
   else stream_scene(scene, series, options.progress, options.source, options.on_pair, draw_volume,
                     boundaries, log, res.counts);
+  if (options.after_stream) options.after_stream(canvases, res.counts);
   boundaries.finish(res.counts, log);
 
   if (tau.from_image() && !canvases.empty()) {

@@ -8,6 +8,7 @@
 // listed in the report; stages the scene does not need do not run.
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,8 @@
 
 namespace tviv::cli {
 
+class SceneCanvas;
+
 struct SceneRunOptions {
   bool reference_only = false;  // draw with the CPU reference instead of the PT renderer
   bool compare = false;         // draw both and compare (also set by the scene's "reference")
@@ -35,6 +38,13 @@ struct SceneRunOptions {
   // Called after each step pair (the Python module's progress callback and Ctrl-C check); an
   // exception thrown from it stops the run and comes out of run_scene.
   std::function<void()> on_pair;
+  // A scene drawn on every rank of a distributed run (distributed_render.cpp): share_canvas is
+  // called on each canvas before the stream (its index; it may make the canvas record its pieces
+  // instead of adding them), after_stream on every process once its pairs are drawn, with the
+  // canvases and the counts (it brings the other ranks' pieces to rank 0, in pair order, and
+  // ends the run on the others).
+  std::function<void(std::size_t, SceneCanvas&)> share_canvas;
+  std::function<void(std::vector<std::unique_ptr<SceneCanvas>>&, nlohmann::json&)> after_stream;
 };
 
 struct SceneRunResult {

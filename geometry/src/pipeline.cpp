@@ -122,7 +122,31 @@ void accumulate(ProjectStats& a, const ProjectStats& b) {
   a.emit_seconds += b.emit_seconds;
 }
 
+void PairAssembler::resume(const StreamStart& start) {
+  pairs_ = start.pairs_before;
+  prev_points_.clear();
+  prev_keys_.clear();
+  prev_values_.clear();
+  prev_first_ = start.global.empty() ? 0 : start.global.front();
+  if (start.global.empty()) return;
+  // The earlier pair's points as a range of global indices; the ones not given are never named
+  // (a pair names only the earlier pair's points on their shared step, which `start` holds).
+  const std::size_t span = start.global.back() - prev_first_ + 1;
+  prev_points_.assign(span, {});
+  prev_keys_.assign(span, {});
+  prev_values_.assign(span, 0.0);
+  for (std::size_t i = 0; i < start.global.size(); ++i) {
+    const std::size_t at = start.global[i] - prev_first_;
+    prev_points_[at] = start.points.at(i);
+    if (start.keys.size() == start.global.size()) prev_keys_[at] = start.keys[i];
+    if (start.values.size() == start.global.size()) prev_values_[at] = start.values[i];
+  }
+  if (start.keys.size() != start.global.size()) prev_keys_.clear();
+  if (start.values.size() != start.global.size()) prev_values_.clear();
+}
+
 const PairVolume& PairAssembler::add(const ExtractedPiece& piece) {
+  if (piece.start) resume(*piece.start);
   const SimplexMesh4& in = piece.mesh;
   SimplexMesh4& out = pair_.mesh;
   out.points.clear();

@@ -96,12 +96,16 @@ SimplexMesh4 extract_interval_volume(const TimeSeries& series, const ExtractTabl
 // points are the ones first used by this pair, with global indices first_point, first_point + 1,
 // ... (so concatenating the pieces in order gives extract_interval_volume's mesh exactly); its
 // simplices use global indices and may name points of the previous pair (on step `step`).
+struct StreamStart;  // pipeline.hpp
 struct ExtractedPiece {
   std::size_t step = 0;            // the pair is steps step, step + 1 (global indices)
   std::uint64_t first_point = 0;   // global index of mesh.points[0]
   SimplexMesh4 mesh;               // this pair's new points and its simplices
   // The values of steps `step` and `step + 1` at every grid node (valid during the sink call).
   std::span<const double> values0, values1;
+  // Set on the first piece of a stream that begins after pairs handled elsewhere (a distributed
+  // run's block, apps/tviv/distributed.hpp); null otherwise (valid during the sink call).
+  const StreamStart* start = nullptr;
 };
 using ExtractSink = std::function<void(const ExtractedPiece&)>;
 

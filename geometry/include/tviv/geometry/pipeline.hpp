@@ -104,7 +104,21 @@ struct PairVolume {
 };
 using PairVolumeSink = std::function<void(const PairVolume&)>;
 
+// Where a stream begins after pairs handled elsewhere (a distributed run's block of pairs,
+// apps/tviv/distributed.hpp): how many pairs come before it, and the points of the pair before
+// it that its first piece names (global indices increasing, with their coordinates, keys and
+// values: the same points the earlier pair made, so the pair is the one-process pair).
+struct StreamStart {
+  std::size_t pairs_before = 0;
+  std::vector<std::uint64_t> global;
+  std::vector<std::array<double, 4>> points;
+  std::vector<VertexKey> keys;
+  std::vector<double> values;
+};
+
 // Turns the raw pieces of extract_interval_volume_streaming, in order, into self-contained pairs.
+// A piece with a StreamStart (ExtractedPiece::start) continues from it: pair_index counts the
+// pairs before, and the earlier pair's points it names come from it.
 class PairAssembler {
  public:
   explicit PairAssembler(std::size_t pair_count = 0) { pair_.pair_count = pair_count; }
@@ -112,6 +126,7 @@ class PairAssembler {
   const PairVolume& add(const ExtractedPiece& piece);
 
  private:
+  void resume(const StreamStart& start);
   PairVolume pair_;
   // The previous piece's new points (global indices prev_first_ .. prev_first_ + size - 1).
   std::uint64_t prev_first_ = 0;
