@@ -101,7 +101,14 @@ int run_project(const ProjectArgs& a, const Context& ctx) {
   // Checks the output folder before any work; removes its pieces unless finished.
   std::unique_ptr<PieceCollectionWriter> pieces;
   if (streamed) keep_large_blocks_out_of_the_heap();
-  if (streamed) pieces = std::make_unique<PieceCollectionWriter>(a.output);
+  // Under mpirun a .pvd is projected, checked and written on every rank (distributed.hpp); one
+  // .vtu is rank 0's (the ranks' pieces go to it through the stream).
+  const bool every_rank = distributed && streamed;
+  const bool records_checks = every_rank && !ctx.world->root();
+  std::vector<RecordedCheck> recorded;
+  std::uint64_t pieces_written = 0;
+  if (every_rank) pieces = shared_piece_writer(*distributed, a.output, series.step_count() - 1);
+  else if (streamed) pieces = std::make_unique<PieceCollectionWriter>(a.output);
 
   const GridTables tables = make_grid_tables(series.grid());
   const ExtractOptions eo = interval_options(a.alpha, a.beta);
@@ -122,6 +129,10 @@ int run_project(const ProjectArgs& a, const Context& ctx) {
   double sink_seconds = 0, validate_seconds = 0, write_seconds = 0;
   std::vector<ConstantCell> cells;
   auto merge = [&](std::size_t i, const ThicknessReport& r, std::int64_t offset) {
+    if (records_checks) {  // rank 0 merges it, in pair order
+      recorded.push_back({i, r, offset});
+      return;
+    }
     if (reports.size() <= i) reports.resize(i + 1);
     merge_part(reports[i], r, offset);
   };
@@ -131,6 +142,8 @@ int run_project(const ProjectArgs& a, const Context& ctx) {
       [&](const ProjectedPair& p) {
         const auto t_sink = Clock::now();
         const SimplexMesh4& mesh = p.volume->mesh;
+        // A rank's block begins after the simplices of the blocks before (distributed.hpp).
+        if (p.volume->piece && p.volume->piece->start) simplex_base = p.volume->piece->start->simplices_before;
         if (!a.no_validate) {
           const auto t_validate = Clock::now();
           const auto offset = static_cast<std::int64_t>(simplex_base);
@@ -170,10 +183,19 @@ int run_project(const ProjectArgs& a, const Context& ctx) {
         else append_projected(all, p.tets, static_cast<std::uint32_t>(simplex_base));
         write_seconds += since(t_write);
         simplex_base += mesh.simplices.size();
+        ++pieces_written;
         progress.advance();
         sink_seconds += since(t_sink);
       },
-      &es, &ps, piece_source(distributed));
+      &es, &ps, every_rank ? distributed->local_source() : piece_source(distributed));
+  if (every_rank) {
+    ProjectCounts mine{ps, shortcut_differences, constant_cells, pieces_written};
+    gather_projection(*distributed, recorded, merge, mine);  // RankDone on ranks other than 0
+    ps = mine.stats;
+    shortcut_differences = mine.shortcut_differences;
+    constant_cells = mine.constant_cells;
+    pieces->set_pieces(series.step_count() - 1);
+  }
   // Keep the report order stable (constant-thickness only where cells exist).
   reports.erase(std::remove_if(reports.begin(), reports.end(),
                                [](const ThicknessReport& r) { return r.name.empty(); }),

@@ -517,6 +517,9 @@ void DistributedRun::Impl::run(const TimeSeries& series, const ExtractTables& ta
   if (every_rank) {
     StreamStart start;
     start.pairs_before = block.first;
+    // The global simplex base: an exclusive prefix sum of the ranks' simplex counts.
+    const std::vector<std::uint64_t> simplices = world.all_gather(mine.stats.simplices);
+    for (int r = 0; r < rank; ++r) start.simplices_before += simplices[static_cast<std::size_t>(r)];
     start_out = &start;
     ExtractedPiece piece;
     std::vector<double> values0, values1;

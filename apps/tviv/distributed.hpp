@@ -39,13 +39,16 @@
 // the one-process writers (temporaries renamed at the end), so an interrupted run leaves
 // nothing behind.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "tviv/core/io_vtk.hpp"
 #include "tviv/geometry/pipeline.hpp"
+#include "tviv/validate/check_report.hpp"
 
 namespace tviv::cli {
 
@@ -162,5 +165,34 @@ bool draws_on_every_rank(const render::Scene& scene);
 // pairs' depth images (cropped to their nonzero box, zlib-compressed) and, after the stream,
 // sends them to rank 0, which adds them to its canvases in pair order after its own.
 void share_scene_drawing(DistributedRun& run, SceneRunOptions& options);
+
+// tviv project to a .pvd on every rank: the collection's writer of this rank. Rank 0 owns it
+// (checks the output, makes the temporary folder; an error there stops every rank with its
+// line); the others join that folder at their block's first pair (a piece per pair, numbered
+// by pair). Collective.
+std::unique_ptr<PieceCollectionWriter> shared_piece_writer(const DistributedRun& run,
+                                                           const std::string& pvd,
+                                                           std::size_t pair_count);
+// One per-pair check report of a rank other than 0, kept for rank 0 to merge: which check, the
+// report, its index offset (merge_part).
+struct RecordedCheck {
+  std::size_t check = 0;
+  CheckReport report;
+  std::int64_t offset = 0;
+};
+// What a rank's projection adds to the report besides its checks.
+struct ProjectCounts {
+  ProjectStats stats;
+  std::uint64_t shortcut_differences = 0;
+  std::uint64_t constant_cells = 0;
+  std::uint64_t pieces = 0;  // pieces this rank wrote
+};
+// Collective, after a rank-local projection stream: every rank agrees that its pieces are
+// written (else every rank stops: rank 0's writer then removes every piece); the others send
+// rank 0 their recorded checks and counts and end (RankDone); rank 0 merges the checks with
+// `merge` in pair order after its own and adds the counts to `mine` (its own, in rank order).
+void gather_projection(DistributedRun& run, std::vector<RecordedCheck>& recorded,
+                       const std::function<void(std::size_t, const CheckReport&, std::int64_t)>& merge,
+                       ProjectCounts& mine);
 
 }  // namespace tviv::cli

@@ -211,4 +211,117 @@ void share_scene_drawing(DistributedRun& run, SceneRunOptions& options) {
   };
 }
 
+// --- tviv project ---
+
+namespace {
+
+constexpr int kTagTemporary = 17, kTagChecks = 18;
+
+// A check report as CBOR (doubles kept bit for bit).
+nlohmann::json check_json(const CheckReport& r) {
+  return {{"name", r.name}, {"passed", r.passed}, {"skipped", r.skipped}, {"checked", r.checked},
+          {"failures", r.failures}, {"skipped_items", r.skipped_items}, {"counts", r.counts},
+          {"detail", r.detail}, {"worst", r.worst}, {"worst_kind", r.worst_kind},
+          {"worst_index", r.worst_index}, {"worst_cell", r.worst_cell},
+          {"worst_value", r.worst_value}, {"worst_ratio", r.worst_ratio},
+          {"max_relative_error", r.max_relative_error}, {"fraction", r.fraction}};
+}
+
+CheckReport check_from_json(const nlohmann::json& j) {
+  CheckReport r;
+  r.name = j.at("name");
+  r.passed = j.at("passed");
+  r.skipped = j.at("skipped");
+  r.checked = j.at("checked");
+  r.failures = j.at("failures");
+  r.skipped_items = j.at("skipped_items");
+  r.counts = j.at("counts").get<std::map<std::string, std::uint64_t>>();
+  r.detail = j.at("detail");
+  r.worst = j.at("worst");
+  r.worst_kind = j.at("worst_kind");
+  r.worst_index = j.at("worst_index");
+  r.worst_cell = j.at("worst_cell");
+  r.worst_value = j.at("worst_value");
+  r.worst_ratio = j.at("worst_ratio");
+  r.max_relative_error = j.at("max_relative_error");
+  r.fraction = j.at("fraction");
+  return r;
+}
+
+}  // namespace
+
+std::unique_ptr<PieceCollectionWriter> shared_piece_writer(const DistributedRun& run,
+                                                           const std::string& pvd,
+                                                           std::size_t pair_count) {
+  const World& world = run.world();
+  std::unique_ptr<PieceCollectionWriter> writer;
+  int code = kExitOk;
+  std::string line;
+  if (world.root()) {
+    try {
+      writer = std::make_unique<PieceCollectionWriter>(pvd);
+    } catch (const InputError& e) {
+      code = kExitBadInput;
+      line = std::string("tviv: ") + e.what();
+    }
+  }
+  const World::Agreement agreed = world.agree(code, line, false);
+  if (agreed.code != kExitOk || agreed.final_seen) throw ReportedFailure{agreed.code, agreed.final_seen};
+  if (world.root()) {
+    const std::string folder = writer->temporary_folder().string();
+    const std::vector<std::uint8_t> bytes(folder.begin(), folder.end());
+    for (int r = 1; r < world.size(); ++r) world.send(r, kTagTemporary, bytes);
+    return writer;
+  }
+  const std::vector<std::uint8_t> bytes = world.receive(0, kTagTemporary);
+  return PieceCollectionWriter::join(pvd, std::string(bytes.begin(), bytes.end()),
+                                     rank_pairs(pair_count, world.rank(), world.size()).first);
+}
+
+void gather_projection(DistributedRun& run, std::vector<RecordedCheck>& recorded,
+                       const std::function<void(std::size_t, const CheckReport&, std::int64_t)>& merge,
+                       ProjectCounts& mine) {
+  const World& world = run.world();
+  const World::Agreement agreed = world.agree(kExitOk, "", false);
+  if (agreed.code != kExitOk || agreed.final_seen) throw ReportedFailure{agreed.code, agreed.final_seen};
+  if (!world.root()) {
+    nlohmann::json checks = nlohmann::json::array();
+    for (const RecordedCheck& c : recorded) checks.push_back({c.check, check_json(c.report), c.offset});
+    const std::vector<std::uint8_t> cbor = nlohmann::json::to_cbor(checks);
+    Bytes b;
+    b.put(mine);
+    b.put<std::uint64_t>(cbor.size());
+    b.put_bytes(cbor.data(), cbor.size());
+    world.send(0, kTagChecks, b.data);
+    run.gather_figures();
+    throw RankDone{};
+  }
+  std::vector<nlohmann::json> per_rank(static_cast<std::size_t>(world.size()));
+  per_rank[0] = {{"pieces_written", mine.pieces}, {"bytes_sent", 0}};
+  std::uint64_t sent = 0;
+  for (int from = 1; from < world.size(); ++from) {
+    const std::vector<std::uint8_t> message = world.receive(from, kTagChecks);
+    Reader m{message};
+    const auto theirs = m.get<ProjectCounts>();
+    const auto size = m.get<std::uint64_t>();
+    if (m.at + size > message.size()) throw std::runtime_error("distributed: truncated check message");
+    const nlohmann::json checks =
+        nlohmann::json::from_cbor(message.begin() + static_cast<std::ptrdiff_t>(m.at),
+                                  message.begin() + static_cast<std::ptrdiff_t>(m.at + size));
+    for (const auto& c : checks) merge(c.at(0).get<std::size_t>(), check_from_json(c.at(1)), c.at(2).get<std::int64_t>());
+    accumulate(mine.stats, theirs.stats);
+    mine.shortcut_differences += theirs.shortcut_differences;
+    mine.constant_cells += theirs.constant_cells;
+    per_rank[static_cast<std::size_t>(from)] = {
+        {"pieces_written", theirs.pieces}, {"checks_sent", checks.size()}, {"bytes_sent", message.size()}};
+    sent += message.size();
+  }
+  run.gather_figures();
+  run.add_stage_figures(
+      "projecting", std::move(per_rank),
+      {{"method", "each rank projects, checks and writes its pairs' pieces into rank 0's temporary "
+                  "folder; rank 0 merges the per-pair check reports in pair order and writes the .pvd"},
+       {"bytes_sent", sent}});
+}
+
 }  // namespace tviv::cli

@@ -1,6 +1,7 @@
 // PieceCollectionWriter (io_vtk.hpp): pieces into a temporary folder, swapped in at the end.
 #include <cstdio>
 #include <random>
+#include <stdexcept>
 #include <system_error>
 
 #include "tviv/core/error.hpp"
@@ -44,8 +45,19 @@ PieceCollectionWriter::PieceCollectionWriter(fs::path pvd) : pvd_(std::move(pvd)
                                             (ec ? ec.message() : std::string("exists")) + ")");
 }
 
+std::unique_ptr<PieceCollectionWriter> PieceCollectionWriter::join(fs::path pvd, fs::path temporary,
+                                                                   std::size_t first_piece) {
+  std::unique_ptr<PieceCollectionWriter> w(new PieceCollectionWriter());
+  w->pvd_ = std::move(pvd);
+  w->folder_ = w->pvd_.parent_path() / w->pvd_.stem();
+  w->temporary_ = std::move(temporary);
+  w->count_ = first_piece;
+  w->joined_ = true;
+  return w;
+}
+
 PieceCollectionWriter::~PieceCollectionWriter() {
-  if (finished_) return;
+  if (finished_ || joined_) return;
   std::error_code ec;
   fs::remove_all(temporary_, ec);
 }
@@ -56,6 +68,7 @@ void PieceCollectionWriter::add(const Dataset& piece) {
 }
 
 void PieceCollectionWriter::finish() {
+  if (joined_) throw std::logic_error("PieceCollectionWriter: a joined writer does not finish");
   std::error_code ec;
   if (fs::exists(folder_, ec)) {
     if (!is_piece_folder(folder_))

@@ -3,6 +3,7 @@
 // options (appended raw, zlib, UInt64 headers); the others exist so that every encoding the
 // readers accept can be produced and read back.
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -63,10 +64,22 @@ class PieceCollectionWriter {
   std::size_t pieces() const { return count_; }
   const std::filesystem::path& folder() const { return folder_; }
 
+  // One collection written by several processes (a distributed run: apps/tviv/distributed.hpp):
+  // the owner makes the temporary folder as above; each other process joins it, adding its
+  // pieces from number `first_piece` on. A joined writer neither finishes nor removes anything
+  // (the owner does both, once every process has written); the owner's set_pieces(n) says the
+  // collection holds pieces 0 .. n-1, which finish() then indexes.
+  static std::unique_ptr<PieceCollectionWriter> join(std::filesystem::path pvd, std::filesystem::path temporary,
+                                    std::size_t first_piece);
+  const std::filesystem::path& temporary_folder() const { return temporary_; }
+  void set_pieces(std::size_t count) { count_ = count; }
+
  private:
+  PieceCollectionWriter() = default;
   std::filesystem::path pvd_, folder_, temporary_;
   std::size_t count_ = 0;
   bool finished_ = false;
+  bool joined_ = false;
 };
 
 }  // namespace tviv

@@ -110,6 +110,7 @@ using PairVolumeSink = std::function<void(const PairVolume&)>;
 // values: the same points the earlier pair made, so the pair is the one-process pair).
 struct StreamStart {
   std::size_t pairs_before = 0;
+  std::uint64_t simplices_before = 0;  // the pairs before's 4-simplices (a global simplex base)
   std::vector<std::uint64_t> global;
   std::vector<std::array<double, 4>> points;
   std::vector<VertexKey> keys;
