@@ -20,6 +20,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -228,6 +229,155 @@ TEST(Mpi, UnreadableStepStopsEveryRankWithOneLine) {
     EXPECT_NE(v.err.find("s_0004.vti"), std::string::npos) << v.err;
     EXPECT_TRUE(fs::is_empty(out)) << "a failed run left files behind";
   }
+}
+
+
+// --- Drawing and projecting on every rank (h-mpidraw) ---
+//
+// tviv render (a volume scene) and tviv project to a .pvd run their pairs on every rank:
+// the pairs' depth images are added on rank 0 in pair order, the pieces written by their ranks
+// (distributed.hpp). Why these can fail: a rank's first pair is assembled from the points the
+// previous block made (StreamStart): named wrongly, its tetrahedra (and the .vtu) change; its
+// pieces must be numbered by pair and its simplices offset by the earlier blocks' count
+// (source_simplex, the checks' worst indices); and float sums depend on their order. Verified by
+// hand (2026-12-22): rank 0 taking the other ranks' images in reverse rank order made the
+// viscous-fingers PNG below differ at 3 ranks (byte 80; tau 0.497108251319819 became
+// 0.4971082202636978). The blobs scene at 64 x 64 did NOT show that reversal (its few pairs
+// overlap little; a one-ulp change rarely moves a 16-bit value): the viscous-fingers case is the
+// one that tests the order.
+
+// Runs `args` as one process and at each of `rank_counts`; every file in `files` must be
+// byte-identical and the --json reports identical modulo per-rank fields; `inspect` sees each
+// distributed report.
+void expect_identical_on_every_rank(const std::string& args, const std::vector<std::string>& files,
+                                    const std::vector<int>& rank_counts,
+                                    const std::function<void(const nlohmann::json&, int)>& inspect) {
+  test::TempDir dir;
+  std::vector<int> runs{0};
+  runs.insert(runs.end(), rank_counts.begin(), rank_counts.end());
+  nlohmann::json one;
+  for (int ranks : runs) {
+    SCOPED_TRACE("ranks " + std::to_string(ranks));
+    const fs::path out = dir / ("n" + std::to_string(ranks));
+    fs::create_directories(out);
+    const auto r = run_ranks(ranks, with_out(args, out) + " --quiet --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    if (ranks == 0) {
+      one = j;
+      continue;
+    }
+    EXPECT_EQ(comparable(j), comparable(one));
+    ASSERT_TRUE(j.contains("distributed"));
+    inspect(j["distributed"], ranks);
+    for (const std::string& name : files) {
+      const std::string a = test::read_text(dir / "n0" / name), b = test::read_text(out / name);
+      ASSERT_GT(a.size(), 200u) << name << " is too small to show anything";
+      EXPECT_TRUE(a == b) << name << " differs between one process and " << ranks << " ranks";
+    }
+  }
+}
+
+// The images rank 0 received from the others (the drawing ran on every rank).
+std::uint64_t images_received(const nlohmann::json& d) {
+  return d.contains("drawing_summed") ? d["drawing_summed"]["images_received"].get<std::uint64_t>() : 0;
+}
+
+TEST(Mpi, RenderDrawsOnEveryRankIdenticalAtOneToFourRanks) {
+  TVIV_REQUIRE_MPI();
+  const std::string scene = "render --data synthetic:blobs --synth-dims 16 16 16 --synth-steps 5 "
+                            "--interval 20 40 --size 64 64 --bits 16";
+  // 4 pairs: rank 0 draws its own (4 / R), the others' images come to it (per canvas).
+  auto drawn_everywhere = [](unsigned canvases) {
+    return [canvases](const nlohmann::json& d, int ranks) {
+      EXPECT_EQ(images_received(d), canvases * (4u - 4u / unsigned(ranks)));
+      if (ranks > 1) EXPECT_GT(d["drawing_summed"]["bytes_sent"].get<std::uint64_t>(), 0u);
+    };
+  };
+  expect_identical_on_every_rank(scene + " -o {out}/r.png", {"r.png"}, {1, 2, 3, 4}, drawn_everywhere(1));
+  // Maximum intensity, and an explicit tau with the CPU reference drawn and compared too.
+  expect_identical_on_every_rank(scene + " --effects volume,maximum_intensity -o {out}/m.png",
+                                 {"m.png"}, {4}, drawn_everywhere(1));
+  expect_identical_on_every_rank(scene + " --tau 0.5 --compare -o {out}/c.png",
+                                 {"c.png", "c_reference.png"}, {3}, drawn_everywhere(2));
+  // Volumetric boundaries stay on rank 0 (their pieces carry faces from pair to pair).
+  expect_identical_on_every_rank(
+      scene + " --effects volume,volumetric_boundaries,priority_sort -o {out}/b.png", {"b.png"}, {2},
+      [](const nlohmann::json& d, int) { EXPECT_EQ(images_received(d), 0u); });
+}
+
+TEST(Mpi, ViscousFingersRenderDrawsOnEveryRankIdentical) {
+  TVIV_REQUIRE_MPI();
+  TVIV_REQUIRE_DATA("viscous-fingers/data.csv");
+  const std::string csv = test::data_file("viscous-fingers/data.csv").string();
+  // Four real steps (three pairs: at 3 ranks one each, two seams) at 256 x 256, 16 bits: the order of the
+  // per-pair sums shows in this PNG (see above).
+  expect_identical_on_every_rank(
+      "render --data '" + csv + "' --steps 1:4 --interval 20 40 --size 256 256 --bits 16 -o {out}/v.png",
+      {"v.png"}, {3}, [](const nlohmann::json& d, int) { EXPECT_EQ(images_received(d), 2u); });
+}
+
+TEST(Mpi, ProjectWritesPiecesOnEveryRankIdentical) {
+  TVIV_REQUIRE_MPI();
+  const std::vector<std::string> files = {"p.pvd", "p/piece_00000.vtu", "p/piece_00001.vtu",
+                                          "p/piece_00002.vtu", "p/piece_00003.vtu"};
+  expect_identical_on_every_rank(
+      "project " + kBlobs + " -o {out}/p.pvd", files, {1, 3, 4}, [](const nlohmann::json& d, int ranks) {
+        // Every rank wrote the pieces of its own pairs.
+        std::uint64_t written = 0;
+        for (const auto& r : d["per_rank"]) {
+          const auto mine = r["projecting"]["pieces_written"].get<std::uint64_t>();
+          EXPECT_EQ(mine, r["pairs"][1].get<std::uint64_t>() - r["pairs"][0].get<std::uint64_t>());
+          written += mine;
+        }
+        EXPECT_EQ(written, 4u);
+        if (ranks > 1) EXPECT_GT(d["projecting_summed"]["bytes_sent"].get<std::uint64_t>(), 0u);
+      });
+  // One .vtu stays on rank 0 (the pairs come to it through the stream).
+  expect_identical_on_every_rank("project " + kBlobs + " -o {out}/one.vtu", {"one.vtu"}, {2},
+                                 [](const nlohmann::json& d, int) { EXPECT_FALSE(d.contains("projecting_summed")); });
+}
+
+// The negative control of the comparisons above: one changed byte in a piece is a difference.
+TEST(Mpi, ProjectComparisonSeesOneTamperedByte) {
+  TVIV_REQUIRE_MPI();
+  test::TempDir dir;
+  const auto r = run_ranks(2, "project " + kBlobs + " --quiet -o '" + (dir / "p.pvd").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto one = run_ranks(0, "project " + kBlobs + " --quiet -o '" + (dir / "q.pvd").string() + "'");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const fs::path piece = dir / "p" / "piece_00002.vtu";
+  std::string text = test::read_text(piece);
+  EXPECT_EQ(text, test::read_text(dir / "q" / "piece_00002.vtu"));
+  const std::size_t at = text.find("<DataArray");
+  ASSERT_NE(at, std::string::npos);
+  text[text.find('>', at) + 2] ^= 1;  // a byte of the first array's values
+  EXPECT_NE(text, test::read_text(dir / "q" / "piece_00002.vtu"));
+}
+
+// A rank that cannot write its piece (a file size limit on rank 1 alone: 500 KB, its pair's piece
+// is 534 KB; the others' limits are unchanged): every rank exits 2, one line naming the file,
+// and neither the .pvd nor any piece is left.
+TEST(Mpi, ProjectPieceWriteFailureOnOneRankLeavesNothing) {
+  TVIV_REQUIRE_MPI();
+  const char* bin = std::getenv("TVIV_BIN");
+  ASSERT_NE(bin, nullptr);
+  test::TempDir dir;
+  const std::string run = std::string("'") + bin + "' project " + kBlobs + " --quiet -o '" +
+                          (dir / "p.pvd").string() + "'";
+  test::TempDir logs;
+  const fs::path err = logs / "err.txt";
+  const std::string cmd = std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '") +
+                          kMpiexec + "' -q --oversubscribe -np 1 " + run +
+                          " : -np 1 bash -c \\\"ulimit -f 500; exec " + run + "\\\" : -np 2 " + run +
+                          " >/dev/null 2>'" + err.string() + "' </dev/null";
+  const int status = std::system(("bash -c \"" + cmd + "\"").c_str());
+  const std::string text = test::read_text(err);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2) << text;
+  EXPECT_EQ(test::count_lines(text), 1) << text;
+  EXPECT_NE(text.find("piece_00001.vtu"), std::string::npos) << text;
+  EXPECT_TRUE(fs::is_empty(dir.path())) << "a failed run left files behind";
 }
 
 }  // namespace
