@@ -27,9 +27,31 @@
 // cache misses) runs in parallel; what follows it runs on rank 0, which also reads each pair's
 // two steps again (the pieces do not carry node values). So the checks' worst cases are the
 // one-process ones (global simplex indices; no per-rank merge is needed), and the speed-up is
-// bounded by rank 0's serial share (bench/RESULTS.md, Session 7: MPI, measures and models it;
-// drawing and checking on each rank, with per-pair images summed in pair order on rank 0, is
-// the next step it describes).
+// bounded by rank 0's serial share (bench/RESULTS.md, Session 7: MPI, measures and models it).
+//
+// Drawing and projecting on every rank (distributed_render.cpp; bench/RESULTS.md, Session 8:
+// drawing and projecting on every rank): for these each rank consumes its OWN block through
+// the same pipeline (DistributedRun::local_source: the pieces renumbered as above, the block's
+// first piece carrying a StreamStart with the previous block's seam points by their global
+// indices, the pairs before it and the global simplex base, an exclusive prefix sum of the
+// ranks' simplex counts), so every pair a rank sees is the one-process pair.
+//  - tviv render, a scene of the volume alone (draws_on_every_rank): each rank opens its own
+//    OpenGL context and draws its pairs at the tau one process draws them with (1 under auto);
+//    rank 0 adds its own pairs' depth images as it draws them and then, rank by rank, every
+//    other pair's image (sent cropped to its nonzero box and zlib-compressed; held so by its
+//    rank until the stream ends), into the same DepthAccumulator in pair order. The sums (or
+//    maxima) are the one-process float operations in the one-process order, so the frame, the
+//    image rule's auto tau taken from it, and the PNG are bit-identical at any rank count;
+//    also with the CPU reference canvas (--compare). What stays on rank 0 (the stream of the
+//    paragraph above): boundary surfaces and volumetric boundaries (their pair pieces carry
+//    the faces on the step two pairs share from one pair to the next), the auto-reference tau
+//    (the estimate is a chain of per-pair sums) and the preview (no stream).
+//  - tviv project -o X.pvd: rank 0 checks the output and makes the piece collection's
+//    temporary folder, every rank projects, checks and writes its own pairs' pieces into it
+//    (numbered by pair, source_simplex offset by the global simplex base), rank 0 merges the
+//    per-pair check reports in pair order (the one-process merge) and writes the .pvd. A one-file
+//    .vtu stays on rank 0 (the stream above). A rank that cannot write a piece: every rank
+//    exits 2 with that one line, and rank 0's writer removes the folder with every piece.
 //
 // Faults: an error on any rank during its block (a step it cannot read, a table it cannot
 // load) is agreed on before any piece moves: the lowest failing rank prints its one line,
