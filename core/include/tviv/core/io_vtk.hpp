@@ -53,6 +53,8 @@ void write_pvd_parts(const std::filesystem::path& pvd,
 // removes its temporary folder, so neither a .pvd pointing at missing pieces nor stray pieces
 // remain. An existing OUT/ is replaced only if it holds nothing but piece_*.vtu files (a previous
 // run's); otherwise the constructor throws InputError before any work.
+class InterruptFolderCleanupGuard;
+
 class PieceCollectionWriter {
  public:
   explicit PieceCollectionWriter(std::filesystem::path pvd);
@@ -68,11 +70,12 @@ class PieceCollectionWriter {
   // the owner makes the temporary folder as above; each other process joins it, adding its
   // pieces from number `first_piece` on. A joined writer neither finishes nor removes anything
   // (the owner does both, once every process has written); the owner's set_pieces(n) says the
-  // collection holds pieces 0 .. n-1, which finish() then indexes.
+  // collection holds pieces 0 .. n-1, which finish() then indexes. Interrupted, each process
+  // removes the pieces numbered below its count and then the folder if it is empty.
   static std::unique_ptr<PieceCollectionWriter> join(std::filesystem::path pvd, std::filesystem::path temporary,
                                     std::size_t first_piece);
   const std::filesystem::path& temporary_folder() const { return temporary_; }
-  void set_pieces(std::size_t count) { count_ = count; }
+  void set_pieces(std::size_t count);
 
  private:
   PieceCollectionWriter() = default;
@@ -80,6 +83,8 @@ class PieceCollectionWriter {
   std::size_t count_ = 0;
   bool finished_ = false;
   bool joined_ = false;
+  // Removes the pieces and their folder if the process is interrupted (interrupt_cleanup.hpp).
+  std::unique_ptr<InterruptFolderCleanupGuard> cleanup_;
 };
 
 }  // namespace tviv
