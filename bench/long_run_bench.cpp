@@ -28,6 +28,7 @@
 #include <malloc.h>
 #endif
 
+#include <array>
 #include <chrono>
 #include <condition_variable>
 #include <exception>
@@ -68,6 +69,14 @@ double current_rss_mb() {
     std::fclose(f);
   }
   return double(resident) * 4096.0 / (1024.0 * 1024.0);
+}
+
+// User and system CPU seconds of the whole process so far (every thread).
+std::array<double, 2> cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  auto sec = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+  return {sec(u.ru_utime), sec(u.ru_stime)};
 }
 
 double peak_rss_mb() {
@@ -289,6 +298,54 @@ void run(benchmark::State& state, const TimeSeries& series, double alpha, double
   if (cache_env && lazy) lazy->save(cache_env);
 }
 
+// The CPU side before the renderer alone: the stream of step pairs extracted (project:0) or
+// extracted and projected (project:1), each pair dropped by a sink that reads only its sizes.
+// CPU seconds (user + sys of the process, all threads) are what the stages cost on a shared
+// machine; the project:1 / project:0 ratio of one run's two cases is the projection's share.
+void run_stream(benchmark::State& state, const TimeSeries& series, double alpha, double beta) {
+  const char* cache_env = std::getenv("TVIV_TABLE_CACHE");
+  TableOptions table_options;
+  if (cache_env) table_options.cache_file = cache_env;
+  const GridTables tables = make_grid_tables(series.grid(), table_options);
+  auto* lazy = dynamic_cast<LazyIntervalTable*>(tables.interval.get());
+  const bool project = state.range(0) != 0;
+  for (auto _ : state) {
+    ExtractStats es;
+    ProjectStats ps;
+    std::uint64_t simplices = 0, tets = 0;
+    const auto cpu0 = cpu_seconds();
+    const auto t0 = Clock::now();
+    if (project)
+      stream_projection(
+          series, tables, interval_options(alpha, beta), projection_options(series.grid()),
+          ProjectionKernel::filtered,
+          [&](ProjectedPair& p) {
+            simplices += p.volume->mesh.simplices.size();
+            tets += p.tets.tets.size();
+          },
+          &es, &ps);
+    else
+      stream_pair_volumes(series, tables, interval_options(alpha, beta),
+                          [&](const PairVolume& p) { simplices += p.mesh.simplices.size(); }, &es);
+    const double total_s = seconds_since(t0);
+    const auto cpu1 = cpu_seconds();
+    const double pairs = double(es.step_pairs ? es.step_pairs : 1);
+    const double project_s = ps.classify_seconds + ps.emit_seconds;
+    state.counters["total_s"] = total_s;
+    state.counters["extract_s"] = es.total_seconds - project_s;
+    state.counters["project_s"] = project_s;
+    state.counters["user_s"] = cpu1[0] - cpu0[0];
+    state.counters["sys_s"] = cpu1[1] - cpu0[1];
+    state.counters["cpu_s_per_pair"] = (cpu1[0] + cpu1[1] - cpu0[0] - cpu0[1]) / pairs;
+    state.counters["M_simplices"] = double(simplices) / 1e6;
+    state.counters["M_tets"] = double(tets) / 1e6;
+    state.counters["project_Msimplices/s"] = project_s > 0 ? double(simplices) / 1e6 / project_s : 0;
+    state.counters["peak_rss_MB"] = peak_rss_mb();
+    state.counters["table_misses"] = double(es.misses);
+  }
+  if (cache_env && lazy) lazy->save(cache_env);
+}
+
 void register_all() {
   const char* field_env = std::getenv("TVIV_LONG_RUN_FIELD");
   const std::string field = field_env ? field_env : "marschner-lobb";
@@ -309,6 +366,20 @@ void register_all() {
           run(state, make_synthetic_series(field, o), interval[0], interval[1], 1024);
         })
         ->ArgName("overlap")
+        ->Arg(0)
+        ->Arg(1)
+        ->Iterations(1)
+        ->Unit(benchmark::kSecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(
+        ("LongRunStream/" + field + "/steps:" + std::to_string(steps)).c_str(),
+        [field, steps, interval](benchmark::State& state) {
+          SyntheticOptions o;
+          o.dims = {64, 64, 64};
+          o.steps = steps;
+          run_stream(state, make_synthetic_series(field, o), interval[0], interval[1]);
+        })
+        ->ArgName("project")
         ->Arg(0)
         ->Arg(1)
         ->Iterations(1)

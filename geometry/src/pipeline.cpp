@@ -97,6 +97,19 @@ std::vector<SimplexProjection> classify_simplices(const SimplexMesh4& mesh,
   return classify_simplices<FilteredExactKernel>(mesh, options, stats);
 }
 
+void project_simplices(const SimplexMesh4& mesh, const ProjectOptions& options,
+                       ProjectionKernel kernel, ThickTetMesh& out, ProjectionScratch& scratch,
+                       ProjectStats* stats) {
+  switch (kernel) {
+    case ProjectionKernel::exact:
+      return project_simplices<ExactConstructionsKernel>(mesh, options, out, scratch, stats);
+    case ProjectionKernel::naive:
+      return project_simplices<NaiveDoubleKernel>(mesh, options, out, scratch, stats);
+    case ProjectionKernel::filtered: break;
+  }
+  project_simplices<FilteredExactKernel>(mesh, options, out, scratch, stats);
+}
+
 void append_projected(ThickTetMesh& all, const ThickTetMesh& part, std::uint32_t source_offset) {
   all.origin = part.origin;
   const auto base = static_cast<std::uint32_t>(all.points.size());
@@ -209,14 +222,16 @@ void stream_projection(const TimeSeries& series, const GridTables& tables,
                        ProjectionKernel kernel, const ProjectedPairSink& sink,
                        ExtractStats* extract_stats, ProjectStats* total,
                        const PieceSource& source) {
+  ProjectedPair out;  // reused pair after pair (see the header)
+  ProjectionScratch scratch;
   stream_pair_volumes(
       series, tables, extract,
       [&](const PairVolume& pair) {
-        ProjectedPair out;
         out.volume = &pair;
-        out.tets = project_simplices(pair.mesh, project, kernel, &out.stats);
+        project_simplices(pair.mesh, project, kernel, out.tets, scratch, &out.stats);
         if (total) accumulate(*total, out.stats);
         sink(out);
+        out.volume = nullptr;
       },
       extract_stats, source);
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <string>
 
 #include "tviv/core/error.hpp"
 #include "tviv/geometry/project.hpp"
@@ -366,6 +367,86 @@ TEST(ProjectDeterminism, OutputIsBitIdenticalAtOneAndTwoThreads) {
   EXPECT_EQ(a.tet_class, b.tet_class);
   EXPECT_EQ(a.tet_source, b.tet_source);
   EXPECT_GT(a.tets.size(), 0u);
+}
+
+// Random 4-simplices over `points` random points (every class, flat ones too).
+SimplexMesh4 random_simplices(std::uint64_t seed, int points, int simplices, bool values) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  SimplexMesh4 m;
+  for (int i = 0; i < points; ++i) {
+    m.points.push_back({u(rng), u(rng), u(rng), u(rng)});
+    m.keys.push_back({static_cast<SpaceTimeNode>(i), static_cast<SpaceTimeNode>(i), 0});
+    if (values) m.values.push_back(u(rng));
+  }
+  std::uniform_int_distribution<std::uint32_t> pick(0, static_cast<std::uint32_t>(points - 1));
+  for (int s = 0; s < simplices; ++s) {
+    m.simplices.push_back({pick(rng), pick(rng), pick(rng), pick(rng), pick(rng)});
+    m.simplex_cell.push_back(static_cast<std::uint64_t>(s));
+  }
+  return m;
+}
+
+void expect_same_tets(const ThickTetMesh& a, const ThickTetMesh& b, const std::string& what) {
+  EXPECT_EQ(a.origin, b.origin) << what;
+  EXPECT_EQ(a.points, b.points) << what;
+  EXPECT_EQ(a.t, b.t) << what;
+  EXPECT_EQ(a.dt, b.dt) << what;
+  EXPECT_EQ(a.f, b.f) << what;
+  EXPECT_EQ(a.tets, b.tets) << what;
+  EXPECT_EQ(a.tet_class, b.tet_class) << what;
+  EXPECT_EQ(a.tet_source, b.tet_source) << what;
+}
+
+// Projecting into reused buffers (a stream's pairs, larger and smaller in turn) gives each mesh
+// the bits of classify_simplices + decompose_simplices, which lay the output out by per-simplex
+// prefix sums (the fused projection lays it out by runs and blocks): several runs of simplices,
+// Table 1 and Table 2, with and without values.
+TEST(ProjectScratch, ReusedBuffersGiveTheBitsOfClassifyThenDecompose) {
+  const SimplexMesh4 large = random_simplices(7, 4000, 300000, true);
+  const SimplexMesh4 small = random_simplices(8, 500, 9000, false);
+  const SimplexMesh4 empty;
+  for (const Decomposition d : {Decomposition::table2, Decomposition::table1}) {
+    ProjectOptions o;
+    o.decomposition = d;
+    const ProjectionFrame frame = make_projection_frame(o.direction);
+    ThickTetMesh out;
+    ProjectionScratch scratch;
+    int call = 0;
+    for (const SimplexMesh4* m : {&large, &small, &large, &empty, &small}) {
+      ProjectStats reused, fresh;
+      project_simplices(*m, o, out, scratch, &reused);
+      const ThickTetMesh reference =
+          decompose_simplices(*m, frame, classify_simplices(*m, o, &fresh), d);
+      const std::string what = std::string(d == Decomposition::table1 ? "table 1" : "table 2") +
+                               ", call " + std::to_string(call++);
+      expect_same_tets(out, reference, what);
+      EXPECT_EQ(reused.simplices, m->simplices.size()) << what;
+      EXPECT_EQ(reused.tets, reference.tets.size()) << what;
+      EXPECT_EQ(reused.class_count, fresh.class_count) << what;
+      EXPECT_EQ(reused.orientation_calls, fresh.orientation_calls) << what;
+    }
+    EXPECT_GT(large.simplices.size(), 2 * 32 * 4096u);  // more than two runs
+  }
+}
+
+// Without provenance the tetrahedra are the same; only tet_class and tet_source stay empty.
+TEST(ProjectScratch, WithoutProvenanceOnlyTheClassAndSourceArraysAreLeftEmpty) {
+  const SimplexMesh4 m = random_simplices(9, 2000, 50000, true);
+  const ThickTetMesh full = project_simplices(m, {});
+  ProjectOptions o;
+  o.tet_provenance = false;
+  ThickTetMesh out;
+  ProjectionScratch scratch;
+  project_simplices(m, {}, out, scratch);  // provenance filled, then left empty on reuse
+  project_simplices(m, o, out, scratch);
+  EXPECT_TRUE(out.tet_class.empty());
+  EXPECT_TRUE(out.tet_source.empty());
+  ThickTetMesh expected = full;
+  expected.tet_class.clear();
+  expected.tet_source.clear();
+  expect_same_tets(out, expected, "no provenance");
+  EXPECT_GT(out.tets.size(), 0u);
 }
 
 }  // namespace

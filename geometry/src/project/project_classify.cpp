@@ -4,6 +4,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -12,6 +13,7 @@
 
 #include "tviv/core/error.hpp"
 #include "tviv/geometry/orientation_predicates.hpp"
+#include "project_emit.hpp"
 #include "tviv/geometry/project.hpp"
 
 namespace tviv {
@@ -360,89 +362,302 @@ SimplexProjection project_simplex(const std::array<std::array<double, 4>, 5>& p,
   return out;
 }
 
+namespace {
+
+// Throws InputError on the first NaN/infinite coordinate or out-of-range index, in order. The
+// scan is parallel; only a mesh that fails it is walked again in order to name the first fault.
+void check_projection_input(const SimplexMesh4& mesh, bool parallel) {
+  const std::size_t np = mesh.points.size(), ns = mesh.simplices.size();
+  auto bad_point = [&](std::size_t i) {
+    for (double c : mesh.points[i])
+      if (!std::isfinite(c)) return true;
+    return false;
+  };
+  auto bad_simplex = [&](std::size_t s) {
+    for (auto v : mesh.simplices[s])
+      if (v >= np) return true;
+    return false;
+  };
+  auto any = [&](std::size_t n, auto bad) {
+    if (!parallel) {
+      for (std::size_t i = 0; i < n; ++i)
+        if (bad(i)) return true;
+      return false;
+    }
+    std::atomic<bool> found{false};
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16384), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i)
+        if (bad(i)) {
+          found = true;
+          return;
+        }
+    });
+    return found.load();
+  };
+  if (any(np, bad_point))
+    for (std::size_t i = 0; i < np; ++i)
+      if (bad_point(i))
+        throw InputError("", "point " + std::to_string(i),
+                         "4-simplex mesh has a NaN or infinite coordinate");
+  if (any(ns, bad_simplex))
+    for (std::size_t s = 0; s < ns; ++s)
+      for (auto v : mesh.simplices[s])
+        if (v >= np)
+          throw InputError("", "simplex " + std::to_string(s),
+                           "vertex index " + std::to_string(v) + " out of range");
+}
+
+// Classifies simplex by simplex (the same bits whatever the order or thread): the frame, the
+// structural shortcut's spatial nodes and the values, set up once per mesh.
+template <class Kernel>
+class SimplexClassifier {
+ public:
+  SimplexClassifier(const SimplexMesh4& mesh, const ProjectOptions& options,
+                    std::vector<std::uint64_t>& spatial)
+      : mesh_(mesh), frame_(make_projection_frame(options.direction)) {
+    const std::size_t np = mesh.points.size();
+    shortcut_ = options.structural_shortcut && frame_.along_t() && options.spatial_node_count > 0 &&
+                mesh.keys.size() == np && !std::is_same_v<Kernel, NaiveDoubleKernel>;
+    with_values_ = mesh.values.size() == np;
+    if (shortcut_) {
+      spatial.resize(np);  // every element written below
+      auto fill = [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i)
+          spatial[i] = spatial_node_of(mesh.keys[i], options.spatial_node_count);
+      };
+      if (options.parallel)
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, np, 16384), fill);
+      else
+        fill(tbb::blocked_range<std::size_t>(0, np));
+      spatial_ = spatial.data();
+    }
+  }
+  const ProjectionFrame& frame() const { return frame_; }
+
+  // Simplex s into `out` (overwritten whole); its counts into `tally`.
+  void operator()(std::size_t s, SimplexProjection& out, ProjectionScratch::Block& tally) const {
+    out = SimplexProjection{};
+    const auto& simplex = mesh_.simplices[s];
+    std::array<std::array<double, 4>, 5> p;
+    for (int k = 0; k < 5; ++k) p[k] = mesh_.points[simplex[k]];
+    Projected5 in = gather(p, frame_);
+    if (with_values_)
+      for (int k = 0; k < 5; ++k) in.f[k] = mesh_.values[simplex[k]];
+    if (shortcut_) {
+      std::array<std::uint64_t, 5> node;
+      for (int k = 0; k < 5; ++k) node[k] = spatial_[simplex[k]];
+      int c = 0;
+      const ShortcutResult r = try_shortcut<Kernel>(in, node, out, c);
+      tally.orientation_calls += static_cast<std::uint64_t>(c);
+      if (r == ShortcutResult::decided) {
+        ++tally.decided;
+        ++tally.class_count[static_cast<int>(out.cls)];
+        return;
+      }
+      if (r == ShortcutResult::rejected) ++tally.rejected;
+    }
+    classify_full<Kernel>(in, out, &tally.predicates);
+    tally.orientation_calls += 5;
+    ++tally.class_count[static_cast<int>(out.cls)];
+  }
+
+ private:
+  const SimplexMesh4& mesh_;
+  ProjectionFrame frame_;
+  bool shortcut_ = false, with_values_ = false;
+  const std::uint64_t* spatial_ = nullptr;
+};
+
+// Simplices per block: a block is classified (and emitted) by one task, its counts kept per
+// block and summed in block order, so every output and count is the same at any thread count.
+constexpr std::size_t kBlockSimplices = 4096;
+// Blocks per run: the classes of one run (8 MB) are made, emitted, then overwritten by the next.
+constexpr std::size_t kRunBlocks = 32;
+
+void add_tally(ProjectStats& stats, const ProjectionScratch::Block& b) {
+  for (int k = 0; k < kProjectionClassCount; ++k) stats.class_count[k] += b.class_count[k];
+  stats.shortcut_decided += b.decided;
+  stats.shortcut_rejected += b.rejected;
+  stats.orientation_calls += b.orientation_calls;
+  stats.predicates += b.predicates;
+}
+
+// Runs f(block) for blocks [0, n), in parallel or in order.
+template <class F>
+void for_blocks(std::size_t n, bool parallel, const F& f) {
+  if (parallel)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const auto& r) {
+      for (std::size_t b = r.begin(); b != r.end(); ++b) f(b);
+    });
+  else
+    for (std::size_t b = 0; b < n; ++b) f(b);
+}
+
+// v.size() >= n. New elements are value-initialised (only past the largest size so far: a
+// reused vector is not touched again); a capacity shortfall reserves `estimate` (a first mesh
+// grown run by run is then not copied run after run) and at least 1.5 times the capacity.
+template <class T>
+void ensure_size(std::vector<T>& v, std::size_t n, std::size_t estimate) {
+  if (v.size() >= n) return;
+  if (v.capacity() < n) v.reserve(std::max({n, estimate, v.capacity() + v.capacity() / 2}));
+  v.resize(n);
+}
+
+}  // namespace
+
 template <class Kernel>
 std::vector<SimplexProjection> classify_simplices(const SimplexMesh4& mesh,
                                                   const ProjectOptions& options,
                                                   ProjectStats* stats) {
   const auto start = Clock::now();
-  const ProjectionFrame frame = make_projection_frame(options.direction);
-  const std::size_t np = mesh.points.size(), ns = mesh.simplices.size();
-  for (std::size_t i = 0; i < np; ++i)
-    for (double c : mesh.points[i])
-      if (!std::isfinite(c))
-        throw InputError("", "point " + std::to_string(i),
-                         "4-simplex mesh has a NaN or infinite coordinate");
-  for (std::size_t s = 0; s < ns; ++s)
-    for (auto v : mesh.simplices[s])
-      if (v >= np)
-        throw InputError("", "simplex " + std::to_string(s),
-                         "vertex index " + std::to_string(v) + " out of range");
-
-  const bool shortcut = options.structural_shortcut && frame.along_t() &&
-                        options.spatial_node_count > 0 && mesh.keys.size() == np &&
-                        !std::is_same_v<Kernel, NaiveDoubleKernel>;
+  check_projection_input(mesh, options.parallel);
   std::vector<std::uint64_t> spatial;
-  if (shortcut) {
-    spatial.resize(np);
-    for (std::size_t i = 0; i < np; ++i)
-      spatial[i] = spatial_node_of(mesh.keys[i], options.spatial_node_count);
-  }
-
-  const bool with_values = mesh.values.size() == np;
+  const SimplexClassifier<Kernel> classify(mesh, options, spatial);
+  const std::size_t ns = mesh.simplices.size();
   std::vector<SimplexProjection> result(ns);
-  std::atomic<std::uint64_t> decided{0}, rejected{0}, calls{0};
-  std::atomic<std::uint64_t> predicate_calls{0}, predicate_failures{0};
-  auto work = [&](const tbb::blocked_range<std::size_t>& range) {
-    std::uint64_t n_decided = 0, n_rejected = 0, n_calls = 0;
-    PredicateStats predicates;  // this range's; summed below (no shared counter in the loop)
-    std::array<std::array<double, 4>, 5> p;
-    std::array<std::uint64_t, 5> node{};
-    for (std::size_t s = range.begin(); s != range.end(); ++s) {
-      const auto& simplex = mesh.simplices[s];
-      for (int k = 0; k < 5; ++k) p[k] = mesh.points[simplex[k]];
-      Projected5 in = gather(p, frame);
-      if (with_values)
-        for (int k = 0; k < 5; ++k) in.f[k] = mesh.values[simplex[k]];
-      if (shortcut) {
-        for (int k = 0; k < 5; ++k) node[k] = spatial[simplex[k]];
-        int c = 0;
-        const ShortcutResult r = try_shortcut<Kernel>(in, node, result[s], c);
-        n_calls += static_cast<std::uint64_t>(c);
-        if (r == ShortcutResult::decided) {
-          ++n_decided;
-          continue;
-        }
-        if (r == ShortcutResult::rejected) ++n_rejected;
-      }
-      classify_full<Kernel>(in, result[s], &predicates);
-      n_calls += 5;
-    }
-    if constexpr (kPredicateStats) {
-      predicate_calls += predicates.calls;
-      predicate_failures += predicates.filter_failures;
-    }
-    decided += n_decided;
-    rejected += n_rejected;
-    calls += n_calls;
-  };
-  // Each simplex is classified on its own, so the result is the same at any thread count.
-  if (options.parallel)
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ns, 4096), work);
-  else
-    work(tbb::blocked_range<std::size_t>(0, ns));
-
+  std::vector<ProjectionScratch::Block> blocks((ns + kBlockSimplices - 1) / kBlockSimplices);
+  for_blocks(blocks.size(), options.parallel, [&](std::size_t b) {
+    const std::size_t end = std::min(ns, (b + 1) * kBlockSimplices);
+    for (std::size_t s = b * kBlockSimplices; s < end; ++s) classify(s, result[s], blocks[b]);
+  });
   if (stats) {
+    const ProjectStats kept = *stats;
+    *stats = ProjectStats{};
+    stats->tets = kept.tets;
+    stats->emit_seconds = kept.emit_seconds;
     stats->simplices = ns;
-    stats->class_count = {};
-    for (const auto& r : result) ++stats->class_count[static_cast<int>(r.cls)];
-    stats->shortcut_decided = decided;
-    stats->shortcut_rejected = rejected;
-    stats->orientation_calls = calls;
-    stats->predicates.calls = predicate_calls;
-    stats->predicates.filter_failures = predicate_failures;
+    for (const auto& b : blocks) add_tally(*stats, b);
+    if constexpr (!kPredicateStats) stats->predicates = {};
     stats->classify_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   }
   return result;
+}
+
+template <class Kernel>
+void project_simplices(const SimplexMesh4& mesh, const ProjectOptions& options, ThickTetMesh& out,
+                       ProjectionScratch& scratch, ProjectStats* stats) {
+  auto phase = Clock::now();
+  double classify_seconds = 0, emit_seconds = 0;
+  auto lap = [&](double& into) {
+    const auto now = Clock::now();
+    into += std::chrono::duration<double>(now - phase).count();
+    phase = now;
+  };
+  check_projection_input(mesh, options.parallel);
+  const SimplexClassifier<Kernel> classify(mesh, options, scratch.spatial_node);
+  const ProjectionFrame& frame = classify.frame();
+  const bool table1 = options.decomposition == Decomposition::table1;
+  const std::size_t np = mesh.points.size(), ns = mesh.simplices.size();
+  const bool with_values = mesh.values.size() == np;
+  lap(classify_seconds);
+
+  // The input points first (own t and f), then the R points in simplex order (decompose_simplices).
+  // The projection is linear: relative positions project to positions relative to the
+  // projected origin (the same origin for the projections along t).
+  out.origin = frame.project({mesh.origin[0], mesh.origin[1], mesh.origin[2], 0.0});
+  const std::size_t point_estimate = np + (table1 ? 0 : ns);
+  ensure_size(out.points, np, point_estimate);
+  ensure_size(out.t, np, point_estimate);
+  ensure_size(out.dt, np, point_estimate);
+  if (with_values) ensure_size(out.f, np, point_estimate);
+  const project_detail::EmitTarget target{out, mesh, frame, table1, with_values,
+                                          options.tet_provenance};
+  auto points = [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) project_detail::emit_point(target, i);
+  };
+  if (options.parallel)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, np, 8192), points);
+  else
+    points(tbb::blocked_range<std::size_t>(0, np));
+  lap(emit_seconds);
+
+  const auto& per_class = table1 ? project_detail::kTable1Tets : project_detail::kTable2Tets;
+  const std::size_t run = kRunBlocks * kBlockSimplices;
+  ensure_size(scratch.classes, std::min(ns, run), 0);
+  if (stats) *stats = ProjectStats{};
+  std::uint64_t tets = 0, r_points = 0;
+  for (std::size_t first = 0; first < ns; first += run) {
+    const std::size_t last = std::min(ns, first + run);
+    const std::size_t nb = (last - first + kBlockSimplices - 1) / kBlockSimplices;
+    scratch.blocks.assign(nb, ProjectionScratch::Block{});
+    for_blocks(nb, options.parallel, [&](std::size_t b) {
+      const std::size_t begin = first + b * kBlockSimplices;
+      const std::size_t end = std::min(last, begin + kBlockSimplices);
+      for (std::size_t s = begin; s < end; ++s)
+        classify(s, scratch.classes[s - first], scratch.blocks[b]);
+    });
+    lap(classify_seconds);
+
+    // Prefix sums over the blocks fix where each block's tetrahedra and R points go.
+    for (auto& b : scratch.blocks) {
+      b.tet_offset = tets;
+      b.r_offset = r_points;
+      for (int k = 0; k < kProjectionClassCount; ++k) {
+        tets += b.class_count[k] * static_cast<std::uint64_t>(per_class[k]);
+        if (!table1 && k != static_cast<int>(ProjectionClass::flat)) r_points += b.class_count[k];
+      }
+      if (stats) add_tally(*stats, b);
+    }
+    if (np + r_points > std::numeric_limits<std::uint32_t>::max())
+      throw InputError("", "output", "more than 2^32 projected points");
+    // Estimates for a first mesh: this run's rates over the whole mesh, 1/16 over.
+    const double scale = double(ns) / double(last) * (17.0 / 16.0);
+    const auto tet_estimate = static_cast<std::size_t>(double(tets) * scale);
+    const auto r_estimate = np + static_cast<std::size_t>(double(r_points) * scale);
+    ensure_size(out.tets, tets, tet_estimate);
+    if (options.tet_provenance) {
+      ensure_size(out.tet_class, tets, tet_estimate);
+      ensure_size(out.tet_source, tets, tet_estimate);
+    }
+    ensure_size(out.points, np + r_points, r_estimate);
+    ensure_size(out.t, np + r_points, r_estimate);
+    ensure_size(out.dt, np + r_points, r_estimate);
+    if (with_values) ensure_size(out.f, np + r_points, r_estimate);
+    for_blocks(nb, options.parallel, [&](std::size_t b) {
+      const ProjectionScratch::Block& block = scratch.blocks[b];
+      std::uint64_t tet = block.tet_offset, r = np + block.r_offset;
+      const std::size_t begin = first + b * kBlockSimplices;
+      const std::size_t end = std::min(last, begin + kBlockSimplices);
+      for (std::size_t s = begin; s < end; ++s) {
+        const SimplexProjection& pr = scratch.classes[s - first];
+        if (pr.cls == ProjectionClass::flat) continue;
+        project_detail::emit_simplex(target, s, pr, tet, static_cast<std::uint32_t>(r));
+        tet += static_cast<std::uint64_t>(per_class[static_cast<int>(pr.cls)]);
+        r += table1 ? 0 : 1;
+      }
+    });
+    lap(emit_seconds);
+  }
+  // Sized to this mesh (a shrink keeps the capacity; nothing is initialised).
+  out.points.resize(np + r_points);
+  out.t.resize(np + r_points);
+  out.dt.resize(np + r_points);
+  if (with_values) out.f.resize(np + r_points);
+  else out.f.clear();
+  out.tets.resize(tets);
+  if (options.tet_provenance) {
+    out.tet_class.resize(tets);
+    out.tet_source.resize(tets);
+  } else {
+    out.tet_class.clear();
+    out.tet_source.clear();
+  }
+  if (stats) {
+    stats->simplices = ns;
+    stats->tets = tets;
+    if constexpr (!kPredicateStats) stats->predicates = {};
+    stats->classify_seconds = classify_seconds;
+    stats->emit_seconds = emit_seconds + std::chrono::duration<double>(Clock::now() - phase).count();
+  }
+}
+
+template <class Kernel>
+ThickTetMesh project_simplices(const SimplexMesh4& mesh, const ProjectOptions& options,
+                               ProjectStats* stats) {
+  ThickTetMesh out;
+  ProjectionScratch scratch;
+  project_simplices<Kernel>(mesh, options, out, scratch, stats);
+  return out;
 }
 
 std::uint64_t count_classification_differences(const std::vector<SimplexProjection>& a,
@@ -457,7 +672,11 @@ std::uint64_t count_classification_differences(const std::vector<SimplexProjecti
   template SimplexProjection project_simplex<K>(const std::array<std::array<double, 4>, 5>&, \
                                                 const ProjectionFrame&);                     \
   template std::vector<SimplexProjection> classify_simplices<K>(                             \
-      const SimplexMesh4&, const ProjectOptions&, ProjectStats*);
+      const SimplexMesh4&, const ProjectOptions&, ProjectStats*);                            \
+  template void project_simplices<K>(const SimplexMesh4&, const ProjectOptions&, ThickTetMesh&, \
+                                     ProjectionScratch&, ProjectStats*);                     \
+  template ThickTetMesh project_simplices<K>(const SimplexMesh4&, const ProjectOptions&,      \
+                                             ProjectStats*);
 TVIV_INSTANTIATE_PROJECT(NaiveDoubleKernel)
 TVIV_INSTANTIATE_PROJECT(FilteredExactKernel)
 TVIV_INSTANTIATE_PROJECT(CgalFilteredKernel)

@@ -79,6 +79,11 @@ std::vector<SimplexProjection> classify_simplices(const SimplexMesh4& mesh,
                                                   const ProjectOptions& options,
                                                   ProjectionKernel kernel,
                                                   ProjectStats* stats = nullptr);
+// project_simplices into reused buffers (project.hpp: `out` overwritten, its capacity and the
+// scratch's kept), with the kernel chosen at run time.
+void project_simplices(const SimplexMesh4& mesh, const ProjectOptions& options,
+                       ProjectionKernel kernel, ThickTetMesh& out, ProjectionScratch& scratch,
+                       ProjectStats* stats = nullptr);
 
 // Adds b's counters and times to a (for per-pair projection stats summed over a stream).
 void accumulate(ProjectStats& a, const ProjectStats& b);
@@ -140,7 +145,8 @@ void stream_pair_volumes(const TimeSeries& series, const GridTables& tables,
                          ExtractStats* stats = nullptr, const PieceSource& source = {});
 
 // One step pair projected: its tetrahedra (points, t, dt; tet_source indexes pair.mesh's
-// simplices) and the pair's projection counters.
+// simplices; tet_class and tet_source empty when the ProjectOptions say tet_provenance =
+// false) and the pair's projection counters.
 struct ProjectedPair {
   const PairVolume* volume = nullptr;
   ThickTetMesh tets;
@@ -150,8 +156,13 @@ struct ProjectedPair {
 // while the next pair is extracted; `volume` is valid only during the call.
 using ProjectedPairSink = std::function<void(ProjectedPair&)>;
 
-// Extraction and projection streamed together: each pair is projected as it comes, handed to
-// the sink and dropped. `total` (optional) gets the projection counters summed over the pairs.
+// Extraction and projection streamed together: each pair is projected as it comes and handed to
+// the sink. One ProjectedPair and one ProjectionScratch serve the whole stream: every pair is
+// projected into the same arrays (project_simplices with a scratch), which keep the largest
+// pair's capacity, so no pair maps, faults in or value-initialises fresh ones; their contents
+// are the pair's only during the call (a sink that keeps them moves them out, and the next pair
+// then starts from empty arrays). `total` (optional) gets the projection counters summed over
+// the pairs.
 void stream_projection(const TimeSeries& series, const GridTables& tables,
                        const ExtractOptions& extract, const ProjectOptions& project,
                        ProjectionKernel kernel, const ProjectedPairSink& sink,

@@ -136,6 +136,10 @@ struct ProjectOptions {
   bool structural_shortcut = true;  // used when along +-t and spatial_node_count > 0
   std::uint64_t spatial_node_count = 0;  // node_count(grid) of the extraction's grid
   bool parallel = true;
+  // Fill ThickTetMesh::tet_class and tet_source (the class and the 4-simplex each tetrahedron
+  // came from). A caller that only draws the tetrahedra (the renderer reads points, t, dt, f
+  // and tets) sets it false: the two arrays are then left empty, and nothing else changes.
+  bool tet_provenance = true;
 };
 
 // One projected 4-simplex.
@@ -191,6 +195,30 @@ ThickTetMesh decompose_simplices(const SimplexMesh4& mesh, const ProjectionFrame
 template <class Kernel = FilteredExactKernel>
 ThickTetMesh project_simplices(const SimplexMesh4& mesh, const ProjectOptions& options = {},
                                ProjectStats* stats = nullptr);
+
+// What a projection works in besides its output: the classification of a run of simplices at a
+// time (a fixed number, whatever the mesh's size) and each point's spatial node. Kept by a
+// caller that projects many meshes in turn (a stream of step pairs) and handed to every call.
+struct ProjectionScratch {
+  std::vector<SimplexProjection> classes;
+  std::vector<std::uint64_t> spatial_node;
+  struct Block {  // one block of simplices of a run: its counts, summed in block order
+    std::array<std::uint64_t, kProjectionClassCount> class_count{};
+    std::uint64_t decided = 0, rejected = 0, orientation_calls = 0;
+    PredicateStats predicates;
+    std::uint64_t tet_offset = 0, r_offset = 0;  // where its tetrahedra and R points start
+  };
+  std::vector<Block> blocks;
+};
+
+// project_simplices into `out`, which is overwritten: the same bits as the one above, but its
+// arrays and the scratch keep their capacity from call to call, so a stream that projects every
+// pair into the same `out` does not map, fault in and value-initialise fresh arrays per pair
+// (classes are made and drawn on in runs of simplices, then the next run reuses them). Each
+// array of `out` is resized to this mesh's count and every element written.
+template <class Kernel = FilteredExactKernel>
+void project_simplices(const SimplexMesh4& mesh, const ProjectOptions& options, ThickTetMesh& out,
+                       ProjectionScratch& scratch, ProjectStats* stats = nullptr);
 
 // Compares two classifications simplex by simplex: the number of simplices whose class or sign
 // pattern differ.
