@@ -346,6 +346,59 @@ void run_stream(benchmark::State& state, const TimeSeries& series, double alpha,
   if (cache_env && lazy) lazy->save(cache_env);
 }
 
+// The projection alone, on the first `pairs` step pairs of the 64^3 series (extracted once, held):
+// each iteration projects every pair, either into fresh arrays (project_simplices returning a
+// new ThickTetMesh, as every pair did before session 8) or into one reused ThickTetMesh and
+// ProjectionScratch (what stream_projection does), with or without the tetrahedra's provenance
+// (tet_class, tet_source; the renderer reads neither). Counters: simplices per second of wall
+// time and process CPU nanoseconds (user + sys, all threads) per simplex; compare the cases of
+// one run (same-run ratios).
+void run_project(benchmark::State& state, const TimeSeries& series, double alpha, double beta,
+                 int pairs) {
+  const char* cache_env = std::getenv("TVIV_TABLE_CACHE");
+  TableOptions table_options;
+  if (cache_env) table_options.cache_file = cache_env;
+  const GridTables tables = make_grid_tables(series.grid(), table_options);
+  std::vector<SimplexMesh4> meshes;
+  stream_pair_volumes(series, tables, interval_options(alpha, beta, 0, std::size_t(pairs)),
+                      [&](const PairVolume& p) { meshes.push_back(p.mesh); });
+  const bool reused = state.range(0) != 0, provenance = state.range(1) != 0;
+  ProjectOptions po = projection_options(series.grid());
+  po.tet_provenance = provenance;
+  ThickTetMesh out;
+  ProjectionScratch scratch;
+  std::uint64_t simplices = 0, tets = 0;
+  double cpu = 0, classify_s = 0, emit_s = 0;
+  for (auto _ : state) {
+    const auto c0 = cpu_seconds();
+    for (const SimplexMesh4& m : meshes) {
+      ProjectStats ps;
+      if (reused) {
+        project_simplices(m, po, ProjectionKernel::filtered, out, scratch, &ps);
+        tets += out.tets.size();
+      } else {
+        const ThickTetMesh fresh = project_simplices(m, po, ProjectionKernel::filtered, &ps);
+        tets += fresh.tets.size();
+      }
+      simplices += m.simplices.size();
+      classify_s += ps.classify_seconds;
+      emit_s += ps.emit_seconds;
+    }
+    const auto c1 = cpu_seconds();
+    cpu += c1[0] + c1[1] - c0[0] - c0[1];
+  }
+  state.counters["Msimplices/s"] =
+      benchmark::Counter(double(simplices) / 1e6, benchmark::Counter::kIsRate);
+  state.counters["cpu_ns/simplex"] = simplices ? cpu * 1e9 / double(simplices) : 0;
+  state.counters["tets/simplex"] = simplices ? double(tets) / double(simplices) : 0;
+  // Wall time of the classification and of the emission (the decomposition), per iteration.
+  state.counters["classify_s"] = classify_s / double(state.iterations());
+  state.counters["emit_s"] = emit_s / double(state.iterations());
+  if (cache_env) {
+    if (auto* lazy = dynamic_cast<LazyIntervalTable*>(tables.interval.get())) lazy->save(cache_env);
+  }
+}
+
 void register_all() {
   const char* field_env = std::getenv("TVIV_LONG_RUN_FIELD");
   const std::string field = field_env ? field_env : "marschner-lobb";
@@ -386,6 +439,21 @@ void register_all() {
         ->Unit(benchmark::kSecond)
         ->UseRealTime();
   }
+  benchmark::RegisterBenchmark(
+      ("LongRunProject/" + field + "/pairs:3").c_str(),
+      [field, interval](benchmark::State& state) {
+        SyntheticOptions o;
+        o.dims = {64, 64, 64};
+        o.steps = 4;
+        run_project(state, make_synthetic_series(field, o), interval[0], interval[1], 3);
+      })
+      ->ArgNames({"reused", "provenance"})
+      ->Args({0, 1})
+      ->Args({1, 1})
+      ->Args({1, 0})
+      ->Iterations(4)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
   benchmark::RegisterBenchmark("LongRun/viscous-fingers/steps:8", [](benchmark::State& state) {
     const char* env = std::getenv("TVIV_DATA_DIR");
     const std::filesystem::path csv =

@@ -1,6 +1,7 @@
 // 4D interval volume extraction over spatial cell x [t_k, t_k+1] (see extract.hpp).
 #include <tbb/parallel_for.h>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
@@ -32,11 +33,11 @@ constexpr std::array<std::uint64_t, 17> kPow3 = [] {
   return p;
 }();
 
-std::vector<std::uint8_t> node_digits(std::span<const double> values, double alpha, double beta) {
-  std::vector<std::uint8_t> d(values.size());
+void node_digits(std::span<const double> values, double alpha, double beta,
+                 std::vector<std::uint8_t>& d) {
+  d.resize(values.size());
   for (std::size_t i = 0; i < values.size(); ++i)
     d[i] = static_cast<std::uint8_t>(interval_digit(values[i], alpha, beta));
-  return d;
 }
 
 // Everything one step pair needs, read-only during the parallel pass.
@@ -72,6 +73,28 @@ struct ChunkBuffer {
   std::vector<std::uint64_t> codes;  // distinct codes, when counted
   std::uint64_t trivial = 0, crossed = 0, flipped = 0, folded = 0, degenerate = 0;
   double scan = 0, lookup = 0, emit = 0;
+  // Emptied for the next pair; the arrays keep their capacity (ChunkBuffers live through the
+  // stream: see extract_interval_volume_streaming).
+  void reset() {
+    keys.clear();
+    points.clear();
+    values.clear();
+    simplices.clear();
+    simplex_cell.clear();
+    codes.clear();
+    trivial = crossed = flipped = folded = degenerate = 0;
+    scan = lookup = emit = 0;
+  }
+};
+
+// A task's working arrays for one chunk of cells, kept per thread through the stream (their
+// contents never outlive a chunk, so which thread ran a chunk does not show in the output).
+struct ChunkScratch {
+  std::vector<std::array<std::int64_t, 8>> nodes;
+  std::vector<std::uint64_t> codes;
+  std::vector<const TableEntry*> entries;
+  std::vector<std::shared_ptr<const TableEntry>> held;  // keeps `entries` alive for the chunk
+  std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> local;
 };
 
 int cell_vertices(CellKind kind) { return kind == CellKind::Hexahedron ? 8 : 4; }
@@ -105,12 +128,16 @@ class StepPairExtractor {
     vertex_count_ = poly.vertex_count();
   }
 
-  void run_chunk(std::int64_t first, std::int64_t last, ChunkBuffer& out, bool count_codes) const {
+  void run_chunk(std::int64_t first, std::int64_t last, ChunkBuffer& out, ChunkScratch& scratch,
+                 bool count_codes) const {
     const int nv = cell_vertices(sp_.kind);         // spatial vertices per cell
     const int tv = 2 * nv;                          // table vertices
     const std::int64_t n = last - first;
-    std::vector<std::array<std::int64_t, 8>> nodes(static_cast<std::size_t>(n));
-    std::vector<std::uint64_t> codes(static_cast<std::size_t>(n));
+    out.reset();
+    auto& nodes = scratch.nodes;
+    auto& codes = scratch.codes;
+    nodes.resize(static_cast<std::size_t>(n));  // every element written below
+    codes.resize(static_cast<std::size_t>(n));
 
     auto t_scan = Clock::now();
     std::array<std::int64_t, 8> raw{};
@@ -134,9 +161,11 @@ class StepPairExtractor {
     out.scan += seconds_since(t_scan);
 
     auto t_lookup = Clock::now();
-    std::vector<std::shared_ptr<const TableEntry>> entries(static_cast<std::size_t>(n));
+    auto& entries = scratch.entries;
+    entries.assign(static_cast<std::size_t>(n), nullptr);
+    scratch.held.clear();
     std::uint64_t last_code = ~std::uint64_t{0};
-    std::shared_ptr<const TableEntry> last_entry;
+    const TableEntry* last_entry = nullptr;
     for (std::int64_t i = 0; i < n; ++i) {
       const std::uint64_t code = codes[static_cast<std::size_t>(i)];
       if (is_trivial_case(code, tv)) {
@@ -145,7 +174,8 @@ class StepPairExtractor {
       }
       ++out.crossed;
       if (code != last_code) {  // runs of one case (all inside, mostly) skip the shared lookup
-        last_entry = sp_.table->entry(code);
+        scratch.held.push_back(sp_.table->entry(code));
+        last_entry = scratch.held.back().get();
         last_code = code;
       }
       entries[static_cast<std::size_t>(i)] = last_entry;
@@ -154,13 +184,14 @@ class StepPairExtractor {
     out.lookup += seconds_since(t_lookup);
 
     auto t_emit = Clock::now();
-    std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> local;
+    auto& local = scratch.local;
+    local.clear();
     local.reserve(static_cast<std::size_t>(n) * 2);
     std::array<std::uint32_t, 96> code_index{};
     std::array<SpaceTimeNode, 16> st{};
     const int code_count = 2 * edge_count_ + vertex_count_;
     for (std::int64_t i = 0; i < n; ++i) {
-      const TableEntry* entry = entries[static_cast<std::size_t>(i)].get();
+      const TableEntry* entry = entries[static_cast<std::size_t>(i)];
       if (!entry || entry->vertices.empty()) continue;
       const auto& nd = nodes[static_cast<std::size_t>(i)];
       for (int v = 0; v < tv; ++v)
@@ -209,6 +240,7 @@ class StepPairExtractor {
         out.simplex_cell.push_back(cell_id);
       }
     }
+    scratch.held.clear();
     out.emit += seconds_since(t_emit);
   }
 
@@ -298,7 +330,9 @@ std::array<std::int64_t, 4> prism_local_order(std::span<const std::int64_t> tet_
 std::vector<std::uint64_t> scan_case_codes(const Grid& grid, std::span<const double> values0,
                                            std::span<const double> values1, double alpha,
                                            double beta, bool parallel) {
-  const auto d0 = node_digits(values0, alpha, beta), d1 = node_digits(values1, alpha, beta);
+  std::vector<std::uint8_t> d0, d1;
+  node_digits(values0, alpha, beta, d0);
+  node_digits(values1, alpha, beta, d1);
   const CellKind kind = cell_kind(grid);
   const int nv = cell_vertices(kind);
   const std::int64_t cells = cell_count(grid);
@@ -410,6 +444,13 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
   std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> shared, index;
   std::uint64_t point_total = 0, simplex_total = 0;
   ExtractedPiece piece;
+  // Every pair's chunks reuse these (cleared, capacity kept) instead of growing fresh arrays per
+  // chunk and pair: with large blocks mapped (keep_large_blocks_out_of_the_heap) each fresh one
+  // is an mmap, page faults and an munmap; reused, the capacity is mapped once.
+  std::vector<ChunkBuffer> buffers(static_cast<std::size_t>(chunks));
+  tbb::enumerable_thread_specific<ChunkScratch> scratch;
+  std::vector<std::uint32_t> map;
+  node_digits(f0, options.alpha, options.beta, sp.d1);  // moved to d0 below
   for (std::size_t k = options.first_step; k < last; ++k) {
     t_load = Clock::now();
     f1 = series.values(k + 1);
@@ -419,13 +460,13 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
     sp.t1 = series.time(k + 1);
     sp.f0 = f0;
     sp.f1 = f1;
-    sp.d0 = node_digits(f0, options.alpha, options.beta);
-    sp.d1 = node_digits(f1, options.alpha, options.beta);
+    std::swap(sp.d0, sp.d1);  // step k's digits, from the pair before (or the first step)
+    node_digits(f1, options.alpha, options.beta, sp.d1);
     StepPairExtractor extractor(sp);
-    std::vector<ChunkBuffer> buffers(static_cast<std::size_t>(chunks));
     auto run = [&](std::int64_t c) {
       extractor.run_chunk(c * chunk, std::min(cells, (c + 1) * chunk),
-                          buffers[static_cast<std::size_t>(c)], options.count_distinct_cases);
+                          buffers[static_cast<std::size_t>(c)], scratch.local(),
+                          options.count_distinct_cases);
     };
     if (options.parallel)
       tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, chunks, 1), [&](const auto& r) {
@@ -460,7 +501,6 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
     piece.step = k;
     piece.first_point = point_total;
     const SpaceTimeNode later_first = space_time_node(0, k + 1, sp.node_count);
-    std::vector<std::uint32_t> map;
     for (ChunkBuffer& b : buffers) {
       map.resize(b.keys.size());
       for (std::size_t i = 0; i < b.keys.size(); ++i) {
@@ -487,9 +527,7 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
       st.lookup_seconds += b.lookup;
       st.emit_seconds += b.emit;
       if (options.count_distinct_cases) distinct.insert(b.codes.begin(), b.codes.end());
-      b = ChunkBuffer{};
     }
-    buffers = {};
     for (const auto& [key, idx] : index)
       if (key.a >= later_first) shared.emplace(key, idx);
     index.clear();

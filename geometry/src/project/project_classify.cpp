@@ -600,8 +600,9 @@ void project_simplices(const SimplexMesh4& mesh, const ProjectOptions& options, 
     }
     if (np + r_points > std::numeric_limits<std::uint32_t>::max())
       throw InputError("", "output", "more than 2^32 projected points");
-    // Estimates for a first mesh: this run's rates over the whole mesh, 1/16 over.
-    const double scale = double(ns) / double(last) * (17.0 / 16.0);
+    // Estimates for a first mesh: the rates so far over the whole mesh, a quarter over (reserved
+    // capacity that is never written is never faulted in).
+    const double scale = double(ns) / double(last) * 1.25;
     const auto tet_estimate = static_cast<std::size_t>(double(tets) * scale);
     const auto r_estimate = np + static_cast<std::size_t>(double(r_points) * scale);
     ensure_size(out.tets, tets, tet_estimate);
