@@ -194,10 +194,12 @@ void run(benchmark::State& state, const TimeSeries& series, double alpha, double
       simplices += pair_simplices;
     };
     const auto t0 = Clock::now();
+    // As tviv render's scene runner: no provenance (tet_class, tet_source) for the renderer.
+    ProjectOptions po = projection_options(series.grid());
+    po.tet_provenance = false;
     if (!overlap) {
       stream_projection(
-          series, tables, interval_options(alpha, beta), projection_options(series.grid()),
-          ProjectionKernel::filtered,
+          series, tables, interval_options(alpha, beta), po, ProjectionKernel::filtered,
           [&](ProjectedPair& p) {
             const auto t_sink = Clock::now();
             project_s += p.stats.classify_seconds + p.stats.emit_seconds;
@@ -221,8 +223,7 @@ void run(benchmark::State& state, const TimeSeries& series, double alpha, double
       std::thread producer([&] {
         try {
           stream_projection(
-              series, tables, interval_options(alpha, beta), projection_options(series.grid()),
-              ProjectionKernel::filtered,
+              series, tables, interval_options(alpha, beta), po, ProjectionKernel::filtered,
               [&](ProjectedPair& p) {
                 const auto t_sink = Clock::now();
                 project_s += p.stats.classify_seconds + p.stats.emit_seconds;

@@ -171,9 +171,12 @@ void stream_scene(const Scene& scene, const TimeSeries& series, bool show_progre
     boundaries.add(pb.pieces);
   };
   if (scene.volume) {
+    // The canvases and the tau estimate read points, t, dt, f and tets: the tetrahedra's
+    // provenance (tet_class, tet_source) is not made.
+    ProjectOptions po = projection_options(series.grid(), scene.projection_direction);
+    po.tet_provenance = false;
     stream_projection(
-        series, tables, eo, projection_options(series.grid(), scene.projection_direction),
-        ProjectionKernel::filtered,
+        series, tables, eo, po, ProjectionKernel::filtered,
         [&](const ProjectedPair& p) {
           const auto t0 = Clock::now();
           project_seconds += p.stats.classify_seconds + p.stats.emit_seconds;
