@@ -343,6 +343,12 @@ void run_stream(benchmark::State& state, const TimeSeries& series, double alpha,
     state.counters["project_Msimplices/s"] = project_s > 0 ? double(simplices) / 1e6 / project_s : 0;
     state.counters["peak_rss_MB"] = peak_rss_mb();
     state.counters["table_misses"] = double(es.misses);
+    // The extraction's phases (thread-seconds; merge and load are serial, wall).
+    state.counters["x_load_s"] = es.load_seconds;
+    state.counters["x_scan_s"] = es.scan_seconds;
+    state.counters["x_lookup_s"] = es.lookup_seconds;
+    state.counters["x_emit_s"] = es.emit_seconds;
+    state.counters["x_merge_s"] = es.merge_seconds;
   }
   if (cache_env && lazy) lazy->save(cache_env);
 }

@@ -9,7 +9,7 @@
 #include <functional>
 #include <cmath>
 #include <numeric>
-#include <unordered_map>
+#include <limits>
 #include <unordered_set>
 
 #include "tviv/core/error.hpp"
@@ -87,6 +87,71 @@ struct ChunkBuffer {
   }
 };
 
+// Vertex key -> index, open addressing (linear probing) in one array that is reused: emptied by
+// a new stamp, not freed, so a stream's chunks and pairs neither allocate a node per key nor
+// map a fresh table. Only looked up and listed; what it holds, not its slot order, reaches the
+// output (VertexKeyHash's mixing spreads the keys over the low bits).
+class VertexKeyIndex {
+ public:
+  // Empties the table, with room for `n` keys at a load of at most three quarters.
+  void reset(std::size_t n) {
+    std::size_t capacity = 16;
+    while (capacity < n + n / 3 + 1) capacity *= 2;
+    if (capacity > slots_.size()) {
+      slots_.assign(capacity, Slot{});
+      stamp_ = 0;
+    } else if (stamp_ == std::numeric_limits<std::uint32_t>::max()) {
+      for (Slot& slot : slots_) slot.stamp = 0;
+      stamp_ = 0;
+    }
+    ++stamp_;
+    mask_ = slots_.size() - 1;
+    size_ = 0;
+    limit_ = slots_.size() / 4 * 3;
+  }
+  // The index stored under `key`, or `value` stored now (second: inserted).
+  std::pair<std::uint32_t, bool> try_emplace(const VertexKey& key, std::uint32_t value) {
+    if (size_ >= limit_) grow();
+    for (std::size_t i = VertexKeyHash{}(key) & mask_;; i = (i + 1) & mask_) {
+      Slot& slot = slots_[i];
+      if (slot.stamp != stamp_) {
+        slot = Slot{key, value, stamp_};
+        ++size_;
+        return {value, true};
+      }
+      if (slot.key == key) return {slot.value, false};
+    }
+  }
+  template <class F>
+  void for_each(const F& f) const {
+    for (const Slot& slot : slots_)
+      if (slot.stamp == stamp_) f(slot.key, slot.value);
+  }
+  std::size_t size() const { return size_; }
+
+ private:
+  struct Slot {
+    VertexKey key;
+    std::uint32_t value = 0;
+    std::uint32_t stamp = 0;  // occupied when equal to the table's stamp
+  };
+  void grow() {  // only when reset() was told too few keys
+    std::vector<Slot> old;
+    old.swap(slots_);
+    const std::uint32_t old_stamp = stamp_;
+    slots_.assign(old.size() * 2, Slot{});
+    stamp_ = 1;
+    mask_ = slots_.size() - 1;
+    size_ = 0;
+    limit_ = slots_.size() / 4 * 3;
+    for (const Slot& slot : old)
+      if (slot.stamp == old_stamp) try_emplace(slot.key, slot.value);
+  }
+  std::vector<Slot> slots_;
+  std::uint32_t stamp_ = 0;
+  std::size_t mask_ = 0, size_ = 0, limit_ = 0;
+};
+
 // A task's working arrays for one chunk of cells, kept per thread through the stream (their
 // contents never outlive a chunk, so which thread ran a chunk does not show in the output).
 struct ChunkScratch {
@@ -94,7 +159,7 @@ struct ChunkScratch {
   std::vector<std::uint64_t> codes;
   std::vector<const TableEntry*> entries;
   std::vector<std::shared_ptr<const TableEntry>> held;  // keeps `entries` alive for the chunk
-  std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> local;
+  VertexKeyIndex local;
 };
 
 int cell_vertices(CellKind kind) { return kind == CellKind::Hexahedron ? 8 : 4; }
@@ -185,8 +250,7 @@ class StepPairExtractor {
 
     auto t_emit = Clock::now();
     auto& local = scratch.local;
-    local.clear();
-    local.reserve(static_cast<std::size_t>(n) * 2);
+    local.reset(static_cast<std::size_t>(n) * 2);  // grows if a chunk has more keys
     std::array<std::uint32_t, 96> code_index{};
     std::array<SpaceTimeNode, 16> st{};
     const int code_count = 2 * edge_count_ + vertex_count_;
@@ -226,12 +290,13 @@ class StepPairExtractor {
           std::uint32_t& idx = code_index[static_cast<std::size_t>(code)];
           if (idx == ~std::uint32_t{0}) {
             const VertexKey key = iso_vertex_key(*sp_.polytope, code, st);
-            auto [it, inserted] = local.try_emplace(key, static_cast<std::uint32_t>(out.keys.size()));
+            const auto [at, inserted] =
+                local.try_emplace(key, static_cast<std::uint32_t>(out.keys.size()));
             if (inserted) {
               out.keys.push_back(key);
               add_point(key, out);
             }
-            idx = it->second;
+            idx = at;
           }
           simplex[j] = idx;
         }
@@ -441,7 +506,8 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
   // Keys of the previous pair that lie on its later step: shared with the next pair. This map,
   // the two steps' values and one pair's piece are all that is held between pairs, so memory
   // does not grow with the number of steps (the sink decides what it keeps).
-  std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> shared, index;
+  std::vector<std::pair<VertexKey, std::uint32_t>> shared;
+  VertexKeyIndex index;
   std::uint64_t point_total = 0, simplex_total = 0;
   ExtractedPiece piece;
   // Every pair's chunks reuse these (cleared, capacity kept) instead of growing fresh arrays per
@@ -476,14 +542,14 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
       for (std::int64_t c = 0; c < chunks; ++c) run(c);
 
     const auto t_merge = Clock::now();
-    std::swap(index, shared);  // index starts with the shared keys; both keep their buckets
-    shared.clear();
     std::size_t local_keys = 0, simplices = 0;
     for (const ChunkBuffer& b : buffers) {
       local_keys += b.keys.size();
       simplices += b.simplices.size();
     }
-    index.reserve(index.size() + local_keys);  // no rehashing while merging
+    index.reset(shared.size() + local_keys);  // no growing while merging
+    for (const auto& [key, idx] : shared) index.try_emplace(key, idx);  // the earlier pair's
+    shared.clear();
     SimplexMesh4& m = piece.mesh;
     m.origin = origin;
     // Cleared, not replaced: the buffers keep the largest pair's capacity, so a long series does
@@ -507,13 +573,13 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
         const std::uint64_t next = point_total + m.points.size();
         if (next > std::numeric_limits<std::uint32_t>::max())
           throw InputError("", "output", "more than 2^32 output vertices");
-        auto [it, inserted] = index.try_emplace(b.keys[i], static_cast<std::uint32_t>(next));
+        const auto [at, inserted] = index.try_emplace(b.keys[i], static_cast<std::uint32_t>(next));
         if (inserted) {
           m.points.push_back(b.points[i]);
           m.keys.push_back(b.keys[i]);
           m.values.push_back(b.values[i]);
         }
-        map[i] = it->second;
+        map[i] = at;
       }
       for (const auto& s : b.simplices)
         m.simplices.push_back({map[s[0]], map[s[1]], map[s[2]], map[s[3]], map[s[4]]});
@@ -528,9 +594,9 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
       st.emit_seconds += b.emit;
       if (options.count_distinct_cases) distinct.insert(b.codes.begin(), b.codes.end());
     }
-    for (const auto& [key, idx] : index)
-      if (key.a >= later_first) shared.emplace(key, idx);
-    index.clear();
+    index.for_each([&](const VertexKey& key, std::uint32_t idx) {
+      if (key.a >= later_first) shared.emplace_back(key, idx);
+    });
     st.merge_seconds += seconds_since(t_merge);
     st.cells_visited += static_cast<std::uint64_t>(cells);
     ++st.step_pairs;
