@@ -622,8 +622,8 @@ void project_simplices(const SimplexMesh4& mesh, const ProjectOptions& options, 
       for (std::size_t s = begin; s < end; ++s) {
         const SimplexProjection& pr = scratch.classes[s - first];
         if (pr.cls == ProjectionClass::flat) continue;
-        project_detail::emit_simplex(target, s, pr, tet, static_cast<std::uint32_t>(r));
-        tet += static_cast<std::uint64_t>(per_class[static_cast<int>(pr.cls)]);
+        tet += static_cast<std::uint64_t>(
+            project_detail::emit_simplex_by_pattern(target, s, pr, tet, static_cast<std::uint32_t>(r)));
         r += table1 ? 0 : 1;
       }
     });

@@ -16,7 +16,7 @@ struct Parts {
   int npos = 0, nneg = 0;
 };
 
-inline Parts parts_of(const std::array<std::int8_t, 5>& sign) {
+constexpr Parts parts_of(const std::array<std::int8_t, 5>& sign) {
   Parts p;
   for (int k = 0; k < 5; ++k) {
     if (sign[k] > 0) p.pos[p.npos++] = k;
@@ -26,12 +26,12 @@ inline Parts parts_of(const std::array<std::int8_t, 5>& sign) {
 }
 
 // Sign of orient3d of the four points other than q (increasing order), from lambda_q.
-inline int orientation_without(const std::array<std::int8_t, 5>& sign, int q) {
+constexpr int orientation_without(const std::array<std::int8_t, 5>& sign, int q) {
   return (q % 2) ? -sign[q] : sign[q];
 }
 
 // Writes the Table 2 tetrahedra of one simplex (local indices 0..4 for its points, 5 for R).
-inline int table2_local(const std::array<std::int8_t, 5>& sign,
+constexpr int table2_local(const std::array<std::int8_t, 5>& sign,
                         std::array<std::array<int, 4>, 6>& tets) {
   const Parts pr = parts_of(sign);
   int n = 0;
@@ -39,7 +39,7 @@ inline int table2_local(const std::array<std::int8_t, 5>& sign,
     for (int b = 0; b < pr.nneg; ++b) {
       const int p = pr.pos[a], q = pr.neg[b];
       std::array<int, 4> tet{5, 0, 0, 0};
-      int f = 1, below_p = 0;
+      int f = 1, below_p = 0;  // (constexpr: std::swap below is constexpr since C++20)
       for (int k = 0; k < 5; ++k) {
         if (k == p || k == q) continue;
         tet[static_cast<std::size_t>(f++)] = k;
@@ -55,7 +55,7 @@ inline int table2_local(const std::array<std::int8_t, 5>& sign,
 }
 
 // Table 1: the shadow triangulated without R: all points but one of the smaller side.
-inline int table1_local(const std::array<std::int8_t, 5>& sign,
+constexpr int table1_local(const std::array<std::int8_t, 5>& sign,
                         std::array<std::array<int, 4>, 6>& tets) {
   const Parts pr = parts_of(sign);
   const int* small = pr.npos <= pr.nneg ? pr.pos : pr.neg;
@@ -75,6 +75,41 @@ inline int table1_local(const std::array<std::int8_t, 5>& sign,
 // Tetrahedra and R points per class, for the prefix sums.
 inline constexpr std::array<int, kProjectionClassCount> kTable2Tets{0, 6, 4, 4, 3, 2, 1};
 inline constexpr std::array<int, kProjectionClassCount> kTable1Tets{0, 2, 1, 2, 1, 1, 1};
+
+// The local tetrahedra of every sign pattern (index sum (sign_k + 1) 3^k), made at compile time
+// by table2_local / table1_local, so the fused projection looks a simplex's tetrahedra up
+// instead of partitioning its signs again (decompose_simplices still partitions: the tests
+// compare the two).
+struct LocalTets {
+  std::uint8_t count = 0;
+  std::array<std::array<std::uint8_t, 4>, 6> tet{};
+};
+constexpr std::size_t sign_pattern(const std::array<std::int8_t, 5>& sign) {
+  std::size_t index = 0;
+  for (int k = 4; k >= 0; --k) index = index * 3 + static_cast<std::size_t>(sign[k] + 1);
+  return index;
+}
+template <bool Table1>
+constexpr std::array<LocalTets, 243> make_local_tets() {
+  std::array<LocalTets, 243> table{};
+  for (std::size_t index = 0; index < 243; ++index) {
+    std::array<std::int8_t, 5> sign{};
+    std::size_t rest = index;
+    for (int k = 0; k < 5; ++k) {
+      sign[k] = static_cast<std::int8_t>(static_cast<int>(rest % 3) - 1);
+      rest /= 3;
+    }
+    std::array<std::array<int, 4>, 6> local{};
+    const int n = Table1 ? table1_local(sign, local) : table2_local(sign, local);
+    table[index].count = static_cast<std::uint8_t>(n);
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < 4; ++j)
+        table[index].tet[k][j] = static_cast<std::uint8_t>(local[k][j]);
+  }
+  return table;
+}
+inline constexpr std::array<LocalTets, 243> kTable2Local = make_local_tets<false>();
+inline constexpr std::array<LocalTets, 243> kTable1Local = make_local_tets<true>();
 
 // Where one projection writes: the output mesh (already sized) and what it carries.
 struct EmitTarget {
@@ -118,6 +153,33 @@ inline void emit_simplex(const EmitTarget& e, std::size_t s, const SimplexProjec
       e.out.tet_source[o] = static_cast<std::uint32_t>(s);
     }
   }
+}
+
+// emit_simplex with the tetrahedra looked up by sign pattern (the same tetrahedra, in the same
+// order); returns how many it wrote.
+inline int emit_simplex_by_pattern(const EmitTarget& e, std::size_t s, const SimplexProjection& pr,
+                                   std::size_t tet_offset, std::uint32_t r) {
+  if (pr.cls == ProjectionClass::flat) return 0;
+  const LocalTets& local = (e.table1 ? kTable1Local : kTable2Local)[sign_pattern(pr.sign)];
+  if (!e.table1) {
+    e.out.points[r] = pr.radon_point;
+    e.out.t[r] = pr.t_mid;
+    e.out.dt[r] = pr.dt;
+    if (e.with_values) e.out.f[r] = pr.f_mid;
+  }
+  const auto& simplex = e.mesh.simplices[s];
+  const std::array<std::uint32_t, 6> vertex{simplex[0], simplex[1], simplex[2],
+                                            simplex[3], simplex[4], r};
+  for (int k = 0; k < local.count; ++k) {
+    const std::size_t o = tet_offset + static_cast<std::size_t>(k);
+    const auto& l = local.tet[static_cast<std::size_t>(k)];
+    e.out.tets[o] = {vertex[l[0]], vertex[l[1]], vertex[l[2]], vertex[l[3]]};
+    if (e.provenance) {
+      e.out.tet_class[o] = static_cast<std::uint8_t>(pr.cls);
+      e.out.tet_source[o] = static_cast<std::uint32_t>(s);
+    }
+  }
+  return local.count;
 }
 
 }  // namespace tviv::project_detail
