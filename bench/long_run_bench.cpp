@@ -21,6 +21,10 @@
 // 4-cube table), TVIV_LONG_RUN_MMAP_THRESHOLD, and the diagnostics TVIV_LONG_RUN_RSS_TRACE (RSS
 // around each pair's draw) and TVIV_LONG_RUN_TET_STATS (pixel centres the tetrahedra cover).
 //
+// LongRunStream (the stream of pairs extracted, or extracted and projected, without the
+// renderer: CPU seconds per pair) and LongRunProject (the projection of 3 held pairs into fresh
+// or reused buffers: CPU ns per simplex) measure the CPU side before the renderer.
+//
 //   build/bench/bench_long_run --benchmark_filter='LongRun/marschner-lobb/steps:99/overlap:0'
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
