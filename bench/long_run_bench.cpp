@@ -22,6 +22,10 @@
 // cpu_covering), and the diagnostics TVIV_LONG_RUN_RSS_TRACE (RSS
 // around each pair's draw) and TVIV_LONG_RUN_TET_STATS (pixel centres the tetrahedra cover).
 //
+// LongRunStream (the stream of pairs extracted, or extracted and projected, without the
+// renderer: CPU seconds per pair) and LongRunProject (the projection of 3 held pairs into fresh
+// or reused buffers: CPU ns per simplex) measure the CPU side before the renderer.
+//
 //   build/bench/bench_long_run --benchmark_filter='LongRun/marschner-lobb/steps:99/overlap:0'
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -29,6 +33,7 @@
 #include <malloc.h>
 #endif
 
+#include <array>
 #include <chrono>
 #include <condition_variable>
 #include <exception>
@@ -69,6 +74,14 @@ double current_rss_mb() {
     std::fclose(f);
   }
   return double(resident) * 4096.0 / (1024.0 * 1024.0);
+}
+
+// User and system CPU seconds of the whole process so far (every thread).
+std::array<double, 2> cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  auto sec = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+  return {sec(u.ru_utime), sec(u.ru_stime)};
 }
 
 double peak_rss_mb() {
@@ -196,10 +209,12 @@ void run(benchmark::State& state, const TimeSeries& series, double alpha, double
       simplices += pair_simplices;
     };
     const auto t0 = Clock::now();
+    // As tviv render's scene runner: no provenance (tet_class, tet_source) for the renderer.
+    ProjectOptions po = projection_options(series.grid());
+    po.tet_provenance = false;
     if (!overlap) {
       stream_projection(
-          series, tables, interval_options(alpha, beta), projection_options(series.grid()),
-          ProjectionKernel::filtered,
+          series, tables, interval_options(alpha, beta), po, ProjectionKernel::filtered,
           [&](ProjectedPair& p) {
             const auto t_sink = Clock::now();
             project_s += p.stats.classify_seconds + p.stats.emit_seconds;
@@ -223,8 +238,7 @@ void run(benchmark::State& state, const TimeSeries& series, double alpha, double
       std::thread producer([&] {
         try {
           stream_projection(
-              series, tables, interval_options(alpha, beta), projection_options(series.grid()),
-              ProjectionKernel::filtered,
+              series, tables, interval_options(alpha, beta), po, ProjectionKernel::filtered,
               [&](ProjectedPair& p) {
                 const auto t_sink = Clock::now();
                 project_s += p.stats.classify_seconds + p.stats.emit_seconds;
@@ -300,6 +314,113 @@ void run(benchmark::State& state, const TimeSeries& series, double alpha, double
   if (cache_env && lazy) lazy->save(cache_env);
 }
 
+// The CPU side before the renderer alone: the stream of step pairs extracted (project:0) or
+// extracted and projected (project:1), each pair dropped by a sink that reads only its sizes.
+// CPU seconds (user + sys of the process, all threads) are what the stages cost on a shared
+// machine; the project:1 / project:0 ratio of one run's two cases is the projection's share.
+void run_stream(benchmark::State& state, const TimeSeries& series, double alpha, double beta) {
+  const char* cache_env = std::getenv("TVIV_TABLE_CACHE");
+  TableOptions table_options;
+  if (cache_env) table_options.cache_file = cache_env;
+  const GridTables tables = make_grid_tables(series.grid(), table_options);
+  auto* lazy = dynamic_cast<LazyIntervalTable*>(tables.interval.get());
+  const bool project = state.range(0) != 0;
+  for (auto _ : state) {
+    ExtractStats es;
+    ProjectStats ps;
+    std::uint64_t simplices = 0, tets = 0;
+    const auto cpu0 = cpu_seconds();
+    const auto t0 = Clock::now();
+    if (project)
+      stream_projection(
+          series, tables, interval_options(alpha, beta), projection_options(series.grid()),
+          ProjectionKernel::filtered,
+          [&](ProjectedPair& p) {
+            simplices += p.volume->mesh.simplices.size();
+            tets += p.tets.tets.size();
+          },
+          &es, &ps);
+    else
+      stream_pair_volumes(series, tables, interval_options(alpha, beta),
+                          [&](const PairVolume& p) { simplices += p.mesh.simplices.size(); }, &es);
+    const double total_s = seconds_since(t0);
+    const auto cpu1 = cpu_seconds();
+    const double pairs = double(es.step_pairs ? es.step_pairs : 1);
+    const double project_s = ps.classify_seconds + ps.emit_seconds;
+    state.counters["total_s"] = total_s;
+    state.counters["extract_s"] = es.total_seconds - project_s;
+    state.counters["project_s"] = project_s;
+    state.counters["user_s"] = cpu1[0] - cpu0[0];
+    state.counters["sys_s"] = cpu1[1] - cpu0[1];
+    state.counters["cpu_s_per_pair"] = (cpu1[0] + cpu1[1] - cpu0[0] - cpu0[1]) / pairs;
+    state.counters["M_simplices"] = double(simplices) / 1e6;
+    state.counters["M_tets"] = double(tets) / 1e6;
+    state.counters["project_Msimplices/s"] = project_s > 0 ? double(simplices) / 1e6 / project_s : 0;
+    state.counters["peak_rss_MB"] = peak_rss_mb();
+    state.counters["table_misses"] = double(es.misses);
+    // The extraction's phases (thread-seconds; merge and load are serial, wall).
+    state.counters["x_load_s"] = es.load_seconds;
+    state.counters["x_scan_s"] = es.scan_seconds;
+    state.counters["x_lookup_s"] = es.lookup_seconds;
+    state.counters["x_emit_s"] = es.emit_seconds;
+    state.counters["x_merge_s"] = es.merge_seconds;
+  }
+  if (cache_env && lazy) lazy->save(cache_env);
+}
+
+// The projection alone, on the first `pairs` step pairs of the 64^3 series (extracted once, held):
+// each iteration projects every pair, either into fresh arrays (project_simplices returning a
+// new ThickTetMesh, as every pair did before session 8) or into one reused ThickTetMesh and
+// ProjectionScratch (what stream_projection does), with or without the tetrahedra's provenance
+// (tet_class, tet_source; the renderer reads neither). Counters: simplices per second of wall
+// time and process CPU nanoseconds (user + sys, all threads) per simplex; compare the cases of
+// one run (same-run ratios).
+void run_project(benchmark::State& state, const TimeSeries& series, double alpha, double beta,
+                 int pairs) {
+  const char* cache_env = std::getenv("TVIV_TABLE_CACHE");
+  TableOptions table_options;
+  if (cache_env) table_options.cache_file = cache_env;
+  const GridTables tables = make_grid_tables(series.grid(), table_options);
+  std::vector<SimplexMesh4> meshes;
+  stream_pair_volumes(series, tables, interval_options(alpha, beta, 0, std::size_t(pairs)),
+                      [&](const PairVolume& p) { meshes.push_back(p.mesh); });
+  const bool reused = state.range(0) != 0, provenance = state.range(1) != 0;
+  ProjectOptions po = projection_options(series.grid());
+  po.tet_provenance = provenance;
+  ThickTetMesh out;
+  ProjectionScratch scratch;
+  std::uint64_t simplices = 0, tets = 0;
+  double cpu = 0, classify_s = 0, emit_s = 0;
+  for (auto _ : state) {
+    const auto c0 = cpu_seconds();
+    for (const SimplexMesh4& m : meshes) {
+      ProjectStats ps;
+      if (reused) {
+        project_simplices(m, po, ProjectionKernel::filtered, out, scratch, &ps);
+        tets += out.tets.size();
+      } else {
+        const ThickTetMesh fresh = project_simplices(m, po, ProjectionKernel::filtered, &ps);
+        tets += fresh.tets.size();
+      }
+      simplices += m.simplices.size();
+      classify_s += ps.classify_seconds;
+      emit_s += ps.emit_seconds;
+    }
+    const auto c1 = cpu_seconds();
+    cpu += c1[0] + c1[1] - c0[0] - c0[1];
+  }
+  state.counters["Msimplices/s"] =
+      benchmark::Counter(double(simplices) / 1e6, benchmark::Counter::kIsRate);
+  state.counters["cpu_ns/simplex"] = simplices ? cpu * 1e9 / double(simplices) : 0;
+  state.counters["tets/simplex"] = simplices ? double(tets) / double(simplices) : 0;
+  // Wall time of the classification and of the emission (the decomposition), per iteration.
+  state.counters["classify_s"] = classify_s / double(state.iterations());
+  state.counters["emit_s"] = emit_s / double(state.iterations());
+  if (cache_env) {
+    if (auto* lazy = dynamic_cast<LazyIntervalTable*>(tables.interval.get())) lazy->save(cache_env);
+  }
+}
+
 void register_all() {
   const char* field_env = std::getenv("TVIV_LONG_RUN_FIELD");
   const std::string field = field_env ? field_env : "marschner-lobb";
@@ -325,7 +446,36 @@ void register_all() {
         ->Iterations(1)
         ->Unit(benchmark::kSecond)
         ->UseRealTime();
+    benchmark::RegisterBenchmark(
+        ("LongRunStream/" + field + "/steps:" + std::to_string(steps)).c_str(),
+        [field, steps, interval](benchmark::State& state) {
+          SyntheticOptions o;
+          o.dims = {64, 64, 64};
+          o.steps = steps;
+          run_stream(state, make_synthetic_series(field, o), interval[0], interval[1]);
+        })
+        ->ArgName("project")
+        ->Arg(0)
+        ->Arg(1)
+        ->Iterations(1)
+        ->Unit(benchmark::kSecond)
+        ->UseRealTime();
   }
+  benchmark::RegisterBenchmark(
+      ("LongRunProject/" + field + "/pairs:3").c_str(),
+      [field, interval](benchmark::State& state) {
+        SyntheticOptions o;
+        o.dims = {64, 64, 64};
+        o.steps = 4;
+        run_project(state, make_synthetic_series(field, o), interval[0], interval[1], 3);
+      })
+      ->ArgNames({"reused", "provenance"})
+      ->Args({0, 1})
+      ->Args({1, 1})
+      ->Args({1, 0})
+      ->Iterations(4)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
   benchmark::RegisterBenchmark("LongRun/viscous-fingers/steps:8", [](benchmark::State& state) {
     const char* env = std::getenv("TVIV_DATA_DIR");
     const std::filesystem::path csv =
