@@ -26,11 +26,37 @@
 // steps where two ranks' blocks meet, the boundary pieces, projection, drawing) sees the
 // one-process stream, so every output is byte-identical. Extraction (the table lookups and
 // cache misses) runs in parallel; what follows it runs on rank 0, which also reads each pair's
-// two steps again (the pieces do not carry node values), and the speed-up is bounded by rank
-// 0's serial share (bench/RESULTS.md, Session 7: MPI, measures and models it).
+// two steps again (the pieces do not carry node values). So the checks' worst cases are the
+// one-process ones (global simplex indices; no per-rank merge is needed), and the speed-up is
+// bounded by rank 0's serial share (bench/RESULTS.md, Session 7: MPI, measures and models it).
+//
+// Drawing and projecting on every rank (distributed_render.cpp; bench/RESULTS.md, Session 8:
+// drawing and projecting on every rank): for these each rank consumes its OWN block through
+// the same pipeline (DistributedRun::local_source: the pieces renumbered as above, the block's
+// first piece carrying a StreamStart with the previous block's seam points by their global
+// indices, the pairs before it and the global simplex base, an exclusive prefix sum of the
+// ranks' simplex counts), so every pair a rank sees is the one-process pair.
+//  - tviv render, a scene of the volume alone (draws_on_every_rank): each rank opens its own
+//    OpenGL context and draws its pairs at the tau one process draws them with (1 under auto);
+//    rank 0 adds its own pairs' depth images as it draws them and then, rank by rank, every
+//    other pair's image (sent cropped to its nonzero box and zlib-compressed; held so by its
+//    rank until the stream ends), into the same DepthAccumulator in pair order. The sums (or
+//    maxima) are the one-process float operations in the one-process order, so the frame, the
+//    image rule's auto tau taken from it, and the PNG are bit-identical at any rank count;
+//    also with the CPU reference canvas (--compare). What stays on rank 0 (the stream of the
+//    paragraph above): boundary surfaces and volumetric boundaries (their pair pieces carry
+//    the faces on the step two pairs share from one pair to the next), the auto-reference tau
+//    (the estimate is a chain of per-pair sums) and the preview (no stream).
+//  - tviv project -o X.pvd: rank 0 checks the output and makes the piece collection's
+//    temporary folder, every rank projects, checks and writes its own pairs' pieces into it
+//    (numbered by pair, source_simplex offset by the global simplex base), rank 0 merges the
+//    per-pair check reports in pair order (the one-process merge) and writes the .pvd. A one-file
+//    .vtu stays on rank 0 (the stream above). A rank that cannot write a piece: every rank
+//    exits 2 with that one line, and rank 0's writer removes the folder with every piece.
 //
 // Checks on every rank (`tviv validate`; distributed_checks.cpp, bench/RESULTS.md Session 8):
-// the rank-local stream (local_source) replaces the hand-over. Each rank renumbers its own
+// a rank-local stream of its own (local_source(LocalStream): the seam pair below comes first,
+// where the drawing stream above starts from a StreamStart) replaces the hand-over. Each rank renumbers its own
 // pieces and runs the streamed checks (StreamingConsistency, set up for the whole volume) on
 // its block; nothing but findings goes to rank 0. The seam: each active rank sends the next its
 // last pair (renumbered, with the points of the pair before it that it refers to: one pair's
@@ -64,7 +90,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tviv/core/io_vtk.hpp"
 #include "tviv/geometry/pipeline.hpp"
+#include "tviv/validate/check_report.hpp"
 
 namespace tviv {
 class StreamingConsistency;
@@ -246,6 +274,18 @@ class DistributedRun {
   PieceSource local_source(LocalStream hooks);
   // Figures of the checks on every rank, shown under "checks" in ranks_json().
   void set_checks_json(nlohmann::json checks);
+  // The rank-local stream (drawing and projecting on every rank, distributed_render.cpp): on
+  // EVERY rank the sink gets that rank's own block of pairs, in the one-process numbering (the
+  // global point indices above), its first piece with a StreamStart (pipeline.hpp) so that the
+  // pairs are the one-process pairs; `stats` gets this rank's counters; no RankDone. Followed by
+  // gather_figures() on every rank.
+  PieceSource local_source();
+  // Collective, after a local_source() stream: rank 0 gets every rank's figures (ranks_json).
+  void gather_figures();
+  // Rank 0: per-rank figures of a stage after extraction, shown under `key` in each per_rank
+  // entry of ranks_json (and summed under "<key>_summed" where `summed` is given).
+  void add_stage_figures(const std::string& key, std::vector<nlohmann::json> per_rank,
+                         nlohmann::json summed = nullptr);
   const World& world() const;
   // Per rank (rank 0, after the stream): pairs, time, cache lookups and hit rate, points,
   // bytes spooled and sent; plus the summed hit rate.
@@ -272,5 +312,53 @@ PieceSource piece_source(const std::shared_ptr<DistributedRun>& run);
 // Called where a distributed command's remaining work is rank 0's alone (writing outputs, or a
 // path that is not distributed): throws RankDone on the other ranks.
 void only_root_from_here(const Context& ctx);
+
+// --- Drawing and projecting on every rank (distributed_render.cpp) ---
+
+}  // namespace tviv::cli
+namespace tviv::render {
+struct Scene;
+}
+namespace tviv::cli {
+struct SceneRunOptions;
+
+// Whether every rank draws its own pairs of `scene` (else rank 0 draws them all, as above): a
+// scene of the volume alone (additive or maximum intensity, PT and/or the CPU reference), at an
+// explicit tau or the image rule's auto tau. Boundary effects (their pieces carry faces from
+// pair to pair), the auto-reference tau (a chain of per-pair sums) and the preview stay on rank 0.
+bool draws_on_every_rank(const render::Scene& scene);
+// Sets `options` up for that: the rank-local stream, and hooks by which each rank records its
+// pairs' depth images (cropped to their nonzero box, zlib-compressed) and, after the stream,
+// sends them to rank 0, which adds them to its canvases in pair order after its own.
+void share_scene_drawing(DistributedRun& run, SceneRunOptions& options);
+
+// tviv project to a .pvd on every rank: the collection's writer of this rank. Rank 0 owns it
+// (checks the output, makes the temporary folder; an error there stops every rank with its
+// line); the others join that folder at their block's first pair (a piece per pair, numbered
+// by pair). Collective.
+std::unique_ptr<PieceCollectionWriter> shared_piece_writer(const DistributedRun& run,
+                                                           const std::string& pvd,
+                                                           std::size_t pair_count);
+// One per-pair check report of a rank other than 0, kept for rank 0 to merge: which check, the
+// report, its index offset (merge_part).
+struct RecordedCheck {
+  std::size_t check = 0;
+  CheckReport report;
+  std::int64_t offset = 0;
+};
+// What a rank's projection adds to the report besides its checks.
+struct ProjectCounts {
+  ProjectStats stats;
+  std::uint64_t shortcut_differences = 0;
+  std::uint64_t constant_cells = 0;
+  std::uint64_t pieces = 0;  // pieces this rank wrote
+};
+// Collective, after a rank-local projection stream: every rank agrees that its pieces are
+// written (else every rank stops: rank 0's writer then removes every piece); the others send
+// rank 0 their recorded checks and counts and end (RankDone); rank 0 merges the checks with
+// `merge` in pair order after its own and adds the counts to `mine` (its own, in rank order).
+void gather_projection(DistributedRun& run, std::vector<RecordedCheck>& recorded,
+                       const std::function<void(std::size_t, const CheckReport&, std::int64_t)>& merge,
+                       ProjectCounts& mine);
 
 }  // namespace tviv::cli

@@ -171,9 +171,12 @@ void stream_scene(const Scene& scene, const TimeSeries& series, bool show_progre
     boundaries.add(pb.pieces);
   };
   if (scene.volume) {
+    // The canvases and the tau estimate read points, t, dt, f and tets: the tetrahedra's
+    // provenance (tet_class, tet_source) is not made.
+    ProjectOptions po = projection_options(series.grid(), scene.projection_direction);
+    po.tet_provenance = false;
     stream_projection(
-        series, tables, eo, projection_options(series.grid(), scene.projection_direction),
-        ProjectionKernel::filtered,
+        series, tables, eo, po, ProjectionKernel::filtered,
         [&](const ProjectedPair& p) {
           const auto t0 = Clock::now();
           project_seconds += p.stats.classify_seconds + p.stats.emit_seconds;
@@ -247,6 +250,8 @@ void run_opened_scene(const Scene& scene, const TimeSeries& series,
   if (draw_ref)
     canvases.push_back(std::make_unique<SceneCanvas>(scene, camera, true,
                                                      layer_image_count(scene, layers), log, nullptr));
+  if (options.share_canvas)
+    for (std::size_t i = 0; i < canvases.size(); ++i) options.share_canvas(i, *canvases[i]);
   VolumeTau tau(scene, camera, framing.diagonal, framing.span);
   LayerTau layer_tau(scene, camera, framing.diagonal, layers.size());
   SceneBoundaries boundaries(scene, frame, layers, layer_tau, canvases, log);
@@ -264,6 +269,7 @@ void run_opened_scene(const Scene& scene, const TimeSeries& series,
   if (scene.preview) draw_volume(preview);
   else stream_scene(scene, series, options.progress, options.source, options.on_pair, draw_volume,
                     boundaries, log, res.counts);
+  if (options.after_stream) options.after_stream(canvases, res.counts);
   boundaries.finish(res.counts, log);
 
   if (tau.from_image() && !canvases.empty()) {

@@ -1,6 +1,7 @@
 // 4D interval volume extraction over spatial cell x [t_k, t_k+1] (see extract.hpp).
 #include <tbb/parallel_for.h>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
@@ -8,7 +9,7 @@
 #include <functional>
 #include <cmath>
 #include <numeric>
-#include <unordered_map>
+#include <limits>
 #include <unordered_set>
 
 #include "tviv/core/error.hpp"
@@ -32,11 +33,11 @@ constexpr std::array<std::uint64_t, 17> kPow3 = [] {
   return p;
 }();
 
-std::vector<std::uint8_t> node_digits(std::span<const double> values, double alpha, double beta) {
-  std::vector<std::uint8_t> d(values.size());
+void node_digits(std::span<const double> values, double alpha, double beta,
+                 std::vector<std::uint8_t>& d) {
+  d.resize(values.size());
   for (std::size_t i = 0; i < values.size(); ++i)
     d[i] = static_cast<std::uint8_t>(interval_digit(values[i], alpha, beta));
-  return d;
 }
 
 // Everything one step pair needs, read-only during the parallel pass.
@@ -72,6 +73,93 @@ struct ChunkBuffer {
   std::vector<std::uint64_t> codes;  // distinct codes, when counted
   std::uint64_t trivial = 0, crossed = 0, flipped = 0, folded = 0, degenerate = 0;
   double scan = 0, lookup = 0, emit = 0;
+  // Emptied for the next pair; the arrays keep their capacity (ChunkBuffers live through the
+  // stream: see extract_interval_volume_streaming).
+  void reset() {
+    keys.clear();
+    points.clear();
+    values.clear();
+    simplices.clear();
+    simplex_cell.clear();
+    codes.clear();
+    trivial = crossed = flipped = folded = degenerate = 0;
+    scan = lookup = emit = 0;
+  }
+};
+
+// Vertex key -> index, open addressing (linear probing) in one array that is reused: emptied by
+// a new stamp, not freed, so a stream's chunks and pairs neither allocate a node per key nor
+// map a fresh table. Only looked up and listed; what it holds, not its slot order, reaches the
+// output (VertexKeyHash's mixing spreads the keys over the low bits).
+class VertexKeyIndex {
+ public:
+  // Empties the table, with room for `n` keys at a load of at most three quarters.
+  void reset(std::size_t n) {
+    std::size_t capacity = 16;
+    while (capacity < n + n / 3 + 1) capacity *= 2;
+    if (capacity > slots_.size()) {
+      slots_.assign(capacity, Slot{});
+      stamp_ = 0;
+    } else if (stamp_ == std::numeric_limits<std::uint32_t>::max()) {
+      for (Slot& slot : slots_) slot.stamp = 0;
+      stamp_ = 0;
+    }
+    ++stamp_;
+    mask_ = slots_.size() - 1;
+    size_ = 0;
+    limit_ = slots_.size() / 4 * 3;
+  }
+  // The index stored under `key`, or `value` stored now (second: inserted).
+  std::pair<std::uint32_t, bool> try_emplace(const VertexKey& key, std::uint32_t value) {
+    if (size_ >= limit_) grow();
+    for (std::size_t i = VertexKeyHash{}(key) & mask_;; i = (i + 1) & mask_) {
+      Slot& slot = slots_[i];
+      if (slot.stamp != stamp_) {
+        slot = Slot{key, value, stamp_};
+        ++size_;
+        return {value, true};
+      }
+      if (slot.key == key) return {slot.value, false};
+    }
+  }
+  template <class F>
+  void for_each(const F& f) const {
+    for (const Slot& slot : slots_)
+      if (slot.stamp == stamp_) f(slot.key, slot.value);
+  }
+  std::size_t size() const { return size_; }
+
+ private:
+  struct Slot {
+    VertexKey key;
+    std::uint32_t value = 0;
+    std::uint32_t stamp = 0;  // occupied when equal to the table's stamp
+  };
+  void grow() {  // only when reset() was told too few keys
+    std::vector<Slot> old;
+    old.swap(slots_);
+    const std::uint32_t old_stamp = stamp_;
+    slots_.assign(old.size() * 2, Slot{});
+    stamp_ = 1;
+    mask_ = slots_.size() - 1;
+    size_ = 0;
+    limit_ = slots_.size() / 4 * 3;
+    for (const Slot& slot : old)
+      if (slot.stamp == old_stamp) try_emplace(slot.key, slot.value);
+  }
+  std::vector<Slot> slots_;
+  std::uint32_t stamp_ = 0;
+  std::size_t mask_ = 0, size_ = 0, limit_ = 0;
+};
+
+// A task's working arrays for one chunk of cells, kept per thread through the stream (their
+// contents never outlive a chunk, so which thread ran a chunk does not show in the output).
+struct ChunkScratch {
+  std::vector<std::array<std::int64_t, 8>> nodes;
+  std::vector<std::uint64_t> codes;
+  std::vector<const TableEntry*> entries;
+  std::vector<std::shared_ptr<const TableEntry>> held;  // keeps `entries` alive for the chunk
+  VertexKeyIndex local;
 };
 
 int cell_vertices(CellKind kind) { return kind == CellKind::Hexahedron ? 8 : 4; }
@@ -105,12 +193,16 @@ class StepPairExtractor {
     vertex_count_ = poly.vertex_count();
   }
 
-  void run_chunk(std::int64_t first, std::int64_t last, ChunkBuffer& out, bool count_codes) const {
+  void run_chunk(std::int64_t first, std::int64_t last, ChunkBuffer& out, ChunkScratch& scratch,
+                 bool count_codes) const {
     const int nv = cell_vertices(sp_.kind);         // spatial vertices per cell
     const int tv = 2 * nv;                          // table vertices
     const std::int64_t n = last - first;
-    std::vector<std::array<std::int64_t, 8>> nodes(static_cast<std::size_t>(n));
-    std::vector<std::uint64_t> codes(static_cast<std::size_t>(n));
+    out.reset();
+    auto& nodes = scratch.nodes;
+    auto& codes = scratch.codes;
+    nodes.resize(static_cast<std::size_t>(n));  // every element written below
+    codes.resize(static_cast<std::size_t>(n));
 
     auto t_scan = Clock::now();
     std::array<std::int64_t, 8> raw{};
@@ -134,9 +226,11 @@ class StepPairExtractor {
     out.scan += seconds_since(t_scan);
 
     auto t_lookup = Clock::now();
-    std::vector<std::shared_ptr<const TableEntry>> entries(static_cast<std::size_t>(n));
+    auto& entries = scratch.entries;
+    entries.assign(static_cast<std::size_t>(n), nullptr);
+    scratch.held.clear();
     std::uint64_t last_code = ~std::uint64_t{0};
-    std::shared_ptr<const TableEntry> last_entry;
+    const TableEntry* last_entry = nullptr;
     for (std::int64_t i = 0; i < n; ++i) {
       const std::uint64_t code = codes[static_cast<std::size_t>(i)];
       if (is_trivial_case(code, tv)) {
@@ -145,7 +239,8 @@ class StepPairExtractor {
       }
       ++out.crossed;
       if (code != last_code) {  // runs of one case (all inside, mostly) skip the shared lookup
-        last_entry = sp_.table->entry(code);
+        scratch.held.push_back(sp_.table->entry(code));
+        last_entry = scratch.held.back().get();
         last_code = code;
       }
       entries[static_cast<std::size_t>(i)] = last_entry;
@@ -154,13 +249,13 @@ class StepPairExtractor {
     out.lookup += seconds_since(t_lookup);
 
     auto t_emit = Clock::now();
-    std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> local;
-    local.reserve(static_cast<std::size_t>(n) * 2);
+    auto& local = scratch.local;
+    local.reset(static_cast<std::size_t>(n) * 2);  // grows if a chunk has more keys
     std::array<std::uint32_t, 96> code_index{};
     std::array<SpaceTimeNode, 16> st{};
     const int code_count = 2 * edge_count_ + vertex_count_;
     for (std::int64_t i = 0; i < n; ++i) {
-      const TableEntry* entry = entries[static_cast<std::size_t>(i)].get();
+      const TableEntry* entry = entries[static_cast<std::size_t>(i)];
       if (!entry || entry->vertices.empty()) continue;
       const auto& nd = nodes[static_cast<std::size_t>(i)];
       for (int v = 0; v < tv; ++v)
@@ -195,12 +290,13 @@ class StepPairExtractor {
           std::uint32_t& idx = code_index[static_cast<std::size_t>(code)];
           if (idx == ~std::uint32_t{0}) {
             const VertexKey key = iso_vertex_key(*sp_.polytope, code, st);
-            auto [it, inserted] = local.try_emplace(key, static_cast<std::uint32_t>(out.keys.size()));
+            const auto [at, inserted] =
+                local.try_emplace(key, static_cast<std::uint32_t>(out.keys.size()));
             if (inserted) {
               out.keys.push_back(key);
               add_point(key, out);
             }
-            idx = it->second;
+            idx = at;
           }
           simplex[j] = idx;
         }
@@ -209,6 +305,7 @@ class StepPairExtractor {
         out.simplex_cell.push_back(cell_id);
       }
     }
+    scratch.held.clear();
     out.emit += seconds_since(t_emit);
   }
 
@@ -298,7 +395,9 @@ std::array<std::int64_t, 4> prism_local_order(std::span<const std::int64_t> tet_
 std::vector<std::uint64_t> scan_case_codes(const Grid& grid, std::span<const double> values0,
                                            std::span<const double> values1, double alpha,
                                            double beta, bool parallel) {
-  const auto d0 = node_digits(values0, alpha, beta), d1 = node_digits(values1, alpha, beta);
+  std::vector<std::uint8_t> d0, d1;
+  node_digits(values0, alpha, beta, d0);
+  node_digits(values1, alpha, beta, d1);
   const CellKind kind = cell_kind(grid);
   const int nv = cell_vertices(kind);
   const std::int64_t cells = cell_count(grid);
@@ -407,9 +506,17 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
   // Keys of the previous pair that lie on its later step: shared with the next pair. This map,
   // the two steps' values and one pair's piece are all that is held between pairs, so memory
   // does not grow with the number of steps (the sink decides what it keeps).
-  std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> shared, index;
+  std::vector<std::pair<VertexKey, std::uint32_t>> shared;
+  VertexKeyIndex index;
   std::uint64_t point_total = 0, simplex_total = 0;
   ExtractedPiece piece;
+  // Every pair's chunks reuse these (cleared, capacity kept) instead of growing fresh arrays per
+  // chunk and pair: with large blocks mapped (keep_large_blocks_out_of_the_heap) each fresh one
+  // is an mmap, page faults and an munmap; reused, the capacity is mapped once.
+  std::vector<ChunkBuffer> buffers(static_cast<std::size_t>(chunks));
+  tbb::enumerable_thread_specific<ChunkScratch> scratch;
+  std::vector<std::uint32_t> map;
+  node_digits(f0, options.alpha, options.beta, sp.d1);  // moved to d0 below
   for (std::size_t k = options.first_step; k < last; ++k) {
     t_load = Clock::now();
     f1 = series.values(k + 1);
@@ -419,13 +526,13 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
     sp.t1 = series.time(k + 1);
     sp.f0 = f0;
     sp.f1 = f1;
-    sp.d0 = node_digits(f0, options.alpha, options.beta);
-    sp.d1 = node_digits(f1, options.alpha, options.beta);
+    std::swap(sp.d0, sp.d1);  // step k's digits, from the pair before (or the first step)
+    node_digits(f1, options.alpha, options.beta, sp.d1);
     StepPairExtractor extractor(sp);
-    std::vector<ChunkBuffer> buffers(static_cast<std::size_t>(chunks));
     auto run = [&](std::int64_t c) {
       extractor.run_chunk(c * chunk, std::min(cells, (c + 1) * chunk),
-                          buffers[static_cast<std::size_t>(c)], options.count_distinct_cases);
+                          buffers[static_cast<std::size_t>(c)], scratch.local(),
+                          options.count_distinct_cases);
     };
     if (options.parallel)
       tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, chunks, 1), [&](const auto& r) {
@@ -435,14 +542,14 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
       for (std::int64_t c = 0; c < chunks; ++c) run(c);
 
     const auto t_merge = Clock::now();
-    std::swap(index, shared);  // index starts with the shared keys; both keep their buckets
-    shared.clear();
     std::size_t local_keys = 0, simplices = 0;
     for (const ChunkBuffer& b : buffers) {
       local_keys += b.keys.size();
       simplices += b.simplices.size();
     }
-    index.reserve(index.size() + local_keys);  // no rehashing while merging
+    index.reset(shared.size() + local_keys);  // no growing while merging
+    for (const auto& [key, idx] : shared) index.try_emplace(key, idx);  // the earlier pair's
+    shared.clear();
     SimplexMesh4& m = piece.mesh;
     m.origin = origin;
     // Cleared, not replaced: the buffers keep the largest pair's capacity, so a long series does
@@ -460,20 +567,19 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
     piece.step = k;
     piece.first_point = point_total;
     const SpaceTimeNode later_first = space_time_node(0, k + 1, sp.node_count);
-    std::vector<std::uint32_t> map;
     for (ChunkBuffer& b : buffers) {
       map.resize(b.keys.size());
       for (std::size_t i = 0; i < b.keys.size(); ++i) {
         const std::uint64_t next = point_total + m.points.size();
         if (next > std::numeric_limits<std::uint32_t>::max())
           throw InputError("", "output", "more than 2^32 output vertices");
-        auto [it, inserted] = index.try_emplace(b.keys[i], static_cast<std::uint32_t>(next));
+        const auto [at, inserted] = index.try_emplace(b.keys[i], static_cast<std::uint32_t>(next));
         if (inserted) {
           m.points.push_back(b.points[i]);
           m.keys.push_back(b.keys[i]);
           m.values.push_back(b.values[i]);
         }
-        map[i] = it->second;
+        map[i] = at;
       }
       for (const auto& s : b.simplices)
         m.simplices.push_back({map[s[0]], map[s[1]], map[s[2]], map[s[3]], map[s[4]]});
@@ -487,12 +593,10 @@ void extract_interval_volume_streaming(const TimeSeries& series, const ExtractTa
       st.lookup_seconds += b.lookup;
       st.emit_seconds += b.emit;
       if (options.count_distinct_cases) distinct.insert(b.codes.begin(), b.codes.end());
-      b = ChunkBuffer{};
     }
-    buffers = {};
-    for (const auto& [key, idx] : index)
-      if (key.a >= later_first) shared.emplace(key, idx);
-    index.clear();
+    index.for_each([&](const VertexKey& key, std::uint32_t idx) {
+      if (key.a >= later_first) shared.emplace_back(key, idx);
+    });
     st.merge_seconds += seconds_since(t_merge);
     st.cells_visited += static_cast<std::uint64_t>(cells);
     ++st.step_pairs;

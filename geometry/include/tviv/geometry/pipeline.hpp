@@ -79,6 +79,11 @@ std::vector<SimplexProjection> classify_simplices(const SimplexMesh4& mesh,
                                                   const ProjectOptions& options,
                                                   ProjectionKernel kernel,
                                                   ProjectStats* stats = nullptr);
+// project_simplices into reused buffers (project.hpp: `out` overwritten, its capacity and the
+// scratch's kept), with the kernel chosen at run time.
+void project_simplices(const SimplexMesh4& mesh, const ProjectOptions& options,
+                       ProjectionKernel kernel, ThickTetMesh& out, ProjectionScratch& scratch,
+                       ProjectStats* stats = nullptr);
 
 // Adds b's counters and times to a (for per-pair projection stats summed over a stream).
 void accumulate(ProjectStats& a, const ProjectStats& b);
@@ -104,7 +109,22 @@ struct PairVolume {
 };
 using PairVolumeSink = std::function<void(const PairVolume&)>;
 
+// Where a stream begins after pairs handled elsewhere (a distributed run's block of pairs,
+// apps/tviv/distributed.hpp): how many pairs come before it, and the points of the pair before
+// it that its first piece names (global indices increasing, with their coordinates, keys and
+// values: the same points the earlier pair made, so the pair is the one-process pair).
+struct StreamStart {
+  std::size_t pairs_before = 0;
+  std::uint64_t simplices_before = 0;  // the pairs before's 4-simplices (a global simplex base)
+  std::vector<std::uint64_t> global;
+  std::vector<std::array<double, 4>> points;
+  std::vector<VertexKey> keys;
+  std::vector<double> values;
+};
+
 // Turns the raw pieces of extract_interval_volume_streaming, in order, into self-contained pairs.
+// A piece with a StreamStart (ExtractedPiece::start) continues from it: pair_index counts the
+// pairs before, and the earlier pair's points it names come from it.
 class PairAssembler {
  public:
   explicit PairAssembler(std::size_t pair_count = 0) { pair_.pair_count = pair_count; }
@@ -112,6 +132,7 @@ class PairAssembler {
   const PairVolume& add(const ExtractedPiece& piece);
 
  private:
+  void resume(const StreamStart& start);
   PairVolume pair_;
   // The previous piece's new points (global indices prev_first_ .. prev_first_ + size - 1).
   std::uint64_t prev_first_ = 0;
@@ -140,7 +161,8 @@ void stream_pair_volumes(const TimeSeries& series, const GridTables& tables,
                          ExtractStats* stats = nullptr, const PieceSource& source = {});
 
 // One step pair projected: its tetrahedra (points, t, dt; tet_source indexes pair.mesh's
-// simplices) and the pair's projection counters.
+// simplices; tet_class and tet_source empty when the ProjectOptions say tet_provenance =
+// false) and the pair's projection counters.
 struct ProjectedPair {
   const PairVolume* volume = nullptr;
   ThickTetMesh tets;
@@ -150,8 +172,13 @@ struct ProjectedPair {
 // while the next pair is extracted; `volume` is valid only during the call.
 using ProjectedPairSink = std::function<void(ProjectedPair&)>;
 
-// Extraction and projection streamed together: each pair is projected as it comes, handed to
-// the sink and dropped. `total` (optional) gets the projection counters summed over the pairs.
+// Extraction and projection streamed together: each pair is projected as it comes and handed to
+// the sink. One ProjectedPair and one ProjectionScratch serve the whole stream: every pair is
+// projected into the same arrays (project_simplices with a scratch), which keep the largest
+// pair's capacity, so no pair maps, faults in or value-initialises fresh ones; their contents
+// are the pair's only during the call (a sink that keeps them moves them out, and the next pair
+// then starts from empty arrays). `total` (optional) gets the projection counters summed over
+// the pairs.
 void stream_projection(const TimeSeries& series, const GridTables& tables,
                        const ExtractOptions& extract, const ProjectOptions& project,
                        ProjectionKernel kernel, const ProjectedPairSink& sink,
