@@ -12,7 +12,7 @@
 namespace tviv::project_detail {
 
 struct Parts {
-  int pos[5], neg[5];
+  int pos[5]{}, neg[5]{};  // initialised: clang requires every subobject of a constant
   int npos = 0, nneg = 0;
 };
 
