@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
   report.text("Workload: **" + w.name + "**, interval [" + w.interval + "], " + std::to_string(w.pairs) +
               " step pairs, images " + std::to_string(w.width) + " x " + std::to_string(w.height) +
               ". Each command once as a plain process, then under `mpirun -np 1` and `-np 2` "
-              "(`--oversubscribe`); the wall time includes the launcher's start-up. The machine has " +
+              "(`--oversubscribe --bind-to none`: Open MPI otherwise binds each rank to one core at -np 2 or "
+              "less, which starves its oneTBB and llvmpipe threads); the wall time includes the launcher's start-up. The machine has " +
               std::to_string(std::thread::hardware_concurrency()) +
               " hardware threads, so -np 2 shares them with the oneTBB and llvmpipe threads of each "
               "rank (`--threads 1` per rank in the MPI runs, as one rank per core would run).");
@@ -109,7 +110,7 @@ int main(int argc, char** argv) {
     if (kind == "render") c += " --effects volume --size " + size + " -o '" + out.string() + ".png'";
     else c += " --no-validate -o '" + out.string() + ".tv4'";
     if (ranks == 0) return c;
-    return env + "'" + mpirun + "' -q --oversubscribe -np " + std::to_string(ranks) + " " + c +
+    return env + "'" + mpirun + "' -q --oversubscribe --bind-to none -np " + std::to_string(ranks) + " " + c +
            " --threads 1";
   };
 
