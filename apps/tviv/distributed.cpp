@@ -700,27 +700,9 @@ namespace {
 ExtractStats summed_stats(const std::vector<RankFigures>& figures, Clock::time_point wall) {
   ExtractStats summed;
   for (const RankFigures& r : figures) {
-    const ExtractStats& s = r.stats;
-    summed.step_pairs += s.step_pairs;
-    summed.cells_visited += s.cells_visited;
-    summed.cells_trivial += s.cells_trivial;
-    summed.cells_crossed += s.cells_crossed;
-    summed.cells_flipped += s.cells_flipped;
-    summed.cells_folded += s.cells_folded;
-    summed.cells_degenerate += s.cells_degenerate;
-    summed.simplices += s.simplices;
+    summed.step_pairs += r.stats.step_pairs;
     summed.vertices += r.new_points;
-    // The union of the ranks' case sets is not known here: the largest is a lower bound.
-    summed.distinct_cases = std::max(summed.distinct_cases, s.distinct_cases);
-    summed.lookups += s.lookups;
-    summed.hits += s.hits;
-    summed.misses += s.misses;
-    summed.miss_seconds += s.miss_seconds;
-    summed.load_seconds += s.load_seconds;
-    summed.scan_seconds += s.scan_seconds;
-    summed.lookup_seconds += s.lookup_seconds;
-    summed.emit_seconds += s.emit_seconds;
-    summed.merge_seconds += s.merge_seconds;
+    add_extraction_work(summed, r.stats);
   }
   summed.total_seconds = since(wall);
   return summed;

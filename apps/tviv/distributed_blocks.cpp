@@ -553,25 +553,7 @@ void BlockRun::Impl::run(const TimeSeries& series, const ExtractTables& tables,
   ExtractStats summed;
   seam_facets = step_facets = 0;
   for (const BlockRankFigures& f : figures) {
-    const ExtractStats& s = f.stats;
-    summed.cells_visited += s.cells_visited;
-    summed.cells_trivial += s.cells_trivial;
-    summed.cells_crossed += s.cells_crossed;
-    summed.cells_flipped += s.cells_flipped;
-    summed.cells_folded += s.cells_folded;
-    summed.cells_degenerate += s.cells_degenerate;
-    summed.simplices += s.simplices;
-    // The union of the items' case sets is not known here: the largest is a lower bound.
-    summed.distinct_cases = std::max(summed.distinct_cases, s.distinct_cases);
-    summed.lookups += s.lookups;
-    summed.hits += s.hits;
-    summed.misses += s.misses;
-    summed.miss_seconds += s.miss_seconds;
-    summed.load_seconds += s.load_seconds;
-    summed.scan_seconds += s.scan_seconds;
-    summed.lookup_seconds += s.lookup_seconds;
-    summed.emit_seconds += s.emit_seconds;
-    summed.merge_seconds += s.merge_seconds;
+    add_extraction_work(summed, f.stats);
     seam_facets += f.seam_facets;
     step_facets += f.step_facets;
   }

@@ -3,6 +3,7 @@
 // spatial blocks): a packer and unpacker of plain values, a piece record, and the spool a rank
 // keeps its records in until rank 0 asks for them. The ranks run the same binary on the same kind
 // of machine, so values travel as their bytes.
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -11,6 +12,7 @@
 
 #include "tviv/core/error.hpp"
 #include "tviv/core/meshes.hpp"
+#include "tviv/geometry/extract.hpp"
 
 namespace tviv::cli {
 
@@ -117,5 +119,28 @@ class Spool {
   std::FILE* file_;
   std::uint64_t bytes_ = 0;
 };
+
+// Adds one rank's (or one work item's) extraction counters and phase times into `into`. Not
+// step_pairs or vertices (the callers count those their own way). The union of the case sets
+// is not known from counts: the largest is kept, a lower bound.
+inline void add_extraction_work(ExtractStats& into, const ExtractStats& s) {
+  into.cells_visited += s.cells_visited;
+  into.cells_trivial += s.cells_trivial;
+  into.cells_crossed += s.cells_crossed;
+  into.cells_flipped += s.cells_flipped;
+  into.cells_folded += s.cells_folded;
+  into.cells_degenerate += s.cells_degenerate;
+  into.simplices += s.simplices;
+  into.distinct_cases = std::max(into.distinct_cases, s.distinct_cases);
+  into.lookups += s.lookups;
+  into.hits += s.hits;
+  into.misses += s.misses;
+  into.miss_seconds += s.miss_seconds;
+  into.load_seconds += s.load_seconds;
+  into.scan_seconds += s.scan_seconds;
+  into.lookup_seconds += s.lookup_seconds;
+  into.emit_seconds += s.emit_seconds;
+  into.merge_seconds += s.merge_seconds;
+}
 
 }  // namespace tviv::cli
