@@ -4,7 +4,11 @@
 // as tviv::InputError; main prints it as one line and exits 2.
 #include <CLI/CLI.hpp>
 
+#include "tviv/core/error.hpp"
+
+#include <exception>
 #include <functional>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -56,5 +60,23 @@ inline std::string canonical_kernel(const std::string& name) {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitCheckFailed = 1;
 inline constexpr int kExitBadInput = 2;
+
+// The exit code and the one error line for an exception that ended a command (or a rank's share
+// of one): bad input and exhausted memory 2, anything else 3 ("internal error").
+struct Failure {
+  int code = kExitOk;
+  std::string line;
+};
+inline Failure failure_of(std::exception_ptr error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const InputError& e) {
+    return {kExitBadInput, std::string("tviv: ") + e.what()};
+  } catch (const std::bad_alloc&) {
+    return {kExitBadInput, "tviv: out of memory"};
+  } catch (const std::exception& e) {
+    return {3, std::string("tviv: internal error: ") + e.what()};
+  }
+}
 
 }  // namespace tviv::cli

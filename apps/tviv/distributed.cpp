@@ -322,15 +322,10 @@ void DistributedRun::Impl::run(const TimeSeries& series, const ExtractTables& ta
       mine.extract_seconds = since(t);
       mine.local_points = mine.stats.vertices;
     }
-  } catch (const InputError& e) {
-    code = kExitBadInput;
-    error_line = std::string("tviv: ") + e.what();
-  } catch (const std::bad_alloc&) {
-    code = kExitBadInput;
-    error_line = "tviv: out of memory";
-  } catch (const std::exception& e) {
-    code = 3;
-    error_line = std::string("tviv: internal error: ") + e.what();
+  } catch (const std::exception&) {
+    Failure f = failure_of(std::current_exception());
+    code = f.code;
+    error_line = std::move(f.line);
   }
   const World::Agreement agreed = world.agree(code, error_line, false);
   if (agreed.code != kExitOk || agreed.final_seen) throw ReportedFailure{agreed.code, agreed.final_seen};
@@ -540,15 +535,10 @@ void DistributedRun::Impl::run(const TimeSeries& series, const ExtractTables& ta
         piece.values1 = values1;
         sink(piece);
       }
-    } catch (const InputError& e) {
-      local_code = kExitBadInput;
-      local_line = std::string("tviv: ") + e.what();
-    } catch (const std::bad_alloc&) {
-      local_code = kExitBadInput;
-      local_line = "tviv: out of memory";
-    } catch (const std::exception& e) {
-      local_code = 3;
-      local_line = std::string("tviv: internal error: ") + e.what();
+    } catch (const std::exception&) {
+      Failure f = failure_of(std::current_exception());
+      local_code = f.code;
+      local_line = std::move(f.line);
     }
     const World::Agreement done = world.agree(local_code, local_line, false);
     if (done.code != kExitOk || done.final_seen) throw ReportedFailure{done.code, done.final_seen};

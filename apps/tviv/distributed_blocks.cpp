@@ -410,15 +410,10 @@ void BlockRun::Impl::run(const TimeSeries& series, const ExtractTables& tables,
       }
       mine.spool_bytes = spool->bytes();
       spool->rewind();
-    } catch (const InputError& e) {
-      code = kExitBadInput;
-      error_line = std::string("tviv: ") + e.what();
-    } catch (const std::bad_alloc&) {
-      code = kExitBadInput;
-      error_line = "tviv: out of memory";
-    } catch (const std::exception& e) {
-      code = 3;
-      error_line = std::string("tviv: internal error: ") + e.what();
+    } catch (const std::exception&) {
+      Failure f = failure_of(std::current_exception());
+      code = f.code;
+      error_line = std::move(f.line);
     }
     const World::Agreement agreed = world->agree(code, error_line, false);
     if (agreed.code != kExitOk || agreed.final_seen) throw ReportedFailure{agreed.code, agreed.final_seen};

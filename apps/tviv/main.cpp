@@ -89,15 +89,10 @@ int run_command(int argc, char** argv, const tviv::cli::World& world, std::strin
       if (!distributed) only_root_from_here(ctx);
       return run();
     }
-  } catch (const tviv::InputError& e) {
-    error_line = std::string("tviv: ") + e.what();
-    return kExitBadInput;
-  } catch (const std::bad_alloc&) {
-    error_line = "tviv: out of memory";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    error_line = std::string("tviv: internal error: ") + e.what();
-    return 3;
+  } catch (const std::exception&) {
+    const Failure f = failure_of(std::current_exception());
+    error_line = f.line;
+    return f.code;
   }
   error_line = "tviv: no command given (see --help)";
   return kExitBadInput;
